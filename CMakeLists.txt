@@ -1,0 +1,77 @@
+cmake_minimum_required(VERSION 3.16)
+# C is needed: Debian's PCLConfig.cmake pulls in VTK, whose MPI target enables the C language.
+project(pcl_vote3deep VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(VOTE3DEEP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(VOTE3DEEP_BUILD_APPS "Build the command-line apps" ON)
+option(VOTE3DEEP_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(VOTE3DEEP_WITH_MPI "Build the MPI parts (distributed training) when OpenMPI is found" ON)
+
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(Vote3DeepHelpers)
+
+# ---- dependencies -----------------------------------------------------------
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io filters search kdtree sample_consensus segmentation)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(embree 3 QUIET)
+if(VOTE3DEEP_WITH_MPI)
+  find_package(MPI QUIET COMPONENTS CXX)
+endif()
+
+# ---- libraries (one per module, like PCL's pcl_common, pcl_io, ...) ----------
+# Data flows one way: io -> features -> engine -> detection -> evaluation; simulation and
+# render sit beside the flow and use io only.  Each module owns its subdirectory.
+# Order matters: a module may only link the ones before it.
+foreach(module engine io features render evaluation simulation detection training)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
+    add_subdirectory(src/${module})
+  endif()
+endforeach()
+
+# The umbrella target consumers link: pcl_vote3deep::pcl_vote3deep
+add_library(pcl_vote3deep INTERFACE)
+target_link_libraries(pcl_vote3deep INTERFACE ${VOTE3DEEP_MODULE_TARGETS})
+install(TARGETS pcl_vote3deep EXPORT pcl_vote3deepTargets)
+
+if(VOTE3DEEP_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(VOTE3DEEP_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  add_subdirectory(bench)
+endif()
+if(VOTE3DEEP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(test)
+endif()
+
+# ---- install & package config -------------------------------------------------
+install(DIRECTORY include/pcl_vote3deep DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT pcl_vote3deepTargets NAMESPACE pcl_vote3deep::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_vote3deep)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/pcl_vote3deepConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/pcl_vote3deepConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_vote3deep)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pcl_vote3deepConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pcl_vote3deepConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/pcl_vote3deepConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_vote3deep)

@@ -1,0 +1,46 @@
+# Helpers shared by the module CMakeLists.
+
+set(VOTE3DEEP_WARNINGS -Wall -Wextra)
+set(VOTE3DEEP_MODULE_TARGETS "" CACHE INTERNAL "module libraries")
+
+# vote3deep_add_module(NAME SOURCES... [DEPS targets...])
+# Creates library pcl_vote3deep_NAME, exported as pcl_vote3deep::NAME.
+function(vote3deep_add_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  set(tgt pcl_vote3deep_${name})
+  add_library(${tgt} ${M_SOURCES})
+  add_library(pcl_vote3deep::${name} ALIAS ${tgt})
+  set_target_properties(${tgt} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(${tgt} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_options(${tgt} PRIVATE ${VOTE3DEEP_WARNINGS})
+  target_link_libraries(${tgt} PUBLIC ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS})
+  install(TARGETS ${tgt} EXPORT pcl_vote3deepTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  set(VOTE3DEEP_MODULE_TARGETS ${VOTE3DEEP_MODULE_TARGETS} ${tgt} CACHE INTERNAL "module libraries")
+endfunction()
+
+# vote3deep_add_app(NAME SOURCES... [LIBS targets...]) -- an installed command-line app.
+function(vote3deep_add_app name)
+  cmake_parse_arguments(A "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${A_SOURCES})
+  target_compile_options(${name} PRIVATE ${VOTE3DEEP_WARNINGS})
+  target_link_libraries(${name} PRIVATE ${A_LIBS} Boost::program_options)
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endfunction()
+
+# vote3deep_add_gtest(NAME SOURCES... [LIBS targets...]) -- a GoogleTest executable whose
+# cases are discovered by ctest.  Tests run from test/ data paths given by VOTE3DEEP_DATA_DIR.
+function(vote3deep_add_gtest name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_compile_options(${name} PRIVATE ${VOTE3DEEP_WARNINGS})
+  target_compile_definitions(${name} PRIVATE
+    VOTE3DEEP_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+    VOTE3DEEP_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()

@@ -1,0 +1,65 @@
+#include "pcl_vote3deep/engine/sparse_feature_grid.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <string>
+
+namespace pcl_vote3deep {
+
+namespace {
+void checkRange(const CellCoord& c) {
+  if (std::abs(c.x) > kMaxCellCoord || std::abs(c.y) > kMaxCellCoord ||
+      std::abs(c.z) > kMaxCellCoord)
+    throw std::out_of_range("SparseFeatureGrid: cell coordinate (" + std::to_string(c.x) + ", " +
+                            std::to_string(c.y) + ", " + std::to_string(c.z) +
+                            ") outside the supported range");
+}
+}  // namespace
+
+std::size_t SparseFeatureGrid::addCell(const CellCoord& c) {
+  checkRange(c);
+  const std::size_t r = coords_.size();
+  if (index_.insert(packCellCoord(c), static_cast<std::int64_t>(r)) != static_cast<std::int64_t>(r))
+    throw std::invalid_argument("SparseFeatureGrid::addCell: cell already present");
+  if (static_cast<Eigen::Index>(r) >= features_.rows()) {
+    FeatureMatrix grown(std::max<Eigen::Index>(16, 2 * features_.rows()), channels_);
+    if (r > 0) grown.topRows(static_cast<Eigen::Index>(r)) = features_.topRows(static_cast<Eigen::Index>(r));
+    features_.swap(grown);
+  }
+  coords_.push_back(c);
+  std::fill(row(r), row(r) + channels_, 0.0f);
+  return r;
+}
+
+void SparseFeatureGrid::assign(std::vector<CellCoord> coords, FeatureMatrix features) {
+  if (static_cast<std::size_t>(features.rows()) != coords.size() || features.cols() != channels_)
+    throw std::invalid_argument("SparseFeatureGrid::assign: feature matrix is " +
+                                std::to_string(features.rows()) + " x " +
+                                std::to_string(features.cols()) + ", expected " +
+                                std::to_string(coords.size()) + " x " + std::to_string(channels_));
+  index_.clear();
+  index_.reserve(coords.size());
+  for (std::size_t r = 0; r < coords.size(); ++r) {
+    checkRange(coords[r]);
+    if (index_.insert(packCellCoord(coords[r]), static_cast<std::int64_t>(r)) !=
+        static_cast<std::int64_t>(r))
+      throw std::invalid_argument("SparseFeatureGrid::assign: duplicate cell coordinate");
+  }
+  coords_ = std::move(coords);
+  features_ = std::move(features);
+}
+
+void SparseFeatureGrid::bounds(CellCoord& min_c, CellCoord& max_c) const {
+  if (coords_.empty()) throw std::logic_error("SparseFeatureGrid::bounds: empty grid");
+  min_c = max_c = coords_.front();
+  for (const CellCoord& c : coords_) {
+    min_c.x = std::min(min_c.x, c.x);
+    min_c.y = std::min(min_c.y, c.y);
+    min_c.z = std::min(min_c.z, c.z);
+    max_c.x = std::max(max_c.x, c.x);
+    max_c.y = std::max(max_c.y, c.y);
+    max_c.z = std::max(max_c.z, c.z);
+  }
+}
+
+}  // namespace pcl_vote3deep

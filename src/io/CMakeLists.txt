@@ -1,0 +1,8 @@
+# io: KITTI velodyne/label/calib files, PCD/PLY through pcl::io, data set folders.
+vote3deep_add_module(io
+  SOURCES
+    point_cloud_io.cpp
+    kitti_label.cpp
+    kitti_calibration.cpp
+    frame_source.cpp
+  PUBLIC_DEPS Eigen3::Eigen pcl_common pcl_io)

@@ -1,0 +1,104 @@
+#include "pcl_vote3deep/io/frame_source.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+namespace fs = std::filesystem;
+
+namespace pcl_vote3deep {
+
+namespace {
+bool isCloudFile(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext == ".bin" || ext == ".pcd" || ext == ".ply";
+}
+}  // namespace
+
+FrameSource::FrameSource(const std::string& dir) : dir_(dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw IoError(dir, "is not a directory");
+  fs::path cloud_dir = dir;
+  if (fs::is_directory(fs::path(dir) / "velodyne", ec)) {
+    kitti_ = true;
+    cloud_dir = fs::path(dir) / "velodyne";
+  }
+  std::vector<std::pair<std::string, std::string>> found;
+  std::set<std::string> seen;
+  for (const auto& entry : fs::directory_iterator(cloud_dir, ec)) {
+    if (!entry.is_regular_file() || !isCloudFile(entry.path())) continue;
+    const std::string id = entry.path().stem().string();
+    if (!seen.insert(id).second)
+      throw IoError(entry.path().string(), "frame id '" + id + "' appears twice in " +
+                                               cloud_dir.string() + " (several extensions)");
+    found.emplace_back(id, entry.path().string());
+  }
+  if (ec) throw IoError(cloud_dir.string(), "cannot list directory: " + ec.message());
+  if (found.empty())
+    throw IoError(cloud_dir.string(), "holds no point clouds (.bin, .pcd or .ply)");
+  std::sort(found.begin(), found.end());
+  for (auto& f : found) {
+    ids_.push_back(f.first);
+    cloud_paths_.push_back(f.second);
+  }
+}
+
+std::vector<std::string> FrameSource::splitIds(const std::string& split) const {
+  fs::path p = split;
+  std::error_code ec;
+  if (!fs::exists(p, ec)) p = fs::path(dir_) / "ImageSets" / (split + ".txt");
+  std::ifstream f(p);
+  if (!f) throw IoError(p.string(), "split file cannot be opened");
+  std::vector<std::string> out;
+  std::string id;
+  int line = 0;
+  while (std::getline(f, id)) {
+    ++line;
+    id.erase(0, id.find_first_not_of(" \t\r"));
+    id.erase(id.find_last_not_of(" \t\r") + 1);
+    if (id.empty()) continue;
+    if (!std::binary_search(ids_.begin(), ids_.end(), id))
+      throw IoError(p.string(), "frame '" + id + "' has no point cloud in " + dir_, line);
+    out.push_back(id);
+  }
+  return out;
+}
+
+std::string FrameSource::cloudPath(const std::string& id) const {
+  auto it = std::lower_bound(ids_.begin(), ids_.end(), id);
+  if (it == ids_.end() || *it != id) throw IoError(dir_, "no frame with id '" + id + "'");
+  return cloud_paths_[static_cast<std::size_t>(it - ids_.begin())];
+}
+
+std::string FrameSource::labelPath(const std::string& id) const {
+  return kitti_ ? (fs::path(dir_) / "label_2" / (id + ".txt")).string() : std::string();
+}
+
+std::string FrameSource::calibPath(const std::string& id) const {
+  return kitti_ ? (fs::path(dir_) / "calib" / (id + ".txt")).string() : std::string();
+}
+
+CloudLoadStats FrameSource::loadCloud(const std::string& id,
+                                      pcl::PointCloud<pcl::PointXYZI>& cloud) const {
+  return loadPointCloud(cloudPath(id), cloud);
+}
+
+std::optional<std::vector<KittiObject>> FrameSource::loadLabels(const std::string& id) const {
+  const std::string p = labelPath(id);
+  std::error_code ec;
+  if (p.empty() || !fs::exists(p, ec)) return std::nullopt;
+  return readKittiLabels(p);
+}
+
+std::optional<KittiCalibration> FrameSource::loadCalibration(const std::string& id) const {
+  const std::string p = calibPath(id);
+  std::error_code ec;
+  if (p.empty() || !fs::exists(p, ec)) return std::nullopt;
+  return KittiCalibration::load(p);
+}
+
+}  // namespace pcl_vote3deep

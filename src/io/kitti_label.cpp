@@ -1,0 +1,104 @@
+#include "pcl_vote3deep/io/kitti_label.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace pcl_vote3deep {
+
+namespace {
+
+const char* kFieldNames[16] = {"type",       "truncated", "occluded", "alpha",
+                               "bbox_left",  "bbox_top",  "bbox_right", "bbox_bottom",
+                               "height",     "width",     "length",   "location_x",
+                               "location_y", "location_z", "rotation_y", "score"};
+
+float parseFloat(const std::string& tok, int field, const std::string& file, int line) {
+  const char* s = tok.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const float v = std::strtof(s, &end);
+  if (end == s || *end != '\0' || errno == ERANGE)
+    throw IoError(file, std::string("field ") + std::to_string(field + 1) + " (" +
+                            kFieldNames[field] + ") is not a number: '" + tok + "'",
+                  line);
+  if (!std::isfinite(v))
+    throw IoError(file, std::string("field ") + std::to_string(field + 1) + " (" +
+                            kFieldNames[field] + ") is not finite: '" + tok + "'",
+                  line);
+  return v;
+}
+
+}  // namespace
+
+KittiObject parseKittiLabelLine(const std::string& text, const std::string& file, int line) {
+  std::istringstream in(text);
+  std::vector<std::string> tok;
+  for (std::string t; in >> t;) tok.push_back(t);
+  if (tok.size() != 15 && tok.size() != 16)
+    throw IoError(file,
+                  "expected 15 fields (ground truth) or 16 (with score), found " +
+                      std::to_string(tok.size()),
+                  line);
+  KittiObject o;
+  o.type = tok[0];
+  float v[16];
+  for (std::size_t i = 1; i < tok.size(); ++i) v[i] = parseFloat(tok[i], static_cast<int>(i), file, line);
+  o.truncation = v[1];
+  if (v[2] != std::floor(v[2]))
+    throw IoError(file, "field 3 (occluded) is not an integer: '" + tok[2] + "'", line);
+  o.occlusion = static_cast<int>(v[2]);
+  o.alpha = v[3];
+  o.bbox = Eigen::Vector4f(v[4], v[5], v[6], v[7]);
+  o.height = v[8];
+  o.width = v[9];
+  o.length = v[10];
+  o.location = Eigen::Vector3f(v[11], v[12], v[13]);
+  o.rotation_y = v[14];
+  o.has_score = tok.size() == 16;
+  o.score = o.has_score ? v[15] : 0.0f;
+  return o;
+}
+
+std::string formatKittiLabelLine(const KittiObject& o) {
+  char buf[512];
+  int n = std::snprintf(buf, sizeof(buf),
+                        "%s %.2f %d %.2f %.2f %.2f %.2f %.2f %.2f %.2f %.2f %.2f %.2f %.2f %.2f",
+                        o.type.c_str(), o.truncation, o.occlusion, o.alpha, o.bbox[0], o.bbox[1],
+                        o.bbox[2], o.bbox[3], o.height, o.width, o.length, o.location[0],
+                        o.location[1], o.location[2], o.rotation_y);
+  std::string s(buf, static_cast<std::size_t>(std::max(0, n)));
+  if (o.has_score) {
+    std::snprintf(buf, sizeof(buf), " %.6g", o.score);
+    s += buf;
+  }
+  return s;
+}
+
+std::vector<KittiObject> readKittiLabels(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw IoError(path, "cannot be opened for reading (missing or unreadable label file)");
+  std::vector<KittiObject> objects;
+  std::string text;
+  int line = 0;
+  while (std::getline(f, text)) {
+    ++line;
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    if (text.find_first_not_of(" \t") == std::string::npos) continue;
+    objects.push_back(parseKittiLabelLine(text, path, line));
+  }
+  if (f.bad()) throw IoError(path, "read failed");
+  return objects;
+}
+
+void writeKittiLabels(const std::string& path, const std::vector<KittiObject>& objects) {
+  std::ofstream f(path, std::ios::trunc);
+  if (!f) throw IoError(path, "cannot be opened for writing");
+  for (const KittiObject& o : objects) f << formatKittiLabelLine(o) << '\n';
+  if (!f) throw IoError(path, "write failed");
+}
+
+}  // namespace pcl_vote3deep
