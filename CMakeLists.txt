@@ -15,6 +15,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(VOTE3DEEP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VOTE3DEEP_BUILD_APPS "Build the command-line apps" ON)
 option(VOTE3DEEP_BUILD_BENCHMARKS "Build the benchmarks" ON)
+set(VOTE3DEEP_SKIP_MODULES "" CACHE STRING "Modules (and their tests) not to configure, e.g. simulation;evaluation")
 option(VOTE3DEEP_WITH_MPI "Build the MPI parts (distributed training) when OpenMPI is found" ON)
 
 include(GNUInstallDirs)
@@ -38,7 +39,8 @@ endif()
 # render sit beside the flow and use io only.  Each module owns its subdirectory.
 # Order matters: a module may only link the ones before it.
 foreach(module engine io features render evaluation simulation detection training)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt
+     AND NOT module IN_LIST VOTE3DEEP_SKIP_MODULES)
     add_subdirectory(src/${module})
   endif()
 endforeach()

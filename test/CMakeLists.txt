@@ -1,6 +1,7 @@
 # One subdirectory of tests per module.
 foreach(module engine io features render evaluation simulation detection training install)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt
+     AND NOT module IN_LIST VOTE3DEEP_SKIP_MODULES)
     add_subdirectory(${module})
   endif()
 endforeach()

@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <sstream>
+#include <vector>
 
 namespace pcl_vote3deep {
 
@@ -49,6 +51,91 @@ std::size_t dropNonFinite(pcl::PointCloud<pcl::PointXYZI>& cloud) {
   cloud.height = 1;
   cloud.is_dense = true;
   return before - cloud.size();
+}
+
+
+/// PCL's PCDReader dereferences missing header fields on malformed input (it crashes on a
+/// file without FIELDS/SIZE/TYPE lines), so the header is checked here first.
+void validatePcdHeader(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::string line;
+  std::size_t n_fields = 0, n_size = 0, n_type = 0, n_count = 0;
+  long long width = -1, height = 1, points = -1;
+  bool data = false;
+  std::string data_kind;
+  std::vector<long long> sizes, counts;
+  int lineno = 0;
+  while (!data && std::getline(f, line)) {
+    ++lineno;
+    if (lineno > 64) break;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream in(line);
+    std::string key;
+    in >> key;
+    std::vector<std::string> tok;
+    for (std::string t; in >> t;) tok.push_back(t);
+    auto number = [&](const std::string& t) {
+      char* end = nullptr;
+      const long long v = std::strtoll(t.c_str(), &end, 10);
+      if (end == t.c_str() || *end != '\0' || v < 0)
+        throw IoError(path, "PCD header " + key + " value '" + t + "' is not a count", lineno);
+      return v;
+    };
+    if (key == "VERSION" || key == "VIEWPOINT") continue;
+    if (key == "FIELDS") n_fields = tok.size();
+    else if (key == "SIZE") { n_size = tok.size(); for (auto& t : tok) sizes.push_back(number(t)); }
+    else if (key == "TYPE") n_type = tok.size();
+    else if (key == "COUNT") { n_count = tok.size(); for (auto& t : tok) counts.push_back(number(t)); }
+    else if (key == "WIDTH" && tok.size() == 1) width = number(tok[0]);
+    else if (key == "HEIGHT" && tok.size() == 1) height = number(tok[0]);
+    else if (key == "POINTS" && tok.size() == 1) points = number(tok[0]);
+    else if (key == "DATA" && tok.size() == 1) { data = true; data_kind = tok[0]; }
+    else throw IoError(path, "not a PCD file (unexpected header line '" + line.substr(0, 40) + "')", lineno);
+  }
+  if (!data) throw IoError(path, "not a PCD file (no DATA line in the header)");
+  if (n_fields == 0 || n_size != n_fields || n_type != n_fields || (n_count && n_count != n_fields))
+    throw IoError(path, "PCD header FIELDS/SIZE/TYPE/COUNT lengths disagree or are missing");
+  if (width < 0) throw IoError(path, "PCD header has no WIDTH");
+  if (points < 0) points = width * height;
+  if (points != width * height) throw IoError(path, "PCD header POINTS != WIDTH * HEIGHT");
+  if (data_kind == "binary") {
+    long long point_size = 0;
+    for (std::size_t i = 0; i < sizes.size(); ++i) point_size += sizes[i] * (counts.empty() ? 1 : counts[i]);
+    const std::streamoff header_end = f.tellg();
+    f.seekg(0, std::ios::end);
+    const std::streamoff total = f.tellg();
+    if (header_end < 0 || total - header_end < points * point_size)
+      throw IoError(path, "PCD binary data is truncated (" + std::to_string(points) + " points of " +
+                              std::to_string(point_size) + " bytes expected)");
+  } else if (data_kind != "ascii" && data_kind != "binary_compressed") {
+    throw IoError(path, "PCD header DATA '" + data_kind + "' is not ascii, binary or binary_compressed");
+  }
+}
+
+/// Checks the PLY magic and header end before handing the file to pcl::PLYReader.
+void validatePlyHeader(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::string line;
+  if (!std::getline(f, line) || line.substr(0, 3) != "ply")
+    throw IoError(path, "not a PLY file (missing 'ply' magic)", 1);
+  int lineno = 1;
+  bool format = false;
+  while (std::getline(f, line) && lineno < 1000) {
+    ++lineno;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.rfind("format ", 0) == 0) {
+      if (line.find("ascii") == std::string::npos && line.find("binary_little_endian") == std::string::npos &&
+          line.find("binary_big_endian") == std::string::npos)
+        throw IoError(path, "PLY format line '" + line + "' is not recognised", lineno);
+      format = true;
+    }
+    if (line == "end_header") {
+      if (!format) throw IoError(path, "PLY header has no format line");
+      return;
+    }
+  }
+  throw IoError(path, "PLY header has no end_header line");
 }
 
 }  // namespace
@@ -102,6 +189,10 @@ CloudLoadStats loadPointCloud(const std::string& path, pcl::PointCloud<pcl::Poin
   if (ext != ".pcd" && ext != ".ply")
     throw IoError(path, "unknown point cloud extension '" + ext + "' (expected .bin, .pcd or .ply)");
   requireReadableFile(path);
+  if (ext == ".pcd")
+    validatePcdHeader(path);
+  else
+    validatePlyHeader(path);
   pcl::PCLPointCloud2 blob;
   int rc = -1;
   try {
