@@ -11,6 +11,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(GNUInstallDirs)
+option(BUILD_SHARED_LIBS "Build shared libraries" ON)
+# Installed apps find the installed libraries wherever the prefix is.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 option(VOTE3DEEP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VOTE3DEEP_BUILD_APPS "Build the command-line apps" ON)
@@ -18,7 +22,6 @@ option(VOTE3DEEP_BUILD_BENCHMARKS "Build the benchmarks" ON)
 set(VOTE3DEEP_SKIP_MODULES "" CACHE STRING "Modules (and their tests) not to configure, e.g. simulation;evaluation")
 option(VOTE3DEEP_WITH_MPI "Build the MPI parts (distributed training) when OpenMPI is found" ON)
 
-include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(Vote3DeepHelpers)
 
