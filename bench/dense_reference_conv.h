@@ -14,7 +14,8 @@ struct DenseBox {
   std::int32_t x0 = 0, y0 = 0, z0 = 0;
   std::int32_t nx = 0, ny = 0, nz = 0;
   std::size_t volume() const {
-    return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz);
+    return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) *
+           static_cast<std::size_t>(nz);
   }
   bool contains(std::int32_t x, std::int32_t y, std::int32_t z) const {
     return x >= x0 && x < x0 + nx && y >= y0 && y < y0 + ny && z >= z0 && z < z0 + nz;
@@ -22,7 +23,8 @@ struct DenseBox {
   /// Linear index of a cell inside the box (x slowest, z fastest).
   std::size_t offset(std::int32_t x, std::int32_t y, std::int32_t z) const {
     return (static_cast<std::size_t>(x - x0) * static_cast<std::size_t>(ny) +
-            static_cast<std::size_t>(y - y0)) * static_cast<std::size_t>(nz) +
+            static_cast<std::size_t>(y - y0)) *
+               static_cast<std::size_t>(nz) +
            static_cast<std::size_t>(z - z0);
   }
 };

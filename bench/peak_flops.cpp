@@ -3,10 +3,10 @@
 // so this TU is safe on any x86-64.
 #include "peak_flops.h"
 
+#include <immintrin.h>
 #include <omp.h>
 
 #include <chrono>
-#include <immintrin.h>
 
 namespace pcl_vote3deep {
 namespace bench {
@@ -23,7 +23,11 @@ __attribute__((target("avx512f"))) float fmaLoopAvx512(long iters) {
   }
   __m512 s = a[0];
   for (int i = 1; i < 16; ++i) s = _mm512_add_ps(s, a[i]);
-  return _mm512_reduce_add_ps(s);
+  alignas(64) float lanes[16];  // (_mm512_reduce_add_ps trips a GCC 12 -Wuninitialized bug)
+  _mm512_store_ps(lanes, s);
+  float sum = 0.0f;
+  for (float v : lanes) sum += v;
+  return sum;
 }
 
 __attribute__((target("avx2,fma"))) float fmaLoopAvx2(long iters) {

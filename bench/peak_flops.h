@@ -11,7 +11,7 @@ namespace bench {
 struct PeakFlops {
   double gflops = 0.0;  ///< measured GFLOP/s (1 FMA = 2 flops) with the given thread count
   int threads = 1;
-  std::string isa;      ///< "avx512f", "avx2+fma" or "scalar"
+  std::string isa;  ///< "avx512f", "avx2+fma" or "scalar"
 };
 
 /// Runs an FMA-bound loop on `threads` OpenMP threads for about `seconds` and returns the rate.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <mutex>
 #include <string>
 
 namespace pcl_vote3deep {
@@ -16,14 +17,93 @@ void checkRange(const CellCoord& c) {
 }
 }  // namespace
 
+namespace {
+std::mutex& indexMutex() {
+  static std::mutex m;
+  return m;
+}
+}  // namespace
+
+SparseFeatureGrid::SparseFeatureGrid(const SparseFeatureGrid& o)
+    : channels_(o.channels_),
+      cell_size_(o.cell_size_),
+      yaw_(o.yaw_),
+      coords_(o.coords_),
+      features_(o.features_) {
+  o.index();
+  index_ = o.index_;
+  index_valid_.store(true);
+}
+
+SparseFeatureGrid::SparseFeatureGrid(SparseFeatureGrid&& o) noexcept
+    : channels_(o.channels_),
+      cell_size_(o.cell_size_),
+      yaw_(o.yaw_),
+      coords_(std::move(o.coords_)),
+      features_(std::move(o.features_)),
+      index_(std::move(o.index_)) {
+  index_valid_.store(o.index_valid_.load());
+  o.coords_.clear();
+  o.index_ = CellHashMap();
+  o.index_valid_.store(true);
+}
+
+SparseFeatureGrid& SparseFeatureGrid::operator=(const SparseFeatureGrid& o) {
+  if (this != &o) {
+    SparseFeatureGrid tmp(o);
+    *this = std::move(tmp);
+  }
+  return *this;
+}
+
+SparseFeatureGrid& SparseFeatureGrid::operator=(SparseFeatureGrid&& o) noexcept {
+  if (this != &o) {
+    channels_ = o.channels_;
+    cell_size_ = o.cell_size_;
+    yaw_ = o.yaw_;
+    coords_ = std::move(o.coords_);
+    features_ = std::move(o.features_);
+    index_ = std::move(o.index_);
+    index_valid_.store(o.index_valid_.load());
+    o.coords_.clear();
+    o.index_ = CellHashMap();
+    o.index_valid_.store(true);
+  }
+  return *this;
+}
+
+void SparseFeatureGrid::buildIndex() const {
+  std::lock_guard<std::mutex> lock(indexMutex());
+  if (index_valid_.load(std::memory_order_relaxed)) return;
+  index_.clear();
+  index_.reserve(coords_.size());
+  for (std::size_t r = 0; r < coords_.size(); ++r)
+    index_.insert(packCellCoord(coords_[r]), static_cast<std::int64_t>(r));
+  index_valid_.store(true, std::memory_order_release);
+}
+
+void SparseFeatureGrid::assignUnique(std::vector<CellCoord> coords, FeatureMatrix features) {
+  if (static_cast<std::size_t>(features.rows()) != coords.size() || features.cols() != channels_)
+    throw std::invalid_argument("SparseFeatureGrid::assignUnique: feature matrix is " +
+                                std::to_string(features.rows()) + " x " +
+                                std::to_string(features.cols()) + ", expected " +
+                                std::to_string(coords.size()) + " x " + std::to_string(channels_));
+  coords_ = std::move(coords);
+  features_ = std::move(features);
+  index_ = CellHashMap();
+  index_valid_.store(false, std::memory_order_release);
+}
+
 std::size_t SparseFeatureGrid::addCell(const CellCoord& c) {
   checkRange(c);
+  index();
   const std::size_t r = coords_.size();
   if (index_.insert(packCellCoord(c), static_cast<std::int64_t>(r)) != static_cast<std::int64_t>(r))
     throw std::invalid_argument("SparseFeatureGrid::addCell: cell already present");
   if (static_cast<Eigen::Index>(r) >= features_.rows()) {
     FeatureMatrix grown(std::max<Eigen::Index>(16, 2 * features_.rows()), channels_);
-    if (r > 0) grown.topRows(static_cast<Eigen::Index>(r)) = features_.topRows(static_cast<Eigen::Index>(r));
+    if (r > 0)
+      grown.topRows(static_cast<Eigen::Index>(r)) = features_.topRows(static_cast<Eigen::Index>(r));
     features_.swap(grown);
   }
   coords_.push_back(c);
@@ -38,6 +118,7 @@ void SparseFeatureGrid::assign(std::vector<CellCoord> coords, FeatureMatrix feat
                                 std::to_string(features.cols()) + ", expected " +
                                 std::to_string(coords.size()) + " x " + std::to_string(channels_));
   index_.clear();
+  index_valid_.store(true);
   index_.reserve(coords.size());
   for (std::size_t r = 0; r < coords.size(); ++r) {
     checkRange(coords[r]);

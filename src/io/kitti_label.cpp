@@ -11,9 +11,9 @@ namespace pcl_vote3deep {
 
 namespace {
 
-const char* kFieldNames[16] = {"type",       "truncated", "occluded", "alpha",
-                               "bbox_left",  "bbox_top",  "bbox_right", "bbox_bottom",
-                               "height",     "width",     "length",   "location_x",
+const char* kFieldNames[16] = {"type",       "truncated",  "occluded",   "alpha",
+                               "bbox_left",  "bbox_top",   "bbox_right", "bbox_bottom",
+                               "height",     "width",      "length",     "location_x",
                                "location_y", "location_z", "rotation_y", "score"};
 
 float parseFloat(const std::string& tok, int field, const std::string& file, int line) {
@@ -22,12 +22,14 @@ float parseFloat(const std::string& tok, int field, const std::string& file, int
   errno = 0;
   const float v = std::strtof(s, &end);
   if (end == s || *end != '\0' || errno == ERANGE)
-    throw IoError(file, std::string("field ") + std::to_string(field + 1) + " (" +
-                            kFieldNames[field] + ") is not a number: '" + tok + "'",
+    throw IoError(file,
+                  std::string("field ") + std::to_string(field + 1) + " (" + kFieldNames[field] +
+                      ") is not a number: '" + tok + "'",
                   line);
   if (!std::isfinite(v))
-    throw IoError(file, std::string("field ") + std::to_string(field + 1) + " (" +
-                            kFieldNames[field] + ") is not finite: '" + tok + "'",
+    throw IoError(file,
+                  std::string("field ") + std::to_string(field + 1) + " (" + kFieldNames[field] +
+                      ") is not finite: '" + tok + "'",
                   line);
   return v;
 }
@@ -39,14 +41,15 @@ KittiObject parseKittiLabelLine(const std::string& text, const std::string& file
   std::vector<std::string> tok;
   for (std::string t; in >> t;) tok.push_back(t);
   if (tok.size() != 15 && tok.size() != 16)
-    throw IoError(file,
-                  "expected 15 fields (ground truth) or 16 (with score), found " +
-                      std::to_string(tok.size()),
-                  line);
+    throw IoError(
+        file,
+        "expected 15 fields (ground truth) or 16 (with score), found " + std::to_string(tok.size()),
+        line);
   KittiObject o;
   o.type = tok[0];
   float v[16];
-  for (std::size_t i = 1; i < tok.size(); ++i) v[i] = parseFloat(tok[i], static_cast<int>(i), file, line);
+  for (std::size_t i = 1; i < tok.size(); ++i)
+    v[i] = parseFloat(tok[i], static_cast<int>(i), file, line);
   o.truncation = v[1];
   if (v[2] != std::floor(v[2]))
     throw IoError(file, "field 3 (occluded) is not an integer: '" + tok[2] + "'", line);

@@ -53,7 +53,6 @@ std::size_t dropNonFinite(pcl::PointCloud<pcl::PointXYZI>& cloud) {
   return before - cloud.size();
 }
 
-
 /// PCL's PCDReader dereferences missing header fields on malformed input (it crashes on a
 /// file without FIELDS/SIZE/TYPE lines), so the header is checked here first.
 void validatePcdHeader(const std::string& path) {
@@ -83,15 +82,28 @@ void validatePcdHeader(const std::string& path) {
       return v;
     };
     if (key == "VERSION" || key == "VIEWPOINT") continue;
-    if (key == "FIELDS") n_fields = tok.size();
-    else if (key == "SIZE") { n_size = tok.size(); for (auto& t : tok) sizes.push_back(number(t)); }
-    else if (key == "TYPE") n_type = tok.size();
-    else if (key == "COUNT") { n_count = tok.size(); for (auto& t : tok) counts.push_back(number(t)); }
-    else if (key == "WIDTH" && tok.size() == 1) width = number(tok[0]);
-    else if (key == "HEIGHT" && tok.size() == 1) height = number(tok[0]);
-    else if (key == "POINTS" && tok.size() == 1) points = number(tok[0]);
-    else if (key == "DATA" && tok.size() == 1) { data = true; data_kind = tok[0]; }
-    else throw IoError(path, "not a PCD file (unexpected header line '" + line.substr(0, 40) + "')", lineno);
+    if (key == "FIELDS")
+      n_fields = tok.size();
+    else if (key == "SIZE") {
+      n_size = tok.size();
+      for (auto& t : tok) sizes.push_back(number(t));
+    } else if (key == "TYPE")
+      n_type = tok.size();
+    else if (key == "COUNT") {
+      n_count = tok.size();
+      for (auto& t : tok) counts.push_back(number(t));
+    } else if (key == "WIDTH" && tok.size() == 1)
+      width = number(tok[0]);
+    else if (key == "HEIGHT" && tok.size() == 1)
+      height = number(tok[0]);
+    else if (key == "POINTS" && tok.size() == 1)
+      points = number(tok[0]);
+    else if (key == "DATA" && tok.size() == 1) {
+      data = true;
+      data_kind = tok[0];
+    } else
+      throw IoError(path, "not a PCD file (unexpected header line '" + line.substr(0, 40) + "')",
+                    lineno);
   }
   if (!data) throw IoError(path, "not a PCD file (no DATA line in the header)");
   if (n_fields == 0 || n_size != n_fields || n_type != n_fields || (n_count && n_count != n_fields))
@@ -101,15 +113,17 @@ void validatePcdHeader(const std::string& path) {
   if (points != width * height) throw IoError(path, "PCD header POINTS != WIDTH * HEIGHT");
   if (data_kind == "binary") {
     long long point_size = 0;
-    for (std::size_t i = 0; i < sizes.size(); ++i) point_size += sizes[i] * (counts.empty() ? 1 : counts[i]);
+    for (std::size_t i = 0; i < sizes.size(); ++i)
+      point_size += sizes[i] * (counts.empty() ? 1 : counts[i]);
     const std::streamoff header_end = f.tellg();
     f.seekg(0, std::ios::end);
     const std::streamoff total = f.tellg();
     if (header_end < 0 || total - header_end < points * point_size)
-      throw IoError(path, "PCD binary data is truncated (" + std::to_string(points) + " points of " +
-                              std::to_string(point_size) + " bytes expected)");
+      throw IoError(path, "PCD binary data is truncated (" + std::to_string(points) +
+                              " points of " + std::to_string(point_size) + " bytes expected)");
   } else if (data_kind != "ascii" && data_kind != "binary_compressed") {
-    throw IoError(path, "PCD header DATA '" + data_kind + "' is not ascii, binary or binary_compressed");
+    throw IoError(path,
+                  "PCD header DATA '" + data_kind + "' is not ascii, binary or binary_compressed");
   }
 }
 
@@ -125,7 +139,8 @@ void validatePlyHeader(const std::string& path) {
     ++lineno;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.rfind("format ", 0) == 0) {
-      if (line.find("ascii") == std::string::npos && line.find("binary_little_endian") == std::string::npos &&
+      if (line.find("ascii") == std::string::npos &&
+          line.find("binary_little_endian") == std::string::npos &&
           line.find("binary_big_endian") == std::string::npos)
         throw IoError(path, "PLY format line '" + line + "' is not recognised", lineno);
       format = true;
@@ -187,7 +202,8 @@ CloudLoadStats loadPointCloud(const std::string& path, pcl::PointCloud<pcl::Poin
   const std::string ext = lowerExtension(path);
   if (ext == ".bin") return loadVelodyneBin(path, cloud);
   if (ext != ".pcd" && ext != ".ply")
-    throw IoError(path, "unknown point cloud extension '" + ext + "' (expected .bin, .pcd or .ply)");
+    throw IoError(path,
+                  "unknown point cloud extension '" + ext + "' (expected .bin, .pcd or .ply)");
   requireReadableFile(path);
   if (ext == ".pcd")
     validatePcdHeader(path);
@@ -237,7 +253,8 @@ void savePointCloud(const std::string& path, const pcl::PointCloud<pcl::PointXYZ
     pcl::PLYWriter writer;
     rc = writer.write(path, cloud, true);
   } else {
-    throw IoError(path, "unknown point cloud extension '" + ext + "' (expected .bin, .pcd or .ply)");
+    throw IoError(path,
+                  "unknown point cloud extension '" + ext + "' (expected .bin, .pcd or .ply)");
   }
   if (rc < 0) throw IoError(path, "cannot write " + ext.substr(1) + " file");
 }

@@ -11,8 +11,11 @@ using pcl_vote3deep::test::TempDir;
 
 namespace {
 std::string calibFile(const std::string& id) { return test::sampleDir() + "/calib/" + id + ".txt"; }
-std::string labelFile(const std::string& id) { return test::sampleDir() + "/label_2/" + id + ".txt"; }
-const char* kIds[] = {"000000", "000001", "000002", "000003", "000004", "000005", "002155", "007347"};
+std::string labelFile(const std::string& id) {
+  return test::sampleDir() + "/label_2/" + id + ".txt";
+}
+const char* kIds[] = {"000000", "000001", "000002", "000003",
+                      "000004", "000005", "002155", "007347"};
 }  // namespace
 
 TEST(KittiCalibration, LoadsSampleValues) {
@@ -39,8 +42,8 @@ TEST(KittiCalibration, SaveLoadRoundTrip) {
 
 TEST(KittiCalibration, VelodyneRectTransformsAreInverse) {
   const KittiCalibration c = KittiCalibration::load(calibFile("000003"));
-  for (const Eigen::Vector3d& p : {Eigen::Vector3d(10, 2, -1), Eigen::Vector3d(-30, 15, 0.5),
-                                  Eigen::Vector3d(0, 0, 0)}) {
+  for (const Eigen::Vector3d& p :
+       {Eigen::Vector3d(10, 2, -1), Eigen::Vector3d(-30, 15, 0.5), Eigen::Vector3d(0, 0, 0)}) {
     EXPECT_TRUE(c.rectToVelodyne(c.velodyneToRect(p)).isApprox(p, 1e-9) || p.norm() == 0);
     EXPECT_LT((c.rectToVelodyne(c.velodyneToRect(p)) - p).norm(), 1e-9);
   }
@@ -133,11 +136,13 @@ TEST(KittiCalibration, BadFilesNameFileLineAndKey) {
     return s;
   };
   test::writeText(t.file("nop2.txt"), without(2));
-  test::expectIoError([&] { KittiCalibration::load(t.file("nop2.txt")); }, {"nop2.txt", "missing key P2"});
+  test::expectIoError([&] { KittiCalibration::load(t.file("nop2.txt")); },
+                      {"nop2.txt", "missing key P2"});
   test::writeText(t.file("nor0.txt"), without(4));
   test::expectIoError([&] { KittiCalibration::load(t.file("nor0.txt")); }, {"nor0.txt", "R0_rect"});
   test::writeText(t.file("notr.txt"), without(5));
-  test::expectIoError([&] { KittiCalibration::load(t.file("notr.txt")); }, {"notr.txt", "Tr_velo_to_cam"});
+  test::expectIoError([&] { KittiCalibration::load(t.file("notr.txt")); },
+                      {"notr.txt", "Tr_velo_to_cam"});
 
   std::string shortp1 = lines[1].substr(0, lines[1].rfind(' '));
   std::string s;
@@ -148,6 +153,8 @@ TEST(KittiCalibration, BadFilesNameFileLineAndKey) {
   test::writeText(t.file("word.txt"), "P0: 1 2 x\n");
   test::expectIoError([&] { KittiCalibration::load(t.file("word.txt")); }, {"word.txt:1", "'x'"});
   test::writeText(t.file("nocolon.txt"), "P0 1 2 3\n");
-  test::expectIoError([&] { KittiCalibration::load(t.file("nocolon.txt")); }, {"nocolon.txt:1", "KEY:"});
-  test::expectIoError([&] { KittiCalibration::load(t.file("missing.txt")); }, {"missing.txt", "cannot be opened"});
+  test::expectIoError([&] { KittiCalibration::load(t.file("nocolon.txt")); },
+                      {"nocolon.txt:1", "KEY:"});
+  test::expectIoError([&] { KittiCalibration::load(t.file("missing.txt")); },
+                      {"missing.txt", "cannot be opened"});
 }

@@ -24,8 +24,8 @@ TEST(KittiLabel, ParsesAllFieldsTyped) {
   EXPECT_FLOAT_EQ(o.location.z(), 8.41f);
   EXPECT_FLOAT_EQ(o.rotation_y, 0.01f);
   EXPECT_FALSE(o.has_score);
-  const KittiObject r = parseKittiLabelLine(
-      "Car -1 -1 -10 0 0 100 50 1.5 1.6 3.9 1 1.7 20 0.5 0.875");
+  const KittiObject r =
+      parseKittiLabelLine("Car -1 -1 -10 0 0 100 50 1.5 1.6 3.9 1 1.7 20 0.5 0.875");
   EXPECT_TRUE(r.has_score);
   EXPECT_FLOAT_EQ(r.score, 0.875f);
   EXPECT_EQ(r.occlusion, -1);
@@ -73,18 +73,26 @@ TEST(KittiLabel, ResultsWithScoreRoundTrip) {
 
 TEST(KittiLabel, BadLinesNameFileAndLine) {
   TempDir t;
-  const std::string good = "Car 0.00 0 1.85 387.63 181.54 423.81 203.12 1.67 1.87 3.69 -16.53 2.39 58.49 1.57";
+  const std::string good =
+      "Car 0.00 0 1.85 387.63 181.54 423.81 203.12 1.67 1.87 3.69 -16.53 2.39 58.49 1.57";
   test::writeText(t.file("few.txt"), good + "\n\nCar 0 0 1 2 3\n");
-  test::expectIoError([&] { readKittiLabels(t.file("few.txt")); }, {"few.txt:3", "15 fields", "found 6"});
-  test::writeText(t.file("nan.txt"), "Car 0.00 0 1.85 387.63 abc 423.81 203.12 1.67 1.87 3.69 -16.53 2.39 58.49 1.57\n");
-  test::expectIoError([&] { readKittiLabels(t.file("nan.txt")); }, {"nan.txt:1", "bbox_top", "abc"});
-  test::writeText(t.file("inf.txt"), "Car 0.00 0 1.85 387.63 1 423.81 203.12 1.67 1.87 3.69 -16.53 inf 58.49 1.57\n");
+  test::expectIoError([&] { readKittiLabels(t.file("few.txt")); },
+                      {"few.txt:3", "15 fields", "found 6"});
+  test::writeText(
+      t.file("nan.txt"),
+      "Car 0.00 0 1.85 387.63 abc 423.81 203.12 1.67 1.87 3.69 -16.53 2.39 58.49 1.57\n");
+  test::expectIoError([&] { readKittiLabels(t.file("nan.txt")); },
+                      {"nan.txt:1", "bbox_top", "abc"});
+  test::writeText(t.file("inf.txt"),
+                  "Car 0.00 0 1.85 387.63 1 423.81 203.12 1.67 1.87 3.69 -16.53 inf 58.49 1.57\n");
   test::expectIoError([&] { readKittiLabels(t.file("inf.txt")); }, {"inf.txt:1", "location_y"});
-  test::writeText(t.file("occ.txt"), "Car 0.00 0.5 1.85 387.63 1 423.81 203.12 1.67 1.87 3.69 -16.53 1 58.49 1.57\n");
+  test::writeText(t.file("occ.txt"),
+                  "Car 0.00 0.5 1.85 387.63 1 423.81 203.12 1.67 1.87 3.69 -16.53 1 58.49 1.57\n");
   test::expectIoError([&] { readKittiLabels(t.file("occ.txt")); }, {"occ.txt:1", "occluded"});
   test::writeText(t.file("long.txt"), good + " 0.5 7\n");
   test::expectIoError([&] { readKittiLabels(t.file("long.txt")); }, {"long.txt:1", "found 17"});
-  test::expectIoError([&] { readKittiLabels(t.file("missing.txt")); }, {"missing.txt", "cannot be opened"});
+  test::expectIoError([&] { readKittiLabels(t.file("missing.txt")); },
+                      {"missing.txt", "cannot be opened"});
 }
 
 TEST(KittiLabel, EmptyFileHasNoObjects) {

@@ -23,7 +23,8 @@ pcl::PointCloud<pcl::PointXYZI> makeCloud(int n) {
   }
   return c;
 }
-void expectSame(const pcl::PointCloud<pcl::PointXYZI>& a, const pcl::PointCloud<pcl::PointXYZI>& b) {
+void expectSame(const pcl::PointCloud<pcl::PointXYZI>& a,
+                const pcl::PointCloud<pcl::PointXYZI>& b) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_FLOAT_EQ(a[i].x, b[i].x);
@@ -63,7 +64,8 @@ TEST(PointCloudIo, RealSampleFrameLoads) {
   const CloudLoadStats s = loadPointCloud(test::sampleDir() + "/velodyne/000000.bin", cloud);
   EXPECT_GT(s.points_read, 100000u);
   EXPECT_EQ(cloud.size() + s.points_dropped, s.points_read);
-  for (const auto& p : cloud) ASSERT_TRUE(std::isfinite(p.x) && p.intensity >= 0 && p.intensity <= 1);
+  for (const auto& p : cloud)
+    ASSERT_TRUE(std::isfinite(p.x) && p.intensity >= 0 && p.intensity <= 1);
 }
 
 TEST(PointCloudIo, NonFinitePointsAreDroppedAndCounted) {
@@ -103,7 +105,8 @@ TEST(PointCloudIo, PcdWithoutIntensityLoadsWithZeroIntensity) {
 TEST(PointCloudIo, BadInputsRaiseClearErrors) {
   TempDir t;
   pcl::PointCloud<pcl::PointXYZI> c;
-  test::expectIoError([&] { loadPointCloud(t.file("missing.bin"), c); }, {"missing.bin", "does not exist"});
+  test::expectIoError([&] { loadPointCloud(t.file("missing.bin"), c); },
+                      {"missing.bin", "does not exist"});
   test::writeText(t.file("odd.bin"), std::string(17, '\0'));
   test::expectIoError([&] { loadPointCloud(t.file("odd.bin"), c); }, {"odd.bin", "multiple of 16"});
   test::writeText(t.file("x.xyz"), "1 2 3\n");
@@ -115,7 +118,8 @@ TEST(PointCloudIo, BadInputsRaiseClearErrors) {
   test::expectIoError([&] { loadPointCloud(t.path().string(), c); }, {"extension"});
   std::filesystem::create_directory(t.file("dir.bin"));
   test::expectIoError([&] { loadPointCloud(t.file("dir.bin"), c); }, {"dir.bin", "directory"});
-  test::expectIoError([&] { saveVelodyneBin(t.file("no/such/dir/a.bin"), c); }, {"a.bin", "writing"});
+  test::expectIoError([&] { saveVelodyneBin(t.file("no/such/dir/a.bin"), c); },
+                      {"a.bin", "writing"});
 }
 
 TEST(PointCloudIo, EmptyBinIsAValidEmptyCloud) {
@@ -134,11 +138,14 @@ TEST(PointCloudIo, MalformedPcdAndPlyHeadersAreErrorsNotCrashes) {
       "WIDTH 100\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 100\nDATA binary\n";
   test::writeText(t.file("trunc.pcd"), hdr + std::string(40, '\0'));
   test::expectIoError([&] { loadPointCloud(t.file("trunc.pcd"), c); }, {"trunc.pcd", "truncated"});
-  test::writeText(t.file("nosize.pcd"), "FIELDS x y z\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
-  test::expectIoError([&] { loadPointCloud(t.file("nosize.pcd"), c); }, {"nosize.pcd", "FIELDS/SIZE"});
+  test::writeText(t.file("nosize.pcd"),
+                  "FIELDS x y z\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  test::expectIoError([&] { loadPointCloud(t.file("nosize.pcd"), c); },
+                      {"nosize.pcd", "FIELDS/SIZE"});
   test::writeText(t.file("nodata.pcd"), "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\n");
   test::expectIoError([&] { loadPointCloud(t.file("nodata.pcd"), c); }, {"nodata.pcd", "DATA"});
-  test::writeText(t.file("noxyz.pcd"), "FIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  test::writeText(t.file("noxyz.pcd"),
+                  "FIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
   test::expectIoError([&] { loadPointCloud(t.file("noxyz.pcd"), c); }, {"noxyz.pcd", "x, y, z"});
   test::writeText(t.file("noend.ply"), "ply\nformat ascii 1.0\nelement vertex 1\n");
   test::expectIoError([&] { loadPointCloud(t.file("noend.ply"), c); }, {"noend.ply", "end_header"});

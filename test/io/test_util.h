@@ -47,7 +47,8 @@ void expectIoError(F&& f, std::initializer_list<std::string> needles) {
     ADD_FAILURE() << "expected an IoError";
   } catch (const IoError& e) {
     const std::string msg = e.what();
-    for (const auto& n : needles) EXPECT_NE(msg.find(n), std::string::npos) << msg << " lacks " << n;
+    for (const auto& n : needles)
+      EXPECT_NE(msg.find(n), std::string::npos) << msg << " lacks " << n;
   }
 }
 

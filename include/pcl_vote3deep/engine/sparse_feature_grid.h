@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <atomic>
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
@@ -51,6 +52,10 @@ class SparseFeatureGrid {
       : channels_(channels), cell_size_(cell_size) {
     if (channels < 0) throw std::invalid_argument("SparseFeatureGrid: negative channel count");
   }
+  SparseFeatureGrid(const SparseFeatureGrid& o);
+  SparseFeatureGrid(SparseFeatureGrid&& o) noexcept;
+  SparseFeatureGrid& operator=(const SparseFeatureGrid& o);
+  SparseFeatureGrid& operator=(SparseFeatureGrid&& o) noexcept;
 
   int channels() const { return channels_; }
   std::size_t size() const { return coords_.size(); }
@@ -69,6 +74,7 @@ class SparseFeatureGrid {
     coords_.clear();
     features_.resize(0, channels);
     index_.clear();
+    index_valid_.store(true, std::memory_order_release);
   }
   void reserve(std::size_t n) {
     coords_.reserve(n);
@@ -79,7 +85,7 @@ class SparseFeatureGrid {
   /// coordinate is out of range.  Grows the feature matrix geometrically (amortised O(C)).
   std::size_t addCell(const CellCoord& c);
   /// Row of cell c, or -1 if the cell is not occupied.
-  std::int64_t find(const CellCoord& c) const { return index_.find(packCellCoord(c)); }
+  std::int64_t find(const CellCoord& c) const { return index().find(packCellCoord(c)); }
   bool contains(const CellCoord& c) const { return find(c) >= 0; }
 
   const CellCoord& coord(std::size_t row) const { return coords_[row]; }
@@ -92,7 +98,8 @@ class SparseFeatureGrid {
   }
   /// The N x C feature matrix (only the first size() rows are valid; see features()).
   Eigen::Map<FeatureMatrix> features() {
-    return Eigen::Map<FeatureMatrix>(features_.data(), static_cast<Eigen::Index>(size()), channels_);
+    return Eigen::Map<FeatureMatrix>(features_.data(), static_cast<Eigen::Index>(size()),
+                                     channels_);
   }
   Eigen::Map<const FeatureMatrix> features() const {
     return Eigen::Map<const FeatureMatrix>(features_.data(), static_cast<Eigen::Index>(size()),
@@ -102,20 +109,30 @@ class SparseFeatureGrid {
   /// Replaces the whole content at once (coordinates must be unique): the fast path for
   /// producers that know all cells up front.  features must be coords.size() x channels.
   void assign(std::vector<CellCoord> coords, FeatureMatrix features);
+  /// Like assign(), for producers that guarantee unique, in-range coordinates (the voting
+  /// layers): the hash index is built lazily, on the first find()/contains()/index() call
+  /// (thread-safe), so a layer's output that is only fed to the next layer never pays for it.
+  void assignUnique(std::vector<CellCoord> coords, FeatureMatrix features);
 
   /// Bounding box of the occupied cells (inclusive).  Throws on an empty grid.
   void bounds(CellCoord& min_c, CellCoord& max_c) const;
 
   /// Hash index (coordinate key -> row), exposed for engines that probe it directly.
-  const CellHashMap& index() const { return index_; }
+  const CellHashMap& index() const {
+    if (!index_valid_.load(std::memory_order_acquire)) buildIndex();
+    return index_;
+  }
 
  private:
   int channels_ = 0;
   float cell_size_ = 0.2f;
   float yaw_ = 0.0f;
   std::vector<CellCoord> coords_;
+  void buildIndex() const;
+
   FeatureMatrix features_;  // capacity rows >= size()
-  CellHashMap index_;
+  mutable CellHashMap index_;
+  mutable std::atomic<bool> index_valid_{true};  // false after assignUnique() until first use
 };
 
 }  // namespace pcl_vote3deep

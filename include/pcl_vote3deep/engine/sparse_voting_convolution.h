@@ -3,11 +3,17 @@
 // the flipped kernel, into the output cells of its receptive field.  Biases are constrained to
 // be <= 0 and are added only to non-empty output cells; an optional ReLU follows, after which
 // cells whose whole feature vector is zero are dropped, so sparsity carries to the next layer.
+//
+// Also the training side of the layer: forwardTrain() keeps a LayerCache, backward() returns the
+// gradients with respect to weights, biases and inputs, l1Penalty() adds the paper's L1
+// activation penalty (section IV-B).
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
+#include "pcl_vote3deep/engine/score_threshold.h"
 #include "pcl_vote3deep/engine/sparse_feature_grid.h"
 
 namespace pcl_vote3deep {
@@ -17,30 +23,55 @@ struct KernelSize {
   int x = 3, y = 3, z = 3;
   int volume() const { return x * y * z; }
   bool operator==(const KernelSize& o) const { return x == o.x && y == o.y && z == o.z; }
+  bool operator!=(const KernelSize& o) const { return !(*this == o); }
 };
 
 /// Per-layer sparsity and work counters, filled by every forward pass.
 struct LayerStats {
-  std::size_t cells_in = 0;        ///< occupied input cells
-  std::size_t cells_out = 0;       ///< occupied output cells after ReLU pruning
-  std::size_t cells_voted = 0;     ///< output cells that received votes (before ReLU pruning)
-  std::uint64_t multiply_adds = 0; ///< multiply-adds actually performed
-  double fraction_nonzero = 0.0;   ///< non-zero entries / (cells_out * C_out)
-  double seconds = 0.0;            ///< wall time of the forward pass
+  std::size_t cells_in = 0;         ///< occupied input cells (non-zero feature vectors)
+  std::size_t cells_out = 0;        ///< occupied output cells after ReLU pruning
+  std::size_t cells_voted = 0;      ///< output cells that received votes (before ReLU pruning)
+  std::uint64_t multiply_adds = 0;  ///< multiply-adds needed: cells_in * volume * Cin * Cout
+  /// Multiply-adds with non-zero input features only (nonzero features * volume * Cout): the
+  /// lower bound a channel-skipping kernel could reach (this one votes whole feature vectors).
+  std::uint64_t multiply_adds_nonzero = 0;
+  double fraction_nonzero = 0.0;  ///< non-zero entries / (cells_out * C_out)
+  double seconds = 0.0;           ///< wall time of the forward pass
+};
+
+/// What forwardTrain() keeps for backward(): the active input cells (sorted by column), the
+/// pre-activations of every voted output cell and the map from output rows to voted cells.
+/// Opaque apart from the counters; valid for the layer object and weights it was made with.
+struct LayerCache {
+  std::size_t cells_in = 0;     ///< active input cells
+  std::size_t cells_voted = 0;  ///< voted output cells (the L1 penalty's normaliser)
+  std::size_t cells_out = 0;    ///< rows of the output grid
+  int in_rows_total = 0;        ///< rows of the input grid (grad_in is sized to it)
+  // ---- internal ----
+  std::vector<CellCoord> in_coords;     ///< active input cells, column-sorted
+  std::vector<float> in_features;       ///< their features, cells_in x Cin
+  std::vector<std::int32_t> in_rows;    ///< their rows in the input grid
+  std::vector<float> pre_activation;    ///< z of every voted cell, cells_voted x Cout
+  std::vector<std::int32_t> voted_out;  ///< output row of every voted cell, -1 if pruned
 };
 
 class SparseVotingConvolution {
  public:
+  using Ptr = std::shared_ptr<SparseVotingConvolution>;
+  using ConstPtr = std::shared_ptr<const SparseVotingConvolution>;
+
   /// Weight layout: w[((dx * ky + dy) * kz + dz) * Cin * Cout + cin * Cout + cout], where the
   /// offset of tap (dx, dy, dz) is (dx - I, dy - J, dz - K).  The layer computes eq. 1:
   ///   z(p, o) = sum_{d, c} w(d, c, o) h(p + d, c) + b(o)   for every output cell p
   /// whose receptive field holds at least one occupied input cell.
+  /// Throws std::invalid_argument for non-positive channel counts or even/non-positive kernels.
   SparseVotingConvolution(int in_channels, int out_channels, KernelSize kernel, bool relu);
 
   int inChannels() const { return in_channels_; }
   int outChannels() const { return out_channels_; }
   const KernelSize& kernel() const { return kernel_; }
   bool relu() const { return relu_; }
+  std::size_t weightCount() const { return weights_.size(); }
 
   std::vector<float>& weights() { return weights_; }
   const std::vector<float>& weights() const { return weights_; }
@@ -49,16 +80,80 @@ class SparseVotingConvolution {
   /// Projects biases onto the constraint b <= 0 (call after each optimiser step).
   void clampBiases();
 
-  /// Forward pass.  out gets the input's cell size and yaw.  Deterministic for any thread count
-  /// up to float rounding.  Throws std::invalid_argument if in.channels() != inChannels().
-  void forward(const SparseFeatureGrid& in, SparseFeatureGrid& out, LayerStats* stats = nullptr) const;
+  /// Forward pass.  out gets the input's cell size and yaw.  Output rows are ordered by tile,
+  /// column (x, y) and z, independent of the input's row order and of the thread count; values
+  /// are bitwise identical for any thread count.  Input cells whose feature vector is all zero
+  /// cast no votes.  Throws std::invalid_argument if in.channels() != inChannels().
+  void forward(const SparseFeatureGrid& in, SparseFeatureGrid& out,
+               LayerStats* stats = nullptr) const;
+
+  /// Forward pass that also fills cache for backward().
+  void forwardTrain(const SparseFeatureGrid& in, SparseFeatureGrid& out, LayerCache& cache,
+                    LayerStats* stats = nullptr) const;
+
+  /// Forward pass fused with thresholding: returns the voted output cells whose feature in
+  /// `channel` (after bias and the optional ReLU) exceeds threshold, without building the output
+  /// grid (the final score layer's output is millions of cells on a full frame).  Sorted like
+  /// forward()'s rows.
+  std::vector<ScoredCell> forwardScores(const SparseFeatureGrid& in, float threshold,
+                                        int channel = 0, LayerStats* stats = nullptr) const;
+
+  /// Backward pass for the forwardTrain() that produced cache.  grad_out holds dLoss/dh for the
+  /// output grid, row-major cells_out x Cout.  Writes (overwrites) grad_in (in_rows_total x Cin,
+  /// zero for input rows that cast no votes), and ADDS to grad_w (weightCount()) and grad_b
+  /// (Cout), which must be sized (they are resized and zeroed if empty).  Pass nullptr for
+  /// grad_in to skip the input gradient (first layer).  Single-threaded and deterministic:
+  /// trainers parallelise over the examples of a batch.
+  void backward(const LayerCache& cache, const std::vector<float>& grad_out,
+                std::vector<float>* grad_in, std::vector<float>& grad_w,
+                std::vector<float>& grad_b) const;
+
+  /// Evaluates the layer only at the given output cells (eq. 1, bias and the optional ReLU):
+  /// returns cells.size() x Cout values.  voted (optional) receives 1 for cells whose receptive
+  /// field holds an occupied input cell, 0 otherwise (such cells are not in forward()'s output;
+  /// their value is the bias).  Cost ~ cells.size() * min(volume, in.size()) * Cin * Cout: the
+  /// way to score the centre of a training crop without the whole dilated score grid.
+  std::vector<float> forwardAt(const SparseFeatureGrid& in, const std::vector<CellCoord>& cells,
+                               std::vector<char>* voted = nullptr) const;
+  /// Backward pass of forwardAt() on the same in and cells: grad_out is cells.size() x Cout
+  /// (dLoss/dvalue).  Writes grad_in (in.size() x Cin; all-zero rows get 0) if given, ADDS to
+  /// grad_w and grad_b (sized and zeroed if empty).  Unvoted cells contribute to grad_b only.
+  void backwardAt(const SparseFeatureGrid& in, const std::vector<CellCoord>& cells,
+                  const std::vector<float>& grad_out, std::vector<float>* grad_in,
+                  std::vector<float>& grad_w, std::vector<float>& grad_b) const;
+
+  /// The paper's L1 sparsity penalty on this layer's activations h (the output grid of the
+  /// forwardTrain() that made cache): lambda * sum |h| / cells_voted, normalised by the number
+  /// of spatial cells of the layer's output map (the voted cells, i.e. the dilated support).
+  /// Returns the penalty and adds its gradient to grad_out (cells_out x Cout; resized and zeroed
+  /// if empty).  Cells that are absent from the map have h = 0 and contribute nothing.
+  float l1Penalty(const LayerCache& cache, float lambda, std::vector<float>& grad_out) const;
+
+  /// Name of the voting kernel forward() uses on this CPU: "avx512" (run-time detected; set the
+  /// environment variable VOTE3DEEP_DISABLE_SIMD=1 to turn it off) or "generic".
+  static const char* kernelName();
+  /// Forces the portable kernel (tests compare both; benchmarks report both).
+  static void forceGenericKernel(bool force);
 
  private:
+  struct Impl;
+  void run(const SparseFeatureGrid& in, SparseFeatureGrid* out, LayerCache* cache,
+           std::vector<ScoredCell>* scores, float threshold, int channel, LayerStats* stats) const;
+
   int in_channels_, out_channels_;
   KernelSize kernel_;
   bool relu_;
   std::vector<float> weights_;
   std::vector<float> biases_;
 };
+
+/// Linear hinge loss max(0, 1 - y * score) for label y in {-1, +1} (paper eq. 4).  If grad is
+/// given it receives dLoss/dscore (-y where the loss is positive, else 0).
+inline float hingeLoss(float score, int label, float* grad = nullptr) {
+  const float y = label > 0 ? 1.0f : -1.0f;
+  const float m = 1.0f - y * score;
+  if (grad) *grad = m > 0.0f ? -y : 0.0f;
+  return m > 0.0f ? m : 0.0f;
+}
 
 }  // namespace pcl_vote3deep

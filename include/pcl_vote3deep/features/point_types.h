@@ -3,7 +3,6 @@
 // any PCL tool (pcl_viewer, CloudCompare, ...).
 #pragma once
 
-
 #include <pcl/point_types.h>
 #include <pcl/register_point_struct.h>
 

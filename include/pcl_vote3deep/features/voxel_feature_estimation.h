@@ -50,7 +50,8 @@ struct VoxelFeatureStats {
 /** \brief Vote3Deep voxel feature estimation (a pcl::Filter).
  *
  * Processing, per point p of the input (restricted to the indices if setIndices was called):
- *  1. points with a non-finite coordinate are skipped (only checked when !is_dense);
+ *  1. points with a non-finite coordinate are skipped (checked when !is_dense, like
+ *     pcl::VoxelGrid; in a cloud wrongly marked dense they are dropped as out of range);
  *  2. if the crop box is enabled, points outside [min, max] (inclusive, sensor frame) are skipped;
  *  3. p is rotated about the sensor z axis: q = R_z(yaw) p, i.e.
  *     q.x = cos(yaw) p.x - sin(yaw) p.y, q.y = sin(yaw) p.x + cos(yaw) p.y, q.z = p.z
@@ -72,8 +73,29 @@ struct VoxelFeatureStats {
  * Sums are accumulated in double after centring each cell (two passes over its points), so large
  * coordinates do not cancel.  Cells are output in ascending (i, j, k) order (lexicographic).
  *
+ * Points beyond +-kMaxCellCoord cells are dropped and counted (getLastStats()).
+ *
+ * Implementation (single-threaded, O(n)): one pass over the points computes the cells
+ * (branch-free floor with SSE2, the x86-64 baseline, with an exact fallback near cell faces),
+ * an LSD radix sort of packed (cell key, point) words groups them by cell, and one pass per cell
+ * computes the features.  Typically faster than pcl::VoxelGrid at the same leaf size while
+ * computing all 6 features (bench/features_benchmark).
+ *
  * Invalid input (no cloud) is reported with PCL_ERROR and yields an empty result, like every PCL
- * filter; invalid parameters are rejected by the setters with std::invalid_argument.
+ * filter; invalid parameters are rejected by the setters with std::invalid_argument.  An
+ * instance keeps scratch buffers between calls (the detector runs many orientations per frame):
+ * use one instance per thread.
+ *
+ * \code
+ * pcl_vote3deep::VoxelFeatureEstimation<pcl::PointXYZI> vfe;
+ * vfe.setInputCloud(cloud);
+ * vfe.setCellSize(0.2f);
+ * vfe.setYaw(M_PI / 4);  // one of the detector's orientations
+ * pcl_vote3deep::SparseFeatureGrid grid;
+ * vfe.computeFeatureGrid(grid);  // grid.features(): N x 6
+ * pcl::PointCloud<pcl::PointXYZI> centroids;
+ * vfe.filter(centroids);  // drop-in for pcl::VoxelGrid
+ * \endcode
  */
 template <typename PointT>
 class VoxelFeatureEstimation : public pcl::Filter<PointT> {
@@ -137,8 +159,9 @@ class VoxelFeatureEstimation : public pcl::Filter<PointT> {
 
  private:
   /// Transforms, crops and discretises the input and groups points by cell: afterwards
-  /// order_[cell_begin_[c] .. cell_begin_[c + 1]) are the indices into pts_ of cell c's points
-  /// and cell_coords_[c] its coordinate.  Fills stats_ (all but occupied_cells).
+  /// sorted_pts_[cell_begin_[c] .. cell_begin_[c + 1]) are cell c's points in the grid frame,
+  /// src_index_[order_[t]] the input index of sorted_pts_[t], cell_coords_[c] the cell.  Fills
+  /// stats_ (all but occupied_cells).
   void groupPoints();
   /// Computes the 6 features of cell c into f; centroid into cen.
   void cellFeatures(std::size_t c, float* f, double* cen) const;
@@ -154,12 +177,14 @@ class VoxelFeatureEstimation : public pcl::Filter<PointT> {
   struct GridPoint {
     float x, y, z, intensity;
   };
-  std::vector<GridPoint> pts_;             // kept points, grid frame
-  std::vector<std::int32_t> cells_;        // 3 ints per kept point
+  std::vector<GridPoint> pts_;             // kept points, grid frame, input order
+  std::vector<std::uint64_t> keys_, tmp_;  // packed cells, then sort keys; sort buffer
+  std::vector<std::uint32_t> hist_;        // radix histograms
   std::vector<std::uint32_t> src_index_;   // input index of each kept point
-  std::vector<std::uint64_t> keys_, tmp_;  // sort buffers
+  std::vector<std::uint32_t> slow_;        // kept points needing the exact cell-index path
   std::vector<std::uint32_t> order_;       // kept points grouped by cell
   std::vector<std::uint32_t> cell_begin_;  // size cells + 1
+  std::vector<GridPoint> sorted_pts_;      // kept points (grid frame) in order_ order
   std::vector<CellCoord> cell_coords_;
 };
 

@@ -30,10 +30,10 @@ class KittiCalibration {
   /// Writes the file in KITTI's layout.
   void save(const std::string& path) const;
 
-  Matrix34 P[4];                 ///< projection matrices of cameras 0-3 (P2: left colour)
-  Eigen::Matrix3d R0_rect;       ///< rectifying rotation
-  Matrix34 Tr_velo_to_cam;       ///< velodyne -> (unrectified) camera 0
-  Matrix34 Tr_imu_to_velo;       ///< IMU -> velodyne
+  Matrix34 P[4];            ///< projection matrices of cameras 0-3 (P2: left colour)
+  Eigen::Matrix3d R0_rect;  ///< rectifying rotation
+  Matrix34 Tr_velo_to_cam;  ///< velodyne -> (unrectified) camera 0
+  Matrix34 Tr_imu_to_velo;  ///< IMU -> velodyne
 
   /// Velodyne point -> rectified camera frame: R0_rect * Tr_velo_to_cam * [p; 1].
   Eigen::Vector3d velodyneToRect(const Eigen::Vector3d& p) const;

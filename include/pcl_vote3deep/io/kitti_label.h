@@ -13,16 +13,16 @@ namespace pcl_vote3deep {
 /// One line of a KITTI label_2 file.  Geometry is in the rectified camera frame (x right,
 /// y down, z forward); location is the centre of the box's bottom face.
 struct KittiObject {
-  std::string type;          ///< Car, Van, Truck, Pedestrian, Person_sitting, Cyclist, Tram, Misc, DontCare
-  float truncation = 0.0f;   ///< 0 (fully inside the image) .. 1 (fully outside)
-  int occlusion = 0;         ///< 0 visible, 1 partly occluded, 2 largely occluded, 3 unknown
-  float alpha = 0.0f;        ///< observation angle, [-pi, pi]
+  std::string type;  ///< Car, Van, Truck, Pedestrian, Person_sitting, Cyclist, Tram, Misc, DontCare
+  float truncation = 0.0f;  ///< 0 (fully inside the image) .. 1 (fully outside)
+  int occlusion = 0;        ///< 0 visible, 1 partly occluded, 2 largely occluded, 3 unknown
+  float alpha = 0.0f;       ///< observation angle, [-pi, pi]
   Eigen::Vector4f bbox{0, 0, 0, 0};  ///< 2D box in image pixels: left, top, right, bottom
   float height = 0.0f, width = 0.0f, length = 0.0f;  ///< 3D box dimensions h, w, l (m)
   Eigen::Vector3f location{0, 0, 0};  ///< bottom-centre x, y, z in camera coordinates (m)
-  float rotation_y = 0.0f;   ///< yaw about the camera y axis, [-pi, pi]
-  float score = 0.0f;        ///< detection confidence (results only)
-  bool has_score = false;    ///< true for 16-field result lines
+  float rotation_y = 0.0f;            ///< yaw about the camera y axis, [-pi, pi]
+  float score = 0.0f;                 ///< detection confidence (results only)
+  bool has_score = false;             ///< true for 16-field result lines
 
   float bboxHeight() const { return bbox[3] - bbox[1]; }
 };

@@ -10,8 +10,10 @@
 #include <pcl/point_types.h>
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 namespace pcl_vote3deep {
@@ -39,8 +41,8 @@ struct GroundPlaneParameters {
   /// Only points at least this far below the sensor are ground candidates (m); KITTI's ground
   /// lies 1.73 m below the sensor, so -1.0 m keeps curbs and slopes but no walls or car roofs.
   float candidate_max_z = -1.0f;
-  float candidate_min_range = 2.5f;  ///< ignore the recording car's own returns (m)
-  float candidate_max_range = 40.0f; ///< far returns add noise, not information (m)
+  float candidate_min_range = 2.5f;   ///< ignore the recording car's own returns (m)
+  float candidate_max_range = 40.0f;  ///< far returns add noise, not information (m)
   /// Points within this height of the plane (or of the local ground) count as ground (m).
   float ground_band = 0.20f;
   float local_radius = 2.0f;  ///< radius of the local height lookup (m)
@@ -72,8 +74,9 @@ class BackgroundGroundPlane {
   /// True for a point within ground_band of the local ground.
   bool isGround(const Eigen::Vector3f& p) const;
 
-  /// Ground height at (x, y): median z of the inliers within local_radius, or the plane's z if
-  /// too few inliers are near.  support (optional) receives that inlier count.
+  /// Ground height at (x, y): median of the per-cell (1 m grid) median inlier heights of the
+  /// cells within local_radius, or the plane's z if those cells hold fewer than
+  /// local_min_points inliers.  support (optional) receives that inlier count.
   float localHeight(float x, float y, int* support = nullptr) const;
   /// Number of ground inliers within radius of (x, y).
   int groundSupport(float x, float y, float radius) const;
@@ -86,6 +89,14 @@ class BackgroundGroundPlane {
   pcl::PointCloud<pcl::PointXYZ>::Ptr inlier_xy_;  ///< inliers flattened to z = 0
   pcl::PointCloud<pcl::PointXYZ>::Ptr inlier_xyz_;
   std::shared_ptr<pcl::KdTreeFLANN<pcl::PointXYZ>> tree_;
+  struct Cell {
+    float median_z = 0;
+    int count = 0;
+  };
+  std::unordered_map<std::int64_t, Cell> cells_;  ///< 1 m grid of inlier heights
+  static std::int64_t cellKey(int ix, int iy) {
+    return (static_cast<std::int64_t>(ix) << 32) ^ static_cast<std::uint32_t>(iy);
+  }
 };
 
 }  // namespace pcl_vote3deep

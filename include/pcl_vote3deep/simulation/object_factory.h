@@ -17,7 +17,7 @@ struct VehicleShape {
   float hood_fraction = 0.27f;   ///< share of the length in front of the windscreen
   float trunk_fraction = 0.20f;  ///< share of the length behind the rear window
   float wheel_radius = 0.32f;
-  float albedo_scale = 1.0f;     ///< paint brightness factor (dark to white cars)
+  float albedo_scale = 1.0f;  ///< paint brightness factor (dark to white cars)
 };
 
 /// Pose of a person.
@@ -25,11 +25,11 @@ enum class PedestrianPose : std::uint8_t { Standing = 0, Walking, ArmsRaised, Si
 
 /// Shape parameters of a person (metres).
 struct PersonShape {
-  float height = 1.75f;       ///< standing height, KITTI pedestrians 1.4-2.0
+  float height = 1.75f;  ///< standing height, KITTI pedestrians 1.4-2.0
   float shoulder_width = 0.45f;
-  float depth = 0.28f;        ///< front-to-back thickness of the torso
+  float depth = 0.28f;  ///< front-to-back thickness of the torso
   PedestrianPose pose = PedestrianPose::Standing;
-  float gait_phase = 0.0f;    ///< walking phase, radians
+  float gait_phase = 0.0f;  ///< walking phase, radians
   float clothing_albedo_scale = 1.0f;
 };
 
@@ -51,10 +51,12 @@ class ObjectFactory {
   // Background clutter (ObjectClass::Background).
   static SceneObject makeTree(SimRandom& rng);
   static SceneObject makeBush(SimRandom& rng);
-  static SceneObject makePole(SimRandom& rng);   ///< street light / utility pole
-  static SceneObject makeSign(SimRandom& rng);   ///< traffic sign on a post
+  static SceneObject makePole(SimRandom& rng);  ///< street light / utility pole
+  static SceneObject makeSign(SimRandom& rng);  ///< traffic sign on a post
   static SceneObject makeBollard(SimRandom& rng);
   static SceneObject makeTrashBin(SimRandom& rng);
+  /// A hedge of the given length along the object's x axis (overlapping noisy blobs).
+  static SceneObject makeHedge(float length, SimRandom& rng);
   /// A fence segment of the given length along the object's x axis.
   static SceneObject makeFence(float length, SimRandom& rng);
   /// A building block: footprint length x depth (x along the street), height, facade detail.

@@ -32,7 +32,7 @@ std::optional<ObjectClass> objectClassFromName(const std::string& name);
 
 /// An oriented 3D box standing on its bottom face, in the velodyne frame.
 struct OrientedBox {
-  Eigen::Vector3f bottom_center{0, 0, 0};  ///< centre of the bottom face (velodyne x, y, z)
+  Eigen::Vector3f bottom_center{0, 0, 0};   ///< centre of the bottom face (velodyne x, y, z)
   float length = 0, width = 0, height = 0;  ///< extents along heading, across, up (m)
   float yaw = 0;  ///< heading about velodyne z (0 = +x forward, counter-clockwise positive)
   /// True if the velodyne point p lies inside the box (with an optional margin, m).
@@ -47,6 +47,8 @@ struct SceneObject {
   Eigen::Vector3f position{0, 0, 0};
   float yaw = 0.0f;
   bool moving = false;  ///< for statistics only (parked vs moving vehicles)
+  /// Per-object brightness factor applied to every material albedo (paint colour, clothing).
+  float albedo_scale = 1.0f;
 
   bool isLabelled() const { return object_class != ObjectClass::Background; }
   /// Object -> velodyne transform.

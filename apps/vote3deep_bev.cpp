@@ -1,0 +1,110 @@
+// vote3deep_bev: bird's-eye-view PNG of one or more LiDAR frames side by side, with their KITTI
+// label boxes -- e.g. a simulated frame next to a real one.
+//
+//   vote3deep_bev --out bev.png data/kitti_sample:000000 /tmp/sim:000003
+//   vote3deep_bev --out bev.png frame.bin --labels frame.txt --calib calib.txt
+//
+// An INPUT is DIR:ID (a KITTI-layout or plain folder read through FrameSource; its labels and
+// calibration are drawn when present) or a cloud file (.bin, .pcd, .ply).
+#include <boost/program_options.hpp>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "pcl_vote3deep/io/frame_source.h"
+#include "pcl_vote3deep/io/point_cloud_io.h"
+#include "pcl_vote3deep/render/bird_eye_view.h"
+
+namespace po = boost::program_options;
+using namespace pcl_vote3deep;
+
+namespace {
+
+struct Input {
+  pcl::PointCloud<pcl::PointXYZI> cloud;
+  std::vector<KittiObject> labels;
+  std::optional<KittiCalibration> calib;
+  std::string name;
+};
+
+Input loadInput(const std::string& spec, const std::string& labels, const std::string& calib) {
+  Input in;
+  const auto colon = spec.rfind(':');
+  if (colon != std::string::npos && colon > 0 && colon + 1 < spec.size() &&
+      spec.find('/', colon) == std::string::npos) {
+    const std::string dir = spec.substr(0, colon), id = spec.substr(colon + 1);
+    FrameSource src(dir);
+    src.loadCloud(id, in.cloud);
+    in.labels = src.loadLabels(id).value_or(std::vector<KittiObject>{});
+    in.calib = src.loadCalibration(id);
+    in.name = id;
+  } else {
+    loadPointCloud(spec, in.cloud);
+    in.name = spec.substr(spec.find_last_of('/') + 1);
+  }
+  if (!labels.empty()) in.labels = readKittiLabels(labels);
+  if (!calib.empty()) in.calib = KittiCalibration::load(calib);
+  return in;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    std::string out, labels, calib, colour;
+    std::vector<std::string> inputs, titles;
+    BirdEyeViewOptions opt;
+    po::options_description desc(
+        "vote3deep_bev: bird's-eye-view PNG of LiDAR frames side by side\n"
+        "usage: vote3deep_bev --out OUT.png INPUT [INPUT...]\n"
+        "  INPUT: DIR:ID (KITTI-layout / cloud folder, labels and calib drawn when present)\n"
+        "         or a cloud file (.bin/.pcd/.ply)\noptions");
+    desc.add_options()("help,h", "this help")("out,o", po::value(&out)->required(), "output PNG")(
+        "input", po::value(&inputs)->composing(), "input frames (positional)")(
+        "labels", po::value(&labels), "label_2 file for a single cloud-file input")(
+        "calib", po::value(&calib), "calib file for a single cloud-file input")(
+        "title", po::value(&titles)->composing(), "title per input (repeat; default: the id)")(
+        "colour", po::value(&colour)->default_value("height"), "height | reflectance")(
+        "x-min", po::value(&opt.x_min)->default_value(opt.x_min), "area shown (m, forward)")(
+        "x-max", po::value(&opt.x_max)->default_value(opt.x_max), "")(
+        "y-min", po::value(&opt.y_min)->default_value(opt.y_min), "area shown (m, left)")(
+        "y-max", po::value(&opt.y_max)->default_value(opt.y_max), "")(
+        "resolution", po::value(&opt.resolution)->default_value(opt.resolution), "m per pixel");
+    po::positional_options_description pos;
+    pos.add("input", -1);
+    po::variables_map vm;
+    po::store(po::command_line_parser(argc, argv).options(desc).positional(pos).run(), vm);
+    if (vm.count("help") || argc == 1) {
+      std::cout << desc << "\n";
+      return 0;
+    }
+    po::notify(vm);
+    if (inputs.empty()) throw std::invalid_argument("no INPUT given");
+    if ((!labels.empty() || !calib.empty()) && inputs.size() != 1)
+      throw std::invalid_argument("--labels / --calib need exactly one INPUT");
+    if (colour == "height")
+      opt.colour = BevColourMode::Height;
+    else if (colour == "reflectance")
+      opt.colour = BevColourMode::Reflectance;
+    else
+      throw std::invalid_argument("--colour must be height or reflectance, not '" + colour + "'");
+    if (!(opt.resolution > 0) || opt.x_max <= opt.x_min || opt.y_max <= opt.y_min)
+      throw std::invalid_argument("empty area or non-positive resolution");
+
+    const BirdEyeView bev(opt);
+    std::vector<RgbImage> images;
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+      const Input in = loadInput(inputs[i], labels, calib);
+      const std::string title = i < titles.size() ? titles[i] : in.name;
+      images.push_back(bev.render(in.cloud, in.labels, in.calib ? &*in.calib : nullptr, title));
+      std::cout << inputs[i] << ": " << in.cloud.size() << " points, " << in.labels.size()
+                << " labels\n";
+    }
+    concatenateHorizontally(images).savePng(out);
+    std::cout << "wrote " << out << "\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "vote3deep_bev: error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,109 @@
+// vote3deep_eval: KITTI object benchmark evaluation of a results folder against a label folder
+// -- image-plane, bird's-eye-view and 3D AP and AOS, 11-point and 40-point interpolation --
+// printed as tables, optionally written as JSON and as PR curve plots.
+#include <boost/program_options.hpp>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "pcl_vote3deep/evaluation/detection_projection.h"
+#include "pcl_vote3deep/evaluation/evaluation_report.h"
+#include "pcl_vote3deep/evaluation/kitti_evaluator.h"
+#include "pcl_vote3deep/evaluation/label_frames.h"
+
+namespace po = boost::program_options;
+namespace fs = std::filesystem;
+using namespace pcl_vote3deep;
+
+int main(int argc, char** argv) {
+  std::string gt_dir, results_dir, calib_dir, split, metric = "all", json_path, plots_dir,
+                                                     image_dir;
+  bool loose = false, project = false;
+  po::options_description desc(
+      "vote3deep_eval: evaluate KITTI-format results (16 fields with score; a missing file is a\n"
+      "frame without detections) against KITTI labels by the object benchmark's rules.\n"
+      "Options");
+  desc.add_options()("help,h", "show this help")("gt", po::value(&gt_dir)->required(),
+                                                 "ground-truth label folder (label_2)")(
+      "results", po::value(&results_dir)->required(), "result folder, one <id>.txt per frame")(
+      "calib", po::value(&calib_dir), "calibration folder (calib), needed by --project-3d")(
+      "split", po::value(&split), "file of frame ids to evaluate (default: every label file)")(
+      "metric", po::value(&metric)->default_value("all"), "image (2D AP and AOS), bev, 3d or all")(
+      "json", po::value(&json_path),
+      "write {metric: {class: {difficulty: {AP_11, "
+      "AP_40, n_gt}}}} to this file")("plots", po::value(&plots_dir),
+                                      "write PR curve PNGs and CSVs into this folder")(
+      "loose", po::bool_switch(&loose),
+      "minimum overlap 0.5 / 0.25 / 0.25 instead of 0.7 / 0.5 / 0.5")(
+      "project-3d", po::bool_switch(&project),
+      "recompute each result's 2D box by projecting its 3D box with --calib and discard "
+      "results outside the image (as the paper does)")(
+      "image-dir", po::value(&image_dir),
+      "image_2 folder giving each frame's image size for --project-3d (default: next to --gt)");
+  try {
+    po::variables_map vm;
+    po::store(po::parse_command_line(argc, argv, desc), vm);
+    if (vm.count("help")) {
+      std::cout << desc << "\n";
+      return 0;
+    }
+    po::notify(vm);
+    if (metric != "image" && metric != "bev" && metric != "3d" && metric != "all")
+      throw po::error("--metric must be image, bev, 3d or all, not '" + metric + "'");
+    if (project && calib_dir.empty()) throw po::error("--project-3d needs --calib");
+  } catch (const po::error& e) {
+    std::cerr << "vote3deep_eval: " << e.what() << "\n" << desc << "\n";
+    return 2;
+  }
+
+  try {
+    const std::vector<std::string> ids = split.empty() ? listLabelIds(gt_dir) : readIdList(split);
+    if (ids.empty()) throw std::runtime_error("no frames to evaluate in " + gt_dir);
+    std::vector<FrameLabels> gt = loadLabelFrames(gt_dir, ids, MissingLabelFile::kError);
+    std::vector<FrameLabels> results = loadLabelFrames(results_dir, ids, MissingLabelFile::kEmpty);
+
+    if (project) {
+      if (image_dir.empty()) image_dir = (fs::path(gt_dir).parent_path() / "image_2").string();
+      std::size_t kept = 0, discarded = 0;
+      for (FrameLabels& f : results) {
+        const KittiCalibration calib =
+            KittiCalibration::load((fs::path(calib_dir) / (f.id + ".txt")).string());
+        int w = kKittiImageWidth, h = kKittiImageHeight;
+        if (const auto size = readPngImageSize((fs::path(image_dir) / (f.id + ".png")).string())) {
+          w = size->first;
+          h = size->second;
+        }
+        const ProjectionStats st = projectDetectionsToImage(f.objects, calib, w, h);
+        kept += st.kept;
+        discarded += st.discarded;
+      }
+      std::cout << "projected 3D results into the image: " << kept << " kept, " << discarded
+                << " discarded (outside the image)\n";
+    }
+
+    KittiEvaluator::Options opt;
+    opt.loose_overlap = loose;
+    opt.image = opt.orientation = metric == "image" || metric == "all";
+    opt.bev = metric == "bev" || metric == "all";
+    opt.box3d = metric == "3d" || metric == "all";
+    const KittiEvaluator evaluator(opt);
+    const KittiEvaluationResult result = evaluator.evaluate(gt, results);
+
+    std::cout << "KITTI object evaluation: " << ids.size() << " frames, minimum overlap "
+              << (loose ? "0.5 / 0.25 / 0.25" : "0.7 / 0.5 / 0.5")
+              << " (Car / Pedestrian / Cyclist)\n\n";
+    for (KittiMetric m : result.metrics()) std::cout << formatKittiResultTable(result, m) << "\n";
+    if (!json_path.empty()) {
+      writeKittiResultJson(result, json_path);
+      std::cout << "wrote " << json_path << "\n";
+    }
+    if (!plots_dir.empty()) {
+      const auto files = saveKittiPrCurves(result, plots_dir);
+      std::cout << "wrote " << files.size() << " PR curve files to " << plots_dir << "\n";
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "vote3deep_eval: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,137 @@
+// vote3deep_features: turns a point cloud (.bin / .pcd / .ply) into the Vote3Deep feature grid
+// and writes it as a binary PCD of pcl_vote3deep::VoxelFeature points (one per occupied cell).
+//
+//   vote3deep_features INPUT OUTPUT.pcd [--cell 0.2] [--crop xmin ymin zmin xmax ymax zmax]
+//                      [--yaw RAD] [--centroids]
+#include <pcl/io/pcd_io.h>
+
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "pcl_vote3deep/features/point_types.h"
+#include "pcl_vote3deep/features/voxel_feature_estimation.h"
+#include "pcl_vote3deep/io/point_cloud_io.h"
+
+namespace po = boost::program_options;
+
+namespace {
+
+const char* kUsage =
+    "Usage: vote3deep_features INPUT OUTPUT.pcd [options]\n"
+    "Computes the Vote3Deep cell features (occupancy, mean and variance of reflectance, linear/\n"
+    "planar/scatter shape factors) of INPUT (.bin KITTI velodyne, .pcd or .ply) and writes one\n"
+    "pcl_vote3deep::VoxelFeature point per occupied cell to OUTPUT.pcd (binary).\n";
+
+int run(int argc, char** argv) {
+  float cell = 0.2f;
+  float yaw = 0.0f;
+  std::vector<float> crop;
+  std::string input, output;
+  po::options_description opts("Options");
+  opts.add_options()("help", "show this help")(
+      "cell", po::value<float>(&cell)->default_value(0.2f, "0.2"), "cell size in metres")(
+      "crop", po::value<std::vector<float>>(&crop)->multitoken(),
+      "crop box in the sensor frame: xmin ymin zmin xmax ymax zmax (applied before --yaw)")(
+      "yaw", po::value<float>(&yaw)->default_value(0.0f, "0"),
+      "rotate the cloud by R_z(yaw) (radians, counter-clockwise seen from above) before "
+      "discretisation")("centroids",
+                        "place each cell's point at the centroid of its points instead of the "
+                        "cell centre");
+  po::options_description hidden;
+  hidden.add_options()("input", po::value<std::string>(&input))("output",
+                                                                po::value<std::string>(&output));
+  po::options_description all;
+  all.add(opts).add(hidden);
+  po::positional_options_description pos;
+  pos.add("input", 1).add("output", 1);
+  po::variables_map vm;
+  // No short options, so negative numbers (--crop -40 -40 -3 40 40 1, --yaw -0.5) parse as values.
+  const int style = po::command_line_style::unix_style ^ po::command_line_style::allow_short;
+  po::store(po::command_line_parser(argc, argv).options(all).positional(pos).style(style).run(),
+            vm);
+  if (vm.count("help")) {
+    std::cout << kUsage << opts;
+    return 0;
+  }
+  po::notify(vm);
+  if (input.empty() || output.empty()) {
+    std::cerr << "vote3deep_features: INPUT and OUTPUT.pcd are required\n" << kUsage << opts;
+    return 2;
+  }
+  if (std::filesystem::path(output).extension() != ".pcd") {
+    std::cerr << "vote3deep_features: OUTPUT must end in .pcd, got '" << output << "'\n";
+    return 2;
+  }
+  if (!crop.empty() && crop.size() != 6) {
+    std::cerr << "vote3deep_features: --crop takes 6 numbers (xmin ymin zmin xmax ymax zmax), got "
+              << crop.size() << "\n";
+    return 2;
+  }
+
+  pcl::PointCloud<pcl::PointXYZI>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZI>);
+  const pcl_vote3deep::CloudLoadStats load = pcl_vote3deep::loadPointCloud(input, *cloud);
+
+  pcl_vote3deep::VoxelFeatureEstimation<pcl::PointXYZI> vfe;
+  vfe.setCellSize(cell);
+  vfe.setYaw(yaw);
+  if (!crop.empty())
+    vfe.setCropBox(Eigen::Vector3f(crop[0], crop[1], crop[2]),
+                   Eigen::Vector3f(crop[3], crop[4], crop[5]));
+  vfe.setInputCloud(cloud);
+  pcl::PointCloud<pcl_vote3deep::VoxelFeature> features;
+  const auto t0 = std::chrono::steady_clock::now();
+  vfe.computeFeatureCloud(features, vm.count("centroids")
+                                        ? pcl_vote3deep::VoxelFeatureLocation::Centroid
+                                        : pcl_vote3deep::VoxelFeatureLocation::CellCenter);
+  const auto t1 = std::chrono::steady_clock::now();
+  const pcl_vote3deep::VoxelFeatureStats& st = vfe.getLastStats();
+
+  try {
+    if (features.empty()) {
+      // PCL refuses to write the data of an empty cloud; write a valid header-only PCD.
+      std::ofstream f(output);
+      f << pcl::PCDWriter::generateHeader(features, 0) << "DATA ascii\n";
+      if (!f) throw pcl_vote3deep::IoError(output, "cannot write PCD file");
+    } else if (pcl::io::savePCDFileBinary(output, features) < 0) {
+      throw pcl_vote3deep::IoError(output, "cannot write PCD file");
+    }
+  } catch (const pcl::IOException& e) {
+    throw pcl_vote3deep::IoError(output, std::string("cannot write PCD file: ") + e.what());
+  }
+
+  std::printf("input:            %s\n", input.c_str());
+  std::printf("points read:      %zu\n", load.points_read);
+  std::printf("points dropped:   %zu (non-finite)\n", load.points_dropped);
+  if (!crop.empty()) std::printf("points cropped:   %zu\n", st.cropped_points);
+  if (st.out_of_range_points > 0)
+    std::printf("points dropped:   %zu (beyond the cell coordinate range)\n",
+                st.out_of_range_points);
+  std::printf("cell size:        %g m, yaw %g rad\n", static_cast<double>(cell),
+              static_cast<double>(yaw));
+  std::printf("occupied cells:   %zu\n", features.size());
+  std::printf("time:             %.3f ms (feature computation, one cold run)\n",
+              std::chrono::duration<double, std::milli>(t1 - t0).count());
+  std::printf("output:           %s\n", output.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const po::error& e) {
+    std::cerr << "vote3deep_features: " << e.what() << "\n" << kUsage;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "vote3deep_features: error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,83 @@
+// Model files: a trained Vote3Deep network -- architecture, weights and metadata (class, cell
+// size, fixed box, orientation bins, score threshold, training provenance) -- in one versioned,
+// checksummed binary file.  Loading validates everything and reports problems as
+// ModelFileError naming the file.
+//
+// Format, version 1 (all integers and floats little-endian):
+//   offset 0   8 bytes   magic "V3DMODEL"
+//   offset 8   uint32    format version (1)
+//   offset 12  uint32    H = length of the JSON header in bytes (1 .. 16 MiB)
+//   offset 16  H bytes   UTF-8 JSON header:
+//     { "format": "vote3deep-model",
+//       "architecture": { "name": "B", "input_channels": 6,
+//                         "layers": [ { "kernel": [3, 3, 3], "in_channels": 6,
+//                                       "out_channels": 8, "relu": true }, ... ] },
+//       "metadata": { "class_name": "Car", "cell_size": 0.2,
+//                     "box": { "length": 4.5, "width": 1.9, "height": 1.7 },
+//                     "orientation_bins": 8, "score_threshold": 0.0,
+//                     "provenance": "<free text, e.g. a JSON string of the training run>" },
+//       "parameter_count": P }
+//   then       uint64    P again (must match the header and the architecture)
+//   then       P float32 parameters, per layer: weights (SparseVotingConvolution layout), biases
+//   last       uint32    CRC-32 (IEEE 802.3 polynomial, as zlib's crc32) of all preceding bytes
+// The file ends right after the checksum.  Loading rejects: bad magic, unknown version, bad or
+// truncated header, JSON that does not follow the schema (types, odd positive kernels, channel
+// chaining, linear 1-channel score layer), parameter-count mismatch, truncation, trailing bytes,
+// checksum mismatch, non-finite parameters and positive biases.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "pcl_vote3deep/engine/network.h"
+
+namespace pcl_vote3deep {
+
+/// Everything about a model that is not a weight.
+struct ModelMetadata {
+  std::string class_name = "Car";
+  float cell_size = 0.2f;        ///< metres
+  ObjectBox box;                 ///< fixed box l x w x h in metres
+  int orientation_bins = 8;      ///< N orientations the detector runs the network at
+  float score_threshold = 0.0f;  ///< detection threshold on the score
+  std::string provenance;        ///< free text / JSON describing the training run
+};
+
+/// A loaded model.
+struct Model {
+  ModelMetadata metadata;
+  Network::Ptr network;
+};
+
+/// Error in a model file: message names the file and the problem.
+class ModelFileError : public std::runtime_error {
+ public:
+  ModelFileError(const std::string& file, const std::string& message)
+      : std::runtime_error(file + ": " + message), file_(file) {}
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+/// Current format version written by saveModel().
+constexpr std::uint32_t kModelFormatVersion = 1;
+
+/// Serialises net + metadata in the format above.  Throws std::invalid_argument if the
+/// metadata is invalid (non-positive cell size or box, orientation_bins < 1, non-finite values)
+/// or a parameter is non-finite or a bias positive.
+std::vector<std::uint8_t> serializeModel(const Network& net, const ModelMetadata& metadata);
+/// Parses and validates bytes; `source` names the file in error messages.
+Model parseModel(const std::vector<std::uint8_t>& bytes, const std::string& source);
+
+/// Writes the model file (throws ModelFileError if it cannot be written).
+void saveModel(const std::string& path, const Network& net, const ModelMetadata& metadata);
+/// Reads and validates a model file (throws ModelFileError).
+Model loadModel(const std::string& path);
+
+/// CRC-32 (IEEE) of bytes, the model file's checksum.
+std::uint32_t crc32(const std::uint8_t* data, std::size_t n, std::uint32_t crc = 0);
+
+}  // namespace pcl_vote3deep

@@ -1,0 +1,31 @@
+// Evaluation reports: a KittiEvaluationResult as a text table per metric, as JSON
+// {metric: {class: {difficulty: {"AP_11", "AP_40", "n_gt"}}}} (AP in percent, null where a class
+// has neither ground truth nor detections), and as precision-recall curve files and PNG plots.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "pcl_vote3deep/evaluation/kitti_evaluator.h"
+
+namespace pcl_vote3deep {
+
+/// A table of one metric: rows Car / Pedestrian / Cyclist, columns easy / moderate / hard for
+/// the 11-point and the 40-point AP, plus the ground-truth counts ("-" for null).
+std::string formatKittiResultTable(const KittiEvaluationResult& result, KittiMetric metric);
+
+/// The JSON text of every computed metric (keys image, bev, 3d, aos; car, pedestrian, cyclist;
+/// easy, moderate, hard).
+std::string kittiResultToJson(const KittiEvaluationResult& result, int indent = 2);
+/// Writes kittiResultToJson to a file; throws IoError if it cannot be written.
+void writeKittiResultJson(const KittiEvaluationResult& result, const std::string& path);
+
+/// For every computed metric and class, writes <dir>/<metric>_<class>.png -- the curves of the
+/// three difficulties drawn as KITTI draws them, the 41 interpolated precisions (orientation
+/// similarities for aos) at recall 0, 1/40, ..., 1 -- and <dir>/<metric>_<class>.csv with the
+/// data per score threshold (difficulty, index, score threshold, actual recall, precision,
+/// interpolated precision, tp, fp, fn).  Creates dir.  Returns the files written.
+std::vector<std::string> saveKittiPrCurves(const KittiEvaluationResult& result,
+                                           const std::string& dir);
+
+}  // namespace pcl_vote3deep

@@ -1,0 +1,109 @@
+// KittiEvaluator: average precision of detections against KITTI ground truth, computed by the
+// rules of the KITTI object benchmark -- difficulty filters, ignored and neutral ground truth,
+// DontCare regions, the 41 score thresholds sampled by recall steps, 11-point and 40-point
+// interpolated AP -- for the image-plane, bird's-eye-view and 3D overlaps and for AOS.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pcl_vote3deep/evaluation/kitti_benchmark.h"
+#include "pcl_vote3deep/io/kitti_label.h"
+
+namespace pcl_vote3deep {
+
+/// The labels (ground truth) or results (detections with scores) of one frame.
+struct FrameLabels {
+  std::string id;                    ///< frame id, e.g. "000042"
+  std::vector<KittiObject> objects;  ///< in file order
+};
+
+/// AP of one metric, class and difficulty, with the precision-recall curve behind it.
+struct KittiApResult {
+  /// False where the class has neither ground truth (counted in this difficulty) nor detections
+  /// ("null" in the JSON), or for AOS when some Car/Pedestrian/Cyclist detection carries no
+  /// orientation (alpha -10), as the benchmark then skips orientation.
+  bool valid = false;
+  int n_gt = 0;          ///< ground-truth objects counted for recall (neither ignored nor neutral)
+  int n_detections = 0;  ///< result objects of the class, any size
+  double ap_11 = 0.0;    ///< 11-point interpolated AP, percent (recall 0, 0.1, ..., 1)
+  double ap_40 = 0.0;    ///< 40-point interpolated AP, percent (recall 1/40, ..., 1)
+  /// Score thresholds chosen by recall steps (at most 41), highest first.
+  std::vector<double> thresholds;
+  /// Per threshold: recall, uninterpolated precision (orientation similarity for AOS), counts.
+  std::vector<double> recall;
+  std::vector<double> raw_precision;
+  std::vector<int> tp, fp, fn;
+  /// The 41 interpolated values the AP is read from: entry i is the maximum of the raw values
+  /// at thresholds i, i+1, ...; 0 past the last threshold.
+  std::vector<double> precision;
+};
+
+/// Results of all computed metrics, classes and difficulties.
+class KittiEvaluationResult {
+ public:
+  const KittiApResult& get(KittiMetric metric, KittiClass cls, KittiDifficulty difficulty) const;
+  KittiApResult& get(KittiMetric metric, KittiClass cls, KittiDifficulty difficulty);
+  /// Whether a metric was computed.
+  bool hasMetric(KittiMetric metric) const { return computed_[static_cast<int>(metric)]; }
+  void setMetricComputed(KittiMetric metric, bool computed = true) {
+    computed_[static_cast<int>(metric)] = computed;
+  }
+  /// Computed metrics in the order image, bev, 3d, aos.
+  std::vector<KittiMetric> metrics() const;
+  /// Number of frames evaluated.
+  std::size_t num_frames = 0;
+
+ private:
+  std::array<bool, 4> computed_{{false, false, false, false}};
+  std::array<std::array<std::array<KittiApResult, 3>, 3>, 4> results_;
+};
+
+class KittiEvaluator {
+ public:
+  using Ptr = std::shared_ptr<KittiEvaluator>;
+  using ConstPtr = std::shared_ptr<const KittiEvaluator>;
+
+  struct Options {
+    bool loose_overlap = false;  ///< 0.5 / 0.25 / 0.25 instead of 0.7 / 0.5 / 0.5
+    bool image = true;           ///< 2D image-box AP (uses each result's bbox fields)
+    bool orientation = true;     ///< AOS (computed on the image matches; needs `image`)
+    bool bev = true;             ///< bird's-eye-view AP
+    bool box3d = true;           ///< 3D AP
+  };
+
+  KittiEvaluator() = default;
+  explicit KittiEvaluator(const Options& options) : options_(options) {}
+
+  void setOptions(const Options& options) { options_ = options; }
+  const Options& getOptions() const { return options_; }
+
+  /// Evaluates every enabled metric for Car, Pedestrian and Cyclist at all difficulties.
+  /// ground_truth[i] and results[i] must be the same frame (same id, or both ids empty); throws
+  /// std::invalid_argument otherwise.  A frame without detections has an empty results entry.
+  KittiEvaluationResult evaluate(const std::vector<FrameLabels>& ground_truth,
+                                 const std::vector<FrameLabels>& results) const;
+
+  /// One metric, class and difficulty (kAos gives the orientation similarity curve).
+  KittiApResult evaluate(const std::vector<FrameLabels>& ground_truth,
+                         const std::vector<FrameLabels>& results, KittiMetric metric,
+                         KittiClass cls, KittiDifficulty difficulty) const;
+
+ private:
+  Options options_;
+};
+
+/// The benchmark's score thresholds: sorts the true-positive scores (highest first) and keeps
+/// the score at which recall (over n_gt objects) is nearest each of the steps 0, 1/40, 2/40, ...
+/// (the last score is always kept).  With fewer than 41 objects every object's score is kept,
+/// so a perfect detector reaches only n_gt of the 41 samples.
+std::vector<double> kittiScoreThresholds(std::vector<double> tp_scores, int n_gt);
+
+/// 11-point AP in percent from the 41 interpolated values: mean of entries 0, 4, ..., 40.
+double kittiAp11(const std::vector<double>& precision41);
+/// 40-point AP in percent: mean of entries 1, 2, ..., 40.
+double kittiAp40(const std::vector<double>& precision41);
+
+}  // namespace pcl_vote3deep

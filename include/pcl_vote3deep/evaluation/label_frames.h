@@ -1,0 +1,32 @@
+// Label frames: reading a KITTI label_2-style folder (ground truth or results, one <id>.txt per
+// frame) into FrameLabels for the evaluator, with id lists from split files.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "pcl_vote3deep/evaluation/kitti_evaluator.h"
+#include "pcl_vote3deep/io/io_error.h"
+
+namespace pcl_vote3deep {
+
+/// What to do about a frame whose <id>.txt does not exist.
+enum class MissingLabelFile {
+  kError,  ///< throw IoError (ground truth)
+  kEmpty,  ///< an empty frame (results: no detections)
+};
+
+/// Stems of the *.txt files in dir, sorted.  Throws IoError if dir is not a directory.
+std::vector<std::string> listLabelIds(const std::string& dir);
+
+/// Reads a split file (ImageSets/val.txt style): one id per line, blank lines and surrounding
+/// white space ignored.  Throws IoError naming file and line for a line with several tokens.
+std::vector<std::string> readIdList(const std::string& path);
+
+/// Loads dir/<id>.txt for every id through readKittiLabels (so a bad line throws IoError naming
+/// file and line).
+std::vector<FrameLabels> loadLabelFrames(const std::string& dir,
+                                         const std::vector<std::string>& ids,
+                                         MissingLabelFile missing);
+
+}  // namespace pcl_vote3deep

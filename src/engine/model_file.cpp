@@ -1,0 +1,283 @@
+#include "pcl_vote3deep/engine/model_file.h"
+
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+
+namespace pcl_vote3deep {
+
+namespace {
+
+constexpr char kMagic[8] = {'V', '3', 'D', 'M', 'O', 'D', 'E', 'L'};
+constexpr std::uint32_t kMaxHeader = 16u << 20;
+
+using json = nlohmann::json;
+
+void putU32(std::vector<std::uint8_t>& b, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) b.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+}
+void putU64(std::vector<std::uint8_t>& b, std::uint64_t v) {
+  for (int i = 0; i < 8; ++i) b.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+}
+std::uint32_t getU32(const std::uint8_t* p) {
+  return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
+         (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
+}
+std::uint64_t getU64(const std::uint8_t* p) {
+  return static_cast<std::uint64_t>(getU32(p)) | (static_cast<std::uint64_t>(getU32(p + 4)) << 32);
+}
+
+void checkMetadata(const ModelMetadata& m, const std::string& who) {
+  auto bad = [&](const std::string& what) { throw std::invalid_argument(who + what); };
+  if (m.class_name.empty()) bad("metadata class_name is empty");
+  if (!(m.cell_size > 0.0f) || !std::isfinite(m.cell_size))
+    bad("metadata cell_size must be positive");
+  if (!(m.box.length > 0.0f) || !(m.box.width > 0.0f) || !(m.box.height > 0.0f) ||
+      !std::isfinite(m.box.length) || !std::isfinite(m.box.width) || !std::isfinite(m.box.height))
+    bad("metadata box dimensions must be positive");
+  if (m.orientation_bins < 1) bad("metadata orientation_bins must be >= 1");
+  if (!std::isfinite(m.score_threshold)) bad("metadata score_threshold must be finite");
+}
+
+/// Typed access to a JSON member; throws std::invalid_argument naming the path.
+const json& member(const json& j, const char* key, const std::string& path) {
+  if (!j.is_object()) throw std::invalid_argument(path + " must be an object");
+  auto it = j.find(key);
+  if (it == j.end()) throw std::invalid_argument("missing " + path + "." + key);
+  return *it;
+}
+int getInt(const json& j, const char* key, const std::string& path) {
+  const json& v = member(j, key, path);
+  if (!v.is_number_integer()) throw std::invalid_argument(path + "." + key + " must be an integer");
+  const auto x = v.get<std::int64_t>();
+  if (x < -(1LL << 30) || x > (1LL << 30))
+    throw std::invalid_argument(path + "." + key + " out of range");
+  return static_cast<int>(x);
+}
+float getFloat(const json& j, const char* key, const std::string& path) {
+  const json& v = member(j, key, path);
+  if (!v.is_number()) throw std::invalid_argument(path + "." + key + " must be a number");
+  return v.get<float>();
+}
+std::string getString(const json& j, const char* key, const std::string& path) {
+  const json& v = member(j, key, path);
+  if (!v.is_string()) throw std::invalid_argument(path + "." + key + " must be a string");
+  return v.get<std::string>();
+}
+bool getBool(const json& j, const char* key, const std::string& path) {
+  const json& v = member(j, key, path);
+  if (!v.is_boolean()) throw std::invalid_argument(path + "." + key + " must be true or false");
+  return v.get<bool>();
+}
+
+}  // namespace
+
+std::uint32_t crc32(const std::uint8_t* data, std::size_t n, std::uint32_t crc) {
+  static const std::array<std::uint32_t, 256> table = [] {
+    std::array<std::uint32_t, 256> t{};
+    for (std::uint32_t i = 0; i < 256; ++i) {
+      std::uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      t[i] = c;
+    }
+    return t;
+  }();
+  crc = ~crc;
+  for (std::size_t i = 0; i < n; ++i) crc = table[(crc ^ data[i]) & 0xFFu] ^ (crc >> 8);
+  return ~crc;
+}
+
+std::vector<std::uint8_t> serializeModel(const Network& net, const ModelMetadata& m) {
+  checkMetadata(m, "serializeModel: ");
+  const std::vector<float> params = net.flatParameters();
+  for (float v : params)
+    if (!std::isfinite(v)) throw std::invalid_argument("serializeModel: non-finite parameter");
+  for (std::size_t i = 0; i < net.numLayers(); ++i)
+    for (float b : net.layer(i).biases())
+      if (b > 0.0f)
+        throw std::invalid_argument("serializeModel: layer " + std::to_string(i) +
+                                    " has a positive bias (call clampBiases())");
+  const ModelDescription& d = net.description();
+  json arch;
+  arch["name"] = d.name;
+  arch["input_channels"] = d.input_channels;
+  arch["layers"] = json::array();
+  for (std::size_t i = 0; i < net.numLayers(); ++i) {
+    const auto& l = net.layer(i);
+    arch["layers"].push_back({{"kernel", {l.kernel().x, l.kernel().y, l.kernel().z}},
+                              {"in_channels", l.inChannels()},
+                              {"out_channels", l.outChannels()},
+                              {"relu", l.relu()}});
+  }
+  json meta = {
+      {"class_name", m.class_name},
+      {"cell_size", m.cell_size},
+      {"box", {{"length", m.box.length}, {"width", m.box.width}, {"height", m.box.height}}},
+      {"orientation_bins", m.orientation_bins},
+      {"score_threshold", m.score_threshold},
+      {"provenance", m.provenance}};
+  json header = {{"format", "vote3deep-model"},
+                 {"architecture", arch},
+                 {"metadata", meta},
+                 {"parameter_count", params.size()}};
+  const std::string h = header.dump(1);
+  std::vector<std::uint8_t> b;
+  b.reserve(32 + h.size() + 4 * params.size());
+  for (char c : kMagic) b.push_back(static_cast<std::uint8_t>(c));
+  putU32(b, kModelFormatVersion);
+  putU32(b, static_cast<std::uint32_t>(h.size()));
+  for (char c : h) b.push_back(static_cast<std::uint8_t>(c));
+  putU64(b, params.size());
+  for (float v : params) {
+    std::uint32_t u;
+    std::memcpy(&u, &v, 4);
+    putU32(b, u);
+  }
+  putU32(b, crc32(b.data(), b.size()));
+  return b;
+}
+
+Model parseModel(const std::vector<std::uint8_t>& b, const std::string& source) {
+  auto fail = [&](const std::string& what) -> void { throw ModelFileError(source, what); };
+  const std::size_t n = b.size();
+  if (n < 16)
+    fail("not a Vote3Deep model file: " + std::to_string(n) +
+         " bytes, too short for the file header");
+  if (std::memcmp(b.data(), kMagic, 8) != 0)
+    fail("not a Vote3Deep model file (bad magic, expected \"V3DMODEL\")");
+  const std::uint32_t version = getU32(&b[8]);
+  if (version != kModelFormatVersion)
+    fail("unsupported model format version " + std::to_string(version) +
+         " (this build reads version " + std::to_string(kModelFormatVersion) + ")");
+  const std::uint32_t hlen = getU32(&b[12]);
+  if (hlen == 0 || hlen > kMaxHeader) fail("invalid JSON header length " + std::to_string(hlen));
+  if (16ull + hlen > n)
+    fail("truncated: the JSON header needs " + std::to_string(hlen) + " bytes, the file has " +
+         std::to_string(n - 16) + " after the file header");
+  json header;
+  try {
+    header = json::parse(b.begin() + 16, b.begin() + 16 + hlen);
+  } catch (const std::exception& e) {
+    fail(std::string("JSON header does not parse: ") + e.what());
+  }
+  ModelDescription d;
+  ModelMetadata m;
+  std::uint64_t count = 0;
+  try {
+    if (getString(header, "format", "header") != "vote3deep-model")
+      throw std::invalid_argument("header.format must be \"vote3deep-model\"");
+    const json& arch = member(header, "architecture", "header");
+    d.name = getString(arch, "name", "architecture");
+    d.input_channels = getInt(arch, "input_channels", "architecture");
+    const json& layers = member(arch, "layers", "architecture");
+    if (!layers.is_array() || layers.empty())
+      throw std::invalid_argument("architecture.layers must be a non-empty array");
+    if (layers.size() > 64) throw std::invalid_argument("architecture.layers: too many layers");
+    int cin = d.input_channels;
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+      const std::string p = "architecture.layers[" + std::to_string(i) + "]";
+      const json& k = member(layers[i], "kernel", p);
+      if (!k.is_array() || k.size() != 3)
+        throw std::invalid_argument(p + ".kernel must be an array of 3 integers");
+      int ks[3];
+      for (int a = 0; a < 3; ++a) {
+        if (!k[a].is_number_integer())
+          throw std::invalid_argument(p + ".kernel must hold integers");
+        const auto v = k[a].get<std::int64_t>();
+        if (v <= 0 || v % 2 == 0 || v > 255)
+          throw std::invalid_argument(p + ".kernel sizes must be odd and in [1, 255], got " +
+                                      std::to_string(v));
+        ks[a] = static_cast<int>(v);
+      }
+      LayerDescription l;
+      l.kernel = KernelSize{ks[0], ks[1], ks[2]};
+      const int lin = getInt(layers[i], "in_channels", p);
+      if (lin != cin)
+        throw std::invalid_argument(p + ".in_channels is " + std::to_string(lin) +
+                                    " but the previous layer gives " + std::to_string(cin));
+      l.out_channels = getInt(layers[i], "out_channels", p);
+      if (l.out_channels <= 0 || l.out_channels > 4096)
+        throw std::invalid_argument(p + ".out_channels must be in [1, 4096]");
+      l.relu = getBool(layers[i], "relu", p);
+      d.layers.push_back(l);
+      cin = l.out_channels;
+    }
+    if (d.input_channels <= 0 || d.input_channels > 4096)
+      throw std::invalid_argument("architecture.input_channels must be in [1, 4096]");
+    d.validate();
+    const json& meta = member(header, "metadata", "header");
+    m.class_name = getString(meta, "class_name", "metadata");
+    m.cell_size = getFloat(meta, "cell_size", "metadata");
+    const json& box = member(meta, "box", "metadata");
+    m.box.length = getFloat(box, "length", "metadata.box");
+    m.box.width = getFloat(box, "width", "metadata.box");
+    m.box.height = getFloat(box, "height", "metadata.box");
+    m.orientation_bins = getInt(meta, "orientation_bins", "metadata");
+    m.score_threshold = getFloat(meta, "score_threshold", "metadata");
+    m.provenance = getString(meta, "provenance", "metadata");
+    checkMetadata(m, "");
+    const json& pc = member(header, "parameter_count", "header");
+    if (!pc.is_number_unsigned())
+      throw std::invalid_argument("header.parameter_count must be a non-negative integer");
+    count = pc.get<std::uint64_t>();
+  } catch (const std::invalid_argument& e) {
+    fail(std::string("invalid header: ") + e.what());
+  }
+  auto net = std::make_shared<Network>(d);
+  if (count != net->parameterCount())
+    fail("header.parameter_count is " + std::to_string(count) + " but the architecture has " +
+         std::to_string(net->parameterCount()) + " parameters");
+  const std::uint64_t expected = 16ull + hlen + 8 + 4 * count + 4;
+  if (n < expected)
+    fail("truncated: expected " + std::to_string(expected) + " bytes, the file has " +
+         std::to_string(n));
+  if (n > expected)
+    fail(std::to_string(n - expected) + " unexpected trailing bytes after the checksum");
+  const std::uint32_t stored = getU32(&b[n - 4]);
+  const std::uint32_t actual = crc32(b.data(), n - 4);
+  if (stored != actual) fail("checksum mismatch (file corrupted)");
+  const std::size_t off = 16 + hlen;
+  if (getU64(&b[off]) != count)
+    fail("parameter block holds " + std::to_string(getU64(&b[off])) + " values, header says " +
+         std::to_string(count));
+  std::vector<float> params(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint32_t u = getU32(&b[off + 8 + 4 * i]);
+    std::memcpy(&params[i], &u, 4);
+    if (!std::isfinite(params[i])) fail("parameter " + std::to_string(i) + " is not finite");
+  }
+  net->setFlatParameters(params);
+  for (std::size_t i = 0; i < net->numLayers(); ++i)
+    for (float v : net->layer(i).biases())
+      if (v > 0.0f)
+        fail("layer " + std::to_string(i) + " has a positive bias (biases must be <= 0)");
+  return Model{m, net};
+}
+
+void saveModel(const std::string& path, const Network& net, const ModelMetadata& metadata) {
+  std::vector<std::uint8_t> b;
+  try {
+    b = serializeModel(net, metadata);
+  } catch (const std::invalid_argument& e) {
+    throw ModelFileError(path, e.what());
+  }
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  if (!f) throw ModelFileError(path, "cannot open for writing");
+  f.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+  f.close();
+  if (!f) throw ModelFileError(path, "write failed");
+}
+
+Model loadModel(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw ModelFileError(path, "cannot open for reading");
+  std::vector<std::uint8_t> b((std::istreambuf_iterator<char>(f)),
+                              std::istreambuf_iterator<char>());
+  if (f.bad()) throw ModelFileError(path, "read failed");
+  return parseModel(b, path);
+}
+
+}  // namespace pcl_vote3deep

@@ -1,0 +1,157 @@
+// AVX-512 voting kernel.  This translation unit alone is compiled with -mavx512f/-mavx512vl
+// (see CMakeLists.txt); it includes no Eigen/PCL headers and is only called after a run-time
+// CPU check (selectVoteTile()).  Each input cell's vote vector -- kz * Cout lanes, padded to a
+// multiple of 16 -- is sum_c h[c] * wp[c][:]; the votes of one input column for one tap are
+// summed in registers and added to the output column's dense z array.
+#include <immintrin.h>
+
+#include "voting_kernels.h"
+#include "voting_tile_loop.h"
+
+#ifndef VOTE3DEEP_G1
+#define VOTE3DEEP_G1 2
+#endif
+#ifndef VOTE3DEEP_G2
+#define VOTE3DEEP_G2 1
+#endif
+
+namespace pcl_vote3deep {
+namespace detail {
+namespace {
+
+/// Lane permutations that place a 16-lane vector at a shift s in [0, 16) of a 32-lane window:
+/// lo = lanes [0, 16) of the shifted vector, hi = lanes [16, 32).
+struct ShiftTables {
+  alignas(64) std::int32_t lo[16][16];
+  alignas(64) std::int32_t hi[16][16];
+  ShiftTables() {
+    for (int s = 0; s < 16; ++s)
+      for (int i = 0; i < 16; ++i) {
+        lo[s][i] = i >= s ? 16 + (i - s) : 0;  // permutex2var(zero, idx, v)
+        hi[s][i] = i < s ? 16 + i - s : 16;    // permutex2var(v, idx, zero)
+      }
+  }
+};
+const ShiftTables& shiftTables() {
+  static const ShiftTables t;
+  return t;
+}
+
+/// Votes of the cells [r0, r1) of one input column for the G taps (dx, dy .. dy + G - 1): every
+/// cell's vote vectors (sum_c h[c] * wp[dy][c][:]) are placed by lane
+/// permutes into sliding register windows (NV + 1 registers per tap) and each window is added to
+/// its output column once per 16 lanes -- no re-reading of recent unaligned stores, and the
+/// scalar work per cell is shared by the G taps (same z offsets).
+template <int NV, int G, int CIN>
+inline void voteColumnGroup(const TileJob& j, std::int32_t r0, std::int32_t r1, const float* w0,
+                            float* const* cols, const ShiftTables& st) {
+  constexpr int lanes = NV * 16;
+  const int cin = CIN > 0 ? CIN : j.cin;
+  const int cout = j.cout, zlo = j.zlo;
+  const int tap_stride = cin * lanes;
+  const __m512 zero = _mm512_setzero_ps();
+  // Small known shapes keep the taps' weights in registers across the column's cells.
+  constexpr bool kRegW = CIN > 0 && G * CIN * NV <= 16;
+  __m512 W[kRegW ? G * CIN * NV : 1];
+  if constexpr (kRegW)
+    for (int g = 0; g < G; ++g)
+      for (int c = 0; c < CIN; ++c)
+        for (int k = 0; k < NV; ++k)
+          W[(g * CIN + c) * NV + k] = _mm512_loadu_ps(w0 + g * tap_stride + c * lanes + k * 16);
+  int base = (j.in_z[r0] - zlo) * cout;
+  __m512 win[G][NV + 1];
+  for (int g = 0; g < G; ++g)
+    for (int k = 0; k <= NV; ++k) win[g][k] = zero;
+  for (std::int32_t r = r0; r < r1; ++r) {
+    int d = (j.in_z[r] - zlo) * cout - base;
+    while (d >= 16) {
+      for (int g = 0; g < G; ++g) {
+        float* a = cols[g] + base;
+        _mm512_storeu_ps(a, _mm512_add_ps(_mm512_loadu_ps(a), win[g][0]));
+        for (int k = 0; k < NV; ++k) win[g][k] = win[g][k + 1];
+        win[g][NV] = zero;
+      }
+      base += 16;
+      d -= 16;
+    }
+    const float* h = j.in_f + static_cast<std::size_t>(r) * cin;
+    __m512 v[G][NV];
+    for (int g = 0; g < G; ++g)
+      for (int k = 0; k < NV; ++k) v[g][k] = zero;
+    if constexpr (kRegW) {
+      for (int c = 0; c < CIN; ++c) {
+        const __m512 hb = _mm512_set1_ps(h[c]);
+        for (int g = 0; g < G; ++g)
+          for (int k = 0; k < NV; ++k)
+            v[g][k] = _mm512_fmadd_ps(hb, W[(g * CIN + c) * NV + k], v[g][k]);
+      }
+    } else {
+      for (int c = 0; c < cin; ++c) {
+        const __m512 hb = _mm512_set1_ps(h[c]);
+        for (int g = 0; g < G; ++g)
+          for (int k = 0; k < NV; ++k)
+            v[g][k] = _mm512_fmadd_ps(hb, _mm512_loadu_ps(w0 + g * tap_stride + c * lanes + k * 16),
+                                      v[g][k]);
+      }
+    }
+    const __m512i lo = _mm512_load_si512(st.lo[d]);
+    const __m512i hi = _mm512_load_si512(st.hi[d]);
+    for (int g = 0; g < G; ++g)
+      for (int k = 0; k < NV; ++k) {
+        win[g][k] = _mm512_add_ps(win[g][k], _mm512_permutex2var_ps(zero, lo, v[g][k]));
+        win[g][k + 1] = _mm512_add_ps(win[g][k + 1], _mm512_permutex2var_ps(v[g][k], hi, zero));
+      }
+  }
+  for (int g = 0; g < G; ++g)
+    for (int k = 0; k <= NV; ++k) {
+      float* a = cols[g] + base + 16 * k;
+      _mm512_storeu_ps(a, _mm512_add_ps(_mm512_loadu_ps(a), win[g][k]));
+    }
+}
+
+template <int NV, int CIN>
+void voteT(const TileJob& j) {
+  constexpr int lanes = NV * 16;
+  const int tap_stride = j.cin * lanes;
+  const ShiftTables& st = shiftTables();
+  constexpr int G = NV == 1 ? VOTE3DEEP_G1 : (NV == 2 ? VOTE3DEEP_G2 : 1);
+  traverseTileColumns(j, [&](std::int32_t r0, std::int32_t r1, const float* wp_dx, int dy0, int dy1,
+                             float* const* col_row) {
+    int dy = dy0;
+    float* cols[G];
+    for (; dy + G - 1 <= dy1; dy += G) {
+      for (int g = 0; g < G; ++g) cols[g] = col_row[-(dy + g)];
+      voteColumnGroup<NV, G, CIN>(j, r0, r1, wp_dx + static_cast<std::size_t>(dy) * tap_stride,
+                                  cols, st);
+    }
+    for (; dy <= dy1; ++dy) {
+      cols[0] = col_row[-dy];
+      voteColumnGroup<NV, 1, CIN>(j, r0, r1, wp_dx + static_cast<std::size_t>(dy) * tap_stride,
+                                  cols, st);
+    }
+  });
+}
+
+}  // namespace
+
+void voteTileAvx512(const TileJob& j) {
+  switch (j.lanes / 16) {
+    case 1:
+      return j.cin == 8 ? voteT<1, 8>(j) : voteT<1, 0>(j);
+    case 2:
+      return j.cin == 8 ? voteT<2, 8>(j) : (j.cin == 6 ? voteT<2, 6>(j) : voteT<2, 0>(j));
+    case 3:
+      return voteT<3, 0>(j);
+    case 4:
+      return voteT<4, 0>(j);
+    case 5:
+      return voteT<5, 0>(j);
+    case 6:
+      return voteT<6, 0>(j);
+    default:
+      return voteTileGeneric(j);
+  }
+}
+
+}  // namespace detail
+}  // namespace pcl_vote3deep

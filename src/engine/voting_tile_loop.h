@@ -1,0 +1,65 @@
+// Internal: the tile traversal shared by the generic and the AVX-512 voting kernels.
+#pragma once
+
+#include <algorithm>
+
+#include "voting_kernels.h"
+
+namespace pcl_vote3deep {
+namespace detail {
+
+/// Calls inner(h, wp_dx, dy0, dy1, col_row, offset) for every input cell of the window and
+/// kernel tap row dx: col_row[-dy] is the output column of tap (dx, dy) for dy in [dy0, dy1],
+/// wp_dx the packed weights of tap (dx, 0).  The order is fixed (dx, tx, wy, cell, dy), so
+/// results are bitwise reproducible.
+template <class Inner>
+inline void traverseTile(const TileJob& j, Inner&& inner) {
+  const int tap_stride = j.cin * j.lanes;
+  for (int dx = 0; dx < j.kx; ++dx) {
+    const float* wp_dx = j.wp + static_cast<std::size_t>(dx) * j.ky * tap_stride;
+    for (int tx = 0; tx < j.tile_x; ++tx) {
+      const std::int32_t* win_row = j.window + static_cast<std::size_t>(tx + dx) * j.window_y;
+      float* const* out_row = j.columns + static_cast<std::size_t>(tx) * j.tile_y;
+      for (int wy = 0; wy < j.window_y; ++wy) {
+        const std::int32_t col = win_row[wy];
+        if (col < 0) continue;
+        const int dy0 = std::max(0, wy - j.tile_y + 1);
+        const int dy1 = std::min(j.ky - 1, wy);
+        const std::int32_t r0 = j.col_start[col], r1 = r0 + j.col_count[col];
+        for (std::int32_t r = r0; r < r1; ++r)
+          inner(r, wp_dx, dy0, dy1, out_row + wy, (j.in_z[r] - j.zlo) * j.cout);
+      }
+    }
+  }
+}
+
+}  // namespace detail
+}  // namespace pcl_vote3deep
+
+namespace pcl_vote3deep {
+namespace detail {
+
+/// Like traverseTile(), but calls inner(r0, r1, wp_dx, dy0, dy1, col_row) once per input column
+/// of the window and tap row dx, with the column's sorted cells [r0, r1).
+template <class Inner>
+inline void traverseTileColumns(const TileJob& j, Inner&& inner) {
+  const int tap_stride = j.cin * j.lanes;
+  for (int dx = 0; dx < j.kx; ++dx) {
+    const float* wp_dx = j.wp + static_cast<std::size_t>(dx) * j.ky * tap_stride;
+    for (int tx = 0; tx < j.tile_x; ++tx) {
+      const std::int32_t* win_row = j.window + static_cast<std::size_t>(tx + dx) * j.window_y;
+      float* const* out_row = j.columns + static_cast<std::size_t>(tx) * j.tile_y;
+      for (int wy = 0; wy < j.window_y; ++wy) {
+        const std::int32_t col = win_row[wy];
+        if (col < 0) continue;
+        const int dy0 = std::max(0, wy - j.tile_y + 1);
+        const int dy1 = std::min(j.ky - 1, wy);
+        const std::int32_t r0 = j.col_start[col];
+        inner(r0, r0 + j.col_count[col], wp_dx, dy0, dy1, out_row + wy);
+      }
+    }
+  }
+}
+
+}  // namespace detail
+}  // namespace pcl_vote3deep

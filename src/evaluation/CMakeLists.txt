@@ -1,0 +1,11 @@
+# evaluation: the KITTI object benchmark's AP (image, bird's-eye view, 3D) and AOS, reports.
+vote3deep_add_module(evaluation
+  SOURCES
+    box_overlap.cpp
+    kitti_benchmark.cpp
+    kitti_evaluator.cpp
+    label_frames.cpp
+    detection_projection.cpp
+    evaluation_report.cpp
+  PUBLIC_DEPS pcl_vote3deep_io pcl_vote3deep_render
+  PRIVATE_DEPS nlohmann_json::nlohmann_json Boost::boost)

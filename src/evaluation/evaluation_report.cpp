@@ -1,0 +1,137 @@
+// Tables, JSON and PR curves of an evaluation (see evaluation_report.h).
+#include "pcl_vote3deep/evaluation/evaluation_report.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "pcl_vote3deep/io/io_error.h"
+#include "pcl_vote3deep/render/pr_curve_plot.h"
+
+namespace pcl_vote3deep {
+
+namespace fs = std::filesystem;
+
+std::string formatKittiResultTable(const KittiEvaluationResult& result, KittiMetric metric) {
+  std::ostringstream out;
+  if (!result.hasMetric(metric)) return out.str();
+  out << kittiMetricTitle(metric) << " [" << kittiMetricKey(metric) << "], "
+      << (metric == KittiMetric::kAos ? "AOS" : "AP") << " in %, " << result.num_frames
+      << " frames\n";
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), "%-11s | %-26s | %-26s | %s\n", "", "11-point interpolation",
+                "40-point interpolation", "ground truth counted");
+  out << buf;
+  std::snprintf(buf, sizeof(buf), "%-11s | %8s %8s %8s | %8s %8s %8s | %5s %5s %5s\n", "class",
+                "easy", "moderate", "hard", "easy", "moderate", "hard", "easy", "mod", "hard");
+  out << buf;
+  out << std::string(std::string(buf).size() - 1, '-') << "\n";
+  for (KittiClass cls : kKittiClasses) {
+    std::string cells[2][3];
+    int n_gt[3];
+    for (KittiDifficulty d : kKittiDifficulties) {
+      const KittiApResult& r = result.get(metric, cls, d);
+      const int k = static_cast<int>(d);
+      n_gt[k] = r.n_gt;
+      for (int interp = 0; interp < 2; ++interp) {
+        if (!r.valid) {
+          cells[interp][k] = "-";
+        } else {
+          char v[32];
+          std::snprintf(v, sizeof(v), "%.2f", interp == 0 ? r.ap_11 : r.ap_40);
+          cells[interp][k] = v;
+        }
+      }
+    }
+    std::snprintf(buf, sizeof(buf), "%-11s | %8s %8s %8s | %8s %8s %8s | %5d %5d %5d\n",
+                  kittiClassName(cls).c_str(), cells[0][0].c_str(), cells[0][1].c_str(),
+                  cells[0][2].c_str(), cells[1][0].c_str(), cells[1][1].c_str(),
+                  cells[1][2].c_str(), n_gt[0], n_gt[1], n_gt[2]);
+    out << buf;
+  }
+  return out.str();
+}
+
+std::string kittiResultToJson(const KittiEvaluationResult& result, int indent) {
+  nlohmann::json root = nlohmann::json::object();
+  for (KittiMetric m : result.metrics()) {
+    nlohmann::json jm = nlohmann::json::object();
+    for (KittiClass cls : kKittiClasses) {
+      nlohmann::json jc = nlohmann::json::object();
+      for (KittiDifficulty d : kKittiDifficulties) {
+        const KittiApResult& r = result.get(m, cls, d);
+        nlohmann::json jd = nlohmann::json::object();
+        jd["AP_11"] = r.valid ? nlohmann::json(r.ap_11) : nlohmann::json(nullptr);
+        jd["AP_40"] = r.valid ? nlohmann::json(r.ap_40) : nlohmann::json(nullptr);
+        jd["n_gt"] = r.n_gt;
+        jc[kittiDifficultyKey(d)] = jd;
+      }
+      jm[kittiClassKey(cls)] = jc;
+    }
+    root[kittiMetricKey(m)] = jm;
+  }
+  return root.dump(indent);
+}
+
+void writeKittiResultJson(const KittiEvaluationResult& result, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw IoError(path, "cannot open for writing");
+  out << kittiResultToJson(result) << "\n";
+  if (!out) throw IoError(path, "write failed");
+}
+
+std::vector<std::string> saveKittiPrCurves(const KittiEvaluationResult& result,
+                                           const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir)) throw IoError(dir, "cannot create plot directory");
+  std::vector<std::string> written;
+  for (KittiMetric m : result.metrics()) {
+    for (KittiClass cls : kKittiClasses) {
+      const std::string stem =
+          (fs::path(dir) / (kittiMetricKey(m) + "_" + kittiClassKey(cls))).string();
+      std::ofstream csv(stem + ".csv");
+      if (!csv) throw IoError(stem + ".csv", "cannot open for writing");
+      csv << "difficulty,index,score_threshold,recall,"
+          << (m == KittiMetric::kAos ? "similarity,interpolated_similarity"
+                                     : "precision,interpolated_precision")
+          << ",tp,fp,fn\n";
+      std::vector<PlotSeries> series;
+      for (KittiDifficulty d : kKittiDifficulties) {
+        const KittiApResult& r = result.get(m, cls, d);
+        PlotSeries s;
+        const int k = static_cast<int>(d);
+        std::string name = kittiDifficultyKey(d);
+        name[0] = static_cast<char>(name[0] - 'a' + 'A');
+        char label[96];
+        std::snprintf(label, sizeof(label), "%-8s AP11 %6.2f  AP40 %6.2f", name.c_str(), r.ap_11,
+                      r.ap_40);
+        s.label = r.valid ? std::string(label) : name + " (no data)";
+        s.color = prCurveColor(k);
+        for (std::size_t t = 0; t < r.thresholds.size(); ++t)
+          csv << kittiDifficultyKey(d) << ',' << t << ',' << r.thresholds[t] << ',' << r.recall[t]
+              << ',' << r.raw_precision[t] << ',' << r.precision[t] << ',' << r.tp[t] << ','
+              << r.fp[t] << ',' << r.fn[t] << '\n';
+        // As in KITTI's plots: sample i of the 41 drawn at recall i / 40.
+        if (r.valid)
+          for (std::size_t i = 0; i < r.precision.size(); ++i) {
+            s.x.push_back(static_cast<double>(i) / (kKittiRecallSamples - 1));
+            s.y.push_back(r.precision[i]);
+          }
+        series.push_back(std::move(s));
+      }
+      if (!csv) throw IoError(stem + ".csv", "write failed");
+      written.push_back(stem + ".csv");
+      PrCurvePlotOptions opt;
+      opt.title = kittiClassName(cls) + " - " + kittiMetricTitle(m);
+      if (m == KittiMetric::kAos) opt.y_label = "Similarity";
+      savePrCurvePlot(stem + ".png", series, opt);
+      written.push_back(stem + ".png");
+    }
+  }
+  return written;
+}
+
+}  // namespace pcl_vote3deep

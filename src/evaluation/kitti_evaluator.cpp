@@ -1,0 +1,469 @@
+// KITTI object benchmark evaluation (see kitti_evaluator.h).  Written from the benchmark's
+// published rules; the comments name each rule where it is applied.
+#include "pcl_vote3deep/evaluation/kitti_evaluator.h"
+
+#include <strings.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <stdexcept>
+
+#include "decimal_value.h"
+#include "pcl_vote3deep/evaluation/box_overlap.h"
+
+namespace pcl_vote3deep {
+
+// ---- result container ---------------------------------------------------------------------
+
+const KittiApResult& KittiEvaluationResult::get(KittiMetric metric, KittiClass cls,
+                                                KittiDifficulty difficulty) const {
+  return results_[static_cast<int>(metric)][static_cast<int>(cls)][static_cast<int>(difficulty)];
+}
+
+KittiApResult& KittiEvaluationResult::get(KittiMetric metric, KittiClass cls,
+                                          KittiDifficulty difficulty) {
+  return results_[static_cast<int>(metric)][static_cast<int>(cls)][static_cast<int>(difficulty)];
+}
+
+std::vector<KittiMetric> KittiEvaluationResult::metrics() const {
+  std::vector<KittiMetric> out;
+  for (KittiMetric m : kKittiMetrics)
+    if (hasMetric(m)) out.push_back(m);
+  return out;
+}
+
+// ---- thresholds and AP -----------------------------------------------------------------------
+
+std::vector<double> kittiScoreThresholds(std::vector<double> scores, int n_gt) {
+  std::sort(scores.begin(), scores.end(), std::greater<double>());
+  std::vector<double> thresholds;
+  const double n = static_cast<double>(n_gt);
+  const double step = 1.0 / (kKittiRecallSamples - 1.0);
+  double target = 0.0;  // the recall step to approximate next
+  for (std::size_t i = 0; i < scores.size(); ++i) {
+    const bool last = i + 1 == scores.size();
+    const double recall_here = static_cast<double>(i + 1) / n;
+    const double recall_next = last ? recall_here : static_cast<double>(i + 2) / n;
+    // Skip this score when the next one's recall is closer to the target step.
+    if (!last && (recall_next - target) < (target - recall_here)) continue;
+    thresholds.push_back(scores[i]);
+    target += step;
+  }
+  if (thresholds.size() > static_cast<std::size_t>(kKittiRecallSamples))
+    thresholds.resize(kKittiRecallSamples);
+  return thresholds;
+}
+
+double kittiAp11(const std::vector<double>& p) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < p.size() && i < static_cast<std::size_t>(kKittiRecallSamples); i += 4)
+    sum += p[i];
+  return sum / 11.0 * 100.0;
+}
+
+double kittiAp40(const std::vector<double>& p) {
+  double sum = 0.0;
+  for (std::size_t i = 1; i < p.size() && i < static_cast<std::size_t>(kKittiRecallSamples); ++i)
+    sum += p[i];
+  return sum / 40.0 * 100.0;
+}
+
+namespace {
+
+// ---- per-frame data --------------------------------------------------------------------------
+
+struct EvalObject {
+  std::string type;
+  ImageBox box2d;
+  CameraBox3D box3d;
+  double truncation = 0.0;
+  int occlusion = 0;
+  double alpha = 0.0;
+  double score = 0.0;
+};
+
+EvalObject toEvalObject(const KittiObject& o) {
+  EvalObject e;
+  e.type = o.type;
+  e.box2d = imageBoxOf(o);
+  e.box3d = cameraBoxOf(o);
+  e.truncation = detail::decimalValue(o.truncation);
+  e.occlusion = o.occlusion;
+  e.alpha = detail::decimalValue(o.alpha);
+  e.score = detail::decimalValue(o.score);
+  return e;
+}
+
+bool sameType(const std::string& a, const std::string& b) {
+  return strcasecmp(a.c_str(), b.c_str()) == 0;
+}
+
+struct FrameData {
+  std::vector<EvalObject> gt;
+  std::vector<EvalObject> det;
+  std::vector<std::size_t> dontcare;  // indices into gt
+};
+
+FrameData toFrameData(const FrameLabels& gt, const FrameLabels& res) {
+  FrameData f;
+  f.gt.reserve(gt.objects.size());
+  for (const auto& o : gt.objects) f.gt.push_back(toEvalObject(o));
+  f.det.reserve(res.objects.size());
+  for (const auto& o : res.objects) f.det.push_back(toEvalObject(o));
+  for (std::size_t i = 0; i < f.gt.size(); ++i)
+    if (sameType(f.gt[i].type, "DontCare")) f.dontcare.push_back(i);
+  return f;
+}
+
+/// Ground truth that can take part in some class's evaluation (class or neutral type).
+bool isEvaluatedGtType(const std::string& type) {
+  for (KittiClass c : kKittiClasses) {
+    if (sameType(type, kittiClassName(c))) return true;
+    const std::string neutral = kittiNeutralClassName(c);
+    if (!neutral.empty() && sameType(type, neutral)) return true;
+  }
+  return false;
+}
+
+/// Overlaps of every detection with every ground truth (row-major by detection), and with
+/// every DontCare region (intersection over the detection's area; image metric only).
+struct FrameOverlaps {
+  std::size_t n_gt = 0, n_dc = 0;
+  std::vector<double> det_gt;
+  std::vector<double> det_dc;
+  double gt(std::size_t det, std::size_t g) const { return det_gt[det * n_gt + g]; }
+  double dc(std::size_t det, std::size_t k) const { return det_dc[det * n_dc + k]; }
+};
+
+double overlap(KittiMetric metric, const EvalObject& det, const EvalObject& gt,
+               OverlapCriterion criterion) {
+  switch (metric) {
+    case KittiMetric::kImage:
+    case KittiMetric::kAos:
+      return imageBoxOverlap(det.box2d, gt.box2d, criterion);
+    case KittiMetric::kBev:
+      return rotatedBoxIouBev(det.box3d, gt.box3d, criterion);
+    case KittiMetric::k3d:
+      return rotatedBoxIou3d(det.box3d, gt.box3d, criterion);
+  }
+  return 0.0;
+}
+
+FrameOverlaps computeOverlaps(const FrameData& f, KittiMetric metric) {
+  FrameOverlaps ov;
+  ov.n_gt = f.gt.size();
+  ov.det_gt.assign(f.det.size() * f.gt.size(), 0.0);
+  for (std::size_t g = 0; g < f.gt.size(); ++g) {
+    if (!isEvaluatedGtType(f.gt[g].type)) continue;  // never looked up
+    for (std::size_t d = 0; d < f.det.size(); ++d)
+      ov.det_gt[d * ov.n_gt + g] = overlap(metric, f.det[d], f.gt[g], OverlapCriterion::kUnion);
+  }
+  // DontCare regions are image boxes without a 3D box: they only apply to the image metric.
+  if (metric == KittiMetric::kImage) {
+    ov.n_dc = f.dontcare.size();
+    ov.det_dc.assign(f.det.size() * ov.n_dc, 0.0);
+    for (std::size_t k = 0; k < ov.n_dc; ++k)
+      for (std::size_t d = 0; d < f.det.size(); ++d)
+        ov.det_dc[d * ov.n_dc + k] =
+            imageBoxOverlap(f.det[d].box2d, f.gt[f.dontcare[k]].box2d, OverlapCriterion::kFirst);
+  }
+  return ov;
+}
+
+// ---- the benchmark's per-frame rules ---------------------------------------------------------
+
+// ignored_gt: 0 counted, 1 ignored (neutral class, or outside the difficulty), -1 other class.
+// ignored_det: 0 counted, 1 ignored (under the minimum height), -1 other class.
+struct CleanedFrame {
+  std::vector<int> ignored_gt;
+  std::vector<int> ignored_det;
+};
+
+CleanedFrame cleanFrame(const FrameData& f, KittiClass cls, KittiDifficulty difficulty, int& n_gt) {
+  const int d = static_cast<int>(difficulty);
+  const std::string name = kittiClassName(cls);
+  const std::string neutral = kittiNeutralClassName(cls);
+  CleanedFrame c;
+  c.ignored_gt.reserve(f.gt.size());
+  for (const EvalObject& g : f.gt) {
+    int valid_class = -1;
+    if (sameType(g.type, name))
+      valid_class = 1;
+    else if (!neutral.empty() && sameType(g.type, neutral))
+      valid_class = 0;
+    // Outside the difficulty: too occluded, too truncated, or not taller than the minimum.
+    const double height = g.box2d.bottom - g.box2d.top;
+    const bool outside = g.occlusion > kKittiMaxOcclusion[d] ||
+                         g.truncation > kKittiMaxTruncation[d] || height <= kKittiMinHeight[d];
+    if (valid_class == 1 && !outside) {
+      c.ignored_gt.push_back(0);
+      ++n_gt;
+    } else if (valid_class == 0 || valid_class == 1) {
+      c.ignored_gt.push_back(1);
+    } else {
+      c.ignored_gt.push_back(-1);
+    }
+  }
+  c.ignored_det.reserve(f.det.size());
+  for (const EvalObject& det : f.det) {
+    // The benchmark takes the detection's box height as a whole number of pixels (truncated)
+    // and marks any detection under the minimum height as ignored -- of whatever type.
+    const int height = static_cast<int>(std::fabs(det.box2d.top - det.box2d.bottom));
+    if (height < static_cast<int>(kKittiMinHeight[d]))
+      c.ignored_det.push_back(1);
+    else if (sameType(det.type, name))
+      c.ignored_det.push_back(0);
+    else
+      c.ignored_det.push_back(-1);
+  }
+  return c;
+}
+
+struct FrameStats {
+  int tp = 0, fp = 0, fn = 0;
+  double similarity = -1.0;  // sum over TP and FP, -1 where there are neither
+  std::vector<double> tp_scores;
+};
+
+// The benchmark's "no detection" sentinel (also the lowest score a match can have in the
+// threshold pass).
+constexpr double kNoDetection = -10000000.0;
+
+FrameStats frameStatistics(const FrameData& f, const FrameOverlaps& ov, const CleanedFrame& c,
+                           double min_overlap, bool compute_fp, bool compute_aos,
+                           double threshold) {
+  FrameStats s;
+  const std::size_t nd = f.det.size();
+  std::vector<char> assigned(nd, 0);
+  std::vector<char> below(nd, 0);
+  if (compute_fp)
+    for (std::size_t j = 0; j < nd; ++j) below[j] = f.det[j].score < threshold;
+  std::vector<double> delta;
+
+  for (std::size_t i = 0; i < f.gt.size(); ++i) {
+    if (c.ignored_gt[i] == -1) continue;
+    long det_idx = -1;
+    double valid = kNoDetection;
+    double max_overlap = 0.0;
+    bool matched_ignored_det = false;
+    for (std::size_t j = 0; j < nd; ++j) {
+      if (c.ignored_det[j] == -1 || assigned[j] || below[j]) continue;
+      const double o = ov.gt(j, i);
+      if (!(o > min_overlap)) continue;
+      if (!compute_fp) {
+        // Threshold pass: the highest-scoring candidate.
+        if (f.det[j].score > valid) {
+          det_idx = static_cast<long>(j);
+          valid = f.det[j].score;
+        }
+      } else if (c.ignored_det[j] == 0 && (o > max_overlap || matched_ignored_det)) {
+        // Counting pass: the best-overlapping counted detection, preferred over ignored ones.
+        max_overlap = o;
+        det_idx = static_cast<long>(j);
+        valid = 1.0;
+        matched_ignored_det = false;
+      } else if (valid == kNoDetection && c.ignored_det[j] == 1) {
+        det_idx = static_cast<long>(j);
+        valid = 1.0;
+        matched_ignored_det = true;
+      }
+    }
+
+    if (valid == kNoDetection) {
+      if (c.ignored_gt[i] == 0) ++s.fn;  // a missed object
+    } else if (c.ignored_gt[i] == 1 || c.ignored_det[det_idx] == 1) {
+      assigned[det_idx] = 1;  // matched to ignored ground truth or by an ignored detection
+    } else {
+      ++s.tp;
+      s.tp_scores.push_back(f.det[det_idx].score);
+      if (compute_aos) delta.push_back(f.gt[i].alpha - f.det[det_idx].alpha);
+      assigned[det_idx] = 1;
+    }
+  }
+
+  if (compute_fp) {
+    for (std::size_t j = 0; j < nd; ++j)
+      if (!assigned[j] && c.ignored_det[j] == 0 && !below[j]) ++s.fp;
+    // Unmatched counted detections mostly inside a DontCare region are not false positives.
+    int in_dontcare = 0;
+    for (std::size_t k = 0; k < ov.n_dc; ++k)
+      for (std::size_t j = 0; j < nd; ++j) {
+        if (assigned[j] || c.ignored_det[j] != 0 || below[j]) continue;
+        if (ov.dc(j, k) > min_overlap) {
+          assigned[j] = 1;
+          ++in_dontcare;
+        }
+      }
+    s.fp -= in_dontcare;
+    if (compute_aos) {
+      if (s.tp > 0 || s.fp > 0) {
+        double sum = 0.0;  // false positives have similarity 0
+        for (double dlt : delta) sum += (1.0 + std::cos(dlt)) / 2.0;
+        s.similarity = sum;
+      } else {
+        s.similarity = -1.0;
+      }
+    }
+  }
+  return s;
+}
+
+struct ClassCurves {
+  KittiApResult ap;
+  KittiApResult aos;
+};
+
+ClassCurves evaluateClass(const std::vector<FrameData>& frames,
+                          const std::vector<FrameOverlaps>& overlaps, KittiClass cls,
+                          KittiDifficulty difficulty, double min_overlap, bool compute_aos) {
+  ClassCurves out;
+  const std::size_t nf = frames.size();
+  std::vector<CleanedFrame> cleaned(nf);
+  int n_gt = 0, n_det = 0;
+  std::vector<double> scores;
+  for (std::size_t f = 0; f < nf; ++f) {
+    cleaned[f] = cleanFrame(frames[f], cls, difficulty, n_gt);
+    for (const EvalObject& d : frames[f].det)
+      if (sameType(d.type, kittiClassName(cls))) ++n_det;
+    const FrameStats s =
+        frameStatistics(frames[f], overlaps[f], cleaned[f], min_overlap, false, false, 0.0);
+    scores.insert(scores.end(), s.tp_scores.begin(), s.tp_scores.end());
+  }
+  const std::vector<double> thresholds = kittiScoreThresholds(scores, n_gt);
+  const std::size_t nt = thresholds.size();
+  std::vector<int> tp(nt, 0), fp(nt, 0), fn(nt, 0);
+  std::vector<double> similarity(nt, 0.0);
+  for (std::size_t f = 0; f < nf; ++f)
+    for (std::size_t t = 0; t < nt; ++t) {
+      const FrameStats s = frameStatistics(frames[f], overlaps[f], cleaned[f], min_overlap, true,
+                                           compute_aos, thresholds[t]);
+      tp[t] += s.tp;
+      fp[t] += s.fp;
+      fn[t] += s.fn;
+      if (s.similarity != -1.0) similarity[t] += s.similarity;
+    }
+
+  KittiApResult& r = out.ap;
+  r.valid = n_gt > 0 || n_det > 0;
+  r.n_gt = n_gt;
+  r.n_detections = n_det;
+  r.thresholds = thresholds;
+  r.tp = tp;
+  r.fp = fp;
+  r.fn = fn;
+  r.recall.resize(nt);
+  r.raw_precision.resize(nt);
+  std::vector<double> raw_aos(nt, 0.0);
+  for (std::size_t t = 0; t < nt; ++t) {
+    r.recall[t] = tp[t] + fn[t] > 0 ? tp[t] / static_cast<double>(tp[t] + fn[t]) : 0.0;
+    r.raw_precision[t] = tp[t] + fp[t] > 0 ? tp[t] / static_cast<double>(tp[t] + fp[t]) : 0.0;
+    raw_aos[t] = tp[t] + fp[t] > 0 ? similarity[t] / static_cast<double>(tp[t] + fp[t]) : 0.0;
+  }
+  // Interpolation: each sample takes the best value at its own or any lower threshold.
+  auto interpolate = [nt](const std::vector<double>& raw) {
+    std::vector<double> p(kKittiRecallSamples, 0.0);
+    double best = 0.0;
+    for (std::size_t t = nt; t-- > 0;) {
+      best = std::max(best, raw[t]);
+      p[t] = best;
+    }
+    return p;
+  };
+  r.precision = interpolate(r.raw_precision);
+  r.ap_11 = kittiAp11(r.precision);
+  r.ap_40 = kittiAp40(r.precision);
+
+  if (compute_aos) {
+    KittiApResult& a = out.aos;
+    a = r;
+    a.raw_precision = raw_aos;
+    a.precision = interpolate(raw_aos);
+    a.ap_11 = kittiAp11(a.precision);
+    a.ap_40 = kittiAp40(a.precision);
+  }
+  return out;
+}
+
+void checkFrames(const std::vector<FrameLabels>& gt, const std::vector<FrameLabels>& res) {
+  if (gt.size() != res.size())
+    throw std::invalid_argument("KittiEvaluator: " + std::to_string(gt.size()) +
+                                " ground-truth frames but " + std::to_string(res.size()) +
+                                " result frames");
+  for (std::size_t i = 0; i < gt.size(); ++i)
+    if (gt[i].id != res[i].id)
+      throw std::invalid_argument("KittiEvaluator: frame " + std::to_string(i) +
+                                  " is ground-truth id '" + gt[i].id + "' but result id '" +
+                                  res[i].id + "'");
+}
+
+/// The benchmark evaluates orientation only if every detection has one (alpha != -10).  Only
+/// detections of the evaluated classes are looked at, so that label files (whose DontCare
+/// lines carry alpha -10) can serve as results.
+bool orientationAvailable(const std::vector<FrameData>& frames) {
+  for (const auto& f : frames)
+    for (const auto& d : f.det) {
+      if (d.alpha != -10.0) continue;
+      for (KittiClass c : kKittiClasses)
+        if (sameType(d.type, kittiClassName(c))) return false;
+    }
+  return true;
+}
+
+}  // namespace
+
+KittiEvaluationResult KittiEvaluator::evaluate(const std::vector<FrameLabels>& ground_truth,
+                                               const std::vector<FrameLabels>& results) const {
+  checkFrames(ground_truth, results);
+  std::vector<FrameData> frames(ground_truth.size());
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    frames[i] = toFrameData(ground_truth[i], results[i]);
+
+  KittiEvaluationResult out;
+  out.num_frames = frames.size();
+  const bool aos_possible = orientationAvailable(frames);
+  const std::pair<KittiMetric, bool> geometric[] = {{KittiMetric::kImage, options_.image},
+                                                    {KittiMetric::kBev, options_.bev},
+                                                    {KittiMetric::k3d, options_.box3d}};
+  for (const auto& [metric, enabled] : geometric) {
+    if (!enabled) continue;
+    std::vector<FrameOverlaps> overlaps(frames.size());
+    for (std::size_t i = 0; i < frames.size(); ++i)
+      overlaps[i] = computeOverlaps(frames[i], metric);
+    const bool with_aos = metric == KittiMetric::kImage && options_.orientation;
+    out.setMetricComputed(metric);
+    if (with_aos) out.setMetricComputed(KittiMetric::kAos);
+    for (KittiClass cls : kKittiClasses)
+      for (KittiDifficulty diff : kKittiDifficulties) {
+        ClassCurves c = evaluateClass(frames, overlaps, cls, diff,
+                                      kittiMinOverlap(cls, options_.loose_overlap), with_aos);
+        out.get(metric, cls, diff) = std::move(c.ap);
+        if (with_aos) {
+          c.aos.valid = c.aos.valid && aos_possible;
+          out.get(KittiMetric::kAos, cls, diff) = std::move(c.aos);
+        }
+      }
+  }
+  return out;
+}
+
+KittiApResult KittiEvaluator::evaluate(const std::vector<FrameLabels>& ground_truth,
+                                       const std::vector<FrameLabels>& results, KittiMetric metric,
+                                       KittiClass cls, KittiDifficulty difficulty) const {
+  checkFrames(ground_truth, results);
+  std::vector<FrameData> frames(ground_truth.size());
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    frames[i] = toFrameData(ground_truth[i], results[i]);
+  const KittiMetric geometry = metric == KittiMetric::kAos ? KittiMetric::kImage : metric;
+  std::vector<FrameOverlaps> overlaps(frames.size());
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    overlaps[i] = computeOverlaps(frames[i], geometry);
+  const bool aos = metric == KittiMetric::kAos;
+  ClassCurves c = evaluateClass(frames, overlaps, cls, difficulty,
+                                kittiMinOverlap(cls, options_.loose_overlap), aos);
+  if (!aos) return c.ap;
+  c.aos.valid = c.aos.valid && orientationAvailable(frames);
+  return c.aos;
+}
+
+}  // namespace pcl_vote3deep

@@ -1,0 +1,194 @@
+// KittiLabeler: KITTI label lines from simulated objects.
+#include "pcl_vote3deep/simulation/kitti_labeler.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "pcl_vote3deep/simulation/sim_random.h"
+
+namespace pcl_vote3deep {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kNearPlane = 0.1;  // m: KITTI's devkit drops corners closer than this
+
+// 2D box of the projection of a 3D box (rect-frame corners), after clipping its 12 edges at
+// the near plane z = kNearPlane.  nullopt if the box lies entirely behind the near plane.
+std::optional<Eigen::Vector4d> projectClipped(const KittiCalibration& calib,
+                                              const Eigen::Matrix<double, 3, 8>& corners) {
+  static const int kEdges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
+                                    {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+  Eigen::Vector4d box(1e18, 1e18, -1e18, -1e18);
+  bool any = false;
+  auto add = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d q = calib.P[2] * p.homogeneous();
+    const double u = q.x() / q.z(), v = q.y() / q.z();
+    box[0] = std::min(box[0], u);
+    box[1] = std::min(box[1], v);
+    box[2] = std::max(box[2], u);
+    box[3] = std::max(box[3], v);
+    any = true;
+  };
+  for (int i = 0; i < 8; ++i)
+    if (corners(2, i) >= kNearPlane) add(corners.col(i));
+  for (const auto& e : kEdges) {
+    const Eigen::Vector3d a = corners.col(e[0]), b = corners.col(e[1]);
+    if ((a.z() < kNearPlane) != (b.z() < kNearPlane)) {
+      const double s = (kNearPlane - a.z()) / (b.z() - a.z());
+      add(a + s * (b - a));
+    }
+  }
+  if (!any) return std::nullopt;
+  return box;
+}
+}  // namespace
+
+KittiLabeler::KittiLabeler(const KittiCalibration& calib, const LabelingParameters& params)
+    : calib_(calib), params_(params) {}
+
+float KittiLabeler::normalizeAngle(float a) {
+  while (a > static_cast<float>(kPi)) a -= static_cast<float>(2 * kPi);
+  while (a < -static_cast<float>(kPi)) a += static_cast<float>(2 * kPi);
+  return a;
+}
+
+float KittiLabeler::rotationY(float yaw) const {
+  // Heading in the velodyne frame, rotated into the rectified camera frame.  KITTI's object x
+  // axis in camera coordinates is (cos ry, 0, -sin ry).
+  const Eigen::Matrix3d R = calib_.R0_rect * calib_.Tr_velo_to_cam.leftCols<3>();
+  const Eigen::Vector3d d = R * Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0);
+  return normalizeAngle(static_cast<float>(std::atan2(-d.z(), d.x())));
+}
+
+float KittiLabeler::alpha(float rotation_y, const Eigen::Vector3f& loc) {
+  return normalizeAngle(rotation_y - std::atan2(loc.x(), loc.z()));
+}
+
+std::optional<KittiObject> KittiLabeler::boxToLabel(const OrientedBox& box,
+                                                    const std::string& type) const {
+  KittiObject o;
+  o.type = type;
+  o.height = box.height;
+  o.width = box.width;
+  o.length = box.length;
+  o.location = calib_.velodyneToRect(box.bottom_center.cast<double>()).cast<float>();
+  o.rotation_y = rotationY(box.yaw);
+  o.alpha = alpha(o.rotation_y, o.location);
+  const Eigen::Matrix<double, 3, 8> corners = KittiCalibration::boxCornersRect(o);
+  const auto full = projectClipped(calib_, corners);
+  if (!full) return std::nullopt;
+  const double W = kKittiImageWidth, H = kKittiImageHeight;
+  const Eigen::Vector4d& f = *full;
+  Eigen::Vector4d c(std::clamp(f[0], 0.0, W - 1), std::clamp(f[1], 0.0, H - 1),
+                    std::clamp(f[2], 0.0, W - 1), std::clamp(f[3], 0.0, H - 1));
+  if (f[2] < 0.0 || f[0] > W - 1 || f[3] < 0.0 || f[1] > H - 1) return std::nullopt;
+  if (c[2] - c[0] < 1.0 || c[3] - c[1] < 1.0) return std::nullopt;
+  const double area_full = std::max(1e-9, (f[2] - f[0]) * (f[3] - f[1]));
+  const double area_in = (c[2] - c[0]) * (c[3] - c[1]);
+  o.truncation = static_cast<float>(std::clamp(1.0 - area_in / area_full, 0.0, 1.0));
+  o.bbox = c.cast<float>();
+  o.occlusion = 0;
+  return o;
+}
+
+float KittiLabeler::visibleFraction(const Scene& scene, int object_index, const RayCaster& caster,
+                                    std::uint64_t seed, const Eigen::Vector3f& origin) const {
+  if (object_index < 0 || static_cast<std::size_t>(object_index) >= scene.objects.size())
+    return 0.0f;
+  const TriangleMesh mesh = scene.objects[object_index].worldMesh();
+  if (mesh.triangles.empty()) return 0.0f;
+  // Area-weighted sampling of the surface.
+  std::vector<double> cdf(mesh.triangles.size());
+  double total = 0.0;
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    const auto& t = mesh.triangles[i];
+    total += 0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                       .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
+                       .norm();
+    cdf[i] = total;
+  }
+  if (total <= 0.0) return 0.0f;
+  SimRandom rng(seed, 0x56495349ull /* "VISI" */, static_cast<std::uint64_t>(object_index));
+  const int n = std::max(1, params_.visibility_samples);
+  int visible = 0;
+  for (int s = 0; s < n; ++s) {
+    const double r = rng.uniform() * total;
+    const std::size_t ti = std::min<std::size_t>(
+        std::lower_bound(cdf.begin(), cdf.end(), r) - cdf.begin(), cdf.size() - 1);
+    const auto& t = mesh.triangles[ti];
+    double a = rng.uniform(), b = rng.uniform();
+    if (a + b > 1.0) {
+      a = 1.0 - a;
+      b = 1.0 - b;
+    }
+    const Eigen::Vector3f p = mesh.vertices[t[0]] +
+                              static_cast<float>(a) * (mesh.vertices[t[1]] - mesh.vertices[t[0]]) +
+                              static_cast<float>(b) * (mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    Eigen::Vector3f d = p - origin;
+    const float dist = d.norm();
+    if (dist < 1e-3f) {
+      ++visible;
+      continue;
+    }
+    d /= dist;
+    const RayHit h = caster.intersect(origin, d, dist + 0.05f);
+    // Visible unless another object is hit first (self-occlusion is not occlusion).
+    if (!h.hit() || h.object == object_index || h.t >= dist - 0.02f) ++visible;
+  }
+  return static_cast<float>(visible) / static_cast<float>(n);
+}
+
+int KittiLabeler::occlusionLevel(float v) const {
+  if (v >= params_.occlusion0_min_visible) return 0;
+  if (v >= params_.occlusion1_min_visible) return 1;
+  return 2;
+}
+
+KittiObject KittiLabeler::dontCare(const Eigen::Vector4d& bbox) {
+  KittiObject o;
+  o.type = "DontCare";
+  o.truncation = -1.0f;
+  o.occlusion = -1;
+  o.alpha = -10.0f;
+  o.bbox = bbox.cast<float>();
+  o.height = o.width = o.length = -1.0f;
+  o.location = Eigen::Vector3f(-1000.0f, -1000.0f, -1000.0f);
+  o.rotation_y = -10.0f;
+  return o;
+}
+
+std::optional<KittiObject> KittiLabeler::labelObject(const SceneObject& object,
+                                                     float visible_fraction, int num_points,
+                                                     const Scene* scene) const {
+  if (!object.isLabelled()) return std::nullopt;
+  const OrientedBox box = scene ? scene->toSensorFrame(object.labelBox()) : object.labelBox();
+  auto label = boxToLabel(box, kittiTypeName(object.object_class));
+  if (!label) return std::nullopt;
+  if (visible_fraction <= 0.0f && num_points <= 0) return std::nullopt;  // fully hidden
+  if (label->location.z() > params_.max_label_depth ||
+      label->bboxHeight() < params_.min_bbox_height || num_points < params_.min_points)
+    return dontCare(label->bbox.cast<double>());
+  label->occlusion = occlusionLevel(visible_fraction);
+  return label;
+}
+
+std::vector<KittiObject> KittiLabeler::label(const Scene& scene, const RayCaster& caster,
+                                             const SimulatedScan& scan, std::uint64_t seed) const {
+  std::vector<KittiObject> out;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const SceneObject& o = scene.objects[i];
+    if (!o.isLabelled()) continue;
+    if (!boxToLabel(scene.toSensorFrame(o.labelBox()), kittiTypeName(o.object_class)))
+      continue;  // not in view
+    const int pts = i < scan.object_points.size() ? scan.object_points[i] : 0;
+    const float vis = visibleFraction(scene, static_cast<int>(i), caster, seed);
+    auto l = labelObject(o, vis, pts, &scene);
+    if (l) out.push_back(*l);
+  }
+  // KITTI lists real objects before DontCare regions.
+  std::stable_partition(out.begin(), out.end(),
+                        [](const KittiObject& k) { return k.type != "DontCare"; });
+  return out;
+}
+
+}  // namespace pcl_vote3deep

@@ -1,0 +1,215 @@
+// Model files: round trip, and every kind of damage rejected with a clear ModelFileError.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+
+#include "engine_test_utils.h"
+#include "pcl_vote3deep/engine/model_file.h"
+
+using namespace pcl_vote3deep;
+
+namespace {
+
+Network smallNet(char m = 'B') {
+  Network net(paperModel(m, KernelSize{5, 5, 3}, 4));
+  net.initializeHe(9);
+  for (auto& p : net.parameters())
+    if (p.is_bias)
+      for (std::size_t i = 0; i < p.size; ++i) p.data[i] = -0.125f * static_cast<float>(i);
+  return net;
+}
+
+ModelMetadata meta() {
+  ModelMetadata m;
+  m.class_name = "Pedestrian";
+  m.cell_size = 0.2f;
+  m.box = ObjectBox{1.0f, 0.9f, 1.9f};
+  m.orientation_bins = 8;
+  m.score_threshold = -0.25f;
+  m.provenance = R"({"epochs": 100, "lr": 0.001})";
+  return m;
+}
+
+std::string errorOf(const std::vector<std::uint8_t>& b) {
+  try {
+    parseModel(b, "model.v3d");
+  } catch (const ModelFileError& e) {
+    EXPECT_EQ(e.file(), "model.v3d");
+    return e.what();
+  }
+  return "";
+}
+
+void putU32(std::vector<std::uint8_t>& b, std::size_t at, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) b[at + i] = static_cast<std::uint8_t>(v >> (8 * i));
+}
+void fixCrc(std::vector<std::uint8_t>& b) {
+  putU32(b, b.size() - 4, crc32(b.data(), b.size() - 4));
+}
+
+/// Rewrites the JSON header with edit(), keeping everything else and fixing lengths + CRC.
+template <class Edit>
+std::vector<std::uint8_t> editHeader(const std::vector<std::uint8_t>& b, Edit edit) {
+  const std::uint32_t h =
+      b[12] | (b[13] << 8) | (b[14] << 16) | (static_cast<std::uint32_t>(b[15]) << 24);
+  nlohmann::json j = nlohmann::json::parse(b.begin() + 16, b.begin() + 16 + h);
+  edit(j);
+  const std::string s = j.dump();
+  std::vector<std::uint8_t> out;
+  out.reserve(b.size() + s.size());
+  for (std::size_t i = 0; i < 16; ++i) out.push_back(b[i]);
+  putU32(out, 12, static_cast<std::uint32_t>(s.size()));
+  for (char c : s) out.push_back(static_cast<std::uint8_t>(c));
+  for (std::size_t i = 16 + h; i < b.size(); ++i) out.push_back(b[i]);
+  fixCrc(out);
+  return out;
+}
+
+TEST(ModelFile, RoundTripAllModels) {
+  for (char m : {'A', 'B', 'C', 'D', 'E'}) {
+    Network net(
+        paperModel(m, receptiveFieldForBox(defaultClassBox("Car"), 0.2f), m == 'D' ? 16 : 8));
+    net.initializeHe(2);
+    const std::string path = std::string(VOTE3DEEP_BINARY_DIR) + "/test_model_" + m + ".v3d";
+    saveModel(path, net, meta());
+    const Model loaded = loadModel(path);
+    std::remove(path.c_str());
+    EXPECT_EQ(loaded.network->description(), net.description());
+    EXPECT_EQ(loaded.network->flatParameters(), net.flatParameters());
+    EXPECT_EQ(loaded.metadata.class_name, "Pedestrian");
+    EXPECT_FLOAT_EQ(loaded.metadata.box.height, 1.9f);
+    EXPECT_EQ(loaded.metadata.orientation_bins, 8);
+    EXPECT_FLOAT_EQ(loaded.metadata.score_threshold, -0.25f);
+    EXPECT_EQ(loaded.metadata.provenance, meta().provenance);
+    // same outputs
+    std::mt19937 rng(4);
+    SparseFeatureGrid in =
+        v3dtest::randomGrid(rng, 6, 100, CellCoord{-10, -10, -3}, CellCoord{10, 10, 3}, true);
+    const auto a = net.forward(in), b = loaded.network->forward(in);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t r = 0; r < a.size(); ++r) EXPECT_EQ(a.row(r)[0], b.row(r)[0]);
+  }
+}
+
+TEST(ModelFile, TruncatedAnywhereIsRejected) {
+  const auto b = serializeModel(smallNet(), meta());
+  for (std::size_t n = 0; n < b.size(); ++n) {
+    const std::vector<std::uint8_t> t(b.begin(), b.begin() + n);
+    const std::string e = errorOf(t);
+    ASSERT_FALSE(e.empty()) << "truncation at " << n << " accepted";
+  }
+  EXPECT_NE(errorOf(std::vector<std::uint8_t>(b.begin(), b.end() - 1)).find("truncated"),
+            std::string::npos);
+  std::vector<std::uint8_t> longer = b;
+  longer.push_back(0);
+  EXPECT_NE(errorOf(longer).find("trailing"), std::string::npos);
+}
+
+TEST(ModelFile, FlippedBytesAreRejected) {
+  const auto b = serializeModel(smallNet(), meta());
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    std::vector<std::uint8_t> c = b;
+    c[i] ^= static_cast<std::uint8_t>(1u << (i % 8));
+    ASSERT_FALSE(errorOf(c).empty()) << "flip at " << i << " accepted";
+  }
+  std::vector<std::uint8_t> c = b;
+  c[b.size() - 10] ^= 0x40;  // inside the weights
+  EXPECT_NE(errorOf(c).find("checksum"), std::string::npos);
+}
+
+TEST(ModelFile, WrongMagicAndVersion) {
+  auto b = serializeModel(smallNet(), meta());
+  auto m = b;
+  m[0] = 'X';
+  EXPECT_NE(errorOf(m).find("magic"), std::string::npos);
+  auto v = b;
+  putU32(v, 8, 2);
+  fixCrc(v);
+  EXPECT_NE(errorOf(v).find("version 2"), std::string::npos);
+  EXPECT_NE(errorOf({}).find("too short"), std::string::npos);
+}
+
+TEST(ModelFile, SchemaViolationsAreRejected) {
+  const auto b = serializeModel(smallNet(), meta());
+  EXPECT_EQ(errorOf(b), "");
+  struct Case {
+    std::function<void(nlohmann::json&)> edit;
+    std::string expect;
+  };
+  const std::vector<Case> cases = {
+      {[](nlohmann::json& j) { j["parameter_count"] = 5; }, "parameter_count"},
+      {[](nlohmann::json& j) {
+         j["architecture"]["layers"][1]["kernel"] = {5, 3, 3};
+       },
+       "parameters"},
+      {[](nlohmann::json& j) {
+         j["architecture"]["layers"][0]["kernel"] = {4, 3, 3};
+       },
+       "odd"},
+      {[](nlohmann::json& j) {
+         j["architecture"]["layers"][0]["kernel"] = {0, 3, 3};
+       },
+       "odd"},
+      {[](nlohmann::json& j) {
+         j["architecture"]["layers"][0]["kernel"] = {3, 3};
+       },
+       "3 integers"},
+      {[](nlohmann::json& j) { j["architecture"]["layers"][1]["in_channels"] = 7; },
+       "previous layer"},
+      {[](nlohmann::json& j) { j["architecture"]["layers"][1]["relu"] = true; }, "linear"},
+      {[](nlohmann::json& j) { j["architecture"]["layers"][0]["relu"] = 1; }, "true or false"},
+      {[](nlohmann::json& j) { j["architecture"]["input_channels"] = "six"; }, "integer"},
+      {[](nlohmann::json& j) { j["architecture"].erase("layers"); }, "missing architecture.layers"},
+      {[](nlohmann::json& j) { j["metadata"]["cell_size"] = -0.2; }, "cell_size"},
+      {[](nlohmann::json& j) { j["metadata"]["box"]["width"] = 0; }, "box"},
+      {[](nlohmann::json& j) { j["metadata"]["orientation_bins"] = 0; }, "orientation_bins"},
+      {[](nlohmann::json& j) { j["metadata"].erase("provenance"); }, "provenance"},
+      {[](nlohmann::json& j) { j["format"] = "other"; }, "format"},
+      {[](nlohmann::json& j) { j = nlohmann::json::array(); }, "object"},
+  };
+  for (const auto& c : cases) {
+    const std::string e = errorOf(editHeader(b, c.edit));
+    EXPECT_NE(e.find(c.expect), std::string::npos) << "expected '" << c.expect << "' in: " << e;
+  }
+  // JSON that does not parse
+  auto bad = b;
+  bad[16] = '#';
+  fixCrc(bad);
+  EXPECT_NE(errorOf(bad).find("JSON"), std::string::npos);
+}
+
+TEST(ModelFile, NonFiniteWeightsAndPositiveBiasesAreRejected) {
+  const Network net = smallNet();
+  auto b = serializeModel(net, meta());
+  const std::size_t n = net.parameterCount();
+  const std::size_t first = b.size() - 4 - 4 * n;
+  auto nan = b;
+  putU32(nan, first + 4 * 3, 0x7FC00000u);
+  fixCrc(nan);
+  EXPECT_NE(errorOf(nan).find("parameter 3 is not finite"), std::string::npos);
+  auto inf = b;
+  putU32(inf, first, 0x7F800000u);
+  fixCrc(inf);
+  EXPECT_NE(errorOf(inf).find("not finite"), std::string::npos);
+  auto pos = b;  // last parameter is the score layer's bias
+  putU32(pos, b.size() - 8, 0x3F800000u);
+  fixCrc(pos);
+  EXPECT_NE(errorOf(pos).find("positive bias"), std::string::npos);
+  Network p = smallNet();
+  p.layer(0).biases()[0] = 1.0f;
+  EXPECT_THROW(serializeModel(p, meta()), std::invalid_argument);
+  ModelMetadata m = meta();
+  m.cell_size = 0;
+  EXPECT_THROW(serializeModel(net, m), std::invalid_argument);
+}
+
+TEST(ModelFile, MissingFileAndCrcReference) {
+  EXPECT_THROW(loadModel("/nonexistent/dir/model.v3d"), ModelFileError);
+  const std::uint8_t s[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
+  EXPECT_EQ(crc32(s, 9), 0xCBF43926u);  // the standard CRC-32 check value
+}
+
+}  // namespace

@@ -1,0 +1,122 @@
+// vote3deep_eval end to end: the sample labels against themselves (tables, JSON, plots), and a
+// bad result file (non-zero exit naming file and line).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSample = std::string(VOTE3DEEP_DATA_DIR) + "/kitti_sample";
+
+fs::path tempDir(const std::string& name) {
+  const fs::path p = fs::path(VOTE3DEEP_BINARY_DIR) / "test_tmp" / name;
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+int run(const std::string& args, const fs::path& log) {
+  const std::string cmd =
+      std::string("\"") + VOTE3DEEP_EVAL_APP + "\" " + args + " > \"" + log.string() + "\" 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+TEST(Vote3DeepEvalApp, SampleAgainstItself) {
+  const fs::path dir = tempDir("eval_app_self");
+  const std::string labels = kSample + "/label_2";
+  const int rc = run("--gt " + labels + " --results " + labels + " --json " +
+                         (dir / "eval.json").string() + " --plots " + (dir / "plots").string(),
+                     dir / "log.txt");
+  const std::string log = slurp(dir / "log.txt");
+  ASSERT_EQ(rc, 0) << log;
+  EXPECT_NE(log.find("Bird's eye view"), std::string::npos) << log;
+  EXPECT_NE(log.find("27.27"), std::string::npos) << log;  // Car hard, 11-point: 12 objects
+
+  const auto j = nlohmann::json::parse(slurp(dir / "eval.json"));
+  ASSERT_EQ(j.size(), 4u);
+  for (const char* m : {"image", "bev", "3d", "aos"})
+    for (const char* c : {"car", "pedestrian", "cyclist"})
+      for (const char* d : {"easy", "moderate", "hard"}) {
+        const auto& e = j.at(m).at(c).at(d);
+        EXPECT_TRUE(e.at("AP_11").is_number());
+        EXPECT_TRUE(e.at("AP_40").is_number());
+        EXPECT_TRUE(e.at("n_gt").is_number_integer());
+      }
+  EXPECT_NEAR(j["3d"]["car"]["moderate"]["AP_11"].get<double>(), 200.0 / 11.0, 1e-9);
+  EXPECT_EQ(j["image"]["car"]["hard"]["n_gt"].get<int>(), 12);
+  for (const char* m : {"image", "bev", "3d", "aos"})
+    for (const char* c : {"car", "pedestrian", "cyclist"}) {
+      const fs::path png = dir / "plots" / (std::string(m) + "_" + c + ".png");
+      EXPECT_TRUE(fs::exists(png)) << png;
+      EXPECT_GT(fs::file_size(png), 1000u) << png;
+    }
+
+  // --split: only the listed frames (000003 holds one easy car).
+  std::ofstream(dir / "split.txt") << "000003\n";
+  ASSERT_EQ(run("--gt " + labels + " --results " + labels + " --split " +
+                    (dir / "split.txt").string() + " --json " + (dir / "split.json").string(),
+                dir / "log_split.txt"),
+            0);
+  const auto js = nlohmann::json::parse(slurp(dir / "split.json"));
+  EXPECT_EQ(js["image"]["car"]["easy"]["n_gt"].get<int>(), 1);
+  EXPECT_TRUE(js["image"]["pedestrian"]["easy"]["AP_11"].is_null());
+
+  // --metric bev: only that metric in the JSON.
+  ASSERT_EQ(run("--gt " + labels + " --results " + labels + " --metric bev --json " +
+                    (dir / "bev.json").string(),
+                dir / "log2.txt"),
+            0);
+  const auto jb = nlohmann::json::parse(slurp(dir / "bev.json"));
+  EXPECT_EQ(jb.size(), 1u);
+  EXPECT_TRUE(jb.contains("bev"));
+}
+
+TEST(Vote3DeepEvalApp, ProjectedResults) {
+  const fs::path dir = tempDir("eval_app_project");
+  const std::string labels = kSample + "/label_2";
+  const int rc =
+      run("--gt " + labels + " --results " + labels + " --calib " + kSample +
+              "/calib --project-3d --metric image --json " + (dir / "eval.json").string(),
+          dir / "log.txt");
+  const std::string log = slurp(dir / "log.txt");
+  ASSERT_EQ(rc, 0) << log;
+  EXPECT_NE(log.find("discarded"), std::string::npos);
+  const auto j = nlohmann::json::parse(slurp(dir / "eval.json"));
+  EXPECT_TRUE(j.contains("image"));
+  EXPECT_TRUE(j.contains("aos"));
+}
+
+TEST(Vote3DeepEvalApp, BadResultLineFails) {
+  const fs::path dir = tempDir("eval_app_bad");
+  fs::create_directories(dir / "results");
+  std::ofstream(dir / "results" / "000003.txt")
+      << "Car 0.00 0 1.55 614.24 181.78 727.31 284.77 1.57 1.73 4.15 1.00 1.75 13.22 1.62 0.9\n"
+      << "Car 0.00 0 1.55 614.24 181.78 727.31 284.77 1.57 1.73 4.15 1.00 1.75 13.22 x 0.9\n";
+  const int rc =
+      run("--gt " + kSample + "/label_2 --results " + (dir / "results").string(), dir / "log.txt");
+  const std::string log = slurp(dir / "log.txt");
+  EXPECT_NE(rc, 0) << log;
+  EXPECT_NE(log.find("000003.txt:2"), std::string::npos) << log;
+  // A missing ground-truth folder is an error too.
+  EXPECT_NE(run("--gt " + (dir / "nowhere").string() + " --results " + (dir / "results").string(),
+                dir / "log2.txt"),
+            0);
+  // Usage errors.
+  EXPECT_EQ(run("--gt x --results y --metric foo", dir / "log3.txt"), 2);
+}

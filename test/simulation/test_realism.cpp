@@ -1,0 +1,197 @@
+// Realism comparison: simulated frames against the real KITTI sample frames on points per frame,
+// ground-return fraction, reflectance (histogram distance and mean) and points per car at
+// 10-20 m.  The tolerances are the aim (each within 25% of the real frames' values);
+// the side-by-side table is printed and written to <build>/realism_table.md for the README.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "pcl_vote3deep/io/frame_source.h"
+#include "pcl_vote3deep/simulation/default_calibration.h"
+#include "pcl_vote3deep/simulation/frame_simulator.h"
+#include "pcl_vote3deep/simulation/hybrid_frame_generator.h"
+#include "pcl_vote3deep/simulation/realism_statistics.h"
+#include "pcl_vote3deep/simulation/sim_random.h"
+
+using namespace pcl_vote3deep;
+
+namespace {
+
+const std::string kSample = std::string(VOTE3DEEP_DATA_DIR) + "/kitti_sample";
+
+KittiObject makeLabel(float x, float y, float z, float h, float w, float l, float ry) {
+  KittiObject o;
+  o.type = "Car";
+  o.location = Eigen::Vector3f(x, y, z);
+  o.height = h;
+  o.width = w;
+  o.length = l;
+  o.rotation_y = ry;
+  return o;
+}
+
+}  // namespace
+
+TEST(RealismStatistics, CountsPointsInsideARotatedLabelBox) {
+  // Identity calibration: rect frame = velodyne frame (x right? no: just the same axes), so
+  // the box is axis-aligned in "rect" coordinates with y as the vertical (down) axis.
+  const KittiCalibration calib;
+  const KittiObject label = makeLabel(10, 0, 5, 1.5f, 2.0f, 4.0f, 0.5f);
+  const Eigen::Matrix<double, 3, 8> c = calib.boxCornersVelodyne(label);
+  const Eigen::Vector3d c0 = c.col(0), e1 = c.col(1) - c0, e2 = c.col(3) - c0, e3 = c.col(4) - c0;
+  pcl::PointCloud<pcl::PointXYZI> cloud;
+  SimRandom rng(5);
+  int inside = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const double s = rng.uniform(-0.5, 1.5), t = rng.uniform(-0.5, 1.5), u = rng.uniform(-0.5, 1.5);
+    const Eigen::Vector3d p = c0 + s * e1 + t * e2 + u * e3;
+    pcl::PointXYZI q;
+    q.x = static_cast<float>(p.x());
+    q.y = static_cast<float>(p.y());
+    q.z = static_cast<float>(p.z());
+    cloud.push_back(q);
+    // Reference: inside the box grown by 0.1 m sideways and on top, above 0.2 m clearance.
+    const double ls = s * e1.norm(), lt = t * e2.norm(), lu = u * e3.norm();
+    if (ls >= -0.1 && ls <= e1.norm() + 0.1 && lt >= -0.1 && lt <= e2.norm() + 0.1 && lu >= 0.2 &&
+        lu <= e3.norm() + 0.1)
+      ++inside;
+  }
+  RealismStatistics stats;
+  EXPECT_EQ(stats.pointsInBox(cloud, label, calib), inside);
+  EXPECT_GT(inside, 100);
+}
+
+TEST(RealismStatistics, HistogramAndGroundFractionOfAKnownCloud) {
+  pcl::PointCloud<pcl::PointXYZI> cloud;
+  SimRandom rng(9);
+  for (int i = 0; i < 3000; ++i) {  // ground, reflectance 0.15
+    pcl::PointXYZI p;
+    p.x = static_cast<float>(rng.uniform(3, 30));
+    p.y = static_cast<float>(rng.uniform(-15, 15));
+    p.z = -1.73f;
+    p.intensity = 0.15f;
+    cloud.push_back(p);
+  }
+  for (int i = 0; i < 1000; ++i) {  // a wall, reflectance 0.55
+    pcl::PointXYZI p;
+    p.x = static_cast<float>(rng.uniform(3, 30));
+    p.y = 15.0f;
+    p.z = static_cast<float>(rng.uniform(-1.0, 3.0));
+    p.intensity = 0.55f;
+    cloud.push_back(p);
+  }
+  RealismStatistics stats;
+  const FrameStatistics f = stats.compute(cloud, {}, KittiCalibration());
+  EXPECT_EQ(f.points, 4000u);
+  EXPECT_NEAR(f.ground_fraction, 0.75, 1e-9);
+  ASSERT_EQ(f.reflectance_histogram.size(), 10u);
+  EXPECT_NEAR(f.reflectance_histogram[1], 0.75, 1e-9);
+  EXPECT_NEAR(f.reflectance_histogram[5], 0.25, 1e-9);
+  EXPECT_NEAR(f.mean_reflectance, 0.75 * 0.15 + 0.25 * 0.55, 1e-6);
+  std::vector<double> other(10, 0.0);
+  other[1] = 0.25;
+  other[5] = 0.75;
+  EXPECT_NEAR(histogramDistance(f.reflectance_histogram, other), 0.5, 1e-9);
+  EXPECT_NEAR(histogramDistance(other, other), 0.0, 1e-12);
+}
+
+namespace {
+
+/// The real sample's summary: frame statistics on the six full 360-degree scans, objects from
+/// all eight labelled frames (the cropped ones keep the camera view, where the labels are).
+RealismSummary realSummary(const RealismStatistics& stats) {
+  FrameSource real(kSample);
+  std::vector<FrameStatistics> real_frames, real_objects_only;
+  for (const std::string& id : real.ids()) {
+    pcl::PointCloud<pcl::PointXYZI> cloud;
+    real.loadCloud(id, cloud);
+    const auto labels = real.loadLabels(id).value_or(std::vector<KittiObject>{});
+    const auto calib = real.loadCalibration(id).value();
+    FrameStatistics f = stats.compute(cloud, labels, calib);
+    if (id <= "000005")
+      real_frames.push_back(f);
+    else
+      real_objects_only.push_back(f);
+  }
+  EXPECT_EQ(real_frames.size(), 6u);
+  RealismSummary real_summary = stats.summarize(real_frames);
+  std::vector<FrameStatistics> all = real_frames;
+  all.insert(all.end(), real_objects_only.begin(), real_objects_only.end());
+  const RealismSummary with_objects = stats.summarize(all);
+  real_summary.objects = with_objects.objects;
+  real_summary.points_per_object = with_objects.points_per_object;
+  real_summary.points_per_object_normalised = with_objects.points_per_object_normalised;
+  real_summary.object_mean_range = with_objects.object_mean_range;
+  return real_summary;
+}
+
+}  // namespace
+
+TEST(RealismComparison, SimulatedFramesMatchTheRealSampleFrames) {
+  RealismStatistics stats;
+  const RealismSummary real_summary = realSummary(stats);
+  ASSERT_GE(real_summary.objects, 2);
+
+  // Simulated: the shipped defaults, frames 0..N-1 of seed 1 (more frames for more cars).
+  const FrameSimulator sim(SimulationConfig(), defaultKittiCalibration());
+  std::vector<FrameStatistics> sim_frames;
+  for (int i = 0; i < 8; ++i) {
+    const SimulatedFrame f = sim.simulate(1, i);
+    sim_frames.push_back(stats.compute(f.cloud, f.labels, sim.calibration()));
+  }
+  const RealismSummary sim_summary = stats.summarize(sim_frames);
+  ASSERT_GE(sim_summary.objects, 2);
+
+  const std::vector<RealismRow> rows = compareRealism(real_summary, sim_summary, 0.25);
+  const std::string table = realismMarkdownTable(rows, real_summary, sim_summary);
+  std::printf("%s", table.c_str());
+  std::ofstream(std::string(VOTE3DEEP_BINARY_DIR) + "/realism_table.md") << table;
+  for (const auto& row : rows)
+    EXPECT_TRUE(row.within()) << row.quantity << ": real " << row.real << ", simulated "
+                              << row.simulated << ", difference " << row.difference;
+}
+
+TEST(RealismComparison, HybridFramesMatchTheRealSampleFrames) {
+  // Hybrid frames: simulated objects inserted into the six full real scans.  The background is
+  // real, so the frame statistics must stay close.  The inserted cars are counted like real ones
+  // but only reported: the two real reference cars are seen end-on, inserted cars at all
+  // aspects (a car seen obliquely shows its side too); the aspect-controlled comparison is
+  // HybridFrame.SimulatedCarInPlaceOfARealCarGetsAsManyPoints.
+  RealismStatistics stats;
+  const RealismSummary real_summary = realSummary(stats);
+  FrameSource real(kSample);
+  HybridParameters params;
+  params.min_objects = 6;
+  params.max_objects = 10;
+  params.max_range = 30.0f;
+  const HybridFrameGenerator gen(SimulationConfig(), params);
+  std::vector<FrameStatistics> frames;
+  for (int seed = 1; seed <= 1; ++seed)
+    for (const std::string id : {"000000", "000001", "000002", "000003", "000004", "000005"}) {
+      pcl::PointCloud<pcl::PointXYZI> cloud;
+      real.loadCloud(id, cloud);
+      const auto labels = real.loadLabels(id).value();
+      const auto calib = real.loadCalibration(id).value();
+      const HybridFrame h = gen.generate(cloud, labels, calib, seed, std::stoi(id));
+      // Only the inserted objects count as objects here (the real ones are in the real column).
+      std::vector<KittiObject> inserted(h.frame.labels.begin() + labels.size(),
+                                        h.frame.labels.end());
+      frames.push_back(stats.compute(h.frame.cloud, inserted, calib));
+    }
+  const RealismSummary hybrid = stats.summarize(frames);
+  ASSERT_GE(hybrid.objects, 2);
+  std::vector<RealismRow> rows = compareRealism(real_summary, hybrid, 0.25);
+  for (auto& row : rows)  // reported, see above
+    if (row.quantity.rfind("points per object", 0) == 0) row.informational = true;
+  const std::string table = realismMarkdownTable(rows, real_summary, hybrid, "hybrid");
+  std::printf("%s", table.c_str());
+  std::ofstream(std::string(VOTE3DEEP_BINARY_DIR) + "/realism_table_hybrid.md") << table;
+  int compared = 0;
+  for (const auto& row : rows) {
+    compared += !row.informational;
+    EXPECT_TRUE(row.within()) << row.quantity << ": real " << row.real << ", hybrid "
+                              << row.simulated << ", difference " << row.difference;
+  }
+  EXPECT_EQ(compared, 4);
+}

@@ -1,0 +1,241 @@
+// KITTI label conventions of simulated objects: known objects in known poses give the expected
+// label lines (2D box, truncation, occlusion, alpha, rotation_y), computed here independently.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pcl_vote3deep/io/kitti_calibration.h"
+#include "pcl_vote3deep/simulation/default_calibration.h"
+#include "pcl_vote3deep/simulation/kitti_labeler.h"
+#include "pcl_vote3deep/simulation/lidar_simulator.h"
+#include "pcl_vote3deep/simulation/object_factory.h"
+
+using namespace pcl_vote3deep;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+SceneObject car(float x, float y, float yaw, float l = 4.0f, float w = 1.7f, float h = 1.5f) {
+  VehicleShape s;
+  s.length = l;
+  s.width = w;
+  s.height = h;
+  SceneObject o = ObjectFactory::makeVehicle(s);
+  o.position = Eigen::Vector3f(x, y, -1.73f);
+  o.yaw = yaw;
+  return o;
+}
+
+Scene sceneWith(std::vector<SceneObject> objects) {
+  Scene s;
+  SceneObject ground;
+  ground.mesh.addQuad(Eigen::Vector3f(-100, -100, -1.73f), Eigen::Vector3f(100, -100, -1.73f),
+                      Eigen::Vector3f(100, 100, -1.73f), Eigen::Vector3f(-100, 100, -1.73f),
+                      MaterialId::Asphalt);
+  s.objects.push_back(ground);
+  for (auto& o : objects) s.objects.push_back(std::move(o));
+  return s;
+}
+
+struct Labelled {
+  std::vector<KittiObject> labels;
+  SimulatedScan scan;
+};
+
+Labelled run(const Scene& scene) {
+  RayCaster rc;
+  rc.build(scene);
+  Labelled out;
+  LidarSimulator(Hdl64eSensor()).scan(rc, scene, 1, out.scan);
+  out.labels = KittiLabeler(defaultKittiCalibration()).label(scene, rc, out.scan, 1);
+  return out;
+}
+
+// Independent reference (the KITTI devkit's computeBox3D): corners of the label's box in the
+// rect frame from location / dimensions / rotation_y, projected with P2, min/max.
+Eigen::Vector4d referenceBox(const KittiCalibration& k, const KittiObject& o) {
+  const double c = std::cos(o.rotation_y), s = std::sin(o.rotation_y);
+  const double l = o.length, w = o.width, h = o.height;
+  const double xs[8] = {l / 2, l / 2, -l / 2, -l / 2, l / 2, l / 2, -l / 2, -l / 2};
+  const double ys[8] = {0, 0, 0, 0, -h, -h, -h, -h};
+  const double zs[8] = {w / 2, -w / 2, -w / 2, w / 2, w / 2, -w / 2, -w / 2, w / 2};
+  Eigen::Vector4d r(1e9, 1e9, -1e9, -1e9);
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d p(c * xs[i] + s * zs[i] + o.location.x(), ys[i] + o.location.y(),
+                            -s * xs[i] + c * zs[i] + o.location.z());
+    const Eigen::Vector3d q = k.P[2] * p.homogeneous();
+    r[0] = std::min(r[0], q.x() / q.z());
+    r[1] = std::min(r[1], q.y() / q.z());
+    r[2] = std::max(r[2], q.x() / q.z());
+    r[3] = std::max(r[3], q.y() / q.z());
+  }
+  return r;
+}
+}  // namespace
+
+TEST(KittiLabeler, CarStraightAheadAt10m) {
+  const Scene scene = sceneWith({car(10.0f, 0.0f, 0.0f)});
+  const Labelled r = run(scene);
+  ASSERT_EQ(r.labels.size(), 1u);
+  const KittiObject& l = r.labels[0];
+  const KittiCalibration k = defaultKittiCalibration();
+  const OrientedBox box = scene.objects[1].labelBox();
+  EXPECT_EQ(l.type, "Car");
+  EXPECT_FLOAT_EQ(l.truncation, 0.0f);
+  EXPECT_EQ(l.occlusion, 0);
+  // Tight box of the mesh: the requested shape (plates/lights add 1 cm at each end).
+  EXPECT_NEAR(l.length, 4.0f, 0.02f);
+  EXPECT_NEAR(l.width, 1.7f, 0.01f);
+  EXPECT_NEAR(l.height, 1.5f, 0.02f);  // wheels are 14-gons: the lowest vertex is ~1 cm up
+  // Heading along velodyne +x = camera +z: rotation_y = -pi/2; alpha = ry - atan2(x, z).
+  EXPECT_NEAR(l.rotation_y, -kPi / 2, 0.01);
+  EXPECT_NEAR(l.alpha, l.rotation_y - std::atan2(l.location.x(), l.location.z()), 1e-4);
+  // Location: bottom centre in the rect frame, ~1.65 m below the camera, ~10 m ahead.
+  const Eigen::Vector3d loc = k.velodyneToRect(box.bottom_center.cast<double>());
+  EXPECT_NEAR(l.location.x(), loc.x(), 1e-4);
+  EXPECT_NEAR(l.location.y(), loc.y(), 1e-4);
+  EXPECT_NEAR(l.location.z(), loc.z(), 1e-4);
+  EXPECT_NEAR(l.location.z(), 10.0 - 0.27, 0.1);
+  EXPECT_NEAR(l.location.y(), 1.73 - 0.08, 0.1);
+  // 2D box: the projected 3D box.
+  const Eigen::Vector4d ref = referenceBox(k, l);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(l.bbox[i], ref[i], 0.05) << i;
+  // ...and the io module's projection agrees.
+  const auto io_box = k.projectBoxToImage(l);
+  ASSERT_TRUE(io_box.has_value());
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(l.bbox[i], (*io_box)[i], 0.05) << i;
+  EXPECT_GT(r.scan.object_points[1], 300);
+  // The formatted line round-trips.
+  const KittiObject back = parseKittiLabelLine(formatKittiLabelLine(l));
+  EXPECT_EQ(back.type, "Car");
+  EXPECT_NEAR(back.bbox[0], l.bbox[0], 0.006);
+}
+
+TEST(KittiLabeler, CarLeftPartlyOutsideImageIsTruncated) {
+  const Scene scene = sceneWith({car(5.0f, 4.5f, 0.0f)});
+  const Labelled r = run(scene);
+  ASSERT_EQ(r.labels.size(), 1u);
+  const KittiObject& l = r.labels[0];
+  EXPECT_EQ(l.type, "Car");
+  EXPECT_FLOAT_EQ(l.bbox[0], 0.0f);  // clipped at the left edge
+  const Eigen::Vector4d ref = referenceBox(defaultKittiCalibration(), l);
+  ASSERT_LT(ref[0], 0.0);
+  const double full = (ref[2] - ref[0]) * (ref[3] - ref[1]);
+  const double inside =
+      (std::min(ref[2], 1241.0) - 0.0) * (std::min(ref[3], 374.0) - std::max(ref[1], 0.0));
+  EXPECT_NEAR(l.truncation, 1.0 - inside / full, 0.01);
+  EXPECT_GT(l.truncation, 0.1f);
+  // rotation_y about camera y; alpha differs from it by the viewing angle.
+  EXPECT_NEAR(l.rotation_y, -kPi / 2, 0.01);
+  EXPECT_GT(std::abs(l.alpha - l.rotation_y), 0.3);
+}
+
+TEST(KittiLabeler, CarBehindAnotherIsOccluded) {
+  const Scene scene = sceneWith({car(10.0f, 0.0f, 0.0f), car(17.0f, 1.2f, 0.0f)});
+  const Labelled r = run(scene);
+  ASSERT_EQ(r.labels.size(), 2u);
+  const KittiObject* front = &r.labels[0];
+  const KittiObject* back = &r.labels[1];
+  if (front->location.z() > back->location.z()) std::swap(front, back);
+  EXPECT_EQ(front->occlusion, 0);
+  EXPECT_GE(back->occlusion, 1);
+  EXPECT_LT(r.scan.object_points[2], r.scan.object_points[1] / 3);
+}
+
+TEST(KittiLabeler, ObjectBehindCameraIsNotLabelled) {
+  const Labelled r = run(sceneWith({car(-10.0f, 0.0f, 0.0f)}));
+  EXPECT_TRUE(r.labels.empty());
+  EXPECT_GT(r.scan.object_points[1], 100);  // the sensor sees it all the same
+}
+
+TEST(KittiLabeler, DistantCarIsDontCare) {
+  const Labelled r = run(sceneWith({car(70.0f, 0.0f, 0.3f)}));
+  ASSERT_EQ(r.labels.size(), 1u);
+  EXPECT_EQ(r.labels[0].type, "DontCare");
+  EXPECT_LT(r.labels[0].bboxHeight(), 25.0f);
+  EXPECT_EQ(r.labels[0].location.x(), -1000.0f);
+}
+
+TEST(KittiLabeler, AnglesAndClasses) {
+  const KittiLabeler lab(defaultKittiCalibration());
+  // Heading to the left (velodyne +y = camera -x): rotation_y = pi (or -pi).
+  EXPECT_NEAR(std::abs(lab.rotationY(static_cast<float>(kPi / 2))), kPi, 0.01);
+  EXPECT_NEAR(lab.rotationY(static_cast<float>(-kPi / 2)), 0.0, 0.01);
+  EXPECT_NEAR(KittiLabeler::alpha(0.0f, Eigen::Vector3f(10, 0, 10)), -kPi / 4, 1e-5);
+  EXPECT_NEAR(KittiLabeler::normalizeAngle(static_cast<float>(3 * kPi)), kPi, 1e-4);
+  EXPECT_EQ(lab.occlusionLevel(0.9f), 0);
+  EXPECT_EQ(lab.occlusionLevel(0.5f), 1);
+  EXPECT_EQ(lab.occlusionLevel(0.1f), 2);
+  EXPECT_STREQ(kittiTypeName(ObjectClass::PersonSitting), "Person_sitting");
+  EXPECT_STREQ(kittiTypeName(ObjectClass::Van), "Van");
+  EXPECT_EQ(*objectClassFromName("Truck"), ObjectClass::Truck);
+  EXPECT_FALSE(objectClassFromName("Tree").has_value());
+}
+
+TEST(ObjectFactory, ShapesInKittiRanges) {
+  SimRandom rng(5);
+  for (int i = 0; i < 40; ++i) {
+    const OrientedBox c = ObjectFactory::makeRandom(ObjectClass::Car, rng).labelBox();
+    EXPECT_GE(c.length, 3.2f);
+    EXPECT_LE(c.length, 5.55f);
+    EXPECT_GE(c.width, 1.4f);
+    EXPECT_LE(c.width, 2.0f);
+    EXPECT_GE(c.height, 1.28f);
+    EXPECT_LE(c.height, 1.9f);
+    const OrientedBox p = ObjectFactory::makeRandom(ObjectClass::Pedestrian, rng).labelBox();
+    EXPECT_GE(p.height, 1.38f);
+    EXPECT_LE(p.height, 2.02f);
+    EXPECT_LT(p.length, 1.3f);
+    const OrientedBox b = ObjectFactory::makeRandom(ObjectClass::Cyclist, rng).labelBox();
+    EXPECT_GE(b.length, 1.6f);
+    EXPECT_LE(b.length, 1.95f);
+    EXPECT_GT(b.height, 1.2f);
+    const OrientedBox s = ObjectFactory::makeRandom(ObjectClass::PersonSitting, rng).labelBox();
+    EXPECT_LT(s.height, 1.6f);
+  }
+  // A car's glass returns few points: the cabin glass share of returns is small.
+  const Scene scene = sceneWith({car(8.0f, 0.0f, 0.6f)});
+  RayCaster rc;
+  rc.build(scene);
+  std::vector<float> dirs;
+  const Hdl64eSensor sensor;
+  sensor.rayDirections(dirs);
+  std::vector<RayHit> hits(dirs.size() / 3);
+  rc.intersect(Eigen::Vector3f::Zero(), dirs.data(), hits.size(), 120.0f, hits.data());
+  int glass_hits = 0;
+  for (const auto& h : hits) glass_hits += h.hit() && h.material == MaterialId::Glass;
+  SimulatedScan scan;
+  LidarSimulator(sensor).scan(rc, scene, 3, scan);
+  int car_points = scan.object_points[1];
+  EXPECT_GT(glass_hits, 100);
+  EXPECT_GT(car_points, 200);
+}
+
+TEST(LidarSimulator, TiltedSensorReportsPointsInItsOwnFrame) {
+  Scene scene = sceneWith({car(10.0f, 0.0f, 0.0f)});
+  scene.sensor_pitch = 2.0f * static_cast<float>(kPi) / 180.0f;
+  scene.sensor_roll = -1.0f * static_cast<float>(kPi) / 180.0f;
+  RayCaster rc;
+  rc.build(scene);
+  SimulatedScan scan;
+  LidarSimulator(Hdl64eSensor()).scan(rc, scene, 1, scan);
+  const Eigen::Matrix3f R = scene.sensorToWorld();
+  int ground = 0, tilted = 0;
+  for (std::size_t i = 0; i < scan.cloud.size(); ++i) {
+    if (scan.point_object[i] != 0) continue;
+    const Eigen::Vector3f p = scan.cloud[i].getVector3fMap();
+    EXPECT_NEAR((R * p).z(), -1.73f, 0.1f);  // level in the world frame
+    ++ground;
+    if (p.head<2>().norm() > 15.0f && std::abs(p.z() + 1.73f) > 0.2f) ++tilted;
+  }
+  EXPECT_GT(ground, 20000);
+  EXPECT_GT(tilted, 100);  // ...and visibly tilted in the sensor frame
+  // The label box is expressed in the sensor frame too.
+  const auto labels = KittiLabeler(defaultKittiCalibration()).label(scene, rc, scan, 1);
+  ASSERT_EQ(labels.size(), 1u);
+  const OrientedBox box = scene.toSensorFrame(scene.objects[1].labelBox());
+  const Eigen::Vector3d loc =
+      defaultKittiCalibration().velodyneToRect(box.bottom_center.cast<double>());
+  EXPECT_NEAR(labels[0].location.y(), loc.y(), 1e-4);
+  EXPECT_GT(std::abs(labels[0].location.y() - 1.65f), 0.2f);  // 10 m x tan(2 deg) = 0.35 m
+}
