@@ -35,6 +35,7 @@ DatasetProgress HybridDataset::write(const std::string& out_dir, const DatasetRu
                                      std::uint64_t seed, const ProgressCallback& progress) const {
   const auto t0 = std::chrono::steady_clock::now();
   const KittiDatasetWriter index_writer(out_dir, default_calib_);
+  index_writer.removeTemporaryFiles();  // partial files of an interrupted run
   DatasetProgress p;
   p.total = std::max(0, options.num_frames);
   std::vector<int> todo;

@@ -22,7 +22,7 @@ std::string uniqueSuffix() {
   static std::atomic<unsigned long long> counter{0};
   std::ostringstream s;
   s << ".tmp." << std::hash<std::thread::id>()(std::this_thread::get_id()) % 1000000 << "."
-    << counter.fetch_add(1);
+    << counter.fetch_add(1) << ".partial";  // no reader lists *.partial as a frame
   return s.str();
 }
 
@@ -100,19 +100,19 @@ void KittiDatasetWriter::writeFrame(int i, const pcl::PointCloud<pcl::PointXYZI>
   // each file appears only whole (rename is atomic within a file system).
   {
     const std::string path = velodynePath(i);
-    const std::string tmp = path + uniqueSuffix() + ".bin";
+    const std::string tmp = path + uniqueSuffix();
     saveVelodyneBin(tmp, cloud);
     renameInto(tmp, path);
   }
   {
     const std::string path = labelPath(i);
-    const std::string tmp = path + uniqueSuffix() + ".txt";
+    const std::string tmp = path + uniqueSuffix();
     writeKittiLabels(tmp, labels);
     renameInto(tmp, path);
   }
   {
     const std::string path = calibPath(i);
-    const std::string tmp = path + uniqueSuffix() + ".txt";
+    const std::string tmp = path + uniqueSuffix();
     calib_.save(tmp);
     renameInto(tmp, path);
   }

@@ -1,7 +1,7 @@
 // ObjectFactory: shaped meshes for road users and clutter.
 //
 // Size ranges (metres) follow the KITTI training labels: Car l 3.2-5.5, w 1.4-2.0, h 1.3-1.9;
-// Van l 4.4-6.0, w 1.8-2.2, h 1.9-2.6; Truck l 6-14, w 2.3-2.6, h 2.8-3.8; Pedestrian h 1.4-2.0;
+// Van l 4.4-6.0, w 1.8-2.2, h 1.9-2.6; Truck l 6-12, w 2.3-2.6, h 2.8-3.8; Pedestrian h 1.4-2.0;
 // Cyclist l 1.6-1.9 (bicycle), h 1.5-1.9 (rider on the bike).  Body proportions of people
 // follow Drillis & Contini (1966): hip height 0.53 H, shoulder height 0.82 H, head 0.13 H,
 // shoulder width ~0.26 H, arm length 0.44 H.

@@ -164,7 +164,9 @@ TEST(KittiDatasetWriter, TreeLoadsWithProjectReadersAndResumes) {
   in.close();
   fs::remove(label1);
   EXPECT_FALSE(writer.isFrameComplete(1));
-  std::ofstream(writer.labelPath(2) + ".tmp.123.4") << "partial";  // as a killed run leaves it
+  std::ofstream(writer.labelPath(2) + ".tmp.123.4.partial") << "partial";  // a killed run's
+  std::ofstream(writer.velodynePath(2) + ".tmp.123.5.partial") << "partial";
+  EXPECT_EQ(FrameSource(dir.string()).ids().size(), 3u);  // temporaries are never frames
   calls = 0;
   opt.num_frames = 4;  // and extend the set by one frame
   p = DatasetRunner(writer, opt).run(producer);
@@ -175,7 +177,23 @@ TEST(KittiDatasetWriter, TreeLoadsWithProjectReadersAndResumes) {
   const std::string after((std::istreambuf_iterator<char>(in2)), std::istreambuf_iterator<char>());
   EXPECT_EQ(before, after);
   EXPECT_EQ(FrameSource(dir.string()).ids().size(), 4u);
-  EXPECT_FALSE(fs::exists(writer.labelPath(2) + ".tmp.123.4"));
+  EXPECT_FALSE(fs::exists(writer.labelPath(2) + ".tmp.123.4.partial"));
+  EXPECT_FALSE(fs::exists(writer.velodynePath(2) + ".tmp.123.5.partial"));
+
+  // The thread count changes nothing: a 1-thread run writes byte-identical files.
+  const fs::path dir1 = tempDir("sim_tree_1thread");
+  const KittiDatasetWriter writer1(dir1.string(), sim.calibration());
+  opt.threads = 1;
+  DatasetRunner(writer1, opt).run(producer);
+  auto bytes = [](const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  };
+  for (int f = 0; f < 4; ++f) {
+    EXPECT_EQ(bytes(writer.velodynePath(f)), bytes(writer1.velodynePath(f))) << f;
+    EXPECT_EQ(bytes(writer.labelPath(f)), bytes(writer1.labelPath(f))) << f;
+    EXPECT_EQ(bytes(writer.calibPath(f)), bytes(writer1.calibPath(f))) << f;
+  }
 }
 
 TEST(SimulationConfig, JsonRoundTripAndClearErrors) {

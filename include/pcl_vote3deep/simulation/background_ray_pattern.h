@@ -47,8 +47,8 @@ struct RayPatternParameters {
   /// clustering (histogram peaks of far-field elevations).
   std::vector<float> ring_elevations;
   /// Azimuth step (rad) when it cannot be measured; KITTI's 10 Hz HDL-64E scans fire about
-  /// every 0.176 deg (2045 firings per turn, measured on the sample frames).
-  float default_azimuth_step = 0.176f * static_cast<float>(M_PI) / 180.0f;
+  /// every 0.174 deg (~2070 firings per turn, measured on the sample frames' rings).
+  float default_azimuth_step = 0.174f * static_cast<float>(M_PI) / 180.0f;
   /// Ignore points closer than this (the recording car's own returns) (m).
   float min_range = 1.0f;
   /// No-return rays are generated only for rings whose returns cover at least this fraction

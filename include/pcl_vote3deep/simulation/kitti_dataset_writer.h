@@ -38,11 +38,11 @@ class KittiDatasetWriter {
   /// round(train_fraction * n) for training.  Ids sorted within each file.
   void writeImageSets(int num_frames, double train_fraction, std::uint64_t seed) const;
 
-  /// Removes temporary files ("*.tmp.*") an interrupted run left in velodyne/, label_2/,
+  /// Removes temporary files ("*.tmp.*.partial") an interrupted run left in velodyne/, label_2/,
   /// calib/ and ImageSets/; returns how many.  Call only while no other writer is active.
   std::size_t removeTemporaryFiles() const;
 
-  /// Writes `text` to `path` through path + ".tmp.<unique>" and rename.
+  /// Writes `text` to `path` through path + ".tmp.<unique>.partial" and rename.
   static void writeFileAtomically(const std::string& path, const std::string& text);
 
  private:

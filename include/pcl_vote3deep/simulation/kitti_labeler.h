@@ -31,7 +31,7 @@ struct LabelingParameters {
   float min_bbox_height = 25.0f;
   int min_points = 5;
   /// Objects with no return and no visible surface sample are not labelled at all.
-  /// Objects farther than this (m, camera depth) are not labelled (KITTI: ~80 m).
+  /// Objects farther than this (m, camera depth) are written as DontCare regions (KITTI: ~80 m).
   float max_label_depth = 80.0f;
 };
 
