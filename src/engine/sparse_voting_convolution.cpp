@@ -42,6 +42,10 @@ struct SortedInput {
   std::vector<CellCoord> coords;
   std::vector<std::int32_t> z, rows;
   std::vector<float> f;
+  // Non-zero features of each cell, compacted (see detail::TileJob::in_nnz): the AVX-512 kernel
+  // for short vote vectors skips zero channels (hidden maps are sparse after ReLU).
+  std::vector<std::int32_t> nnz, nz_c;
+  std::vector<float> nz_v;
   std::size_t nonzero = 0;  // non-zero features in total
   std::vector<std::int32_t> col_x, col_y, col_start, col_count;
   int zmin = 0, zmax = 0, xmin = 0, xmax = 0, ymin = 0, ymax = 0;
@@ -76,6 +80,9 @@ struct SortedInput {
     z.resize(na);
     rows.resize(na);
     f.resize(na * static_cast<std::size_t>(cin));
+    nnz.resize(na);
+    nz_c.resize(na * static_cast<std::size_t>(cin));
+    nz_v.resize(na * static_cast<std::size_t>(cin));
     col_x.clear();
     col_y.clear();
     col_start.clear();
@@ -137,7 +144,11 @@ struct SortedInput {
       rows[k] = i;
       const float* src = feat + static_cast<std::size_t>(i) * cin;
       std::memcpy(&f[k * cin], src, sizeof(float) * cin);
-      for (int c = 0; c < cin; ++c) nonzero += src[c] != 0.0f;
+      std::int32_t n = 0;
+      for (int c = 0; c < cin; ++c)
+        if (src[c] != 0.0f) nz_v[k * cin + n] = src[c], nz_c[k * cin + n++] = c;
+      nnz[k] = n;
+      nonzero += static_cast<std::size_t>(n);
     }
   }
 };
@@ -251,7 +262,7 @@ bool buildTile(const SortedInput& in, const Geometry& g, int tile_x, int tile_y,
 }
 
 detail::TileJob makeJob(const SortedInput& in, const Geometry& g, const TileScratch& s,
-                        const float* wp) {
+                        const float* wp, const float* wz) {
   detail::TileJob j;
   j.kx = g.kx, j.ky = g.ky, j.kz = g.kz;
   j.tile_x = g.T, j.tile_y = g.T, j.window_y = g.WY;
@@ -261,8 +272,12 @@ detail::TileJob makeJob(const SortedInput& in, const Geometry& g, const TileScra
   j.col_count = in.col_count.data();
   j.in_z = in.z.data();
   j.in_f = in.f.data();
+  j.in_nnz = in.nnz.data();
+  j.in_nzv = in.nz_v.data();
+  j.in_nzc = in.nz_c.data();
   j.zlo = s.zlo_in;
   j.wp = wp;
+  j.wz = wz;
   j.columns = s.columns.data();
   return j;
 }
@@ -362,6 +377,16 @@ struct SparseVotingConvolution::Impl {
             }
     return wp;
   }
+
+  /// detail::TileJob::wz from wp (16 lanes only; empty otherwise).
+  static std::vector<float> padFront(const std::vector<float>& wp, const Geometry& g) {
+    if (g.lanes != 16) return {};
+    const std::size_t vectors = wp.size() / 16;
+    std::vector<float> wz(vectors * 32, 0.0f);
+    for (std::size_t v = 0; v < vectors; ++v)
+      std::copy(wp.begin() + v * 16, wp.begin() + v * 16 + 16, wz.begin() + v * 32 + 16);
+    return wz;
+  }
 };
 
 SparseVotingConvolution::SparseVotingConvolution(int in_channels, int out_channels,
@@ -431,6 +456,7 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
         std::to_string(kMaxCellCoord));
   const Geometry g = Impl::geometry(*this, si);
   const std::vector<float> wp = Impl::pack(*this, g);
+  const std::vector<float> wz = Impl::padFront(wp, g);
   const TileList tl = makeTiles(si, g);
   const int ntiles = static_cast<int>(tl.tiles.size());
   std::vector<TileResult> res(ntiles);
@@ -453,7 +479,7 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
 #pragma omp for schedule(dynamic, 1)
     for (int t = 0; t < ntiles; ++t) {
       if (!buildTile(si, g, tl.tiles[t].first, tl.tiles[t].second, s)) continue;
-      vote(makeJob(si, g, s, wp.data()));
+      vote(makeJob(si, g, s, wp.data(), wz.empty() ? nullptr : wz.data()));
       TileResult& r = res[t];
       const int x0 = tl.tiles[t].first * g.T, y0 = tl.tiles[t].second * g.T;
       const int zbase = s.zlo_in - g.K;
@@ -619,7 +645,7 @@ void SparseVotingConvolution::backward(const LayerCache& cache, const std::vecto
       }
       ++voted;
     });
-    detail::TileJob j = makeJob(si, g, s, wp.data());
+    detail::TileJob j = makeJob(si, g, s, wp.data(), nullptr);
     j.grad_wp = gwp.data();
     j.grad_in = gin.data();
     detail::backTileGeneric(j);

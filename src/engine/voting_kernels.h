@@ -23,11 +23,21 @@ struct TileJob {
   const std::int32_t* col_count = nullptr;
   const std::int32_t* in_z = nullptr;  ///< z of each sorted input cell
   const float* in_f = nullptr;         ///< features of each sorted input cell (cin each)
+  /// The non-zero features of each sorted input cell, compacted: in_nnz[r] of them, values
+  /// in_nzv[r * cin + k] of channels in_nzc[r * cin + k], k < in_nnz[r] (increasing channels).
+  const std::int32_t* in_nnz = nullptr;
+  const float* in_nzv = nullptr;
+  const std::int32_t* in_nzc = nullptr;
   int zlo = 0;  ///< min input z of the window: a cell at z votes from column index (z - zlo) * cout
   int kz = 1;
   /// Packed weights: wp[((dx * ky + dy) * cin + c) * lanes + m * cout + o] = w(dx, dy, kz-1-m, c,
   /// o)
   const float* wp = nullptr;
+  /// lanes == 16 only (else null): the packed weights zero-padded in front,
+  /// wz[(tap * cin + c) * 32 + 16 + l] = wp[(tap * cin + c) * 16 + l], wz[(tap * cin + c) * 32 + l]
+  /// = 0 for l < 16, so that an unaligned 16-lane load at 16 - s is the tap's vote vector of
+  /// channel c shifted up by s lanes (tap = dx * ky + dy).
+  const float* wz = nullptr;
   float* const* columns = nullptr;  ///< tile_x * tile_y output column pointers
   float* grad_wp = nullptr;         ///< backward only: same layout as wp
   float* grad_in = nullptr;         ///< backward only: per sorted input cell, cin each

@@ -109,6 +109,83 @@ inline void voteColumnGroup(const TileJob& j, std::int32_t r0, std::int32_t r1, 
     }
 }
 
+/// Short vote vectors (L = kz * Cout <= 16 - kNarrowMinSpan + 1 lanes, e.g. the final 1-map
+/// layer: L = kz): votes of the cells [r0, r1) of one input column for the G taps (dx, dy ..
+/// dy + G - 1).  One register per tap holds the output column's lanes [base, base + 16); a cell
+/// whose votes start at lane s = offset - base < span = 17 - L fits it whole, so its votes are
+/// FMAs of its non-zero features (compacted: zero channels cost nothing) with the zero-padded
+/// weights loaded shifted by s (wz, no permutes).  A cell past the span flushes the register
+/// into the column (one add per 16 lanes) and starts a new one at its own offset.
+template <int G>
+inline void voteColumnNarrow(const TileJob& j, std::int32_t r0, std::int32_t r1, const float* wz0,
+                             float* const* cols) {
+  const int cin = j.cin, cout = j.cout, zlo = j.zlo;
+  const int span = 17 - j.kz * cout;
+  const std::size_t tap_stride = static_cast<std::size_t>(cin) * 32;
+  __m512 win[G];
+  for (int g = 0; g < G; ++g) win[g] = _mm512_setzero_ps();
+  int base = (j.in_z[r0] - zlo) * cout;
+  for (std::int32_t r = r0; r < r1; ++r) {
+    const int off = (j.in_z[r] - zlo) * cout;
+    if (off - base >= span) {
+      for (int g = 0; g < G; ++g) {
+        float* a = cols[g] + base;
+        _mm512_storeu_ps(a, _mm512_add_ps(_mm512_loadu_ps(a), win[g]));
+        win[g] = _mm512_setzero_ps();
+      }
+      base = off;
+    }
+    const float* w = wz0 + 16 - (off - base);
+    const std::size_t row = static_cast<std::size_t>(r) * cin;
+    const float* hv = j.in_nzv + row;
+    const std::int32_t* hc = j.in_nzc + row;
+    for (int k = 0, n = j.in_nnz[r]; k < n; ++k) {
+      const __m512 hb = _mm512_set1_ps(hv[k]);
+      const float* wc = w + static_cast<std::size_t>(hc[k]) * 32;
+      for (int g = 0; g < G; ++g)
+        win[g] = _mm512_fmadd_ps(hb, _mm512_loadu_ps(wc + g * tap_stride), win[g]);
+    }
+  }
+  for (int g = 0; g < G; ++g) {
+    float* a = cols[g] + base;
+    _mm512_storeu_ps(a, _mm512_add_ps(_mm512_loadu_ps(a), win[g]));
+  }
+}
+
+/// Smallest span (17 - L) for which voteColumnNarrow() beats the permute kernel: below it a
+/// run of adjacent cells flushes nearly every cell.
+constexpr int kNarrowMinSpan = 4;
+/// Most taps voteColumnNarrow() handles per pass over a column (one register each).
+constexpr int kNarrowMaxG = 8;
+
+template <int G>
+void voteNarrowGroup(const TileJob& j, std::int32_t r0, std::int32_t r1, const float* wz0,
+                     float* const* cols) {
+  voteColumnNarrow<G>(j, r0, r1, wz0, cols);
+}
+
+void voteNarrow(const TileJob& j) {
+  using GroupFn = void (*)(const TileJob&, std::int32_t, std::int32_t, const float*, float* const*);
+  static constexpr GroupFn kGroup[kNarrowMaxG] = {
+      voteNarrowGroup<1>, voteNarrowGroup<2>, voteNarrowGroup<3>, voteNarrowGroup<4>,
+      voteNarrowGroup<5>, voteNarrowGroup<6>, voteNarrowGroup<7>, voteNarrowGroup<8>};
+  const std::size_t tap_stride = static_cast<std::size_t>(j.cin) * 32;
+  traverseTileColumns(j, [&](std::int32_t r0, std::int32_t r1, const float* wp_dx, int dy0,
+                             int dy1, float* const* col_row) {
+    // wp_dx points into wp (16 lanes per channel); the same tap in wz is twice as far in.
+    const float* wz_dx = j.wz + 2 * static_cast<std::size_t>(wp_dx - j.wp);
+    const int taps = dy1 - dy0 + 1;
+    const int passes = (taps + kNarrowMaxG - 1) / kNarrowMaxG;
+    float* cols[kNarrowMaxG];
+    for (int p = 0, dy = dy0; p < passes; ++p) {
+      const int G = (dy1 + 1 - dy + (passes - p) - 1) / (passes - p);  // even split
+      for (int g = 0; g < G; ++g) cols[g] = col_row[-(dy + g)];
+      kGroup[G - 1](j, r0, r1, wz_dx + dy * tap_stride, cols);
+      dy += G;
+    }
+  });
+}
+
 template <int NV, int CIN>
 void voteT(const TileJob& j) {
   constexpr int lanes = NV * 16;
@@ -137,6 +214,7 @@ void voteT(const TileJob& j) {
 void voteTileAvx512(const TileJob& j) {
   switch (j.lanes / 16) {
     case 1:
+      if (j.wz && 17 - j.kz * j.cout >= kNarrowMinSpan) return voteNarrow(j);
       return j.cin == 8 ? voteT<1, 8>(j) : voteT<1, 0>(j);
     case 2:
       return j.cin == 8 ? voteT<2, 8>(j) : (j.cin == 6 ? voteT<2, 6>(j) : voteT<2, 0>(j));
