@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job on the bundled data, for this stage of the project (foundations):
 #   1. cell features of every bundled KITTI frame -> PCD (vote3deep_features)
-#   2. a small simulated KITTI training set (vote3deep_simulate)
+#   2. a small simulated KITTI training set, and hybrid frames (simulated objects inserted into
+#      the bundled real scans), with bird's-eye-view PNGs (vote3deep_simulate, vote3deep_bev)
 #   3. evaluation of the bundled ground truth against itself and the simulated set's labels
 #      against themselves (vote3deep_eval): tables, JSON and PR plots
 #   4. a quick run of the engine benchmark (vote3deep_bench --quick)
@@ -21,7 +22,10 @@ for f in "$DATA"/velodyne/*.bin; do
 done
 
 echo "== 2. simulated KITTI frames"
-"$BIN"/vote3deep_simulate --out "$OUT/sim" --frames 20 --seed 1
+"$BIN"/vote3deep_simulate --out "$OUT/sim" --frames 20 --seed 1 --threads "$(nproc)"
+"$BIN"/vote3deep_simulate --out "$OUT/hybrid" --frames 6 --seed 1 --background "$DATA"
+"$BIN"/vote3deep_bev --out "$OUT/bev_sim_vs_real.png" "$OUT/sim:000000" "$DATA:000000"
+"$BIN"/vote3deep_bev --out "$OUT/bev_hybrid_vs_real.png" "$OUT/hybrid:000000" "$DATA:000000"
 
 echo "== 3. KITTI evaluation (ground truth against itself)"
 "$BIN"/vote3deep_eval --gt "$DATA/label_2" --results "$DATA/label_2" --calib "$DATA/calib" \
