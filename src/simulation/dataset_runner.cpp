@@ -39,7 +39,7 @@ DatasetProgress DatasetRunner::run(const FrameProducer& producer,
     }
     try {
       const SimulatedFrame f = producer(todo[k]);
-      writer_.writeFrame(todo[k], f.cloud, f.labels);
+      writer_.writeFrame(todo[k], f.cloud, f.labels, f.calibration ? &*f.calibration : nullptr);
       std::lock_guard<std::mutex> lock(mutex);
       ++p.written;
       ++p.finished;

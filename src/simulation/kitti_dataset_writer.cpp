@@ -95,7 +95,8 @@ void KittiDatasetWriter::writeFileAtomically(const std::string& path, const std:
 }
 
 void KittiDatasetWriter::writeFrame(int i, const pcl::PointCloud<pcl::PointXYZI>& cloud,
-                                    const std::vector<KittiObject>& labels) const {
+                                    const std::vector<KittiObject>& labels,
+                                    const KittiCalibration* calib) const {
   // Order: cloud, labels, calib -- the calib file appearing last marks the frame complete, and
   // each file appears only whole (rename is atomic within a file system).
   {
@@ -113,7 +114,7 @@ void KittiDatasetWriter::writeFrame(int i, const pcl::PointCloud<pcl::PointXYZI>
   {
     const std::string path = calibPath(i);
     const std::string tmp = path + uniqueSuffix();
-    calib_.save(tmp);
+    (calib ? *calib : calib_).save(tmp);
     renameInto(tmp, path);
   }
 }

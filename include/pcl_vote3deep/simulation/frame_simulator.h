@@ -7,6 +7,7 @@
 #include <pcl/point_types.h>
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "pcl_vote3deep/io/kitti_calibration.h"
@@ -22,6 +23,9 @@ namespace pcl_vote3deep {
 struct SimulatedFrame {
   pcl::PointCloud<pcl::PointXYZI> cloud;
   std::vector<KittiObject> labels;
+  /// The frame's own calibration when it differs from the data set's (hybrid frames keep their
+  /// real background's, which its labels refer to); empty: the writer's.
+  std::optional<KittiCalibration> calibration;
   std::size_t rays_cast = 0;
   std::size_t scene_triangles = 0;
 };

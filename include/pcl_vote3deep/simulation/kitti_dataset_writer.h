@@ -31,9 +31,11 @@ class KittiDatasetWriter {
 
   /// True if the frame's bin, label and calib files all exist.
   bool isFrameComplete(int index) const;
-  /// Writes the three files of a frame atomically (thread-safe for distinct indices).
+  /// Writes the three files of a frame atomically (thread-safe for distinct indices), with
+  /// calib (if given) instead of the writer's calibration.
   void writeFrame(int index, const pcl::PointCloud<pcl::PointXYZI>& cloud,
-                  const std::vector<KittiObject>& labels) const;
+                  const std::vector<KittiObject>& labels,
+                  const KittiCalibration* calib = nullptr) const;
   /// ImageSets/train.txt and val.txt: frames 0..n-1 split by a seeded shuffle,
   /// round(train_fraction * n) for training.  Ids sorted within each file.
   void writeImageSets(int num_frames, double train_fraction, std::uint64_t seed) const;
