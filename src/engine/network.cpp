@@ -304,16 +304,7 @@ float Network::backwardAt(const NetworkCache& cache, const std::vector<float>& g
   std::vector<float> g;
   layers_[last].backwardAt(cache.score_input, cache.score_cells, grad_scores,
                            last > 0 ? &g : nullptr, grads.weights[last], grads.biases[last]);
-  float penalty = 0.0f;
-  std::vector<float> gin;
-  for (std::size_t i = last; i-- > 0;) {
-    if (layers_[i].relu() && l1_lambda != 0.0f)
-      penalty += layers_[i].l1Penalty(cache.layers[i], l1_lambda, g);
-    layers_[i].backward(cache.layers[i], g, i > 0 ? &gin : nullptr, grads.weights[i],
-                        grads.biases[i]);
-    if (i > 0) g.swap(gin);
-  }
-  return penalty;
+  return backpropagate(cache, last, g, grads, l1_lambda);
 }
 
 float Network::backward(const NetworkCache& cache, const std::vector<float>& grad_output,
@@ -321,9 +312,15 @@ float Network::backward(const NetworkCache& cache, const std::vector<float>& gra
   if (cache.at_cells || cache.layers.size() != layers_.size())
     throw std::invalid_argument("Network::backward: cache is from a different network");
   if (grads.weights.size() != layers_.size()) grads.reset(*this);
+  std::vector<float> g = grad_output;
+  return backpropagate(cache, layers_.size(), g, grads, l1_lambda);
+}
+
+float Network::backpropagate(const NetworkCache& cache, std::size_t end, std::vector<float>& g,
+                             NetworkGradients& grads, float l1_lambda) const {
   float penalty = 0.0f;
-  std::vector<float> g = grad_output, gin;
-  for (std::size_t i = layers_.size(); i-- > 0;) {
+  std::vector<float> gin;
+  for (std::size_t i = end; i-- > 0;) {
     if (layers_[i].relu() && l1_lambda != 0.0f)
       penalty += layers_[i].l1Penalty(cache.layers[i], l1_lambda, g);
     layers_[i].backward(cache.layers[i], g, i > 0 ? &gin : nullptr, grads.weights[i],

@@ -163,6 +163,11 @@ class Network {
                    NetworkGradients& grads, float l1_lambda = 0.0f) const;
 
  private:
+  /// Backpropagates g (dLoss/d output of layer end - 1) through layers end - 1 .. 0 with the L1
+  /// penalty on the ReLU layers; g is consumed.  Returns the penalty.
+  float backpropagate(const NetworkCache& cache, std::size_t end, std::vector<float>& g,
+                      NetworkGradients& grads, float l1_lambda) const;
+
   ModelDescription description_;
   std::vector<SparseVotingConvolution> layers_;
 };
