@@ -14,7 +14,9 @@
 //     vote vector of kz * Cout lanes, v = sum_c h[c] * wp[dx][dy][c][:], added into the output
 //     column at its z.  That is the whole flipped kernel applied as small dense AXPYs -- no hash
 //     look-ups in the inner loop, wide SIMD (AVX-512 kernel chosen at run time), and exactly
-//     cells_in * volume * Cin * Cout useful multiply-adds.
+//     cells_in * volume * Cin * Cout useful multiply-adds.  For short vote vectors (kz * Cout
+//     <= 13, e.g. the final 1-map layer) the AVX-512 kernel instead walks a flat list of the
+//     non-zero input features and skips the zero channels (see voting_kernels_avx512.cpp).
 //  4. Bias, ReLU and pruning are applied while the tile's voted cells are emitted.
 #include "pcl_vote3deep/engine/sparse_voting_convolution.h"
 
@@ -23,7 +25,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -42,9 +43,9 @@ struct SortedInput {
   std::vector<CellCoord> coords;
   std::vector<std::int32_t> z, rows;
   std::vector<float> f;
-  // Non-zero features of each cell, compacted (see detail::TileJob::in_nnz): the AVX-512 kernel
-  // for short vote vectors skips zero channels (hidden maps are sparse after ReLU).
-  std::vector<std::int32_t> nnz, nz_c;
+  // Non-zero features as a flat list (see detail::TileJob::nz_start): the AVX-512 kernel for
+  // short vote vectors skips zero channels (hidden maps are sparse after ReLU).
+  std::vector<std::int32_t> nz_start, nz_z, nz_c;
   std::vector<float> nz_v;
   std::size_t nonzero = 0;  // non-zero features in total
   std::vector<std::int32_t> col_x, col_y, col_start, col_count;
@@ -53,6 +54,7 @@ struct SortedInput {
   int gx0 = 0, gy0 = 0, gnx = 0, gny = 0;
   std::vector<std::int32_t> grid;
   CellHashMap hash;
+  std::vector<std::int32_t> active, col_of, fill, order;  // build() scratch (kept for reuse)
 
   std::int32_t findColumn(int x, int y) const {
     if (dense) {
@@ -67,20 +69,26 @@ struct SortedInput {
   /// rows listed in none) are skipped when skip_zero.  rows_of[i] is the row reported back.
   void build(const CellCoord* cc, const float* feat, std::size_t n, int channels) {
     cin = channels;
-    std::vector<std::int32_t> active;
-    active.reserve(n);
+    // Branch-free (a cell's zero pattern is unpredictable): every cell is written, the count
+    // advances for active ones.
+    active.resize(n);
+    std::size_t na = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const float* h = feat + i * static_cast<std::size_t>(cin);
       bool nz = false;
-      for (int c = 0; c < cin && !nz; ++c) nz = h[c] != 0.0f;
-      if (nz) active.push_back(static_cast<std::int32_t>(i));
+      for (int c = 0; c < cin; ++c) nz |= h[c] != 0.0f;
+      active[na] = static_cast<std::int32_t>(i);
+      na += nz;
     }
-    const std::size_t na = active.size();
+    active.resize(na);
     coords.resize(na);
     z.resize(na);
     rows.resize(na);
     f.resize(na * static_cast<std::size_t>(cin));
-    nnz.resize(na);
+    // Sized for all features (the lists are written branch-free, see below); only the first
+    // nonzero entries are meaningful.
+    nz_start.resize(na + 1);
+    nz_z.resize(na * static_cast<std::size_t>(cin));
     nz_c.resize(na * static_cast<std::size_t>(cin));
     nz_v.resize(na * static_cast<std::size_t>(cin));
     col_x.clear();
@@ -99,7 +107,7 @@ struct SortedInput {
     }
     const std::uint64_t area = static_cast<std::uint64_t>(xmax - xmin + 1) * (ymax - ymin + 1);
     dense = area <= std::max<std::uint64_t>(std::uint64_t(1) << 22, 16 * na);
-    std::vector<std::int32_t> col_of(na);
+    col_of.resize(na);
     if (dense) {
       gx0 = xmin, gy0 = ymin, gnx = xmax - xmin + 1, gny = ymax - ymin + 1;
       grid.assign(area, -1);
@@ -129,33 +137,40 @@ struct SortedInput {
     col_start.resize(col_count.size());
     std::int32_t s = 0;
     for (std::size_t i = 0; i < col_count.size(); ++i) col_start[i] = s, s += col_count[i];
-    std::vector<std::int32_t> fill(col_start);
-    std::vector<std::int32_t> order(na);
+    fill = col_start;
+    order.resize(na);
     for (std::size_t k = 0; k < na; ++k) order[fill[col_of[k]]++] = active[k];
     for (std::size_t i = 0; i < col_count.size(); ++i) {
       auto b = order.begin() + col_start[i], e = b + col_count[i];
-      std::sort(b, e, [&](std::int32_t a, std::int32_t q) { return cc[a].z < cc[q].z; });
+      const auto by_z = [&](std::int32_t a, std::int32_t q) { return cc[a].z < cc[q].z; };
+      // A layer's output is already z-sorted per column: checking is cheaper than sorting.
+      if (!std::is_sorted(b, e, by_z)) std::sort(b, e, by_z);
     }
-    nonzero = 0;
+    std::int32_t e = 0;  // non-zero entries so far
+    nz_start[0] = 0;
     for (std::size_t k = 0; k < na; ++k) {
       const std::int32_t i = order[k];
       coords[k] = cc[i];
       z[k] = cc[i].z;
       rows[k] = i;
       const float* src = feat + static_cast<std::size_t>(i) * cin;
-      std::memcpy(&f[k * cin], src, sizeof(float) * cin);
-      std::int32_t n = 0;
-      for (int c = 0; c < cin; ++c)
-        if (src[c] != 0.0f) nz_v[k * cin + n] = src[c], nz_c[k * cin + n++] = c;
-      nnz[k] = n;
-      nonzero += static_cast<std::size_t>(n);
+      float* dst = &f[k * cin];
+      for (int c = 0; c < cin; ++c) {
+        const float v = src[c];
+        dst[c] = v;
+        nz_z[e] = z[k], nz_c[e] = c, nz_v[e] = v;
+        e += v != 0.0f;
+      }
+      nz_start[k + 1] = e;
     }
+    nonzero = static_cast<std::size_t>(e);
   }
 };
 
 /// Per-thread buffers of one tile.
 struct TileScratch {
   std::vector<std::int32_t> window;
+  std::vector<std::int32_t> row_start, row_wy, row_col;  // non-empty window cells per row
   std::vector<std::uint64_t> colmask, ymask, omask;
   std::vector<std::int32_t> slot;
   std::vector<float*> columns;
@@ -172,6 +187,10 @@ struct TileResult {
   std::vector<ScoredCell> scores;
   std::size_t voted = 0;
   std::uint64_t nnz = 0;
+  void clear() {
+    coords.clear(), features.clear(), pre.clear(), kept.clear(), scores.clear();
+    voted = 0, nnz = 0;
+  }
 };
 
 inline void setBits(std::uint64_t* w, int lo, int n) {
@@ -195,17 +214,24 @@ bool buildTile(const SortedInput& in, const Geometry& g, int tile_x, int tile_y,
   const int x0 = tile_x * g.T, y0 = tile_y * g.T;
   const std::size_t nwin = static_cast<std::size_t>(g.WX) * g.WY;
   s.window.resize(nwin);
+  s.row_start.resize(g.WX + 1);
+  s.row_wy.clear();
+  s.row_col.clear();
   int zlo = 0, zhi = 0;
   bool any = false;
   for (int wx = 0; wx < g.WX; ++wx)
     for (int wy = 0; wy < g.WY; ++wy) {
+      if (wy == 0) s.row_start[wx] = static_cast<std::int32_t>(s.row_wy.size());
       const std::int32_t col = in.findColumn(x0 - g.I + wx, y0 - g.J + wy);
       s.window[static_cast<std::size_t>(wx) * g.WY + wy] = col;
       if (col < 0) continue;
+      s.row_wy.push_back(wy);
+      s.row_col.push_back(col);
       const int a = in.z[in.col_start[col]], b = in.z[in.col_start[col] + in.col_count[col] - 1];
       if (!any) zlo = a, zhi = b, any = true;
       zlo = std::min(zlo, a), zhi = std::max(zhi, b);
     }
+  s.row_start[g.WX] = static_cast<std::int32_t>(s.row_wy.size());
   if (!any) return false;
   s.zlo_in = zlo;
   s.zt = zhi - zlo + g.kz;
@@ -268,13 +294,17 @@ detail::TileJob makeJob(const SortedInput& in, const Geometry& g, const TileScra
   j.tile_x = g.T, j.tile_y = g.T, j.window_y = g.WY;
   j.cin = g.cin, j.cout = g.cout, j.lanes = g.lanes;
   j.window = s.window.data();
+  j.row_start = s.row_start.data();
+  j.row_wy = s.row_wy.data();
+  j.row_col = s.row_col.data();
   j.col_start = in.col_start.data();
   j.col_count = in.col_count.data();
   j.in_z = in.z.data();
   j.in_f = in.f.data();
-  j.in_nnz = in.nnz.data();
-  j.in_nzv = in.nz_v.data();
-  j.in_nzc = in.nz_c.data();
+  j.nz_start = in.nz_start.data();
+  j.nz_z = in.nz_z.data();
+  j.nz_c = in.nz_c.data();
+  j.nz_v = in.nz_v.data();
   j.zlo = s.zlo_in;
   j.wp = wp;
   j.wz = wz;
@@ -378,13 +408,15 @@ struct SparseVotingConvolution::Impl {
     return wp;
   }
 
-  /// detail::TileJob::wz from wp (16 lanes only; empty otherwise).
+  /// detail::TileJob::wz from wp (empty where the short-vote kernel is not used).
   static std::vector<float> padFront(const std::vector<float>& wp, const Geometry& g) {
-    if (g.lanes != 16) return {};
-    const std::size_t vectors = wp.size() / 16;
-    std::vector<float> wz(vectors * 32, 0.0f);
-    for (std::size_t v = 0; v < vectors; ++v)
-      std::copy(wp.begin() + v * 16, wp.begin() + v * 16 + 16, wz.begin() + v * 32 + 16);
+    const int regs = detail::narrowRegisters(g.lanes);
+    if (regs == 0) return {};
+    const std::size_t blocks = wp.size() / g.lanes, block = 32 * static_cast<std::size_t>(regs);
+    std::vector<float> wz(blocks * block, 0.0f);
+    for (std::size_t b = 0; b < blocks; ++b)
+      std::copy(wp.begin() + b * g.lanes, wp.begin() + (b + 1) * g.lanes,
+                wz.begin() + b * block + 16 * regs);
     return wz;
   }
 };
@@ -446,7 +478,11 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
           static_cast<std::size_t>(kernel_.volume()) * in_channels_ * out_channels_ ||
       biases_.size() != static_cast<std::size_t>(out_channels_))
     throw std::logic_error("SparseVotingConvolution::forward: weight or bias vector was resized");
-  SortedInput si;
+  // The sorted input and the per-tile results live across calls of the calling thread (their
+  // buffers keep their capacity): large fresh buffers cost page faults on every forward pass.
+  static thread_local SortedInput si_pool;
+  static thread_local std::vector<TileResult> res_pool;
+  SortedInput& si = si_pool;
   si.build(in.coords().data(), in.row(0), in.size(), in_channels_);
   if (!si.coords.empty() && (std::max(-si.xmin, si.xmax) + kernel_.x / 2 > kMaxCellCoord ||
                              std::max(-si.ymin, si.ymax) + kernel_.y / 2 > kMaxCellCoord ||
@@ -459,7 +495,8 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
   const std::vector<float> wz = Impl::padFront(wp, g);
   const TileList tl = makeTiles(si, g);
   const int ntiles = static_cast<int>(tl.tiles.size());
-  std::vector<TileResult> res(ntiles);
+  if (res_pool.size() < static_cast<std::size_t>(ntiles)) res_pool.resize(ntiles);
+  std::vector<TileResult>& res = res_pool;
   const detail::VoteTileFn vote = detail::selectVoteTile();
   const int cout = out_channels_;
   const bool relu = relu_;
@@ -478,6 +515,7 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
     static thread_local TileScratch s;
 #pragma omp for schedule(dynamic, 1)
     for (int t = 0; t < ntiles; ++t) {
+      res[t].clear();
       if (!buildTile(si, g, tl.tiles[t].first, tl.tiles[t].second, s)) continue;
       vote(makeJob(si, g, s, wp.data(), wz.empty() ? nullptr : wz.data()));
       TileResult& r = res[t];
@@ -549,17 +587,15 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
       std::copy(res[t].scores.begin(), res[t].scores.end(), scores->begin() + off_sc[t]);
   }
   if (out) {
-    std::vector<CellCoord> coords;
-    coords.reserve(n_out);
-    for (int t = 0; t < ntiles; ++t) {
-      coords.insert(coords.end(), res[t].coords.begin(), res[t].coords.end());
-      nnz += res[t].nnz;
-    }
+    for (int t = 0; t < ntiles; ++t) nnz += res[t].nnz;
+    std::vector<CellCoord> coords(n_out);
     SparseFeatureGrid::FeatureMatrix feats(static_cast<Eigen::Index>(n_out), cout);
 #pragma omp parallel for schedule(dynamic, 16) if (parallel)
-    for (int t = 0; t < ntiles; ++t)
+    for (int t = 0; t < ntiles; ++t) {
+      std::copy(res[t].coords.begin(), res[t].coords.end(), coords.begin() + off_out[t]);
       std::copy(res[t].features.begin(), res[t].features.end(),
                 feats.data() + off_out[t] * static_cast<std::size_t>(cout));
+    }
     out->reset(cout);
     out->setCellSize(in.cellSize());
     out->setYaw(in.yaw());

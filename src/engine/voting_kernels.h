@@ -19,29 +19,42 @@ struct TileJob {
   int cin = 1, cout = 1;
   int lanes = 16;                        ///< padded vote length (kz * cout rounded up to 16)
   const std::int32_t* window = nullptr;  ///< window_x * window_y column ids, -1 if empty
+  /// The non-empty window columns, row by row: row wx holds entries [row_start[wx],
+  /// row_start[wx + 1]), entry k is column row_col[k] at window y row_wy[k] (increasing).
+  const std::int32_t* row_start = nullptr;
+  const std::int32_t* row_wy = nullptr;
+  const std::int32_t* row_col = nullptr;
   const std::int32_t* col_start = nullptr;
   const std::int32_t* col_count = nullptr;
   const std::int32_t* in_z = nullptr;  ///< z of each sorted input cell
   const float* in_f = nullptr;         ///< features of each sorted input cell (cin each)
-  /// The non-zero features of each sorted input cell, compacted: in_nnz[r] of them, values
-  /// in_nzv[r * cin + k] of channels in_nzc[r * cin + k], k < in_nnz[r] (increasing channels).
-  const std::int32_t* in_nnz = nullptr;
-  const float* in_nzv = nullptr;
-  const std::int32_t* in_nzc = nullptr;
+  /// The non-zero features of the sorted input cells, as one flat list in cell order (then
+  /// channel order): cell r owns entries [nz_start[r], nz_start[r + 1]); entry e is the value
+  /// nz_v[e] of channel nz_c[e] of a cell at z = nz_z[e].
+  const std::int32_t* nz_start = nullptr;
+  const std::int32_t* nz_z = nullptr;
+  const std::int32_t* nz_c = nullptr;
+  const float* nz_v = nullptr;
   int zlo = 0;  ///< min input z of the window: a cell at z votes from column index (z - zlo) * cout
   int kz = 1;
   /// Packed weights: wp[((dx * ky + dy) * cin + c) * lanes + m * cout + o] = w(dx, dy, kz-1-m, c,
   /// o)
   const float* wp = nullptr;
-  /// lanes == 16 only (else null): the packed weights zero-padded in front,
-  /// wz[(tap * cin + c) * 32 + 16 + l] = wp[(tap * cin + c) * 16 + l], wz[(tap * cin + c) * 32 + l]
-  /// = 0 for l < 16, so that an unaligned 16-lane load at 16 - s is the tap's vote vector of
-  /// channel c shifted up by s lanes (tap = dx * ky + dy).
+  /// Zero-padded weights for the AVX-512 short-vote kernel (null if not built): per tap and
+  /// channel a block of 32 * R floats, the lanes floats of wp at 16 * R and zeros around, so
+  /// that R unaligned 16-lane loads at 16 * R - s (+ 16 k) are the vote vector shifted up by s
+  /// lanes (tap = dx * ky + dy), R = narrowRegisters(lanes).
   const float* wz = nullptr;
   float* const* columns = nullptr;  ///< tile_x * tile_y output column pointers
   float* grad_wp = nullptr;         ///< backward only: same layout as wp
   float* grad_in = nullptr;         ///< backward only: per sorted input cell, cin each
 };
+
+/// Registers per tap (16 lanes each) of the AVX-512 short-vote kernel for a padded vote length
+/// of `lanes`, 0 where that kernel is not used.  Used for 16 lanes only: R = 3 for 32-lane
+/// votes (3x3x3 8->8 on sparse input) passed the tests but was not faster than the permute
+/// kernel (vote time 6.2-7.0 vs 6.2-6.4 ms on KITTI 000000).
+inline int narrowRegisters(int lanes) { return lanes == 16 ? 1 : 0; }
 
 /// Forward: accumulates every input cell's votes into the output columns.
 using VoteTileFn = void (*)(const TileJob&);

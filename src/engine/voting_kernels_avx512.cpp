@@ -1,9 +1,15 @@
-// AVX-512 voting kernel.  This translation unit alone is compiled with -mavx512f/-mavx512vl
+// AVX-512 voting kernels.  This translation unit alone is compiled with -mavx512f/-mavx512vl
 // (see CMakeLists.txt); it includes no Eigen/PCL headers and is only called after a run-time
-// CPU check (selectVoteTile()).  Each input cell's vote vector -- kz * Cout lanes, padded to a
-// multiple of 16 -- is sum_c h[c] * wp[c][:]; the votes of one input column for one tap are
-// summed in registers and added to the output column's dense z array.
+// CPU check (selectVoteTile()).  Two kernels:
+//  - short votes (kz * Cout <= 13 lanes, e.g. the final 1-map layer): voteColumnNarrow(), one
+//    FMA per non-zero input feature and tap, with the weights shifted by unaligned loads from
+//    zero-padded copies (wz);
+//  - otherwise each input cell's vote vector -- kz * Cout lanes, padded to a multiple of 16 --
+//    is sum_c h[c] * wp[c][:]; the votes of one input column for one tap are summed in
+//    registers and added to the output column's dense z array (voteColumnGroup()).
 #include <immintrin.h>
+
+#include <algorithm>
 
 #include "voting_kernels.h"
 #include "voting_tile_loop.h"
@@ -109,76 +115,91 @@ inline void voteColumnGroup(const TileJob& j, std::int32_t r0, std::int32_t r1, 
     }
 }
 
-/// Short vote vectors (L = kz * Cout <= 16 - kNarrowMinSpan + 1 lanes, e.g. the final 1-map
-/// layer: L = kz): votes of the cells [r0, r1) of one input column for the G taps (dx, dy ..
-/// dy + G - 1).  One register per tap holds the output column's lanes [base, base + 16); a cell
-/// whose votes start at lane s = offset - base < span = 17 - L fits it whole, so its votes are
-/// FMAs of its non-zero features (compacted: zero channels cost nothing) with the zero-padded
-/// weights loaded shifted by s (wz, no permutes).  A cell past the span flushes the register
-/// into the column (one add per 16 lanes) and starts a new one at its own offset.
-template <int G>
+/// Short vote vectors (kz * Cout = L lanes, e.g. the final 1-map layer: L = kz), R registers
+/// per tap (narrowRegisters()): votes of the cells [r0, r1) of one input column for the G taps
+/// (dx, dy .. dy + G - 1).  The column's flat list of non-zero features is cut into segments: a
+/// segment starts at a cell whose votes begin at offset `base` of the output column and holds
+/// the following cells whose votes begin before base + span, span = 16 R + 1 - L, so that all
+/// its votes fall in lanes [base, base + 16 R).  Those are summed in registers (R per tap and
+/// parity) as R FMAs per non-zero feature and tap, with the zero-padded weights loaded shifted
+/// by offset - base (wz): no permutes, zero channels cost nothing, and no inner loop of
+/// variable length per cell.  Each segment ends with one add of 16 R lanes per tap.
+template <int G, int R>
 inline void voteColumnNarrow(const TileJob& j, std::int32_t r0, std::int32_t r1, const float* wz0,
                              float* const* cols) {
-  const int cin = j.cin, cout = j.cout, zlo = j.zlo;
-  const int span = 17 - j.kz * cout;
-  const std::size_t tap_stride = static_cast<std::size_t>(cin) * 32;
-  __m512 win[G];
-  for (int g = 0; g < G; ++g) win[g] = _mm512_setzero_ps();
-  int base = (j.in_z[r0] - zlo) * cout;
-  for (std::int32_t r = r0; r < r1; ++r) {
-    const int off = (j.in_z[r] - zlo) * cout;
-    if (off - base >= span) {
-      for (int g = 0; g < G; ++g) {
-        float* a = cols[g] + base;
-        _mm512_storeu_ps(a, _mm512_add_ps(_mm512_loadu_ps(a), win[g]));
-        win[g] = _mm512_setzero_ps();
-      }
-      base = off;
-    }
-    const float* w = wz0 + 16 - (off - base);
-    const std::size_t row = static_cast<std::size_t>(r) * cin;
-    const float* hv = j.in_nzv + row;
-    const std::int32_t* hc = j.in_nzc + row;
-    for (int k = 0, n = j.in_nnz[r]; k < n; ++k) {
-      const __m512 hb = _mm512_set1_ps(hv[k]);
-      const float* wc = w + static_cast<std::size_t>(hc[k]) * 32;
+  const int cout = j.cout, zlo = j.zlo;
+  const int span = 16 * R + 1 - j.kz * cout;
+  constexpr std::size_t kBlock = 32 * R;  // floats per tap and channel in wz
+  const std::size_t tap_stride = static_cast<std::size_t>(j.cin) * kBlock;
+  const std::int32_t *ez = j.nz_z, *ec = j.nz_c;
+  const float* ev = j.nz_v;
+  const std::int32_t e1 = j.nz_start[r1];
+  for (std::int32_t e = j.nz_start[r0]; e < e1;) {
+    const int base = (ez[e] - zlo) * cout;
+    const int zend = zlo + (base + span + cout - 1) / cout;  // cells at z < zend fit
+    // Weights of entry q, shifted to its cell's offset.
+    auto weights = [&](std::int32_t q) {
+      return wz0 + (16 * R + base - (ez[q] - zlo) * cout) + std::size_t(ec[q]) * kBlock;
+    };
+    __m512 a0[G][R], a1[G][R];  // even / odd entries (two FMA chains per register)
+    for (int g = 0; g < G; ++g)
+      for (int k = 0; k < R; ++k) a0[g][k] = a1[g][k] = _mm512_setzero_ps();
+    for (; e + 1 < e1 && ez[e + 1] < zend; e += 2) {
+      const float *w0 = weights(e), *w1 = weights(e + 1);
+      const __m512 h0 = _mm512_set1_ps(ev[e]), h1 = _mm512_set1_ps(ev[e + 1]);
       for (int g = 0; g < G; ++g)
-        win[g] = _mm512_fmadd_ps(hb, _mm512_loadu_ps(wc + g * tap_stride), win[g]);
+        for (int k = 0; k < R; ++k) {
+          a0[g][k] = _mm512_fmadd_ps(h0, _mm512_loadu_ps(w0 + g * tap_stride + 16 * k), a0[g][k]);
+          a1[g][k] = _mm512_fmadd_ps(h1, _mm512_loadu_ps(w1 + g * tap_stride + 16 * k), a1[g][k]);
+        }
     }
-  }
-  for (int g = 0; g < G; ++g) {
-    float* a = cols[g] + base;
-    _mm512_storeu_ps(a, _mm512_add_ps(_mm512_loadu_ps(a), win[g]));
+    if (e < e1 && ez[e] < zend) {
+      const float* w0 = weights(e);
+      const __m512 h0 = _mm512_set1_ps(ev[e]);
+      for (int g = 0; g < G; ++g)
+        for (int k = 0; k < R; ++k)
+          a0[g][k] = _mm512_fmadd_ps(h0, _mm512_loadu_ps(w0 + g * tap_stride + 16 * k), a0[g][k]);
+      ++e;
+    }
+    for (int g = 0; g < G; ++g)
+      for (int k = 0; k < R; ++k) {
+        float* a = cols[g] + base + 16 * k;
+        _mm512_storeu_ps(a, _mm512_add_ps(_mm512_loadu_ps(a), _mm512_add_ps(a0[g][k], a1[g][k])));
+      }
   }
 }
 
-/// Smallest span (17 - L) for which voteColumnNarrow() beats the permute kernel: below it a
-/// run of adjacent cells flushes nearly every cell.
+/// Smallest span (16 R + 1 - L) for which voteColumnNarrow() beats the permute kernel: below
+/// it a run of adjacent cells flushes nearly every cell.
 constexpr int kNarrowMinSpan = 4;
-/// Most taps voteColumnNarrow() handles per pass over a column (one register each).
-constexpr int kNarrowMaxG = 8;
+/// Most registers per parity voteColumnNarrow() uses (G * R, two sets of them + temporaries).
+constexpr int kNarrowMaxRegs = 9;
 
-template <int G>
-void voteNarrowGroup(const TileJob& j, std::int32_t r0, std::int32_t r1, const float* wz0,
-                     float* const* cols) {
-  voteColumnNarrow<G>(j, r0, r1, wz0, cols);
+using NarrowGroupFn = void (*)(const TileJob&, std::int32_t, std::int32_t, const float*,
+                               float* const*);
+/// voteColumnNarrow<G, R>, G clamped to the register budget (larger G are never called).
+template <int G, int R>
+constexpr NarrowGroupFn narrowGroup() {
+  return voteColumnNarrow<std::min(G, kNarrowMaxRegs / R), R>;
 }
 
+template <int R>
 void voteNarrow(const TileJob& j) {
-  using GroupFn = void (*)(const TileJob&, std::int32_t, std::int32_t, const float*, float* const*);
-  static constexpr GroupFn kGroup[kNarrowMaxG] = {
-      voteNarrowGroup<1>, voteNarrowGroup<2>, voteNarrowGroup<3>, voteNarrowGroup<4>,
-      voteNarrowGroup<5>, voteNarrowGroup<6>, voteNarrowGroup<7>, voteNarrowGroup<8>};
-  const std::size_t tap_stride = static_cast<std::size_t>(j.cin) * 32;
-  traverseTileColumns(j, [&](std::int32_t r0, std::int32_t r1, const float* wp_dx, int dy0,
-                             int dy1, float* const* col_row) {
-    // wp_dx points into wp (16 lanes per channel); the same tap in wz is twice as far in.
-    const float* wz_dx = j.wz + 2 * static_cast<std::size_t>(wp_dx - j.wp);
+  constexpr int kMaxG = kNarrowMaxRegs / R;
+  static constexpr NarrowGroupFn kGroup[9] = {
+      narrowGroup<1, R>(), narrowGroup<2, R>(), narrowGroup<3, R>(),
+      narrowGroup<4, R>(), narrowGroup<5, R>(), narrowGroup<6, R>(),
+      narrowGroup<7, R>(), narrowGroup<8, R>(), narrowGroup<9, R>()};
+  const std::size_t tap_stride = static_cast<std::size_t>(j.cin) * 32 * R;
+  traverseTileColumns(j, [&](std::int32_t r0, std::int32_t r1, const float* wp_dx, int dy0, int dy1,
+                             float* const* col_row) {
+    // wp_dx points into wp (lanes floats per tap and channel); wz has 32 R per tap and channel.
+    const float* wz_dx = j.wz + static_cast<std::size_t>(wp_dx - j.wp) / j.lanes * (32 * R);
     const int taps = dy1 - dy0 + 1;
-    const int passes = (taps + kNarrowMaxG - 1) / kNarrowMaxG;
-    float* cols[kNarrowMaxG];
+    const int passes = (taps + kMaxG - 1) / kMaxG;
+    float* cols[kMaxG];
     for (int p = 0, dy = dy0; p < passes; ++p) {
-      const int G = (dy1 + 1 - dy + (passes - p) - 1) / (passes - p);  // even split
+      const int G = (dy1 + 1 - dy + (passes - p) - 1) / (passes - p);  // even split, <= kMaxG
       for (int g = 0; g < G; ++g) cols[g] = col_row[-(dy + g)];
       kGroup[G - 1](j, r0, r1, wz_dx + dy * tap_stride, cols);
       dy += G;
@@ -214,7 +235,7 @@ void voteT(const TileJob& j) {
 void voteTileAvx512(const TileJob& j) {
   switch (j.lanes / 16) {
     case 1:
-      if (j.wz && 17 - j.kz * j.cout >= kNarrowMinSpan) return voteNarrow(j);
+      if (j.wz && 17 - j.kz * j.cout >= kNarrowMinSpan) return voteNarrow<1>(j);
       return j.cin == 8 ? voteT<1, 8>(j) : voteT<1, 0>(j);
     case 2:
       return j.cin == 8 ? voteT<2, 8>(j) : (j.cin == 6 ? voteT<2, 6>(j) : voteT<2, 0>(j));

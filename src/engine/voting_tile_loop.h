@@ -18,11 +18,10 @@ inline void traverseTile(const TileJob& j, Inner&& inner) {
   for (int dx = 0; dx < j.kx; ++dx) {
     const float* wp_dx = j.wp + static_cast<std::size_t>(dx) * j.ky * tap_stride;
     for (int tx = 0; tx < j.tile_x; ++tx) {
-      const std::int32_t* win_row = j.window + static_cast<std::size_t>(tx + dx) * j.window_y;
       float* const* out_row = j.columns + static_cast<std::size_t>(tx) * j.tile_y;
-      for (int wy = 0; wy < j.window_y; ++wy) {
-        const std::int32_t col = win_row[wy];
-        if (col < 0) continue;
+      for (std::int32_t k = j.row_start[tx + dx], k1 = j.row_start[tx + dx + 1]; k < k1; ++k) {
+        const int wy = j.row_wy[k];
+        const std::int32_t col = j.row_col[k];
         const int dy0 = std::max(0, wy - j.tile_y + 1);
         const int dy1 = std::min(j.ky - 1, wy);
         const std::int32_t r0 = j.col_start[col], r1 = r0 + j.col_count[col];
@@ -47,11 +46,10 @@ inline void traverseTileColumns(const TileJob& j, Inner&& inner) {
   for (int dx = 0; dx < j.kx; ++dx) {
     const float* wp_dx = j.wp + static_cast<std::size_t>(dx) * j.ky * tap_stride;
     for (int tx = 0; tx < j.tile_x; ++tx) {
-      const std::int32_t* win_row = j.window + static_cast<std::size_t>(tx + dx) * j.window_y;
       float* const* out_row = j.columns + static_cast<std::size_t>(tx) * j.tile_y;
-      for (int wy = 0; wy < j.window_y; ++wy) {
-        const std::int32_t col = win_row[wy];
-        if (col < 0) continue;
+      for (std::int32_t k = j.row_start[tx + dx], k1 = j.row_start[tx + dx + 1]; k < k1; ++k) {
+        const int wy = j.row_wy[k];
+        const std::int32_t col = j.row_col[k];
         const int dy0 = std::max(0, wy - j.tile_y + 1);
         const int dy1 = std::min(j.ky - 1, wy);
         const std::int32_t r0 = j.col_start[col];

@@ -32,8 +32,9 @@ struct LayerStats {
   std::size_t cells_out = 0;        ///< occupied output cells after ReLU pruning
   std::size_t cells_voted = 0;      ///< output cells that received votes (before ReLU pruning)
   std::uint64_t multiply_adds = 0;  ///< multiply-adds needed: cells_in * volume * Cin * Cout
-  /// Multiply-adds with non-zero input features only (nonzero features * volume * Cout): the
-  /// lower bound a channel-skipping kernel could reach (this one votes whole feature vectors).
+  /// Multiply-adds with non-zero input features only (nonzero features * volume * Cout): what
+  /// a channel-skipping kernel needs (the AVX-512 kernel skips zero channels for short votes,
+  /// kz * Cout <= 13, e.g. 1-map score layers; the others vote whole feature vectors).
   std::uint64_t multiply_adds_nonzero = 0;
   double fraction_nonzero = 0.0;  ///< non-zero entries / (cells_out * C_out)
   double seconds = 0.0;           ///< wall time of the forward pass
