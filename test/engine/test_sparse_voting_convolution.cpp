@@ -194,18 +194,21 @@ TEST(SparseVotingConvolution, ThreadCountIndependent) {
     randomizeLayer(L, rng);
     SparseFeatureGrid in = randomGrid(rng, 8, 3000, CellCoord{-60, -60, -6}, CellCoord{60, 60, 6});
     const int saved = omp_get_max_threads();
-    SparseFeatureGrid a, b;
+    SparseFeatureGrid a;
     omp_set_num_threads(1);
     L.forward(in, a);
-    omp_set_num_threads(2);
-    L.forward(in, b);
-    omp_set_num_threads(saved);
-    ASSERT_EQ(a.size(), b.size());
-    for (std::size_t r = 0; r < a.size(); ++r) {
-      ASSERT_EQ(a.coord(r), b.coord(r));
-      for (int o = 0; o < L.outChannels(); ++o)
-        ASSERT_NEAR(a.row(r)[o], b.row(r)[o], 1e-6 * std::max(1.0f, std::fabs(a.row(r)[o])));
+    for (int threads : {2, 3}) {  // the documented guarantee is bitwise equality
+      SparseFeatureGrid b;
+      omp_set_num_threads(threads);
+      L.forward(in, b);
+      ASSERT_EQ(a.size(), b.size());
+      for (std::size_t r = 0; r < a.size(); ++r) {
+        ASSERT_EQ(a.coord(r), b.coord(r));
+        for (int o = 0; o < L.outChannels(); ++o)
+          ASSERT_EQ(a.row(r)[o], b.row(r)[o]) << threads << " threads, row " << r;
+      }
     }
+    omp_set_num_threads(saved);
   }
 }
 
