@@ -89,8 +89,8 @@ if(VOTE3DEEP_BUILD_TESTS)
   add_test(NAME bench_smoke COMMAND vote3deep_bench --quick --threads 1,2)
   set_tests_properties(bench_smoke PROPERTIES TIMEOUT 120 LABELS bench)
   # The equality checks must be able to fail: perturbed baseline weights -> the mismatch error.
-  add_test(NAME bench_detects_mismatch
-           COMMAND vote3deep_bench --quick --threads 1 --cases a --inject-mismatch 0.001)
-  set_tests_properties(bench_detects_mismatch PROPERTIES TIMEOUT 120 LABELS bench
-    PASS_REGULAR_EXPRESSION "output differs from SparseVotingConvolution")
+  vote3deep_add_app_test(NAME bench_detects_mismatch EXPECT fail
+    COMMAND vote3deep_bench --quick --threads 1 --cases a --inject-mismatch 0.001
+    REGEX "output differs from SparseVotingConvolution")
+  set_tests_properties(bench_detects_mismatch PROPERTIES TIMEOUT 120 LABELS bench)
 endif()

@@ -44,3 +44,28 @@ function(vote3deep_add_gtest name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
+
+# vote3deep_add_app_test(NAME <test> EXPECT pass|fail COMMAND <app> <args...>
+#                        [REGEX <regex>] [OUTPUT_FILE <path>])
+# An app run as a test through RunAppTest.cmake: checks the exit status as well as the output.
+function(vote3deep_add_app_test)
+  cmake_parse_arguments(T "" "NAME;EXPECT;REGEX;OUTPUT_FILE" "COMMAND" ${ARGN})
+  set(cmd "")
+  foreach(a IN LISTS T_COMMAND)
+    if(TARGET ${a})
+      list(APPEND cmd "$<TARGET_FILE:${a}>")
+    else()
+      list(APPEND cmd "${a}")
+    endif()
+  endforeach()
+  string(REPLACE ";" "$<SEMICOLON>" cmd_joined "${cmd}")  # one argument for cmake -D
+  set(args "-DCMD=${cmd_joined}" -DEXPECT=${T_EXPECT})
+  if(DEFINED T_REGEX)
+    list(APPEND args "-DREGEX=${T_REGEX}")
+  endif()
+  if(DEFINED T_OUTPUT_FILE)
+    list(APPEND args "-DOUTPUT_FILE=${T_OUTPUT_FILE}")
+  endif()
+  add_test(NAME ${T_NAME} COMMAND ${CMAKE_COMMAND} ${args} -P
+                                  ${PROJECT_SOURCE_DIR}/cmake/RunAppTest.cmake)
+endfunction()

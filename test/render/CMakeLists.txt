@@ -3,3 +3,20 @@ file(GLOB VOTE3DEEP_RENDER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/t
 vote3deep_add_gtest(test_render
   SOURCES ${VOTE3DEEP_RENDER_TESTS}
   LIBS pcl_vote3deep_render pcl_vote3deep_io)
+
+# The vote3deep_bev app: a PNG of a bundled frame with its labels, and clear errors.
+if(TARGET vote3deep_bev)
+  vote3deep_add_app_test(NAME vote3deep_bev_sample_frame EXPECT pass
+    COMMAND vote3deep_bev --out ${CMAKE_CURRENT_BINARY_DIR}/bev_000000.png
+            ${PROJECT_SOURCE_DIR}/data/kitti_sample:000000
+    OUTPUT_FILE ${CMAKE_CURRENT_BINARY_DIR}/bev_000000.png)
+  vote3deep_add_app_test(NAME vote3deep_bev_missing_frame EXPECT fail
+    COMMAND vote3deep_bev --out ${CMAKE_CURRENT_BINARY_DIR}/bev_missing.png
+            ${PROJECT_SOURCE_DIR}/data/kitti_sample:999999
+    REGEX "999999")
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/truncated.bin "0123456789")
+  vote3deep_add_app_test(NAME vote3deep_bev_bad_cloud EXPECT fail
+    COMMAND vote3deep_bev --out ${CMAKE_CURRENT_BINARY_DIR}/bev_bad.png
+            ${CMAKE_CURRENT_BINARY_DIR}/truncated.bin
+    REGEX "truncated.bin.*(16|multiple)")
+endif()

@@ -1,0 +1,39 @@
+# Runs one app as a ctest and checks its exit status and output (PASS_REGULAR_EXPRESSION alone
+# would ignore the exit status).  Invoked as
+#   cmake -DCMD=<;-list> -DEXPECT=fail|pass [-DREGEX=<regex>] [-DOUTPUT_FILE=<path>]
+#         -P RunAppTest.cmake
+# EXPECT=fail: the command must exit non-zero and its output must match REGEX.
+# EXPECT=pass: the command must exit 0, its output must match REGEX (if given) and OUTPUT_FILE
+# (if given) must exist and be non-empty afterwards.
+if(NOT DEFINED CMD OR NOT DEFINED EXPECT)
+  message(FATAL_ERROR "RunAppTest.cmake: CMD and EXPECT are required")
+endif()
+if(DEFINED OUTPUT_FILE)
+  file(REMOVE "${OUTPUT_FILE}")
+endif()
+execute_process(COMMAND ${CMD} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err
+                TIMEOUT 300)
+set(all "${out}${err}")
+message("${all}")
+if(EXPECT STREQUAL "fail")
+  if(rc EQUAL 0)
+    message(FATAL_ERROR "expected a non-zero exit status, got 0")
+  endif()
+  if(NOT rc MATCHES "^[0-9]+$")
+    message(FATAL_ERROR "expected a clean non-zero exit, got '${rc}' (crash or timeout?)")
+  endif()
+elseif(NOT rc EQUAL 0)
+  message(FATAL_ERROR "expected exit status 0, got '${rc}'")
+endif()
+if(DEFINED REGEX AND NOT all MATCHES "${REGEX}")
+  message(FATAL_ERROR "output does not match '${REGEX}'")
+endif()
+if(DEFINED OUTPUT_FILE)
+  if(NOT EXISTS "${OUTPUT_FILE}")
+    message(FATAL_ERROR "expected output file ${OUTPUT_FILE} was not written")
+  endif()
+  file(SIZE "${OUTPUT_FILE}" size)
+  if(size EQUAL 0)
+    message(FATAL_ERROR "output file ${OUTPUT_FILE} is empty")
+  endif()
+endif()
