@@ -32,6 +32,7 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io filters search kdtree sample
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)  # CRC-32 of model files
 find_package(embree 3 QUIET)
 if(VOTE3DEEP_WITH_MPI)
   find_package(MPI QUIET COMPONENTS CXX)

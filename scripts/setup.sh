@@ -14,7 +14,7 @@ PACKAGES=(
   build-essential cmake pkg-config git
   libpcl-dev libeigen3-dev libflann-dev
   libboost-dev libboost-program-options-dev
-  nlohmann-json3-dev libpng-dev libembree-dev
+  nlohmann-json3-dev libpng-dev zlib1g-dev libembree-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
   clang-format

@@ -18,7 +18,7 @@ endif()
 vote3deep_add_module(engine
   SOURCES ${VOTE3DEEP_ENGINE_SOURCES}
   PUBLIC_DEPS Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS nlohmann_json::nlohmann_json ZLIB::ZLIB)
 if(VOTE3DEEP_ENGINE_AVX512)
   target_compile_definitions(pcl_vote3deep_engine PRIVATE VOTE3DEEP_HAVE_AVX512_KERNELS=1)
 endif()

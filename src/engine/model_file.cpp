@@ -1,6 +1,7 @@
 #include "pcl_vote3deep/engine/model_file.h"
 
-#include <array>
+#include <zlib.h>
+
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -76,18 +77,7 @@ bool getBool(const json& j, const char* key, const std::string& path) {
 }  // namespace
 
 std::uint32_t crc32(const std::uint8_t* data, std::size_t n, std::uint32_t crc) {
-  static const std::array<std::uint32_t, 256> table = [] {
-    std::array<std::uint32_t, 256> t{};
-    for (std::uint32_t i = 0; i < 256; ++i) {
-      std::uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  crc = ~crc;
-  for (std::size_t i = 0; i < n; ++i) crc = table[(crc ^ data[i]) & 0xFFu] ^ (crc >> 8);
-  return ~crc;
+  return static_cast<std::uint32_t>(::crc32_z(crc, data, n));  // zlib's CRC-32
 }
 
 std::vector<std::uint8_t> serializeModel(const Network& net, const ModelMetadata& m) {
