@@ -132,7 +132,8 @@ void dataCentre(const SparseFeatureGrid& in, std::int32_t& cx, std::int32_t& cy)
 
 /// Exact number of (input cell, output cell of box) pairs linked by a kernel tap: the work of
 /// an output-centric sparse convolution restricted to the voted cells of box.
-double pairsInBox(const SparseFeatureGrid& in, const KernelSize& k, const DenseBox& b) {
+[[maybe_unused]] double pairsInBox(const SparseFeatureGrid& in, const KernelSize& k,
+                                   const DenseBox& b) {
   const int I = k.x / 2, J = k.y / 2, K = k.z / 2;
   double n = 0.0;
   for (const auto& q : in.coords()) {
@@ -306,7 +307,8 @@ std::vector<std::string> baselineBuildStatus() {
 
 LayerBaselineResult runLayerBaselines(const SparseVotingConvolution& layer,
                                       const SparseFeatureGrid& in,
-                                      const SparseFeatureGrid& engine_out, std::size_t cells_voted,
+                                      const SparseFeatureGrid& engine_out,
+                                      [[maybe_unused]] std::size_t cells_voted,
                                       const BaselineBudget& budget) {
   LayerBaselineResult res;
   if (in.empty()) {
