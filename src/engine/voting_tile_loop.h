@@ -8,38 +8,10 @@
 namespace pcl_vote3deep {
 namespace detail {
 
-/// Calls inner(h, wp_dx, dy0, dy1, col_row, offset) for every input cell of the window and
-/// kernel tap row dx: col_row[-dy] is the output column of tap (dx, dy) for dy in [dy0, dy1],
-/// wp_dx the packed weights of tap (dx, 0).  The order is fixed (dx, tx, wy, cell, dy), so
-/// results are bitwise reproducible.
-template <class Inner>
-inline void traverseTile(const TileJob& j, Inner&& inner) {
-  const int tap_stride = j.cin * j.lanes;
-  for (int dx = 0; dx < j.kx; ++dx) {
-    const float* wp_dx = j.wp + static_cast<std::size_t>(dx) * j.ky * tap_stride;
-    for (int tx = 0; tx < j.tile_x; ++tx) {
-      float* const* out_row = j.columns + static_cast<std::size_t>(tx) * j.tile_y;
-      for (std::int32_t k = j.row_start[tx + dx], k1 = j.row_start[tx + dx + 1]; k < k1; ++k) {
-        const int wy = j.row_wy[k];
-        const std::int32_t col = j.row_col[k];
-        const int dy0 = std::max(0, wy - j.tile_y + 1);
-        const int dy1 = std::min(j.ky - 1, wy);
-        const std::int32_t r0 = j.col_start[col], r1 = r0 + j.col_count[col];
-        for (std::int32_t r = r0; r < r1; ++r)
-          inner(r, wp_dx, dy0, dy1, out_row + wy, (j.in_z[r] - j.zlo) * j.cout);
-      }
-    }
-  }
-}
-
-}  // namespace detail
-}  // namespace pcl_vote3deep
-
-namespace pcl_vote3deep {
-namespace detail {
-
-/// Like traverseTile(), but calls inner(r0, r1, wp_dx, dy0, dy1, col_row) once per input column
-/// of the window and tap row dx, with the column's sorted cells [r0, r1).
+/// Calls inner(r0, r1, wp_dx, dy0, dy1, col_row) once per non-empty input column of the window
+/// and kernel tap row dx, with the column's sorted cells [r0, r1): col_row[-dy] is the output
+/// column of tap (dx, dy) for dy in [dy0, dy1], wp_dx the packed weights of tap (dx, 0).  The
+/// order is fixed (dx, tx, wy, cell), so results are bitwise reproducible.
 template <class Inner>
 inline void traverseTileColumns(const TileJob& j, Inner&& inner) {
   const int tap_stride = j.cin * j.lanes;
@@ -57,6 +29,17 @@ inline void traverseTileColumns(const TileJob& j, Inner&& inner) {
       }
     }
   }
+}
+
+/// Like traverseTileColumns(), but calls inner(r, wp_dx, dy0, dy1, col_row, offset) for every
+/// input cell r of each column, offset = the cell's position in the output z arrays.
+template <class Inner>
+inline void traverseTile(const TileJob& j, Inner&& inner) {
+  traverseTileColumns(j, [&](std::int32_t r0, std::int32_t r1, const float* wp_dx, int dy0, int dy1,
+                             float* const* col_row) {
+    for (std::int32_t r = r0; r < r1; ++r)
+      inner(r, wp_dx, dy0, dy1, col_row, (j.in_z[r] - j.zlo) * j.cout);
+  });
 }
 
 }  // namespace detail
