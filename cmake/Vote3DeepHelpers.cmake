@@ -41,6 +41,7 @@ function(vote3deep_add_gtest name)
   target_compile_definitions(${name} PRIVATE
     VOTE3DEEP_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     VOTE3DEEP_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/test)  # test/common/
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "common/test_dirs.h"
 #include "eval_test_utils.h"
 #include "pcl_vote3deep/evaluation/box_overlap.h"
 #include "pcl_vote3deep/evaluation/detection_projection.h"
@@ -22,12 +23,7 @@ namespace {
 
 const std::string kSample = std::string(VOTE3DEEP_DATA_DIR) + "/kitti_sample";
 
-fs::path tempDir(const std::string& name) {
-  const fs::path p = fs::path(VOTE3DEEP_BINARY_DIR) / "test_tmp" / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+fs::path tempDir(const std::string& name) { return pcl_vote3deep::test::freshTestDir(name); }
 
 }  // namespace
 

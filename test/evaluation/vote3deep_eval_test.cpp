@@ -8,18 +8,15 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "common/test_dirs.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
 const std::string kSample = std::string(VOTE3DEEP_DATA_DIR) + "/kitti_sample";
 
-fs::path tempDir(const std::string& name) {
-  const fs::path p = fs::path(VOTE3DEEP_BINARY_DIR) / "test_tmp" / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+fs::path tempDir(const std::string& name) { return pcl_vote3deep::test::freshTestDir(name); }
 
 int run(const std::string& args, const fs::path& log) {
   const std::string cmd =

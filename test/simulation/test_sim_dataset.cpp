@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "common/test_dirs.h"
 #include "pcl_vote3deep/io/frame_source.h"
 #include "pcl_vote3deep/simulation/dataset_runner.h"
 #include "pcl_vote3deep/simulation/default_calibration.h"
@@ -15,12 +16,7 @@ using namespace pcl_vote3deep;
 namespace fs = std::filesystem;
 
 namespace {
-fs::path tempDir(const std::string& name) {
-  const fs::path p = fs::path(VOTE3DEEP_BINARY_DIR) / "test_tmp" / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+fs::path tempDir(const std::string& name) { return pcl_vote3deep::test::freshTestDir(name); }
 
 bool sameMesh(const TriangleMesh& a, const TriangleMesh& b) {
   if (a.vertices.size() != b.vertices.size() || a.triangles.size() != b.triangles.size())
