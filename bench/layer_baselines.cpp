@@ -329,78 +329,29 @@ LayerBaselineResult runLayerBaselines(const SparseVotingConvolution& layer,
   const float* w = weights.data();
   const float* b = layer.biases().data();
 
-  // ---- dense reference -------------------------------------------------------------------
-  {
-    auto cost = [&](const DenseBox& bx) {
-      return static_cast<double>(bx.volume()) * taps * Ci * Co;
-    };
-    auto trial = [&](const DenseBox& bx) {
-      const DenseBox ib = grow(bx, I, J, K);
-      const std::vector<float> din = denseInput(in, ib);
-      std::vector<float> dout(static_cast<std::size_t>(Co) * bx.volume());
-      const auto t0 = Clock::now();
-      denseConvolution(din.data(), ib, Ci, w, b, k.x, k.y, k.z, Co, dout.data(), bx, 1);
-      return seconds(t0);
-    };
-    const DenseBox box =
-        timedSubBox(full, cx, cy, cost, trial, budget.pilot_macs, budget.dense_seconds);
-    const DenseBox ib = grow(box, I, J, K);
-    const std::vector<float> din = denseInput(in, ib);
-    std::vector<float> dout(static_cast<std::size_t>(Co) * box.volume());
-    const auto mask = votedMask(in, k, box);
-    const auto cells = votedCells(box, mask);
-    denseConvolution(din.data(), ib, Ci, w, b, k.x, k.y, k.z, Co, dout.data(), box, 1);
-    res.checks.push_back(checkAgainstEngine(
-        "dense reference", cells,
-        [&](std::size_t i, int o) {
-          const CellCoord& p = cells[i];
-          return static_cast<double>(
-              dout[static_cast<std::size_t>(o) * box.volume() + box.offset(p.x, p.y, p.z)]);
-        },
-        box, mask, layer, engine_out, scale));
-    const double frac = static_cast<double>(box.volume()) / static_cast<double>(full.volume());
-    for (int t : budget.threads) {
-      std::vector<double> ts;
-      denseConvolution(din.data(), ib, Ci, w, b, k.x, k.y, k.z, Co, dout.data(), box, t);
-      for (int r = 0; r < budget.repeats; ++r) {
-        const auto t0 = Clock::now();
-        denseConvolution(din.data(), ib, Ci, w, b, k.x, k.y, k.z, Co, dout.data(), box, t);
-        ts.push_back(seconds(t0));
-      }
-      BaselineTiming bt;
-      bt.implementation = "dense";
-      bt.threads = t;
-      bt.measured_fraction = frac;
-      bt.median_seconds = median(ts) / frac;
-      bt.multiply_adds = static_cast<std::uint64_t>(dense_macs_full);
-      bt.note = fractionNote(frac) + " (by volume)";
-      res.timings.push_back(bt);
-    }
-  }
-
-  // ---- libtorch Conv3d ---------------------------------------------------------------------
-#ifdef VOTE3DEEP_BENCH_HAVE_TORCH
-  {
-    TorchConv3d conv(w, b, k.x, k.y, k.z, Ci, Co);
+  // ---- dense baselines over the bounding volume (reference convolution, libtorch) ----------
+  // run(din, box, dout, threads) computes box's outputs from din (box grown by the kernel
+  // half-widths) and returns its own seconds.  warm_trial: the pilot runs twice and times the
+  // second call (libtorch's first call sets up its kernels).
+  auto denseVolumeBaseline = [&](const char* impl, const char* check_name, double seconds_budget,
+                                 bool warm_trial, int check_threads, auto&& run) {
     auto cost = [&](const DenseBox& bx) {
       return static_cast<double>(bx.volume()) * taps * Ci * Co;
     };
     auto trial = [&](const DenseBox& bx) {
       const std::vector<float> din = denseInput(in, grow(bx, I, J, K));
       std::vector<float> dout(static_cast<std::size_t>(Co) * bx.volume());
-      conv.run(din.data(), bx.nx, bx.ny, bx.nz, dout.data(), 1);
-      return conv.run(din.data(), bx.nx, bx.ny, bx.nz, dout.data(), 1);
+      if (warm_trial) run(din, bx, dout, 1);
+      return run(din, bx, dout, 1);
     };
-    const DenseBox box =
-        timedSubBox(full, cx, cy, cost, trial, budget.pilot_macs, budget.torch_seconds);
-    const DenseBox ib = grow(box, I, J, K);
-    const std::vector<float> din = denseInput(in, ib);
+    const DenseBox box = timedSubBox(full, cx, cy, cost, trial, budget.pilot_macs, seconds_budget);
+    const std::vector<float> din = denseInput(in, grow(box, I, J, K));
     std::vector<float> dout(static_cast<std::size_t>(Co) * box.volume());
     const auto mask = votedMask(in, k, box);
     const auto cells = votedCells(box, mask);
-    conv.run(din.data(), box.nx, box.ny, box.nz, dout.data(), budget.threads.front());
+    run(din, box, dout, check_threads);
     res.checks.push_back(checkAgainstEngine(
-        "libtorch conv3d", cells,
+        check_name, cells,
         [&](std::size_t i, int o) {
           const CellCoord& p = cells[i];
           return static_cast<double>(
@@ -410,11 +361,10 @@ LayerBaselineResult runLayerBaselines(const SparseVotingConvolution& layer,
     const double frac = static_cast<double>(box.volume()) / static_cast<double>(full.volume());
     for (int t : budget.threads) {
       std::vector<double> ts;
-      conv.run(din.data(), box.nx, box.ny, box.nz, dout.data(), t);
-      for (int r = 0; r < budget.repeats; ++r)
-        ts.push_back(conv.run(din.data(), box.nx, box.ny, box.nz, dout.data(), t));
+      run(din, box, dout, t);  // warm-up
+      for (int r = 0; r < budget.repeats; ++r) ts.push_back(run(din, box, dout, t));
       BaselineTiming bt;
-      bt.implementation = "libtorch";
+      bt.implementation = impl;
       bt.threads = t;
       bt.measured_fraction = frac;
       bt.median_seconds = median(ts) / frac;
@@ -422,6 +372,26 @@ LayerBaselineResult runLayerBaselines(const SparseVotingConvolution& layer,
       bt.note = fractionNote(frac) + " (by volume)";
       res.timings.push_back(bt);
     }
+  };
+
+  denseVolumeBaseline("dense", "dense reference", budget.dense_seconds, false, 1,
+                      [&](const std::vector<float>& din, const DenseBox& bx,
+                          std::vector<float>& dout, int threads) {
+                        const auto t0 = Clock::now();
+                        denseConvolution(din.data(), grow(bx, I, J, K), Ci, w, b, k.x, k.y, k.z, Co,
+                                         dout.data(), bx, threads);
+                        return seconds(t0);
+                      });
+
+#ifdef VOTE3DEEP_BENCH_HAVE_TORCH
+  {
+    TorchConv3d conv(w, b, k.x, k.y, k.z, Ci, Co);
+    denseVolumeBaseline("libtorch", "libtorch conv3d", budget.torch_seconds, true,
+                        budget.threads.front(),
+                        [&](const std::vector<float>& din, const DenseBox& bx,
+                            std::vector<float>& dout, int threads) {
+                          return conv.run(din.data(), bx.nx, bx.ny, bx.nz, dout.data(), threads);
+                        });
     omp_set_num_threads(budget.threads.back());
   }
 #else
