@@ -1,0 +1,201 @@
+// SimToRealStatistics and its classifier: AUC against a pairwise reference, logistic regression
+// against its optimality conditions and a known model, frame statistics of constructed clouds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pcl_vote3deep/simulation/logistic_regression.h"
+#include "pcl_vote3deep/simulation/sim_random.h"
+#include "pcl_vote3deep/simulation/sim_to_real_statistics.h"
+
+using namespace pcl_vote3deep;
+
+namespace {
+
+// Reference: the fraction of (positive, negative) pairs ordered correctly, ties half.
+double pairwiseAuc(const std::vector<double>& s, const std::vector<int>& y) {
+  double good = 0, pairs = 0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    for (std::size_t j = 0; j < s.size(); ++j)
+      if (y[i] == 1 && y[j] == 0) {
+        pairs += 1;
+        good += s[i] > s[j] ? 1.0 : (s[i] == s[j] ? 0.5 : 0.0);
+      }
+  return good / pairs;
+}
+
+}  // namespace
+
+TEST(AreaUnderRocCurve, MatchesPairwiseReferenceWithTies) {
+  SimRandom rng(3);
+  for (int trial = 0; trial < 30; ++trial) {
+    const int n = rng.uniformInt(2, 300);
+    std::vector<double> s(n);
+    std::vector<int> y(n);
+    for (int i = 0; i < n; ++i) {
+      y[i] = rng.bernoulli(0.4) ? 1 : 0;
+      // Coarse scores: many ties.
+      s[i] = std::floor((rng.uniform() + 0.3 * y[i]) * (trial % 2 ? 8.0 : 1000.0));
+    }
+    y[0] = 1;
+    y[1] = 0;
+    EXPECT_NEAR(areaUnderRocCurve(s, y), pairwiseAuc(s, y), 1e-12) << "trial " << trial;
+  }
+  EXPECT_DOUBLE_EQ(areaUnderRocCurve({1, 2, 3, 4}, {0, 0, 1, 1}), 1.0);
+  EXPECT_DOUBLE_EQ(areaUnderRocCurve({1, 2, 3, 4}, {1, 1, 0, 0}), 0.0);
+  EXPECT_THROW(areaUnderRocCurve({1, 2}, {1, 1}), std::invalid_argument);
+  EXPECT_THROW(areaUnderRocCurve({1, 2}, {1}), std::invalid_argument);
+}
+
+TEST(LogisticRegression, UnpenalisedFitSatisfiesTheScoreEquationsAndRecoversTheModel) {
+  SimRandom rng(11);
+  const int n = 20000, d = 3;
+  const double w_true[d] = {1.5, -0.7, 0.0}, b_true = -0.4;
+  Eigen::MatrixXd X(n, d);
+  std::vector<int> y(n);
+  for (int i = 0; i < n; ++i) {
+    double eta = b_true;
+    for (int j = 0; j < d; ++j) {
+      X(i, j) = rng.normal() * (j + 1) + 2.0 * j;  // different scales and offsets
+      eta += w_true[j] * X(i, j);
+    }
+    y[i] = rng.uniform() < 1.0 / (1.0 + std::exp(-eta)) ? 1 : 0;
+  }
+  LogisticRegression lr;
+  lr.setL2(0.0);
+  lr.fit(X, y);
+  // Score equations of the maximum-likelihood fit: sum (p - y) = 0 and sum (p - y) x_j = 0,
+  // written out directly from the original-units weights.
+  const Eigen::VectorXd w = lr.weights();
+  double g0 = 0, g[d] = {0, 0, 0};
+  for (int i = 0; i < n; ++i) {
+    double eta = lr.intercept();
+    for (int j = 0; j < d; ++j) eta += w[j] * X(i, j);
+    const double r = 1.0 / (1.0 + std::exp(-eta)) - y[i];
+    g0 += r;
+    for (int j = 0; j < d; ++j) g[j] += r * X(i, j);
+  }
+  EXPECT_NEAR(g0 / n, 0.0, 1e-9);
+  for (int j = 0; j < d; ++j) EXPECT_NEAR(g[j] / n, 0.0, 1e-8) << j;
+  for (int j = 0; j < d; ++j) EXPECT_NEAR(w[j], w_true[j], 0.08) << j;
+  EXPECT_NEAR(lr.intercept(), b_true, 0.15);
+  // predict() agrees with the weights.
+  const Eigen::VectorXd p = lr.predict(X.topRows(5));
+  for (int i = 0; i < 5; ++i)
+    EXPECT_NEAR(p[i], 1.0 / (1.0 + std::exp(-(lr.intercept() + X.row(i).dot(w)))), 1e-12);
+}
+
+TEST(LogisticRegression, ConstantColumnsAndBadInput) {
+  Eigen::MatrixXd X(4, 2);
+  X << 1, 0, 1, 1, 1, 2, 1, 3;
+  LogisticRegression lr;
+  lr.fit(X, {0, 1, 0, 1});
+  EXPECT_EQ(lr.weights()[0], 0.0);
+  EXPECT_THROW(lr.fit(X, {0, 1, 2, 1}), std::invalid_argument);
+  EXPECT_THROW(lr.fit(X, {0, 1}), std::invalid_argument);
+  EXPECT_THROW(lr.setL2(-1), std::invalid_argument);
+  LogisticRegression unfitted;
+  EXPECT_THROW(unfitted.predict(X), std::logic_error);
+}
+
+namespace {
+
+CellSample randomCell(SimRandom& rng, double shift) {
+  CellSample c;
+  c.features[0] = 1.0f;
+  for (int k = 1; k < 6; ++k) c.features[k] = static_cast<float>(rng.uniform());
+  c.features[1] = static_cast<float>(std::clamp(rng.normal(0.3 + shift, 0.1), 0.0, 1.0));
+  c.height = static_cast<float>(rng.uniform(0.3, 3.0));
+  c.range = static_cast<float>(rng.uniform(2.0, 40.0));
+  return c;
+}
+
+}  // namespace
+
+TEST(SimToRealStatistics, ClassifierAucIsHalfForOneDistributionAndHighForShiftedOnes) {
+  SimRandom rng(21);
+  std::vector<CellSample> a, b, c;
+  for (int i = 0; i < 6000; ++i) {
+    a.push_back(randomCell(rng, 0.0));
+    b.push_back(randomCell(rng, 0.0));
+    c.push_back(randomCell(rng, 0.15));
+  }
+  const SimToRealStatistics stats;
+  int train = 0, test = 0;
+  const double same = stats.classifierAuc(a, b, 1, &train, &test);
+  EXPECT_NEAR(same, 0.5, 0.03);
+  EXPECT_EQ(train + test, 12000);
+  EXPECT_EQ(train, 6000);
+  // Shift of 1.5 sigma in one feature: AUC = Phi(1.5 / sqrt 2) = 0.856.
+  EXPECT_NEAR(stats.classifierAuc(c, a, 1), 0.856, 0.03);
+  EXPECT_EQ(stats.classifierAuc(c, a, 7), stats.classifierAuc(c, a, 7));  // fixed seed
+}
+
+TEST(SimToRealStatistics, FrameFiguresOfAConstructedScan) {
+  // A full ring of ground at 5-60 m (reflectance 0.02 or 0.3) and a wall section at 10 m.
+  pcl::PointCloud<pcl::PointXYZI> cloud;
+  std::size_t far = 0, dark = 0;
+  double sum = 0, sq = 0;
+  for (int a = 0; a < 720; ++a)
+    for (int r = 0; r < 12; ++r) {
+      const double az = a * M_PI / 360.0, range = 5.0 + 5.0 * r;
+      pcl::PointXYZI p;
+      p.x = static_cast<float>(range * std::cos(az));
+      p.y = static_cast<float>(range * std::sin(az));
+      p.z = -1.73f;
+      p.intensity = (a + r) % 4 == 0 ? 0.02f : 0.3f;
+      cloud.push_back(p);
+    }
+  for (int i = 0; i < 50; ++i)
+    for (int k = 0; k < 20; ++k) {  // wall x = 10, y in [0, 5), z in [-1, 1)
+      pcl::PointXYZI p;
+      p.x = 10.05f;
+      p.y = 0.1f * i + 0.05f;
+      p.z = -1.0f + 0.1f * k + 0.05f;
+      p.intensity = 0.5f;
+      cloud.push_back(p);
+    }
+  for (const auto& p : cloud) {
+    far += p.x * p.x + p.y * p.y > 1600.0f;
+    dark += p.intensity < 0.05f;
+    sum += p.intensity;
+    sq += static_cast<double>(p.intensity) * p.intensity;
+  }
+  const SimToRealStatistics stats;
+  ASSERT_TRUE(stats.isFullScan(cloud));
+  const SimToRealFrame f = stats.compute(cloud, {}, KittiCalibration());
+  EXPECT_TRUE(f.full_scan);
+  EXPECT_EQ(f.points, cloud.size());
+  EXPECT_EQ(f.far_points, far);
+  EXPECT_EQ(f.dark_points, dark);
+  EXPECT_EQ(f.ground_points, 720u * 12u);
+  // Wall: 25 x 10 cells of 0.2 m with 4 points each; the cells at least 0.3 m above the ground
+  // (z >= -1.43) within 40 m: all of them.
+  ASSERT_EQ(f.cells_above_ground.size(), 250u);
+  for (const auto& c : f.cells_above_ground) {
+    EXPECT_FLOAT_EQ(c.features[1], 0.5f);
+    EXPECT_NEAR(c.features[4], 1.0, 1e-5);  // a flat 2x2 grid of points: planar
+    EXPECT_GE(c.range, 10.0f);
+    EXPECT_LE(c.range, std::hypot(10.05f, 5.0f));
+    EXPECT_GT(c.height, 0.8f);
+  }
+  const SimToRealSummary s = stats.summarize({f});
+  EXPECT_NEAR(s.dark_fraction, static_cast<double>(dark) / cloud.size(), 1e-12);
+  EXPECT_NEAR(s.far_fraction, static_cast<double>(far) / cloud.size(), 1e-12);
+  const double mean = sum / cloud.size();
+  EXPECT_NEAR(s.reflectance_std, std::sqrt(sq / cloud.size() - mean * mean), 1e-6);
+  EXPECT_NEAR(s.points_per_cell, static_cast<double>(cloud.size()) / f.cells, 1e-12);
+  EXPECT_DOUBLE_EQ(s.planar_histogram[9], 1.0);
+  EXPECT_DOUBLE_EQ(s.mean_reflectance_histogram[5], 1.0);
+
+  // A camera-view crop (|azimuth| < 45 deg) is not a full scan: its cars count, its frame
+  // figures do not.
+  pcl::PointCloud<pcl::PointXYZI> crop;
+  for (const auto& p : cloud)
+    if (p.x > std::abs(p.y)) crop.push_back(p);
+  const SimToRealFrame g = stats.compute(crop, {}, KittiCalibration());
+  EXPECT_FALSE(g.full_scan);
+  const SimToRealSummary s2 = stats.summarize({f, g});
+  EXPECT_EQ(s2.full_frames, 1);
+  EXPECT_DOUBLE_EQ(s2.cells_per_frame, static_cast<double>(f.cells));
+}
