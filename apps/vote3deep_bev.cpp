@@ -4,13 +4,20 @@
 //   vote3deep_bev --out bev.png data/kitti_sample:000000 /tmp/sim:000003
 //   vote3deep_bev --out bev.png frame.bin --labels frame.txt --calib calib.txt
 //
-// An INPUT is DIR:ID (a KITTI-layout or plain folder read through FrameSource; its labels and
-// calibration are drawn when present) or a cloud file (.bin, .pcd, .ply).
+// An INPUT is a cloud file (.bin, .pcd, .ply; an existing file wins, so names holding ':' work)
+// or DIR:ID (a KITTI-layout or plain folder read through FrameSource; its labels and
+// calibration are drawn when present).  A bad input is named and skipped, the others are drawn,
+// and the exit status is 3 (app_common.h); with no readable input nothing is written (exit 1).
+#include <algorithm>
 #include <boost/program_options.hpp>
+#include <cmath>
+#include <filesystem>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "app_common.h"
 #include "pcl_vote3deep/io/frame_source.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 #include "pcl_vote3deep/render/bird_eye_view.h"
@@ -29,10 +36,14 @@ struct Input {
 
 Input loadInput(const std::string& spec, const std::string& labels, const std::string& calib) {
   Input in;
+  std::error_code ec;
   const auto colon = spec.rfind(':');
-  if (colon != std::string::npos && colon > 0 && colon + 1 < spec.size() &&
+  const bool is_file = std::filesystem::exists(spec, ec);
+  if (!is_file && colon != std::string::npos && colon > 0 && colon + 1 < spec.size() &&
       spec.find('/', colon) == std::string::npos) {
     const std::string dir = spec.substr(0, colon), id = spec.substr(colon + 1);
+    if (!std::filesystem::is_directory(dir, ec))
+      throw IoError(spec, "neither a file nor DIR:ID (no folder '" + dir + "')");
     FrameSource src(dir);
     src.loadCloud(id, in.cloud);
     in.labels = src.loadLabels(id).value_or(std::vector<KittiObject>{});
@@ -47,10 +58,11 @@ Input loadInput(const std::string& spec, const std::string& labels, const std::s
   return in;
 }
 
-}  // namespace
+// Largest panel drawn (pixels per side): a typo in --resolution must not allocate gigabytes.
+constexpr double kMaxPanelSide = 20000;
 
-int main(int argc, char** argv) {
-  try {
+int run(int argc, char** argv) {
+  {
     std::string out, labels, calib, colour;
     std::vector<std::string> inputs, titles;
     BirdEyeViewOptions opt;
@@ -70,6 +82,11 @@ int main(int argc, char** argv) {
         "y-min", po::value(&opt.y_min)->default_value(opt.y_min), "area shown (m, left)")(
         "y-max", po::value(&opt.y_max)->default_value(opt.y_max), "")(
         "resolution", po::value(&opt.resolution)->default_value(opt.resolution), "m per pixel");
+    {
+      std::ostringstream usage;
+      usage << desc;
+      app::setUsage(usage.str());
+    }
     po::positional_options_description pos;
     pos.add("input", -1);
     po::variables_map vm;
@@ -79,32 +96,56 @@ int main(int argc, char** argv) {
       return 0;
     }
     po::notify(vm);
-    if (inputs.empty()) throw std::invalid_argument("no INPUT given");
+    if (inputs.empty()) throw app::UsageError("no INPUT given");
     if ((!labels.empty() || !calib.empty()) && inputs.size() != 1)
-      throw std::invalid_argument("--labels / --calib need exactly one INPUT");
+      throw app::UsageError("--labels / --calib need exactly one INPUT");
     if (colour == "height")
       opt.colour = BevColourMode::Height;
     else if (colour == "reflectance")
       opt.colour = BevColourMode::Reflectance;
     else
-      throw std::invalid_argument("--colour must be height or reflectance, not '" + colour + "'");
+      throw app::UsageError("--colour must be height or reflectance, not '" + colour + "'");
+    for (const double v : {opt.x_min, opt.x_max, opt.y_min, opt.y_max, opt.resolution})
+      if (!std::isfinite(v))
+        throw app::UsageError("--x-min/--x-max/--y-min/--y-max/--resolution must be finite");
     if (!(opt.resolution > 0) || opt.x_max <= opt.x_min || opt.y_max <= opt.y_min)
-      throw std::invalid_argument("empty area or non-positive resolution");
+      throw app::UsageError(
+          "empty area (--x-min >= --x-max or --y-min >= --y-max) or --resolution <= 0");
+    const double side = std::max(opt.x_max - opt.x_min, opt.y_max - opt.y_min) / opt.resolution;
+    if (side > kMaxPanelSide)
+      throw app::UsageError("--resolution " + std::to_string(opt.resolution) +
+                            " gives a panel of " + std::to_string(static_cast<long long>(side)) +
+                            " pixels per side; at most " +
+                            std::to_string(static_cast<int>(kMaxPanelSide)));
 
     const BirdEyeView bev(opt);
     std::vector<RgbImage> images;
+    app::BatchFailures failures;
     for (std::size_t i = 0; i < inputs.size(); ++i) {
-      const Input in = loadInput(inputs[i], labels, calib);
-      const std::string title = i < titles.size() ? titles[i] : in.name;
-      images.push_back(bev.render(in.cloud, in.labels, in.calib ? &*in.calib : nullptr, title));
-      std::cout << inputs[i] << ": " << in.cloud.size() << " points, " << in.labels.size()
-                << " labels\n";
+      try {
+        const app::InputScope scope(inputs[i]);
+        const Input in = loadInput(inputs[i], labels, calib);
+        const std::string title = i < titles.size() ? titles[i] : in.name;
+        images.push_back(bev.render(in.cloud, in.labels, in.calib ? &*in.calib : nullptr, title));
+        std::cout << inputs[i] << ": " << in.cloud.size() << " points, " << in.labels.size()
+                  << " labels\n";
+      } catch (const std::exception& e) {
+        failures.fail(inputs[i], e);
+      }
     }
-    concatenateHorizontally(images).savePng(out);
-    std::cout << "wrote " << out << "\n";
-    return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "vote3deep_bev: error: " << e.what() << "\n";
-    return 1;
+    if (images.empty())
+      throw std::runtime_error("none of the " + std::to_string(inputs.size()) +
+                               " inputs could be read; nothing written");
+    {
+      const app::InputScope scope(out);
+      concatenateHorizontally(images).savePng(out);
+    }
+    std::cout << "wrote " << out << " (" << images.size() << " of " << inputs.size()
+              << " inputs)\n";
+    return failures.finish(inputs.size());
   }
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return app::runApp("vote3deep_bev", argc, argv, run); }

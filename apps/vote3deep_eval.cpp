@@ -4,8 +4,10 @@
 #include <boost/program_options.hpp>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 #include <string>
 
+#include "app_common.h"
 #include "pcl_vote3deep/evaluation/detection_projection.h"
 #include "pcl_vote3deep/evaluation/evaluation_report.h"
 #include "pcl_vote3deep/evaluation/kitti_evaluator.h"
@@ -15,7 +17,9 @@ namespace po = boost::program_options;
 namespace fs = std::filesystem;
 using namespace pcl_vote3deep;
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   std::string gt_dir, results_dir, calib_dir, split, metric = "all", json_path, plots_dir,
                                                      image_dir;
   bool loose = false, project = false;
@@ -40,45 +44,71 @@ int main(int argc, char** argv) {
       "results outside the image (as the paper does)")(
       "image-dir", po::value(&image_dir),
       "image_2 folder giving each frame's image size for --project-3d (default: next to --gt)");
-  try {
-    po::variables_map vm;
-    po::store(po::parse_command_line(argc, argv, desc), vm);
-    if (vm.count("help")) {
-      std::cout << desc << "\n";
-      return 0;
-    }
-    po::notify(vm);
-    if (metric != "image" && metric != "bev" && metric != "3d" && metric != "all")
-      throw po::error("--metric must be image, bev, 3d or all, not '" + metric + "'");
-    if (project && calib_dir.empty()) throw po::error("--project-3d needs --calib");
-  } catch (const po::error& e) {
-    std::cerr << "vote3deep_eval: " << e.what() << "\n" << desc << "\n";
-    return 2;
+  {
+    std::ostringstream usage;
+    usage << desc;
+    app::setUsage(usage.str());
   }
+  po::variables_map vm;
+  po::store(po::parse_command_line(argc, argv, desc), vm);
+  if (vm.count("help")) {
+    std::cout << desc << "\n";
+    return 0;
+  }
+  po::notify(vm);
+  if (metric != "image" && metric != "bev" && metric != "3d" && metric != "all")
+    throw app::UsageError("--metric must be image, bev, 3d or all, not '" + metric + "'");
+  if (project && calib_dir.empty()) throw app::UsageError("--project-3d needs --calib");
 
-  try {
-    const std::vector<std::string> ids = split.empty() ? listLabelIds(gt_dir) : readIdList(split);
-    if (ids.empty()) throw std::runtime_error("no frames to evaluate in " + gt_dir);
+  {
+    std::vector<std::string> ids;
+    if (split.empty()) {
+      ids = listLabelIds(gt_dir);
+      if (ids.empty()) throw IoError(gt_dir, "holds no label files (<id>.txt) to evaluate");
+    } else {
+      ids = readIdList(split);
+      if (ids.empty()) throw IoError(split, "split file lists no frame ids");
+    }
     std::vector<FrameLabels> gt = loadLabelFrames(gt_dir, ids, MissingLabelFile::kError);
-    std::vector<FrameLabels> results = loadLabelFrames(results_dir, ids, MissingLabelFile::kEmpty);
+    std::size_t with_results = 0;
+    std::vector<FrameLabels> results =
+        loadLabelFrames(results_dir, ids, MissingLabelFile::kEmpty, &with_results);
+    std::cout << "result files: " << with_results << " of " << ids.size()
+              << " ground-truth frames have one in " << results_dir
+              << " (a missing file counts as no detections)\n";
+    if (with_results == 0)
+      throw IoError(results_dir, "none of the " + std::to_string(ids.size()) +
+                                     " ground-truth frames has a result file <id>.txt here "
+                                     "(ids must match the label files, e.g. " +
+                                     ids.front() + ".txt)");
 
     if (project) {
       if (image_dir.empty()) image_dir = (fs::path(gt_dir).parent_path() / "image_2").string();
-      std::size_t kept = 0, discarded = 0;
+      std::size_t kept = 0, discarded = 0, default_size = 0;
       for (FrameLabels& f : results) {
         const KittiCalibration calib =
             KittiCalibration::load((fs::path(calib_dir) / (f.id + ".txt")).string());
         int w = kKittiImageWidth, h = kKittiImageHeight;
-        if (const auto size = readPngImageSize((fs::path(image_dir) / (f.id + ".png")).string())) {
+        const std::string png = (fs::path(image_dir) / (f.id + ".png")).string();
+        std::error_code ec;
+        if (const auto size = readPngImageSize(png)) {
           w = size->first;
           h = size->second;
+        } else if (fs::exists(png, ec)) {
+          throw IoError(png, "not a readable PNG image (needed for the image size)");
+        } else {
+          ++default_size;
         }
         const ProjectionStats st = projectDetectionsToImage(f.objects, calib, w, h);
         kept += st.kept;
         discarded += st.discarded;
       }
       std::cout << "projected 3D results into the image: " << kept << " kept, " << discarded
-                << " discarded (outside the image)\n";
+                << " discarded (outside the image)";
+      if (default_size > 0)
+        std::cout << "; " << default_size << " frame(s) without an image in " << image_dir
+                  << " used KITTI's " << kKittiImageWidth << "x" << kKittiImageHeight;
+      std::cout << "\n";
     }
 
     KittiEvaluator::Options opt;
@@ -101,9 +131,10 @@ int main(int argc, char** argv) {
       const auto files = saveKittiPrCurves(result, plots_dir);
       std::cout << "wrote " << files.size() << " PR curve files to " << plots_dir << "\n";
     }
-  } catch (const std::exception& e) {
-    std::cerr << "vote3deep_eval: error: " << e.what() << "\n";
-    return 1;
   }
   return 0;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return app::runApp("vote3deep_eval", argc, argv, run); }

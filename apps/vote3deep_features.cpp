@@ -7,14 +7,17 @@
 
 #include <boost/program_options.hpp>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "app_common.h"
 #include "pcl_vote3deep/features/point_types.h"
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
@@ -51,6 +54,11 @@ int run(int argc, char** argv) {
   all.add(opts).add(hidden);
   po::positional_options_description pos;
   pos.add("input", 1).add("output", 1);
+  pcl_vote3deep::app::setUsage(std::string(kUsage) + "\n" + [&] {
+    std::ostringstream o;
+    o << opts;
+    return o.str();
+  }());
   po::variables_map vm;
   // No short options, so negative numbers (--crop -40 -40 -3 40 40 1, --yaw -0.5) parse as values.
   const int style = po::command_line_style::unix_style ^ po::command_line_style::allow_short;
@@ -61,22 +69,20 @@ int run(int argc, char** argv) {
     return 0;
   }
   po::notify(vm);
-  if (input.empty() || output.empty()) {
-    std::cerr << "vote3deep_features: INPUT and OUTPUT.pcd are required\n" << kUsage << opts;
-    return 2;
-  }
-  if (std::filesystem::path(output).extension() != ".pcd") {
-    std::cerr << "vote3deep_features: OUTPUT must end in .pcd, got '" << output << "'\n";
-    return 2;
-  }
-  if (!crop.empty() && crop.size() != 6) {
-    std::cerr << "vote3deep_features: --crop takes 6 numbers (xmin ymin zmin xmax ymax zmax), got "
-              << crop.size() << "\n";
-    return 2;
-  }
+  using pcl_vote3deep::app::UsageError;
+  if (input.empty() || output.empty()) throw UsageError("INPUT and OUTPUT.pcd are required");
+  if (std::filesystem::path(output).extension() != ".pcd")
+    throw UsageError("OUTPUT must end in .pcd, got '" + output + "'");
+  if (!crop.empty() && crop.size() != 6)
+    throw UsageError("--crop takes 6 numbers (xmin ymin zmin xmax ymax zmax), got " +
+                     std::to_string(crop.size()));
+  if (!(cell > 0.0f) || !std::isfinite(cell))
+    throw UsageError("--cell must be a positive finite size in metres");
+  if (!std::isfinite(yaw)) throw UsageError("--yaw must be finite");
 
   pcl::PointCloud<pcl::PointXYZI>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZI>);
   const pcl_vote3deep::CloudLoadStats load = pcl_vote3deep::loadPointCloud(input, *cloud);
+  const pcl_vote3deep::app::InputScope scope(input);
 
   pcl_vote3deep::VoxelFeatureEstimation<pcl::PointXYZI> vfe;
   vfe.setCellSize(cell);
@@ -125,13 +131,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const po::error& e) {
-    std::cerr << "vote3deep_features: " << e.what() << "\n" << kUsage;
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "vote3deep_features: error: " << e.what() << "\n";
-    return 1;
-  }
+  return pcl_vote3deep::app::runApp("vote3deep_features", argc, argv, run);
 }

@@ -2,20 +2,27 @@
 // Velodyne HDL-64E frames with labels.
 //
 //   vote3deep_simulate --out DIR --frames N [--seed S] [--config FILE] [--threads T]
-//                      [--calib FILE] [--print-config] [--background DIR]
+//                      [--calib FILE] [--print-config] [--background DIR] [--overwrite]
 //
 // --background DIR: hybrid frames -- simulated objects inserted into the real scans of DIR
 // (KITTI layout or a folder of .bin/.pcd/.ply, labelled or not); frame i uses scan i mod n and
-// its calibration (--calib / the default for scans without one).
+// its calibration (--calib / the default for scans without one).  A bad or empty background scan
+// is named, its frames are skipped, the run goes on and exits with status 3.
 //
 // Output: DIR/velodyne/%06d.bin, DIR/label_2/%06d.txt, DIR/calib/%06d.txt,
-// DIR/ImageSets/{train,val}.txt.  An interrupted run continued with the same arguments skips
-// the frames already complete.
+// DIR/ImageSets/{train,val}.txt and DIR/vote3deep_dataset.json (the settings: seed, config,
+// calibration, backgrounds).  An interrupted run continued with the same settings skips the
+// frames already complete (and whole); a folder made with other settings, or holding frames not
+// made by this tool, is refused unless --overwrite (which replaces its frames).
 #include <boost/program_options.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
+#include "app_common.h"
 #include "pcl_vote3deep/simulation/dataset_runner.h"
 #include "pcl_vote3deep/simulation/default_calibration.h"
 #include "pcl_vote3deep/simulation/frame_simulator.h"
@@ -28,12 +35,8 @@ using namespace pcl_vote3deep;
 
 namespace {
 
-struct Options {
-  std::string out, config, calib;
-  int frames = 0;
-  unsigned long long seed = 0;
-  int threads = 1;
-};
+/// Frame ids are KITTI's 6 digits.
+constexpr int kMaxFrames = 1000000;
 
 std::string formatDuration(double s) {
   char buf[32];
@@ -42,86 +45,139 @@ std::string formatDuration(double s) {
   return buf;
 }
 
-}  // namespace
+nlohmann::json matrixJson(const double* data, int n) { return std::vector<double>(data, data + n); }
 
-int main(int argc, char** argv) {
-  Options opt;
+/// What the frames depend on, recorded in the output folder's manifest.
+std::string settingsJson(std::uint64_t seed, const SimulationConfig& config,
+                         const KittiCalibration& calib, const std::string& background,
+                         std::size_t num_backgrounds) {
+  nlohmann::json j;
+  j["generator"] = background.empty() ? "simulated" : "hybrid";
+  j["seed"] = seed;
+  j["config"] = nlohmann::json::parse(simulationConfigToJson(config));
+  Eigen::Matrix<double, 3, 4, Eigen::RowMajor> p2 = calib.P[2], tr = calib.Tr_velo_to_cam;
+  Eigen::Matrix<double, 3, 3, Eigen::RowMajor> r0 = calib.R0_rect;
+  j["calibration"] = {{"P2", matrixJson(p2.data(), 12)},
+                      {"R0_rect", matrixJson(r0.data(), 9)},
+                      {"Tr_velo_to_cam", matrixJson(tr.data(), 12)}};
+  if (!background.empty()) {
+    std::error_code ec;
+    j["background"] = {
+        {"folder", std::filesystem::absolute(background, ec).lexically_normal().string()},
+        {"scans", num_backgrounds}};
+  }
+  return j.dump();
+}
+
+int run(int argc, char** argv) {
+  std::string out, config_path, calib_path, frames_text, seed_text = "0", threads_text = "1",
+                                                         background;
   po::options_description desc(
       "vote3deep_simulate: simulated HDL-64E frames in KITTI's layout\nOptions");
-  desc.add_options()("help,h", "show this help")("out,o", po::value(&opt.out),
-                                                 "output directory (created)")(
-      "frames,n", po::value(&opt.frames), "number of frames")(
-      "seed,s", po::value(&opt.seed)->default_value(0),
-      "scene seed (frame i is reproducible from (seed, i))")(
-      "config,c", po::value(&opt.config), "JSON simulation config (see --print-config)")(
-      "threads,t", po::value(&opt.threads)->default_value(1), "OpenMP threads across frames")(
-      "calib", po::value(&opt.calib), "KITTI calib file to use (default: KITTI frame 000000's)")(
-      "print-config", "print the effective config as JSON and exit");
-  // Hybrid frames (--background DIR) register their options here.
-  std::string background;
-  desc.add_options()("background", po::value(&background),
-                     "folder of real scans (KITTI layout or .bin/.pcd/.ply, labelled or not): "
-                     "insert simulated objects into them (hybrid frames)");
-  try {
-    po::variables_map vm;
-    po::store(po::parse_command_line(argc, argv, desc), vm);
-    po::notify(vm);
-    if (vm.count("help")) {
-      std::cout << desc << "\n";
-      return 0;
-    }
-    const SimulationConfig config =
-        opt.config.empty() ? SimulationConfig() : loadSimulationConfig(opt.config);
-    config.validate();
-    if (vm.count("print-config")) {
-      std::cout << simulationConfigToJson(config) << "\n";
-      return 0;
-    }
-    if (opt.out.empty() || opt.frames <= 0)
-      throw std::invalid_argument("--out DIR and --frames N (> 0) are required (see --help)");
-    if (opt.threads < 1) throw std::invalid_argument("--threads must be >= 1");
-    const KittiCalibration calib =
-        opt.calib.empty() ? defaultKittiCalibration() : KittiCalibration::load(opt.calib);
-
-    // The frame producer: fully simulated frames (hybrid frames plug in here).
-    const FrameSimulator simulator(config, calib);
-    const std::uint64_t seed = opt.seed;
-    FrameProducer producer = [&simulator, seed](int frame) {
-      return simulator.simulate(seed, frame);
-    };
-
-    const KittiDatasetWriter writer(opt.out, calib);
-    DatasetRunOptions run;
-    run.num_frames = opt.frames;
-    run.threads = opt.threads;
-    run.train_fraction = config.train_fraction;
-    run.split_seed = seed;
-    const DatasetRunner runner(writer, run);
-    int last_reported = -1;
-    const ProgressCallback report = [&](const DatasetProgress& p) {
-      const int step = std::max(1, p.total / 100);
-      if (p.finished == p.total || p.finished / step != last_reported) {
-        last_reported = p.finished / step;
-        std::fprintf(stderr, "\rframe %d/%d  %.2f frames/s  %.0f points/frame  ETA %s   ",
-                     p.finished, p.total, p.frames_per_s,
-                     p.written > 0 ? static_cast<double>(p.points) / p.written : 0.0,
-                     formatDuration(p.eta_s).c_str());
-      }
-    };
-    const DatasetProgress done =
-        background.empty()
-            ? runner.run(producer, report)
-            : HybridDataset(background, config, calib).write(opt.out, run, seed, report);
-    std::fprintf(stderr, "\n");
-    std::printf(
-        "wrote %d frames (%d already complete, skipped) to %s in %.1f s: %.2f frames/s "
-        "with %d thread(s), %.0f points/frame\n",
-        done.written, done.skipped, opt.out.c_str(), done.elapsed_s,
-        done.elapsed_s > 0 ? done.written / done.elapsed_s : 0.0, opt.threads,
-        done.written > 0 ? static_cast<double>(done.points) / done.written : 0.0);
-    return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "vote3deep_simulate: error: " << e.what() << "\n";
-    return 1;
+  desc.add_options()("help,h", "show this help")(
+      "out,o", po::value(&out), "output directory (created)")("frames,n", po::value(&frames_text),
+                                                              "number of frames (1 .. 1000000)")(
+      "seed,s", po::value(&seed_text)->default_value("0"),
+      "scene seed, 0 .. 2^64-1 (frame i is reproducible from (seed, i))")(
+      "config,c", po::value(&config_path), "JSON simulation config (see --print-config)")(
+      "threads,t", po::value(&threads_text)->default_value("1"), "OpenMP threads across frames")(
+      "calib", po::value(&calib_path), "KITTI calib file to use (default: KITTI frame 000000's)")(
+      "print-config", "print the effective config as JSON and exit")(
+      "background", po::value(&background),
+      "folder of real scans (KITTI layout or .bin/.pcd/.ply, labelled or not): "
+      "insert simulated objects into them (hybrid frames)")(
+      "overwrite", "replace the frames of an output folder made with other settings");
+  {
+    std::ostringstream usage;
+    usage << desc;
+    app::setUsage(usage.str());
   }
+  po::variables_map vm;
+  po::store(po::parse_command_line(argc, argv, desc), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << desc << "\n";
+    return 0;
+  }
+  const std::uint64_t seed = app::parseInteger<std::uint64_t>("--seed", seed_text);
+  const int threads = app::parseInteger<int>("--threads", threads_text, 1, 1024);
+  SimulationConfig config;
+  if (!config_path.empty()) {
+    const app::InputScope scope(config_path);
+    config = loadSimulationConfig(config_path);
+    config.validate();
+  }
+  config.validate();
+  if (vm.count("print-config")) {
+    std::cout << simulationConfigToJson(config) << "\n";
+    return 0;
+  }
+  if (out.empty() || frames_text.empty())
+    throw app::UsageError("--out DIR and --frames N are required (see --help)");
+  const int frames = app::parseInteger<int>("--frames", frames_text, 1, kMaxFrames);
+  KittiCalibration calib = defaultKittiCalibration();
+  if (!calib_path.empty()) calib = KittiCalibration::load(calib_path);
+
+  const FrameSimulator simulator(config, calib);
+  std::unique_ptr<HybridDataset> hybrid;
+  if (!background.empty()) hybrid = std::make_unique<HybridDataset>(background, config, calib);
+  const KittiDatasetWriter writer(out, calib);
+  DatasetRunOptions run;
+  run.num_frames = frames;
+  run.threads = threads;
+  run.train_fraction = config.train_fraction;
+  run.split_seed = seed;
+  run.manifest =
+      settingsJson(seed, config, calib, background, hybrid ? hybrid->numBackgrounds() : 0);
+  run.overwrite = vm.count("overwrite") > 0;
+
+  FrameProducer producer;
+  if (!hybrid) {
+    producer = [&simulator, seed](int frame) { return simulator.simulate(seed, frame); };
+  } else {
+    producer = [&hybrid, seed](int frame) {
+      KittiCalibration frame_calib;
+      HybridFrame f = hybrid->produce(seed, frame, &frame_calib);
+      if (f.frame.cloud.empty())
+        throw IoError(hybrid->backgrounds().cloudPath(hybrid->backgroundId(frame)),
+                      "background scan has no finite points (empty or all NaN): frame " +
+                          KittiDatasetWriter::frameId(frame) + " skipped");
+      // The frame's own calibration goes with it: the real labels refer to it.
+      f.frame.calibration = frame_calib;
+      return std::move(f.frame);
+    };
+  }
+
+  app::BatchFailures failures;
+  std::size_t failures_reported = 0;
+  int last_reported = -1;
+  const ProgressCallback report = [&](const DatasetProgress& p) {
+    for (; failures_reported < p.failures.size(); ++failures_reported)
+      failures.fail("", p.failures[failures_reported].second);
+    const int step = std::max(1, p.total / 100);
+    if (p.finished == p.total || p.finished / step != last_reported) {
+      last_reported = p.finished / step;
+      char line[160];
+      std::snprintf(line, sizeof(line), "frame %d/%d  %.2f frames/s  %.0f points/frame  ETA %s   ",
+                    p.finished, p.total, p.frames_per_s,
+                    p.written > 0 ? static_cast<double>(p.points) / p.written : 0.0,
+                    formatDuration(p.eta_s).c_str());
+      app::progressLine(line);
+    }
+  };
+  app::progressLine("checking " + out + " for finished frames ...");
+  const DatasetProgress done = DatasetRunner(writer, run).run(producer, report);
+  app::endProgressLine();
+  std::printf(
+      "wrote %d frames (%d already complete, skipped; %d damaged, redone; %zu failed) to %s in "
+      "%.1f s: %.2f frames/s with %d thread(s), %.0f points/frame\n",
+      done.written, done.skipped, done.redone, done.failures.size(), out.c_str(), done.elapsed_s,
+      done.elapsed_s > 0 ? done.written / done.elapsed_s : 0.0, threads,
+      done.written > 0 ? static_cast<double>(done.points) / done.written : 0.0);
+  std::fflush(stdout);
+  return failures.finish(static_cast<std::size_t>(frames), "frames");
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return app::runApp("vote3deep_simulate", argc, argv, run); }

@@ -32,11 +32,13 @@
 #include <string>
 #include <vector>
 
+#include "../apps/app_common.h"
 #include "layer_baselines.h"
 #include "pcl_vote3deep/engine/network.h"
 #include "pcl_vote3deep/engine/sparse_feature_grid.h"
 #include "pcl_vote3deep/engine/sparse_voting_convolution.h"
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
+#include "pcl_vote3deep/io/file_io.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 #include "peak_flops.h"
 
@@ -498,10 +500,8 @@ void modelCase(const Options& opt, const Machine& m, Report& rep, const std::str
             sum, unavailable, checks, extra.str());
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  try {
+int run(int argc, char** argv) {
+  {
     Options opt;
     std::string frames = "000000", threads = "1,2";
     po::options_description desc(
@@ -526,6 +526,11 @@ int main(int argc, char** argv) {
     add("inject-mismatch", po::value(&opt.inject_mismatch),
         "test of the output checks: scale the baselines' weights by (1 + this); must fail");
     add("json", po::value(&opt.json), "also write every figure to this JSON file");
+    {
+      std::ostringstream usage;
+      usage << desc;
+      app::setUsage(usage.str());
+    }
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, desc), vm);
     if (vm.count("help")) {
@@ -535,15 +540,17 @@ int main(int argc, char** argv) {
     po::notify(vm);
     opt.baselines = !vm.count("no-baselines");
     opt.frames = splitList(frames);
-    opt.threads.clear();
-    for (const auto& t : splitList(threads)) opt.threads.push_back(std::stoi(t));
+    opt.threads = app::parseIntList("--threads", threads, 1, 1024);
     if (opt.quick && vm["repeats"].defaulted()) opt.repeats = 1;
     if (!(opt.keep_quantile >= 0.0 && opt.keep_quantile < 1.0))
-      throw std::invalid_argument("--bias-quantile must be in [0, 1)");
-    if (opt.frames.empty() || opt.threads.empty() || opt.repeats < 1)
-      throw std::invalid_argument("need at least one frame, one thread count and --repeats >= 1");
-    for (int t : opt.threads)
-      if (t < 1) throw std::invalid_argument("thread counts must be >= 1");
+      throw app::UsageError("--bias-quantile must be in [0, 1)");
+    if (opt.frames.empty()) throw app::UsageError("--frames needs at least one frame id");
+    if (opt.repeats < 1) throw app::UsageError("--repeats must be >= 1");
+    if (!(opt.cell_size > 0.0f) || !std::isfinite(opt.cell_size))
+      throw app::UsageError("--cell-size must be a positive finite size in metres");
+    if (opt.cases.empty() || opt.cases.find_first_not_of("abcde") != std::string::npos)
+      throw app::UsageError("--cases '" + opt.cases +
+                            "' must be one or more of the letters a, b, c, d, e");
 
     const Machine m = describeMachine(opt.threads, opt.quick ? 0.03 : 0.2);
     std::cout << "# vote3deep_bench\nmachine: " << m.cpu << ", " << m.cores << " cores, "
@@ -631,15 +638,13 @@ int main(int argc, char** argv) {
                       {"seed", opt.seed},
                       {"bias_quantile", opt.keep_quantile}};
       j["results"] = rep.records;
-      std::ofstream f(opt.json);
-      if (!f) throw std::runtime_error("cannot write " + opt.json);
-      f << j.dump(2) << "\n";
-      if (!f) throw std::runtime_error("cannot write " + opt.json);
+      writeWholeFile(opt.json, j.dump(2) + "\n");  // checked after close
       std::cout << "\nwrote " << opt.json << "\n";
     }
     return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "vote3deep_bench: error: " << e.what() << "\n";
-    return 1;
   }
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return app::runApp("vote3deep_bench", argc, argv, run); }

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "pcl_vote3deep/io/file_io.h"
 #include "pcl_vote3deep/io/io_error.h"
 #include "pcl_vote3deep/render/pr_curve_plot.h"
 
@@ -76,10 +77,7 @@ std::string kittiResultToJson(const KittiEvaluationResult& result, int indent) {
 }
 
 void writeKittiResultJson(const KittiEvaluationResult& result, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw IoError(path, "cannot open for writing");
-  out << kittiResultToJson(result) << "\n";
-  if (!out) throw IoError(path, "write failed");
+  writeWholeFile(path, kittiResultToJson(result) + "\n");  // checked after close
 }
 
 std::vector<std::string> saveKittiPrCurves(const KittiEvaluationResult& result,
@@ -92,8 +90,7 @@ std::vector<std::string> saveKittiPrCurves(const KittiEvaluationResult& result,
     for (KittiClass cls : kKittiClasses) {
       const std::string stem =
           (fs::path(dir) / (kittiMetricKey(m) + "_" + kittiClassKey(cls))).string();
-      std::ofstream csv(stem + ".csv");
-      if (!csv) throw IoError(stem + ".csv", "cannot open for writing");
+      std::ostringstream csv;
       csv << "difficulty,index,score_threshold,recall,"
           << (m == KittiMetric::kAos ? "similarity,interpolated_similarity"
                                      : "precision,interpolated_precision")
@@ -122,7 +119,7 @@ std::vector<std::string> saveKittiPrCurves(const KittiEvaluationResult& result,
           }
         series.push_back(std::move(s));
       }
-      if (!csv) throw IoError(stem + ".csv", "write failed");
+      writeWholeFile(stem + ".csv", csv.str());  // checked after close
       written.push_back(stem + ".csv");
       PrCurvePlotOptions opt;
       opt.title = kittiClassName(cls) + " - " + kittiMetricTitle(m);

@@ -42,17 +42,19 @@ std::vector<std::string> readIdList(const std::string& path) {
 
 std::vector<FrameLabels> loadLabelFrames(const std::string& dir,
                                          const std::vector<std::string>& ids,
-                                         MissingLabelFile missing) {
+                                         MissingLabelFile missing, std::size_t* files_found) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw IoError(dir, "not a directory");
   std::vector<FrameLabels> frames;
   frames.reserve(ids.size());
+  if (files_found) *files_found = 0;
   for (const std::string& id : ids) {
     FrameLabels f;
     f.id = id;
     const std::string path = (fs::path(dir) / (id + ".txt")).string();
     if (fs::exists(path, ec)) {
       f.objects = readKittiLabels(path);
+      if (files_found) ++*files_found;
     } else if (missing == MissingLabelFile::kError) {
       throw IoError(path, "label file missing for frame " + id);
     }

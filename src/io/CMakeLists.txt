@@ -2,6 +2,9 @@
 vote3deep_add_module(io
   SOURCES
     point_cloud_io.cpp
+    pcd_file.cpp
+    ply_file.cpp
+    file_io.cpp
     kitti_label.cpp
     kitti_calibration.cpp
     frame_source.cpp

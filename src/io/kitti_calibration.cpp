@@ -12,6 +12,8 @@
 #include <sstream>
 #include <vector>
 
+#include "pcl_vote3deep/io/file_io.h"
+
 namespace pcl_vote3deep {
 
 namespace {
@@ -22,6 +24,10 @@ struct Entry {
 };
 
 std::map<std::string, Entry> readEntries(const std::string& path) {
+  // A calib file is ~1 KB: refuse anything big before reading it line by line.
+  constexpr std::uint64_t kMaxCalibBytes = 1 << 20;
+  if (fileSize(path) > kMaxCalibBytes)
+    throw IoError(path, "calib file is larger than " + std::to_string(kMaxCalibBytes) + " bytes");
   std::ifstream f(path);
   if (!f) throw IoError(path, "cannot be opened for reading (missing or unreadable calib file)");
   std::map<std::string, Entry> entries;
@@ -116,8 +122,7 @@ KittiCalibration KittiCalibration::load(const std::string& path) {
 }
 
 void KittiCalibration::save(const std::string& path) const {
-  std::ofstream out(path, std::ios::trunc);
-  if (!out) throw IoError(path, "cannot be opened for writing");
+  std::ostringstream out;
   out << std::scientific << std::setprecision(12);
   for (int i = 0; i < 4; ++i) {
     Eigen::Matrix<double, 3, 4, Eigen::RowMajor> m = P[i];
@@ -129,7 +134,7 @@ void KittiCalibration::save(const std::string& path) const {
   writeRow(out, "Tr_velo_to_cam", tv.data(), 3, 4);
   Eigen::Matrix<double, 3, 4, Eigen::RowMajor> ti = Tr_imu_to_velo;
   writeRow(out, "Tr_imu_to_velo", ti.data(), 3, 4);
-  if (!out) throw IoError(path, "write failed");
+  writeWholeFile(path, out.str());  // checked after close
 }
 
 Eigen::Vector3d KittiCalibration::velodyneToRect(const Eigen::Vector3d& p) const {

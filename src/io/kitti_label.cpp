@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "pcl_vote3deep/io/file_io.h"
+
 namespace pcl_vote3deep {
 
 namespace {
@@ -59,6 +61,16 @@ KittiObject parseKittiLabelLine(const std::string& text, const std::string& file
   o.height = v[8];
   o.width = v[9];
   o.length = v[10];
+  // KITTI marks DontCare regions (which have no 3D box) with dimensions -1.
+  for (int i = 8; i <= 10; ++i) {
+    const bool dont_care_marker = o.type == "DontCare" && v[i] == -1.0f;
+    if (v[i] < 0 && !dont_care_marker)
+      throw IoError(file,
+                    std::string("field ") + std::to_string(i + 1) + " (" + kFieldNames[i] +
+                        ") is negative: '" + tok[static_cast<std::size_t>(i)] +
+                        "' (box dimensions must be >= 0; only DontCare uses -1)",
+                    line);
+  }
   o.location = Eigen::Vector3f(v[11], v[12], v[13]);
   o.rotation_y = v[14];
   o.has_score = tok.size() == 16;
@@ -82,6 +94,10 @@ std::string formatKittiLabelLine(const KittiObject& o) {
 }
 
 std::vector<KittiObject> readKittiLabels(const std::string& path) {
+  // A frame's label file holds at most a few hundred lines: refuse anything huge up front.
+  constexpr std::uint64_t kMaxLabelBytes = 64 << 20;
+  if (fileSize(path) > kMaxLabelBytes)
+    throw IoError(path, "label file is larger than " + std::to_string(kMaxLabelBytes) + " bytes");
   std::ifstream f(path);
   if (!f) throw IoError(path, "cannot be opened for reading (missing or unreadable label file)");
   std::vector<KittiObject> objects;
@@ -98,10 +114,9 @@ std::vector<KittiObject> readKittiLabels(const std::string& path) {
 }
 
 void writeKittiLabels(const std::string& path, const std::vector<KittiObject>& objects) {
-  std::ofstream f(path, std::ios::trunc);
-  if (!f) throw IoError(path, "cannot be opened for writing");
-  for (const KittiObject& o : objects) f << formatKittiLabelLine(o) << '\n';
-  if (!f) throw IoError(path, "write failed");
+  std::string text;
+  for (const KittiObject& o : objects) text += formatKittiLabelLine(o) + '\n';
+  writeWholeFile(path, text);
 }
 
 }  // namespace pcl_vote3deep

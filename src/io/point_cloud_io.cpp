@@ -1,23 +1,72 @@
 #include "pcl_vote3deep/io/point_cloud_io.h"
 
-#include <pcl/PCLPointCloud2.h>
-#include <pcl/common/io.h>
-#include <pcl/console/print.h>
-#include <pcl/conversions.h>
-#include <pcl/io/pcd_io.h>
-#include <pcl/io/ply_io.h>
-
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <memory>
-#include <sstream>
+#include <new>
 #include <vector>
 
+#include "cloud_fields.h"
+#include "pcl_vote3deep/io/file_io.h"
+#include "pcl_vote3deep/io/pcd_file.h"
+
 namespace pcl_vote3deep {
+
+namespace io_detail {
+
+bool parseAsciiNumber(const std::string& token, double& value) {
+  if (token.empty()) return false;
+  const char* s = token.c_str();
+  char* end = nullptr;
+  errno = 0;
+  value = std::strtod(s, &end);
+  if (end == s || *end != '\0') return false;
+  // Out-of-range magnitudes (1e400) come back as +-HUGE_VAL with ERANGE: non-finite, dropped.
+  return true;
+}
+
+void splitTokens(const std::string& line, std::vector<std::string>& tokens) {
+  tokens.clear();
+  std::size_t i = 0;
+  const std::size_t n = line.size();
+  while (i < n) {
+    while (i < n && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    const std::size_t b = i;
+    while (i < n && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    if (i > b) tokens.emplace_back(line, b, i - b);
+  }
+}
+
+CloudLoadStats finishCloud(pcl::PointCloud<pcl::PointXYZI>& cloud, std::uint64_t points_read) {
+  CloudLoadStats stats;
+  stats.points_read = static_cast<std::size_t>(points_read);
+  auto end = std::remove_if(cloud.points.begin(), cloud.points.end(), [&](const pcl::PointXYZI& p) {
+    if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) &&
+          std::isfinite(p.intensity))) {
+      ++stats.points_dropped;
+      return true;
+    }
+    if (std::abs(p.intensity) > kMaxAbsIntensity) {
+      ++stats.points_dropped;
+      ++stats.intensity_out_of_range;
+      return true;
+    }
+    return false;
+  });
+  cloud.points.erase(end, cloud.points.end());
+  cloud.width = static_cast<std::uint32_t>(cloud.size());
+  cloud.height = 1;
+  cloud.is_dense = true;
+  return stats;
+}
+
+}  // namespace io_detail
 
 namespace {
 
@@ -28,235 +77,91 @@ std::string lowerExtension(const std::string& path) {
   return ext;
 }
 
-void requireReadableFile(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw IoError(path, "file does not exist");
-  if (std::filesystem::is_directory(path, ec)) throw IoError(path, "is a directory, not a file");
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw IoError(path, "cannot be opened for reading");
-}
-
-bool finitePoint(const pcl::PointXYZI& p) {
-  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) &&
-         std::isfinite(p.intensity);
-}
-
-/// Drops non-finite points in place; returns how many were dropped.
-std::size_t dropNonFinite(pcl::PointCloud<pcl::PointXYZI>& cloud) {
-  const std::size_t before = cloud.size();
-  auto end = std::remove_if(cloud.points.begin(), cloud.points.end(),
-                            [](const pcl::PointXYZI& p) { return !finitePoint(p); });
-  cloud.points.erase(end, cloud.points.end());
-  cloud.width = static_cast<std::uint32_t>(cloud.size());
-  cloud.height = 1;
-  cloud.is_dense = true;
-  return before - cloud.size();
-}
-
-/// PCL's PCDReader dereferences missing header fields on malformed input (it crashes on a
-/// file without FIELDS/SIZE/TYPE lines), so the header is checked here first.
-void validatePcdHeader(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::string line;
-  std::size_t n_fields = 0, n_size = 0, n_type = 0, n_count = 0;
-  long long width = -1, height = 1, points = -1;
-  bool data = false;
-  std::string data_kind;
-  std::vector<long long> sizes, counts;
-  int lineno = 0;
-  while (!data && std::getline(f, line)) {
-    ++lineno;
-    if (lineno > 64) break;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream in(line);
-    std::string key;
-    in >> key;
-    std::vector<std::string> tok;
-    for (std::string t; in >> t;) tok.push_back(t);
-    auto number = [&](const std::string& t) {
-      char* end = nullptr;
-      const long long v = std::strtoll(t.c_str(), &end, 10);
-      if (end == t.c_str() || *end != '\0' || v < 0)
-        throw IoError(path, "PCD header " + key + " value '" + t + "' is not a count", lineno);
-      return v;
-    };
-    if (key == "VERSION" || key == "VIEWPOINT") continue;
-    if (key == "FIELDS")
-      n_fields = tok.size();
-    else if (key == "SIZE") {
-      n_size = tok.size();
-      for (auto& t : tok) sizes.push_back(number(t));
-    } else if (key == "TYPE")
-      n_type = tok.size();
-    else if (key == "COUNT") {
-      n_count = tok.size();
-      for (auto& t : tok) counts.push_back(number(t));
-    } else if (key == "WIDTH" && tok.size() == 1)
-      width = number(tok[0]);
-    else if (key == "HEIGHT" && tok.size() == 1)
-      height = number(tok[0]);
-    else if (key == "POINTS" && tok.size() == 1)
-      points = number(tok[0]);
-    else if (key == "DATA" && tok.size() == 1) {
-      data = true;
-      data_kind = tok[0];
-    } else
-      throw IoError(path, "not a PCD file (unexpected header line '" + line.substr(0, 40) + "')",
-                    lineno);
-  }
-  if (!data) throw IoError(path, "not a PCD file (no DATA line in the header)");
-  if (n_fields == 0 || n_size != n_fields || n_type != n_fields || (n_count && n_count != n_fields))
-    throw IoError(path, "PCD header FIELDS/SIZE/TYPE/COUNT lengths disagree or are missing");
-  if (width < 0) throw IoError(path, "PCD header has no WIDTH");
-  if (points < 0) points = width * height;
-  if (points != width * height) throw IoError(path, "PCD header POINTS != WIDTH * HEIGHT");
-  if (data_kind == "binary") {
-    long long point_size = 0;
-    for (std::size_t i = 0; i < sizes.size(); ++i)
-      point_size += sizes[i] * (counts.empty() ? 1 : counts[i]);
-    const std::streamoff header_end = f.tellg();
-    f.seekg(0, std::ios::end);
-    const std::streamoff total = f.tellg();
-    if (header_end < 0 || total - header_end < points * point_size)
-      throw IoError(path, "PCD binary data is truncated (" + std::to_string(points) +
-                              " points of " + std::to_string(point_size) + " bytes expected)");
-  } else if (data_kind != "ascii" && data_kind != "binary_compressed") {
-    throw IoError(path,
-                  "PCD header DATA '" + data_kind + "' is not ascii, binary or binary_compressed");
-  }
-}
-
-/// Checks the PLY magic and header end before handing the file to pcl::PLYReader.
-void validatePlyHeader(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::string line;
-  if (!std::getline(f, line) || line.substr(0, 3) != "ply")
-    throw IoError(path, "not a PLY file (missing 'ply' magic)", 1);
-  int lineno = 1;
-  bool format = false;
-  while (std::getline(f, line) && lineno < 1000) {
-    ++lineno;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.rfind("format ", 0) == 0) {
-      if (line.find("ascii") == std::string::npos &&
-          line.find("binary_little_endian") == std::string::npos &&
-          line.find("binary_big_endian") == std::string::npos)
-        throw IoError(path, "PLY format line '" + line + "' is not recognised", lineno);
-      format = true;
-    }
-    if (line == "end_header") {
-      if (!format) throw IoError(path, "PLY header has no format line");
-      return;
-    }
-  }
-  throw IoError(path, "PLY header has no end_header line");
+std::string unknownExtension(const std::string& ext) {
+  return "unknown point cloud extension '" + ext + "' (expected .bin, .pcd or .ply)";
 }
 
 }  // namespace
 
 CloudLoadStats loadVelodyneBin(const std::string& path, pcl::PointCloud<pcl::PointXYZI>& cloud) {
-  requireReadableFile(path);
-  std::ifstream f(path, std::ios::binary | std::ios::ate);
-  const std::streamoff size = f.tellg();
-  if (size < 0) throw IoError(path, "cannot determine file size");
+  const std::uint64_t size = fileSize(path);
   if (size % 16 != 0)
     throw IoError(path, "size " + std::to_string(size) +
                             " bytes is not a multiple of 16 (float32 x, y, z, reflectance)");
-  const std::size_t n = static_cast<std::size_t>(size / 16);
-  std::vector<float> buf(4 * n);
-  f.seekg(0);
-  if (n > 0 && !f.read(reinterpret_cast<char*>(buf.data()), size))
-    throw IoError(path, "read failed");
+  const std::uint64_t n = size / 16;
+  if (n > io_detail::kMaxCloudPoints)
+    throw IoError(
+        path, std::to_string(n) + " points (" + std::to_string(size) + " bytes) is more than the " +
+                  std::to_string(io_detail::kMaxCloudPoints) + " points this reader accepts");
+  std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (!f) throw IoError(path, "cannot be opened for reading");
   cloud.clear();
-  cloud.points.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    pcl::PointXYZI& p = cloud.points[i];
-    p.x = buf[4 * i];
-    p.y = buf[4 * i + 1];
-    p.z = buf[4 * i + 2];
-    p.intensity = buf[4 * i + 3];
+  try {
+    cloud.points.resize(static_cast<std::size_t>(n));
+  } catch (const std::bad_alloc&) {
+    throw IoError(path, "out of memory for " + std::to_string(n) + " points (" +
+                            std::to_string(size) + " bytes)");
   }
-  CloudLoadStats stats;
-  stats.points_read = n;
-  stats.points_dropped = dropNonFinite(cloud);
-  return stats;
+  // Read in chunks: no second whole-file buffer.
+  constexpr std::size_t kChunk = 1 << 16;
+  std::vector<float> buf(4 * kChunk);
+  for (std::size_t i = 0; i < n;) {
+    const std::size_t m = std::min<std::size_t>(kChunk, static_cast<std::size_t>(n) - i);
+    if (std::fread(buf.data(), 16, m, f.get()) != m)
+      throw IoError(path, "read failed at point " + std::to_string(i) + " (file changed?)");
+    for (std::size_t k = 0; k < m; ++k) {
+      pcl::PointXYZI& p = cloud.points[i + k];
+      p.x = buf[4 * k];
+      p.y = buf[4 * k + 1];
+      p.z = buf[4 * k + 2];
+      p.intensity = buf[4 * k + 3];
+    }
+    i += m;
+  }
+  return io_detail::finishCloud(cloud, n);
 }
 
 void saveVelodyneBin(const std::string& path, const pcl::PointCloud<pcl::PointXYZI>& cloud) {
-  std::vector<float> buf(4 * cloud.size());
+  std::string bytes(16 * cloud.size(), '\0');
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    buf[4 * i] = cloud.points[i].x;
-    buf[4 * i + 1] = cloud.points[i].y;
-    buf[4 * i + 2] = cloud.points[i].z;
-    buf[4 * i + 3] = cloud.points[i].intensity;
+    const float v[4] = {cloud.points[i].x, cloud.points[i].y, cloud.points[i].z,
+                        cloud.points[i].intensity};
+    std::memcpy(&bytes[16 * i], v, 16);
   }
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) throw IoError(path, "cannot be opened for writing");
-  f.write(reinterpret_cast<const char*>(buf.data()),
-          static_cast<std::streamsize>(buf.size() * sizeof(float)));
-  if (!f) throw IoError(path, "write failed");
+  writeWholeFile(path, bytes);
 }
 
 CloudLoadStats loadPointCloud(const std::string& path, pcl::PointCloud<pcl::PointXYZI>& cloud) {
   const std::string ext = lowerExtension(path);
   if (ext == ".bin") return loadVelodyneBin(path, cloud);
-  if (ext != ".pcd" && ext != ".ply")
-    throw IoError(path,
-                  "unknown point cloud extension '" + ext + "' (expected .bin, .pcd or .ply)");
-  requireReadableFile(path);
-  if (ext == ".pcd")
-    validatePcdHeader(path);
-  else
-    validatePlyHeader(path);
-  pcl::PCLPointCloud2 blob;
-  int rc = -1;
-  try {
-    if (ext == ".pcd") {
-      pcl::PCDReader reader;
-      rc = reader.read(path, blob);
-    } else {
-      pcl::PLYReader reader;
-      rc = reader.read(path, blob);
-    }
-  } catch (const std::exception& e) {
-    throw IoError(path, std::string("cannot parse: ") + e.what());
-  }
-  if (rc < 0) throw IoError(path, "cannot parse " + ext.substr(1) + " file");
-  bool has_x = false, has_y = false, has_z = false;
-  for (const auto& field : blob.fields) {
-    has_x |= field.name == "x";
-    has_y |= field.name == "y";
-    has_z |= field.name == "z";
-  }
-  if (!has_x || !has_y || !has_z) throw IoError(path, "cloud has no x, y, z fields");
-  cloud.clear();
-  // Fields missing in the file (intensity) are left at their default of 0 by fromPCLPointCloud2,
-  // which PCL reports through a console warning only; silence it for intensity-free clouds.
-  const auto level = pcl::console::getVerbosityLevel();
-  pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
-  pcl::fromPCLPointCloud2(blob, cloud);
-  pcl::console::setVerbosityLevel(level);
-  CloudLoadStats stats;
-  stats.points_read = cloud.size();
-  stats.points_dropped = dropNonFinite(cloud);
-  return stats;
+  if (ext == ".pcd") return io_detail::readPcdFile(path, cloud);
+  if (ext == ".ply") return io_detail::readPlyFile(path, cloud);
+  throw IoError(path, unknownExtension(ext));
 }
+
+namespace {
+void savePlyBinary(const std::string& path, const pcl::PointCloud<pcl::PointXYZI>& cloud) {
+  std::string out = "ply\nformat binary_little_endian 1.0\ncomment pcl_vote3deep\nelement vertex " +
+                    std::to_string(cloud.size()) +
+                    "\nproperty float x\nproperty float y\nproperty float z\n"
+                    "property float intensity\nend_header\n";
+  const std::size_t header = out.size();
+  out.resize(header + 16 * cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const float v[4] = {cloud.points[i].x, cloud.points[i].y, cloud.points[i].z,
+                        cloud.points[i].intensity};
+    std::memcpy(&out[header + 16 * i], v, 16);
+  }
+  writeWholeFile(path, out);
+}
+}  // namespace
 
 void savePointCloud(const std::string& path, const pcl::PointCloud<pcl::PointXYZI>& cloud) {
   const std::string ext = lowerExtension(path);
   if (ext == ".bin") return saveVelodyneBin(path, cloud);
-  int rc = -1;
-  if (ext == ".pcd") {
-    rc = pcl::io::savePCDFileBinary(path, cloud);
-  } else if (ext == ".ply") {
-    pcl::PLYWriter writer;
-    rc = writer.write(path, cloud, true);
-  } else {
-    throw IoError(path,
-                  "unknown point cloud extension '" + ext + "' (expected .bin, .pcd or .ply)");
-  }
-  if (rc < 0) throw IoError(path, "cannot write " + ext.substr(1) + " file");
+  if (ext == ".pcd") return savePcdBinary(path, cloud);
+  if (ext == ".ply") return savePlyBinary(path, cloud);
+  throw IoError(path, unknownExtension(ext));
 }
 
 }  // namespace pcl_vote3deep

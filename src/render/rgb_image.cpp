@@ -210,6 +210,10 @@ void RgbImage::savePng(const std::string& path) const {
                   const_cast<png_bytep>(data_.data() + static_cast<std::size_t>(y) * width_ * 3));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
+  // A full disk shows only when the buffered bytes are flushed and the file closed.
+  const bool flushed = std::fflush(fp.get()) == 0 && !std::ferror(fp.get());
+  const bool closed = std::fclose(fp.release()) == 0;
+  if (!flushed || !closed) throw std::runtime_error(path + ": write failed (disk full?)");
 }
 
 RgbImage RgbImage::loadPng(const std::string& path) {

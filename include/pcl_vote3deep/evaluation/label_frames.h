@@ -2,6 +2,7 @@
 // frame) into FrameLabels for the evaluator, with id lists from split files.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -24,9 +25,10 @@ std::vector<std::string> listLabelIds(const std::string& dir);
 std::vector<std::string> readIdList(const std::string& path);
 
 /// Loads dir/<id>.txt for every id through readKittiLabels (so a bad line throws IoError naming
-/// file and line).
+/// file and line).  files_found (optional) receives how many ids had a file.
 std::vector<FrameLabels> loadLabelFrames(const std::string& dir,
                                          const std::vector<std::string>& ids,
-                                         MissingLabelFile missing);
+                                         MissingLabelFile missing,
+                                         std::size_t* files_found = nullptr);
 
 }  // namespace pcl_vote3deep

@@ -28,7 +28,8 @@ struct KittiObject {
 };
 
 /// Parses one label line; file/line are used for the error message.  Throws IoError on a wrong
-/// number of fields (must be 15 or 16) or a non-numeric / non-finite numeric field.
+/// number of fields (must be 15 or 16), a non-numeric / non-finite numeric field, a non-integer
+/// occlusion, or a negative box dimension (only DontCare may use KITTI's -1).
 KittiObject parseKittiLabelLine(const std::string& text, const std::string& file = "<string>",
                                 int line = 0);
 
@@ -38,7 +39,7 @@ std::string formatKittiLabelLine(const KittiObject& object);
 /// Reads a label_2 file (blank lines skipped).  Throws IoError naming the file and line.
 std::vector<KittiObject> readKittiLabels(const std::string& path);
 
-/// Writes a label_2 file.  Throws IoError if it cannot be written.
+/// Writes a label_2 file.  Throws IoError if it cannot be written completely.
 void writeKittiLabels(const std::string& path, const std::vector<KittiObject>& objects);
 
 }  // namespace pcl_vote3deep

@@ -1,0 +1,289 @@
+// app_common.h: the conventions every vote3deep_* app (and vote3deep_bench) follows.
+// Header-only; apps include it as "app_common.h".
+//
+// * One top-level runner:
+//       int main(int argc, char** argv) {
+//         return pcl_vote3deep::app::runApp("vote3deep_x", argc, argv, body);
+//       }
+//   body(argc, argv) parses options, calls the library and returns an exit code.  runApp catches
+//   everything that escapes it and prints ONE line on stderr, "APP: error: ..." (or
+//   "APP: usage error: ...", followed by the usage text given to setUsage()).
+// * Exit codes (README, "Reliability"):
+//       0  kExitSuccess          success
+//       1  kExitError            error: a bad input file (the message names it, and the line for
+//                                text files) or a runtime failure (write failed, out of memory)
+//       2  kExitUsage            usage error: bad, missing or out-of-range option or value
+//                                (boost::program_options errors, UsageError)
+//       3  kExitSomeInputsFailed a batch finished, but some inputs were bad: each was named,
+//                                skipped, and the count is printed at the end (BatchFailures)
+// * What is caught: UsageError and boost::program_options::error -> 2; IoError (already names
+//   file and line) -> 1; any other std::exception -> 1, prefixed with the input being processed
+//   (InputScope) when there is one; std::bad_alloc -> 1, "FILE: out of memory"; anything else -> 1.
+// * Options: parseInteger / parseReal / parseIntList turn option text into numbers and throw
+//   UsageError naming the option for anything else ("-1" for an unsigned, "1,abc", 1e400, ...).
+//   Read unsigned options as std::string and convert with parseInteger: Boost's lexical_cast
+//   takes "-1" as 2^64-1.
+// * InputScope scope("path or --option value"): names what is being processed for messages of
+//   exceptions that do not name it themselves (JSON errors, std::bad_alloc, ...).
+// * Progress: progressLine(text) rewrites one "\r" status line on stderr; every error, warning
+//   and endProgressLine() first ends it, so a message never lands glued to a progress line.
+// * Batches: BatchFailures::fail(file, message) prints "APP: error: FILE: message (skipped)"
+//   and counts; BatchFailures::finish(total) prints "APP: N of M inputs failed" and returns 3
+//   (or 0 when nothing failed).  Library code never prints: it throws, the app decides.
+#pragma once
+
+#include <boost/program_options/errors.hpp>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <functional>
+#include <limits>
+#include <new>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "pcl_vote3deep/io/io_error.h"
+
+namespace pcl_vote3deep {
+namespace app {
+
+enum ExitCode : int {
+  kExitSuccess = 0,
+  kExitError = 1,
+  kExitUsage = 2,
+  kExitSomeInputsFailed = 3,
+};
+
+/// A bad, missing or out-of-range option or value: exit status 2.  The message names the option.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+namespace detail {
+struct AppState {
+  std::string name = "vote3deep";
+  std::string usage;
+  std::vector<std::string> inputs;  // InputScope stack
+  std::string unwound_input;        // innermost scope an exception left through
+  bool progress_open = false;
+};
+inline AppState& state() {
+  static AppState s;
+  return s;
+}
+inline bool startsWith(const std::string& s, const std::string& prefix) {
+  return !prefix.empty() && s.compare(0, prefix.size(), prefix) == 0;
+}
+}  // namespace detail
+
+inline const std::string& appName() { return detail::state().name; }
+/// Usage text printed after a usage error (typically the options description).
+inline void setUsage(const std::string& text) { detail::state().usage = text; }
+
+/// Names the file or option being processed while it is alive (nested scopes stack).
+/// An exception that leaves the scope remembers it, so runApp's handler (which runs after the
+/// scope is gone) can still name the input.
+class InputScope {
+ public:
+  explicit InputScope(const std::string& what) : exceptions_(std::uncaught_exceptions()) {
+    detail::state().inputs.push_back(what);
+    detail::state().unwound_input.clear();
+  }
+  ~InputScope() {
+    auto& st = detail::state();
+    if (std::uncaught_exceptions() > exceptions_ && st.unwound_input.empty())
+      st.unwound_input = st.inputs.back();
+    st.inputs.pop_back();
+  }
+  InputScope(const InputScope&) = delete;
+  InputScope& operator=(const InputScope&) = delete;
+
+ private:
+  int exceptions_;
+};
+/// The innermost live InputScope's text, else the one the last exception left, else "".
+inline std::string currentInput() {
+  const auto& st = detail::state();
+  return st.inputs.empty() ? st.unwound_input : st.inputs.back();
+}
+
+// ---- progress line and messages ------------------------------------------------------------
+
+/// Rewrites the one-line progress status on stderr ("\r" + text).
+inline void progressLine(const std::string& text) {
+  std::fprintf(stderr, "\r%s", text.c_str());
+  std::fflush(stderr);
+  detail::state().progress_open = true;
+}
+/// Ends the progress line (newline) if one is open; safe to call any time.
+inline void endProgressLine() {
+  if (detail::state().progress_open) {
+    std::fputc('\n', stderr);
+    std::fflush(stderr);
+    detail::state().progress_open = false;
+  }
+}
+/// "APP: error: message" on stderr, on its own line.
+inline void printError(const std::string& message) {
+  endProgressLine();
+  std::fprintf(stderr, "%s: error: %s\n", appName().c_str(), message.c_str());
+  std::fflush(stderr);
+}
+/// "APP: warning: message" on stderr, on its own line.
+inline void printWarning(const std::string& message) {
+  endProgressLine();
+  std::fprintf(stderr, "%s: warning: %s\n", appName().c_str(), message.c_str());
+  std::fflush(stderr);
+}
+
+/// The message for an exception: IoError as it is (it names file and line); others prefixed
+/// with `input` (or the current InputScope) unless they already start with it.
+inline std::string describeException(const std::exception& e, std::string input = std::string()) {
+  if (input.empty()) input = currentInput();
+  if (dynamic_cast<const IoError*>(&e)) return e.what();
+  std::string what = e.what();
+  if (dynamic_cast<const std::bad_alloc*>(&e)) what = "out of memory (std::bad_alloc)";
+  if (input.empty() || detail::startsWith(what, input)) return what;
+  return input + ": " + what;
+}
+
+// ---- batches -------------------------------------------------------------------------------
+
+/// Counts the inputs of a batch that failed; each is named and skipped, the batch goes on.
+class BatchFailures {
+ public:
+  /// Prints "APP: error: FILE: message (skipped)" (FILE omitted if message starts with it).
+  void fail(const std::string& file, const std::string& message) {
+    ++count_;
+    detail::state().unwound_input.clear();
+    printError(
+        (file.empty() || detail::startsWith(message, file) ? message : file + ": " + message) +
+        " (skipped)");
+  }
+  void fail(const std::string& file, const std::exception& e) {
+    fail(file, describeException(e, file));
+  }
+  std::size_t count() const { return count_; }
+  /// Ends the batch: prints "APP: N of TOTAL inputs failed (named above)" when some did and
+  /// returns kExitSomeInputsFailed, else kExitSuccess.
+  int finish(std::size_t total, const char* what = "inputs") const {
+    if (count_ == 0) return kExitSuccess;
+    endProgressLine();
+    std::fprintf(stderr, "%s: %zu of %zu %s failed (named above, skipped)\n", appName().c_str(),
+                 count_, total, what);
+    return kExitSomeInputsFailed;
+  }
+
+ private:
+  std::size_t count_ = 0;
+};
+
+// ---- option values -------------------------------------------------------------------------
+
+/// Integer option value in [lo, hi]; anything else (sign for unsigned, junk, overflow) throws
+/// UsageError naming the option.
+template <class T>
+T parseInteger(const std::string& option, const std::string& text,
+               T lo = std::numeric_limits<T>::lowest(), T hi = std::numeric_limits<T>::max()) {
+  static_assert(std::is_integral<T>::value, "parseInteger needs an integer type");
+  const auto bad = [&](const std::string& why) {
+    return UsageError(option + " '" + text + "' " + why);
+  };
+  const std::size_t first = text.find_first_not_of(" \t");
+  if (first == std::string::npos) throw bad("is not an integer");
+  const char* s = text.c_str() + first;
+  char* end = nullptr;
+  errno = 0;
+  if (std::is_unsigned<T>::value) {
+    if (*s == '-') throw bad("must not be negative");
+    const unsigned long long v = std::strtoull(s, &end, 10);
+    if (end == s || *end != '\0') throw bad("is not an integer");
+    if (errno == ERANGE || v > static_cast<unsigned long long>(hi) ||
+        v < static_cast<unsigned long long>(lo))
+      throw bad("is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return static_cast<T>(v);
+  }
+  const long long v = std::strtoll(s, &end, 10);
+  if (end == s || *end != '\0') throw bad("is not an integer");
+  if (errno == ERANGE || v > static_cast<long long>(hi) || v < static_cast<long long>(lo))
+    throw bad("is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return static_cast<T>(v);
+}
+
+/// Finite real option value in [lo, hi]; throws UsageError naming the option.
+inline double parseReal(const std::string& option, const std::string& text,
+                        double lo = std::numeric_limits<double>::lowest(),
+                        double hi = std::numeric_limits<double>::max()) {
+  const char* s = text.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(s, &end);
+  if (end == s || *end != '\0') throw UsageError(option + " '" + text + "' is not a number");
+  if (errno == ERANGE || !std::isfinite(v))
+    throw UsageError(option + " '" + text + "' is not a finite number in range");
+  if (v < lo || v > hi)
+    throw UsageError(option + " '" + text + "' is out of range [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "]");
+  return v;
+}
+
+/// Comma-separated integers ("1,2"), each in [lo, hi]; at least one.
+inline std::vector<int> parseIntList(const std::string& option, const std::string& text,
+                                     int lo = std::numeric_limits<int>::lowest(),
+                                     int hi = std::numeric_limits<int>::max()) {
+  std::vector<int> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (item.empty())
+      throw UsageError(option + " '" + text + "': empty item in a comma-separated list");
+    out.push_back(parseInteger<int>(option, item, lo, hi));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+// ---- the runner ----------------------------------------------------------------------------
+
+/// Runs body(argc, argv) and turns whatever escapes it into one message and an exit code.
+inline int runApp(const char* app_name, int argc, char** argv,
+                  const std::function<int(int, char**)>& body) {
+  detail::state().name = app_name;
+  const auto usage = [&](const std::string& what) {
+    endProgressLine();
+    std::fprintf(stderr, "%s: usage error: %s\n", app_name, what.c_str());
+    if (!detail::state().usage.empty())
+      std::fprintf(stderr, "%s\n", detail::state().usage.c_str());
+    else
+      std::fprintf(stderr, "(see %s --help)\n", app_name);
+    return static_cast<int>(kExitUsage);
+  };
+  try {
+    const int rc = body(argc, argv);
+    endProgressLine();
+    return rc;
+  } catch (const UsageError& e) {
+    return usage(e.what());
+  } catch (const boost::program_options::error& e) {
+    return usage(e.what());
+  } catch (const std::bad_alloc& e) {
+    printError(describeException(e));
+  } catch (const std::exception& e) {
+    printError(describeException(e));
+  } catch (...) {
+    printError(currentInput().empty() ? std::string("unknown exception")
+                                      : currentInput() + ": unknown exception");
+  }
+  return kExitError;
+}
+
+}  // namespace app
+}  // namespace pcl_vote3deep

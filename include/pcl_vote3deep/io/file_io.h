@@ -1,0 +1,24 @@
+// Whole-file reads and writes with every failure reported: reads bounded by a maximum size (a
+// hostile or mistaken file cannot make a reader allocate without limit), writes checked after the
+// file is flushed and closed (a full disk or /dev/full is an error, not a short file).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "pcl_vote3deep/io/io_error.h"
+
+namespace pcl_vote3deep {
+
+/// Size of a regular file in bytes.  Throws IoError if it is missing, a directory or unreadable.
+std::uint64_t fileSize(const std::string& path);
+
+/// Reads the whole file.  Throws IoError if it is missing or unreadable, larger than max_bytes,
+/// or if memory for it cannot be allocated.
+std::string readWholeFile(const std::string& path, std::uint64_t max_bytes);
+
+/// Writes bytes to path (created or truncated).  Throws IoError if the file cannot be opened or
+/// if writing, flushing or closing it fails.
+void writeWholeFile(const std::string& path, const std::string& bytes);
+
+}  // namespace pcl_vote3deep

@@ -1,0 +1,141 @@
+// Private to the io module: scalar field types shared by the PCD and PLY readers, the limits
+// every reader enforces, and the conversion of x, y, z, intensity of any numeric type to
+// pcl::PointXYZI.
+#pragma once
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "pcl_vote3deep/io/point_cloud_io.h"
+
+namespace pcl_vote3deep {
+namespace io_detail {
+
+/// Largest point count any reader accepts (a KITTI frame holds ~120k points).
+constexpr std::uint64_t kMaxCloudPoints = std::uint64_t(1) << 28;
+/// Largest PCD/PLY header read; headers are text of a few hundred bytes plus comments.
+constexpr std::size_t kMaxHeaderBytes = std::size_t(1) << 20;
+/// Largest cloud file read into memory.
+constexpr std::uint64_t kMaxCloudFileBytes = std::uint64_t(16) << 30;
+
+enum class ScalarType {
+  kInt8,
+  kUInt8,
+  kInt16,
+  kUInt16,
+  kInt32,
+  kUInt32,
+  kInt64,
+  kUInt64,
+  kFloat32,
+  kFloat64
+};
+
+inline std::size_t scalarSize(ScalarType t) {
+  switch (t) {
+    case ScalarType::kInt8:
+    case ScalarType::kUInt8:
+      return 1;
+    case ScalarType::kInt16:
+    case ScalarType::kUInt16:
+      return 2;
+    case ScalarType::kInt32:
+    case ScalarType::kUInt32:
+    case ScalarType::kFloat32:
+      return 4;
+    default:
+      return 8;
+  }
+}
+
+inline bool isIntegerType(ScalarType t) {
+  return t != ScalarType::kFloat32 && t != ScalarType::kFloat64;
+}
+
+/// Reads one scalar at p (unaligned), byte-swapped if swap, as double.
+inline double readScalar(const unsigned char* p, ScalarType t, bool swap) {
+  unsigned char b[8];
+  const std::size_t n = scalarSize(t);
+  for (std::size_t i = 0; i < n; ++i) b[i] = swap ? p[n - 1 - i] : p[i];
+  switch (t) {
+    case ScalarType::kInt8: {
+      std::int8_t v;
+      std::memcpy(&v, b, 1);
+      return v;
+    }
+    case ScalarType::kUInt8: {
+      std::uint8_t v;
+      std::memcpy(&v, b, 1);
+      return v;
+    }
+    case ScalarType::kInt16: {
+      std::int16_t v;
+      std::memcpy(&v, b, 2);
+      return v;
+    }
+    case ScalarType::kUInt16: {
+      std::uint16_t v;
+      std::memcpy(&v, b, 2);
+      return v;
+    }
+    case ScalarType::kInt32: {
+      std::int32_t v;
+      std::memcpy(&v, b, 4);
+      return v;
+    }
+    case ScalarType::kUInt32: {
+      std::uint32_t v;
+      std::memcpy(&v, b, 4);
+      return v;
+    }
+    case ScalarType::kInt64: {
+      std::int64_t v;
+      std::memcpy(&v, b, 8);
+      return static_cast<double>(v);
+    }
+    case ScalarType::kUInt64: {
+      std::uint64_t v;
+      std::memcpy(&v, b, 8);
+      return static_cast<double>(v);
+    }
+    case ScalarType::kFloat32: {
+      float v;
+      std::memcpy(&v, b, 4);
+      return v;
+    }
+    default: {
+      double v;
+      std::memcpy(&v, b, 8);
+      return v;
+    }
+  }
+}
+
+/// Parses a whole ascii token as a number ("nan", "inf" accepted: such points are dropped
+/// later).  Returns false for anything else.
+bool parseAsciiNumber(const std::string& token, double& value);
+
+/// Drops non-finite points in place (dense result) and fills the stats.
+CloudLoadStats finishCloud(pcl::PointCloud<pcl::PointXYZI>& cloud, std::uint64_t points_read);
+
+/// a * b, or false on overflow.
+inline bool mulChecked(std::uint64_t a, std::uint64_t b, std::uint64_t& out) {
+  if (a != 0 && b > UINT64_MAX / a) return false;
+  out = a * b;
+  return true;
+}
+
+/// Splits a text line into white-space separated tokens.
+void splitTokens(const std::string& line, std::vector<std::string>& tokens);
+
+CloudLoadStats readPcdFile(const std::string& path, pcl::PointCloud<pcl::PointXYZI>& cloud);
+CloudLoadStats readPlyFile(const std::string& path, pcl::PointCloud<pcl::PointXYZI>& cloud);
+
+}  // namespace io_detail
+}  // namespace pcl_vote3deep

@@ -1,0 +1,59 @@
+#include "pcl_vote3deep/io/file_io.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <new>
+
+namespace pcl_vote3deep {
+
+namespace {
+std::string errnoText(int err) { return err ? std::string(": ") + std::strerror(err) : ""; }
+}  // namespace
+
+std::uint64_t fileSize(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status))
+    throw IoError(path, "cannot be opened: file does not exist");
+  if (std::filesystem::is_directory(status)) throw IoError(path, "is a directory, not a file");
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw IoError(path, "cannot determine the file size: " + ec.message());
+  return static_cast<std::uint64_t>(size);
+}
+
+std::string readWholeFile(const std::string& path, std::uint64_t max_bytes) {
+  const std::uint64_t size = fileSize(path);
+  if (size > max_bytes)
+    throw IoError(path, "file is " + std::to_string(size) + " bytes, more than the " +
+                            std::to_string(max_bytes) + " this reader accepts");
+  std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (!f) throw IoError(path, "cannot be opened for reading" + errnoText(errno));
+  std::string bytes;
+  try {
+    bytes.resize(static_cast<std::size_t>(size));
+  } catch (const std::bad_alloc&) {
+    throw IoError(path, "out of memory reading " + std::to_string(size) + " bytes");
+  }
+  if (size > 0 && std::fread(&bytes[0], 1, bytes.size(), f.get()) != bytes.size())
+    throw IoError(path, "read failed (file changed or unreadable)");
+  return bytes;
+}
+
+void writeWholeFile(const std::string& path, const std::string& bytes) {
+  FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) throw IoError(path, "cannot be opened for writing" + errnoText(errno));
+  errno = 0;
+  const bool written =
+      bytes.empty() || std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  const bool flushed = std::fflush(f) == 0 && !std::ferror(f);
+  const int err = errno;
+  const bool closed = std::fclose(f) == 0;
+  if (!written || !flushed || !closed)
+    throw IoError(path, "write failed" + errnoText(err ? err : errno) + " (" +
+                            std::to_string(bytes.size()) + " bytes)");
+}
+
+}  // namespace pcl_vote3deep
