@@ -4,6 +4,9 @@ set(VOTE3DEEP_ENGINE_SOURCES
   sparse_voting_convolution.cpp
   voting_kernels_generic.cpp
   network.cpp
+  model_description.cpp
+  paper_models.cpp
+  hinge_loss.cpp
   model_file.cpp)
 # The AVX-512 voting kernel lives in its own translation unit (raw pointers, no Eigen), compiled
 # with AVX-512 flags and only called after a run-time CPU check; everything else stays baseline.

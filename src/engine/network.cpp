@@ -10,151 +10,79 @@
 namespace pcl_vote3deep {
 
 namespace {
-std::string kernelText(const KernelSize& k) {
-  return std::to_string(k.x) + "x" + std::to_string(k.y) + "x" + std::to_string(k.z);
+// Per-thread scratch the layers' backward passes add into (they take std::vector); its sum is
+// then added to the contiguous gradient buffer.  One layer at a time, so one pair suffices.
+std::vector<float>& scratchWeights(std::size_t n) {
+  thread_local std::vector<float> w;
+  w.assign(n, 0.0f);
+  return w;
+}
+std::vector<float>& scratchBiases(std::size_t n) {
+  thread_local std::vector<float> b;
+  b.assign(n, 0.0f);
+  return b;
+}
+void accumulate(const std::vector<float>& from, FloatSpan to) {
+  for (std::size_t k = 0; k < to.size(); ++k) to[k] += from[k];
 }
 }  // namespace
 
-KernelSize ModelDescription::receptiveField() const {
-  KernelSize rf{1, 1, 1};
-  for (const LayerDescription& l : layers) {
-    rf.x += l.kernel.x - 1;
-    rf.y += l.kernel.y - 1;
-    rf.z += l.kernel.z - 1;
-  }
-  return rf;
-}
-
-void ModelDescription::validate() const {
-  const std::string who = "ModelDescription '" + name + "': ";
-  if (input_channels <= 0)
-    throw std::invalid_argument(who + "input_channels must be positive, got " +
-                                std::to_string(input_channels));
-  if (layers.empty()) throw std::invalid_argument(who + "no layers");
-  for (std::size_t i = 0; i < layers.size(); ++i) {
-    const LayerDescription& l = layers[i];
-    const std::string at = who + "layer " + std::to_string(i) + ": ";
-    for (int k : {l.kernel.x, l.kernel.y, l.kernel.z})
-      if (k <= 0 || k % 2 == 0 || k > 255)
-        throw std::invalid_argument(at + "kernel " + kernelText(l.kernel) +
-                                    " must have odd sizes in [1, 255]");
-    if (l.out_channels <= 0)
-      throw std::invalid_argument(at + "out_channels must be positive, got " +
-                                  std::to_string(l.out_channels));
-  }
-  if (layers.back().relu)
-    throw std::invalid_argument(who + "the last (score) layer must be linear (no ReLU)");
-  if (layers.back().out_channels != 1)
-    throw std::invalid_argument(who + "the last (score) layer must have 1 output channel, got " +
-                                std::to_string(layers.back().out_channels));
-}
-
-ObjectBox defaultClassBox(const std::string& class_name) {
-  std::string c;
-  for (char ch : class_name) c += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  if (c == "car") return ObjectBox{4.5f, 1.9f, 1.7f};
-  if (c == "pedestrian") return ObjectBox{1.0f, 0.9f, 1.9f};
-  if (c == "cyclist") return ObjectBox{1.9f, 0.9f, 1.9f};
-  throw std::invalid_argument("defaultClassBox: no default box for class '" + class_name +
-                              "' (known: Car, Pedestrian, Cyclist)");
-}
-
-KernelSize receptiveFieldForBox(const ObjectBox& box, float cell_size, float margin_cells) {
-  if (!(cell_size > 0.0f) || !std::isfinite(cell_size))
-    throw std::invalid_argument("receptiveFieldForBox: cell size must be positive");
-  if (!(margin_cells >= 0.0f))
-    throw std::invalid_argument("receptiveFieldForBox: margin must be >= 0");
-  auto axis = [&](float size, const char* name) {
-    if (!(size > 0.0f) || !std::isfinite(size))
-      throw std::invalid_argument(std::string("receptiveFieldForBox: box ") + name +
-                                  " must be positive");
-    const double cells = static_cast<double>(size) / cell_size + margin_cells;
-    int n = static_cast<int>(std::ceil(cells - 1e-6));
-    if (n < 1) n = 1;
-    if (n % 2 == 0) ++n;
-    return n;
-  };
-  return KernelSize{axis(box.length, "length"), axis(box.width, "width"),
-                    axis(box.height, "height")};
-}
-
-ModelDescription paperModel(char model, const KernelSize& total_rf, int hidden_filters,
-                            int input_channels) {
-  std::vector<int> hidden;
-  switch (std::toupper(static_cast<unsigned char>(model))) {
-    case 'A':
-      break;
-    case 'B':
-      hidden = {3};
-      break;
-    case 'C':
-      hidden = {5};
-      break;
-    case 'D':
-      hidden = {3, 3};
-      break;
-    case 'E':
-      hidden = {5, 3};
-      break;
-    default:
-      throw std::invalid_argument(std::string("paperModel: unknown model '") + model +
-                                  "' (Table I has A-E)");
-  }
-  if (hidden_filters <= 0)
-    throw std::invalid_argument("paperModel: hidden_filters must be positive");
-  ModelDescription d;
-  d.name = std::string(1, static_cast<char>(std::toupper(static_cast<unsigned char>(model))));
-  d.input_channels = input_channels;
-  KernelSize last = total_rf;
-  for (int k : hidden) {
-    d.layers.push_back(LayerDescription{KernelSize{k, k, k}, hidden_filters, true});
-    last.x -= k - 1;
-    last.y -= k - 1;
-    last.z -= k - 1;
-  }
-  if (last.x < 1 || last.y < 1 || last.z < 1 || last.x % 2 == 0 || last.y % 2 == 0 ||
-      last.z % 2 == 0)
-    throw std::invalid_argument("paperModel: receptive field " + kernelText(total_rf) +
-                                " is too small or even for model " + d.name);
-  d.layers.push_back(LayerDescription{last, 1, false});
-  d.validate();
-  return d;
-}
-
-ModelDescription paperModel(char model, const ObjectBox& box, float cell_size, int hidden_filters,
-                            int input_channels) {
-  return paperModel(model, receptiveFieldForBox(box, cell_size), hidden_filters, input_channels);
-}
-
 void NetworkGradients::reset(const Network& net) {
-  weights.resize(net.numLayers());
-  biases.resize(net.numLayers());
+  layout_.assign(net.numLayers(), LayerSlots());
+  std::size_t k = 0;
   for (std::size_t i = 0; i < net.numLayers(); ++i) {
-    weights[i].assign(net.layer(i).weights().size(), 0.0f);
-    biases[i].assign(net.layer(i).biases().size(), 0.0f);
+    LayerSlots& s = layout_[i];
+    s.weight_offset = k;
+    s.weight_count = net.layer(i).weights().size();
+    k += s.weight_count;
+    s.bias_offset = k;
+    s.bias_count = net.layer(i).biases().size();
+    k += s.bias_count;
   }
+  values_.assign(k, 0.0f);
+}
+
+void NetworkGradients::setZero() { std::fill(values_.begin(), values_.end(), 0.0f); }
+
+bool NetworkGradients::matches(const Network& net) const {
+  if (layout_.size() != net.numLayers() || values_.size() != net.parameterCount()) return false;
+  for (std::size_t i = 0; i < layout_.size(); ++i)
+    if (layout_[i].weight_count != net.layer(i).weights().size() ||
+        layout_[i].bias_count != net.layer(i).biases().size())
+      return false;
+  return true;
+}
+
+FloatSpan NetworkGradients::weights(std::size_t layer) {
+  const LayerSlots& s = layout_.at(layer);
+  return FloatSpan{values_.data() + s.weight_offset, s.weight_count};
+}
+FloatSpan NetworkGradients::biases(std::size_t layer) {
+  const LayerSlots& s = layout_.at(layer);
+  return FloatSpan{values_.data() + s.bias_offset, s.bias_count};
+}
+const FloatSpan NetworkGradients::weights(std::size_t layer) const {
+  return const_cast<NetworkGradients*>(this)->weights(layer);
+}
+const FloatSpan NetworkGradients::biases(std::size_t layer) const {
+  return const_cast<NetworkGradients*>(this)->biases(layer);
 }
 
 void NetworkGradients::add(const NetworkGradients& o) {
-  if (weights.empty()) {
+  if (!sized()) {
     *this = o;
     return;
   }
-  if (o.weights.size() != weights.size())
-    throw std::invalid_argument("NetworkGradients::add: shape mismatch");
-  for (std::size_t i = 0; i < weights.size(); ++i) {
-    if (o.weights[i].size() != weights[i].size() || o.biases[i].size() != biases[i].size())
-      throw std::invalid_argument("NetworkGradients::add: shape mismatch");
-    for (std::size_t k = 0; k < weights[i].size(); ++k) weights[i][k] += o.weights[i][k];
-    for (std::size_t k = 0; k < biases[i].size(); ++k) biases[i][k] += o.biases[i][k];
-  }
+  bool same = o.layout_.size() == layout_.size() && o.values_.size() == values_.size();
+  for (std::size_t i = 0; same && i < layout_.size(); ++i)
+    same = o.layout_[i].weight_count == layout_[i].weight_count &&
+           o.layout_[i].bias_count == layout_[i].bias_count;
+  if (!same) throw std::invalid_argument("NetworkGradients::add: layout mismatch");
+  for (std::size_t k = 0; k < values_.size(); ++k) values_[k] += o.values_[k];
 }
 
 void NetworkGradients::scale(float s) {
-  for (auto& v : weights)
-    for (float& x : v) x *= s;
-  for (auto& v : biases)
-    for (float& x : v) x *= s;
+  for (float& x : values_) x *= s;
 }
 
 Network::Network(const ModelDescription& description) : description_(description) {
@@ -299,11 +227,19 @@ float Network::backwardAt(const NetworkCache& cache, const std::vector<float>& g
   if (!cache.at_cells || cache.layers.size() + 1 != layers_.size())
     throw std::invalid_argument(
         "Network::backwardAt: cache is not from forwardTrainAt() of this network");
-  if (grads.weights.size() != layers_.size()) grads.reset(*this);
+  if (!grads.matches(*this)) {
+    if (grads.sized())
+      throw std::invalid_argument("Network::backwardAt: gradients sized for another network");
+    grads.reset(*this);
+  }
   const std::size_t last = layers_.size() - 1;
   std::vector<float> g;
+  std::vector<float>& gw = scratchWeights(layers_[last].weights().size());
+  std::vector<float>& gb = scratchBiases(layers_[last].biases().size());
   layers_[last].backwardAt(cache.score_input, cache.score_cells, grad_scores,
-                           last > 0 ? &g : nullptr, grads.weights[last], grads.biases[last]);
+                           last > 0 ? &g : nullptr, gw, gb);
+  accumulate(gw, grads.weights(last));
+  accumulate(gb, grads.biases(last));
   return backpropagate(cache, last, g, grads, l1_lambda);
 }
 
@@ -311,7 +247,11 @@ float Network::backward(const NetworkCache& cache, const std::vector<float>& gra
                         NetworkGradients& grads, float l1_lambda) const {
   if (cache.at_cells || cache.layers.size() != layers_.size())
     throw std::invalid_argument("Network::backward: cache is from a different network");
-  if (grads.weights.size() != layers_.size()) grads.reset(*this);
+  if (!grads.matches(*this)) {
+    if (grads.sized())
+      throw std::invalid_argument("Network::backward: gradients sized for another network");
+    grads.reset(*this);
+  }
   std::vector<float> g = grad_output;
   return backpropagate(cache, layers_.size(), g, grads, l1_lambda);
 }
@@ -323,8 +263,11 @@ float Network::backpropagate(const NetworkCache& cache, std::size_t end, std::ve
   for (std::size_t i = end; i-- > 0;) {
     if (layers_[i].relu() && l1_lambda != 0.0f)
       penalty += layers_[i].l1Penalty(cache.layers[i], l1_lambda, g);
-    layers_[i].backward(cache.layers[i], g, i > 0 ? &gin : nullptr, grads.weights[i],
-                        grads.biases[i]);
+    std::vector<float>& gw = scratchWeights(layers_[i].weights().size());
+    std::vector<float>& gb = scratchBiases(layers_[i].biases().size());
+    layers_[i].backward(cache.layers[i], g, i > 0 ? &gin : nullptr, gw, gb);
+    accumulate(gw, grads.weights(i));
+    accumulate(gb, grads.biases(i));
     if (i > 0) g.swap(gin);
   }
   return penalty;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "engine_test_utils.h"
+#include "pcl_vote3deep/engine/hinge_loss.h"
 #include "pcl_vote3deep/engine/network.h"
 
 using namespace pcl_vote3deep;
@@ -215,7 +216,7 @@ TEST(Gradients, ThreeLayerNetworkWithHingeLossAndL1) {
         vec[i] = orig - eps;
         const double lm = networkLoss(net, crop, centre, label, lambda, nullptr, &pm);
         vec[i] = orig;
-        const double an = bias ? grads.biases[li][i] : grads.weights[li][i];
+        const double an = bias ? grads.biases(li)[i] : grads.weights(li)[i];
         checkClose(
             an, (lp - lm) / (2 * eps),
             "layer " + std::to_string(li) + (bias ? " bias " : " weight ") + std::to_string(i),
@@ -297,12 +298,12 @@ TEST(Gradients, CropTrainingPathEqualsFullBackward) {
     const float pb = net.backward(cb, g, gb, lambda);
     EXPECT_NEAR(pa, pb, 1e-6f);
     for (std::size_t l = 0; l < net.numLayers(); ++l) {
-      for (std::size_t k = 0; k < ga.weights[l].size(); ++k)
-        ASSERT_NEAR(ga.weights[l][k], gb.weights[l][k],
-                    1e-4f * std::max(1.0f, std::fabs(gb.weights[l][k])))
+      for (std::size_t k = 0; k < ga.weights(l).size(); ++k)
+        ASSERT_NEAR(ga.weights(l)[k], gb.weights(l)[k],
+                    1e-4f * std::max(1.0f, std::fabs(gb.weights(l)[k])))
             << m << " layer " << l << " weight " << k;
-      for (std::size_t k = 0; k < ga.biases[l].size(); ++k)
-        ASSERT_NEAR(ga.biases[l][k], gb.biases[l][k], 1e-4f) << m << " layer " << l;
+      for (std::size_t k = 0; k < ga.biases(l).size(); ++k)
+        ASSERT_NEAR(ga.biases(l)[k], gb.biases(l)[k], 1e-4f) << m << " layer " << l;
     }
     EXPECT_THROW(net.backward(ca, g, gb), std::invalid_argument);
     EXPECT_THROW(net.backwardAt(cb, gs, gb), std::invalid_argument);

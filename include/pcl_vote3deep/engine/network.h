@@ -1,5 +1,6 @@
 // Network: a class-specific Vote3Deep detector CNN -- a stack of SparseVotingConvolution layers
-// built from a ModelDescription (the paper's Models A-E of Table I or a custom stack), with He
+// built from a ModelDescription (the paper's Models A-E of Table I, paper_models.h, or a custom
+// stack), with He
 // initialisation, parameter access for an optimiser, forward passes on whole grids and crops,
 // and backpropagation with the L1 activation penalty for training.
 #pragma once
@@ -9,75 +10,61 @@
 #include <string>
 #include <vector>
 
+#include "pcl_vote3deep/engine/model_description.h"
+#include "pcl_vote3deep/engine/paper_models.h"
 #include "pcl_vote3deep/engine/score_threshold.h"
 #include "pcl_vote3deep/engine/sparse_feature_grid.h"
 #include "pcl_vote3deep/engine/sparse_voting_convolution.h"
 
 namespace pcl_vote3deep {
 
-/// One layer of a model: kernel, output feature maps, ReLU or linear.
-struct LayerDescription {
-  KernelSize kernel;
-  int out_channels = 8;
-  bool relu = true;
-  bool operator==(const LayerDescription& o) const {
-    return kernel == o.kernel && out_channels == o.out_channels && relu == o.relu;
-  }
+/// A view of one contiguous run of floats (a layer's weights or biases in a gradient buffer).
+struct FloatSpan {
+  float* data = nullptr;
+  std::size_t count = 0;
+  std::size_t size() const { return count; }
+  float& operator[](std::size_t i) const { return data[i]; }
+  float* begin() const { return data; }
+  float* end() const { return data + count; }
 };
 
-/// Architecture of a network: input channels and the layer stack (last layer = score layer).
-struct ModelDescription {
-  std::string name;        ///< "A".."E" for the paper's models, free text otherwise
-  int input_channels = 6;  ///< the paper's 6 features: occupancy, mean/var reflectance, 3 shape
-  std::vector<LayerDescription> layers;
-
-  /// Total receptive field: 1 + sum(k_i - 1) per axis.
-  KernelSize receptiveField() const;
-  /// Throws std::invalid_argument naming the problem: no layers, non-positive or even kernel
-  /// sizes, non-positive channel counts, a ReLU on the last layer, more than one output channel.
-  void validate() const;
-  bool operator==(const ModelDescription& o) const {
-    return name == o.name && input_channels == o.input_channels && layers == o.layers;
-  }
-};
-
-/// Fixed bounding box of a class in metres: length along x, width along y, height along z of
-/// the (rotated) grid frame.
-struct ObjectBox {
-  float length = 0.0f, width = 0.0f, height = 0.0f;
-};
-
-/// Default fixed boxes, KITTI-typical sizes near the 95th percentile of the training labels:
-/// Car 4.5 x 1.9 x 1.7, Pedestrian 1.0 x 0.9 x 1.9, Cyclist 1.9 x 0.9 x 1.9 (l x w x h, m).
-/// Placeholders: the training stage replaces them with the 95th percentile of its own ground
-/// truth (paper section III).  Case-insensitive; throws std::invalid_argument for other names.
-ObjectBox defaultClassBox(const std::string& class_name);
-
-/// Receptive field (cells per axis) for a class box: per axis the smallest odd cell count
-/// >= size / cell_size + margin_cells, i.e. the box plus at least margin_cells of context (one
-/// cell by default, covering the discretisation offset), rounded up to odd so the detection cell
-/// is the centre.  Car at 0.2 m: 22.5+1 -> 25, 9.5+1 -> 11, 8.5+1 -> 11.
-KernelSize receptiveFieldForBox(const ObjectBox& box, float cell_size = 0.2f,
-                                float margin_cells = 1.0f);
-
-/// The paper's Table I models: A: RF; B: 3^3, RF; C: 5^3, RF; D: 3^3, 3^3, RF; E: 5^3, 3^3, RF.
-/// Hidden layers have hidden_filters maps and ReLU; the final layer is linear with one output
-/// and kernel total_rf - sum(k_i - 1), so the network's total receptive field is total_rf.
-/// Throws std::invalid_argument for an unknown model letter or a receptive field too small.
-ModelDescription paperModel(char model, const KernelSize& total_rf, int hidden_filters = 8,
-                            int input_channels = 6);
-/// paperModel() with the receptive field from receptiveFieldForBox(box, cell_size).
-ModelDescription paperModel(char model, const ObjectBox& box, float cell_size = 0.2f,
-                            int hidden_filters = 8, int input_channels = 6);
-
-/// Gradients of all parameters, shaped like the network's layers.
-struct NetworkGradients {
-  std::vector<std::vector<float>> weights, biases;
+/// Gradients of all parameters in ONE contiguous buffer laid out exactly like
+/// Network::flatParameters() (per layer: weights, then biases) -- what an optimiser's momentum
+/// and an all-reduce across processes work on.  weights(l) / biases(l) view a layer's part.
+class NetworkGradients {
+ public:
+  NetworkGradients() = default;
+  /// Sized for net, all zero.
+  explicit NetworkGradients(const class Network& net) { reset(net); }
   /// Sizes for net and zeroes everything.
   void reset(const class Network& net);
-  /// Adds o (same shape) -- sums per-example gradients of a batch.
+  /// Zeroes the values, keeping the layout.
+  void setZero();
+  /// True once sized (reset() or a copy of a sized one).
+  bool sized() const { return !layout_.empty(); }
+  /// True if the layout is that of net.
+  bool matches(const class Network& net) const;
+  std::size_t numLayers() const { return layout_.size(); }
+  /// All values, flatParameters() order.
+  std::vector<float>& values() { return values_; }
+  const std::vector<float>& values() const { return values_; }
+  std::size_t size() const { return values_.size(); }
+  /// Layer l's weight / bias gradients (SparseVotingConvolution weight layout).
+  FloatSpan weights(std::size_t layer);
+  FloatSpan biases(std::size_t layer);
+  const FloatSpan weights(std::size_t layer) const;
+  const FloatSpan biases(std::size_t layer) const;
+  /// Adds o (same layout) -- sums per-example gradients of a batch.  An unsized *this takes
+  /// o's layout.  Throws std::invalid_argument on a layout mismatch.
   void add(const NetworkGradients& o);
   void scale(float s);
+
+ private:
+  struct LayerSlots {
+    std::size_t weight_offset = 0, weight_count = 0, bias_offset = 0, bias_count = 0;
+  };
+  std::vector<LayerSlots> layout_;
+  std::vector<float> values_;
 };
 
 /// What Network::forwardTrain() keeps for backward().

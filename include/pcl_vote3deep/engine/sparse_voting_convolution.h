@@ -148,13 +148,4 @@ class SparseVotingConvolution {
   std::vector<float> biases_;
 };
 
-/// Linear hinge loss max(0, 1 - y * score) for label y in {-1, +1} (paper eq. 4).  If grad is
-/// given it receives dLoss/dscore (-y where the loss is positive, else 0).
-inline float hingeLoss(float score, int label, float* grad = nullptr) {
-  const float y = label > 0 ? 1.0f : -1.0f;
-  const float m = 1.0f - y * score;
-  if (grad) *grad = m > 0.0f ? -y : 0.0f;
-  return m > 0.0f ? m : 0.0f;
-}
-
 }  // namespace pcl_vote3deep
