@@ -42,7 +42,7 @@ endif()
 # Data flows one way: io -> features -> engine -> detection -> evaluation; simulation and
 # render sit beside the flow and use io only.  Each module owns its subdirectory.
 # Order matters: a module may only link the ones before it.
-foreach(module engine io features render evaluation simulation detection training)
+foreach(module engine geometry io features render evaluation simulation detection training)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt
      AND NOT module IN_LIST VOTE3DEEP_SKIP_MODULES)
     add_subdirectory(src/${module})

@@ -38,8 +38,21 @@ void checkMetadata(const ModelMetadata& m, const std::string& who) {
     bad("metadata cell_size must be positive");
   if (!(m.box.length > 0.0f) || !(m.box.width > 0.0f) || !(m.box.height > 0.0f) ||
       !std::isfinite(m.box.length) || !std::isfinite(m.box.width) || !std::isfinite(m.box.height))
-    bad("metadata box dimensions must be positive");
-  if (m.orientation_bins < 1) bad("metadata orientation_bins must be >= 1");
+    bad("metadata box dimensions must be positive (got " + std::to_string(m.box.length) + " x " +
+        std::to_string(m.box.width) + " x " + std::to_string(m.box.height) +
+        "; set the class's fixed box, e.g. defaultClassBox() or the 95th percentile of the "
+        "training labels)");
+  if (m.orientation_bins < 1 || m.orientation_bins > 360)
+    bad("metadata orientation_bins must be in [1, 360]");
+  const double kPiD = 3.14159265358979323846;
+  if (!(std::abs(m.orientation_span - kPiD) < 1e-4 ||
+        std::abs(m.orientation_span - 2 * kPiD) < 1e-4))
+    bad("metadata orientation_span must be pi or 2 pi");
+  if (!(m.nms_overlap >= 0.0f && m.nms_overlap <= 1.0f))
+    bad("metadata nms_overlap must be in [0, 1]");
+  if (m.features != kVoxelFeatureDefinition)
+    bad("metadata features \"" + m.features + "\" is not supported (expected \"" +
+        std::string(kVoxelFeatureDefinition) + "\")");
   if (!std::isfinite(m.score_threshold)) bad("metadata score_threshold must be finite");
 }
 
@@ -108,6 +121,9 @@ std::vector<std::uint8_t> serializeModel(const Network& net, const ModelMetadata
       {"box", {{"length", m.box.length}, {"width", m.box.width}, {"height", m.box.height}}},
       {"orientation_bins", m.orientation_bins},
       {"score_threshold", m.score_threshold},
+      {"orientation_span", m.orientation_span},
+      {"nms_overlap", m.nms_overlap},
+      {"features", m.features},
       {"provenance", m.provenance}};
   json header = {{"format", "vote3deep-model"},
                  {"architecture", arch},
@@ -208,6 +224,11 @@ Model parseModel(const std::vector<std::uint8_t>& b, const std::string& source) 
     m.orientation_bins = getInt(meta, "orientation_bins", "metadata");
     m.score_threshold = getFloat(meta, "score_threshold", "metadata");
     m.provenance = getString(meta, "provenance", "metadata");
+    // Keys added after version 1's first release: optional, defaults when absent.
+    if (meta.contains("orientation_span"))
+      m.orientation_span = getFloat(meta, "orientation_span", "metadata");
+    if (meta.contains("nms_overlap")) m.nms_overlap = getFloat(meta, "nms_overlap", "metadata");
+    if (meta.contains("features")) m.features = getString(meta, "features", "metadata");
     checkMetadata(m, "");
     const json& pc = member(header, "parameter_count", "header");
     if (!pc.is_number_unsigned())

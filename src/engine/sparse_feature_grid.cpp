@@ -1,6 +1,7 @@
 #include "pcl_vote3deep/engine/sparse_feature_grid.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <mutex>
 #include <string>
@@ -14,13 +15,6 @@ void checkRange(const CellCoord& c) {
     throw std::out_of_range("SparseFeatureGrid: cell coordinate (" + std::to_string(c.x) + ", " +
                             std::to_string(c.y) + ", " + std::to_string(c.z) +
                             ") outside the supported range");
-}
-}  // namespace
-
-namespace {
-std::mutex& indexMutex() {
-  static std::mutex m;
-  return m;
 }
 }  // namespace
 
@@ -73,7 +67,7 @@ SparseFeatureGrid& SparseFeatureGrid::operator=(SparseFeatureGrid&& o) noexcept 
 }
 
 void SparseFeatureGrid::buildIndex() const {
-  std::lock_guard<std::mutex> lock(indexMutex());
+  std::lock_guard<std::mutex> lock(index_mutex_);
   if (index_valid_.load(std::memory_order_relaxed)) return;
   index_.clear();
   index_.reserve(coords_.size());
@@ -141,6 +135,37 @@ void SparseFeatureGrid::bounds(CellCoord& min_c, CellCoord& max_c) const {
     max_c.y = std::max(max_c.y, c.y);
     max_c.z = std::max(max_c.z, c.z);
   }
+}
+
+}  // namespace pcl_vote3deep
+
+namespace pcl_vote3deep {
+
+// The float rotation VoxelFeatureEstimation applies (and Eigen::AngleAxisf(yaw, UnitZ)).
+Eigen::Vector3f GridFrame::toGrid(const Eigen::Vector3f& p) const {
+  if (yaw == 0.0f) return p;
+  const float c = std::cos(yaw), s = std::sin(yaw);
+  return Eigen::Vector3f(c * p.x() - s * p.y(), s * p.x() + c * p.y(), p.z());
+}
+
+Eigen::Vector3f GridFrame::toSensor(const Eigen::Vector3f& q) const {
+  if (yaw == 0.0f) return q;
+  const float c = std::cos(yaw), s = std::sin(yaw);
+  return Eigen::Vector3f(c * q.x() + s * q.y(), -s * q.x() + c * q.y(), q.z());
+}
+
+// floor(v / s) in double, VoxelFeatureEstimation's exact rule.
+CellCoord GridFrame::cellOfGridPoint(const Eigen::Vector3f& q) const {
+  const double s = static_cast<double>(cell_size);
+  auto cell = [s](float v) {
+    return static_cast<std::int32_t>(std::floor(static_cast<double>(v) / s));
+  };
+  return CellCoord{cell(q.x()), cell(q.y()), cell(q.z())};
+}
+
+Eigen::Vector3f GridFrame::cellCenterInGrid(const CellCoord& c) const {
+  return Eigen::Vector3f((c.x + 0.5f) * cell_size, (c.y + 0.5f) * cell_size,
+                         (c.z + 0.5f) * cell_size);
 }
 
 }  // namespace pcl_vote3deep

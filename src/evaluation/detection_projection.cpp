@@ -4,6 +4,8 @@
 #include <cmath>
 #include <fstream>
 
+#include "pcl_vote3deep/io/kitti_box.h"
+
 namespace pcl_vote3deep {
 
 ProjectionStats projectDetectionsToImage(std::vector<KittiObject>& detections,
@@ -24,10 +26,7 @@ ProjectionStats projectDetectionsToImage(std::vector<KittiObject>& detections,
     }
     d.bbox = box->cast<float>();
     if (d.alpha == -10.0f) {
-      double alpha = d.rotation_y - std::atan2(d.location.x(), d.location.z());
-      while (alpha > M_PI) alpha -= 2 * M_PI;
-      while (alpha < -M_PI) alpha += 2 * M_PI;
-      d.alpha = static_cast<float>(alpha);
+      d.alpha = observationAngle(d.rotation_y, d.location);
     }
     kept.push_back(d);
     ++stats.kept;

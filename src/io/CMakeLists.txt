@@ -7,5 +7,6 @@ vote3deep_add_module(io
     file_io.cpp
     kitti_label.cpp
     kitti_calibration.cpp
+    kitti_box.cpp
     frame_source.cpp
-  PUBLIC_DEPS Eigen3::Eigen pcl_common pcl_io)
+  PUBLIC_DEPS pcl_vote3deep_geometry Eigen3::Eigen pcl_common pcl_io)

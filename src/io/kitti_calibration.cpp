@@ -179,18 +179,35 @@ Eigen::Matrix<double, 3, 8> KittiCalibration::boxCornersVelodyne(const KittiObje
 
 std::optional<Eigen::Vector4d> KittiCalibration::projectBoxToImageUnclipped(
     const KittiObject& o) const {
+  // The bounding rectangle of the projection of the box's 12 edges after clipping them at the
+  // near plane z = kNearPlane: corners in front project as they are, and every edge crossing the
+  // plane contributes its crossing point.  A box entirely behind the plane has no image box.
+  constexpr double kNearPlane = 0.1;  // m, KITTI's devkit's limit
+  static const int kEdges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
+                                    {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
   const Eigen::Matrix<double, 3, 8> corners = boxCornersRect(o);
   Eigen::Vector4d box(std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
                       std::numeric_limits<double>::lowest(), std::numeric_limits<double>::lowest());
-  for (int i = 0; i < 8; ++i) {
-    double depth = 0;
-    const Eigen::Vector2d uv = projectRectToImage(corners.col(i), &depth);
-    if (depth < 0.1) return std::nullopt;
+  bool any = false;
+  auto add = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector2d uv = projectRectToImage(p);
+    if (!std::isfinite(uv.x()) || !std::isfinite(uv.y())) return;
     box[0] = std::min(box[0], uv.x());
     box[1] = std::min(box[1], uv.y());
     box[2] = std::max(box[2], uv.x());
     box[3] = std::max(box[3], uv.y());
+    any = true;
+  };
+  for (int i = 0; i < 8; ++i)
+    if (corners(2, i) >= kNearPlane) add(corners.col(i));
+  for (const auto& e : kEdges) {
+    const Eigen::Vector3d a = corners.col(e[0]), b = corners.col(e[1]);
+    if ((a.z() < kNearPlane) != (b.z() < kNearPlane)) {
+      const double t = (kNearPlane - a.z()) / (b.z() - a.z());
+      add(a + t * (b - a));
+    }
   }
+  if (!any) return std::nullopt;
   return box;
 }
 

@@ -8,11 +8,13 @@
 #include <cmath>
 #include <map>
 
+#include "pcl_vote3deep/geometry/angle.h"
+
 namespace pcl_vote3deep {
 
 namespace {
 
-constexpr float kTwoPi = 2.0f * static_cast<float>(M_PI);
+constexpr float kTwoPiF = static_cast<float>(kTwoPi);
 
 float azimuthOf(const pcl::PointXYZI& p) { return std::atan2(p.y, p.x); }
 float elevationOf(const pcl::PointXYZI& p) {
@@ -82,11 +84,7 @@ void BackgroundRayPattern::splitOrdered(const pcl::PointCloud<pcl::PointXYZI>& c
   ring.assign(cloud.size(), -1);
   const double step = params_.default_azimuth_step;
   const double jump_back = -5.0 * M_PI / 180.0;
-  auto wrap = [](double a) {
-    while (a > M_PI) a -= 2 * M_PI;
-    while (a <= -M_PI) a += 2 * M_PI;
-    return a;
-  };
+  const auto wrap = [](double a) { return wrapAngle(a); };
   bool first = true;
   double scan_start = 0, prev = 0, prev_rel = 0, swept = 0;
   int current = 0;
@@ -198,7 +196,7 @@ void BackgroundRayPattern::compute(const pcl::PointCloud<pcl::PointXYZI>& cloud)
   std::vector<char> covered(kCoverBins, 0);
   auto coverBin = [](float az) {
     const int b =
-        static_cast<int>(std::floor((az + static_cast<float>(M_PI)) / kTwoPi * kCoverBins));
+        static_cast<int>(std::floor((az + static_cast<float>(M_PI)) / kTwoPiF * kCoverBins));
     return std::clamp(b, 0, kCoverBins - 1);
   };
   for (std::size_t i = 0; i < ring.size(); ++i)
@@ -267,8 +265,8 @@ void BackgroundRayPattern::compute(const pcl::PointCloud<pcl::PointXYZI>& cloud)
       if (mean > 0.2f * step && mean < 5.0f * step) step = mean;
     }
     info.azimuth_step = step;
-    info.slots = static_cast<int>(std::lround(kTwoPi / step));
-    info.azimuth_phase = by_az.empty() ? 0.0f : std::fmod(by_az.front().first + kTwoPi, step);
+    info.slots = static_cast<int>(std::lround(kTwoPiF / step));
+    info.azimuth_phase = by_az.empty() ? 0.0f : std::fmod(by_az.front().first + kTwoPiF, step);
     if (by_az.size() < static_cast<std::size_t>(params_.min_ring_coverage * info.slots)) continue;
 
     // No-return rays: every gap of more than gap_factor steps between neighbouring returns (the
@@ -279,7 +277,7 @@ void BackgroundRayPattern::compute(const pcl::PointCloud<pcl::PointXYZI>& cloud)
     for (std::size_t k = 0; k < by_az.size(); ++k) {
       const float a0 = by_az[k].first;
       const std::size_t k1 = k + 1 < by_az.size() ? k + 1 : 0;
-      const float a1 = k + 1 < by_az.size() ? by_az[k1].first : by_az.front().first + kTwoPi;
+      const float a1 = k + 1 < by_az.size() ? by_az[k1].first : by_az.front().first + kTwoPiF;
       const float gap = a1 - a0;
       if (gap <= params_.gap_factor * step) continue;
       const int missing = std::max(1, static_cast<int>(std::lround(gap / step)) - 1);
@@ -289,7 +287,7 @@ void BackgroundRayPattern::compute(const pcl::PointCloud<pcl::PointXYZI>& cloud)
               : std::numeric_limits<float>::infinity();
       for (int j = 1; j <= missing; ++j) {
         float az = a0 + gap * static_cast<float>(j) / static_cast<float>(missing + 1);
-        if (az > static_cast<float>(M_PI)) az -= kTwoPi;
+        if (az > static_cast<float>(M_PI)) az -= kTwoPiF;
         if (!covered[coverBin(az)]) continue;
         ScanRay ray;
         ray.direction = direction(prof.at(az), az);

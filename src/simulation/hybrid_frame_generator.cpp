@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "pcl_vote3deep/geometry/angle.h"
+#include "pcl_vote3deep/io/kitti_box.h"
 #include "pcl_vote3deep/simulation/kitti_labeler.h"
 #include "pcl_vote3deep/simulation/object_factory.h"
 #include "pcl_vote3deep/simulation/ray_caster.h"
@@ -13,14 +15,6 @@
 namespace pcl_vote3deep {
 
 namespace {
-
-constexpr float kPi = static_cast<float>(M_PI);
-
-float wrapAngle(float a) {
-  while (a > kPi) a -= 2 * kPi;
-  while (a < -kPi) a += 2 * kPi;
-  return a;
-}
 
 /// The rays of the pattern as one flat direction array plus their azimuths.
 struct RaySet {
@@ -109,21 +103,6 @@ ObjectClass sampleClass(const ClassMix& mix, SimRandom& rng) {
 HybridFrameGenerator::HybridFrameGenerator(const SimulationConfig& config,
                                            const HybridParameters& params)
     : config_(config), params_(params), lidar_(Hdl64eSensor(config.sensor)) {}
-
-OrientedBox HybridFrameGenerator::labelToBox(const KittiObject& label,
-                                             const KittiCalibration& calib) {
-  const Eigen::Matrix<double, 3, 8> c = calib.boxCornersVelodyne(label);
-  OrientedBox box;
-  const Eigen::Vector3d bottom = 0.25 * (c.col(0) + c.col(1) + c.col(2) + c.col(3));
-  box.bottom_center = bottom.cast<float>();
-  // Corners 0 and 3 are the front ones, 0 and 1 the left ones (KittiCalibration's order).
-  const Eigen::Vector3d front = 0.5 * (c.col(0) + c.col(3));
-  box.yaw = static_cast<float>(std::atan2(front.y() - bottom.y(), front.x() - bottom.x()));
-  box.length = label.length;
-  box.width = label.width;
-  box.height = label.height;
-  return box;
-}
 
 HybridFrame HybridFrameGenerator::castAndLabel(const pcl::PointCloud<pcl::PointXYZI>& background,
                                                const std::vector<KittiObject>& real_labels,
@@ -269,7 +248,7 @@ HybridFrame HybridFrameGenerator::generate(const pcl::PointCloud<pcl::PointXYZI>
     for (const auto& label : real_labels) {
       if (label.type == "DontCare" || label.length <= 0 || std::abs(label.location.z()) > 500)
         continue;
-      const OrientedBox box = labelToBox(label, calib);
+      const OrientedBox box = sensorBoxFromLabel(label, calib);
       free_space.reserve(box);
       const int id = static_cast<int>(label_points.size());
       label_points.emplace_back();
@@ -282,7 +261,7 @@ HybridFrame HybridFrameGenerator::generate(const pcl::PointCloud<pcl::PointXYZI>
 
     SimRandom rng(seed, static_cast<std::uint64_t>(frame), 0x48594252ull /* "HYBR" */);
     const int wanted = rng.uniformInt(params_.min_objects, params_.max_objects);
-    const float max_az = params_.max_abs_azimuth_deg * kPi / 180.0f;
+    const float max_az = params_.max_abs_azimuth_deg * static_cast<float>(kPi) / 180.0f;
     for (int n = 0; n < wanted; ++n) {
       const ObjectClass cls = sampleClass(config_.scene.class_mix, rng);
       SceneObject object = ObjectFactory::makeRandom(cls, rng);
@@ -296,7 +275,8 @@ HybridFrame HybridFrameGenerator::generate(const pcl::PointCloud<pcl::PointXYZI>
         float yaw;
         if ((isVehicle(cls) || cls == ObjectClass::Cyclist) &&
             rng.bernoulli(params_.aligned_vehicle_fraction))
-          yaw = (rng.bernoulli(0.5) ? 0.0f : kPi) + static_cast<float>(rng.normal(0.0, 0.08));
+          yaw = (rng.bernoulli(0.5) ? 0.0f : static_cast<float>(kPi)) +
+                static_cast<float>(rng.normal(0.0, 0.08));
         else
           yaw = static_cast<float>(rng.uniform(-M_PI, M_PI));
         object.position = Eigen::Vector3f(x, y, ground.localHeight(x, y));

@@ -4,84 +4,23 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pcl_vote3deep/io/kitti_box.h"
 #include "pcl_vote3deep/simulation/sim_random.h"
 
 namespace pcl_vote3deep {
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kNearPlane = 0.1;  // m: KITTI's devkit drops corners closer than this
-
-// 2D box of the projection of a 3D box (rect-frame corners), after clipping its 12 edges at
-// the near plane z = kNearPlane.  nullopt if the box lies entirely behind the near plane.
-std::optional<Eigen::Vector4d> projectClipped(const KittiCalibration& calib,
-                                              const Eigen::Matrix<double, 3, 8>& corners) {
-  static const int kEdges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
-                                    {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
-  Eigen::Vector4d box(1e18, 1e18, -1e18, -1e18);
-  bool any = false;
-  auto add = [&](const Eigen::Vector3d& p) {
-    const Eigen::Vector3d q = calib.P[2] * p.homogeneous();
-    const double u = q.x() / q.z(), v = q.y() / q.z();
-    box[0] = std::min(box[0], u);
-    box[1] = std::min(box[1], v);
-    box[2] = std::max(box[2], u);
-    box[3] = std::max(box[3], v);
-    any = true;
-  };
-  for (int i = 0; i < 8; ++i)
-    if (corners(2, i) >= kNearPlane) add(corners.col(i));
-  for (const auto& e : kEdges) {
-    const Eigen::Vector3d a = corners.col(e[0]), b = corners.col(e[1]);
-    if ((a.z() < kNearPlane) != (b.z() < kNearPlane)) {
-      const double s = (kNearPlane - a.z()) / (b.z() - a.z());
-      add(a + s * (b - a));
-    }
-  }
-  if (!any) return std::nullopt;
-  return box;
-}
-}  // namespace
-
 KittiLabeler::KittiLabeler(const KittiCalibration& calib, const LabelingParameters& params)
     : calib_(calib), params_(params) {}
 
-float KittiLabeler::normalizeAngle(float a) {
-  while (a > static_cast<float>(kPi)) a -= static_cast<float>(2 * kPi);
-  while (a < -static_cast<float>(kPi)) a += static_cast<float>(2 * kPi);
-  return a;
-}
-
-float KittiLabeler::rotationY(float yaw) const {
-  // Heading in the velodyne frame, rotated into the rectified camera frame.  KITTI's object x
-  // axis in camera coordinates is (cos ry, 0, -sin ry).
-  const Eigen::Matrix3d R = calib_.R0_rect * calib_.Tr_velo_to_cam.leftCols<3>();
-  const Eigen::Vector3d d = R * Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0);
-  return normalizeAngle(static_cast<float>(std::atan2(-d.z(), d.x())));
-}
-
-float KittiLabeler::alpha(float rotation_y, const Eigen::Vector3f& loc) {
-  return normalizeAngle(rotation_y - std::atan2(loc.x(), loc.z()));
-}
-
 std::optional<KittiObject> KittiLabeler::boxToLabel(const OrientedBox& box,
                                                     const std::string& type) const {
-  KittiObject o;
-  o.type = type;
-  o.height = box.height;
-  o.width = box.width;
-  o.length = box.length;
-  o.location = calib_.velodyneToRect(box.bottom_center.cast<double>()).cast<float>();
-  o.rotation_y = rotationY(box.yaw);
-  o.alpha = alpha(o.rotation_y, o.location);
-  const Eigen::Matrix<double, 3, 8> corners = KittiCalibration::boxCornersRect(o);
-  const auto full = projectClipped(calib_, corners);
+  KittiObject o = labelFromSensorBox(box, type, calib_);
+  const auto full = calib_.projectBoxToImageUnclipped(o);
   if (!full) return std::nullopt;
-  const double W = kKittiImageWidth, H = kKittiImageHeight;
+  const auto clipped = calib_.projectBoxToImage(o);
+  if (!clipped) return std::nullopt;
   const Eigen::Vector4d& f = *full;
-  Eigen::Vector4d c(std::clamp(f[0], 0.0, W - 1), std::clamp(f[1], 0.0, H - 1),
-                    std::clamp(f[2], 0.0, W - 1), std::clamp(f[3], 0.0, H - 1));
-  if (f[2] < 0.0 || f[0] > W - 1 || f[3] < 0.0 || f[1] > H - 1) return std::nullopt;
+  const Eigen::Vector4d& c = *clipped;
   if (c[2] - c[0] < 1.0 || c[3] - c[1] < 1.0) return std::nullopt;
   const double area_full = std::max(1e-9, (f[2] - f[0]) * (f[3] - f[1]));
   const double area_in = (c[2] - c[0]) * (c[3] - c[1]);

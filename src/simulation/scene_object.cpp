@@ -37,15 +37,6 @@ std::optional<ObjectClass> objectClassFromName(const std::string& name) {
   return std::nullopt;
 }
 
-bool OrientedBox::contains(const Eigen::Vector3f& p, float margin) const {
-  const Eigen::Vector3f d = p - bottom_center;
-  const float c = std::cos(yaw), s = std::sin(yaw);
-  const float lx = c * d.x() + s * d.y();
-  const float ly = -s * d.x() + c * d.y();
-  return std::abs(lx) <= 0.5f * length + margin && std::abs(ly) <= 0.5f * width + margin &&
-         d.z() >= -margin && d.z() <= height + margin;
-}
-
 Eigen::Affine3f SceneObject::pose() const {
   Eigen::Affine3f t = Eigen::Affine3f::Identity();
   t.translate(position);

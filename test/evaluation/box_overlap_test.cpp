@@ -212,7 +212,7 @@ TEST(RotatedBoxIou, FootprintMatchesCalibrationCorners) {
   for (float ry : {-2.9f, -1.57f, -0.4f, 0.0f, 0.8f, 2.2f}) {
     o.rotation_y = ry;
     const Eigen::Matrix<double, 3, 8> corners = KittiCalibration::boxCornersRect(o);
-    const auto fp = groundFootprint(cameraBoxOf(o));
+    const auto fp = groundFootprint(cameraBoxOf(o)).corners();
     for (const auto& p : fp) {
       double best = 1e9;
       for (int c = 0; c < 8; ++c)

@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "pcl_vote3deep/io/frame_source.h"
+#include "pcl_vote3deep/io/kitti_box.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 #include "pcl_vote3deep/simulation/background_free_space.h"
 #include "pcl_vote3deep/simulation/default_calibration.h"
@@ -233,7 +234,7 @@ TEST(HybridFrame, GeneratePlacesObjectsInFreeSpaceReproducibly) {
   BackgroundFreeSpace free_space(real.cloud, ground);
   std::vector<OrientedBox> boxes;
   for (const auto& l : real.labels)
-    if (l.type != "DontCare") boxes.push_back(HybridFrameGenerator::labelToBox(l, real.calib));
+    if (l.type != "DontCare") boxes.push_back(sensorBoxFromLabel(l, real.calib));
   for (const auto& ins : a.inserted) {
     const OrientedBox box = ins.object.labelBox();
     EXPECT_EQ(free_space.obstaclePointsInside(box, 0.3f), 0);
@@ -345,7 +346,7 @@ TEST(HybridFrame, SimulatedCarInPlaceOfARealCarGetsAsManyPoints) {
       if (label.type != "Car" || label.occlusion != 0 || label.truncation > 0.3f) continue;
       const int real_points = stats.pointsInBox(real.cloud, label, real.calib);
       if (real_points < 20) continue;  // cropped away / too far to say anything
-      const OrientedBox box = HybridFrameGenerator::labelToBox(label, real.calib);
+      const OrientedBox box = sensorBoxFromLabel(label, real.calib);
       pcl::PointCloud<pcl::PointXYZI> background;
       for (const auto& p : real.cloud)
         if (!box.contains(p.getVector3fMap(), 0.15f)) background.push_back(p);

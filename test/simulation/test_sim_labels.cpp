@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "pcl_vote3deep/geometry/angle.h"
+#include "pcl_vote3deep/io/kitti_box.h"
 #include "pcl_vote3deep/io/kitti_calibration.h"
 #include "pcl_vote3deep/simulation/default_calibration.h"
 #include "pcl_vote3deep/simulation/kitti_labeler.h"
@@ -13,7 +15,6 @@
 using namespace pcl_vote3deep;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 SceneObject car(float x, float y, float yaw, float l = 4.0f, float w = 1.7f, float h = 1.5f) {
   VehicleShape s;
@@ -159,10 +160,11 @@ TEST(KittiLabeler, DistantCarIsDontCare) {
 TEST(KittiLabeler, AnglesAndClasses) {
   const KittiLabeler lab(defaultKittiCalibration());
   // Heading to the left (velodyne +y = camera -x): rotation_y = pi (or -pi).
-  EXPECT_NEAR(std::abs(lab.rotationY(static_cast<float>(kPi / 2))), kPi, 0.01);
-  EXPECT_NEAR(lab.rotationY(static_cast<float>(-kPi / 2)), 0.0, 0.01);
-  EXPECT_NEAR(KittiLabeler::alpha(0.0f, Eigen::Vector3f(10, 0, 10)), -kPi / 4, 1e-5);
-  EXPECT_NEAR(KittiLabeler::normalizeAngle(static_cast<float>(3 * kPi)), kPi, 1e-4);
+  const KittiCalibration& calib = lab.calibration();
+  EXPECT_NEAR(std::abs(rotationYFromSensorYaw(static_cast<float>(kPi / 2), calib)), kPi, 0.01);
+  EXPECT_NEAR(rotationYFromSensorYaw(static_cast<float>(-kPi / 2), calib), 0.0, 0.01);
+  EXPECT_NEAR(observationAngle(0.0f, Eigen::Vector3f(10, 0, 10)), -kPi / 4, 1e-5);
+  EXPECT_NEAR(std::abs(wrapAngle(static_cast<float>(3 * kPi))), kPi, 1e-4);
   EXPECT_EQ(lab.occlusionLevel(0.9f), 0);
   EXPECT_EQ(lab.occlusionLevel(0.5f), 1);
   EXPECT_EQ(lab.occlusionLevel(0.1f), 2);

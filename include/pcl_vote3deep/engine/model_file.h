@@ -15,6 +15,8 @@
 //       "metadata": { "class_name": "Car", "cell_size": 0.2,
 //                     "box": { "length": 4.5, "width": 1.9, "height": 1.7 },
 //                     "orientation_bins": 8, "score_threshold": 0.0,
+//                     "orientation_span": 3.14159, "nms_overlap": 0.1,   (optional)
+//                     "features": "vote3deep-6",                         (optional)
 //                     "provenance": "<free text, e.g. a JSON string of the training run>" },
 //       "parameter_count": P }
 //   then       uint64    P again (must match the header and the architecture)
@@ -35,14 +37,22 @@
 
 namespace pcl_vote3deep {
 
-/// Everything about a model that is not a weight.
+/// The input features a model was trained on: VoxelFeatureEstimation's 6 channels (occupancy,
+/// mean and variance of reflectance, c_linear, c_planar, c_scatter) at metadata.cell_size.
+constexpr const char* kVoxelFeatureDefinition = "vote3deep-6";
+
+/// Everything about a model that is not a weight.  The keys orientation_span, nms_overlap and
+/// features are optional on read (files written before them load with the defaults).
 struct ModelMetadata {
   std::string class_name = "Car";
-  float cell_size = 0.2f;        ///< metres
-  ObjectBox box;                 ///< fixed box l x w x h in metres
-  int orientation_bins = 8;      ///< N orientations the detector runs the network at
-  float score_threshold = 0.0f;  ///< detection threshold on the score
-  std::string provenance;        ///< free text / JSON describing the training run
+  float cell_size = 0.2f;    ///< metres
+  ObjectBox box;             ///< fixed box l x w x h in metres (no default: 0 x 0 x 0 is refused)
+  int orientation_bins = 8;  ///< N orientations the detector runs the network at
+  float orientation_span = 3.14159265f;            ///< rad the N bins span: pi (default) or 2 pi
+  float score_threshold = 0.0f;                    ///< detection threshold on the score
+  float nms_overlap = 0.1f;                        ///< NMS: maximum 3D IoU of two kept detections
+  std::string features = kVoxelFeatureDefinition;  ///< input feature definition
+  std::string provenance;                          ///< free text / JSON describing the training run
 };
 
 /// A loaded model.

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <atomic>
 #include <cstdint>
+#include <mutex>
 #include <stdexcept>
 #include <vector>
 
@@ -40,6 +41,25 @@ inline CellCoord unpackCellCoord(std::uint64_t k) {
 /// Largest coordinate magnitude the packing supports.
 constexpr std::int32_t kMaxCellCoord = (1 << 20) - 1;
 
+/// The mapping between the sensor frame and a grid's cells, in one place: a sensor point p is
+/// rotated about z by yaw, q = R_z(yaw) p, and falls into cell floor(q / cell_size) (the rule of
+/// VoxelFeatureEstimation; a test checks both agree on real frames); a cell's centre maps back
+/// through R_z(-yaw).  Features, score cells, training crops and boxes all go through it.
+struct GridFrame {
+  float cell_size = 0.2f;
+  float yaw = 0.0f;  ///< rad, the rotation applied to the cloud before discretisation
+
+  /// Sensor frame -> grid frame (R_z(yaw) p) and back.
+  Eigen::Vector3f toGrid(const Eigen::Vector3f& p) const;
+  Eigen::Vector3f toSensor(const Eigen::Vector3f& q) const;
+  /// Cell of a grid-frame point, and of a sensor-frame point.
+  CellCoord cellOfGridPoint(const Eigen::Vector3f& q) const;
+  CellCoord cellOf(const Eigen::Vector3f& p) const { return cellOfGridPoint(toGrid(p)); }
+  /// Centre of a cell in the grid frame, and in the sensor frame.
+  Eigen::Vector3f cellCenterInGrid(const CellCoord& c) const;
+  Eigen::Vector3f cellCenter(const CellCoord& c) const { return toSensor(cellCenterInGrid(c)); }
+};
+
 /// A sparse grid of C-channel feature vectors.  Rows are stored in insertion order; the row of a
 /// coordinate is found in O(1) through the hash index.  Cell (i, j, k) spans
 /// [i*s, (i+1)*s) x [j*s, (j+1)*s) x [k*s, (k+1)*s) in the grid frame, s = cellSize().
@@ -66,6 +86,12 @@ class SparseFeatureGrid {
   /// Yaw (rad, about the sensor z axis) the cloud was rotated by before discretisation.
   float yaw() const { return yaw_; }
   void setYaw(float y) { yaw_ = y; }
+  /// The grid's sensor <-> cell mapping (cell size and yaw).
+  GridFrame frame() const { return GridFrame{cell_size_, yaw_}; }
+  /// Centre of cell c in the sensor frame (through the grid's yaw).
+  Eigen::Vector3f cellCenter(const CellCoord& c) const { return frame().cellCenter(c); }
+  /// Cell of the sensor-frame point p.
+  CellCoord cellOf(const Eigen::Vector3f& p) const { return frame().cellOf(p); }
 
   /// Removes all cells and sets the channel count.
   void reset(int channels) {
@@ -133,6 +159,7 @@ class SparseFeatureGrid {
   FeatureMatrix features_;  // capacity rows >= size()
   mutable CellHashMap index_;
   mutable std::atomic<bool> index_valid_{true};  // false after assignUnique() until first use
+  mutable std::mutex index_mutex_;               // guards the lazy index build of this grid only
 };
 
 }  // namespace pcl_vote3deep

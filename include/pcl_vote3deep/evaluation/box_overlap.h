@@ -1,19 +1,16 @@
 // Box overlaps used by the KITTI object benchmark: axis-aligned image boxes, and rotated 3D boxes
-// in the rectified camera frame, whose ground-plane (x, z) footprints are intersected as
-// Boost.Geometry polygons (bird's-eye view), times the overlap of their vertical extents (3D).
+// in the rectified camera frame, whose ground-plane (x, z) footprints are intersected with the
+// project's one rectangle intersection (geometry/rotated_rectangle.h; bird's-eye view), times the
+// overlap of their vertical extents (3D).
 #pragma once
 
 #include <array>
 
+#include "pcl_vote3deep/geometry/overlap_criterion.h"
+#include "pcl_vote3deep/geometry/rotated_rectangle.h"
 #include "pcl_vote3deep/io/kitti_label.h"
 
 namespace pcl_vote3deep {
-
-/// What an overlap is normalised by.
-enum class OverlapCriterion {
-  kUnion,  ///< intersection / union (IoU)
-  kFirst,  ///< intersection / size of the first box (KITTI's DontCare test)
-};
 
 /// An image box in pixels (left, top, right, bottom), no +1 pixel convention.
 struct ImageBox {
@@ -40,8 +37,9 @@ CameraBox3D cameraBoxOf(const KittiObject& object);
 double imageBoxOverlap(const ImageBox& a, const ImageBox& b,
                        OverlapCriterion criterion = OverlapCriterion::kUnion);
 
-/// The 4 ground-plane corners (x, z) of a box's footprint, in polygon order.
-std::array<std::array<double, 2>, 4> groundFootprint(const CameraBox3D& box);
+/// A box's ground-plane footprint as a rectangle in the camera's (x, z) plane (its corners():
+/// the 4 ground-plane corners in polygon order).
+RotatedRectangle groundFootprint(const CameraBox3D& box);
 
 /// Area of the intersection of two boxes' ground-plane footprints (Boost.Geometry polygons).
 double rotatedFootprintIntersectionArea(const CameraBox3D& a, const CameraBox3D& b);

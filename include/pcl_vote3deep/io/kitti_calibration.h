@@ -49,13 +49,15 @@ class KittiCalibration {
   /// The same corners in the velodyne frame.
   Eigen::Matrix<double, 3, 8> boxCornersVelodyne(const KittiObject& object) const;
 
-  /// Projects a 3D box to its 2D image box (left, top, right, bottom) clipped to the image.
-  /// Returns nullopt if the box lies entirely behind the camera (any corner with depth < 0.1 m
-  /// is treated as KITTI's devkit does: such boxes are not projectable) or outside the image.
+  /// Projects a 3D box to its 2D image box (left, top, right, bottom) clipped to the image: the
+  /// one image-box rule of the project (labels, detections, truncation).  The box's edges are
+  /// first clipped at the near plane z = 0.1 m (parts behind the camera do not project); nullopt
+  /// if the box lies entirely behind that plane or its image box misses the image.
   std::optional<Eigen::Vector4d> projectBoxToImage(const KittiObject& object,
                                                    int image_width = kKittiImageWidth,
                                                    int image_height = kKittiImageHeight) const;
-  /// The unclipped projected box (for truncation = fraction of its area outside the image).
+  /// The projected box clipped at the near plane only, not to the image (for truncation = the
+  /// fraction of its area outside the image).
   std::optional<Eigen::Vector4d> projectBoxToImageUnclipped(const KittiObject& object) const;
 };
 

@@ -101,9 +101,6 @@ class HybridFrameGenerator {
                      const std::vector<KittiObject>& real_labels, const KittiCalibration& calib,
                      const std::vector<SceneObject>& objects, std::uint64_t seed, int frame) const;
 
-  /// A label's 3D box in the velodyne frame.
-  static OrientedBox labelToBox(const KittiObject& label, const KittiCalibration& calib);
-
  private:
   HybridFrame castAndLabel(const pcl::PointCloud<pcl::PointXYZI>& background,
                            const std::vector<KittiObject>& real_labels,

@@ -48,12 +48,6 @@ class KittiLabeler {
   /// is not inside the left colour camera's view (behind it or projecting outside the image).
   std::optional<KittiObject> boxToLabel(const OrientedBox& box, const std::string& type) const;
 
-  /// rotation_y of a velodyne-frame heading (yaw about velodyne z), in [-pi, pi].
-  float rotationY(float yaw_velodyne) const;
-  /// alpha = rotation_y - atan2(x, z) of the box centre in the rect frame, in [-pi, pi].
-  static float alpha(float rotation_y, const Eigen::Vector3f& location_rect);
-  static float normalizeAngle(float a);
-
   /// Share (0..1) of the object's surface samples visible from `origin` (their line of sight
   /// not blocked by another object).  Deterministic given seed.
   float visibleFraction(const Scene& scene, int object_index, const RayCaster& caster,

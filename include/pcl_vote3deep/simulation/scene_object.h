@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "pcl_vote3deep/geometry/oriented_box.h"
 #include "pcl_vote3deep/simulation/triangle_mesh.h"
 
 namespace pcl_vote3deep {
@@ -29,15 +30,6 @@ enum class ObjectClass : std::uint8_t {
 const char* kittiTypeName(ObjectClass c);
 /// Inverse of kittiTypeName; nullopt for an unknown name.
 std::optional<ObjectClass> objectClassFromName(const std::string& name);
-
-/// An oriented 3D box standing on its bottom face, in the velodyne frame.
-struct OrientedBox {
-  Eigen::Vector3f bottom_center{0, 0, 0};   ///< centre of the bottom face (velodyne x, y, z)
-  float length = 0, width = 0, height = 0;  ///< extents along heading, across, up (m)
-  float yaw = 0;  ///< heading about velodyne z (0 = +x forward, counter-clockwise positive)
-  /// True if the velodyne point p lies inside the box (with an optional margin, m).
-  bool contains(const Eigen::Vector3f& p, float margin = 0.0f) const;
-};
 
 struct SceneObject {
   ObjectClass object_class = ObjectClass::Background;
