@@ -1,0 +1,359 @@
+// Vote3DeepDetector implementation (see vote3deep_detector.h).
+#pragma once
+
+#include <omp.h>
+#include <pcl/filters/crop_box.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "pcl_vote3deep/detection/vote3deep_detector.h"
+#include "pcl_vote3deep/features/voxel_feature_estimation.h"
+#include "pcl_vote3deep/io/kitti_box.h"
+
+namespace pcl_vote3deep {
+
+namespace detail {
+inline double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+/// Candidates per class and orientation kept before NMS (highest scores): bounds NMS's cost
+/// when a threshold is set too low.
+constexpr std::size_t kMaxCandidatesPerPass = 4096;
+}  // namespace detail
+
+template <typename PointT>
+Vote3DeepDetector<PointT>::Vote3DeepDetector() = default;
+
+template <typename PointT>
+void Vote3DeepDetector<PointT>::addModel(const Model& model) {
+  if (!model.network)
+    throw std::invalid_argument("Vote3DeepDetector::addModel: model without a network");
+  const ModelMetadata& m = model.metadata;
+  if (m.class_name.empty())
+    throw std::invalid_argument("Vote3DeepDetector::addModel: model without a class name");
+  if (!(m.cell_size > 0) || !std::isfinite(m.cell_size))
+    throw std::invalid_argument("Vote3DeepDetector::addModel: " + m.class_name +
+                                " model has an invalid cell size");
+  if (!(m.box.length > 0 && m.box.width > 0 && m.box.height > 0))
+    throw std::invalid_argument("Vote3DeepDetector::addModel: " + m.class_name +
+                                " model has no fixed box (length, width, height must be > 0)");
+  if (model.network->inputChannels() != kNumVoxelFeatures)
+    throw std::invalid_argument("Vote3DeepDetector::addModel: " + m.class_name + " model takes " +
+                                std::to_string(model.network->inputChannels()) +
+                                " input channels, the features have " +
+                                std::to_string(kNumVoxelFeatures));
+  for (const Model& o : models_)
+    if (o.metadata.class_name == m.class_name)
+      throw std::invalid_argument("Vote3DeepDetector::addModel: a " + m.class_name +
+                                  " model is already set");
+  models_.push_back(model);
+}
+
+template <typename PointT>
+void Vote3DeepDetector<PointT>::setModels(const std::vector<Model>& models) {
+  std::vector<Model> old;
+  old.swap(models_);
+  try {
+    for (const Model& m : models) addModel(m);
+  } catch (...) {
+    models_.swap(old);
+    throw;
+  }
+}
+
+template <typename PointT>
+void Vote3DeepDetector<PointT>::setNumOrientations(int n) {
+  if (n < 0 || n > 360)
+    throw std::invalid_argument("Vote3DeepDetector::setNumOrientations: " + std::to_string(n) +
+                                " outside [0, 360]");
+  num_orientations_ = n;
+}
+
+template <typename PointT>
+void Vote3DeepDetector<PointT>::setOrientationSpan(double span) {
+  OrientationBins check(1, span);  // validates
+  span_ = check.span();
+}
+
+template <typename PointT>
+OrientationBins Vote3DeepDetector<PointT>::orientationBins() const {
+  int n = num_orientations_;
+  if (n == 0)
+    for (const Model& m : models_) n = std::max(n, m.metadata.orientation_bins);
+  return OrientationBins(std::max(1, n), span_);
+}
+
+template <typename PointT>
+void Vote3DeepDetector<PointT>::setScoreThreshold(const std::string& class_name, float threshold) {
+  if (!std::isfinite(threshold))
+    throw std::invalid_argument("Vote3DeepDetector::setScoreThreshold: non-finite threshold");
+  thresholds_[class_name] = threshold;
+}
+
+template <typename PointT>
+float Vote3DeepDetector<PointT>::getScoreThreshold(const std::string& class_name) const {
+  const auto it = thresholds_.find(class_name);
+  if (it != thresholds_.end()) return it->second;
+  for (const Model& m : models_)
+    if (m.metadata.class_name == class_name) return m.metadata.score_threshold;
+  return 0.0f;
+}
+
+template <typename PointT>
+void Vote3DeepDetector<PointT>::setNmsOverlap(double overlap, NmsOverlap measure) {
+  if (!(overlap >= 0.0 && overlap <= 1.0))
+    throw std::invalid_argument("Vote3DeepDetector::setNmsOverlap: overlap outside [0, 1]");
+  nms_overlap_ = overlap;
+  nms_measure_ = measure;
+}
+
+template <typename PointT>
+void Vote3DeepDetector<PointT>::setMaxDetectionsPerClass(int n) {
+  if (n < 0) throw std::invalid_argument("Vote3DeepDetector::setMaxDetectionsPerClass: n < 0");
+  max_per_class_ = n;
+}
+
+template <typename PointT>
+void Vote3DeepDetector<PointT>::setCropBox(const Eigen::Vector3f& min_pt,
+                                           const Eigen::Vector3f& max_pt) {
+  for (int a = 0; a < 3; ++a)
+    if (!(min_pt[a] <= max_pt[a]))
+      throw std::invalid_argument("Vote3DeepDetector::setCropBox: min > max");
+  crop_min_ = min_pt;
+  crop_max_ = max_pt;
+}
+
+template <typename PointT>
+void Vote3DeepDetector<PointT>::getCropBox(Eigen::Vector3f& min_pt, Eigen::Vector3f& max_pt) const {
+  min_pt = crop_min_;
+  max_pt = crop_max_;
+}
+
+template <typename PointT>
+void Vote3DeepDetector<PointT>::setCalibration(const KittiCalibration& calib, int image_width,
+                                               int image_height) {
+  if (image_width < 1 || image_height < 1)
+    throw std::invalid_argument("Vote3DeepDetector::setCalibration: empty image size");
+  calib_ = calib;
+  image_width_ = image_width;
+  image_height_ = image_height;
+}
+
+template <typename PointT>
+void Vote3DeepDetector<PointT>::setNumThreads(int n) {
+  if (n < 0) throw std::invalid_argument("Vote3DeepDetector::setNumThreads: n < 0");
+  num_threads_ = n;
+}
+
+template <typename PointT>
+std::vector<int> Vote3DeepDetector<PointT>::croppedIndices() const {
+  std::vector<int> out;
+  out.reserve(indices_->size());
+  const PointCloud& cloud = *input_;
+  Eigen::Matrix3d R;
+  Eigen::Vector3d t;
+  Eigen::Matrix<double, 3, 4> P;
+  if (calib_) {
+    R = calib_->R0_rect * calib_->Tr_velo_to_cam.leftCols<3>();
+    t = calib_->R0_rect * calib_->Tr_velo_to_cam.col(3);
+    P = calib_->P[2];
+  }
+  for (const int i : *indices_) {
+    const PointT& p = cloud[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    if (p.x < crop_min_.x() || p.x > crop_max_.x() || p.y < crop_min_.y() || p.y > crop_max_.y() ||
+        p.z < crop_min_.z() || p.z > crop_max_.z())
+      continue;
+    if (calib_) {
+      // In front of the camera and projecting into the image.
+      const Eigen::Vector3d c = R * Eigen::Vector3d(p.x, p.y, p.z) + t;
+      if (c.z() < 0.1) continue;
+      const Eigen::Vector3d q = P * c.homogeneous();
+      const double u = q.x() / q.z(), v = q.y() / q.z();
+      if (!(u >= 0 && u < image_width_ && v >= 0 && v < image_height_)) continue;
+    }
+    out.push_back(i);
+  }
+  return out;
+}
+
+template <typename PointT>
+void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
+  const auto t_start = std::chrono::steady_clock::now();
+  detections.clear();
+  timing_ = DetectionTiming();
+  if (models_.empty())
+    throw std::runtime_error("Vote3DeepDetector::detect: no model set (addModel)");
+  if (!input_) throw std::runtime_error("Vote3DeepDetector::detect: no input cloud set");
+  if (!initCompute()) throw std::runtime_error("Vote3DeepDetector::detect: invalid indices");
+
+  auto t0 = std::chrono::steady_clock::now();
+  const auto kept = std::make_shared<pcl::Indices>();
+  {
+    const std::vector<int> idx = croppedIndices();
+    kept->assign(idx.begin(), idx.end());
+  }
+  timing_.crop_ms = detail::msSince(t0);
+  timing_.input_points = kept->size();
+  for (const Model& m : models_) {
+    timing_.class_ms[m.metadata.class_name] = 0.0;
+    timing_.layer_stats[m.metadata.class_name].assign(m.network->numLayers(), LayerStats());
+  }
+  if (kept->empty()) {
+    deinitCompute();
+    timing_.total_ms = detail::msSince(t_start);
+    return;
+  }
+
+  const OrientationBins bins = orientationBins();
+  const int n_bins = bins.count();
+  // Cell sizes: one feature grid per (bin, cell size), shared by the models of that size.
+  std::vector<float> cell_sizes;
+  for (const Model& m : models_)
+    if (std::find(cell_sizes.begin(), cell_sizes.end(), m.metadata.cell_size) == cell_sizes.end())
+      cell_sizes.push_back(m.metadata.cell_size);
+
+  struct PassResult {
+    std::vector<Detection> candidates;
+    double features_ms = 0;
+    std::vector<double> class_ms;
+    std::vector<std::vector<LayerStats>> stats;  // per model
+    std::size_t cells = 0;
+  };
+  std::vector<PassResult> passes(static_cast<std::size_t>(n_bins) * cell_sizes.size());
+  const int threads = num_threads_ > 0 ? num_threads_ : omp_get_max_threads();
+  const int n_passes = static_cast<int>(passes.size());
+  // Orientations on the threads (each network pass single-threaded); a single pass uses the
+  // engine's inner parallelism instead.
+  const bool outer = threads > 1 && n_passes > 1;
+  const int saved_threads = omp_get_max_threads();
+  if (!outer) omp_set_num_threads(threads);
+
+  std::exception_ptr failure;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (outer)
+  for (int p = 0; p < n_passes; ++p) {
+    try {
+      const int k = p % n_bins;
+      const float cell_size = cell_sizes[static_cast<std::size_t>(p / n_bins)];
+      PassResult& r = passes[static_cast<std::size_t>(p)];
+      auto tf = std::chrono::steady_clock::now();
+      VoxelFeatureEstimation<PointT> vfe;
+      vfe.setInputCloud(input_);
+      vfe.setIndices(kept);
+      vfe.setCellSize(cell_size);
+      vfe.setYaw(static_cast<float>(bins.gridYaw(k)));
+      SparseFeatureGrid grid;
+      vfe.computeFeatureGrid(grid);
+      r.features_ms = detail::msSince(tf);
+      r.cells = grid.size();
+      r.class_ms.assign(models_.size(), 0.0);
+      r.stats.resize(models_.size());
+      const float heading = static_cast<float>(bins.heading(k));
+      for (std::size_t mi = 0; mi < models_.size(); ++mi) {
+        const Model& m = models_[mi];
+        if (m.metadata.cell_size != cell_size) continue;
+        auto tc = std::chrono::steady_clock::now();
+        std::vector<ScoredCell> cells;
+        if (!grid.empty())
+          cells = m.network->forwardScores(grid, getScoreThreshold(m.metadata.class_name),
+                                           &r.stats[mi]);
+        if (cells.size() > detail::kMaxCandidatesPerPass) {
+          std::nth_element(
+              cells.begin(), cells.begin() + detail::kMaxCandidatesPerPass, cells.end(),
+              [](const ScoredCell& a, const ScoredCell& b) { return a.score > b.score; });
+          cells.resize(detail::kMaxCandidatesPerPass);
+        }
+        const ObjectBox& fb = m.metadata.box;
+        for (const ScoredCell& c : cells) {
+          Detection d;
+          d.class_name = m.metadata.class_name;
+          d.score = c.score;
+          d.orientation_bin = k;
+          d.box = OrientedBox::fromCenter(grid.cellCenter(c.cell), fb.length, fb.width, fb.height,
+                                          heading);
+          r.candidates.push_back(std::move(d));
+        }
+        r.class_ms[mi] = detail::msSince(tc);
+      }
+    } catch (...) {
+#pragma omp critical(vote3deep_detector_failure)
+      if (!failure) failure = std::current_exception();
+    }
+  }
+  if (!outer) omp_set_num_threads(saved_threads);
+  if (failure) {
+    deinitCompute();
+    std::rethrow_exception(failure);
+  }
+
+  t0 = std::chrono::steady_clock::now();
+  std::vector<Detection> candidates;
+  for (const PassResult& r : passes) {
+    timing_.features_ms += r.features_ms;
+    timing_.occupied_cells += r.cells;
+    for (std::size_t mi = 0; mi < models_.size(); ++mi) {
+      if (mi >= r.class_ms.size()) continue;
+      const std::string& cls = models_[mi].metadata.class_name;
+      timing_.class_ms[cls] += r.class_ms[mi];
+      std::vector<LayerStats>& acc = timing_.layer_stats[cls];
+      const std::vector<LayerStats>& s = r.stats[mi];
+      for (std::size_t l = 0; l < s.size() && l < acc.size(); ++l) {
+        acc[l].cells_in += s[l].cells_in;
+        acc[l].cells_out += s[l].cells_out;
+        acc[l].cells_voted += s[l].cells_voted;
+        acc[l].multiply_adds += s[l].multiply_adds;
+        acc[l].multiply_adds_nonzero += s[l].multiply_adds_nonzero;
+        acc[l].fraction_nonzero += s[l].fraction_nonzero / n_bins;
+        acc[l].seconds += s[l].seconds;
+      }
+    }
+    candidates.insert(candidates.end(), r.candidates.begin(), r.candidates.end());
+  }
+  timing_.candidates = candidates.size();
+  detections = nonMaximumSuppression(std::move(candidates), nms_overlap_, nms_measure_,
+                                     calib_ ? 0 : max_per_class_);
+  if (calib_) {
+    std::vector<Detection> in_image;
+    in_image.reserve(detections.size());
+    std::map<std::string, int> per_class;
+    for (Detection& d : detections) {
+      KittiObject o = labelFromSensorBox(d.box, d.class_name, *calib_);
+      const auto b = calib_->projectBoxToImage(o, image_width_, image_height_);
+      if (!b) continue;
+      if (max_per_class_ > 0 && per_class[d.class_name] >= max_per_class_) continue;
+      ++per_class[d.class_name];
+      o.bbox = b->cast<float>();
+      o.score = d.score;
+      o.has_score = true;
+      d.camera = o;
+      d.has_camera = true;
+      in_image.push_back(std::move(d));
+    }
+    detections.swap(in_image);
+  }
+  timing_.nms_ms = detail::msSince(t0);
+  deinitCompute();
+  timing_.total_ms = detail::msSince(t_start);
+}
+
+template <typename PointT>
+std::vector<int> pointsInDetection(const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
+                                   const Detection& detection) {
+  if (!cloud) return {};
+  const OrientedBox& b = detection.box;
+  pcl::CropBox<PointT> crop;
+  crop.setInputCloud(cloud);
+  crop.setMin(Eigen::Vector4f(-0.5f * b.length, -0.5f * b.width, 0.0f, 1.0f));
+  crop.setMax(Eigen::Vector4f(0.5f * b.length, 0.5f * b.width, b.height, 1.0f));
+  // CropBox transforms the box by (translation, rotation): the box frame in the sensor frame.
+  crop.setTranslation(b.bottom_center);
+  crop.setRotation(Eigen::Vector3f(0.0f, 0.0f, b.yaw));
+  pcl::Indices idx;
+  crop.filter(idx);
+  return std::vector<int>(idx.begin(), idx.end());
+}
+
+}  // namespace pcl_vote3deep

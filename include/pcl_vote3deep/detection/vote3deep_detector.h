@@ -1,0 +1,168 @@
+// Vote3DeepDetector: point cloud in, scored 3D boxes out (the paper's section III).
+//
+// Pipeline of detect():
+//  1. the input (restricted to indices_, if set) is cropped to the crop volume and, with a
+//     calibration, to the left colour camera's view frustum (points in front of the camera that
+//     project into the image), as the KITTI benchmark expects;
+//  2. for each of the N orientation bins (OrientationBins), the cloud is discretised at grid yaw
+//     -theta_k into the 6-feature sparse grid (VoxelFeatureEstimation) -- once per bin, shared by
+//     all class models of the same cell size;
+//  3. every class network runs on each grid, and only the cells scoring above the class
+//     threshold are kept (Network::forwardScores: no dense score grid);
+//  4. each surviving cell becomes the class's fixed-size box (the size stored in the model),
+//     centred on the cell centre with the bin's heading theta_k;
+//  5. duplicates are pruned by greedy non-maximum suppression in 3D (rotated IoU) per class;
+//  6. with a calibration, each box gets its KITTI result line (camera-frame box, projected 2D
+//     image box, alpha); boxes that do not project into the image are dropped.
+// Results do not depend on the number of threads (tested).
+#pragma once
+
+#include <pcl/pcl_base.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <Eigen/Core>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pcl_vote3deep/detection/detection.h"
+#include "pcl_vote3deep/detection/non_maximum_suppression.h"
+#include "pcl_vote3deep/detection/orientation_bins.h"
+#include "pcl_vote3deep/engine/model_file.h"
+#include "pcl_vote3deep/io/kitti_calibration.h"
+
+namespace pcl_vote3deep {
+
+/// Where the time of the last detect() went, and how sparse the networks ran.
+struct DetectionTiming {
+  double crop_ms = 0;                      ///< cropping (volume, frustum)
+  double features_ms = 0;                  ///< discretisation + features, all orientations
+  std::map<std::string, double> class_ms;  ///< network time per class, all orientations
+  double nms_ms = 0;                       ///< boxes, NMS and projection
+  double total_ms = 0;                     ///< wall time of detect()
+  std::size_t input_points = 0;            ///< points after cropping
+  std::size_t occupied_cells = 0;          ///< cells of the feature grid, summed over orientations
+  std::size_t candidates = 0;              ///< cells above threshold before NMS
+  /// Per class, per layer: output cells and non-zero fraction, summed (cells) / averaged
+  /// (sparsity) over the orientations.
+  std::map<std::string, std::vector<LayerStats>> layer_stats;
+};
+
+/** \brief Vote3Deep detector: cars, pedestrians and cyclists (or any class models) as oriented
+ * 3D boxes with scores, from a pcl::PointCloud.
+ *
+ * \code
+ * pcl_vote3deep::Vote3DeepDetector<pcl::PointXYZI> detector;
+ * detector.addModel(pcl_vote3deep::loadModel("data/models/car.v3dmodel"));
+ * detector.setNumOrientations(4);
+ * detector.setCalibration(pcl_vote3deep::KittiCalibration::load("calib/000000.txt"));
+ * detector.setInputCloud(cloud);
+ * std::vector<pcl_vote3deep::Detection> detections;
+ * detector.detect(detections);
+ * \endcode
+ * Like PCL's own classes, parameter setters reject invalid values with std::invalid_argument;
+ * detect() on a missing cloud or with no model throws std::runtime_error naming the class.
+ */
+template <typename PointT>
+class Vote3DeepDetector : public pcl::PCLBase<PointT> {
+ protected:
+  using pcl::PCLBase<PointT>::input_;
+  using pcl::PCLBase<PointT>::indices_;
+  using pcl::PCLBase<PointT>::initCompute;
+  using pcl::PCLBase<PointT>::deinitCompute;
+
+ public:
+  using Ptr = std::shared_ptr<Vote3DeepDetector<PointT>>;
+  using ConstPtr = std::shared_ptr<const Vote3DeepDetector<PointT>>;
+  using PointCloud = pcl::PointCloud<PointT>;
+  using PointCloudConstPtr = typename PointCloud::ConstPtr;
+
+  Vote3DeepDetector();
+
+  /// Adds a class model (its metadata gives class, box, cell size, threshold, orientations).
+  /// Throws std::invalid_argument for a model without a network or with invalid metadata, or a
+  /// second model of the same class.
+  void addModel(const Model& model);
+  void setModels(const std::vector<Model>& models);
+  const std::vector<Model>& getModels() const { return models_; }
+
+  /// Number of orientations N over the span (pi by default).  0 (the default) takes the
+  /// largest orientation_bins of the models.
+  void setNumOrientations(int n);
+  int getNumOrientations() const { return num_orientations_; }
+  /// Orientation span: pi (headings modulo a half turn, default) or 2 pi.
+  void setOrientationSpan(double span);
+  double getOrientationSpan() const { return span_; }
+  /// The bins detect() uses.
+  OrientationBins orientationBins() const;
+
+  /// Score threshold for one class (overrides the model's score_threshold).
+  void setScoreThreshold(const std::string& class_name, float threshold);
+  float getScoreThreshold(const std::string& class_name) const;
+
+  /// NMS: maximum overlap (rotated 3D IoU by default) between two kept detections of a class.
+  void setNmsOverlap(double overlap, NmsOverlap measure = NmsOverlap::k3d);
+  double getNmsOverlap() const { return nms_overlap_; }
+  /// At most this many detections per class after NMS (0: no limit; default 0).
+  void setMaxDetectionsPerClass(int n);
+
+  /// Crop volume in the sensor frame (inclusive), applied before discretisation.  Default:
+  /// x, y in [-80, 80] m, z in [-3, 3] m.
+  void setCropBox(const Eigen::Vector3f& min_pt, const Eigen::Vector3f& max_pt);
+  void getCropBox(Eigen::Vector3f& min_pt, Eigen::Vector3f& max_pt) const;
+
+  /// With a calibration, the cloud is cropped to the camera's view frustum, detections get
+  /// their KITTI result line and detections outside the image are dropped.
+  void setCalibration(const KittiCalibration& calib, int image_width = kKittiImageWidth,
+                      int image_height = kKittiImageHeight);
+  void clearCalibration() { calib_.reset(); }
+  bool hasCalibration() const { return calib_.has_value(); }
+
+  /// Threads (0: OpenMP's default).  The orientations run in parallel on the threads, each
+  /// network pass single-threaded (measured faster than the engine's inner parallelism at
+  /// camera-view scale; see the README); with one orientation the engine's inner threads are
+  /// used instead.
+  void setNumThreads(int n);
+  int getNumThreads() const { return num_threads_; }
+
+  /// Runs the detector on the input cloud.  Throws std::runtime_error (naming the class) if no
+  /// cloud or no model is set.  Any cloud gives a defined result: empty clouds, non-finite
+  /// points (skipped) and points outside the crop volume give no detections.
+  void detect(std::vector<Detection>& detections);
+
+  /// Timing and sparsity of the last detect().
+  const DetectionTiming& getLastTiming() const { return timing_; }
+
+ private:
+  /// Indices of the input points inside the crop volume and (with a calibration) the frustum.
+  std::vector<int> croppedIndices() const;
+
+  std::vector<Model> models_;
+  std::map<std::string, float> thresholds_;
+  int num_orientations_ = 0;
+  double span_ = kPi;
+  double nms_overlap_ = 0.1;
+  NmsOverlap nms_measure_ = NmsOverlap::k3d;
+  int max_per_class_ = 0;
+  Eigen::Vector3f crop_min_{-80.0f, -80.0f, -3.0f};
+  Eigen::Vector3f crop_max_{80.0f, 80.0f, 3.0f};
+  std::optional<KittiCalibration> calib_;
+  int image_width_ = kKittiImageWidth, image_height_ = kKittiImageHeight;
+  int num_threads_ = 0;
+  DetectionTiming timing_;
+};
+
+/// Indices of the points of `cloud` inside a detection's box (pcl::CropBox), e.g. to cut the
+/// object out of the cloud with pcl::ExtractIndices.
+template <typename PointT>
+std::vector<int> pointsInDetection(const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
+                                   const Detection& detection);
+
+}  // namespace pcl_vote3deep
+
+#ifdef PCL_NO_PRECOMPILE
+#include "pcl_vote3deep/detection/impl/vote3deep_detector.hpp"
+#endif

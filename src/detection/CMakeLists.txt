@@ -1,0 +1,11 @@
+# detection: Vote3DeepDetector (N orientations, class networks, fixed boxes, 3D NMS), detections.
+vote3deep_add_module(detection
+  SOURCES
+    detection.cpp
+    non_maximum_suppression.cpp
+    vote3deep_detector.cpp
+  PUBLIC_DEPS pcl_vote3deep_features pcl_vote3deep_io pcl_vote3deep_geometry pcl_filters
+              OpenMP::OpenMP_CXX)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(pcl_vote3deep_detection PRIVATE -fno-semantic-interposition)
+endif()

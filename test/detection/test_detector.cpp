@@ -1,0 +1,287 @@
+// Vote3DeepDetector: the orientation convention end to end (synthetic objects at known
+// headings), the grid mapping, calibration, robustness on hostile clouds, thread independence.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "detection_test_utils.h"
+#include "pcl_vote3deep/detection/vote3deep_detector.h"
+#include "pcl_vote3deep/io/kitti_box.h"
+#include "pcl_vote3deep/io/point_cloud_io.h"
+
+using namespace pcl_vote3deep;
+using pcl_vote3deep::test::addSolidBox;
+using pcl_vote3deep::test::templateModel;
+
+namespace {
+const std::string kSample = std::string(VOTE3DEEP_DATA_DIR) + "/kitti_sample";
+
+pcl::PointCloud<pcl::PointXYZI>::Ptr objectCloud(const std::vector<OrientedBox>& boxes) {
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
+  for (const OrientedBox& b : boxes) addSolidBox(*cloud, b);
+  return cloud;
+}
+
+OrientedBox carAt(float x, float y, float heading) {
+  return OrientedBox::fromCenter(Eigen::Vector3f(x, y, -0.9f), 4.0f, 1.6f, 1.4f, heading);
+}
+
+std::vector<Detection> run(Vote3DeepDetector<pcl::PointXYZI>& det,
+                           const pcl::PointCloud<pcl::PointXYZI>::Ptr& cloud) {
+  det.setInputCloud(cloud);
+  std::vector<Detection> out;
+  det.detect(out);
+  return out;
+}
+}  // namespace
+
+TEST(OrientationBins, ConventionWrittenOnce) {
+  const OrientationBins bins(4, kPi);
+  EXPECT_DOUBLE_EQ(bins.width(), kPi / 4);
+  EXPECT_DOUBLE_EQ(bins.heading(1), kPi / 4);
+  EXPECT_DOUBLE_EQ(bins.gridYaw(1), -kPi / 4);
+  EXPECT_EQ(bins.binOf(0.1), 0);
+  EXPECT_EQ(bins.binOf(kPi / 4 + 0.3), 1);
+  EXPECT_EQ(bins.binOf(kPi - 0.1), 0);  // a half turn is the same bin (span pi)
+  EXPECT_EQ(bins.binOf(-kPi / 4), 3);   // -45 deg == 135 deg
+  EXPECT_EQ(bins.binOf(kPi + kPi / 4), 1);
+  EXPECT_NEAR(bins.residual(kPi / 4 + 0.3), 0.3, 1e-12);
+  EXPECT_NEAR(bins.residual(-0.1), -0.1, 1e-12);
+  const OrientationBins full(8, kTwoPi);
+  EXPECT_EQ(full.binOf(kPi), 4);  // span 2 pi keeps the direction
+  EXPECT_THROW(OrientationBins(0), std::invalid_argument);
+  EXPECT_THROW(OrientationBins(4, 1.0), std::invalid_argument);
+}
+
+TEST(GridFrame, AgreesWithTheFeatureFilterOnARealFrame) {
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
+  loadPointCloud(kSample + "/velodyne/000000.bin", *cloud);
+  for (float yaw : {0.0f, 0.3f, -1.2f, 2.5f}) {
+    VoxelFeatureEstimation<pcl::PointXYZI> vfe;
+    vfe.setInputCloud(cloud);
+    vfe.setYaw(yaw);
+    SparseFeatureGrid grid;
+    vfe.computeFeatureGrid(grid);
+    std::size_t checked = 0;
+    std::vector<char> hit(grid.size(), 0);
+    for (const auto& p : cloud->points) {
+      const CellCoord c = grid.cellOf(p.getVector3fMap());
+      const std::int64_t row = grid.find(c);
+      ASSERT_GE(row, 0) << "yaw " << yaw << ": point maps to an unoccupied cell";
+      hit[static_cast<std::size_t>(row)] = 1;
+      ++checked;
+      // The cell's centre maps back within half a cell diagonal of the point.
+      EXPECT_LT((grid.cellCenter(c) - p.getVector3fMap()).norm(), 0.18f);
+    }
+    EXPECT_EQ(std::count(hit.begin(), hit.end(), 1), static_cast<long>(grid.size()));
+    EXPECT_GT(checked, 100000u);
+  }
+}
+
+// The convention end to end: an elongated object at heading theta is found in the bin of theta,
+// centred on the object, with the bin's heading as its box yaw.
+TEST(Vote3DeepDetector, FindsSyntheticObjectsAtKnownHeadings) {
+  const int n_bins = 12;
+  Vote3DeepDetector<pcl::PointXYZI> det;
+  det.addModel(templateModel("Car", 4.0f, 1.6f, 1.4f, n_bins, 500.0f));
+  det.setNumThreads(2);
+  const OrientationBins bins = det.orientationBins();
+  ASSERT_EQ(bins.count(), n_bins);
+  for (int k = 0; k < n_bins; ++k) {
+    const float heading = static_cast<float>(bins.heading(k) + 0.02);
+    const OrientedBox truth = carAt(12.0f, -4.0f, heading);
+    const auto dets = run(det, objectCloud({truth}));
+    ASSERT_FALSE(dets.empty()) << "bin " << k;
+    const Detection& best = dets.front();
+    EXPECT_EQ(best.class_name, "Car");
+    EXPECT_EQ(best.orientation_bin, k) << "heading " << heading;
+    EXPECT_NEAR(best.box.yaw, bins.heading(k), 1e-6);
+    EXPECT_LT((best.box.center() - truth.center()).norm(), 0.3f) << "bin " << k;
+    EXPECT_GT(overlap3d(best.box, truth), 0.5);
+    // The same object turned by a half turn lands in the same bin (span pi).
+    const auto flipped = run(det, objectCloud({carAt(12.0f, -4.0f, heading + kPi)}));
+    ASSERT_FALSE(flipped.empty());
+    EXPECT_EQ(flipped.front().orientation_bin, k);
+  }
+}
+
+TEST(Vote3DeepDetector, NmsKeepsOneBoxPerObjectAndSeparatesNeighbours) {
+  Vote3DeepDetector<pcl::PointXYZI> det;
+  det.addModel(templateModel("Car", 4.0f, 1.6f, 1.4f, 8, 300.0f));
+  const OrientedBox a = carAt(10.0f, 3.0f, 0.0f), b = carAt(10.0f, 6.0f, 0.0f),
+                    c = carAt(25.0f, -8.0f, 1.2f);
+  const auto dets = run(det, objectCloud({a, b, c}));
+  ASSERT_EQ(dets.size(), 3u);
+  for (const OrientedBox& t : {a, b, c}) {
+    int matched = 0;
+    for (const Detection& d : dets) matched += overlap3d(d.box, t) > 0.4;
+    EXPECT_EQ(matched, 1);
+  }
+  EXPECT_GT(det.getLastTiming().candidates, 3u);
+}
+
+TEST(Vote3DeepDetector, SameResultForAnyThreadCount) {
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
+  loadPointCloud(kSample + "/velodyne/000001.bin", *cloud);
+  for (const OrientedBox& b : {carAt(8, 2, 0.4f), carAt(14, -3, 1.9f)}) addSolidBox(*cloud, b);
+  std::vector<std::vector<Detection>> results;
+  for (int t : {1, 2, 3}) {
+    Vote3DeepDetector<pcl::PointXYZI> det;
+    det.addModel(templateModel("Car", 4.0f, 1.6f, 1.4f, 4, 200.0f));
+    det.addModel(templateModel("Pedestrian", 0.6f, 0.6f, 1.6f, 4, 30.0f));
+    det.setNumThreads(t);
+    results.push_back(run(det, cloud));
+  }
+  ASSERT_FALSE(results[0].empty());
+  for (std::size_t r = 1; r < results.size(); ++r) {
+    ASSERT_EQ(results[r].size(), results[0].size());
+    for (std::size_t i = 0; i < results[0].size(); ++i) {
+      EXPECT_EQ(results[r][i].class_name, results[0][i].class_name);
+      EXPECT_EQ(results[r][i].score, results[0][i].score);
+      EXPECT_EQ(results[r][i].box.bottom_center, results[0][i].box.bottom_center);
+      EXPECT_EQ(results[r][i].orientation_bin, results[0][i].orientation_bin);
+    }
+  }
+}
+
+TEST(Vote3DeepDetector, CalibrationCropsToTheCameraAndFillsResultLines) {
+  const KittiCalibration calib = KittiCalibration::load(kSample + "/calib/000000.txt");
+  Vote3DeepDetector<pcl::PointXYZI> det;
+  det.addModel(templateModel("Car", 4.0f, 1.6f, 1.4f, 4, 500.0f));
+  det.setCalibration(calib);
+  const OrientedBox front = carAt(15.0f, 1.0f, 0.0f), behind = carAt(-15.0f, 0.0f, 0.0f);
+  const auto cloud = objectCloud({front, behind});
+  const auto dets = run(det, cloud);
+  ASSERT_EQ(dets.size(), 1u);
+  const Detection& d = dets[0];
+  ASSERT_TRUE(d.has_camera);
+  EXPECT_GT(overlap3d(d.box, front), 0.5);
+  EXPECT_TRUE(d.camera.has_score);
+  EXPECT_EQ(d.camera.type, "Car");
+  EXPECT_FLOAT_EQ(d.camera.score, d.score);
+  EXPECT_GT(d.camera.bbox[2], d.camera.bbox[0]);
+  EXPECT_GE(d.camera.bbox[0], 0.0f);
+  EXPECT_LE(d.camera.bbox[2], kKittiImageWidth - 1);
+  // The result line's box is the sensor box.
+  const OrientedBox back = sensorBoxFromLabel(d.camera, calib);
+  EXPECT_LT((back.bottom_center - d.box.bottom_center).norm(), 1e-3f);
+  EXPECT_EQ(toKittiResults(dets).size(), 1u);
+  // Without the calibration, the object behind is found too.
+  det.clearCalibration();
+  EXPECT_EQ(run(det, cloud).size(), 2u);
+  // The points of the detection are the object's.
+  const std::vector<int> inside = pointsInDetection<pcl::PointXYZI>(cloud, d);
+  std::size_t in_front = 0;
+  for (const auto& p : cloud->points) in_front += front.contains(p.getVector3fMap());
+  EXPECT_GE(inside.size(), in_front * 9 / 10);
+  for (int i : inside) EXPECT_TRUE(front.contains((*cloud)[i].getVector3fMap(), 0.5f));
+}
+
+TEST(Vote3DeepDetector, HostileCloudsGiveDefinedResults) {
+  Vote3DeepDetector<pcl::PointXYZI> det;
+  // A cheap model (3x3x3 linear) so that the 2-million-point cloud runs quickly.
+  ModelDescription d;
+  d.name = "tiny";
+  d.layers.push_back(LayerDescription{KernelSize{3, 3, 3}, 1, false});
+  Model m;
+  m.network = std::make_shared<Network>(d);
+  m.network->initializeHe(3);
+  m.metadata.class_name = "Pedestrian";
+  m.metadata.box = ObjectBox{0.8f, 0.8f, 1.8f};
+  m.metadata.orientation_bins = 2;
+  m.metadata.score_threshold = 5.0f;
+  det.addModel(m);
+  std::vector<Detection> out;
+  // No cloud set.
+  EXPECT_THROW(det.detect(out), std::runtime_error);
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
+  EXPECT_TRUE(run(det, cloud).empty());  // empty
+  for (int i = 0; i < 3; ++i) {
+    pcl::PointXYZI p;
+    p.x = 5.0f + i, p.y = 0, p.z = 0, p.intensity = 0.3f;
+    cloud->push_back(p);
+  }
+  EXPECT_NO_THROW(run(det, cloud));  // 3 points
+  cloud->clear();
+  for (int i = 0; i < 1000; ++i) {
+    pcl::PointXYZI p;
+    p.x = 1e6f + i, p.y = -1e7f, p.z = 500.0f, p.intensity = 1.0f;
+    cloud->push_back(p);
+  }
+  EXPECT_TRUE(run(det, cloud).empty());  // all outside the crop volume
+  EXPECT_EQ(det.getLastTiming().input_points, 0u);
+  cloud->clear();
+  const float bad[] = {NAN, INFINITY, -INFINITY};
+  for (float v : bad)
+    for (int axis = 0; axis < 3; ++axis) {
+      pcl::PointXYZI p;
+      p.x = 5, p.y = 1, p.z = 0, p.intensity = 0.2f;
+      (&p.x)[axis] = v;
+      cloud->push_back(p);
+    }
+  cloud->is_dense = false;
+  EXPECT_TRUE(run(det, cloud).empty());  // NaN / inf coordinates are skipped
+  // Two million random points.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> ux(-70.0f, 70.0f), uz(-2.0f, 2.0f), ui(0.0f, 1.0f);
+  cloud->clear();
+  cloud->resize(2000000);
+  for (auto& p : cloud->points) p.x = ux(rng), p.y = ux(rng), p.z = uz(rng), p.intensity = ui(rng);
+  cloud->width = static_cast<std::uint32_t>(cloud->size());
+  cloud->height = 1;
+  cloud->is_dense = true;
+  det.setMaxDetectionsPerClass(100);
+  const auto many = run(det, cloud);
+  EXPECT_LE(many.size(), 100u);
+  EXPECT_EQ(det.getLastTiming().input_points, 2000000u);
+}
+
+TEST(Vote3DeepDetector, RejectsModelsItCannotRun) {
+  Vote3DeepDetector<pcl::PointXYZ> det;
+  Model none;
+  EXPECT_THROW(det.addModel(none), std::invalid_argument);
+  Model nobox = templateModel("Car", 4, 1.6f, 1.4f, 4, 1);
+  nobox.metadata.box = ObjectBox{};
+  EXPECT_THROW(det.addModel(nobox), std::invalid_argument);
+  det.addModel(templateModel("Car", 4, 1.6f, 1.4f, 4, 1));
+  EXPECT_THROW(det.addModel(templateModel("Car", 4, 1.6f, 1.4f, 4, 1)), std::invalid_argument);
+  EXPECT_THROW(det.setNumOrientations(-1), std::invalid_argument);
+  EXPECT_THROW(det.setNmsOverlap(1.5), std::invalid_argument);
+  std::vector<Detection> out;
+  EXPECT_THROW(det.detect(out), std::runtime_error);  // no input cloud
+}
+
+TEST(ModelMetadata, VersionOneFilesWithoutTheNewKeysStillLoad) {
+  const Model m = templateModel("Cyclist", 1.7f, 0.6f, 1.7f, 6, 0.5f);
+  std::vector<std::uint8_t> bytes = serializeModel(*m.network, m.metadata);
+  // Rebuild the file with a header that lacks the keys added after version 1.
+  const std::uint32_t h = bytes[12] | (bytes[13] << 8) | (bytes[14] << 16) | (bytes[15] << 24);
+  nlohmann::json header =
+      nlohmann::json::parse(std::string(bytes.begin() + 16, bytes.begin() + 16 + h));
+  for (const char* k : {"orientation_span", "nms_overlap", "features"}) {
+    ASSERT_TRUE(header["metadata"].contains(k));
+    header["metadata"].erase(k);
+  }
+  const std::string nh = header.dump();
+  std::vector<std::uint8_t> out(bytes.begin(), bytes.begin() + 12);
+  for (int i = 0; i < 4; ++i) out.push_back(static_cast<std::uint8_t>(nh.size() >> (8 * i)));
+  out.insert(out.end(), nh.begin(), nh.end());
+  out.insert(out.end(), bytes.begin() + 16 + h, bytes.end() - 4);
+  const std::uint32_t crc = crc32(out.data(), out.size());
+  for (int i = 0; i < 4; ++i) out.push_back(static_cast<std::uint8_t>(crc >> (8 * i)));
+  const Model back = parseModel(out, "v1.v3dmodel");
+  EXPECT_EQ(back.metadata.class_name, "Cyclist");
+  EXPECT_NEAR(back.metadata.orientation_span, kPi, 1e-6);
+  EXPECT_FLOAT_EQ(back.metadata.nms_overlap, 0.1f);
+  EXPECT_EQ(back.metadata.features, std::string(kVoxelFeatureDefinition));
+  // A metadata default that cannot be saved is caught with a clear message.
+  ModelMetadata zero = m.metadata;
+  zero.box = ObjectBox{};
+  try {
+    serializeModel(*m.network, zero);
+    FAIL() << "a 0 x 0 x 0 box was saved";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("box"), std::string::npos);
+  }
+}
