@@ -56,4 +56,14 @@ void writeWholeFile(const std::string& path, const std::string& bytes) {
                             std::to_string(bytes.size()) + " bytes)");
 }
 
+void writeWholeFileAtomic(const std::string& path, const std::string& bytes) {
+  const std::string tmp = path + ".partial";
+  writeWholeFile(tmp, bytes);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    std::remove(tmp.c_str());
+    throw IoError(path, "cannot move the finished file into place" + errnoText(err));
+  }
+}
+
 }  // namespace pcl_vote3deep

@@ -21,4 +21,9 @@ std::string readWholeFile(const std::string& path, std::uint64_t max_bytes);
 /// if writing, flushing or closing it fails.
 void writeWholeFile(const std::string& path, const std::string& bytes);
 
+/// Writes bytes to path + ".partial", then renames it to path (atomic within a file system): a
+/// reader never sees a half-written file, and an interrupted write leaves at most a ".partial".
+/// Throws IoError like writeWholeFile, or if the rename fails.
+void writeWholeFileAtomic(const std::string& path, const std::string& bytes);
+
 }  // namespace pcl_vote3deep

@@ -1,0 +1,323 @@
+// vote3deep_detect: batch detection -- point clouds in, one KITTI result file per frame out.
+//
+//   vote3deep_detect INPUT... --output DIR [--models DIR] [--calib DIR|FILE]
+//                    [--classes Car,Pedestrian,Cyclist] [--orientations N] [--threads T]
+//                    [--stats FILE] [--overwrite] [--shard K/N]
+//
+// INPUT: .bin / .pcd / .ply files and folders of them (a KITTI folder's velodyne/ is read too).
+// Frames are identified by file stem; results go to DIR/<id>.txt (16 fields with score), written
+// atomically.  Frames whose result file exists are skipped unless --overwrite, so an interrupted
+// batch resumes where it stopped.  --shard K/N takes every N-th frame from offset K (frames
+// sorted by id), so GNU parallel or a Slurm array can split a folder with no coordination.
+// A frame that fails is named with the reason and skipped; the exit status is then 3.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app_common.h"
+#include "model_directory.h"
+#include "pcl_vote3deep/detection/vote3deep_detector.h"
+#include "pcl_vote3deep/io/file_io.h"
+#include "pcl_vote3deep/io/frame_source.h"
+#include "pcl_vote3deep/io/kitti_box.h"
+#include "pcl_vote3deep/io/kitti_label.h"
+#include "pcl_vote3deep/io/point_cloud_io.h"
+
+namespace po = boost::program_options;
+namespace fs = std::filesystem;
+using namespace pcl_vote3deep;
+using pcl_vote3deep::app::UsageError;
+
+namespace {
+
+struct Frame {
+  std::string id, path;
+};
+
+bool isCloudFile(const fs::path& p) {
+  const std::string e = p.extension().string();
+  return e == ".bin" || e == ".pcd" || e == ".ply";
+}
+
+/// Every cloud named by the inputs, sorted by id; duplicate ids are a usage error.
+std::vector<Frame> listFrames(const std::vector<std::string>& inputs) {
+  std::map<std::string, std::string> by_id;
+  auto add = [&](const std::string& id, const std::string& path) {
+    const auto [it, fresh] = by_id.emplace(id, path);
+    if (!fresh && it->second != path)
+      throw UsageError("two inputs have the frame id '" + id + "' (" + it->second + ", " + path +
+                       "): their results would overwrite each other");
+  };
+  for (const std::string& in : inputs) {
+    std::error_code ec;
+    if (fs::is_directory(in, ec)) {
+      FrameSource src(in);  // throws IoError for a folder without clouds
+      for (const std::string& id : src.ids()) add(id, src.cloudPath(id));
+    } else if (fs::exists(in, ec)) {
+      if (!isCloudFile(in)) throw IoError(in, "not a point cloud (.bin, .pcd or .ply expected)");
+      add(fs::path(in).stem().string(), in);
+    } else {
+      throw IoError(in, "no such file or folder");
+    }
+  }
+  std::vector<Frame> out;
+  for (const auto& [id, path] : by_id) out.push_back(Frame{id, path});
+  return out;
+}
+
+double peakRssMiB() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;  // Linux: KiB
+}
+
+struct RunningStat {
+  std::vector<double> v;
+  void add(double x) { v.push_back(x); }
+  double mean() const {
+    return v.empty() ? 0 : std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+  }
+  double stddev() const {
+    if (v.size() < 2) return 0;
+    const double m = mean();
+    double s = 0;
+    for (double x : v) s += (x - m) * (x - m);
+    return std::sqrt(s / (v.size() - 1));
+  }
+  double median() const {
+    if (v.empty()) return 0;
+    std::vector<double> c = v;
+    std::nth_element(c.begin(), c.begin() + c.size() / 2, c.end());
+    return c[c.size() / 2];
+  }
+};
+
+std::string fmtMs(const RunningStat& s) {
+  char b[96];
+  std::snprintf(b, sizeof(b), "%8.1f +- %6.1f  (median %7.1f)", s.mean(), s.stddev(), s.median());
+  return b;
+}
+
+int body(int argc, char** argv) {
+  std::vector<std::string> inputs, classes_list;
+  std::string output, models_dir, calib, classes = "Car,Pedestrian,Cyclist", stats_file, shard,
+                                         orientations_text = "0", threads_text = "0";
+  bool overwrite = false;
+  po::options_description opts("vote3deep_detect INPUT... --output DIR [options]");
+  opts.add_options()("help,h", "this help")("output,o", po::value(&output),
+                                            "folder for the KITTI result files (<id>.txt)")(
+      "models,m", po::value(&models_dir),
+      "folder of *.v3dmodel files (default: the bundled models)")(
+      "calib,c", po::value(&calib),
+      "KITTI calib folder (calib/<id>.txt) or one calib file for all frames: crops to the "
+      "camera's view, fills 2D boxes, drops detections outside the image")(
+      "classes", po::value(&classes)->default_value(classes), "classes to detect")(
+      "orientations", po::value(&orientations_text),
+      "orientations N over 180 degrees (default: the models')")(
+      "threads,t", po::value(&threads_text), "threads (default: all cores)")(
+      "stats", po::value(&stats_file), "JSON file: per-frame timing, cells, sparsity, memory")(
+      "overwrite", po::bool_switch(&overwrite), "redo frames whose result file exists")(
+      "shard", po::value(&shard), "K/N: only every N-th frame from offset K")(
+      "input", po::value(&inputs), "clouds and folders");
+  po::positional_options_description pos;
+  pos.add("input", -1);
+  std::ostringstream usage;
+  usage << opts;
+  app::setUsage(usage.str());
+  po::variables_map vm;
+  po::store(po::command_line_parser(argc, argv).options(opts).positional(pos).run(), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return app::kExitSuccess;
+  }
+  if (inputs.empty()) throw UsageError("no INPUT given");
+  if (output.empty()) throw UsageError("--output is required");
+  const int orientations = app::parseInteger<int>("--orientations", orientations_text, 0, 360);
+  const int threads = app::parseInteger<int>("--threads", threads_text, 0, 1024);
+  int shard_k = 0, shard_n = 1;
+  if (!shard.empty()) {
+    const auto slash = shard.find('/');
+    if (slash == std::string::npos) throw UsageError("--shard '" + shard + "' is not K/N");
+    shard_n = app::parseInteger<int>("--shard", shard.substr(slash + 1), 1, 1 << 30);
+    shard_k = app::parseInteger<int>("--shard", shard.substr(0, slash), 0, shard_n - 1);
+  }
+  std::set<std::string> wanted;
+  {
+    std::stringstream ss(classes);
+    for (std::string c; std::getline(ss, c, ',');)
+      if (!c.empty()) wanted.insert(c);
+    if (wanted.empty()) throw UsageError("--classes is empty");
+  }
+
+  // Models.
+  if (models_dir.empty()) models_dir = app::defaultModelDirectory(argv[0]);
+  std::vector<Model> models;
+  {
+    app::InputScope scope(models_dir);
+    models = app::loadModelDirectory(models_dir, wanted);
+  }
+  Vote3DeepDetector<pcl::PointXYZI> detector;
+  detector.setModels(models);
+  detector.setNumOrientations(orientations);
+  detector.setNumThreads(threads);
+  if (!models.empty()) detector.setNmsOverlap(models.front().metadata.nms_overlap);
+
+  // Calibration.
+  std::optional<KittiCalibration> one_calib;
+  std::string calib_dir;
+  if (!calib.empty()) {
+    std::error_code ec;
+    if (fs::is_directory(calib, ec))
+      calib_dir = calib;
+    else
+      one_calib = KittiCalibration::load(calib);
+  }
+
+  // Frames of this shard.
+  std::vector<Frame> frames = listFrames(inputs);
+  std::vector<Frame> mine;
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    if (static_cast<int>(i % static_cast<std::size_t>(shard_n)) == shard_k)
+      mine.push_back(frames[i]);
+  std::error_code ec;
+  fs::create_directories(output, ec);
+  if (!fs::is_directory(output, ec)) throw IoError(output, "cannot create the output folder");
+
+  std::cerr << "vote3deep_detect: " << mine.size() << " frames";
+  if (shard_n > 1)
+    std::cerr << " (shard " << shard_k << "/" << shard_n << " of " << frames.size() << ")";
+  std::cerr << ", classes";
+  for (const Model& m : models) std::cerr << " " << m.metadata.class_name;
+  std::cerr << ", " << detector.orientationBins().count() << " orientations\n";
+
+  const KittiCalibration uncalibrated = app::axisSwapCalibration();
+  app::BatchFailures failures;
+  RunningStat total_ms;
+  std::map<std::string, RunningStat> class_ms;
+  nlohmann::json stats_frames = nlohmann::json::array();
+  std::size_t done = 0, skipped = 0, detections_total = 0;
+  const double rss_start = peakRssMiB();
+  pcl::PointCloud<pcl::PointXYZI>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZI>);
+  for (std::size_t i = 0; i < mine.size(); ++i) {
+    const Frame& f = mine[i];
+    const std::string out_path = (fs::path(output) / (f.id + ".txt")).string();
+    char line[160];
+    std::snprintf(line, sizeof(line), "[%zu/%zu] %s", i + 1, mine.size(), f.id.c_str());
+    app::progressLine(line);
+    if (!overwrite && fs::exists(out_path, ec)) {
+      ++skipped;
+      continue;
+    }
+    try {
+      app::InputScope scope(f.path);
+      loadPointCloud(f.path, *cloud);
+      if (one_calib) {
+        detector.setCalibration(*one_calib);
+      } else if (!calib_dir.empty()) {
+        const std::string cp = (fs::path(calib_dir) / (f.id + ".txt")).string();
+        if (!fs::exists(cp, ec)) throw IoError(cp, "no calibration file for frame " + f.id);
+        detector.setCalibration(KittiCalibration::load(cp));
+      }
+      detector.setInputCloud(cloud);
+      std::vector<Detection> dets;
+      detector.detect(dets);
+      std::vector<KittiObject> lines;
+      for (const Detection& d : dets) {
+        if (d.has_camera) {
+          lines.push_back(d.camera);
+        } else {
+          // No calibration: the sensor-frame box in KITTI's camera-style axes.
+          KittiObject o = labelFromSensorBox(d.box, d.class_name, uncalibrated);
+          o.bbox = Eigen::Vector4f(0, 0, 0, 0);
+          o.score = d.score;
+          o.has_score = true;
+          lines.push_back(o);
+        }
+      }
+      std::string text;
+      for (const KittiObject& o : lines) text += formatKittiLabelLine(o) + '\n';
+      writeWholeFileAtomic(out_path, text);
+      const DetectionTiming& t = detector.getLastTiming();
+      total_ms.add(t.total_ms);
+      nlohmann::json fj = {{"id", f.id},
+                           {"points", cloud->size()},
+                           {"points_after_crop", t.input_points},
+                           {"occupied_cells", t.occupied_cells},
+                           {"candidates", t.candidates},
+                           {"detections", dets.size()},
+                           {"total_ms", t.total_ms},
+                           {"crop_ms", t.crop_ms},
+                           {"features_ms", t.features_ms},
+                           {"nms_ms", t.nms_ms},
+                           {"peak_rss_mib", peakRssMiB()}};
+      for (const auto& [cls, ms] : t.class_ms) {
+        class_ms[cls].add(ms);
+        fj["class_ms"][cls] = ms;
+        nlohmann::json layers = nlohmann::json::array();
+        for (const LayerStats& ls : t.layer_stats.at(cls))
+          layers.push_back({{"cells_in", ls.cells_in},
+                            {"cells_out", ls.cells_out},
+                            {"cells_voted", ls.cells_voted},
+                            {"fraction_nonzero", ls.fraction_nonzero}});
+        fj["layers"][cls] = layers;
+      }
+      stats_frames.push_back(fj);
+      detections_total += dets.size();
+      ++done;
+    } catch (const std::exception& e) {
+      failures.fail(f.path, e);
+    }
+  }
+  app::endProgressLine();
+  const double rss_end = peakRssMiB();
+
+  std::printf("frames: %zu detected, %zu skipped (result exists), %zu failed; %zu detections\n",
+              done, skipped, failures.count(), detections_total);
+  if (done > 0) {
+    std::printf("time per frame (ms, mean +- std):\n");
+    std::printf("  %-12s %s\n", "total", fmtMs(total_ms).c_str());
+    for (const auto& [cls, s] : class_ms)
+      std::printf("  %-12s %s  (network, summed over orientations)\n", cls.c_str(),
+                  fmtMs(s).c_str());
+    std::printf("peak resident memory: %.0f MiB at start, %.0f MiB at end\n", rss_start, rss_end);
+  }
+  if (!stats_file.empty()) {
+    nlohmann::json summary = {{"frames", done},
+                              {"skipped", skipped},
+                              {"failed", failures.count()},
+                              {"detections", detections_total},
+                              {"orientations", detector.orientationBins().count()},
+                              {"threads", threads},
+                              {"total_ms_mean", total_ms.mean()},
+                              {"total_ms_std", total_ms.stddev()},
+                              {"total_ms_median", total_ms.median()},
+                              {"peak_rss_mib_start", rss_start},
+                              {"peak_rss_mib_end", rss_end}};
+    for (const auto& [cls, s] : class_ms) {
+      summary["class_ms_mean"][cls] = s.mean();
+      summary["class_ms_std"][cls] = s.stddev();
+    }
+    writeWholeFileAtomic(stats_file,
+                         nlohmann::json{{"frames", stats_frames}, {"summary", summary}}.dump(1));
+  }
+  return failures.finish(mine.size(), "frames");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return app::runApp("vote3deep_detect", argc, argv, body); }

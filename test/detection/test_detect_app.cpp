@@ -1,0 +1,146 @@
+// vote3deep_detect end to end: result files the evaluator scores, resume, shards, a bad file in
+// a batch, usage errors.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "common/test_dirs.h"
+#include "detection_test_utils.h"
+#include "pcl_vote3deep/io/kitti_label.h"
+
+namespace fs = std::filesystem;
+using namespace pcl_vote3deep;
+
+namespace {
+const fs::path kSample = fs::path(VOTE3DEEP_DATA_DIR) / "kitti_sample";
+
+int run(const std::string& app, const std::string& args, const fs::path& log) {
+  const std::string cmd = "\"" + app + "\" " + args + " > \"" + log.string() + "\" 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+std::set<std::string> stems(const fs::path& dir) {
+  std::set<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".txt") out.insert(e.path().stem().string());
+  return out;
+}
+
+class DetectApp : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = test::freshTestDir("detect_app");
+    fs::create_directories(dir_ / "models");
+    // Two hand-built template models (see detection_test_utils.h): scores are counts of
+    // occupied cells, so real scans give some detections above these thresholds.
+    const Model car = test::templateModel("Car", 4.0f, 1.6f, 1.4f, 4, 60.0f);
+    saveModel((dir_ / "models" / "car.v3dmodel").string(), *car.network, car.metadata);
+    const Model ped = test::templateModel("Pedestrian", 0.6f, 0.6f, 1.6f, 4, 25.0f);
+    saveModel((dir_ / "models" / "pedestrian.v3dmodel").string(), *ped.network, ped.metadata);
+    models_ = "--models \"" + (dir_ / "models").string() + "\" --classes Car,Pedestrian";
+  }
+  fs::path dir_;
+  std::string models_;
+};
+}  // namespace
+
+TEST_F(DetectApp, WritesResultsTheEvaluatorScoresAndResumes) {
+  const fs::path out = dir_ / "results";
+  const std::string args = "\"" + (kSample / "velodyne").string() + "\" --calib \"" +
+                           (kSample / "calib").string() + "\" " + models_ + " --output \"" +
+                           out.string() + "\" --stats \"" + (dir_ / "stats.json").string() +
+                           "\" --threads 2";
+  ASSERT_EQ(run(VOTE3DEEP_DETECT_APP, args, dir_ / "detect.log"), 0) << slurp(dir_ / "detect.log");
+  EXPECT_EQ(stems(out).size(), 8u);
+  std::size_t lines = 0;
+  for (const std::string& id : stems(out)) {
+    const auto objs = readKittiLabels((out / (id + ".txt")).string());
+    for (const KittiObject& o : objs) {
+      EXPECT_TRUE(o.has_score);
+      EXPECT_TRUE(o.type == "Car" || o.type == "Pedestrian");
+      EXPECT_GE(o.bbox[0], 0.0f);
+      EXPECT_LE(o.bbox[2], 1241.0f);
+    }
+    lines += objs.size();
+  }
+  EXPECT_GT(lines, 0u);
+  const std::string log = slurp(dir_ / "detect.log");
+  EXPECT_NE(log.find("time per frame"), std::string::npos) << log;
+  EXPECT_NE(slurp(dir_ / "stats.json").find("\"total_ms\""), std::string::npos);
+  // The evaluator scores the results.
+  ASSERT_EQ(run(VOTE3DEEP_EVAL_APP,
+                "--gt \"" + (kSample / "label_2").string() + "\" --results \"" + out.string() +
+                    "\" --metric all",
+                dir_ / "eval.log"),
+            0)
+      << slurp(dir_ / "eval.log");
+  EXPECT_NE(slurp(dir_ / "eval.log").find("Car"), std::string::npos);
+  // A second run skips every finished frame.
+  ASSERT_EQ(run(VOTE3DEEP_DETECT_APP, args, dir_ / "again.log"), 0);
+  EXPECT_NE(slurp(dir_ / "again.log").find("0 detected, 8 skipped"), std::string::npos)
+      << slurp(dir_ / "again.log");
+}
+
+TEST_F(DetectApp, ShardsSplitTheFramesWithoutOverlap) {
+  std::set<std::string> all;
+  for (int k = 0; k < 3; ++k) {
+    const fs::path out = dir_ / ("shard" + std::to_string(k));
+    ASSERT_EQ(run(VOTE3DEEP_DETECT_APP,
+                  "\"" + (kSample / "velodyne").string() + "\" " + models_ + " --output \"" +
+                      out.string() + "\" --shard " + std::to_string(k) + "/3",
+                  dir_ / "shard.log"),
+              0)
+        << slurp(dir_ / "shard.log");
+    for (const std::string& s : stems(out)) EXPECT_TRUE(all.insert(s).second) << s;
+  }
+  EXPECT_EQ(all.size(), 8u);
+}
+
+TEST_F(DetectApp, BadFileIsNamedSkippedAndCounted) {
+  const fs::path in = dir_ / "mixed";
+  fs::create_directories(in);
+  fs::copy_file(kSample / "velodyne" / "000000.bin", in / "000000.bin");
+  fs::copy_file(kSample / "velodyne" / "000001.bin", in / "000002.bin");
+  std::ofstream(in / "000001.bin") << "not a point cloud";  // 17 bytes: not a multiple of 16
+  const fs::path out = dir_ / "mixed_out";
+  const int rc = run(VOTE3DEEP_DETECT_APP,
+                     "\"" + in.string() + "\" " + models_ + " --output \"" + out.string() + "\"",
+                     dir_ / "mixed.log");
+  const std::string log = slurp(dir_ / "mixed.log");
+  EXPECT_EQ(rc, 3) << log;
+  EXPECT_NE(log.find("000001.bin"), std::string::npos) << log;
+  EXPECT_NE(log.find("1 of 3 frames failed"), std::string::npos) << log;
+  EXPECT_EQ(stems(out), (std::set<std::string>{"000000", "000002"}));
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_EQ(e.path().extension(), ".txt") << "left a temporary file: " << e.path();
+}
+
+TEST_F(DetectApp, UsageAndInputErrors) {
+  const std::string in = "\"" + (kSample / "velodyne").string() + "\" ";
+  EXPECT_EQ(run(VOTE3DEEP_DETECT_APP, in + models_, dir_ / "u1.log"), 2);  // no --output
+  EXPECT_EQ(run(VOTE3DEEP_DETECT_APP, in + models_ + " --output x --shard 3/2", dir_ / "u2.log"),
+            2);
+  EXPECT_EQ(
+      run(VOTE3DEEP_DETECT_APP, in + models_ + " --output x --orientations abc", dir_ / "u3.log"),
+      2);
+  EXPECT_EQ(run(VOTE3DEEP_DETECT_APP,
+                in + "--models \"" + (dir_ / "models").string() + "\" --classes Cyclist --output x",
+                dir_ / "u4.log"),
+            2);
+  EXPECT_NE(slurp(dir_ / "u4.log").find("Cyclist"), std::string::npos);
+  EXPECT_EQ(
+      run(VOTE3DEEP_DETECT_APP, "/nonexistent.bin " + models_ + " --output x", dir_ / "u5.log"), 1);
+  EXPECT_NE(slurp(dir_ / "u5.log").find("/nonexistent.bin"), std::string::npos);
+}
