@@ -71,6 +71,7 @@ struct AppState {
   std::vector<std::string> inputs;  // InputScope stack
   std::string unwound_input;        // innermost scope an exception left through
   bool progress_open = false;
+  std::size_t progress_width = 0;
 };
 inline AppState& state() {
   static AppState s;
@@ -116,9 +117,13 @@ inline std::string currentInput() {
 
 /// Rewrites the one-line progress status on stderr ("\r" + text).
 inline void progressLine(const std::string& text) {
-  std::fprintf(stderr, "\r%s", text.c_str());
+  auto& st = detail::state();
+  // Pad with blanks so a shorter line fully covers the previous one.
+  const std::size_t pad = st.progress_width > text.size() ? st.progress_width - text.size() : 0;
+  std::fprintf(stderr, "\r%s%s", text.c_str(), std::string(pad, ' ').c_str());
   std::fflush(stderr);
-  detail::state().progress_open = true;
+  st.progress_open = true;
+  st.progress_width = text.size();
 }
 /// Ends the progress line (newline) if one is open; safe to call any time.
 inline void endProgressLine() {
@@ -126,6 +131,7 @@ inline void endProgressLine() {
     std::fputc('\n', stderr);
     std::fflush(stderr);
     detail::state().progress_open = false;
+    detail::state().progress_width = 0;
   }
 }
 /// "APP: error: message" on stderr, on its own line.

@@ -3,15 +3,12 @@
 //
 //   vote3deep_features INPUT OUTPUT.pcd [--cell 0.2] [--crop xmin ymin zmin xmax ymax zmax]
 //                      [--yaw RAD] [--centroids]
-#include <pcl/io/pcd_io.h>
-
 #include <boost/program_options.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -20,6 +17,7 @@
 #include "app_common.h"
 #include "pcl_vote3deep/features/point_types.h"
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
+#include "pcl_vote3deep/io/pcd_file.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 
 namespace po = boost::program_options;
@@ -99,22 +97,15 @@ int run(int argc, char** argv) {
   const auto t1 = std::chrono::steady_clock::now();
   const pcl_vote3deep::VoxelFeatureStats& st = vfe.getLastStats();
 
-  try {
-    if (features.empty()) {
-      // PCL refuses to write the data of an empty cloud; write a valid header-only PCD.
-      std::ofstream f(output);
-      f << pcl::PCDWriter::generateHeader(features, 0) << "DATA ascii\n";
-      if (!f) throw pcl_vote3deep::IoError(output, "cannot write PCD file");
-    } else if (pcl::io::savePCDFileBinary(output, features) < 0) {
-      throw pcl_vote3deep::IoError(output, "cannot write PCD file");
-    }
-  } catch (const pcl::IOException& e) {
-    throw pcl_vote3deep::IoError(output, std::string("cannot write PCD file: ") + e.what());
-  }
+  pcl_vote3deep::savePcdBinary(output, features);  // complete, or IoError naming it
 
   std::printf("input:            %s\n", input.c_str());
   std::printf("points read:      %zu\n", load.points_read);
-  std::printf("points dropped:   %zu (non-finite)\n", load.points_dropped);
+  std::printf("points dropped:   %zu (non-finite)\n",
+              load.points_dropped - load.intensity_out_of_range);
+  if (load.intensity_out_of_range > 0)
+    std::printf("points dropped:   %zu (|intensity| > %g)\n", load.intensity_out_of_range,
+                static_cast<double>(pcl_vote3deep::kMaxAbsIntensity));
   if (!crop.empty()) std::printf("points cropped:   %zu\n", st.cropped_points);
   if (st.out_of_range_points > 0)
     std::printf("points dropped:   %zu (beyond the cell coordinate range)\n",

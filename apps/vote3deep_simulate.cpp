@@ -140,8 +140,8 @@ int run(int argc, char** argv) {
       HybridFrame f = hybrid->produce(seed, frame, &frame_calib);
       if (f.frame.cloud.empty())
         throw IoError(hybrid->backgrounds().cloudPath(hybrid->backgroundId(frame)),
-                      "background scan has no finite points (empty or all NaN): frame " +
-                          KittiDatasetWriter::frameId(frame) + " skipped");
+                      "background scan has no finite points (empty or all NaN), frame " +
+                          KittiDatasetWriter::frameId(frame));
       // The frame's own calibration goes with it: the real labels refer to it.
       f.frame.calibration = frame_calib;
       return std::move(f.frame);

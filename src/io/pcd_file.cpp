@@ -196,9 +196,9 @@ void readAscii(const std::string& path, const std::string& bytes, const PcdHeade
   std::uint64_t tokens_per_point = 0;
   for (const PcdField& f : h.fields) tokens_per_point += f.count;
   const std::uint64_t remaining = bytes.size() - h.data_begin;
-  // Every token takes at least one character and one separator.
+  // Every value takes at least one character: a bound on the points before reserving memory.
   std::uint64_t min_bytes = 0;
-  if (!mulChecked(h.points, 2 * tokens_per_point, min_bytes) || min_bytes > remaining + 1)
+  if (!mulChecked(h.points, tokens_per_point, min_bytes) || min_bytes > remaining)
     throw IoError(path, "PCD ascii data is truncated (" + std::to_string(h.points) + " points of " +
                             std::to_string(tokens_per_point) + " values declared, " +
                             std::to_string(remaining) + " bytes of data)");
@@ -292,12 +292,12 @@ CloudLoadStats readPcdFile(const std::string& path, pcl::PointCloud<pcl::PointXY
     if (h.data == "ascii") {
       readAscii(path, bytes, h, xf, cloud);
     } else if (h.data == "binary") {
-      if (remaining != data_size)
-        throw IoError(path, "PCD binary data is " + std::to_string(remaining) +
+      // PCL's own writer pads binary files by up to a page: trailing bytes are ignored.
+      if (remaining < data_size)
+        throw IoError(path, "PCD binary data is truncated: " + std::to_string(remaining) +
                                 " bytes, the header declares " + std::to_string(h.points) +
                                 " points of " + std::to_string(h.point_size) +
-                                " bytes = " + std::to_string(data_size) +
-                                (remaining < data_size ? " (truncated)" : " (trailing bytes)"));
+                                " bytes = " + std::to_string(data_size));
       convertBinary(reinterpret_cast<const unsigned char*>(bytes.data() + h.data_begin), h, xf,
                     false, cloud);
     } else {

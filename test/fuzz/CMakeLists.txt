@@ -1,0 +1,25 @@
+# Reliability: every reader fuzzed on mutated sample files in child processes under memory and
+# time limits, the hostile-input defects of the io / evaluation / simulation libraries, and the
+# apps' exit codes and messages on bad input (apps/app_common.h).
+vote3deep_add_gtest(test_reader_fuzz
+  SOURCES test_reader_fuzz.cpp
+  LIBS pcl_vote3deep_io pcl_vote3deep_engine pcl_io)
+vote3deep_add_gtest(test_reliability
+  SOURCES test_reliability.cpp
+  LIBS pcl_vote3deep_io pcl_vote3deep_evaluation pcl_vote3deep_render pcl_io)
+if(TARGET vote3deep_features AND TARGET vote3deep_bev AND TARGET vote3deep_eval
+   AND TARGET vote3deep_simulate)
+  vote3deep_add_gtest(test_app_reliability SOURCES test_app_reliability.cpp)
+  target_compile_definitions(test_app_reliability PRIVATE
+    VOTE3DEEP_FEATURES_APP="$<TARGET_FILE:vote3deep_features>"
+    VOTE3DEEP_BEV_APP="$<TARGET_FILE:vote3deep_bev>"
+    VOTE3DEEP_EVAL_APP="$<TARGET_FILE:vote3deep_eval>"
+    VOTE3DEEP_SIMULATE_APP="$<TARGET_FILE:vote3deep_simulate>")
+  add_dependencies(test_app_reliability vote3deep_features vote3deep_bev vote3deep_eval
+                   vote3deep_simulate)
+  if(TARGET vote3deep_bench)
+    target_compile_definitions(test_app_reliability PRIVATE
+      VOTE3DEEP_BENCH_APP="$<TARGET_FILE:vote3deep_bench>")
+    add_dependencies(test_app_reliability vote3deep_bench)
+  endif()
+endif()
