@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pcl_vote3deep/io/kitti_box.h"
+
 namespace pcl_vote3deep {
 
 int BirdEyeView::imageWidth() const {
@@ -93,21 +95,26 @@ void BirdEyeView::drawLabels(RgbImage& image, const std::vector<KittiObject>& la
     const bool dont_care = label.type == "DontCare";
     if (dont_care && !options_.draw_dont_care) continue;
     if (label.length <= 0 || label.width <= 0 || std::abs(label.location.z()) > 500) continue;
-    const Eigen::Matrix<double, 3, 8> c = calib.boxCornersVelodyne(label);
-    const Rgb colour = labelColour(label.type);
-    double px[4], py[4];
-    for (int k = 0; k < 4; ++k) toPixel(c(0, k), c(1, k), px[k], py[k]);
-    for (int k = 0; k < 4; ++k) {
-      const int j = (k + 1) % 4;
-      image.drawLine(px[k], py[k], px[j], py[j], colour, options_.box_thickness);
-    }
-    // Heading: a line from the box centre to the middle of the front face.  Corners 0 and 3
-    // are the front ones ((+l/2, +-w/2) in the object frame, KittiCalibration's order).
-    const double cx = 0.25 * (px[0] + px[1] + px[2] + px[3]);
-    const double cy = 0.25 * (py[0] + py[1] + py[2] + py[3]);
-    image.drawLine(cx, cy, 0.5 * (px[0] + px[3]), 0.5 * (py[0] + py[3]), colour,
-                   std::max(1, options_.box_thickness - 1));
+    drawBox(image, sensorBoxFromLabel(label, calib), labelColour(label.type),
+            options_.box_thickness);
   }
+}
+
+void BirdEyeView::drawBox(RgbImage& image, const OrientedBox& box, Rgb colour,
+                          int thickness) const {
+  const auto f = box.footprint().corners();
+  double px[4], py[4];
+  for (int k = 0; k < 4; ++k) toPixel(f[k].x(), f[k].y(), px[k], py[k]);
+  for (int k = 0; k < 4; ++k) {
+    const int j = (k + 1) % 4;
+    image.drawLine(px[k], py[k], px[j], py[j], colour, thickness);
+  }
+  // Heading: a line from the box centre to the middle of the front face (corners 0 and 3 are
+  // the front ones, OrientedBox::corners' order).
+  const double cx = 0.25 * (px[0] + px[1] + px[2] + px[3]);
+  const double cy = 0.25 * (py[0] + py[1] + py[2] + py[3]);
+  image.drawLine(cx, cy, 0.5 * (px[0] + px[3]), 0.5 * (py[0] + py[3]), colour,
+                 std::max(1, thickness - 1));
 }
 
 void BirdEyeView::drawSensor(RgbImage& image) const {

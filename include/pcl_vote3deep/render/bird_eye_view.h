@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "pcl_vote3deep/geometry/oriented_box.h"
 #include "pcl_vote3deep/io/kitti_calibration.h"
 #include "pcl_vote3deep/io/kitti_label.h"
 #include "pcl_vote3deep/render/rgb_image.h"
@@ -57,6 +58,8 @@ class BirdEyeView {
   void drawCloud(RgbImage& image, const pcl::PointCloud<pcl::PointXYZI>& cloud) const;
   void drawLabels(RgbImage& image, const std::vector<KittiObject>& labels,
                   const KittiCalibration& calib) const;
+  /// A sensor-frame box's footprint with its heading marked (e.g. a detection).
+  void drawBox(RgbImage& image, const OrientedBox& box, Rgb colour, int thickness = 2) const;
   void drawSensor(RgbImage& image) const;
 
   /// Colour of a label type (Car green, Pedestrian red, Cyclist yellow, Van/Truck cyan, ...).

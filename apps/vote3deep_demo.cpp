@@ -1,0 +1,154 @@
+// vote3deep_demo: detection on one frame, shown -- prints the detections and writes a
+// bird's-eye-view PNG (points, detections coloured by class, ground truth outlined in white)
+// and, with an image and a calibration, the camera image with the projected 3D boxes.
+//
+//   vote3deep_demo FRAME [--calib FILE] [--image FILE] [--labels FILE] [--models DIR]
+//                  [--out PREFIX] [--orientations N] [--threads T]
+//
+// FRAME is a cloud file (.bin, .pcd, .ply).  In a KITTI tree (.../velodyne/ID.bin) the frame's
+// calib/, image_2/ and label_2/ files are used unless given.  Writes PREFIX_bev.png and
+// PREFIX_camera.png (PREFIX defaults to the frame id in the current folder).
+#include <boost/program_options.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app_common.h"
+#include "model_directory.h"
+#include "pcl_vote3deep/detection/vote3deep_detector.h"
+#include "pcl_vote3deep/io/kitti_box.h"
+#include "pcl_vote3deep/io/kitti_label.h"
+#include "pcl_vote3deep/io/point_cloud_io.h"
+#include "pcl_vote3deep/render/bird_eye_view.h"
+#include "pcl_vote3deep/render/camera_view.h"
+
+namespace po = boost::program_options;
+namespace fs = std::filesystem;
+using namespace pcl_vote3deep;
+using pcl_vote3deep::app::UsageError;
+
+namespace {
+
+/// The KITTI sibling of a velodyne file: .../velodyne/ID.bin -> .../<folder>/ID<ext>, if it
+/// exists.
+std::string sibling(const fs::path& frame, const std::string& folder, const std::string& ext) {
+  if (frame.parent_path().filename() != "velodyne") return "";
+  const fs::path p = frame.parent_path().parent_path() / folder / (frame.stem().string() + ext);
+  std::error_code ec;
+  return fs::exists(p, ec) ? p.string() : "";
+}
+
+int body(int argc, char** argv) {
+  std::string frame, calib_file, image_file, labels_file, models_dir, prefix,
+      orientations_text = "0", threads_text = "0";
+  po::options_description opts("vote3deep_demo FRAME [options]");
+  opts.add_options()("help,h", "this help")(
+      "calib", po::value(&calib_file), "KITTI calib file (default: the frame's in a KITTI tree)")(
+      "image", po::value(&image_file), "camera image PNG (default: the frame's image_2)")(
+      "labels", po::value(&labels_file), "ground-truth label file (default: the frame's label_2)")(
+      "models", po::value(&models_dir), "folder of *.v3dmodel files (default: bundled)")(
+      "out", po::value(&prefix), "output prefix (default: the frame id)")(
+      "orientations", po::value(&orientations_text), "orientations (default: the models')")(
+      "threads", po::value(&threads_text), "threads (default: all cores)")(
+      "frame", po::value(&frame), "the point cloud");
+  po::positional_options_description pos;
+  pos.add("frame", 1);
+  std::ostringstream usage;
+  usage << opts;
+  app::setUsage(usage.str());
+  po::variables_map vm;
+  po::store(po::command_line_parser(argc, argv).options(opts).positional(pos).run(), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return app::kExitSuccess;
+  }
+  if (frame.empty()) throw UsageError("no FRAME given");
+  const int orientations = app::parseInteger<int>("--orientations", orientations_text, 0, 360);
+  const int threads = app::parseInteger<int>("--threads", threads_text, 0, 1024);
+  if (calib_file.empty()) calib_file = sibling(frame, "calib", ".txt");
+  if (image_file.empty()) image_file = sibling(frame, "image_2", ".png");
+  if (labels_file.empty()) labels_file = sibling(frame, "label_2", ".txt");
+  if (prefix.empty()) prefix = fs::path(frame).stem().string();
+  if (models_dir.empty()) models_dir = app::defaultModelDirectory(argv[0]);
+
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
+  {
+    app::InputScope scope(frame);
+    loadPointCloud(frame, *cloud);
+  }
+  std::vector<Model> models;
+  {
+    app::InputScope scope(models_dir);
+    models = app::loadModelDirectory(models_dir, {});
+  }
+  std::optional<KittiCalibration> calib;
+  if (!calib_file.empty()) calib = KittiCalibration::load(calib_file);
+  std::vector<KittiObject> labels;
+  if (!labels_file.empty()) labels = readKittiLabels(labels_file);
+
+  Vote3DeepDetector<pcl::PointXYZI> detector;
+  detector.setModels(models);
+  detector.setNumOrientations(orientations);
+  detector.setNumThreads(threads);
+  detector.setNmsOverlap(models.front().metadata.nms_overlap);
+  if (calib) detector.setCalibration(*calib);
+  detector.setInputCloud(cloud);
+  std::vector<Detection> dets;
+  detector.detect(dets);
+  const DetectionTiming& t = detector.getLastTiming();
+
+  std::printf("%s: %zu points (%zu after cropping), %zu detections in %.1f ms (%d orientations)\n",
+              frame.c_str(), cloud->size(), t.input_points, dets.size(), t.total_ms,
+              detector.orientationBins().count());
+  std::printf("%-11s %7s  %8s %8s %7s  %6s %6s %6s  %7s\n", "class", "score", "x", "y", "z", "l",
+              "w", "h", "yaw");
+  for (const Detection& d : dets) {
+    const Eigen::Vector3f c = d.box.center();
+    std::printf("%-11s %7.3f  %8.2f %8.2f %7.2f  %6.2f %6.2f %6.2f  %7.3f\n", d.class_name.c_str(),
+                d.score, c.x(), c.y(), c.z(), d.box.length, d.box.width, d.box.height, d.box.yaw);
+  }
+
+  // Bird's eye view: ground truth outlined in white, detections in their class colour.
+  BirdEyeViewOptions bo;
+  bo.draw_labels = false;
+  if (calib) {  // the camera's view: forward only
+    bo.x_min = 0;
+    bo.x_max = 70;
+    bo.y_min = -35;
+    bo.y_max = 35;
+  }
+  BirdEyeView bev(bo);
+  RgbImage image = bev.render(*cloud, {}, nullptr, fs::path(frame).stem().string());
+  if (calib)
+    for (const KittiObject& l : labels)
+      if (l.type != "DontCare" && l.length > 0)
+        bev.drawBox(image, sensorBoxFromLabel(l, *calib), {255, 255, 255}, 1);
+  for (const Detection& d : dets)
+    bev.drawBox(image, d.box, BirdEyeView::labelColour(d.class_name), 2);
+  const std::string bev_path = prefix + "_bev.png";
+  image.savePng(bev_path);
+  std::printf("wrote %s\n", bev_path.c_str());
+
+  if (calib && !image_file.empty()) {
+    RgbImage cam = RgbImage::loadPng(image_file);
+    for (const KittiObject& l : labels)
+      if (l.type != "DontCare" && l.length > 0)
+        drawBoxOnCameraImage(cam, l, *calib, {255, 255, 255}, 1);
+    for (const Detection& d : dets)
+      if (d.has_camera)
+        drawBoxOnCameraImage(cam, d.camera, *calib, BirdEyeView::labelColour(d.class_name), 2);
+    const std::string cam_path = prefix + "_camera.png";
+    cam.savePng(cam_path);
+    std::printf("wrote %s\n", cam_path.c_str());
+  }
+  return app::kExitSuccess;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return app::runApp("vote3deep_demo", argc, argv, body); }
