@@ -19,6 +19,13 @@ Hdl64eSensor::Hdl64eSensor(const SensorParameters& params) : params_(params) {
     azimuth_offset_[i] =
         static_cast<float>(rng.normal()) * params_.azimuth_offset_sigma_deg * kDegToRad;
   }
+  // Drawn from their own stream, so the geometric calibration above stays as it was.
+  SimRandom refl(params_.calibration_seed, 0x5245464Cull /* "REFL" */);
+  for (int i = 0; i < kNumLasers; ++i) {
+    refl_gain_[i] = std::exp(static_cast<float>(refl.normal()) * params_.laser_gain_sigma);
+    refl_offset_[i] =
+        params_.laser_offset_mean + static_cast<float>(refl.normal()) * params_.laser_offset_sigma;
+  }
 }
 
 float Hdl64eSensor::nominalElevation(int laser) const {
@@ -96,7 +103,7 @@ float Hdl64eSensor::expectedReflectance(const Material& material, float albedo, 
 }
 
 SensorReturn Hdl64eSensor::sampleReturn(const Material& material, float albedo, float cos_incidence,
-                                        float range, SimRandom& rng) const {
+                                        float range, SimRandom& rng, int laser) const {
   SensorReturn ret;
   const float p = detectionProbability(material, albedo, cos_incidence, range);
   if (p <= 0.0f || rng.uniform() >= p) return ret;
@@ -105,6 +112,7 @@ SensorReturn Hdl64eSensor::sampleReturn(const Material& material, float albedo, 
   float r = expectedReflectance(material, albedo, cos_incidence, range);
   if (material.retroreflective) r -= 0.1f * static_cast<float>(rng.uniform());
   r += static_cast<float>(rng.normal()) * params_.reflectance_noise;
+  if (laser >= 0 && laser < kNumLasers) r = refl_gain_[laser] * r + refl_offset_[laser];
   // KITTI stores reflectance with 0.01 resolution.
   ret.reflectance = std::round(std::clamp(r, 0.0f, 1.0f) * 100.0f) / 100.0f;
   ret.valid = true;

@@ -2,6 +2,7 @@
 #include "pcl_vote3deep/simulation/lidar_simulator.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace pcl_vote3deep {
@@ -95,9 +96,21 @@ void LidarSimulator::castRaysImpl(const RayCaster& caster, const Scene& scene,
           albedo = std::max(0.0f, albedo + mat.albedo_spread * static_cast<float>(rng.normal()));
         const float cos_inc = -h.normal.dot(dir);
         const float t0 = h.t;
-        r = sensor_.sampleReturn(mat, albedo, cos_inc, t0, rng);
-        if (r.valid || (h.material != MaterialId::Glass && h.material != MaterialId::Window)) break;
-        transmission *= kPaneTransmission;
+        r = sensor_.sampleReturn(mat, albedo, cos_inc, t0, rng, lasers[base + k]);
+        if (h.material == MaterialId::Foliage) {
+          // A crown is a volume: returns come from inside it, and a pulse that misses the
+          // leaves goes on (unattenuated) to what lies behind.
+          if (r.valid) {
+            r.range += sensor_.parameters().foliage_depth *
+                       static_cast<float>(-std::log(1.0 - rng.uniform()));
+            break;
+          }
+        } else if (r.valid ||
+                   (h.material != MaterialId::Glass && h.material != MaterialId::Window)) {
+          break;
+        } else {
+          transmission *= kPaneTransmission;
+        }
         const Eigen::Vector3f from = origin + dir * (t0 + 1e-3f);
         h = caster.intersect(from, dir, t_max - t0);
         h.t += t0 + 1e-3f;

@@ -562,7 +562,7 @@ SceneObject ObjectFactory::makeFence(float length, SimRandom& rng) {
 
 SceneObject ObjectFactory::makeBuilding(float length, float depth, float height, SimRandom& rng) {
   SceneObject o;
-  o.albedo_scale = static_cast<float>(rng.uniform(0.6, 1.4));
+  o.albedo_scale = static_cast<float>(rng.uniform(0.8, 1.25));
   // Facade faces -y (towards the street when placed with yaw 0 on the left side of the road).
   o.mesh.addBox(Eigen::Vector3f(-0.5f * length, 0.0f, 0.0f),
                 Eigen::Vector3f(0.5f * length, depth, height), MaterialId::Building);

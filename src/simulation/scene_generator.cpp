@@ -19,7 +19,8 @@ namespace pcl_vote3deep {
 namespace {
 
 constexpr float kPi = 3.14159265358979f;
-constexpr float kFar = 150.0f;  // ground extends to +-150 m (beyond the 120 m range)
+constexpr float kFar = 150.0f;       // ground extends to +-150 m (beyond the 120 m range)
+constexpr float kBackdrop = 115.0f;  // backdrop objects within this range of the sensor
 
 struct Rect {  // axis-aligned region in x-y (velodyne), z = height of its surface
   float x0, x1, y0, y1, z;
@@ -139,6 +140,15 @@ class Builder {
     sw_r_ = static_cast<float>(rng_.uniform(1.8, 4.5));
     sw_l_ = static_cast<float>(rng_.uniform(1.8, 4.5));
     E_ = p_.extent;
+    flat_ = 18.0f;
+    for (int i = 0; i < 2; ++i) {
+      slope_[i] =
+          static_cast<float>(std::clamp(rng_.normal(0.02, p_.terrain_slope_sigma), -0.12, 0.2));
+      hill_amp_[i] = static_cast<float>(rng_.uniform(0.0, p_.terrain_undulation));
+      hill_fx_[i] = static_cast<float>(rng_.uniform(0.02, 0.08));
+      hill_fy_[i] = static_cast<float>(rng_.uniform(0.03, 0.1));
+      hill_ph_[i] = static_cast<float>(rng_.uniform(0.0, 2.0 * kPi));
+    }
     if (scene_.layout == RoadLayout::Crossing) {
       xc_ = static_cast<float>(rng_.uniform(12.0, 45.0)) * (rng_.bernoulli(0.8) ? 1.0f : -1.0f);
       lanes_c_ = rng_.uniformInt(1, 2);
@@ -233,28 +243,64 @@ class Builder {
         sidewalks_.push_back({b, b + swc_, std::max(y0, -E_), std::min(y1, E_), gz + curb_});
       }
     }
-    // Verge / yards behind the sidewalks: flat ground at curb height.
+    // Verge / yards behind the sidewalks: ground at curb height up to flat_ metres behind
+    // the sidewalk (where the street-side blocks stand), then terrain that rises or falls
+    // (terrainHeight): a height field of quads, finer near the street.
     {
       SceneObject verge;
-      auto quad = [&](float x0, float x1, float y0, float y1) {
-        if (x1 <= x0 || y1 <= y0) return;
-        const float z = gz + curb_;
-        verge.mesh.addQuad(Eigen::Vector3f(x0, y0, z), Eigen::Vector3f(x1, y0, z),
-                           Eigen::Vector3f(x1, y1, z), Eigen::Vector3f(x0, y1, z),
-                           MaterialId::Grass);
+      auto strip = [&](float x0, float x1, int side) {
+        if (x1 <= x0) return;
+        const float y_back = side > 0 ? y_left_ + sw_l_ : y_right_ - sw_r_;
+        std::vector<float> ds = {0.0f, flat_};
+        for (float d = flat_ + 2.0f; d < kFar; d += d < 60.0f ? 2.0f : 5.0f) ds.push_back(d);
+        ds.push_back(kFar);
+        std::vector<float> xs;
+        for (float x = x0; x < x1; x += 4.0f) xs.push_back(x);
+        xs.push_back(x1);
+        for (std::size_t i = 0; i + 1 < ds.size(); ++i)
+          for (std::size_t k = 0; k + 1 < xs.size(); ++k) {
+            if (i == 0 && k > 0) continue;  // the flat strip is one quad
+            const float xa = xs[k], xb = i == 0 ? x1 : xs[k + 1];
+            auto v = [&](float x, float d) {
+              return Eigen::Vector3f(x, y_back + side * d, gz + curb_ + terrainHeight(side, x, d));
+            };
+            if (side > 0)
+              verge.mesh.addQuad(v(xa, ds[i]), v(xb, ds[i]), v(xb, ds[i + 1]), v(xa, ds[i + 1]),
+                                 MaterialId::Grass);
+            else
+              verge.mesh.addQuad(v(xa, ds[i + 1]), v(xb, ds[i + 1]), v(xb, ds[i]), v(xa, ds[i]),
+                                 MaterialId::Grass);
+          }
       };
       if (scene_.layout == RoadLayout::Crossing) {
         const float a = xc_ - 0.5f * wc_ - swc_, b = xc_ + 0.5f * wc_ + swc_;
-        for (auto [x0, x1] : std::array<std::pair<float, float>, 2>{{{-kFar, a}, {b, kFar}}}) {
-          quad(x0, x1, y_left_ + sw_l_, kFar);
-          quad(x0, x1, -kFar, y_right_ - sw_r_);
-        }
+        for (auto [x0, x1] : std::array<std::pair<float, float>, 2>{{{-kFar, a}, {b, kFar}}})
+          for (int side : {-1, 1}) strip(x0, x1, side);
       } else {
-        quad(-kFar, kFar, y_left_ + sw_l_, kFar);
-        quad(-kFar, kFar, -kFar, y_right_ - sw_r_);
+        for (int side : {-1, 1}) strip(-kFar, kFar, side);
       }
+      // Ground, not an obstacle: its (hilly) bounds must not block placements.
       add(std::move(verge));
+      boxes_.back().height = 0.0f;
     }
+  }
+
+  // Terrain height above the curb level at x, d metres behind the back of the sidewalk of
+  // side: 0 within flat_, then a per-side slope plus gentle undulations (hills, embankments,
+  // dips), blended to 0 next to a crossing road.
+  float terrainHeight(int side, float x, float d) const {
+    if (d <= flat_) return 0.0f;
+    const int i = side > 0 ? 1 : 0;
+    const float e = d - flat_;
+    float h = slope_[i] * e + hill_amp_[i] * std::min(1.0f, e / 15.0f) *
+                                  std::sin(x * hill_fx_[i] + hill_ph_[i]) *
+                                  std::sin(e * hill_fy_[i] + 0.5f);
+    if (scene_.layout == RoadLayout::Crossing)
+      h *= std::clamp((std::abs(x - xc_) - 0.5f * wc_ - swc_) / 15.0f, 0.0f, 1.0f);
+    return h;
+  }
+  float groundAt(int side, float x, float d) const {
+    return gz_ + curb_ + terrainHeight(side, x, d);
   }
 
   // ---- street sides: buildings, fences, parking rows, clutter, trees -------------------
@@ -272,15 +318,21 @@ class Builder {
         while (x < b - 4.0f) {
           const float len = std::min(b - x, static_cast<float>(rng_.uniform(8.0, 30.0)));
           const double u = rng_.uniform();
-          const float setback = static_cast<float>(rng_.uniform(0.0, 3.0));
-          if (u < p_.building_probability) {
+          const float setback =
+              static_cast<float>(rng_.uniform(0.0, 3.0)) +
+              (rng_.bernoulli(0.4) ? static_cast<float>(rng_.uniform(0.0, 6.0)) : 0.0f);
+          const float rest = 1.0f - p_.building_probability;
+          if (u >= p_.building_probability + (1.0f - p_.open_fraction) * rest) {
+            // Open ground: a lawn or a field with scattered trees, bushes and low scrub.
+            buildOpenBlock(x, len, y_back, side);
+          } else if (u < p_.building_probability) {
             SceneObject bld =
                 ObjectFactory::makeBuilding(len, static_cast<float>(rng_.uniform(8.0, 15.0)),
                                             static_cast<float>(rng_.uniform(4.0, 20.0)), rng_);
             bld.position = Eigen::Vector3f(x + 0.5f * len, y_back + side * setback, gz_ + curb_);
             bld.yaw = side > 0 ? 0.0f : kPi;
             add(std::move(bld));
-          } else if (u < p_.building_probability + 0.6 * (1.0 - p_.building_probability)) {
+          } else if (u < p_.building_probability + 0.5f * (1.0f - p_.open_fraction) * rest) {
             SceneObject f = ObjectFactory::makeFence(len, rng_);
             f.position =
                 Eigen::Vector3f(x + 0.5f * len, y_back + side * (0.3f + setback), gz_ + curb_);
@@ -323,6 +375,7 @@ class Builder {
         }
       }
     }
+    buildBackdrop();
     // Clutter and trees on every sidewalk strip.
     for (const Rect& s : sidewalks_) {
       const bool along_x = (s.x1 - s.x0) > (s.y1 - s.y0);
@@ -363,6 +416,50 @@ class Builder {
                 0.2f);
         } else {
           place(ObjectFactory::makeBush(rng_), t, static_cast<float>(rng_.uniform(1.0, 3.0)), 0.2f);
+        }
+      }
+    }
+  }
+
+  // Open ground behind the sidewalk: trees, bushes and low scrub scattered up to 16 m back.
+  void buildOpenBlock(float x, float len, float y_back, int side) {
+    const int n = poisson(len * p_.open_vegetation_density / 10.0f);
+    for (int i = 0; i < n; ++i) {
+      const float px = x + static_cast<float>(rng_.uniform(0.0, len));
+      const float d = static_cast<float>(rng_.uniform(0.8, flat_ - 1.0f));
+      SceneObject o =
+          rng_.bernoulli(0.35) ? ObjectFactory::makeTree(rng_) : ObjectFactory::makeBush(rng_);
+      tryPlace(o, px, y_back + side * d, gz_ + curb_, static_cast<float>(rng_.uniform(0, kPi)),
+               0.0f);
+    }
+  }
+
+  // What lies beyond the street: tree lines, groves, houses and sheds on the terrain behind
+  // the street-side blocks, out to ~110 m, so that the upper lasers return far as in KITTI.
+  void buildBackdrop() {
+    for (int side = -1; side <= 1; side += 2) {
+      const float y_back = side > 0 ? y_left_ + sw_l_ : y_right_ - sw_r_;
+      for (const auto& [a, b] : sideIntervals(-kBackdrop, kBackdrop)) {
+        const int n = poisson((b - a) * p_.backdrop_density / 10.0f);
+        for (int i = 0; i < n; ++i) {
+          const float x = static_cast<float>(rng_.uniform(a, b));
+          const float d = flat_ + 1.0f + static_cast<float>(rng_.uniform(0.0, 95.0));
+          if (std::hypot(x, y_back + side * d) > kBackdrop) continue;
+          const float z = groundAt(side, x, d) - 0.05f;
+          const double u = rng_.uniform();
+          SceneObject o;
+          if (u < 0.55) {
+            o = ObjectFactory::makeTree(rng_);
+          } else if (u < 0.75) {
+            o = ObjectFactory::makeHedge(static_cast<float>(rng_.uniform(4.0, 20.0)), rng_);
+          } else {
+            o = ObjectFactory::makeBuilding(static_cast<float>(rng_.uniform(6.0, 25.0)),
+                                            static_cast<float>(rng_.uniform(6.0, 12.0)),
+                                            static_cast<float>(rng_.uniform(3.0, 12.0)), rng_);
+          }
+          o.position = Eigen::Vector3f(x, y_back + side * d, z);
+          o.yaw = (side > 0 ? 0.0f : kPi) + (u < 0.75 ? 0.0f : jitter(15.0f));
+          add(std::move(o));
         }
       }
     }
@@ -560,6 +657,9 @@ class Builder {
   int lanes_ = 1, lanes_c_ = 1;
   float lane_w_ = 3.3f, park_r_ = 0, park_l_ = 0, y_right_ = 0, y_left_ = 0, curb_ = 0.12f;
   float sw_r_ = 3, sw_l_ = 3, E_ = 80, xc_ = 1e9f, wc_ = 0, swc_ = 0;
+  float flat_ = 18.0f;  // flat ground behind the sidewalks before the terrain starts (m)
+  float slope_[2] = {0, 0}, hill_amp_[2] = {0, 0}, hill_fx_[2] = {0, 0}, hill_fy_[2] = {0, 0},
+        hill_ph_[2] = {0, 0};
 };
 
 }  // namespace

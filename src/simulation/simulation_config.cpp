@@ -82,6 +82,10 @@ FieldTable sensorFields(SensorParameters& s) {
           {"reflectance_falloff_range", field(s.reflectance_falloff_range)},
           {"reflectance_falloff_power", field(s.reflectance_falloff_power)},
           {"reflectance_noise", field(s.reflectance_noise)},
+          {"laser_gain_sigma", field(s.laser_gain_sigma)},
+          {"laser_offset_mean", field(s.laser_offset_mean)},
+          {"laser_offset_sigma", field(s.laser_offset_sigma)},
+          {"foliage_depth", field(s.foliage_depth)},
           {"calibration_seed", field(s.calibration_seed)}};
 }
 
@@ -109,6 +113,11 @@ FieldTable sceneFields(SceneParameters& s) {
           {"clutter_density", field(s.clutter_density)},
           {"tree_density", field(s.tree_density)},
           {"building_probability", field(s.building_probability)},
+          {"open_fraction", field(s.open_fraction)},
+          {"open_vegetation_density", field(s.open_vegetation_density)},
+          {"backdrop_density", field(s.backdrop_density)},
+          {"terrain_slope_sigma", field(s.terrain_slope_sigma)},
+          {"terrain_undulation", field(s.terrain_undulation)},
           {"extent", field(s.extent)},
           {"sensor_tilt_sigma_deg", field(s.sensor_tilt_sigma_deg)},
           {"mount_height_sigma", field(s.mount_height_sigma)}};
@@ -179,6 +188,12 @@ void SimulationConfig::validate() const {
   require(s.reflectance_gain > 0.0f && s.reflectance_falloff_range > 0.0f &&
               s.reflectance_falloff_power > 0.0f && s.incidence_exponent >= 0.0f,
           "sensor reflectance parameters must be positive");
+  require(s.laser_gain_sigma >= 0.0f && s.laser_gain_sigma <= 2.0f &&
+              s.laser_offset_sigma >= 0.0f && std::abs(s.laser_offset_mean) <= 1.0f,
+          "sensor.laser_gain_sigma must be in [0, 2], laser_offset_sigma >= 0, "
+          "|laser_offset_mean| <= 1");
+  require(s.foliage_depth >= 0.0f && s.foliage_depth <= 5.0f,
+          "sensor.foliage_depth must be in [0, 5] m");
   const SceneParameters& p = scene;
   require(p.min_objects >= 0 && p.max_objects >= p.min_objects && p.max_objects <= 200,
           "scene.min_objects / max_objects must satisfy 0 <= min <= max <= 200");
@@ -192,6 +207,16 @@ void SimulationConfig::validate() const {
           "scene.tree_density must be in [0, 20]");
   require(p.building_probability >= 0.0f && p.building_probability <= 1.0f,
           "scene.building_probability must be in [0, 1]");
+  require(p.open_fraction >= 0.0f && p.open_fraction <= 1.0f,
+          "scene.open_fraction must be in [0, 1]");
+  require(p.open_vegetation_density >= 0.0f && p.open_vegetation_density <= 50.0f,
+          "scene.open_vegetation_density must be in [0, 50]");
+  require(p.backdrop_density >= 0.0f && p.backdrop_density <= 20.0f,
+          "scene.backdrop_density must be in [0, 20]");
+  require(p.terrain_slope_sigma >= 0.0f && p.terrain_slope_sigma <= 0.3f,
+          "scene.terrain_slope_sigma must be in [0, 0.3]");
+  require(p.terrain_undulation >= 0.0f && p.terrain_undulation <= 10.0f,
+          "scene.terrain_undulation must be in [0, 10] m");
   require(p.sensor_tilt_sigma_deg >= 0.0f && p.sensor_tilt_sigma_deg <= 5.0f,
           "scene.sensor_tilt_sigma_deg must be in [0, 5]");
   require(p.mount_height_sigma >= 0.0f && p.mount_height_sigma <= 0.3f,

@@ -46,9 +46,9 @@ struct SensorParameters {
   /// of a real beam footprint falls slower than Lambert's cosine at grazing incidence) is fitted
   /// to the sample's ground returns at 20-50 m.
   float half_detection_range = 70.0f;
-  float detection_incidence_exponent = 0.5f;
+  float detection_incidence_exponent = 0.1f;
   /// Incidence cutoff: no return beyond this angle from the surface normal (deg).
-  float grazing_cutoff_deg = 86.0f;
+  float grazing_cutoff_deg = 88.5f;
   /// Random dropout independent of the target (lost packets, sun, etc.).
   float base_dropout = 0.03f;
   /// Reflectance model: r = gain * a * cos^incidence_exponent * exp(-(range / falloff)^power)
@@ -60,6 +60,18 @@ struct SensorParameters {
   float reflectance_falloff_range = 45.0f;
   float reflectance_falloff_power = 3.0f;
   float reflectance_noise = 0.05f;
+  /// Per-laser reflectance calibration (seeded by calibration_seed): laser l reports
+  /// gain_l * r + offset_l, with gain_l = exp(N(0, laser_gain_sigma)) and offset_l =
+  /// N(laser_offset_mean, laser_offset_sigma).  KITTI's lasers differ much: within 20 m the share
+  /// of returns below 0.05 ranges from 3 % to 32 % between the rings of data/ (kitti_sample +
+  /// kitti_extra), overall 12 %; the values are fitted to that share and to the reflectance
+  /// histogram of the real frames' cells.
+  float laser_gain_sigma = 0.2f;
+  float laser_offset_mean = -0.05f;
+  float laser_offset_sigma = 0.06f;
+  /// Foliage is a volume, not a surface: a pulse that does not return from a leaf goes on
+  /// through the crown, and a return lies up to Exp(foliage_depth) behind the mesh surface.
+  float foliage_depth = 0.25f;
   /// Seed of the per-laser calibration offsets (one "unit" of the sensor).
   std::uint64_t calibration_seed = 64;
 };
@@ -101,13 +113,19 @@ class Hdl64eSensor {
   float expectedReflectance(const Material& material, float albedo, float cos_incidence,
                             float range) const;
   /// Samples the return of a pulse that hit a surface at true range `range`.
+  /// laser >= 0 applies that laser's reflectance calibration.
   SensorReturn sampleReturn(const Material& material, float albedo, float cos_incidence,
-                            float range, SimRandom& rng) const;
+                            float range, SimRandom& rng, int laser = -1) const;
+  /// Reflectance calibration of laser i: reported = gain * r + offset.
+  float laserReflectanceGain(int laser) const { return refl_gain_[laser]; }
+  float laserReflectanceOffset(int laser) const { return refl_offset_[laser]; }
 
  private:
   SensorParameters params_;
   std::array<float, kNumLasers> elevation_{};
   std::array<float, kNumLasers> azimuth_offset_{};
+  std::array<float, kNumLasers> refl_gain_{};
+  std::array<float, kNumLasers> refl_offset_{};
 };
 
 }  // namespace pcl_vote3deep

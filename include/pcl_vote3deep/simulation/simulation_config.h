@@ -40,15 +40,28 @@ struct SceneParameters {
   /// Share of each parking lane (streets have one on either side with probability 0.6) filled
   /// with parked cars and vans, in addition to the objects above -- KITTI's streets are lined
   /// with parked cars, which also gives the real frames' share of non-ground returns.
-  float parking_lane_occupancy = 0.5f;
+  float parking_lane_occupancy = 0.7f;
   /// Share of the vehicles that are parked (in rows at the road side) vs moving in lanes.
   float parked_fraction = 0.6f;
   /// Clutter items (poles, signs, bollards, bins, bushes) per 10 m of sidewalk per side.
-  float clutter_density = 1.6f;
+  float clutter_density = 2.4f;
   /// Trees per 10 m of sidewalk per side.
-  float tree_density = 1.0f;
+  float tree_density = 1.5f;
   /// Probability that a block of street side is lined with buildings (else fence / open).
-  float building_probability = 0.8f;
+  float building_probability = 0.45f;
+  /// Share of the street-side blocks that are not buildings which are open ground (lawns,
+  /// fields) with scattered trees, bushes and scrub; the rest are fences with a wall behind or
+  /// yards with a house.
+  float open_fraction = 0.4f;
+  /// Trees and bushes per 10 m of an open block.
+  float open_vegetation_density = 6.0f;
+  /// Backdrop items (trees, hedges, houses) per 10 m of street per side, on the terrain beyond
+  /// the street-side blocks out to ~115 m.
+  float backdrop_density = 6.0f;
+  /// Terrain behind the street-side blocks: slope per side N(0.02, sigma) and undulations of up
+  /// to this amplitude (m).  KITTI's streets run through hilly towns and countryside.
+  float terrain_slope_sigma = 0.05f;
+  float terrain_undulation = 1.5f;
   /// Per-scene sensor pitch and roll (deg, normal sigma, clipped at 2 sigma) against the level
   /// street, and variation of the sensor height above the road (m): the car on its suspension,
   /// cambered and sloped roads.  A detector trained on a ground always exactly 1.73 m below
@@ -56,7 +69,7 @@ struct SceneParameters {
   float sensor_tilt_sigma_deg = 0.5f;
   float mount_height_sigma = 0.03f;
   /// Range (m) of the generated street from the sensor in x (forward/backward).
-  float extent = 80.0f;
+  float extent = 100.0f;
   ClassMix class_mix;
   LayoutMix layout_mix;
 };

@@ -1,0 +1,162 @@
+// vote3deep_realism: how far simulated LiDAR frames are from real ones, as the detector sees
+// them -- occupied 0.2 m cells, points per cell, ground returns, far and dark returns,
+// reflectance spread, returns per car at 5-20 m, the distributions of the cell features above
+// the ground and the AUC of a classifier told to separate the two sets' cells
+// (SimToRealStatistics).
+//
+//   vote3deep_realism SIM_DIR REAL_DIR[,REAL_DIR2...] [--json FILE] [--seed S] [--frames N]
+//
+// Both sides are KITTI-layout (or plain cloud) folders; either may be simulated or real (real
+// against real gives the noise floor).  A comma joins several folders into one side.
+#include <boost/program_options.hpp>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app_common.h"
+#include "pcl_vote3deep/io/frame_source.h"
+#include "pcl_vote3deep/simulation/sim_to_real_statistics.h"
+
+namespace po = boost::program_options;
+using namespace pcl_vote3deep;
+
+namespace {
+
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= s.size()) {
+    const std::size_t comma = s.find(',', start);
+    const std::string item = s.substr(start, comma == std::string::npos ? comma : comma - start);
+    if (item.empty()) throw app::UsageError("empty folder name in '" + s + "'");
+    out.push_back(item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+SimToRealSummary measure(const SimToRealStatistics& stats, const std::string& dirs,
+                         std::size_t max_frames, int& frames_read) {
+  std::vector<SimToRealFrame> frames;
+  for (const std::string& dir : splitList(dirs)) {
+    const FrameSource src(dir);
+    std::size_t n = 0;
+    for (const std::string& id : src.ids()) {
+      if (max_frames && n++ >= max_frames) break;
+      app::InputScope scope(src.cloudPath(id));
+      app::progressLine(dir + ": frame " + id);
+      pcl::PointCloud<pcl::PointXYZI> cloud;
+      src.loadCloud(id, cloud);
+      const auto labels = src.loadLabels(id).value_or(std::vector<KittiObject>{});
+      const auto calib = src.loadCalibration(id);
+      if (!labels.empty() && !calib)
+        throw std::runtime_error("frame " + id + " has labels but no calib file (" +
+                                 src.calibPath(id) + ")");
+      frames.push_back(stats.compute(cloud, labels, calib.value_or(KittiCalibration())));
+    }
+  }
+  app::endProgressLine();
+  frames_read = static_cast<int>(frames.size());
+  return stats.summarize(frames);
+}
+
+nlohmann::json summaryJson(const SimToRealSummary& s, const std::string& dirs) {
+  return {{"folders", dirs},
+          {"frames", s.frames},
+          {"full_frames", s.full_frames},
+          {"points_per_frame", s.points_per_frame},
+          {"cells_per_frame", s.cells_per_frame},
+          {"points_per_cell", s.points_per_cell},
+          {"ground_fraction", s.ground_fraction},
+          {"far_fraction", s.far_fraction},
+          {"dark_fraction", s.dark_fraction},
+          {"reflectance_std", s.reflectance_std},
+          {"cars", s.cars},
+          {"car_points_median", s.car_points_median},
+          {"cells_above_ground", s.cells.size()},
+          {"mean_reflectance_histogram", s.mean_reflectance_histogram},
+          {"c_planar_histogram", s.planar_histogram},
+          {"c_linear_histogram", s.linear_histogram}};
+}
+
+int run(int argc, char** argv) {
+  std::string sim_dirs, real_dirs, json_path, seed_text = "1", frames_text = "0";
+  po::options_description desc(
+      "vote3deep_realism: simulated vs real LiDAR frames, as the detector sees them\n"
+      "usage: vote3deep_realism SIM_DIR REAL_DIR[,REAL_DIR2...] [options]\noptions");
+  desc.add_options()("help,h", "this help")("sim", po::value(&sim_dirs), "first side (positional)")(
+      "real", po::value(&real_dirs), "second side, the reference (positional)")(
+      "json", po::value(&json_path), "also write every figure as JSON to this file")(
+      "seed", po::value(&seed_text)->default_value("1"), "classifier cell draw and split")(
+      "frames", po::value(&frames_text)->default_value("0"),
+      "at most this many frames per folder (0: all)");
+  app::setUsage([&] {
+    std::ostringstream s;
+    s << desc;
+    return s.str();
+  }());
+  po::positional_options_description pos;
+  pos.add("sim", 1).add("real", 1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(argc, argv).options(desc).positional(pos).run(), vm);
+  if (vm.count("help")) {
+    std::cout << desc << "\n";
+    return app::kExitSuccess;
+  }
+  po::notify(vm);
+  if (sim_dirs.empty() || real_dirs.empty())
+    throw app::UsageError("two folders needed: SIM_DIR REAL_DIR");
+  const auto seed = app::parseInteger<std::uint64_t>("--seed", seed_text);
+  const auto max_frames = app::parseInteger<std::size_t>("--frames", frames_text);
+
+  const SimToRealStatistics stats;
+  int n_sim = 0, n_real = 0;
+  const SimToRealSummary sim = measure(stats, sim_dirs, max_frames, n_sim);
+  const SimToRealSummary real = measure(stats, real_dirs, max_frames, n_real);
+  for (const auto* side : {&sim, &real})
+    if (side->full_frames == 0)
+      throw std::runtime_error((side == &sim ? sim_dirs : real_dirs) +
+                               ": no full 360-degree scan among its frames");
+  const SimToRealComparison cmp = stats.compare(sim, real, seed);
+  std::cout << "first side:  " << sim_dirs << " (" << n_sim << " frames, " << sim.full_frames
+            << " full scans, " << sim.cells.size() << " cells above the ground)\n"
+            << "second side: " << real_dirs << " (" << n_real << " frames, " << real.full_frames
+            << " full scans, " << real.cells.size() << " cells above the ground)\n"
+            << "classifier: " << cmp.classifier_train_cells << " training / "
+            << cmp.classifier_test_cells << " test cells, seed " << seed << "\n\n"
+            << simToRealMarkdownTable(cmp, sim, real, "first", "second");
+  int met = 0;
+  for (const auto& r : cmp.rows) met += r.within();
+  std::cout << "\n" << met << " of " << cmp.rows.size() << " targets met\n";
+  if (!json_path.empty()) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (const auto& r : cmp.rows)
+      rows.push_back({{"quantity", r.quantity},
+                      {"kind", r.kind},
+                      {"first", r.simulated},
+                      {"second", r.real},
+                      {"value", r.value},
+                      {"target", r.target},
+                      {"within", r.within()}});
+    const nlohmann::json j = {{"first", summaryJson(sim, sim_dirs)},
+                              {"second", summaryJson(real, real_dirs)},
+                              {"seed", seed},
+                              {"classifier_train_cells", cmp.classifier_train_cells},
+                              {"classifier_test_cells", cmp.classifier_test_cells},
+                              {"rows", rows}};
+    app::InputScope scope(json_path);
+    std::ofstream out(json_path);
+    out << j.dump(2) << "\n";
+    if (!out) throw std::runtime_error("cannot write the JSON file");
+    std::cout << "wrote " << json_path << "\n";
+  }
+  return app::kExitSuccess;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return app::runApp("vote3deep_realism", argc, argv, run); }
