@@ -89,6 +89,7 @@ int main(int argc, char** argv) {
   std::string models_dir = std::string(VOTE3DEEP_DATA_DIR) + "/models", json_path;
   std::vector<int> orientations{1, 2, 4, 8}, threads{1, 2};
   int repeats = 3, memory_frames = 0;
+  bool engine_parallel = false;  // threads inside each layer instead of over the orientations
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -109,11 +110,14 @@ int main(int argc, char** argv) {
         repeats = std::max(1, std::stoi(next()));
       else if (a == "--json")
         json_path = next();
+      else if (a == "--engine-parallel")
+        engine_parallel = true;
       else if (a == "--memory-frames")
         memory_frames = std::max(0, std::stoi(next()));
       else {
         std::cerr << "usage: detector_benchmark [--models DIR] [--orientations 1,2,4] "
-                     "[--threads 1,2] [--repeats N] [--json FILE] [--memory-frames N]\n";
+                     "[--threads 1,2] [--repeats N] [--json FILE] [--memory-frames N] "
+                     "[--engine-parallel]\n";
         return 2;
       }
     } catch (const std::exception&) {
@@ -168,6 +172,8 @@ int main(int argc, char** argv) {
         det.setModels(models);
         det.setNumOrientations(n);
         det.setNumThreads(t);
+        if (engine_parallel)
+          det.setParallelism(Vote3DeepDetector<pcl::PointXYZI>::Parallelism::kEngine);
         std::vector<double> total, feat, cells;
         std::map<std::string, std::vector<double>> cls_ms;
         std::map<std::string, std::vector<std::vector<double>>> layer_cells;

@@ -126,11 +126,12 @@ TEST(Vote3DeepDetector, SameResultForAnyThreadCount) {
   loadPointCloud(kSample + "/velodyne/000001.bin", *cloud);
   for (const OrientedBox& b : {carAt(8, 2, 0.4f), carAt(14, -3, 1.9f)}) addSolidBox(*cloud, b);
   std::vector<std::vector<Detection>> results;
-  for (int t : {1, 2, 3}) {
+  for (int t : {1, 2, 3, -2}) {  // -2: two threads inside the engine
     Vote3DeepDetector<pcl::PointXYZI> det;
     det.addModel(templateModel("Car", 4.0f, 1.6f, 1.4f, 4, 200.0f));
     det.addModel(templateModel("Pedestrian", 0.6f, 0.6f, 1.6f, 4, 30.0f));
-    det.setNumThreads(t);
+    det.setNumThreads(std::abs(t));
+    if (t < 0) det.setParallelism(Vote3DeepDetector<pcl::PointXYZI>::Parallelism::kEngine);
     results.push_back(run(det, cloud));
   }
   ASSERT_FALSE(results[0].empty());

@@ -121,12 +121,17 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   void clearCalibration() { calib_.reset(); }
   bool hasCalibration() const { return calib_.has_value(); }
 
-  /// Threads (0: OpenMP's default).  The orientations run in parallel on the threads, each
-  /// network pass single-threaded (measured faster than the engine's inner parallelism at
-  /// camera-view scale; see the README); with one orientation the engine's inner threads are
-  /// used instead.
+  /// Threads (0: OpenMP's default).
   void setNumThreads(int n);
   int getNumThreads() const { return num_threads_; }
+
+  /// Where the threads go.  kOrientations (default): the orientation passes run in parallel,
+  /// each (features + every class network) single-threaded; with a single pass the engine's
+  /// inner parallelism is used instead.  kEngine: passes one after another, each network layer
+  /// parallel inside the engine.  README: measured on the real frames (detector_benchmark).
+  enum class Parallelism { kOrientations, kEngine };
+  void setParallelism(Parallelism p) { parallelism_ = p; }
+  Parallelism getParallelism() const { return parallelism_; }
 
   /// Runs the detector on the input cloud.  Throws std::runtime_error (naming the class) if no
   /// cloud or no model is set.  Any cloud gives a defined result: empty clouds, non-finite
@@ -152,6 +157,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   std::optional<KittiCalibration> calib_;
   int image_width_ = kKittiImageWidth, image_height_ = kKittiImageHeight;
   int num_threads_ = 0;
+  Parallelism parallelism_ = Parallelism::kOrientations;
   DetectionTiming timing_;
 };
 

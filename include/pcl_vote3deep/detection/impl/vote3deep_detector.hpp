@@ -228,7 +228,7 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
   const int n_passes = static_cast<int>(passes.size());
   // Orientations on the threads (each network pass single-threaded); a single pass uses the
   // engine's inner parallelism instead.
-  const bool outer = threads > 1 && n_passes > 1;
+  const bool outer = threads > 1 && n_passes > 1 && parallelism_ == Parallelism::kOrientations;
   const int saved_threads = omp_get_max_threads();
   if (!outer) omp_set_num_threads(threads);
 
