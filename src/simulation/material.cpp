@@ -13,9 +13,9 @@ namespace {
 const std::array<Material, static_cast<std::size_t>(MaterialId::Count)> kMaterials = {{
     {"asphalt", 0.36f, 0.09f, 0.98f, false},   {"road_marking", 0.55f, 0.08f, 1.0f, false},
     {"sidewalk", 0.42f, 0.09f, 1.0f, false},   {"curb", 0.40f, 0.05f, 1.0f, false},
-    {"grass", 0.30f, 0.14f, 0.95f, false},     {"building", 0.46f, 0.12f, 1.0f, false},
+    {"grass", 0.30f, 0.14f, 0.95f, false},     {"building", 0.44f, 0.08f, 1.0f, false},
     {"wall", 0.42f, 0.08f, 1.0f, false},       {"fence", 0.38f, 0.10f, 0.9f, false},
-    {"foliage", 0.45f, 0.15f, 0.6f, false},    {"bark", 0.30f, 0.05f, 1.0f, false},
+    {"foliage", 0.40f, 0.10f, 0.6f, false},    {"bark", 0.30f, 0.05f, 1.0f, false},
     {"pole_metal", 0.40f, 0.10f, 1.0f, false}, {"sign_face", 0.95f, 0.03f, 1.0f, true},
     {"car_paint", 0.33f, 0.10f, 0.97f, false}, {"glass", 0.10f, 0.05f, 0.20f, false},
     {"tire", 0.06f, 0.02f, 0.9f, false},       {"plate", 0.95f, 0.03f, 1.0f, true},

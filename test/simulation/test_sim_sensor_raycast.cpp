@@ -111,7 +111,7 @@ TEST(Hdl64eSensor, ReturnModel) {
     ++n;
   }
   ASSERT_GT(n, 1800);
-  EXPECT_NEAR(std::sqrt(mean_err / n), 0.02, 0.005);  // 2 cm range noise
+  EXPECT_NEAR(std::sqrt(mean_err / n), s.parameters().range_noise_sigma, 0.005);  // 3 cm
 }
 
 TEST(RayCaster, BoxHitDistanceNormalAndId) {

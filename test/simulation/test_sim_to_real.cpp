@@ -199,3 +199,49 @@ TEST(SimToRealStatistics, FrameFiguresOfAConstructedScan) {
   EXPECT_EQ(s2.full_frames, 1);
   EXPECT_DOUBLE_EQ(s2.cells_per_frame, static_cast<double>(f.cells));
 }
+
+// ---- the simulator's main figures against the real frames in data/ ----------------------------
+//
+// The shipped defaults, frames 0-11 of seed 1, against the 17 real frames (kitti_sample +
+// kitti_extra; 15 full scans).  Everything is deterministic (seeded scenes, noise, RANSAC and
+// classifier draw), so these bounds cannot flake; they sit a little outside what the defaults
+// reach (README, "Realism") so that a change which moves the simulator back towards the old
+// figures fails.  The old defaults measured: cells -39 %, points per cell +50 %, beyond 40 m
+// -80 %, dark -79 %, mean-reflectance TV 0.16, c_planar TV 0.17, c_linear TV 0.17, AUC 0.69.
+
+#include "pcl_vote3deep/io/frame_source.h"
+#include "pcl_vote3deep/simulation/default_calibration.h"
+#include "pcl_vote3deep/simulation/frame_simulator.h"
+
+TEST(SimToRealComparison, DefaultSimulatorStaysCloseToTheRealFrames) {
+  const SimToRealStatistics stats;
+  std::vector<SimToRealFrame> real_frames, sim_frames;
+  for (const char* set : {"kitti_sample", "kitti_extra"}) {
+    const FrameSource src(std::string(VOTE3DEEP_DATA_DIR) + "/" + set);
+    for (const std::string& id : src.ids()) {
+      pcl::PointCloud<pcl::PointXYZI> cloud;
+      src.loadCloud(id, cloud);
+      real_frames.push_back(
+          stats.compute(cloud, src.loadLabels(id).value(), src.loadCalibration(id).value()));
+    }
+  }
+  const FrameSimulator sim(SimulationConfig(), defaultKittiCalibration());
+  for (int i = 0; i < 12; ++i) {
+    const SimulatedFrame f = sim.simulate(1, i);
+    sim_frames.push_back(stats.compute(f.cloud, f.labels, sim.calibration()));
+  }
+  const SimToRealSummary real = stats.summarize(real_frames),
+                         simulated = stats.summarize(sim_frames);
+  ASSERT_EQ(real.full_frames, 15);
+  ASSERT_EQ(simulated.full_frames, 12);
+  const SimToRealComparison c = stats.compare(simulated, real, 1);
+  std::printf("%s", simToRealMarkdownTable(c, simulated, real).c_str());
+  // Regression bounds, row by row (relative gaps as fractions, TV and AUC absolute).
+  const double bound[] = {0.15, 0.15, 0.15, 0.40, 0.30, 0.15, 0.35, 0.09, 0.08, 0.08, 0.63};
+  ASSERT_EQ(c.rows.size(), sizeof bound / sizeof bound[0]);
+  for (std::size_t i = 0; i < c.rows.size(); ++i) {
+    const SimToRealRow& r = c.rows[i];
+    const double v = r.kind == "relative" ? std::abs(r.value) : r.value;
+    EXPECT_LE(v, bound[i]) << r.quantity << ": simulated " << r.simulated << ", real " << r.real;
+  }
+}

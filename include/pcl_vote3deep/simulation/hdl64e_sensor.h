@@ -36,30 +36,34 @@ struct SensorParameters {
   /// Range limits: 120 m (KITTI setup page), ~0.9 m minimum (HDL-64E manual).
   float max_range = 120.0f;
   float min_range = 0.9f;
-  /// Range noise sigma: "2 cm distance accuracy" (KITTI setup page).
-  float range_noise_sigma = 0.02f;
+  /// Range noise sigma.  The device's "2 cm distance accuracy" (KITTI setup page) is for a
+  /// calibration target; 3 cm (beam footprint on uneven surfaces, the car's motion during a
+  /// turn) matches the planarity of the real frames' cells (c_planar histogram, data/).
+  float range_noise_sigma = 0.03f;
   /// Detection model: a diffuse target of albedo a at incidence angle th returns with
   /// probability p = return_probability * (1 - base_dropout) / (1 + (r / R)^4), where
   /// R = half_detection_range * sqrt(2 a cos(th)^detection_incidence_exponent) is the range of
   /// 50% detection (R = half_detection_range for a = 0.5 at normal incidence).  HDL-64E manual:
   /// ~50 m for 10% pavement, 120 m for 80% cars/foliage.  The exponent (< 1: the received power
-  /// of a real beam footprint falls slower than Lambert's cosine at grazing incidence) is fitted
-  /// to the sample's ground returns at 20-50 m.
-  float half_detection_range = 70.0f;
+  /// of a real beam footprint falls slower than Lambert's cosine at grazing incidence) and R are
+  /// fitted to the real frames in data/ (kitti_sample + kitti_extra): 19-36 % of their returns
+  /// at 30-80 m are ground, and 4.7 % of all returns lie beyond 40 m.
+  float half_detection_range = 85.0f;
   float detection_incidence_exponent = 0.1f;
-  /// Incidence cutoff: no return beyond this angle from the surface normal (deg).
+  /// Incidence cutoff: no return beyond this angle from the surface normal (deg).  KITTI's flat
+  /// road still returns at 40-70 m (87.5-88.6 deg); 86 deg would end the ground at 25 m.
   float grazing_cutoff_deg = 88.5f;
   /// Random dropout independent of the target (lost packets, sun, etc.).
   float base_dropout = 0.03f;
   /// Reflectance model: r = gain * a * cos^incidence_exponent * exp(-(range / falloff)^power)
   /// + N(0, reflectance_noise), clamped to 0..1; retro-reflectors return 0.85-1.0 up close.
-  /// Fitted to data/kitti_sample: ground ~0.2-0.3 (10%-90%: 0.05-0.45) within 30 m, falling
-  /// to ~0.1 at 40-50 m and ~0 beyond 55 m; KITTI's channel depends little on incidence.
+  /// Fitted to data/ (kitti_sample + kitti_extra): mean ~0.25-0.3 within 30 m, 0.16 at 30-40 m,
+  /// 0.1 at 40-50 m, ~0.05 at 50-60 m; KITTI's channel depends little on incidence.
   float reflectance_gain = 1.0f;
   float incidence_exponent = 0.15f;
-  float reflectance_falloff_range = 45.0f;
+  float reflectance_falloff_range = 40.0f;
   float reflectance_falloff_power = 3.0f;
-  float reflectance_noise = 0.05f;
+  float reflectance_noise = 0.04f;
   /// Per-laser reflectance calibration (seeded by calibration_seed): laser l reports
   /// gain_l * r + offset_l, with gain_l = exp(N(0, laser_gain_sigma)) and offset_l =
   /// N(laser_offset_mean, laser_offset_sigma).  KITTI's lasers differ much: within 20 m the share

@@ -40,13 +40,13 @@ struct SceneParameters {
   /// Share of each parking lane (streets have one on either side with probability 0.6) filled
   /// with parked cars and vans, in addition to the objects above -- KITTI's streets are lined
   /// with parked cars, which also gives the real frames' share of non-ground returns.
-  float parking_lane_occupancy = 0.7f;
+  float parking_lane_occupancy = 0.85f;
   /// Share of the vehicles that are parked (in rows at the road side) vs moving in lanes.
   float parked_fraction = 0.6f;
   /// Clutter items (poles, signs, bollards, bins, bushes) per 10 m of sidewalk per side.
-  float clutter_density = 2.4f;
+  float clutter_density = 3.0f;
   /// Trees per 10 m of sidewalk per side.
-  float tree_density = 1.5f;
+  float tree_density = 2.0f;
   /// Probability that a block of street side is lined with buildings (else fence / open).
   float building_probability = 0.45f;
   /// Share of the street-side blocks that are not buildings which are open ground (lawns,
