@@ -1,0 +1,226 @@
+// vote3deep_train: trains a class model (Vote3Deep Models A-E) on KITTI-layout data by the
+// paper's procedure (training/trainer.h), on one machine or, under mpirun, on several processes.
+#include <boost/program_options.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "app_common.h"
+#include "pcl_vote3deep/evaluation/label_frames.h"
+#include "pcl_vote3deep/training/mpi_communicator.h"
+#include "pcl_vote3deep/training/trainer.h"
+
+namespace po = boost::program_options;
+using namespace pcl_vote3deep;
+
+namespace {
+
+std::string sparsityText(const std::vector<double>& s) {
+  std::ostringstream o;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    char b[32];
+    std::snprintf(b, sizeof(b), "%s%.0f%%", i ? "/" : "", 100.0 * s[i]);
+    o << b;
+  }
+  return o.str();
+}
+
+void printProgress(const TrainingProgress& p, bool is_root) {
+  if (!is_root) return;
+  char buf[512];
+  if (std::string(p.phase) == "train") {
+    const int width = 24;
+    const int fill = p.batches ? static_cast<int>(width * p.batch / p.batches) : 0;
+    std::string bar(static_cast<std::size_t>(fill), '#');
+    bar.resize(width, '.');
+    std::snprintf(buf, sizeof(buf),
+                  "epoch %d/%d [%s] loss %.4f (hinge %.4f, L1 %.4f)  %.0f examples/s", p.epoch,
+                  p.epochs, bar.c_str(), p.loss, p.hinge, p.l1, p.examples_per_s);
+    app::progressLine(buf);
+  } else if (std::string(p.phase) == "mining") {
+    std::snprintf(buf, sizeof(buf), "epoch %d/%d hard negative mining, frame %zu/%zu", p.epoch,
+                  p.epochs, p.batch, p.batches);
+    app::progressLine(buf);
+  } else if (std::string(p.phase) == "validation") {
+    std::snprintf(buf, sizeof(buf), "epoch %d/%d validation ...", p.epoch, p.epochs);
+    app::progressLine(buf);
+  } else if (p.record) {
+    const EpochRecord& r = *p.record;
+    app::endProgressLine();
+    std::ostringstream o;
+    char line[256];
+    std::snprintf(line, sizeof(line),
+                  "epoch %3d/%d  loss %.4f  hinge %.4f  L1 %.4f  acc %.3f  %zu ex (%zu+ %zu-, %zu "
+                  "mined)  %.0f ex/s  %.1f s  sparsity %s",
+                  r.epoch, p.epochs, r.loss, r.hinge, r.l1, r.accuracy, r.examples, r.positives,
+                  r.negatives, r.mined, r.examples_per_s, r.seconds,
+                  sparsityText(r.sparsity).c_str());
+    o << line;
+    for (std::size_t v = 0; v < r.validation.size(); ++v) {
+      const ValidationResult& x = r.validation[v];
+      std::snprintf(line, sizeof(line),
+                    "  val%zu AP 2D %.1f BEV %.1f 3D %.1f (loose 2D %.1f 3D %.1f)", v + 1,
+                    x.ap_image, x.ap_bev, x.ap_3d, x.ap_image_loose, x.ap_3d_loose);
+      o << line;
+    }
+    if (r.mined_added) o << "  +" << r.mined_added << " hard negatives";
+    std::cout << o.str() << std::endl;
+  }
+}
+
+int run(int argc, char** argv) {
+  std::string data, cls = "Car", model = "B", train_ids, val_ids, val_data, out, resume;
+  std::string filters = "8", epochs = "100", threads = "0", seed = "1", hnm_every = "10",
+              hnm_per_frame = "10", val_every = "5", orientations = "4", min_points = "5", l1 = "0",
+              hnm_threshold = "-0.5", val_threshold = "-0.5", stop_after = "0";
+  po::options_description desc(
+      "vote3deep_train: train a Vote3Deep class model on KITTI-layout data (velodyne/, label_2/,\n"
+      "calib/) by the paper's procedure; the defaults are the paper's settings.  Under\n"
+      "`mpirun -np K` the batches and hard negative mining are split across the processes.\n"
+      "Options");
+  desc.add_options()("help,h", "show this help")(
+      "data", po::value(&data),
+      "training folders DIR[:WEIGHT][,DIR[:WEIGHT]...] (real, simulated or hybrid frames; "
+      "WEIGHT = how often each folder's examples are drawn per epoch, default 1)")(
+      "class", po::value(&cls)->default_value("Car"), "class: Car, Pedestrian or Cyclist")(
+      "model", po::value(&model)->default_value("B"), "Table I model A, B, C, D or E")(
+      "filters", po::value(&filters)->default_value("8"), "feature maps of the hidden layers")(
+      "l1", po::value(&l1)->default_value("0"),
+      "L1 activation penalty weight (Table III: 0, 1e-3, 1e-2, 1e-1)")(
+      "epochs", po::value(&epochs)->default_value("100"), "training epochs")(
+      "train", po::value(&train_ids),
+      "file of training frame ids (applied to every --data folder)")(
+      "val", po::value(&val_ids),
+      "file of validation frame ids, taken from the --data folders (exclusive with --val-data)")(
+      "val-data", po::value(&val_data),
+      "validation folders DIR[,DIR...]: each is its own validation set (the first picks 'best')")(
+      "out", po::value(&out), "run folder: checkpoint, best/last models, log.csv, PNG curves")(
+      "resume", po::value(&resume), "continue the run in this folder exactly where it stopped")(
+      "threads", po::value(&threads)->default_value("0"), "threads (0: all cores)")(
+      "seed", po::value(&seed)->default_value("1"), "random seed")(
+      "hnm-every", po::value(&hnm_every)->default_value("10"),
+      "epochs between hard negative mining rounds (0: none)")(
+      "hnm-per-frame", po::value(&hnm_per_frame)->default_value("10"),
+      "false positives mined per training frame")("hnm-threshold",
+                                                  po::value(&hnm_threshold)->default_value("-0.5"),
+                                                  "detector score threshold while mining")(
+      "val-every", po::value(&val_every)->default_value("5"), "epochs between validations")(
+      "val-threshold", po::value(&val_threshold)->default_value("-0.5"),
+      "detector score threshold for validation")(
+      "orientations", po::value(&orientations)->default_value("4"),
+      "orientation bins over 180 degrees (4 = the paper's 8 over 360)")(
+      "min-points", po::value(&min_points)->default_value("5"),
+      "points a label's box needs to become a positive")(
+      "stop-after", po::value(&stop_after)->default_value("0"),
+      "stop after this many epochs of this call (0: run to the end; for tests of --resume)");
+  {
+    std::ostringstream usage;
+    usage << desc;
+    app::setUsage(usage.str());
+  }
+  po::variables_map vm;
+  po::store(po::parse_command_line(argc, argv, desc), vm);
+  if (vm.count("help")) {
+    std::cout << desc << "\n";
+    return app::kExitSuccess;
+  }
+  po::notify(vm);
+
+  const int stop = app::parseInteger<int>("--stop-after", stop_after, 0);
+  Communicator::Ptr comm;
+  if (mpiAvailable() && launchedByMpi())
+    comm = std::make_shared<MpiCommunicator>(&argc, &argv);
+  else
+    comm = std::make_shared<SingleProcessCommunicator>();
+  const bool root = comm->rank() == 0;
+  const auto progress = [root](const TrainingProgress& p) { printProgress(p, root); };
+
+  std::unique_ptr<Trainer> trainer;
+  if (!resume.empty()) {
+    if (!data.empty() || !out.empty())
+      throw app::UsageError("--resume takes the run folder only (options come from run.json)");
+    trainer = Trainer::resume(resume, comm);
+    if (root)
+      std::cout << "resuming " << resume << " after epoch " << trainer->epochsDone() << " of "
+                << trainer->options().epochs << "\n";
+  } else {
+    if (data.empty()) throw app::UsageError("--data is required");
+    if (out.empty()) throw app::UsageError("--out is required");
+    if (!val_ids.empty() && !val_data.empty())
+      throw app::UsageError("--val and --val-data are exclusive");
+    if (val_ids.empty() && val_data.empty())
+      throw app::UsageError("give a validation set: --val ids.txt or --val-data DIR");
+    if (model.size() != 1 || std::string("ABCDEabcde").find(model[0]) == std::string::npos)
+      throw app::UsageError("--model must be one of A, B, C, D, E, not '" + model + "'");
+    TrainerOptions o;
+    o.class_name = cls;
+    o.model = static_cast<char>(std::toupper(static_cast<unsigned char>(model[0])));
+    o.hidden_filters = app::parseInteger<int>("--filters", filters, 1, 1024);
+    o.l1_lambda = static_cast<float>(app::parseReal("--l1", l1, 0.0, 1e6));
+    o.epochs = app::parseInteger<int>("--epochs", epochs, 1, 1000000);
+    o.threads = app::parseInteger<int>("--threads", threads, 0, 4096);
+    o.seed = app::parseInteger<std::uint64_t>("--seed", seed);
+    o.hnm_every = app::parseInteger<int>("--hnm-every", hnm_every, 0);
+    o.hnm.per_frame = app::parseInteger<int>("--hnm-per-frame", hnm_per_frame, 0, 100000);
+    o.hnm.score_threshold =
+        static_cast<float>(app::parseReal("--hnm-threshold", hnm_threshold, -1e6, 1e6));
+    o.val_every = app::parseInteger<int>("--val-every", val_every, 1);
+    o.validation.score_threshold =
+        static_cast<float>(app::parseReal("--val-threshold", val_threshold, -1e6, 1e6));
+    o.orientations = app::parseInteger<int>("--orientations", orientations, 1, 360);
+    o.min_points = app::parseInteger<int>("--min-points", min_points, 0);
+    std::vector<DataFolder> folders;
+    try {
+      folders = parseDataFolders(data);
+    } catch (const std::invalid_argument& e) {
+      throw app::UsageError(std::string("--data: ") + e.what());
+    }
+    std::optional<std::vector<std::string>> tids, vids;
+    if (!train_ids.empty()) tids = readIdList(train_ids);
+    if (!val_ids.empty()) vids = readIdList(val_ids);
+    if (tids && tids->empty()) throw IoError(train_ids, "lists no frame ids");
+    if (vids && vids->empty()) throw IoError(val_ids, "lists no frame ids");
+    if (tids && vids)
+      for (const auto& id : *vids)
+        if (std::find(tids->begin(), tids->end(), id) != tids->end())
+          throw app::UsageError("frame " + id + " is in both --train and --val");
+    TrainingSet training = TrainingSet::load(folders, cls, tids, "training");
+    std::vector<TrainingSet> validation;
+    if (vids) {
+      validation.push_back(TrainingSet::load(folders, cls, vids, "validation"));
+    } else {
+      for (const DataFolder& f : parseDataFolders(val_data))
+        validation.push_back(TrainingSet::load({DataFolder{f.path, 1.0}}, cls, {}, "validation"));
+    }
+    if (root) std::cout << "reading " << training.frames().size() << " training frames ...\n";
+    trainer = std::make_unique<Trainer>(o, std::move(training), std::move(validation), out, comm);
+    if (root) {
+      const ObjectBox& b = trainer->metadata().box;
+      const KernelSize rf = trainer->network().receptiveField();
+      std::printf(
+          "%s Model %c, %d filters: box %.2f x %.2f x %.2f m (%.0fth percentile), receptive field "
+          "%dx%dx%d, %zu parameters; %zu positives (%zu labels with < %d points skipped), %zu "
+          "random negatives; %d process(es)\n",
+          cls.c_str(), o.model, o.hidden_filters, b.length, b.width, b.height, o.percentile, rf.x,
+          rf.y, rf.z, trainer->network().parameterCount(), trainer->numPositives(),
+          trainer->skippedLabels(), o.min_points, trainer->numExamples() - trainer->numPositives(),
+          comm->size());
+      std::fflush(stdout);
+    }
+  }
+  trainer->train(progress, stop > 0 ? stop : -1);
+  app::endProgressLine();
+  if (root) {
+    const std::string dir = trainer->runDir();
+    std::cout << "done: " << trainer->epochsDone() << " of " << trainer->options().epochs
+              << " epochs; best epoch " << trainer->bestEpoch() << " -> " << dir
+              << "/best.v3dmodel, last -> " << dir << "/last.v3dmodel, log " << dir << "/log.csv\n";
+  }
+  return app::kExitSuccess;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return app::runApp("vote3deep_train", argc, argv, run); }

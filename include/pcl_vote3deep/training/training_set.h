@@ -1,0 +1,77 @@
+// TrainingSet: the labelled KITTI-layout frames a class model is trained or validated on --
+// one or more data folders (real, simulated or hybrid frames), each with a sampling weight,
+// optionally restricted to listed frame ids.  Loading checks everything before training starts
+// and throws TrainingDataError naming the file and the problem.
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "pcl_vote3deep/geometry/oriented_box.h"
+#include "pcl_vote3deep/io/kitti_calibration.h"
+#include "pcl_vote3deep/io/kitti_label.h"
+
+namespace pcl_vote3deep {
+
+/// Bad training or validation data: the message names the file (or folder) and the problem.
+class TrainingDataError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A data folder and its sampling weight (examples of its frames appear `weight` times per
+/// epoch on average: floor(weight) copies plus one more with probability frac(weight)).
+struct DataFolder {
+  std::string path;
+  double weight = 1.0;
+};
+
+/// One labelled frame.
+struct TrainingFrame {
+  int folder = 0;          ///< index into TrainingSet::folders()
+  std::string id;          ///< frame id (file stem)
+  std::string cloud_path;  ///< velodyne file
+  std::string label_path;
+  double weight = 1.0;  ///< the folder's weight
+  KittiCalibration calibration;
+  std::vector<KittiObject> labels;   ///< every label of the frame (evaluation ground truth)
+  std::vector<OrientedBox> objects;  ///< sensor-frame boxes of the class's labels
+  std::vector<int> object_lines;     ///< their line numbers in the label file (1-based)
+  /// Boxes no random negative may overlap: the class's and its neutral type's (Van for Car,
+  /// Person_sitting for Pedestrian).
+  std::vector<OrientedBox> keep_out;
+};
+
+class TrainingSet {
+ public:
+  /// Lists and checks the frames of folders (KITTI layout: velodyne/, label_2/, calib/) for
+  /// class_name.  ids, if given, restricts every folder to the listed frame ids (ids missing from
+  /// all folders are an error).  Reads every label and calibration file.  Throws
+  /// TrainingDataError for a folder that is missing or not in KITTI layout, a frame without its
+  /// label or calib file, unreadable/malformed label or calibration files, a non-positive
+  /// weight, or no frames at all (`what` names the set, e.g. "training" or "validation").
+  static TrainingSet load(const std::vector<DataFolder>& folders, const std::string& class_name,
+                          const std::optional<std::vector<std::string>>& ids,
+                          const std::string& what);
+
+  const std::vector<DataFolder>& folders() const { return folders_; }
+  const std::vector<TrainingFrame>& frames() const { return frames_; }
+  const std::string& className() const { return class_name_; }
+  /// The id list it was loaded with (nullopt: every frame of every folder).
+  const std::optional<std::vector<std::string>>& ids() const { return ids_; }
+  /// Labels of the class over all frames.
+  std::size_t objectCount() const;
+
+ private:
+  std::vector<DataFolder> folders_;
+  std::vector<TrainingFrame> frames_;
+  std::string class_name_;
+  std::optional<std::vector<std::string>> ids_;
+};
+
+/// Parses "DIR[:WEIGHT][,DIR[:WEIGHT]...]".  Throws std::invalid_argument for an empty entry or
+/// a weight that is not a positive finite number.
+std::vector<DataFolder> parseDataFolders(const std::string& spec);
+}  // namespace pcl_vote3deep

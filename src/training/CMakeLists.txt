@@ -1,0 +1,23 @@
+# training: the paper's training procedure (examples, SGD, hard negative mining, validation,
+# checkpoints) and its distribution over MPI processes (optional: MPI's C API when found).
+vote3deep_add_module(training
+  SOURCES
+    sgd_optimizer.cpp
+    class_box.cpp
+    training_set.cpp
+    crop_extractor.cpp
+    hard_negative_miner.cpp
+    detection_validation.cpp
+    training_curves.cpp
+    trainer.cpp
+    mpi_communicator.cpp
+  PUBLIC_DEPS pcl_vote3deep_engine pcl_vote3deep_detection pcl_vote3deep_evaluation
+              pcl_vote3deep_render pcl_vote3deep_io OpenMP::OpenMP_CXX
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+if(VOTE3DEEP_WITH_MPI AND MPI_CXX_FOUND)
+  target_link_libraries(pcl_vote3deep_training PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(pcl_vote3deep_training PRIVATE VOTE3DEEP_HAVE_MPI=1)
+  set(VOTE3DEEP_TRAINING_MPI ON CACHE INTERNAL "training built with MPI")
+else()
+  set(VOTE3DEEP_TRAINING_MPI OFF CACHE INTERNAL "training built with MPI")
+endif()

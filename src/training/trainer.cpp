@@ -1,0 +1,813 @@
+#include "pcl_vote3deep/training/trainer.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+
+#include "pcl_vote3deep/engine/hinge_loss.h"
+#include "pcl_vote3deep/io/point_cloud_io.h"
+#include "pcl_vote3deep/training/class_box.h"
+#include "pcl_vote3deep/training/training_curves.h"
+
+namespace pcl_vote3deep {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr char kCheckpointMagic[8] = {'V', '3', 'D', 'T', 'R', 'A', 'I', 'N'};
+constexpr std::uint32_t kCheckpointVersion = 1;
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// ---- little binary writer/reader for checkpoints and gathered examples ----
+struct ByteWriter {
+  std::vector<std::uint8_t> b;
+  template <typename T>
+  void put(const T& v) {
+    const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
+    b.insert(b.end(), p, p + sizeof(T));
+  }
+  void putFloats(const std::vector<float>& v) {
+    put<std::uint64_t>(v.size());
+    const auto* p = reinterpret_cast<const std::uint8_t*>(v.data());
+    b.insert(b.end(), p, p + v.size() * sizeof(float));
+  }
+  void putString(const std::string& s) {
+    put<std::uint64_t>(s.size());
+    b.insert(b.end(), s.begin(), s.end());
+  }
+};
+struct ByteReader {
+  const std::vector<std::uint8_t>& b;
+  std::size_t pos = 0;
+  std::string source;
+  template <typename T>
+  T get() {
+    if (pos + sizeof(T) > b.size()) throw TrainingDataError(source + ": truncated");
+    T v;
+    std::memcpy(&v, b.data() + pos, sizeof(T));
+    pos += sizeof(T);
+    return v;
+  }
+  std::vector<float> getFloats() {
+    const auto n = get<std::uint64_t>();
+    if (n > (b.size() - pos) / sizeof(float)) throw TrainingDataError(source + ": truncated");
+    std::vector<float> v(n);
+    std::memcpy(v.data(), b.data() + pos, n * sizeof(float));
+    pos += n * sizeof(float);
+    return v;
+  }
+  std::string getString() {
+    const auto n = get<std::uint64_t>();
+    if (n > b.size() - pos) throw TrainingDataError(source + ": truncated");
+    std::string s(b.begin() + pos, b.begin() + pos + n);
+    pos += n;
+    return s;
+  }
+};
+
+void putExample(ByteWriter& w, const TrainingExample& e, bool with_points) {
+  w.put<std::int32_t>(e.frame);
+  w.put<std::int32_t>(e.label);
+  w.put<std::uint8_t>(static_cast<std::uint8_t>(e.source));
+  w.put<float>(e.heading);
+  w.put<float>(e.centre.x());
+  w.put<float>(e.centre.y());
+  w.put<float>(e.centre.z());
+  w.put<float>(e.score);
+  if (with_points) w.putFloats(e.points);
+}
+TrainingExample getExample(ByteReader& r, bool with_points) {
+  TrainingExample e;
+  e.frame = r.get<std::int32_t>();
+  e.label = r.get<std::int32_t>();
+  e.source = static_cast<ExampleSource>(r.get<std::uint8_t>());
+  e.heading = r.get<float>();
+  const float x = r.get<float>(), y = r.get<float>(), z = r.get<float>();
+  e.centre = Eigen::Vector3f(x, y, z);
+  e.score = r.get<float>();
+  if (with_points) e.points = r.getFloats();
+  return e;
+}
+
+void writeFileAtomically(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  const std::string tmp = path + ".partial";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(tmp + ": cannot write");
+    out.write(reinterpret_cast<const char*>(bytes.data()),
+              static_cast<std::streamsize>(bytes.size()));
+    out.flush();
+    if (!out) throw std::runtime_error(tmp + ": write failed");
+  }
+  fs::rename(tmp, path);
+}
+void writeTextAtomically(const std::string& path, const std::string& text) {
+  writeFileAtomically(path, std::vector<std::uint8_t>(text.begin(), text.end()));
+}
+std::vector<std::uint8_t> readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw TrainingDataError(path + ": cannot read");
+  return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in),
+                                   std::istreambuf_iterator<char>());
+}
+
+json validationToJson(const ValidationResult& v) {
+  return json{{"valid", v.valid},
+              {"ap_image", v.ap_image},
+              {"ap_bev", v.ap_bev},
+              {"ap_3d", v.ap_3d},
+              {"ap40_image", v.ap40_image},
+              {"ap40_3d", v.ap40_3d},
+              {"n_gt", v.n_gt},
+              {"n_detections", v.n_detections},
+              {"recall", v.recall},
+              {"precision", v.precision},
+              {"ap_image_loose", v.ap_image_loose},
+              {"ap_3d_loose", v.ap_3d_loose}};
+}
+ValidationResult validationFromJson(const json& j) {
+  ValidationResult v;
+  v.valid = j.at("valid");
+  v.ap_image = j.at("ap_image");
+  v.ap_bev = j.at("ap_bev");
+  v.ap_3d = j.at("ap_3d");
+  v.ap40_image = j.at("ap40_image");
+  v.ap40_3d = j.at("ap40_3d");
+  v.ap_image_loose = j.at("ap_image_loose");
+  v.ap_3d_loose = j.at("ap_3d_loose");
+  v.n_gt = j.at("n_gt");
+  v.n_detections = j.at("n_detections");
+  v.recall = j.at("recall").get<std::vector<double>>();
+  v.precision = j.at("precision").get<std::vector<double>>();
+  return v;
+}
+json recordToJson(const EpochRecord& r) {
+  json v = json::array();
+  for (const auto& x : r.validation) v.push_back(validationToJson(x));
+  return json{{"epoch", r.epoch},
+              {"loss", r.loss},
+              {"hinge", r.hinge},
+              {"l1", r.l1},
+              {"accuracy", r.accuracy},
+              {"examples", r.examples},
+              {"positives", r.positives},
+              {"negatives", r.negatives},
+              {"mined", r.mined},
+              {"examples_per_s", r.examples_per_s},
+              {"seconds", r.seconds},
+              {"sparsity", r.sparsity},
+              {"validation", v},
+              {"mined_added", r.mined_added},
+              {"hnm_seconds", r.hnm_seconds},
+              {"validation_seconds", r.validation_seconds}};
+}
+EpochRecord recordFromJson(const json& j) {
+  EpochRecord r;
+  r.epoch = j.at("epoch");
+  r.loss = j.at("loss");
+  r.hinge = j.at("hinge");
+  r.l1 = j.at("l1");
+  r.accuracy = j.at("accuracy");
+  r.examples = j.at("examples");
+  r.positives = j.at("positives");
+  r.negatives = j.at("negatives");
+  r.mined = j.at("mined");
+  r.examples_per_s = j.at("examples_per_s");
+  r.seconds = j.at("seconds");
+  r.sparsity = j.at("sparsity").get<std::vector<double>>();
+  for (const auto& v : j.at("validation")) r.validation.push_back(validationFromJson(v));
+  r.mined_added = j.at("mined_added");
+  r.hnm_seconds = j.at("hnm_seconds");
+  r.validation_seconds = j.at("validation_seconds");
+  return r;
+}
+
+json setToJson(const TrainingSet& s) {
+  json folders = json::array();
+  for (const DataFolder& f : s.folders())
+    folders.push_back(json{{"path", f.path}, {"weight", f.weight}});
+  json j{{"folders", folders}};
+  if (s.ids()) j["ids"] = *s.ids();
+  return j;
+}
+TrainingSet setFromJson(const json& j, const std::string& class_name, const std::string& what) {
+  std::vector<DataFolder> folders;
+  for (const auto& f : j.at("folders")) folders.push_back(DataFolder{f.at("path"), f.at("weight")});
+  std::optional<std::vector<std::string>> ids;
+  if (j.contains("ids")) ids = j.at("ids").get<std::vector<std::string>>();
+  return TrainingSet::load(folders, class_name, ids, what);
+}
+
+json optionsToJson(const TrainerOptions& o) {
+  return json{{"class_name", o.class_name},
+              {"model", std::string(1, o.model)},
+              {"hidden_filters", o.hidden_filters},
+              {"l1_lambda", o.l1_lambda},
+              {"epochs", o.epochs},
+              {"batch_size", o.batch_size},
+              {"learning_rate", o.sgd.learning_rate},
+              {"momentum", o.sgd.momentum},
+              {"weight_decay", o.sgd.weight_decay},
+              {"seed", o.seed},
+              {"threads", o.threads},
+              {"hnm_every", o.hnm_every},
+              {"hnm_per_frame", o.hnm.per_frame},
+              {"hnm_threshold", o.hnm.score_threshold},
+              {"hnm_max_overlap", o.hnm.max_overlap},
+              {"val_every", o.val_every},
+              {"val_threshold", o.validation.score_threshold},
+              {"val_max_detections", o.validation.max_detections},
+              {"orientations", o.orientations},
+              {"cell_size", o.cell_size},
+              {"min_points", o.min_points},
+              {"percentile", o.percentile}};
+}
+TrainerOptions optionsFromJson(const json& j) {
+  TrainerOptions o;
+  o.class_name = j.at("class_name");
+  o.model = j.at("model").get<std::string>().at(0);
+  o.hidden_filters = j.at("hidden_filters");
+  o.l1_lambda = j.at("l1_lambda");
+  o.epochs = j.at("epochs");
+  o.batch_size = j.at("batch_size");
+  o.sgd.learning_rate = j.at("learning_rate");
+  o.sgd.momentum = j.at("momentum");
+  o.sgd.weight_decay = j.at("weight_decay");
+  o.seed = j.at("seed");
+  o.threads = j.at("threads");
+  o.hnm_every = j.at("hnm_every");
+  o.hnm.per_frame = j.at("hnm_per_frame");
+  o.hnm.score_threshold = j.at("hnm_threshold");
+  o.hnm.max_overlap = j.at("hnm_max_overlap");
+  o.val_every = j.at("val_every");
+  o.validation.score_threshold = j.at("val_threshold");
+  o.validation.max_detections = j.at("val_max_detections");
+  o.orientations = j.at("orientations");
+  o.cell_size = j.at("cell_size");
+  o.min_points = j.at("min_points");
+  o.percentile = j.at("percentile");
+  return o;
+}
+
+void validateOptions(const TrainerOptions& o) {
+  auto bad = [](const std::string& m) { throw std::invalid_argument("Trainer: " + m); };
+  if (o.epochs < 1) bad("epochs must be >= 1");
+  if (o.batch_size < 1) bad("batch size must be >= 1");
+  if (o.hidden_filters < 1) bad("hidden filters must be >= 1");
+  if (!(o.l1_lambda >= 0.0f) || !std::isfinite(o.l1_lambda)) bad("L1 weight must be >= 0");
+  if (o.hnm_every < 0) bad("hnm_every must be >= 0");
+  if (o.hnm.per_frame < 0) bad("hnm per frame must be >= 0");
+  if (o.val_every < 1) bad("val_every must be >= 1");
+  if (o.min_points < 0) bad("min_points must be >= 0");
+  if (o.threads < 0) bad("threads must be >= 0");
+  SgdOptimizer check(o.sgd);  // throws on bad SGD settings
+  (void)check;
+  OrientationBins bins(o.orientations);
+  (void)bins;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+Trainer::Trainer(const TrainerOptions& options, TrainingSet training,
+                 std::vector<TrainingSet> validation, const std::string& run_dir,
+                 Communicator::Ptr comm)
+    : options_(options),
+      training_(std::move(training)),
+      validation_(std::move(validation)),
+      run_dir_(run_dir),
+      comm_(comm ? comm : std::make_shared<SingleProcessCommunicator>()) {
+  validateOptions(options_);
+  if (validation_.empty()) throw TrainingDataError("validation set is empty: no validation data");
+  for (std::size_t i = 0; i < validation_.size(); ++i)
+    if (validation_[i].objectCount() == 0)
+      throw TrainingDataError("validation set " + std::to_string(i + 1) + " (" +
+                              validation_[i].folders().front().path + ") has no " +
+                              options_.class_name + " labels");
+  prepare();
+  net_->initializeHe(static_cast<std::uint32_t>(mixSeed(options_.seed, 0x4845)));
+  if (comm_->rank() == 0) {
+    fs::create_directories(run_dir_);
+    writeTextAtomically((fs::path(run_dir_) / "run.json").string(), optionsJson());
+  }
+}
+
+std::string Trainer::optionsJson() const {
+  json v = json::array();
+  for (const TrainingSet& s : validation_) v.push_back(setToJson(s));
+  return json{
+      {"options", optionsToJson(options_)}, {"training", setToJson(training_)}, {"validation", v}}
+      .dump(2);
+}
+
+void Trainer::prepare() {
+  // Class box from the training labels, network for its receptive field.
+  std::vector<OrientedBox> all;
+  for (const TrainingFrame& f : training_.frames())
+    all.insert(all.end(), f.objects.begin(), f.objects.end());
+  if (all.empty())
+    throw TrainingDataError("training set has no " + options_.class_name +
+                            " labels: no positive examples");
+  const ObjectBox box = percentileClassBox(all, options_.percentile);
+  const ModelDescription desc =
+      paperModel(options_.model, box, options_.cell_size, options_.hidden_filters);
+  net_ = std::make_shared<Network>(desc);
+  metadata_ = ModelMetadata();
+  metadata_.class_name = options_.class_name;
+  metadata_.cell_size = options_.cell_size;
+  metadata_.box = box;
+  metadata_.orientation_bins = options_.orientations;
+  metadata_.score_threshold = 0.0f;
+  const OrientationBins bins(options_.orientations);
+  metadata_.orientation_span = static_cast<float>(bins.span());
+  extractor_ =
+      std::make_unique<CropExtractor>(options_.cell_size, net_->receptiveField(), bins, box);
+  optimizer_ = std::make_unique<SgdOptimizer>(options_.sgd);
+
+  // Positives and as many random negatives, frame by frame.
+  examples_.clear();
+  skipped_labels_ = 0;
+  std::vector<TrainingExample> negatives;
+  for (std::size_t fi = 0; fi < training_.frames().size(); ++fi) {
+    const TrainingFrame& f = training_.frames()[fi];
+    pcl::PointCloud<pcl::PointXYZI> cloud;
+    try {
+      loadPointCloud(f.cloud_path, cloud);
+    } catch (const std::exception& e) {
+      throw TrainingDataError(e.what());
+    }
+    if (cloud.empty()) throw TrainingDataError(f.cloud_path + ": point cloud is empty");
+    Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = -lo;
+    for (const auto& p : cloud.points) {
+      lo = lo.cwiseMin(p.getVector3fMap());
+      hi = hi.cwiseMax(p.getVector3fMap());
+    }
+    for (std::size_t k = 0; k < f.objects.size(); ++k) {
+      const Eigen::Vector3f c = f.objects[k].center();
+      if ((c.array() < lo.array() - 2.0f).any() || (c.array() > hi.array() + 2.0f).any()) {
+        std::ostringstream m;
+        m << f.label_path << ":" << f.object_lines[k] << ": " << options_.class_name
+          << " label centred at (" << c.x() << ", " << c.y() << ", " << c.z()
+          << ") m (velodyne frame) lies outside the point cloud " << f.cloud_path << " (x "
+          << lo.x() << ".." << hi.x() << ", y " << lo.y() << ".." << hi.y() << ", z " << lo.z()
+          << ".." << hi.z() << "); wrong calibration or label?";
+        throw TrainingDataError(m.str());
+      }
+    }
+    const auto view = cameraViewCloud(cloud, f.calibration);
+    int skipped = 0;
+    auto pos = extractor_->positives(*view, f, static_cast<int>(fi), options_.min_points, &skipped);
+    skipped_labels_ += static_cast<std::size_t>(skipped);
+    auto neg =
+        extractor_->randomNegatives(*view, f, static_cast<int>(fi), static_cast<int>(pos.size()),
+                                    mixSeed(options_.seed, 0x4E45, fi));
+    for (auto& e : pos) examples_.push_back(std::move(e));
+    for (auto& e : neg) negatives.push_back(std::move(e));
+  }
+  if (examples_.empty())
+    throw TrainingDataError("training set: no " + options_.class_name +
+                            " label has >= " + std::to_string(options_.min_points) +
+                            " points inside its box: no positive examples");
+  for (auto& e : negatives) examples_.push_back(std::move(e));
+}
+
+std::size_t Trainer::numPositives() const {
+  return static_cast<std::size_t>(std::count_if(
+      examples_.begin(), examples_.end(), [](const TrainingExample& e) { return e.label > 0; }));
+}
+
+Model Trainer::currentModel() const {
+  Model m;
+  m.metadata = metadata_;
+  m.metadata.provenance = provenance();
+  m.network = std::make_shared<Network>(*net_);
+  return m;
+}
+
+std::string Trainer::provenance() const {
+  json opts = optionsToJson(options_);
+  opts.erase("threads");  // results do not depend on it (tested): keep models comparable
+  json j{{"trainer", "vote3deep_train"},     {"options", opts},
+         {"training", setToJson(training_)}, {"training_frames", training_.frames().size()},
+         {"positives", numPositives()},      {"epochs_done", epoch_},
+         {"best_epoch", best_epoch_}};
+  if (!history_.empty() && !history_.back().validation.empty()) {
+    json v = json::array();
+    for (const auto& r : history_.back().validation)
+      v.push_back(json{{"ap_image_moderate", r.ap_image}, {"ap_3d_moderate", r.ap_3d}});
+    j["last_validation"] = v;
+  }
+  return j.dump();
+}
+
+int Trainer::train(const ProgressCallback& progress, int max_epochs) {
+  int done = 0;
+  while (epoch_ < options_.epochs && (max_epochs < 0 || done < max_epochs)) {
+    EpochRecord rec;
+    rec.epoch = epoch_ + 1;
+    runEpoch(progress, rec);
+    ++epoch_;
+    if (epoch_ % options_.val_every == 0 || epoch_ == options_.epochs) validate(progress, rec);
+    if (options_.hnm_every > 0 && epoch_ % options_.hnm_every == 0 && epoch_ < options_.epochs &&
+        options_.hnm.per_frame > 0)
+      mine(progress, rec);
+    history_.push_back(rec);
+    if (comm_->rank() == 0) {
+      const Model m = currentModel();
+      saveModel((fs::path(run_dir_) / "last.v3dmodel").string(), *m.network, m.metadata);
+      writeCheckpoint();
+      writeLogs();
+    }
+    comm_->barrier();
+    if (progress) {
+      TrainingProgress p;
+      p.epoch = epoch_;
+      p.epochs = options_.epochs;
+      p.loss = rec.loss;
+      p.hinge = rec.hinge;
+      p.l1 = rec.l1;
+      p.examples_per_s = rec.examples_per_s;
+      p.phase = "epoch";
+      p.record = &history_.back();
+      progress(p);
+    }
+    ++done;
+  }
+  return done;
+}
+
+void Trainer::runEpoch(const ProgressCallback& progress, EpochRecord& rec) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int epoch = epoch_ + 1;
+  // The epoch's example list: each example repeated by its folder's weight, shuffled.
+  std::vector<std::uint32_t> order;
+  order.reserve(examples_.size());
+  for (std::size_t i = 0; i < examples_.size(); ++i) {
+    const double w = training_.frames()[static_cast<std::size_t>(examples_[i].frame)].weight;
+    int copies = static_cast<int>(std::floor(w));
+    const double frac = w - copies;
+    if (frac > 0.0) {
+      const double u = static_cast<double>(mixSeed(options_.seed, 0x5745, epoch, i) >> 11) *
+                       (1.0 / 9007199254740992.0);
+      if (u < frac) ++copies;
+    }
+    for (int c = 0; c < copies; ++c) order.push_back(static_cast<std::uint32_t>(i));
+  }
+  std::mt19937_64 shuffle_rng(mixSeed(options_.seed, 0x5348, epoch));
+  std::shuffle(order.begin(), order.end(), shuffle_rng);
+
+  const int threads = options_.threads > 0 ? options_.threads : omp_get_max_threads();
+  const std::size_t B = static_cast<std::size_t>(options_.batch_size);
+  const std::size_t n_hidden = net_->numLayers() - 1;
+  std::vector<NetworkGradients> slot(B, NetworkGradients(*net_));
+  NetworkGradients batch(*net_);
+  // Per example: loss, hinge, l1, correct, sparsity per hidden layer.
+  const std::size_t stat_width = 4 + n_hidden;
+  std::vector<double> ex_stats(B * stat_width);
+  std::vector<double> epoch_sums(stat_width, 0.0);
+  const int rank = comm_->rank(), size = comm_->size();
+  const std::size_t batches = (order.size() + B - 1) / B;
+  std::exception_ptr failure;
+  for (std::size_t b = 0; b < batches; ++b) {
+    const std::size_t first = b * B, count = std::min(B, order.size() - first);
+    std::fill(ex_stats.begin(), ex_stats.end(), 0.0);
+    // This process's examples of the batch: positions j with j % size == rank.
+    std::vector<std::size_t> mine_pos;
+    for (std::size_t j = 0; j < count; ++j)
+      if (static_cast<int>(j % static_cast<std::size_t>(size)) == rank) mine_pos.push_back(j);
+    const int n_mine = static_cast<int>(mine_pos.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (int q = 0; q < n_mine; ++q) {
+      try {
+        const std::size_t j = mine_pos[static_cast<std::size_t>(q)];
+        const std::size_t pos = first + j;
+        const TrainingExample& ex = examples_[order[pos]];
+        CellCoord centre;
+        const SparseFeatureGrid grid =
+            extractor_->features(ex, mixSeed(options_.seed, 0x4147, epoch, pos), centre);
+        NetworkCache cache;
+        std::vector<LayerStats> stats;
+        const std::vector<float> s = net_->forwardTrainAt(grid, {centre}, cache, &stats);
+        std::vector<float> g(1);
+        const float h = hingeLoss(s[0], ex.label, &g[0]);
+        NetworkGradients& gr = slot[j];
+        gr.setZero();
+        const float pen = net_->backwardAt(cache, g, gr, options_.l1_lambda);
+        double* st = &ex_stats[j * stat_width];
+        st[0] = h + pen;
+        st[1] = h;
+        st[2] = pen;
+        st[3] = (s[0] > 0.0f) == (ex.label > 0) ? 1.0 : 0.0;
+        for (std::size_t l = 0; l < n_hidden; ++l) st[4 + l] = stats[l].fraction_nonzero;
+      } catch (...) {
+#pragma omp critical(vote3deep_trainer_failure)
+        if (!failure) failure = std::current_exception();
+      }
+    }
+    if (failure) std::rethrow_exception(failure);
+    // Sum in example order, then across processes; mean over the batch.
+    batch.setZero();
+    for (std::size_t j : mine_pos) batch.add(slot[j]);
+    comm_->allReduceSum(batch.values().data(), batch.size());
+    comm_->allReduceSum(ex_stats.data(), ex_stats.size());
+    batch.scale(1.0f / static_cast<float>(count));
+    optimizer_->step(*net_, batch);
+    for (std::size_t j = 0; j < count; ++j)
+      for (std::size_t k = 0; k < stat_width; ++k) epoch_sums[k] += ex_stats[j * stat_width + k];
+    if (progress && rank == 0 && (b % 8 == 7 || b + 1 == batches)) {
+      TrainingProgress p;
+      p.epoch = epoch;
+      p.epochs = options_.epochs;
+      p.batch = b + 1;
+      p.batches = batches;
+      const double n = static_cast<double>(first + count);
+      p.loss = epoch_sums[0] / n;
+      p.hinge = epoch_sums[1] / n;
+      p.l1 = epoch_sums[2] / n;
+      p.examples_per_s = n / std::max(1e-9, secondsSince(t0));
+      progress(p);
+    }
+  }
+  const double n = std::max<double>(1.0, static_cast<double>(order.size()));
+  rec.examples = order.size();
+  rec.loss = epoch_sums[0] / n;
+  rec.hinge = epoch_sums[1] / n;
+  rec.l1 = epoch_sums[2] / n;
+  rec.accuracy = epoch_sums[3] / n;
+  for (std::size_t l = 0; l < n_hidden; ++l) rec.sparsity.push_back(epoch_sums[4 + l] / n);
+  for (const TrainingExample& e : examples_) {
+    if (e.label > 0)
+      ++rec.positives;
+    else
+      ++rec.negatives;
+    if (e.source == ExampleSource::kMinedNegative) ++rec.mined;
+  }
+  rec.seconds = secondsSince(t0);
+  rec.examples_per_s = static_cast<double>(order.size()) / std::max(1e-9, rec.seconds);
+}
+
+void Trainer::mine(const ProgressCallback& progress, EpochRecord& rec) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Model model = currentModel();
+  HardNegativeOptions ho = options_.hnm;
+  ho.threads = options_.threads;
+  const int rank = comm_->rank(), size = comm_->size();
+  ByteWriter w;
+  const int n_frames = static_cast<int>(training_.frames().size());
+  std::uint32_t n_local = 0;
+  std::vector<TrainingExample> local;
+  for (int f = rank; f < n_frames; f += size) {
+    auto neg = mineHardNegatives(model, training_, f, *extractor_, ho);
+    for (auto& e : neg) local.push_back(std::move(e));
+    if (progress && rank == 0) {
+      TrainingProgress p;
+      p.epoch = epoch_;
+      p.epochs = options_.epochs;
+      p.batch = static_cast<std::size_t>(f + 1);
+      p.batches = static_cast<std::size_t>(n_frames);
+      p.phase = "mining";
+      progress(p);
+    }
+  }
+  n_local = static_cast<std::uint32_t>(local.size());
+  w.put<std::uint32_t>(n_local);
+  for (const auto& e : local) putExample(w, e, true);
+  std::vector<TrainingExample> all;
+  const auto blobs = comm_->allGather(w.b);
+  for (const auto& blob : blobs) {
+    ByteReader r{blob, 0, "gathered negatives"};
+    const auto n = r.get<std::uint32_t>();
+    for (std::uint32_t i = 0; i < n; ++i) all.push_back(getExample(r, true));
+  }
+  // Same order whatever the number of processes: by frame, then as mined (highest score first).
+  std::stable_sort(all.begin(), all.end(), [](const TrainingExample& a, const TrainingExample& b) {
+    return a.frame < b.frame;
+  });
+  rec.mined_added = all.size();
+  for (auto& e : all) examples_.push_back(std::move(e));
+  rec.hnm_seconds = secondsSince(t0);
+}
+
+void Trainer::validate(const ProgressCallback& progress, EpochRecord& rec) {
+  if (comm_->rank() != 0) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (progress) {
+    TrainingProgress p;
+    p.epoch = epoch_;
+    p.epochs = options_.epochs;
+    p.phase = "validation";
+    progress(p);
+  }
+  const Model model = currentModel();
+  ValidationOptions vo = options_.validation;
+  vo.threads = options_.threads;
+  for (const TrainingSet& s : validation_) rec.validation.push_back(validateModel(model, s, vo));
+  rec.validation_seconds = secondsSince(t0);
+  const double ap = rec.validation.front().ap_image;
+  if (ap > best_ap_) {
+    best_ap_ = ap;
+    best_epoch_ = epoch_;
+    const Model m = currentModel();
+    saveModel((fs::path(run_dir_) / "best.v3dmodel").string(), *m.network, m.metadata);
+  }
+}
+
+void Trainer::writeCheckpoint() const {
+  ByteWriter w;
+  w.b.insert(w.b.end(), kCheckpointMagic, kCheckpointMagic + 8);
+  w.put<std::uint32_t>(kCheckpointVersion);
+  json hist = json::array();
+  for (const auto& r : history_) hist.push_back(recordToJson(r));
+  const json head{{"run", json::parse(optionsJson())}, {"epoch", epoch_},
+                  {"steps", optimizer_->steps()},      {"best_ap", best_ap_},
+                  {"best_epoch", best_epoch_},         {"history", hist}};
+  w.putString(head.dump());
+  w.putFloats(net_->flatParameters());
+  w.putFloats(optimizer_->velocity());
+  std::vector<const TrainingExample*> mined;
+  for (const auto& e : examples_)
+    if (e.source == ExampleSource::kMinedNegative) mined.push_back(&e);
+  w.put<std::uint64_t>(mined.size());
+  for (const TrainingExample* e : mined) putExample(w, *e, false);
+  w.put<std::uint32_t>(crc32(w.b.data(), w.b.size()));
+  writeFileAtomically((fs::path(run_dir_) / "checkpoint.bin").string(), w.b);
+}
+
+std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, Communicator::Ptr comm,
+                                         const std::vector<TrainingSet>* validation_override) {
+  const std::string path = (fs::path(run_dir) / "checkpoint.bin").string();
+  if (!fs::is_regular_file(path)) throw TrainingDataError(path + ": no checkpoint to resume from");
+  const std::vector<std::uint8_t> bytes = readFile(path);
+  if (bytes.size() < 16 || std::memcmp(bytes.data(), kCheckpointMagic, 8) != 0)
+    throw TrainingDataError(path + ": not a vote3deep training checkpoint");
+  std::uint32_t stored_crc;
+  std::memcpy(&stored_crc, bytes.data() + bytes.size() - 4, 4);
+  if (crc32(bytes.data(), bytes.size() - 4) != stored_crc)
+    throw TrainingDataError(path + ": checksum mismatch (damaged checkpoint)");
+  ByteReader r{bytes, 8, path};
+  if (r.get<std::uint32_t>() != kCheckpointVersion)
+    throw TrainingDataError(path + ": unknown checkpoint version");
+  json head;
+  try {
+    head = json::parse(r.getString());
+  } catch (const std::exception& e) {
+    throw TrainingDataError(path + ": bad header: " + e.what());
+  }
+  std::unique_ptr<Trainer> t(new Trainer());
+  t->run_dir_ = run_dir;
+  t->comm_ = comm ? comm : std::make_shared<SingleProcessCommunicator>();
+  const json& run = head.at("run");
+  t->options_ = optionsFromJson(run.at("options"));
+  t->training_ = setFromJson(run.at("training"), t->options_.class_name, "training");
+  if (validation_override) {
+    t->validation_ = *validation_override;
+  } else {
+    for (const auto& v : run.at("validation"))
+      t->validation_.push_back(setFromJson(v, t->options_.class_name, "validation"));
+  }
+  t->prepare();
+  t->net_->setFlatParameters(r.getFloats());
+  const std::vector<float> velocity = r.getFloats();
+  t->optimizer_->setState(velocity, head.at("steps").get<std::uint64_t>());
+  t->epoch_ = head.at("epoch");
+  t->best_ap_ = head.at("best_ap");
+  t->best_epoch_ = head.at("best_epoch");
+  for (const auto& h : head.at("history")) t->history_.push_back(recordFromJson(h));
+  // Mined negatives: re-cut from their frames.
+  const auto n_mined = r.get<std::uint64_t>();
+  std::vector<TrainingExample> mined;
+  for (std::uint64_t i = 0; i < n_mined; ++i) mined.push_back(getExample(r, false));
+  int loaded = -1;
+  pcl::PointCloud<pcl::PointXYZI>::Ptr view;
+  std::vector<std::size_t> idx(mined.size());
+  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+  std::stable_sort(idx.begin(), idx.end(),
+                   [&](std::size_t a, std::size_t b) { return mined[a].frame < mined[b].frame; });
+  std::vector<TrainingExample> recut(mined.size());
+  for (std::size_t i : idx) {
+    const TrainingExample& m = mined[i];
+    if (m.frame < 0 || m.frame >= static_cast<int>(t->training_.frames().size()))
+      throw TrainingDataError(path + ": mined negative of an unknown frame");
+    if (m.frame != loaded) {
+      const TrainingFrame& f = t->training_.frames()[static_cast<std::size_t>(m.frame)];
+      pcl::PointCloud<pcl::PointXYZI> cloud;
+      loadPointCloud(f.cloud_path, cloud);
+      view = cameraViewCloud(cloud, f.calibration);
+      loaded = m.frame;
+    }
+    TrainingExample e =
+        t->extractor_->cut(*view, m.centre, m.heading, -1, ExampleSource::kMinedNegative, m.frame);
+    e.score = m.score;
+    recut[i] = std::move(e);
+  }
+  for (auto& e : recut) t->examples_.push_back(std::move(e));
+  return t;
+}
+
+void Trainer::writeLogs() const {
+  std::ostringstream csv;
+  const std::size_t n_hidden = net_->numLayers() - 1;
+  csv << "epoch,loss,hinge,l1,accuracy,examples,positives,negatives,mined,examples_per_s,"
+         "seconds,hnm_seconds,validation_seconds";
+  for (std::size_t l = 0; l < n_hidden; ++l) csv << ",sparsity_layer" << l;
+  for (std::size_t v = 0; v < validation_.size(); ++v)
+    csv << ",val" << v + 1 << "_ap_image_moderate,val" << v + 1 << "_ap_bev_moderate,val" << v + 1
+        << "_ap_3d_moderate";
+  csv << "\n";
+  for (const EpochRecord& r : history_) {
+    csv << r.epoch << "," << r.loss << "," << r.hinge << "," << r.l1 << "," << r.accuracy << ","
+        << r.examples << "," << r.positives << "," << r.negatives << "," << r.mined << ","
+        << r.examples_per_s << "," << r.seconds << "," << r.hnm_seconds << ","
+        << r.validation_seconds;
+    for (std::size_t l = 0; l < n_hidden; ++l)
+      csv << "," << (l < r.sparsity.size() ? r.sparsity[l] : 0.0);
+    for (std::size_t v = 0; v < validation_.size(); ++v) {
+      if (v < r.validation.size())
+        csv << "," << r.validation[v].ap_image << "," << r.validation[v].ap_bev << ","
+            << r.validation[v].ap_3d << "," << r.validation[v].ap_image_loose << ","
+            << r.validation[v].ap_3d_loose;
+      else
+        csv << ",,,,,";
+    }
+    csv << "\n";
+  }
+  writeTextAtomically((fs::path(run_dir_) / "log.csv").string(), csv.str());
+
+  // Curves.
+  std::vector<CurveSeries> loss(3);
+  loss[0] = CurveSeries{"loss", {}, {}, Rgb{0, 0, 0}};
+  loss[1] = CurveSeries{"hinge", {}, {}, Rgb{200, 40, 40}};
+  loss[2] = CurveSeries{"L1", {}, {}, Rgb{40, 40, 200}};
+  for (const EpochRecord& r : history_) {
+    for (auto& s : loss) s.x.push_back(r.epoch);
+    loss[0].y.push_back(r.loss);
+    loss[1].y.push_back(r.hinge);
+    loss[2].y.push_back(r.l1);
+  }
+  if (options_.l1_lambda == 0.0f) loss.pop_back();
+  drawCurves(loss, "Training loss (" + options_.class_name + ")", "epoch", "loss per example")
+      .savePng((fs::path(run_dir_) / "loss.png").string());
+  const Rgb colors[] = {Rgb{0, 110, 0}, Rgb{200, 40, 40}, Rgb{40, 40, 200}, Rgb{150, 100, 0}};
+  std::vector<CurveSeries> ap;
+  for (std::size_t v = 0; v < validation_.size(); ++v) {
+    CurveSeries img{"val" + std::to_string(v + 1) + " 2D", {}, {}, colors[(2 * v) % 4]};
+    CurveSeries b3{"val" + std::to_string(v + 1) + " 3D", {}, {}, colors[(2 * v + 1) % 4]};
+    for (const EpochRecord& r : history_)
+      if (v < r.validation.size()) {
+        img.x.push_back(r.epoch);
+        img.y.push_back(r.validation[v].ap_image);
+        b3.x.push_back(r.epoch);
+        b3.y.push_back(r.validation[v].ap_3d);
+      }
+    ap.push_back(img);
+    ap.push_back(b3);
+  }
+  drawCurves(ap, "Validation AP, moderate (" + options_.class_name + ")", "epoch", "AP %")
+      .savePng((fs::path(run_dir_) / "ap.png").string());
+}
+
+double Trainer::benchmarkForwardBackward(std::size_t count) {
+  const int threads = options_.threads > 0 ? options_.threads : omp_get_max_threads();
+  count = std::min(count, examples_.size());
+  std::vector<NetworkGradients> grads(static_cast<std::size_t>(threads), NetworkGradients(*net_));
+  const auto t0 = std::chrono::steady_clock::now();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (long i = 0; i < static_cast<long>(count); ++i) {
+    const TrainingExample& ex = examples_[static_cast<std::size_t>(i)];
+    CellCoord centre;
+    const SparseFeatureGrid grid = extractor_->features(ex, mixSeed(1, 2, i), centre);
+    NetworkCache cache;
+    const std::vector<float> s = net_->forwardTrainAt(grid, {centre}, cache);
+    std::vector<float> g(1);
+    hingeLoss(s[0], ex.label, &g[0]);
+    NetworkGradients& gr = grads[static_cast<std::size_t>(omp_get_thread_num())];
+    net_->backwardAt(cache, g, gr, options_.l1_lambda);
+  }
+  return static_cast<double>(count) / std::max(1e-9, secondsSince(t0));
+}
+
+double Trainer::benchmarkMining(int frames) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Model model = currentModel();
+  HardNegativeOptions ho = options_.hnm;
+  ho.threads = options_.threads;
+  const int n = std::min(frames, static_cast<int>(training_.frames().size()));
+  for (int f = 0; f < n; ++f) mineHardNegatives(model, training_, f, *extractor_, ho);
+  return secondsSince(t0);
+}
+
+}  // namespace pcl_vote3deep

@@ -1,0 +1,165 @@
+// The trainer end to end on a few simulated frames (made by the training_sim_frames fixture):
+// the loss falls and validation AP is above chance; an interrupted and resumed run gives the
+// uninterrupted run's model byte for byte; the thread count does not change the model; bad data
+// is reported before training.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "common/test_dirs.h"
+#include "pcl_vote3deep/training/trainer.h"
+
+using namespace pcl_vote3deep;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSim = TRAINING_SIM_DIR;
+
+TrainingSet trainSet() {
+  return TrainingSet::load({DataFolder{kSim + "/train"}}, "Car", {}, "training");
+}
+std::vector<TrainingSet> valSets() {
+  return {TrainingSet::load({DataFolder{kSim + "/val"}}, "Car", {}, "validation")};
+}
+
+TrainerOptions tinyOptions() {
+  TrainerOptions o;
+  o.model = 'B';
+  o.hidden_filters = 4;
+  o.epochs = 4;
+  o.hnm_every = 2;
+  o.hnm.per_frame = 5;
+  o.hnm.score_threshold = 0.0f;
+  o.val_every = 2;
+  o.validation.score_threshold = 0.0f;
+  o.seed = 7;
+  o.threads = 2;
+  return o;
+}
+
+std::vector<char> bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::vector<char>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+}  // namespace
+
+TEST(Trainer, TinyModelLearnsOnSimulatedFrames) {
+  const fs::path dir = test::freshTestDir("trainer_tiny");
+  TrainerOptions o = tinyOptions();
+  o.epochs = 12;
+  o.hnm_every = 6;
+  o.val_every = 6;
+  o.sgd.learning_rate =
+      1e-2f;  // few examples: a larger step than the paper's to learn in 12 epochs
+  Trainer t(o, trainSet(), valSets(), dir.string());
+  EXPECT_GT(t.numPositives(), 20u);
+  // Chance: the untrained (He-initialised) network as the detector on the same frames.
+  Model untrained;
+  untrained.metadata = t.metadata();
+  untrained.network = std::make_shared<Network>(t.network());
+  const ValidationResult chance = validateModel(untrained, valSets()[0], o.validation);
+  const ObjectBox b = t.metadata().box;
+  EXPECT_GT(b.length, 3.0f);
+  EXPECT_LT(b.length, 6.0f);
+  t.train();
+  ASSERT_EQ(t.history().size(), 12u);
+  const auto& h = t.history();
+  // Before the first mining round the example set is fixed: the loss must fall.
+  EXPECT_LT(h[5].loss, 0.6 * h[0].loss);
+  EXPECT_LT(h[11].loss, h[6].loss);  // and again after the hard negatives joined
+  EXPECT_GT(h[6].mined, 0u);
+  ASSERT_EQ(h[11].validation.size(), 1u);
+  const ValidationResult& v = h[11].validation[0];
+  EXPECT_TRUE(v.valid);
+  EXPECT_GT(v.ap_image, chance.ap_image + 5.0) << "untrained " << chance.ap_image;
+  EXPECT_GT(v.ap_image_loose, chance.ap_image_loose + 5.0) << "untrained " << chance.ap_image_loose;
+  std::printf(
+      "tiny model, moderate AP 2D %.1f (loose %.1f), BEV %.1f, 3D %.1f (loose %.1f); "
+      "untrained 2D %.1f (loose %.1f); loss %.3f -> %.3f\n",
+      v.ap_image, v.ap_image_loose, v.ap_bev, v.ap_3d, v.ap_3d_loose, chance.ap_image,
+      chance.ap_image_loose, h[0].loss, h[5].loss);
+  for (const char* f : {"best.v3dmodel", "last.v3dmodel", "checkpoint.bin", "log.csv", "loss.png",
+                        "ap.png", "run.json"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  const Model m = loadModel((dir / "last.v3dmodel").string());
+  EXPECT_EQ(m.metadata.box.length, b.length);
+  EXPECT_NE(m.metadata.provenance.find("vote3deep_train"), std::string::npos);
+}
+
+TEST(Trainer, ResumeGivesTheUninterruptedModel) {
+  const fs::path a = test::freshTestDir("trainer_uninterrupted");
+  const fs::path b = test::freshTestDir("trainer_interrupted");
+  {
+    Trainer t(tinyOptions(), trainSet(), valSets(), a.string());
+    t.train();
+  }
+  {
+    Trainer t(tinyOptions(), trainSet(), valSets(), b.string());
+    EXPECT_EQ(t.train(nullptr, 3), 3);  // "killed" after epoch 3 (after a mining round)
+  }
+  auto r = Trainer::resume(b.string(), nullptr);
+  EXPECT_EQ(r->epochsDone(), 3);
+  EXPECT_EQ(r->train(), 1);
+  EXPECT_EQ(bytes(a / "last.v3dmodel"), bytes(b / "last.v3dmodel"));
+  EXPECT_EQ(bytes(a / "best.v3dmodel"), bytes(b / "best.v3dmodel"));
+  // The checkpoints hold timings, the rest of the state must agree.
+  ASSERT_EQ(r->history().size(), 4u);
+  const auto ha = Trainer::resume(a.string(), nullptr);
+  for (std::size_t e = 0; e < 4; ++e) {
+    EXPECT_EQ(ha->history()[e].loss, r->history()[e].loss) << e;
+    EXPECT_EQ(ha->history()[e].mined, r->history()[e].mined) << e;
+  }
+  EXPECT_EQ(ha->numExamples(), r->numExamples());
+}
+
+TEST(Trainer, ThreadCountDoesNotChangeTheModel) {
+  const fs::path a = test::freshTestDir("trainer_threads1");
+  const fs::path b = test::freshTestDir("trainer_threads2");
+  TrainerOptions o = tinyOptions();
+  o.epochs = 3;
+  o.threads = 1;
+  Trainer(o, trainSet(), valSets(), a.string()).train();
+  o.threads = 2;
+  Trainer(o, trainSet(), valSets(), b.string()).train();
+  EXPECT_EQ(bytes(a / "last.v3dmodel"), bytes(b / "last.v3dmodel"));
+}
+
+TEST(Trainer, BadDataIsReportedBeforeTraining) {
+  const fs::path dir = test::freshTestDir("trainer_bad_data");
+  // A copy of one simulated frame whose Car label is moved 500 m away.
+  const fs::path d = dir / "data";
+  for (const char* sub : {"velodyne", "label_2", "calib"}) fs::create_directories(d / sub);
+  fs::copy_file(kSim + "/train/velodyne/000000.bin", d / "velodyne/000000.bin");
+  fs::copy_file(kSim + "/train/calib/000000.txt", d / "calib/000000.txt");
+  {
+    std::ofstream l(d / "label_2/000000.txt");
+    l << "Car 0.00 0 0.0 100 100 200 200 1.5 1.8 4.2 2.0 1.6 500.0 0.0\n";
+  }
+  const fs::path run = dir / "run";
+  try {
+    Trainer t(tinyOptions(), TrainingSet::load({DataFolder{d.string()}}, "Car", {}, "training"),
+              valSets(), run.string());
+    FAIL() << "expected TrainingDataError";
+  } catch (const TrainingDataError& e) {
+    EXPECT_NE(std::string(e.what()).find("000000.txt:1: Car label"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("outside the point cloud"), std::string::npos);
+  }
+  EXPECT_FALSE(fs::exists(run / "checkpoint.bin"));
+  // Missing calibration.
+  fs::remove(d / "calib/000000.txt");
+  EXPECT_THROW(TrainingSet::load({DataFolder{d.string()}}, "Car", {}, "training"),
+               TrainingDataError);
+  // A validation set without the class.
+  EXPECT_THROW(Trainer(tinyOptions(), trainSet(),
+                       {TrainingSet::load({DataFolder{kSim + "/val"}}, "Tram", {}, "validation")},
+                       run.string()),
+               TrainingDataError);
+  // An id list naming an unknown frame.
+  EXPECT_THROW(TrainingSet::load({DataFolder{kSim + "/train"}}, "Car",
+                                 std::vector<std::string>{"999999"}, "training"),
+               TrainingDataError);
+}
