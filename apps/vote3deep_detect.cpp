@@ -115,7 +115,8 @@ std::string fmtMs(const RunningStat& s) {
 int body(int argc, char** argv) {
   std::vector<std::string> inputs, classes_list;
   std::string output, models_dir, calib, classes = "Car,Pedestrian,Cyclist", stats_file, shard,
-                                         orientations_text = "0", threads_text = "0";
+                                         orientations_text = "0", threads_text = "0", nms_text,
+                                         nms_measure = "bev", threshold_text;
   bool overwrite = false;
   po::options_description opts("vote3deep_detect INPUT... --output DIR [options]");
   opts.add_options()("help,h", "this help")("output,o", po::value(&output),
@@ -132,7 +133,13 @@ int body(int argc, char** argv) {
       "stats", po::value(&stats_file), "JSON file: per-frame timing, cells, sparsity, memory")(
       "overwrite", po::bool_switch(&overwrite), "redo frames whose result file exists")(
       "shard", po::value(&shard), "K/N: only every N-th frame from offset K")(
-      "input", po::value(&inputs), "clouds and folders");
+      "nms-overlap", po::value(&nms_text),
+      "NMS: maximum overlap of kept boxes (default: the models')")(
+      "nms", po::value(&nms_measure)->default_value(nms_measure),
+      "NMS overlap measure: bev (rotated ground-plane IoU) or 3d (rotated 3D IoU)")(
+      "threshold", po::value(&threshold_text),
+      "score threshold for every class (default: each model's)")("input", po::value(&inputs),
+                                                                 "clouds and folders");
   po::positional_options_description pos;
   pos.add("input", -1);
   std::ostringstream usage;
@@ -175,7 +182,16 @@ int body(int argc, char** argv) {
   detector.setModels(models);
   detector.setNumOrientations(orientations);
   detector.setNumThreads(threads);
-  if (!models.empty()) detector.setNmsOverlap(models.front().metadata.nms_overlap);
+  if (nms_measure != "bev" && nms_measure != "3d")
+    throw UsageError("--nms '" + nms_measure + "' is neither bev nor 3d");
+  const double nms_overlap = nms_text.empty() ? models.front().metadata.nms_overlap
+                                              : app::parseReal("--nms-overlap", nms_text, 0, 1);
+  detector.setNmsOverlap(nms_overlap, nms_measure == "bev" ? NmsOverlap::kBev : NmsOverlap::k3d);
+  if (!threshold_text.empty()) {
+    const double t = app::parseReal("--threshold", threshold_text);
+    for (const Model& m : models)
+      detector.setScoreThreshold(m.metadata.class_name, static_cast<float>(t));
+  }
 
   // Calibration.
   std::optional<KittiCalibration> one_calib;

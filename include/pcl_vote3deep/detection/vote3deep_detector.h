@@ -11,7 +11,8 @@
 //     threshold are kept (Network::forwardScores: no dense score grid);
 //  4. each surviving cell becomes the class's fixed-size box (the size stored in the model),
 //     centred on the cell centre with the bin's heading theta_k;
-//  5. duplicates are pruned by greedy non-maximum suppression in 3D (rotated IoU) per class;
+//  5. duplicates are pruned by greedy non-maximum suppression on the 3D boxes per class (rotated
+//     ground-plane IoU by default, rotated 3D IoU on request; see setNmsOverlap);
 //  6. with a calibration, each box gets its KITTI result line (camera-frame box, projected 2D
 //     image box, alpha); boxes that do not project into the image are dropped.
 // Results do not depend on the number of threads (tested).
@@ -103,8 +104,13 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   void setScoreThreshold(const std::string& class_name, float threshold);
   float getScoreThreshold(const std::string& class_name) const;
 
-  /// NMS: maximum overlap (rotated 3D IoU by default) between two kept detections of a class.
-  void setNmsOverlap(double overlap, NmsOverlap measure = NmsOverlap::k3d);
+  /// NMS: maximum overlap between two kept detections of a class (default 0.1), measured on the
+  /// boxes in 3D space: their rotated ground-plane footprints (kBev, default) or their rotated
+  /// 3D volumes (k3d).  kBev is the default because the score grid is 3D and one object scores
+  /// at several heights: 3D IoU lets those stacked duplicates through (README, measured), while
+  /// footprints still keep objects behind each other apart, which is the point of NMS in 3D
+  /// rather than in the image.
+  void setNmsOverlap(double overlap, NmsOverlap measure = NmsOverlap::kBev);
   double getNmsOverlap() const { return nms_overlap_; }
   /// At most this many detections per class after NMS (0: no limit; default 0).
   void setMaxDetectionsPerClass(int n);
@@ -150,7 +156,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   int num_orientations_ = 0;
   double span_ = kPi;
   double nms_overlap_ = 0.1;
-  NmsOverlap nms_measure_ = NmsOverlap::k3d;
+  NmsOverlap nms_measure_ = NmsOverlap::kBev;
   int max_per_class_ = 0;
   Eigen::Vector3f crop_min_{-80.0f, -80.0f, -3.0f};
   Eigen::Vector3f crop_max_{80.0f, 80.0f, 3.0f};
