@@ -1,40 +1,52 @@
 #!/usr/bin/env bash
-# The main job on the bundled data, for this stage of the project (foundations):
-#   1. cell features of every bundled KITTI frame -> PCD (vote3deep_features)
-#   2. a small simulated KITTI training set, and hybrid frames (simulated objects inserted into
-#      the bundled real scans), with bird's-eye-view PNGs (vote3deep_simulate, vote3deep_bev)
-#   3. evaluation of the bundled ground truth against itself and the simulated set's labels
-#      against themselves (vote3deep_eval): tables, JSON and PR plots
-#   4. a quick run of the engine benchmark (vote3deep_bench --quick)
-# Outputs go to ${DEMO_OUT:-build/demo}.  Detection with bundled models comes with the detector.
+# The main job on the bundled data with the bundled models:
+#   1. detection (vote3deep_detect, data/models: Car, Pedestrian, Cyclist) on the 17 bundled real
+#      KITTI frames, cropped to the camera's view: one KITTI result file per frame, the
+#      detections per frame and the timing table
+#   2. the evaluator's table (vote3deep_eval) on the real frames that no model was trained on
+#      (data/*/ImageSets/val.txt), image-plane AP as in the paper plus BEV and 3D
+#   3. pictures of one validation frame (vote3deep_demo): bird's-eye view and camera image with
+#      detections and ground truth
+#   4. a small simulated KITTI set and hybrid frames with a bird's-eye view (vote3deep_simulate,
+#      vote3deep_bev), and the cell features of one frame (vote3deep_features)
+# Outputs go to ${DEMO_OUT:-build/demo}.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=build/apps
-BENCH=build/bench
 OUT="${DEMO_OUT:-build/demo}"
-DATA=data/kitti_sample
-mkdir -p "$OUT/features"
+THREADS="$(nproc)"
+rm -rf "$OUT"
+mkdir -p "$OUT/detections" "$OUT/real_val/label_2" "$OUT/features"
 
-echo "== 1. cell features of the bundled frames"
-for f in "$DATA"/velodyne/*.bin; do
-  id=$(basename "$f" .bin)
-  "$BIN"/vote3deep_features "$f" "$OUT/features/$id.pcd"
+echo "== 1. detection with the bundled models on the bundled real frames (camera view)"
+for set in kitti_sample kitti_extra; do
+  "$BIN"/vote3deep_detect "data/$set/velodyne" --calib "data/$set/calib" --models data/models \
+    --output "$OUT/detections" --threads "$THREADS" --stats "$OUT/detect_stats_$set.json"
+done
+for f in "$OUT"/detections/*.txt; do
+  printf '%s: %s detections\n' "$(basename "$f" .txt)" "$(wc -l < "$f")"
 done
 
-echo "== 2. simulated KITTI frames"
-"$BIN"/vote3deep_simulate --out "$OUT/sim" --frames 20 --seed 1 --threads "$(nproc)"
-"$BIN"/vote3deep_simulate --out "$OUT/hybrid" --frames 6 --seed 1 --background "$DATA"
-"$BIN"/vote3deep_bev --out "$OUT/bev_sim_vs_real.png" "$OUT/sim:000000" "$DATA:000000"
-"$BIN"/vote3deep_bev --out "$OUT/bev_hybrid_vs_real.png" "$OUT/hybrid:000000" "$DATA:000000"
+echo "== 2. KITTI evaluation on the real frames no model was trained on"
+: > "$OUT/real_val/ids.txt"
+for set in kitti_sample kitti_extra; do
+  while read -r id; do
+    [ -n "$id" ] || continue
+    cp "data/$set/label_2/$id.txt" "$OUT/real_val/label_2/"
+    echo "$id" >> "$OUT/real_val/ids.txt"
+  done < "data/$set/ImageSets/val.txt"
+done
+"$BIN"/vote3deep_eval --gt "$OUT/real_val/label_2" --results "$OUT/detections" \
+  --split "$OUT/real_val/ids.txt" --metric all --json "$OUT/eval_real_val.json"
 
-echo "== 3. KITTI evaluation (ground truth against itself)"
-"$BIN"/vote3deep_eval --gt "$DATA/label_2" --results "$DATA/label_2" --calib "$DATA/calib" \
-  --metric all --json "$OUT/eval_sample.json" --plots "$OUT/pr_plots"
-"$BIN"/vote3deep_eval --gt "$OUT/sim/label_2" --results "$OUT/sim/label_2" \
-  --calib "$OUT/sim/calib" --metric image --json "$OUT/eval_sim.json"
+echo "== 3. pictures of a validation frame"
+"$BIN"/vote3deep_demo data/kitti_extra/velodyne/000016.bin --models data/models \
+  --out "$OUT/demo_000016" --threads "$THREADS"
 
-echo "== 4. engine benchmark (quick)"
-if [ -x "$BENCH"/vote3deep_bench ]; then
-  "$BENCH"/vote3deep_bench --quick --json "$OUT/bench_quick.json"
-fi
+echo "== 4. simulated and hybrid frames, cell features"
+"$BIN"/vote3deep_simulate --out "$OUT/sim" --frames 10 --seed 1 --threads "$THREADS"
+"$BIN"/vote3deep_simulate --out "$OUT/hybrid" --frames 4 --seed 1 --background data/kitti_sample
+"$BIN"/vote3deep_bev --out "$OUT/bev_sim_hybrid_real.png" "$OUT/sim:000000" \
+  "$OUT/hybrid:000000" data/kitti_sample:000000
+"$BIN"/vote3deep_features data/kitti_sample/velodyne/000000.bin "$OUT/features/000000.pcd"
 echo "== demo outputs in $OUT"

@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# The results report's tables, regenerated from the bundled models (data/models) on this machine:
+#   accuracy.md     image-plane 2D AP (the paper's metric), AOS, BEV AP, 3D AP, 11/40-point, per
+#                   class, on (a) a simulated validation set from a seed never used in training and
+#                   (b) the real frames no model was trained on (data/*/ImageSets/val.txt)
+#   orientations.md the N trade-off: moderate image AP and time per frame for N orientations
+#   timing.md       whole-detector timing on the 17 real frames (camera view and 360, 1 and 2
+#                   threads, per class), and peak memory over a long batch
+# Usage: bash scripts/report.sh [OUT]   (default build/report; needs a build in build/)
+# Takes ~15-30 min on a 2-core machine; SIM_FRAMES, ORIENTATIONS, MEMORY_FRAMES adjust it.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BIN=build/apps
+OUT="${1:-build/report}"
+SIM_FRAMES="${SIM_FRAMES:-40}"
+ORIENTATIONS="${ORIENTATIONS:-2 4 8}"
+MEMORY_FRAMES="${MEMORY_FRAMES:-1000}"
+SIM_SEED=90210  # never used for training data (vote3deep_train runs use seeds 1-100)
+mkdir -p "$OUT"
+
+echo "== simulated validation set (seed $SIM_SEED, $SIM_FRAMES frames)"
+"$BIN"/vote3deep_simulate --out "$OUT/sim_val" --frames "$SIM_FRAMES" --seed "$SIM_SEED" \
+  --threads "$(nproc)" --overwrite
+
+echo "== real validation frames"
+rm -rf "$OUT/real_val" && mkdir -p "$OUT/real_val/label_2" "$OUT/real_val/calib" "$OUT/real_val/velodyne"
+for set in kitti_sample kitti_extra; do
+  while read -r id; do
+    [ -n "$id" ] || continue
+    for d in label_2 calib; do cp "data/$set/$d/$id.txt" "$OUT/real_val/$d/"; done
+    cp "data/$set/velodyne/$id.bin" "$OUT/real_val/velodyne/"
+  done < "data/$set/ImageSets/val.txt"
+done
+
+evaluate() {  # evaluate NAME DATA_DIR ORIENTATIONS
+  local name=$1 data=$2 n=$3
+  "$BIN"/vote3deep_detect "$data/velodyne" --calib "$data/calib" --models data/models \
+    --output "$OUT/det_${name}_n$n" --orientations "$n" --overwrite \
+    --stats "$OUT/det_${name}_n$n.json" > "$OUT/det_${name}_n$n.log" 2>&1
+  "$BIN"/vote3deep_eval --gt "$data/label_2" --results "$OUT/det_${name}_n$n" --metric all \
+    --json "$OUT/eval_${name}_n$n.json" > "$OUT/eval_${name}_n$n.txt"
+}
+
+echo "== accuracy and the N trade-off"
+{
+  echo "| N | set | Car mod. AP (2D) | Pedestrian mod. AP (2D) | Cyclist mod. AP (2D) | median ms/frame |"
+  echo "|---:|---|---:|---:|---:|---:|"
+} > "$OUT/orientations.md"
+for n in $ORIENTATIONS; do
+  for set in sim_val real_val; do
+    evaluate "$set" "$OUT/$set" "$n"
+    python3 - "$OUT" "$set" "$n" >> "$OUT/orientations.md" <<'PY'
+import json, sys
+out, name, n = sys.argv[1:]
+ev = json.load(open(f"{out}/eval_{name}_n{n}.json"))
+st = json.load(open(f"{out}/det_{name}_n{n}.json"))["summary"]
+def ap(c):
+    try: return "%.2f" % ev["image"][c.lower()]["moderate"]["AP_11"]
+    except KeyError: return "-"
+print(f"| {n} | {name} | {ap('Car')} | {ap('Pedestrian')} | {ap('Cyclist')} | {st['total_ms_median']:.0f} |")
+PY
+  done
+done
+cp "$OUT"/eval_sim_val_n4.txt "$OUT"/accuracy_sim_val.txt 2>/dev/null || true
+cp "$OUT"/eval_real_val_n4.txt "$OUT"/accuracy_real_val.txt 2>/dev/null || true
+
+echo "== timing on the real frames"
+build/bench/detector_benchmark --orientations 4 --threads 1,2 --repeats 3 \
+  --memory-frames "$MEMORY_FRAMES" --json "$OUT/timing.json" | tee "$OUT/timing.txt"
+build/bench/detector_benchmark --orientations 4 --threads 2 --repeats 3 --engine-parallel \
+  | tee "$OUT/timing_engine_parallel.txt"
+echo "== report in $OUT"
