@@ -40,7 +40,8 @@ endif()
 
 # ---- libraries (one per module, like PCL's pcl_common, pcl_io, ...) ----------
 # Data flows one way: io -> features -> engine -> detection -> evaluation; simulation and
-# render sit beside the flow and use io only.  Each module owns its subdirectory.
+# render sit beside the flow and use io (simulation also features).  Each module owns its
+# subdirectory.
 # Order matters: a module may only link the ones before it.
 foreach(module engine geometry io features render evaluation simulation detection training)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt

@@ -276,7 +276,7 @@ SimToRealComparison SimToRealStatistics::compare(const SimToRealSummary& sim,
   tv("same cells: c_planar TV", sim.planar_histogram, real.planar_histogram);
   tv("same cells: c_linear TV", sim.linear_histogram, real.linear_histogram);
   SimToRealRow auc;
-  auc.quantity = "same cells: logistic-regression AUC, simulated vs real";
+  auc.quantity = "same cells: logistic-regression AUC, one set vs the other";
   auc.kind = "auc";
   auc.value = classifierAuc(sim.cells, real.cells, seed, &c.classifier_train_cells,
                             &c.classifier_test_cells);
