@@ -313,9 +313,9 @@ CloudLoadStats readPcdFile(const std::string& path, pcl::PointCloud<pcl::PointXY
         throw IoError(path, "PCD binary_compressed data is truncated (" +
                                 std::to_string(compressed) + " compressed bytes declared, " +
                                 std::to_string(remaining - 8) + " present)");
-      // LZF expands at most ~264 bytes per 2-byte back reference: a larger claim is corrupt.
+      // LZF expands at most 264 bytes per 3-byte back reference (88x): a larger claim is corrupt.
       if (uncompressed > 0 &&
-          static_cast<std::uint64_t>(uncompressed) > 300 * std::uint64_t(compressed) + 64)
+          static_cast<std::uint64_t>(uncompressed) > 90 * std::uint64_t(compressed) + 64)
         throw IoError(path, "PCD binary_compressed sizes are impossible (" +
                                 std::to_string(compressed) + " bytes cannot hold " +
                                 std::to_string(uncompressed) + ")");

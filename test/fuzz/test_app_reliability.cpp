@@ -84,6 +84,13 @@ TEST(AppReliability, FeaturesOnHostilePcdAndFullDisk) {
   const AppRun c = run(kFeatures + " " + kSample + "/velodyne/000000.bin " +
                        (dir / "full.pcd").string() + " --crop 900 900 900 901 901 901");
   EXPECT_RUN(c, 1, "full.pcd", "write failed");
+  // A 1 GiB scan under a 600 MB address-space limit: was only "std::bad_alloc".
+  { std::ofstream f(dir / "big.bin", std::ios::binary); }
+  fs::resize_file(dir / "big.bin", std::uintmax_t(1) << 30);  // sparse
+  EXPECT_RUN(run("ulimit -v 600000; " + kFeatures + " " + (dir / "big.bin").string() + " " +
+                 (dir / "o.pcd").string()),
+             1, "vote3deep_features: error: ", "big.bin", "out of memory");
+  fs::remove(dir / "big.bin");
   const AppRun d = run(kFeatures + " " + kSample + "/velodyne/000000.bin " +
                        (dir / "o.pcd").string() + " --cell 0");
   EXPECT_RUN(d, 2, "usage error", "--cell");

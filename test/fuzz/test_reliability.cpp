@@ -176,6 +176,24 @@ TEST(Reliability, DeclaredSizesAreBoundedByTheFileBeforeAllocation) {
   EXPECT_NE(childLoadError(ply).find("truncated"), std::string::npos);
 }
 
+// A 1 GiB .bin under a memory limit printed only std::bad_alloc: now an error naming the file.
+TEST(Reliability, CloudTooBigForMemoryIsAnErrorNamingTheFile) {
+  const fs::path dir = test::freshTestDir("rel_big_bin");
+  const std::string p = (dir / "big.bin").string();
+  { std::ofstream f(p, std::ios::binary); }
+  fs::resize_file(p, std::uintmax_t(1) << 30);  // sparse: no disk space used
+  const test::ChildResult r = test::runInChild(
+      [&] {
+        pcl::PointCloud<pcl::PointXYZI> c;
+        loadPointCloud(p, c);
+      },
+      256u << 20, 60);
+  EXPECT_EQ(r.kind, test::ChildResult::kError) << test::kindName(r.kind) << " " << r.message;
+  EXPECT_NE(r.message.find(p), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("out of memory"), std::string::npos) << r.message;
+  fs::remove(p);
+}
+
 // Defect 3: double (and integer) x y z intensity came back as 0 with only a hidden PCL warning.
 TEST(Reliability, DoubleFloatAndIntegerFieldsAreConverted) {
   const fs::path dir = test::freshTestDir("rel_types");
