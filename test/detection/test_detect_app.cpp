@@ -41,7 +41,9 @@ std::set<std::string> stems(const fs::path& dir) {
 class DetectApp : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = test::freshTestDir("detect_app");
+    // One folder per test: ctest runs the tests of this binary in parallel.
+    dir_ = test::freshTestDir(std::string("detect_app_") +
+                              ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_ / "models");
     // Two hand-built template models (see detection_test_utils.h): scores are counts of
     // occupied cells, so real scans give some detections above these thresholds.
