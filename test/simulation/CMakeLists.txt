@@ -19,3 +19,20 @@ if(TARGET vote3deep_simulate)
             --background ${CMAKE_CURRENT_BINARY_DIR}/no_such_folder
     REGEX "no_such_folder")
 endif()
+
+# vote3deep_realism: the real-vs-real comparison prints the whole table; bad folders and a missing
+# second folder are clear errors with a non-zero exit.
+if(TARGET vote3deep_realism)
+  vote3deep_add_app_test(NAME vote3deep_realism_real_vs_real EXPECT pass
+    COMMAND vote3deep_realism ${PROJECT_SOURCE_DIR}/data/kitti_sample
+            ${PROJECT_SOURCE_DIR}/data/kitti_extra --json ${CMAKE_CURRENT_BINARY_DIR}/realism.json
+    REGEX "occupied 0.2 m cells per frame .*logistic-regression AUC, one set vs the other"
+    OUTPUT_FILE ${CMAKE_CURRENT_BINARY_DIR}/realism.json)
+  vote3deep_add_app_test(NAME vote3deep_realism_missing_folder EXPECT fail
+    COMMAND vote3deep_realism ${CMAKE_CURRENT_BINARY_DIR}/no_such_folder
+            ${PROJECT_SOURCE_DIR}/data/kitti_sample
+    REGEX "vote3deep_realism: error: .*no_such_folder")
+  vote3deep_add_app_test(NAME vote3deep_realism_one_folder EXPECT 2
+    COMMAND vote3deep_realism ${PROJECT_SOURCE_DIR}/data/kitti_sample
+    REGEX "usage error: two folders needed")
+endif()
