@@ -4,6 +4,7 @@
 // the time of one hard-negative-mining pass (the detector over whole frames), and the
 // extrapolated time of the target run: 100 epochs, mining every 10, on 1,000 frames.
 #include <omp.h>
+#include <sys/resource.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +14,16 @@
 #include "pcl_vote3deep/training/trainer.h"
 
 using namespace pcl_vote3deep;
+
+namespace {
+// CPU seconds of this process (all threads): on a shared machine the wall time depends on the
+// other jobs; CPU time / cores estimates the wall time on an idle machine.
+double cpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) {
@@ -34,12 +45,16 @@ int main(int argc, char** argv) {
     Trainer t(o, std::move(train), std::move(val), run);
     const std::size_t n = t.numExamples();
     t.benchmarkForwardBackward(std::min<std::size_t>(n, 200));  // warm-up
+    double c0 = cpuSeconds();
     const double eps = t.benchmarkForwardBackward(n);
+    const double cpu_per_example = (cpuSeconds() - c0) / n;
     // Mining with the He-initialised model (the first round's worst case: many candidates) and
     // after one trained epoch (closer to later rounds).
     const double hnm0 = t.benchmarkMining(hnm_frames);
     t.train(nullptr, 1);
+    c0 = cpuSeconds();
     const double hnm1 = t.benchmarkMining(hnm_frames);
+    const double cpu_hnm1 = cpuSeconds() - c0;
     const int hf = std::min<int>(hnm_frames, static_cast<int>(frames));
     const double per_frame = hnm1 / hf;
     // Target: 1,000 frames, ~positives/frame as here, as many random negatives, +10 mined
@@ -62,8 +77,15 @@ int main(int argc, char** argv) {
                 example_passes);
     std::printf("| target run: training | %.1f min |\n", train_s / 60.0);
     std::printf("| target run: 9 HNM passes | %.1f min |\n", mine_s / 60.0);
-    std::printf("| target run: total (no validation) | %.1f min (target 60) |\n",
+    std::printf("| target run: total (no validation), wall at this load | %.1f min (target 60) |\n",
                 (train_s + mine_s) / 60.0);
+    std::printf("| CPU s per example (forward+backward) | %.2f ms |\n", 1e3 * cpu_per_example);
+    std::printf("| CPU s per mined frame | %.3f s |\n", cpu_hnm1 / hf);
+    const double idle_min =
+        (example_passes * cpu_per_example + 9 * 1000.0 * cpu_hnm1 / hf) / threads / 60.0;
+    std::printf(
+        "| target run from CPU time / %d cores (idle machine, perfect scaling) | %.1f min |\n",
+        threads, idle_min);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "training_benchmark: %s\n", e.what());

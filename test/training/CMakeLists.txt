@@ -18,10 +18,10 @@ gtest_discover_tests(test_training DISCOVERY_TIMEOUT 60
 if(TARGET vote3deep_simulate)
   add_test(NAME training_sim_frames
     COMMAND ${CMAKE_COMMAND} -E env OMP_NUM_THREADS=2
-            $<TARGET_FILE:vote3deep_simulate> --out ${TRAINING_SIM_DIR}/train --frames 8 --seed 101
+            $<TARGET_FILE:vote3deep_simulate> --out ${TRAINING_SIM_DIR}/train --frames 8 --seed 101 --overwrite
             --threads 2)
   add_test(NAME training_sim_frames_val
-    COMMAND $<TARGET_FILE:vote3deep_simulate> --out ${TRAINING_SIM_DIR}/val --frames 4 --seed 202
+    COMMAND $<TARGET_FILE:vote3deep_simulate> --out ${TRAINING_SIM_DIR}/val --frames 4 --seed 202 --overwrite
             --threads 2)
   set_tests_properties(training_sim_frames training_sim_frames_val
     PROPERTIES FIXTURES_SETUP training_sim_frames)
