@@ -32,7 +32,7 @@
 //   (or 0 when nothing failed).  Library code never prints: it throws, the app decides.
 #pragma once
 
-#include <boost/program_options/errors.hpp>
+#include <boost/program_options.hpp>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -41,6 +41,7 @@
 #include <functional>
 #include <limits>
 #include <new>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -255,6 +256,28 @@ inline std::vector<int> parseIntList(const std::string& option, const std::strin
     start = comma + 1;
   }
   return out;
+}
+
+// ---- command line --------------------------------------------------------------------------
+
+/// Parses argv against opts (and positional arguments pos), records the options text as the
+/// usage shown after a usage error, and prints it for --help.  Returns false when --help was
+/// given (the app then exits 0); Boost's parse errors propagate (runApp: exit 2).
+inline bool parseCommandLine(int argc, char** argv,
+                             const boost::program_options::options_description& opts,
+                             const boost::program_options::positional_options_description& pos,
+                             boost::program_options::variables_map& vm) {
+  namespace po = boost::program_options;
+  std::ostringstream usage;
+  usage << opts;
+  setUsage(usage.str());
+  po::store(po::command_line_parser(argc, argv).options(opts).positional(pos).run(), vm);
+  if (vm.count("help")) {
+    std::printf("%s\n", usage.str().c_str());
+    return false;
+  }
+  po::notify(vm);
+  return true;
 }
 
 // ---- the runner ----------------------------------------------------------------------------

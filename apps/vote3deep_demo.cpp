@@ -57,16 +57,8 @@ int body(int argc, char** argv) {
       "frame", po::value(&frame), "the point cloud");
   po::positional_options_description pos;
   pos.add("frame", 1);
-  std::ostringstream usage;
-  usage << opts;
-  app::setUsage(usage.str());
   po::variables_map vm;
-  po::store(po::command_line_parser(argc, argv).options(opts).positional(pos).run(), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return app::kExitSuccess;
-  }
+  if (!app::parseCommandLine(argc, argv, opts, pos, vm)) return app::kExitSuccess;
   if (frame.empty()) throw UsageError("no FRAME given");
   const int orientations = app::parseInteger<int>("--orientations", orientations_text, 0, 360);
   const int threads = app::parseInteger<int>("--threads", threads_text, 0, 1024);

@@ -142,16 +142,8 @@ int body(int argc, char** argv) {
                                                                  "clouds and folders");
   po::positional_options_description pos;
   pos.add("input", -1);
-  std::ostringstream usage;
-  usage << opts;
-  app::setUsage(usage.str());
   po::variables_map vm;
-  po::store(po::command_line_parser(argc, argv).options(opts).positional(pos).run(), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return app::kExitSuccess;
-  }
+  if (!app::parseCommandLine(argc, argv, opts, pos, vm)) return app::kExitSuccess;
   if (inputs.empty()) throw UsageError("no INPUT given");
   if (output.empty()) throw UsageError("--output is required");
   const int orientations = app::parseInteger<int>("--orientations", orientations_text, 0, 360);

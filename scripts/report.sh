@@ -7,7 +7,8 @@
 #   timing.md       whole-detector timing on the 17 real frames (camera view and 360, 1 and 2
 #                   threads, per class), and peak memory over a long batch
 # Usage: bash scripts/report.sh [OUT]   (default build/report; needs a build in build/)
-# Takes ~15-30 min on a 2-core machine; SIM_FRAMES, ORIENTATIONS, MEMORY_FRAMES adjust it.
+# Takes ~15-30 min on a 2-core machine; SIM_FRAMES, ORIENTATIONS, MEMORY_FRAMES, REPEATS and
+# ENGINE_PARALLEL=0 (skip the engine-parallel timing) adjust it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=build/apps
@@ -15,6 +16,7 @@ OUT="${1:-build/report}"
 SIM_FRAMES="${SIM_FRAMES:-40}"
 ORIENTATIONS="${ORIENTATIONS:-2 4 8}"
 MEMORY_FRAMES="${MEMORY_FRAMES:-1000}"
+REPEATS="${REPEATS:-3}"
 SIM_SEED=90210  # never used for training data (vote3deep_train runs use seeds 1-100)
 mkdir -p "$OUT"
 
@@ -65,8 +67,10 @@ cp "$OUT"/eval_sim_val_n4.txt "$OUT"/accuracy_sim_val.txt 2>/dev/null || true
 cp "$OUT"/eval_real_val_n4.txt "$OUT"/accuracy_real_val.txt 2>/dev/null || true
 
 echo "== timing on the real frames"
-build/bench/detector_benchmark --orientations 4 --threads 1,2 --repeats 3 \
+build/bench/detector_benchmark --orientations 4 --threads 1,2 --repeats "$REPEATS" \
   --memory-frames "$MEMORY_FRAMES" --json "$OUT/timing.json" | tee "$OUT/timing.txt"
-build/bench/detector_benchmark --orientations 4 --threads 2 --repeats 3 --engine-parallel \
-  | tee "$OUT/timing_engine_parallel.txt"
+if [ "${ENGINE_PARALLEL:-1}" = 1 ]; then
+  build/bench/detector_benchmark --orientations 4 --threads 2 --repeats "$REPEATS" \
+    --engine-parallel | tee "$OUT/timing_engine_parallel.txt"
+fi
 echo "== report in $OUT"
