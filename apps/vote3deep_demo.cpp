@@ -3,7 +3,7 @@
 // and, with an image and a calibration, the camera image with the projected 3D boxes.
 //
 //   vote3deep_demo FRAME [--calib FILE] [--image FILE] [--labels FILE] [--models DIR]
-//                  [--out PREFIX] [--orientations N] [--threads T]
+//                  [--out PREFIX] [--orientations N] [--threads T] [--threshold S] [--top K]
 //
 // FRAME is a cloud file (.bin, .pcd, .ply).  In a KITTI tree (.../velodyne/ID.bin) the frame's
 // calib/, image_2/ and label_2/ files are used unless given.  Writes PREFIX_bev.png and
@@ -44,7 +44,7 @@ std::string sibling(const fs::path& frame, const std::string& folder, const std:
 
 int body(int argc, char** argv) {
   std::string frame, calib_file, image_file, labels_file, models_dir, prefix,
-      orientations_text = "0", threads_text = "0";
+      orientations_text = "0", threads_text = "0", threshold_text, top_text = "0";
   po::options_description opts("vote3deep_demo FRAME [options]");
   opts.add_options()("help,h", "this help")(
       "calib", po::value(&calib_file), "KITTI calib file (default: the frame's in a KITTI tree)")(
@@ -54,6 +54,9 @@ int body(int argc, char** argv) {
       "out", po::value(&prefix), "output prefix (default: the frame id)")(
       "orientations", po::value(&orientations_text), "orientations (default: the models')")(
       "threads", po::value(&threads_text), "threads (default: all cores)")(
+      "threshold", po::value(&threshold_text),
+      "score threshold for every class (default: the models')")(
+      "top", po::value(&top_text), "at most this many detections per class (default: all)")(
       "frame", po::value(&frame), "the point cloud");
   po::positional_options_description pos;
   pos.add("frame", 1);
@@ -88,6 +91,12 @@ int body(int argc, char** argv) {
   detector.setNumOrientations(orientations);
   detector.setNumThreads(threads);
   detector.setNmsOverlap(models.front().metadata.nms_overlap);
+  detector.setMaxDetectionsPerClass(app::parseInteger<int>("--top", top_text, 0, 1 << 20));
+  if (!threshold_text.empty()) {
+    const double t = app::parseReal("--threshold", threshold_text);
+    for (const Model& m : models)
+      detector.setScoreThreshold(m.metadata.class_name, static_cast<float>(t));
+  }
   if (calib) detector.setCalibration(*calib);
   detector.setInputCloud(cloud);
   std::vector<Detection> dets;

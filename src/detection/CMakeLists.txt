@@ -3,6 +3,7 @@ vote3deep_add_module(detection
   SOURCES
     detection.cpp
     non_maximum_suppression.cpp
+    score_local_maxima.cpp
     vote3deep_detector.cpp
   PUBLIC_DEPS pcl_vote3deep_features pcl_vote3deep_io pcl_vote3deep_geometry pcl_filters
               OpenMP::OpenMP_CXX)

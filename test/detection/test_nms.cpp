@@ -2,9 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
 #include <random>
+#include <tuple>
 
 #include "pcl_vote3deep/detection/non_maximum_suppression.h"
+#include "pcl_vote3deep/detection/score_local_maxima.h"
 
 using namespace pcl_vote3deep;
 
@@ -78,4 +81,41 @@ TEST(NonMaximumSuppression, LimitsAndNonFiniteScores) {
   EXPECT_EQ(cars, 5);
   EXPECT_EQ(peds, 5);
   EXPECT_TRUE(nonMaximumSuppression({}, 0.5).empty());
+}
+
+TEST(ScoreLocalMaxima, MatchesBruteForceOnRandomCells) {
+  std::mt19937 rng(9);
+  std::uniform_int_distribution<int> coord(-6, 6), q(0, 5);
+  for (int trial = 0; trial < 30; ++trial) {
+    std::map<std::tuple<int, int, int>, float> unique;
+    for (int i = 0; i < 400; ++i)
+      unique[{coord(rng), coord(rng), coord(rng) / 2}] = static_cast<float>(q(rng));  // ties
+    std::vector<ScoredCell> cells;
+    for (const auto& [k, s] : unique)
+      cells.push_back(ScoredCell{CellCoord{std::get<0>(k), std::get<1>(k), std::get<2>(k)}, s});
+    std::shuffle(cells.begin(), cells.end(), rng);
+    const auto kept = scoreLocalMaxima(cells);
+    // Reference: O(n^2) over all pairs.
+    std::vector<ScoredCell> ref;
+    for (const ScoredCell& c : cells) {
+      bool beaten = false;
+      for (const ScoredCell& o : cells) {
+        if (o.cell == c.cell) continue;
+        if (std::abs(o.cell.x - c.cell.x) > 1 || std::abs(o.cell.y - c.cell.y) > 1 ||
+            std::abs(o.cell.z - c.cell.z) > 1)
+          continue;
+        if (o.score > c.score ||
+            (o.score == c.score && packCellCoord(o.cell) < packCellCoord(c.cell)))
+          beaten = true;
+      }
+      if (!beaten) ref.push_back(c);
+    }
+    ASSERT_EQ(kept.size(), ref.size());
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      EXPECT_EQ(kept[i].cell, ref[i].cell);
+      EXPECT_EQ(kept[i].score, ref[i].score);
+    }
+    EXPECT_FALSE(kept.empty());
+  }
+  EXPECT_TRUE(scoreLocalMaxima({}).empty());
 }

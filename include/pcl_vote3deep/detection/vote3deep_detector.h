@@ -9,7 +9,8 @@
 //     all class models of the same cell size;
 //  3. every class network runs on each grid, and only the cells scoring above the class
 //     threshold are kept (Network::forwardScores: no dense score grid);
-//  4. each surviving cell becomes the class's fixed-size box (the size stored in the model),
+//  4. of those, only local maxima of the score grid (3x3x3) go on (scoreLocalMaxima); each
+//     becomes the class's fixed-size box (the size stored in the model),
 //     centred on the cell centre with the bin's heading theta_k;
 //  5. duplicates are pruned by greedy non-maximum suppression on the 3D boxes per class (rotated
 //     ground-plane IoU by default, rotated 3D IoU on request; see setNmsOverlap);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "pcl_vote3deep/detection/score_local_maxima.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
 #include "pcl_vote3deep/io/kitti_box.h"
@@ -21,7 +22,7 @@ inline double msSince(std::chrono::steady_clock::time_point t0) {
 }
 /// Candidates per class and orientation kept before NMS (highest scores): bounds NMS's cost
 /// when a threshold is set too low.
-constexpr std::size_t kMaxCandidatesPerPass = 4096;
+constexpr std::size_t kMaxCandidatesPerPass = 1024;
 }  // namespace detail
 
 template <typename PointT>
@@ -260,6 +261,7 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
         if (!grid.empty())
           cells = m.network->forwardScores(grid, getScoreThreshold(m.metadata.class_name),
                                            &r.stats[mi]);
+        cells = scoreLocalMaxima(cells);
         if (cells.size() > detail::kMaxCandidatesPerPass) {
           std::nth_element(
               cells.begin(), cells.begin() + detail::kMaxCandidatesPerPass, cells.end(),
