@@ -39,6 +39,16 @@ double peakRssMiB() {
   return u.ru_maxrss / 1024.0;
 }
 
+/// Current resident memory (MiB) from /proc/self/statm: unlike the peak, it shows growth.
+double currentRssMiB() {
+  FILE* f = std::fopen("/proc/self/statm", "r");
+  if (!f) return 0;
+  long pages_total = 0, pages_resident = 0;
+  const int n = std::fscanf(f, "%ld %ld", &pages_total, &pages_resident);
+  std::fclose(f);
+  return n == 2 ? pages_resident * 4096.0 / (1024.0 * 1024.0) : 0;
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -248,25 +258,26 @@ int main(int argc, char** argv) {
     Vote3DeepDetector<pcl::PointXYZI> det;
     det.setModels(models);
     det.setNumThreads(threads.back());
-    const double start = peakRssMiB();
-    double after_first = 0;
     std::vector<Detection> d;
+    const double start = currentRssMiB();
+    double after_first = 0;
     for (int i = 0; i < memory_frames; ++i) {
       const Frame& f = frames[static_cast<std::size_t>(i) % frames.size()];
       det.setCalibration(f.calib);
       det.setInputCloud(f.cloud);
       det.detect(d);
-      if (i == static_cast<int>(frames.size()) - 1) after_first = peakRssMiB();
+      if (i == static_cast<int>(frames.size()) - 1) after_first = currentRssMiB();
     }
-    const double end = peakRssMiB();
+    const double end = currentRssMiB();
     std::printf(
-        "memory: %d frames (camera view): peak RSS %.0f MiB before, %.0f MiB after the "
-        "first pass over the %zu frames, %.0f MiB at the end\n",
-        memory_frames, start, after_first, frames.size(), end);
+        "memory: %d frames (camera view): resident %.0f MiB before, %.0f MiB after the "
+        "first pass over the %zu frames, %.0f MiB at the end (peak %.0f MiB)\n",
+        memory_frames, start, after_first, frames.size(), end, peakRssMiB());
     out.push_back({{"memory_frames", memory_frames},
-                   {"peak_rss_mib_start", start},
-                   {"peak_rss_mib_after_first_pass", after_first},
-                   {"peak_rss_mib_end", end}});
+                   {"rss_mib_start", start},
+                   {"rss_mib_after_first_pass", after_first},
+                   {"rss_mib_end", end},
+                   {"peak_rss_mib", peakRssMiB()}});
   }
   if (!json_path.empty()) {
     FILE* f = std::fopen(json_path.c_str(), "w");
