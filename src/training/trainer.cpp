@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "pcl_vote3deep/engine/hinge_loss.h"
+#include "pcl_vote3deep/io/file_io.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 #include "pcl_vote3deep/training/class_box.h"
 #include "pcl_vote3deep/training/training_curves.h"
@@ -102,20 +103,12 @@ TrainingExample getExample(ByteReader& r, bool with_points) {
   return e;
 }
 
+// Checkpoints and logs go through io's checked atomic writer (a ".partial" renamed into place).
 void writeFileAtomically(const std::string& path, const std::vector<std::uint8_t>& bytes) {
-  const std::string tmp = path + ".partial";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(tmp + ": cannot write");
-    out.write(reinterpret_cast<const char*>(bytes.data()),
-              static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) throw std::runtime_error(tmp + ": write failed");
-  }
-  fs::rename(tmp, path);
+  writeWholeFileAtomic(path, std::string(bytes.begin(), bytes.end()));
 }
 void writeTextAtomically(const std::string& path, const std::string& text) {
-  writeFileAtomically(path, std::vector<std::uint8_t>(text.begin(), text.end()));
+  writeWholeFileAtomic(path, text);
 }
 std::vector<std::uint8_t> readFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -725,8 +718,9 @@ void Trainer::writeLogs() const {
          "seconds,hnm_seconds,validation_seconds";
   for (std::size_t l = 0; l < n_hidden; ++l) csv << ",sparsity_layer" << l;
   for (std::size_t v = 0; v < validation_.size(); ++v)
-    csv << ",val" << v + 1 << "_ap_image_moderate,val" << v + 1 << "_ap_bev_moderate,val" << v + 1
-        << "_ap_3d_moderate";
+    for (const char* col : {"ap_image_moderate", "ap_bev_moderate", "ap_3d_moderate",
+                            "ap_image_moderate_loose", "ap_3d_moderate_loose"})
+      csv << ",val" << v + 1 << "_" << col;
   csv << "\n";
   for (const EpochRecord& r : history_) {
     csv << r.epoch << "," << r.loss << "," << r.hinge << "," << r.l1 << "," << r.accuracy << ","
