@@ -44,18 +44,9 @@ int run(int argc, char** argv) {
       "results outside the image (as the paper does)")(
       "image-dir", po::value(&image_dir),
       "image_2 folder giving each frame's image size for --project-3d (default: next to --gt)");
-  {
-    std::ostringstream usage;
-    usage << desc;
-    app::setUsage(usage.str());
-  }
   po::variables_map vm;
-  po::store(po::parse_command_line(argc, argv, desc), vm);
-  if (vm.count("help")) {
-    std::cout << desc << "\n";
-    return 0;
-  }
-  po::notify(vm);
+  if (!app::parseCommandLine(argc, argv, desc, po::positional_options_description(), vm))
+    return app::kExitSuccess;
   if (metric != "image" && metric != "bev" && metric != "3d" && metric != "all")
     throw app::UsageError("--metric must be image, bev, 3d or all, not '" + metric + "'");
   if (project && calib_dir.empty()) throw app::UsageError("--project-3d needs --calib");

@@ -115,18 +115,9 @@ int run(int argc, char** argv) {
       "points a label's box needs to become a positive")(
       "stop-after", po::value(&stop_after)->default_value("0"),
       "stop after this many epochs of this call (0: run to the end; for tests of --resume)");
-  {
-    std::ostringstream usage;
-    usage << desc;
-    app::setUsage(usage.str());
-  }
   po::variables_map vm;
-  po::store(po::parse_command_line(argc, argv, desc), vm);
-  if (vm.count("help")) {
-    std::cout << desc << "\n";
+  if (!app::parseCommandLine(argc, argv, desc, po::positional_options_description(), vm))
     return app::kExitSuccess;
-  }
-  po::notify(vm);
 
   const int stop = app::parseInteger<int>("--stop-after", stop_after, 0);
   Communicator::Ptr comm;
