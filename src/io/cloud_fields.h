@@ -6,6 +6,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -129,6 +130,16 @@ inline bool mulChecked(std::uint64_t a, std::uint64_t b, std::uint64_t& out) {
   if (a != 0 && b > UINT64_MAX / a) return false;
   out = a * b;
   return true;
+}
+
+/// Reads the text line starting at bytes[pos] (without its '\n', at most max_length characters)
+/// into line and moves pos past the line's end.
+inline void nextLine(const std::string& bytes, std::size_t& pos, std::string& line,
+                     std::size_t max_length = std::string::npos) {
+  std::size_t end = bytes.find('\n', pos);
+  if (end == std::string::npos) end = bytes.size();
+  line.assign(bytes, pos, std::min(end - pos, max_length));
+  pos = end + 1;
 }
 
 /// Splits a text line into white-space separated tokens.

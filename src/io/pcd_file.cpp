@@ -79,10 +79,8 @@ PcdHeader parseHeader(const std::string& path, const std::string& bytes) {
     if (pos > kMaxHeaderBytes)
       throw IoError(path, "not a PCD file (no DATA line in the first " +
                               std::to_string(kMaxHeaderBytes) + " bytes)");
-    std::size_t end = bytes.find('\n', pos);
-    if (end == std::string::npos) end = bytes.size();
-    std::string line = bytes.substr(pos, std::min(end - pos, kMaxHeaderBytes + 1));
-    pos = end + 1;
+    std::string line;
+    nextLine(bytes, pos, line, kMaxHeaderBytes + 1);
     ++lineno;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find('\0') != std::string::npos)
@@ -214,10 +212,7 @@ void readAscii(const std::string& path, const std::string& bytes, const PcdHeade
   std::vector<std::string> tok;
   std::string line;
   while (pos < bytes.size()) {
-    std::size_t end = bytes.find('\n', pos);
-    if (end == std::string::npos) end = bytes.size();
-    line.assign(bytes, pos, end - pos);
-    pos = end + 1;
+    nextLine(bytes, pos, line);
     ++lineno;
     splitTokens(line, tok);
     if (tok.empty()) continue;

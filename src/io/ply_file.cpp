@@ -68,10 +68,7 @@ CloudLoadStats readPlyFile(const std::string& path, pcl::PointCloud<pcl::PointXY
     if (pos >= bytes.size() || pos > kMaxHeaderBytes)
       throw IoError(path,
                     lineno == 0 ? "not a PLY file (empty)" : "PLY header has no end_header line");
-    std::size_t end = bytes.find('\n', pos);
-    if (end == std::string::npos) end = bytes.size();
-    line.assign(bytes, pos, std::min(end - pos, kMaxHeaderBytes + 1));
-    pos = end + 1;
+    nextLine(bytes, pos, line, kMaxHeaderBytes + 1);
     ++lineno;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (lineno == 1) {
@@ -183,10 +180,7 @@ CloudLoadStats readPlyFile(const std::string& path, pcl::PointCloud<pcl::PointXY
               throw IoError(path, "PLY element " + e.name +
                                       " is truncated: " + std::to_string(item) + " of " +
                                       std::to_string(e.count) + " items");
-            std::size_t end = bytes.find('\n', pos);
-            if (end == std::string::npos) end = bytes.size();
-            line.assign(bytes, pos, end - pos);
-            pos = end + 1;
+            nextLine(bytes, pos, line);
             ++lineno;
             splitTokens(line, tok);
             if (!tok.empty()) break;
