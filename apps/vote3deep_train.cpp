@@ -74,7 +74,8 @@ int run(int argc, char** argv) {
   std::string data, cls = "Car", model = "B", train_ids, val_ids, val_data, out, resume;
   std::string filters = "8", epochs = "100", threads = "0", seed = "1", hnm_every = "10",
               hnm_per_frame = "10", val_every = "5", orientations = "4", min_points = "5", l1 = "0",
-              hnm_threshold = "-0.5", val_threshold = "-0.5", stop_after = "0";
+              hnm_threshold = "-0.5", val_threshold = "-0.5", stop_after = "0",
+              hnm_max_overlap = "0.25";
   po::options_description desc(
       "vote3deep_train: train a Vote3Deep class model on KITTI-layout data (velodyne/, label_2/,\n"
       "calib/) by the paper's procedure; the defaults are the paper's settings.  Under\n"
@@ -106,6 +107,9 @@ int run(int argc, char** argv) {
       "false positives mined per training frame")("hnm-threshold",
                                                   po::value(&hnm_threshold)->default_value("-0.5"),
                                                   "detector score threshold while mining")(
+      "hnm-max-overlap", po::value(&hnm_max_overlap)->default_value("0.25"),
+      "a mined detection is false below this bird's-eye IoU with every object of the class "
+      "(0.5: poorly localised detections of real objects become negatives too)")(
       "val-every", po::value(&val_every)->default_value("5"), "epochs between validations")(
       "val-threshold", po::value(&val_threshold)->default_value("-0.5"),
       "detector score threshold for validation")(
@@ -157,6 +161,7 @@ int run(int argc, char** argv) {
     o.hnm.per_frame = app::parseInteger<int>("--hnm-per-frame", hnm_per_frame, 0, 100000);
     o.hnm.score_threshold =
         static_cast<float>(app::parseReal("--hnm-threshold", hnm_threshold, -1e6, 1e6));
+    o.hnm.max_overlap = app::parseReal("--hnm-max-overlap", hnm_max_overlap, 0.0, 1.0);
     o.val_every = app::parseInteger<int>("--val-every", val_every, 1);
     o.validation.score_threshold =
         static_cast<float>(app::parseReal("--val-threshold", val_threshold, -1e6, 1e6));

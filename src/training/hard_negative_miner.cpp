@@ -30,11 +30,14 @@ std::vector<TrainingExample> mineHardNegatives(const Model& model, const Trainin
   for (const Detection& d : dets) {
     if (static_cast<int>(out.size()) >= options.per_frame) break;
     bool false_positive = true;
-    for (const OrientedBox& o : frame.keep_out)
+    for (const OrientedBox& o : frame.objects)
       if (bevOverlap(d.box, o) >= options.max_overlap) {
         false_positive = false;
         break;
       }
+    for (const OrientedBox& o : frame.neutral)
+      if (false_positive && bevOverlap(d.box, o) >= options.neutral_max_overlap)
+        false_positive = false;
     if (!false_positive) continue;
     TrainingExample e = extractor.cut(
         *cloud, d.box.center(), static_cast<float>(extractor.bins().heading(d.orientation_bin)), -1,

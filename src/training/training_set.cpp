@@ -89,6 +89,8 @@ TrainingSet TrainingSet::load(const std::vector<DataFolder>& folders, const std:
         if (t == cls) {
           f.objects.push_back(box);
           f.object_lines.push_back(static_cast<int>(li) + 1);
+        } else {
+          f.neutral.push_back(box);
         }
       }
       set.frames_.push_back(std::move(f));

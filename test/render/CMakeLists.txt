@@ -20,3 +20,25 @@ if(TARGET vote3deep_bev)
             ${CMAKE_CURRENT_BINARY_DIR}/truncated.bin
     REGEX "truncated.bin.*(16|multiple)")
 endif()
+
+# The vote3deep_plot app (the report's study plots): a chart from a JSON description, and clear
+# errors for a description that is not one.
+if(TARGET vote3deep_plot)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/plot_ok.json
+       "{\"title\": \"t\", \"series\": [{\"label\": \"Model A\", \"x\": [8, 16, 32], \"y\": [1.5, null, 3]}]}")
+  vote3deep_add_app_test(NAME vote3deep_plot_chart EXPECT pass
+    COMMAND vote3deep_plot --spec ${CMAKE_CURRENT_BINARY_DIR}/plot_ok.json
+            --out ${CMAKE_CURRENT_BINARY_DIR}/plot_ok.png
+    OUTPUT_FILE ${CMAKE_CURRENT_BINARY_DIR}/plot_ok.png)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/plot_uneven.json
+       "{\"series\": [{\"x\": [8, 16], \"y\": [1]}]}")
+  vote3deep_add_app_test(NAME vote3deep_plot_uneven_series EXPECT fail
+    COMMAND vote3deep_plot --spec ${CMAKE_CURRENT_BINARY_DIR}/plot_uneven.json
+            --out ${CMAKE_CURRENT_BINARY_DIR}/plot_uneven.png
+    REGEX "plot_uneven.json.*differ in length")
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/plot_junk.json "{\"series\": [")
+  vote3deep_add_app_test(NAME vote3deep_plot_bad_json EXPECT fail
+    COMMAND vote3deep_plot --spec ${CMAKE_CURRENT_BINARY_DIR}/plot_junk.json
+            --out ${CMAKE_CURRENT_BINARY_DIR}/plot_junk.png
+    REGEX "plot_junk.json.*not valid JSON")
+endif()

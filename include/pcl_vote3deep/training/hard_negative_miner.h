@@ -13,8 +13,14 @@ namespace pcl_vote3deep {
 struct HardNegativeOptions {
   int per_frame = 10;             ///< false positives kept per frame (highest scores)
   float score_threshold = -0.5f;  ///< detector threshold while mining
-  /// A detection is false if its bird's-eye-view IoU with every keep-out box is below this.
+  /// A detection is false if its bird's-eye-view IoU with every box of the class is below this.
+  /// Above the random negatives' 0 it also mines poorly localised detections of real objects
+  /// (a car box slid 1.5 m along the car has IoU ~0.5), which teaches the score to peak at the
+  /// object's centre.
   double max_overlap = 0.25;
+  /// ... and its IoU with every neutral-type box (Van for Car, Person_sitting for Pedestrian)
+  /// is below this: a detection on a van is neither right nor wrong for the evaluation.
+  double neutral_max_overlap = 0.25;
   int threads = 0;  ///< detector threads (0: OpenMP default)
 };
 

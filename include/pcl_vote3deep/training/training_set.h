@@ -42,6 +42,7 @@ struct TrainingFrame {
   /// Boxes no random negative may overlap: the class's and its neutral type's (Van for Car,
   /// Person_sitting for Pedestrian).
   std::vector<OrientedBox> keep_out;
+  std::vector<OrientedBox> neutral;  ///< the neutral type's boxes alone (keep_out minus objects)
 };
 
 class TrainingSet {

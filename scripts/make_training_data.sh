@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# The training and validation folders the bundled models and the report's studies are trained on,
+# made reproducibly (KITTI layout each; frames are deterministic in the seed):
+#   sim_train     150 simulated frames, seed 11
+#   sim_val        30 simulated frames, seed 12 (never trained on)
+#   real_train     the real frames of data/*/ImageSets/train.txt (10 full scans)
+#   real_val       the real frames of data/*/ImageSets/val.txt (7, never trained on)
+#   hybrid_train   40 hybrid frames, seed 13: simulated objects inserted into real_train's scans
+# Usage: bash scripts/make_training_data.sh [OUT]   (default build/training-data; needs build/)
+# SIM_TRAIN_FRAMES, SIM_VAL_FRAMES and HYBRID_FRAMES change the counts. About a minute on 2 cores;
+# folders already complete are kept (the simulator resumes and refuses other settings).
+# Real frames are KITTI training data, CC BY-NC-SA 3.0 (see data/kitti_sample/README.md).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BIN=build/apps
+OUT="${1:-build/training-data}"
+THREADS="$(nproc)"
+mkdir -p "$OUT"
+
+copy_split() {  # copy_split SPLIT DEST: the listed real frames of both bundled sets
+  local split=$1 dest=$2
+  mkdir -p "$dest/velodyne" "$dest/label_2" "$dest/calib" "$dest/image_2"
+  for set in kitti_sample kitti_extra; do
+    while read -r id; do
+      [ -n "$id" ] || continue
+      cp "data/$set/velodyne/$id.bin" "$dest/velodyne/"
+      cp "data/$set/label_2/$id.txt" "$dest/label_2/"
+      cp "data/$set/calib/$id.txt" "$dest/calib/"
+      [ -f "data/$set/image_2/$id.png" ] && cp "data/$set/image_2/$id.png" "$dest/image_2/"
+    done < "data/$set/ImageSets/$split.txt"
+  done
+}
+
+echo "== real frames (data/*/ImageSets/{train,val}.txt)"
+copy_split train "$OUT/real_train"
+copy_split val "$OUT/real_val"
+echo "== simulated frames"
+"$BIN"/vote3deep_simulate --out "$OUT/sim_train" --frames "${SIM_TRAIN_FRAMES:-150}" --seed 11 \
+  --threads "$THREADS"
+"$BIN"/vote3deep_simulate --out "$OUT/sim_val" --frames "${SIM_VAL_FRAMES:-30}" --seed 12 \
+  --threads "$THREADS"
+echo "== hybrid frames (simulated objects in the real training scans)"
+"$BIN"/vote3deep_simulate --out "$OUT/hybrid_train" --frames "${HYBRID_FRAMES:-40}" --seed 13 \
+  --background "$OUT/real_train" --threads "$THREADS"
+echo "== training data in $OUT"
