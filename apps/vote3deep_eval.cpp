@@ -22,7 +22,7 @@ namespace {
 int run(int argc, char** argv) {
   std::string gt_dir, results_dir, calib_dir, split, metric = "all", json_path, plots_dir,
                                                      image_dir;
-  bool loose = false, project = false;
+  bool loose = false, project = false, recall_sampled = false;
   po::options_description desc(
       "vote3deep_eval: evaluate KITTI-format results (16 fields with score; a missing file is a\n"
       "frame without detections) against KITTI labels by the object benchmark's rules.\n"
@@ -37,6 +37,9 @@ int run(int argc, char** argv) {
       "write {metric: {class: {difficulty: {AP_11, "
       "AP_40, n_gt}}}} to this file")("plots", po::value(&plots_dir),
                                       "write PR curve PNGs and CSVs into this folder")(
+      "recall-sampled", po::bool_switch(&recall_sampled),
+      "print AP sampled at actual recall levels instead of the benchmark's threshold-index "
+      "sampling, which caps AP for classes with under 40 ground-truth objects")(
       "loose", po::bool_switch(&loose),
       "minimum overlap 0.5 / 0.25 / 0.25 instead of 0.7 / 0.5 / 0.5")(
       "project-3d", po::bool_switch(&project),
@@ -113,7 +116,19 @@ int run(int argc, char** argv) {
     std::cout << "KITTI object evaluation: " << ids.size() << " frames, minimum overlap "
               << (loose ? "0.5 / 0.25 / 0.25" : "0.7 / 0.5 / 0.5")
               << " (Car / Pedestrian / Cyclist)\n\n";
-    for (KittiMetric m : result.metrics()) std::cout << formatKittiResultTable(result, m) << "\n";
+    for (KittiMetric m : result.metrics())
+      std::cout << formatKittiResultTable(result, m, recall_sampled) << "\n";
+    if (!recall_sampled)
+      for (KittiClass cls : kKittiClasses) {
+        const KittiMetric m = result.metrics().front();
+        const int n = result.get(m, cls, KittiDifficulty::kModerate).n_gt;
+        if (n > 0 && n < kKittiRecallSamples - 1)
+          std::cout << "note: " << kittiClassName(cls) << " moderate counts " << n
+                    << " ground-truth object(s), under 40: the benchmark's sampling caps its AP "
+                       "(a perfect detector: 11-point "
+                    << 100.0 * ((n + 3) / 4) / 11.0 << ", 40-point " << 100.0 * (n - 1) / 40.0
+                    << "); --recall-sampled gives AP at actual recall levels\n";
+      }
     if (!json_path.empty()) {
       writeKittiResultJson(result, json_path);
       std::cout << "wrote " << json_path << "\n";

@@ -15,12 +15,13 @@ namespace pcl_vote3deep {
 
 namespace fs = std::filesystem;
 
-std::string formatKittiResultTable(const KittiEvaluationResult& result, KittiMetric metric) {
+std::string formatKittiResultTable(const KittiEvaluationResult& result, KittiMetric metric,
+                                   bool recall_sampled) {
   std::ostringstream out;
   if (!result.hasMetric(metric)) return out.str();
   out << kittiMetricTitle(metric) << " [" << kittiMetricKey(metric) << "], "
-      << (metric == KittiMetric::kAos ? "AOS" : "AP") << " in %, " << result.num_frames
-      << " frames\n";
+      << (metric == KittiMetric::kAos ? "AOS" : "AP") << " in %, " << result.num_frames << " frames"
+      << (recall_sampled ? ", sampled at actual recall levels" : "") << "\n";
   char buf[256];
   std::snprintf(buf, sizeof(buf), "%-11s | %-26s | %-26s | %s\n", "", "11-point interpolation",
                 "40-point interpolation", "ground truth counted");
@@ -41,7 +42,9 @@ std::string formatKittiResultTable(const KittiEvaluationResult& result, KittiMet
           cells[interp][k] = "-";
         } else {
           char v[32];
-          std::snprintf(v, sizeof(v), "%.2f", interp == 0 ? r.ap_11 : r.ap_40);
+          const double ap = recall_sampled ? (interp == 0 ? r.ap_11_recall : r.ap_40_recall)
+                                           : (interp == 0 ? r.ap_11 : r.ap_40);
+          std::snprintf(v, sizeof(v), "%.2f", ap);
           cells[interp][k] = v;
         }
       }
@@ -66,6 +69,8 @@ std::string kittiResultToJson(const KittiEvaluationResult& result, int indent) {
         nlohmann::json jd = nlohmann::json::object();
         jd["AP_11"] = r.valid ? nlohmann::json(r.ap_11) : nlohmann::json(nullptr);
         jd["AP_40"] = r.valid ? nlohmann::json(r.ap_40) : nlohmann::json(nullptr);
+        jd["AP_11_recall"] = r.valid ? nlohmann::json(r.ap_11_recall) : nlohmann::json(nullptr);
+        jd["AP_40_recall"] = r.valid ? nlohmann::json(r.ap_40_recall) : nlohmann::json(nullptr);
         jd["n_gt"] = r.n_gt;
         jc[kittiDifficultyKey(d)] = jd;
       }

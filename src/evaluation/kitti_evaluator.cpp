@@ -69,6 +69,22 @@ double kittiAp40(const std::vector<double>& p) {
   return sum / 40.0 * 100.0;
 }
 
+double recallSampledAp(const std::vector<double>& recall, const std::vector<double>& raw,
+                       int points) {
+  if (points != 11 && points != 40)
+    throw std::invalid_argument("recallSampledAp: points must be 11 or 40");
+  double sum = 0.0;
+  const int first = points == 11 ? 0 : 1, last = points == 11 ? 10 : 40;
+  for (int i = first; i <= last; ++i) {
+    const double r = static_cast<double>(i) / (last);
+    double best = 0.0;
+    for (std::size_t t = 0; t < recall.size() && t < raw.size(); ++t)
+      if (recall[t] >= r - 1e-12) best = std::max(best, raw[t]);
+    sum += best;
+  }
+  return sum / points * 100.0;
+}
+
 namespace {
 
 // ---- per-frame data --------------------------------------------------------------------------
@@ -373,6 +389,8 @@ ClassCurves evaluateClass(const std::vector<FrameData>& frames,
   r.precision = interpolate(r.raw_precision);
   r.ap_11 = kittiAp11(r.precision);
   r.ap_40 = kittiAp40(r.precision);
+  r.ap_11_recall = recallSampledAp(r.recall, r.raw_precision, 11);
+  r.ap_40_recall = recallSampledAp(r.recall, r.raw_precision, 40);
 
   if (compute_aos) {
     KittiApResult& a = out.aos;
@@ -381,6 +399,8 @@ ClassCurves evaluateClass(const std::vector<FrameData>& frames,
     a.precision = interpolate(raw_aos);
     a.ap_11 = kittiAp11(a.precision);
     a.ap_40 = kittiAp40(a.precision);
+    a.ap_11_recall = recallSampledAp(a.recall, a.raw_precision, 11);
+    a.ap_40_recall = recallSampledAp(a.recall, a.raw_precision, 40);
   }
   return out;
 }

@@ -39,10 +39,12 @@ TEST(EvaluationReport, JsonStructureAndNulls) {
     for (const char* c : {"car", "pedestrian", "cyclist"})
       for (const char* d : {"easy", "moderate", "hard"}) {
         const auto& e = j[m][c][d];
-        ASSERT_TRUE(e.contains("AP_11") && e.contains("AP_40") && e.contains("n_gt"));
-        EXPECT_EQ(e.size(), 3u);
+        ASSERT_TRUE(e.contains("AP_11") && e.contains("AP_40") && e.contains("n_gt") &&
+                    e.contains("AP_11_recall") && e.contains("AP_40_recall"));
+        EXPECT_EQ(e.size(), 5u);
       }
     EXPECT_NEAR(j[m]["car"]["easy"]["AP_11"].get<double>(), 100.0 / 11.0, 1e-9);
+    EXPECT_NEAR(j[m]["car"]["easy"]["AP_11_recall"].get<double>(), 100.0, 1e-9);
     EXPECT_EQ(j[m]["car"]["easy"]["n_gt"].get<int>(), 1);
     EXPECT_TRUE(j[m]["cyclist"]["easy"]["AP_11"].is_null());
     EXPECT_TRUE(j[m]["pedestrian"]["hard"]["AP_40"].is_null());
@@ -51,6 +53,9 @@ TEST(EvaluationReport, JsonStructureAndNulls) {
   EXPECT_NE(table.find("Car"), std::string::npos);
   EXPECT_NE(table.find("9.09"), std::string::npos);
   EXPECT_NE(table.find("Cyclist"), std::string::npos);
+  const std::string by_recall = formatKittiResultTable(r, KittiMetric::kBev, true);
+  EXPECT_NE(by_recall.find("actual recall"), std::string::npos);
+  EXPECT_NE(by_recall.find("100.00"), std::string::npos);
 }
 
 TEST(EvaluationReport, PrCurveFilesAndPlots) {

@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "eval_test_utils.h"
 
@@ -348,4 +350,78 @@ TEST(KittiEvaluator, RejectsMisalignedFrames) {
   res = makeFrames(2);
   res[1].id = "other";
   EXPECT_THROW(ev.evaluate(gt, res), std::invalid_argument);
+}
+
+// Recall-sampled AP (KittiApResult::ap_11_recall / ap_40_recall) against a brute-force PR curve:
+// n < 40 frames with one easy car each, a hit for a random subset of them and random misses,
+// random scores.  Below 40 objects every hit's score is a threshold, so the evaluator's curve is
+// the whole PR curve and the recall-sampled AP must equal the straightforward computation.
+TEST(KittiEvaluator, RecallSampledApMatchesBruteForce) {
+  std::mt19937 rng(7);
+  KittiEvaluator ev;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int n = 1 + static_cast<int>(rng() % 39);
+    std::vector<FrameLabels> gt = makeFrames(n), res = makeFrames(n);
+    std::vector<std::pair<float, bool>> dets;  // score, hit
+    std::uniform_real_distribution<float> score(0.0f, 1.0f);
+    for (int i = 0; i < n; ++i) {
+      gt[i].objects.push_back(easyCar());
+      if (rng() % 4 != 0) {
+        const float s = score(rng);
+        res[i].objects.push_back(withScore(easyCar(), s));
+        dets.push_back({s, true});
+      }
+      if (rng() % 3 == 0) {
+        const float s = score(rng);
+        res[i].objects.push_back(withScore(farCar(), s));
+        dets.push_back({s, false});
+      }
+    }
+    std::sort(dets.begin(), dets.end(),
+              [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::vector<double> rec, prec;
+    int tp = 0;
+    for (std::size_t k = 0; k < dets.size(); ++k) {
+      tp += dets[k].second;
+      rec.push_back(static_cast<double>(tp) / n);
+      prec.push_back(static_cast<double>(tp) / static_cast<double>(k + 1));
+    }
+    auto reference = [&](int points) {
+      const int first = points == 11 ? 0 : 1, last = points == 11 ? 10 : 40;
+      double sum = 0.0;
+      for (int i = first; i <= last; ++i) {
+        double best = 0.0;
+        for (std::size_t k = 0; k < rec.size(); ++k)
+          if (rec[k] >= static_cast<double>(i) / last - 1e-12) best = std::max(best, prec[k]);
+        sum += best;
+      }
+      return 100.0 * sum / points;
+    };
+    const KittiApResult r =
+        ev.evaluate(gt, res, KittiMetric::kImage, KittiClass::kCar, KittiDifficulty::kEasy);
+    EXPECT_NEAR(r.ap_11_recall, reference(11), 1e-9) << "trial " << trial << ", n " << n;
+    EXPECT_NEAR(r.ap_40_recall, reference(40), 1e-9) << "trial " << trial << ", n " << n;
+  }
+}
+
+TEST(KittiEvaluator, RecallSampledApHasNoSmallSetCap) {
+  std::vector<FrameLabels> gt, res;
+  for (int n : {1, 7, 12}) {
+    perfectCars(gt, res, n);
+    KittiEvaluator ev;
+    const KittiApResult r =
+        ev.evaluate(gt, res, KittiMetric::kImage, KittiClass::kCar, KittiDifficulty::kEasy);
+    // The benchmark's sampling: ceil(n / 4) of 11 samples and n - 1 of 40 for a perfect result.
+    EXPECT_NEAR(r.ap_11, 100.0 * ((n + 3) / 4) / 11.0, 1e-9) << n;
+    EXPECT_NEAR(r.ap_40, 100.0 * (n - 1) / 40.0, 1e-9) << n;
+    EXPECT_NEAR(r.ap_11_recall, 100.0, 1e-9) << n;
+    EXPECT_NEAR(r.ap_40_recall, 100.0, 1e-9) << n;
+  }
+  // From 41 objects on, both samplings agree.
+  perfectCars(gt, res, 41);
+  res[0].objects.push_back(withScore(farCar(), 0.99f));
+  const KittiApResult r = KittiEvaluator().evaluate(gt, res, KittiMetric::kImage, KittiClass::kCar,
+                                                    KittiDifficulty::kEasy);
+  EXPECT_NEAR(r.ap_11_recall, r.ap_11, 1e-9);
+  EXPECT_NEAR(r.ap_40_recall, r.ap_40, 1e-9);
 }

@@ -1,6 +1,7 @@
 // Evaluation reports: a KittiEvaluationResult as a text table per metric, as JSON
-// {metric: {class: {difficulty: {"AP_11", "AP_40", "n_gt"}}}} (AP in percent, null where a class
-// has neither ground truth nor detections), and as precision-recall curve files and PNG plots.
+// {metric: {class: {difficulty: {"AP_11", "AP_40", "AP_11_recall", "AP_40_recall", "n_gt"}}}} (AP
+// in percent, null where a class has neither ground truth nor detections), and as precision-recall
+// curve files and PNG plots.
 #pragma once
 
 #include <string>
@@ -12,7 +13,9 @@ namespace pcl_vote3deep {
 
 /// A table of one metric: rows Car / Pedestrian / Cyclist, columns easy / moderate / hard for
 /// the 11-point and the 40-point AP, plus the ground-truth counts ("-" for null).
-std::string formatKittiResultTable(const KittiEvaluationResult& result, KittiMetric metric);
+/// recall_sampled prints KittiApResult::ap_11_recall / ap_40_recall instead of the benchmark's.
+std::string formatKittiResultTable(const KittiEvaluationResult& result, KittiMetric metric,
+                                   bool recall_sampled = false);
 
 /// The JSON text of every computed metric (keys image, bev, 3d, aos; car, pedestrian, cyclist;
 /// easy, moderate, hard).

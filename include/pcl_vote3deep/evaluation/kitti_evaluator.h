@@ -30,6 +30,13 @@ struct KittiApResult {
   int n_detections = 0;  ///< result objects of the class, any size
   double ap_11 = 0.0;    ///< 11-point interpolated AP, percent (recall 0, 0.1, ..., 1)
   double ap_40 = 0.0;    ///< 40-point interpolated AP, percent (recall 1/40, ..., 1)
+  /// The same APs sampled at actual recall levels: precision at recall r = the best raw
+  /// precision of any threshold whose recall is >= r.  The benchmark (ap_11, ap_40) reads the
+  /// interpolated precision at threshold *index* i as if it were recall i/40, which holds for
+  /// n_gt >= 40 but caps small sets: with n_gt ground-truth objects a perfect detector scores
+  /// ap_11 = ceil(n_gt / 4) / 11 (n_gt = 7: 18.2 %).  For large sets both agree.
+  double ap_11_recall = 0.0;
+  double ap_40_recall = 0.0;
   /// Score thresholds chosen by recall steps (at most 41), highest first.
   std::vector<double> thresholds;
   /// Per threshold: recall, uninterpolated precision (orientation similarity for AOS), counts.
@@ -105,5 +112,11 @@ std::vector<double> kittiScoreThresholds(std::vector<double> tp_scores, int n_gt
 double kittiAp11(const std::vector<double>& precision41);
 /// 40-point AP in percent: mean of entries 1, 2, ..., 40.
 double kittiAp40(const std::vector<double>& precision41);
+/// AP sampled at actual recall levels (points 11: recall 0, 0.1, ..., 1; 40: 1/40, ..., 1) from
+/// per-threshold recall and raw precision: the precision at r is the best raw value of any
+/// threshold with recall >= r (KittiApResult::ap_11_recall).  Throws std::invalid_argument for
+/// other point counts.
+double recallSampledAp(const std::vector<double>& recall, const std::vector<double>& raw,
+                       int points);
 
 }  // namespace pcl_vote3deep
