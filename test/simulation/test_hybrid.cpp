@@ -4,10 +4,14 @@
 // range in point count (within 20%), keep the real labels and be labelled like a simulated one.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "pcl_vote3deep/io/frame_source.h"
 #include "pcl_vote3deep/io/kitti_box.h"
@@ -27,6 +31,7 @@ using namespace pcl_vote3deep;
 namespace {
 
 const std::string kSample = std::string(VOTE3DEEP_DATA_DIR) + "/kitti_sample";
+const std::string kExtra = std::string(VOTE3DEEP_DATA_DIR) + "/kitti_extra";
 
 struct RealFrame {
   pcl::PointCloud<pcl::PointXYZI> cloud;
@@ -34,8 +39,8 @@ struct RealFrame {
   KittiCalibration calib;
 };
 
-RealFrame loadReal(const std::string& id) {
-  FrameSource src(kSample);
+RealFrame loadReal(const std::string& id, const std::string& folder = kSample) {
+  FrameSource src(folder);
   RealFrame f;
   src.loadCloud(id, f.cloud);
   f.labels = src.loadLabels(id).value_or(std::vector<KittiObject>{});
@@ -335,15 +340,26 @@ TEST(HybridFrame, UnorderedCloudGivesTheSameInsertion) {
 TEST(HybridFrame, SimulatedCarInPlaceOfARealCarGetsAsManyPoints) {
   // The most controlled realism check of an object: take a real, fully visible car, remove its
   // points, insert a simulated car of the label's size at the label's pose into the same scan
-  // (same laser pattern, same occluders) and compare the point counts inside the box.
+  // (same laser pattern, same occluders) and compare the point counts inside the box.  The cars
+  // at 5-20 m are the 4 real cars of vote3deep_realism's car-points row (SimToRealStatistics):
+  // their medians show whether that row's gap comes from the car meshes or from the poses.
   RealismStatistics stats;
   HybridFrameGenerator gen;
   double real_total = 0, sim_total = 0;
   int cars = 0;
-  for (const std::string id : {"000002", "000003", "002155", "007347"}) {
-    const RealFrame real = loadReal(id);
+  std::vector<double> real_near, sim_near;  // cars at 5-20 m
+  // kitti_sample's camera-view crops (002155, 007347) cut cars the camera truncates; the
+  // kitti_extra frames are full scans, which see such a car whole (000011 and 000016 hold the
+  // two nearest real cars, 6.8 and 7.3 m away, seen obliquely).
+  const std::vector<std::pair<std::string, std::string>> frames = {
+      {kSample, "000002"}, {kSample, "000003"}, {kSample, "002155"}, {kSample, "007347"},
+      {kExtra, "000011"},  {kExtra, "000013"},  {kExtra, "000016"}};
+  for (const auto& [folder, id] : frames) {
+    const RealFrame real = loadReal(id, folder);
+    const bool full_scan = folder == kExtra;
     for (const auto& label : real.labels) {
-      if (label.type != "Car" || label.occlusion != 0 || label.truncation > 0.3f) continue;
+      if (label.type != "Car" || label.occlusion != 0) continue;
+      if (!full_scan && label.truncation > 0.3f) continue;
       const int real_points = stats.pointsInBox(real.cloud, label, real.calib);
       if (real_points < 20) continue;  // cropped away / too far to say anything
       const OrientedBox box = sensorBoxFromLabel(label, real.calib);
@@ -373,10 +389,24 @@ TEST(HybridFrame, SimulatedCarInPlaceOfARealCarGetsAsManyPoints) {
       real_total += real_points;
       sim_total += sim_points;
       ++cars;
+      if (range >= 5.0f && range <= 20.0f) {
+        real_near.push_back(real_points);
+        sim_near.push_back(sim_points);
+      }
     }
   }
   ASSERT_GE(cars, 3);
   std::printf("[hybrid] %d real cars: simulated / real point count %.3f\n", cars,
               sim_total / real_total);
   EXPECT_NEAR(sim_total / real_total, 1.0, 0.25);
+  ASSERT_EQ(real_near.size(), 4u);
+  auto median4 = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return 0.5 * (v[1] + v[2]);
+  };
+  const double real_median = median4(real_near), sim_median = median4(sim_near);
+  std::printf("[hybrid] the 4 cars at 5-20 m: median real %.0f, simulated in their place %.0f\n",
+              real_median, sim_median);
+  // At the real cars' own poses the simulated cars do not return fewer points.
+  EXPECT_GE(sim_median, 0.9 * real_median);
 }

@@ -234,6 +234,12 @@ TEST(SimToRealComparison, DefaultSimulatorStaysCloseToTheRealFrames) {
                          simulated = stats.summarize(sim_frames);
   ASSERT_EQ(real.full_frames, 15);
   ASSERT_EQ(simulated.full_frames, 12);
+  // The car row rests on 4 real cars (6.8, 7.3, 13.5 and 17.2 m) and 24 simulated ones here: a
+  // median of so few jumps with the sample (the defaults give -2 % on frames 0-11, -21 % on
+  // frames 0-23, -31 % pooled over seeds 1-4), so its bound guards against regressions only.
+  // The pose-controlled check is HybridFrame.SimulatedCarInPlaceOfARealCarGetsAsManyPoints.
+  EXPECT_EQ(real.cars, 4);
+  EXPECT_GE(simulated.cars, 20);
   const SimToRealComparison c = stats.compare(simulated, real, 1);
   std::printf("%s", simToRealMarkdownTable(c, simulated, real).c_str());
   // Regression bounds, row by row (relative gaps as fractions, TV and AUC absolute).
