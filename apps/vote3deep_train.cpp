@@ -75,7 +75,7 @@ int run(int argc, char** argv) {
   std::string filters = "8", epochs = "100", threads = "0", seed = "1", hnm_every = "10",
               hnm_per_frame = "10", val_every = "5", orientations = "4", min_points = "5", l1 = "0",
               hnm_threshold = "-0.5", val_threshold = "-0.5", stop_after = "0",
-              hnm_max_overlap = "0.25";
+              hnm_max_overlap = "0.25", output_percentile = "50";
   po::options_description desc(
       "vote3deep_train: train a Vote3Deep class model on KITTI-layout data (velodyne/, label_2/,\n"
       "calib/) by the paper's procedure; the defaults are the paper's settings.  Under\n"
@@ -107,6 +107,9 @@ int run(int argc, char** argv) {
       "false positives mined per training frame")("hnm-threshold",
                                                   po::value(&hnm_threshold)->default_value("-0.5"),
                                                   "detector score threshold while mining")(
+      "output-percentile", po::value(&output_percentile)->default_value("50"),
+      "percentile of the training labels' sizes that detections report (the fixed box is the "
+      "95th; 0: report the fixed box)")(
       "hnm-max-overlap", po::value(&hnm_max_overlap)->default_value("0.25"),
       "a mined detection is false below this bird's-eye IoU with every object of the class "
       "(0.5: poorly localised detections of real objects become negatives too)")(
@@ -162,6 +165,8 @@ int run(int argc, char** argv) {
     o.hnm.score_threshold =
         static_cast<float>(app::parseReal("--hnm-threshold", hnm_threshold, -1e6, 1e6));
     o.hnm.max_overlap = app::parseReal("--hnm-max-overlap", hnm_max_overlap, 0.0, 1.0);
+    o.output_percentile =
+        static_cast<float>(app::parseReal("--output-percentile", output_percentile, 0.0, 100.0));
     o.val_every = app::parseInteger<int>("--val-every", val_every, 1);
     o.validation.score_threshold =
         static_cast<float>(app::parseReal("--val-threshold", val_threshold, -1e6, 1e6));
@@ -194,15 +199,17 @@ int run(int argc, char** argv) {
     trainer = std::make_unique<Trainer>(o, std::move(training), std::move(validation), out, comm);
     if (root) {
       const ObjectBox& b = trainer->metadata().box;
+      const ObjectBox& ob = trainer->metadata().detectionBox();
       const KernelSize rf = trainer->network().receptiveField();
       std::printf(
-          "%s Model %c, %d filters: box %.2f x %.2f x %.2f m (%.0fth percentile), receptive field "
+          "%s Model %c, %d filters: box %.2f x %.2f x %.2f m (%.0fth percentile; detections "
+          "report %.2f x %.2f x %.2f m), receptive field "
           "%dx%dx%d, %zu parameters; %zu positives (%zu labels with < %d points skipped), %zu "
           "random negatives; %d process(es)\n",
-          cls.c_str(), o.model, o.hidden_filters, b.length, b.width, b.height, o.percentile, rf.x,
-          rf.y, rf.z, trainer->network().parameterCount(), trainer->numPositives(),
-          trainer->skippedLabels(), o.min_points, trainer->numExamples() - trainer->numPositives(),
-          comm->size());
+          cls.c_str(), o.model, o.hidden_filters, b.length, b.width, b.height, o.percentile,
+          ob.length, ob.width, ob.height, rf.x, rf.y, rf.z, trainer->network().parameterCount(),
+          trainer->numPositives(), trainer->skippedLabels(), o.min_points,
+          trainer->numExamples() - trainer->numPositives(), comm->size());
       std::fflush(stdout);
     }
   }

@@ -42,6 +42,11 @@ void checkMetadata(const ModelMetadata& m, const std::string& who) {
         std::to_string(m.box.width) + " x " + std::to_string(m.box.height) +
         "; set the class's fixed box, e.g. defaultClassBox() or the 95th percentile of the "
         "training labels)");
+  const ObjectBox& o = m.output_box;
+  const bool unset = o.length == 0.0f && o.width == 0.0f && o.height == 0.0f;
+  if (!unset && !(o.length > 0.0f && o.width > 0.0f && o.height > 0.0f && std::isfinite(o.length) &&
+                  std::isfinite(o.width) && std::isfinite(o.height)))
+    bad("metadata output_box dimensions must all be positive (or all 0: the fixed box)");
   if (m.orientation_bins < 1 || m.orientation_bins > 360)
     bad("metadata orientation_bins must be in [1, 360]");
   const double kPiD = 3.14159265358979323846;
@@ -125,6 +130,10 @@ std::vector<std::uint8_t> serializeModel(const Network& net, const ModelMetadata
       {"nms_overlap", m.nms_overlap},
       {"features", m.features},
       {"provenance", m.provenance}};
+  if (m.output_box.length > 0.0f)
+    meta["output_box"] = {{"length", m.output_box.length},
+                          {"width", m.output_box.width},
+                          {"height", m.output_box.height}};
   json header = {{"format", "vote3deep-model"},
                  {"architecture", arch},
                  {"metadata", meta},
@@ -229,6 +238,12 @@ Model parseModel(const std::vector<std::uint8_t>& b, const std::string& source) 
       m.orientation_span = getFloat(meta, "orientation_span", "metadata");
     if (meta.contains("nms_overlap")) m.nms_overlap = getFloat(meta, "nms_overlap", "metadata");
     if (meta.contains("features")) m.features = getString(meta, "features", "metadata");
+    if (meta.contains("output_box")) {
+      const json& ob = member(meta, "output_box", "metadata");
+      m.output_box.length = getFloat(ob, "length", "metadata.output_box");
+      m.output_box.width = getFloat(ob, "width", "metadata.output_box");
+      m.output_box.height = getFloat(ob, "height", "metadata.output_box");
+    }
     checkMetadata(m, "");
     const json& pc = member(header, "parameter_count", "header");
     if (!pc.is_number_unsigned())

@@ -55,6 +55,7 @@ ValidationResult validateModel(const Model& model, const TrainingSet& set,
   v.n_detections = img.n_detections;
   v.ap_image = img.ap_11;
   v.ap40_image = img.ap_40;
+  v.ap_image_recall = img.ap_11_recall;
   v.ap_bev = bev.ap_11;
   v.ap_3d = b3.ap_11;
   v.ap40_3d = b3.ap_40;

@@ -226,7 +226,8 @@ json optionsToJson(const TrainerOptions& o) {
               {"orientations", o.orientations},
               {"cell_size", o.cell_size},
               {"min_points", o.min_points},
-              {"percentile", o.percentile}};
+              {"percentile", o.percentile},
+              {"output_percentile", o.output_percentile}};
 }
 TrainerOptions optionsFromJson(const json& j) {
   TrainerOptions o;
@@ -252,6 +253,8 @@ TrainerOptions optionsFromJson(const json& j) {
   o.cell_size = j.at("cell_size");
   o.min_points = j.at("min_points");
   o.percentile = j.at("percentile");
+  // Runs started before the output box existed reported the class box.
+  o.output_percentile = j.value("output_percentile", 0.0f);
   return o;
 }
 
@@ -261,6 +264,8 @@ void validateOptions(const TrainerOptions& o) {
   if (o.batch_size < 1) bad("batch size must be >= 1");
   if (o.hidden_filters < 1) bad("hidden filters must be >= 1");
   if (!(o.l1_lambda >= 0.0f) || !std::isfinite(o.l1_lambda)) bad("L1 weight must be >= 0");
+  if (!(o.output_percentile >= 0.0f && o.output_percentile <= 100.0f))
+    bad("output percentile must be in [0, 100]");
   if (o.hnm_every < 0) bad("hnm_every must be >= 0");
   if (o.hnm.per_frame < 0) bad("hnm per frame must be >= 0");
   if (o.val_every < 1) bad("val_every must be >= 1");
@@ -323,6 +328,8 @@ void Trainer::prepare() {
   metadata_.class_name = options_.class_name;
   metadata_.cell_size = options_.cell_size;
   metadata_.box = box;
+  if (options_.output_percentile > 0.0f)
+    metadata_.output_box = percentileClassBox(all, options_.output_percentile);
   metadata_.orientation_bins = options_.orientations;
   metadata_.score_threshold = 0.0f;
   const OrientationBins bins(options_.orientations);

@@ -106,6 +106,27 @@ TEST(Vote3DeepDetector, FindsSyntheticObjectsAtKnownHeadings) {
   }
 }
 
+TEST(Vote3DeepDetector, DetectionsReportTheModelsOutputBox) {
+  Vote3DeepDetector<pcl::PointXYZI> det;
+  Model m = templateModel("Car", 4.0f, 1.6f, 1.4f, 8, 300.0f);
+  const OrientedBox truth = carAt(10.0f, 3.0f, 0.0f);
+  det.addModel(m);
+  const auto a = run(det, objectCloud({truth}));
+  ASSERT_FALSE(a.empty());
+  EXPECT_FLOAT_EQ(a.front().box.length, m.metadata.box.length);  // no output box: the fixed box
+  m.metadata.output_box = ObjectBox{3.6f, 1.5f, 1.3f};
+  Vote3DeepDetector<pcl::PointXYZI> det2;
+  det2.addModel(m);
+  const auto b = run(det2, objectCloud({truth}));
+  ASSERT_EQ(b.size(), a.size());
+  EXPECT_FLOAT_EQ(b.front().box.length, 3.6f);
+  EXPECT_FLOAT_EQ(b.front().box.width, 1.5f);
+  EXPECT_FLOAT_EQ(b.front().box.height, 1.3f);
+  // Same place and score: the output box changes what is reported, not what is found.
+  EXPECT_FLOAT_EQ(b.front().score, a.front().score);
+  EXPECT_LT((b.front().box.center() - a.front().box.center()).norm(), 1e-5f);
+}
+
 TEST(Vote3DeepDetector, NmsKeepsOneBoxPerObjectAndSeparatesNeighbours) {
   Vote3DeepDetector<pcl::PointXYZI> det;
   det.addModel(templateModel("Car", 4.0f, 1.6f, 1.4f, 8, 300.0f));

@@ -94,6 +94,20 @@ TEST(ModelFile, RoundTripAllModels) {
   }
 }
 
+TEST(ModelFile, OutputBoxRoundTripsAndDefaultsToTheFixedBox) {
+  ModelMetadata m = meta();
+  EXPECT_FLOAT_EQ(m.detectionBox().height, m.box.height);  // unset: the fixed box
+  Model plain = parseModel(serializeModel(smallNet(), m), "plain.v3dmodel");
+  EXPECT_EQ(plain.metadata.output_box.length, 0.0f);
+  EXPECT_FLOAT_EQ(plain.metadata.detectionBox().length, m.box.length);
+  m.output_box = ObjectBox{0.8f, 0.6f, 1.75f};
+  const Model back = parseModel(serializeModel(smallNet(), m), "median.v3dmodel");
+  EXPECT_FLOAT_EQ(back.metadata.detectionBox().length, 0.8f);
+  EXPECT_FLOAT_EQ(back.metadata.detectionBox().width, 0.6f);
+  EXPECT_FLOAT_EQ(back.metadata.detectionBox().height, 1.75f);
+  EXPECT_FLOAT_EQ(back.metadata.box.height, m.box.height);
+}
+
 TEST(ModelFile, TruncatedAnywhereIsRejected) {
   const auto b = serializeModel(smallNet(), meta());
   for (std::size_t n = 0; n < b.size(); ++n) {
@@ -166,6 +180,14 @@ TEST(ModelFile, SchemaViolationsAreRejected) {
       {[](nlohmann::json& j) { j["metadata"]["cell_size"] = -0.2; }, "cell_size"},
       {[](nlohmann::json& j) { j["metadata"]["box"]["width"] = 0; }, "box"},
       {[](nlohmann::json& j) { j["metadata"]["orientation_bins"] = 0; }, "orientation_bins"},
+      {[](nlohmann::json& j) {
+         j["metadata"]["output_box"] = {{"length", 3.9}, {"width", 0}, {"height", 1.5}};
+       },
+       "output_box"},
+      {[](nlohmann::json& j) {
+         j["metadata"]["output_box"] = {{"length", 3.9}};
+       },
+       "width"},
       {[](nlohmann::json& j) { j["metadata"].erase("provenance"); }, "provenance"},
       {[](nlohmann::json& j) { j["format"] = "other"; }, "format"},
       {[](nlohmann::json& j) { j = nlohmann::json::array(); }, "object"},

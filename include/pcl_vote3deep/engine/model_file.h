@@ -45,14 +45,24 @@ constexpr const char* kVoxelFeatureDefinition = "vote3deep-6";
 /// features are optional on read (files written before them load with the defaults).
 struct ModelMetadata {
   std::string class_name = "Car";
-  float cell_size = 0.2f;    ///< metres
-  ObjectBox box;             ///< fixed box l x w x h in metres (no default: 0 x 0 x 0 is refused)
-  int orientation_bins = 8;  ///< N orientations the detector runs the network at
-  float orientation_span = 3.14159265f;            ///< rad the N bins span: pi (default) or 2 pi
-  float score_threshold = 0.0f;                    ///< detection threshold on the score
-  float nms_overlap = 0.1f;                        ///< NMS: maximum 3D IoU of two kept detections
+  float cell_size = 0.2f;  ///< metres
+  ObjectBox box;           ///< fixed box l x w x h in metres (no default: 0 x 0 x 0 is refused)
+  /// The box each detection reports (its size in the KITTI result, NMS and the image box), if
+  /// it differs from `box`; 0 x 0 x 0 (default, and absent in older files) = `box`.  The fixed
+  /// 95th-percentile box sets the receptive field and the training crops (paper section III),
+  /// but reported at that size a perfectly placed car box overlaps its label's image box by
+  /// less than 0.7 for most cars (README, "Box size"), so the trainer stores the labels' median
+  /// size here.
+  ObjectBox output_box;
+  int orientation_bins = 8;              ///< N orientations the detector runs the network at
+  float orientation_span = 3.14159265f;  ///< rad the N bins span: pi (default) or 2 pi
+  float score_threshold = 0.0f;          ///< detection threshold on the score
+  float nms_overlap = 0.1f;              ///< NMS: maximum 3D IoU of two kept detections
   std::string features = kVoxelFeatureDefinition;  ///< input feature definition
   std::string provenance;                          ///< free text / JSON describing the training run
+
+  /// output_box if set, else box.
+  const ObjectBox& detectionBox() const { return output_box.length > 0.0f ? output_box : box; }
 };
 
 /// A loaded model.

@@ -14,6 +14,9 @@ struct ValidationResult {
   bool valid = false;  ///< false if the class has no countable ground truth in the set
   double ap_image = 0, ap_bev = 0, ap_3d = 0;  ///< moderate, 11-point, percent
   double ap40_image = 0, ap40_3d = 0;          ///< moderate, 40-point, percent
+  /// Moderate 11-point image-plane AP sampled at actual recall levels (KittiApResult::
+  /// ap_11_recall): the meaningful figure for sets with under 40 objects of the class.
+  double ap_image_recall = 0;
   /// Moderate 11-point AP with the loose overlaps (0.5 Car / 0.25 others; the easier variant of
   /// 3D detection papers): fixed-size boxes rarely reach 0.7 3D IoU with smaller cars.
   double ap_image_loose = 0, ap_3d_loose = 0;

@@ -56,6 +56,8 @@ struct TrainerOptions {
   float cell_size = 0.2f;
   int min_points = 5;        ///< points inside a label's box for it to become a positive
   float percentile = 95.0f;  ///< of the training labels' dimensions -> the class box
+  /// ... -> the box detections report (ModelMetadata::output_box); 0: the class box itself.
+  float output_percentile = 50.0f;
 };
 
 /// One epoch's figures (one CSV row).

@@ -268,7 +268,7 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
               [](const ScoredCell& a, const ScoredCell& b) { return a.score > b.score; });
           cells.resize(detail::kMaxCandidatesPerPass);
         }
-        const ObjectBox& fb = m.metadata.box;
+        const ObjectBox& fb = m.metadata.detectionBox();
         for (const ScoredCell& c : cells) {
           Detection d;
           d.class_name = m.metadata.class_name;
