@@ -12,7 +12,7 @@
 # Real frames are KITTI training data, CC BY-NC-SA 3.0 (see data/kitti_sample/README.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-BIN=build/apps
+BIN="${BIN:-build/apps}"
 OUT="${1:-build/training-data}"
 THREADS="$(nproc)"
 mkdir -p "$OUT"

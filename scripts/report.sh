@@ -45,8 +45,8 @@ evaluate() {  # evaluate NAME DATA_DIR ORIENTATIONS
 
 echo "== accuracy and the N trade-off"
 {
-  echo "| N | set | Car mod. AP (2D) | Pedestrian mod. AP (2D) | Cyclist mod. AP (2D) | median ms/frame |"
-  echo "|---:|---|---:|---:|---:|---:|"
+  echo "| N | set | Car mod. AP (2D) | Pedestrian mod. AP (2D) | Cyclist mod. AP (2D) | Car mod. AP at recall levels | median ms/frame |"
+  echo "|---:|---|---:|---:|---:|---:|---:|"
 } > "$OUT/orientations.md"
 for n in $ORIENTATIONS; do
   for set in sim_val real_val; do
@@ -56,15 +56,20 @@ import json, sys
 out, name, n = sys.argv[1:]
 ev = json.load(open(f"{out}/eval_{name}_n{n}.json"))
 st = json.load(open(f"{out}/det_{name}_n{n}.json"))["summary"]
-def ap(c):
-    try: return "%.2f" % ev["image"][c.lower()]["moderate"]["AP_11"]
-    except KeyError: return "-"
-print(f"| {n} | {name} | {ap('Car')} | {ap('Pedestrian')} | {ap('Cyclist')} | {st['total_ms_median']:.0f} |")
+def ap(c, key="AP_11"):
+    d = ev["image"].get(c.lower(), {}).get("moderate", {})
+    return "%.2f" % d[key] if d.get("n_gt", 0) > 0 and d.get(key) is not None else "-"
+print(f"| {n} | {name} | {ap('Car')} | {ap('Pedestrian')} | {ap('Cyclist')} "
+      f"| {ap('Car', 'AP_11_recall')} | {st['total_ms_median']:.0f} |")
 PY
   done
 done
 cp "$OUT"/eval_sim_val_n4.txt "$OUT"/accuracy_sim_val.txt 2>/dev/null || true
 cp "$OUT"/eval_real_val_n4.txt "$OUT"/accuracy_real_val.txt 2>/dev/null || true
+# The real validation set has under 40 objects per class: AP at actual recall levels beside the
+# benchmark's capped sampling.
+"$BIN"/vote3deep_eval --gt "$OUT/real_val/label_2" --results "$OUT/det_real_val_n4" --metric all \
+  --recall-sampled > "$OUT/accuracy_real_val_recall.txt"
 
 echo "== timing on the real frames"
 build/bench/detector_benchmark --orientations 4 --threads 1,2 --repeats "$REPEATS" \

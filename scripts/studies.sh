@@ -6,7 +6,11 @@
 #              the fraction of non-zero cells per layer  => OUT/sparsity.md
 #   models     the paper's Fig. 4: Models A-E (MODELS) x hidden filters (FILTERS, default 8 16 32)
 #              per class -> moderate image-plane AP on sim_val => OUT/models.md, OUT/models_<class>.png
-# Usage: bash scripts/studies.sh sparsity|models [OUT]     (default OUT: build/studies)
+#   sim2real   does the simulator do its job: the class's default model trained on (1) simulated
+#              frames only, (2) simulated + hybrid, (3) those + the real training frames -> moderate
+#              2D AP on real_val (the benchmark's and at actual recall levels) and on sim_val
+#              => OUT/sim2real.md
+# Usage: bash scripts/studies.sh sparsity|models|sim2real [OUT]   (default OUT: build/studies)
 # Needs build/ and the training data of scripts/make_training_data.sh (DATA, default
 # build/training-data; made if missing). Other settings: CLASSES (default "Car Pedestrian Cyclist"),
 # EPOCHS (30), THREADS (all cores), TRAIN_ARGS (extra vote3deep_train options; default the bundled
@@ -14,9 +18,9 @@
 # resumes an interrupted one from its checkpoint.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-STUDY="${1:?usage: studies.sh sparsity|models [OUT]}"
+STUDY="${1:?usage: studies.sh sparsity|models|sim2real [OUT]}"
 OUT="${2:-build/studies}"
-BIN=build/apps
+BIN="${BIN:-build/apps}"
 DATA="${DATA:-build/training-data}"
 CLASSES="${CLASSES:-Car Pedestrian Cyclist}"
 EPOCHS="${EPOCHS:-30}"
@@ -31,15 +35,16 @@ mkdir -p "$OUT/runs"
 
 default_model() { case "$1" in Car) echo B ;; *) echo D ;; esac; }
 
-train() {  # train NAME CLASS MODEL FILTERS L1: one resumable run in OUT/runs/NAME
+train() {  # train NAME CLASS MODEL FILTERS L1 [DATA_SPEC]: one resumable run in OUT/runs/NAME
   local name=$1 cls=$2 model=$3 filters=$4 l1=$5 run="$OUT/runs/$1"
+  local spec="${6:-$DATA/sim_train,$DATA/hybrid_train,$DATA/real_train:3}"
   if [ -f "$run/done" ]; then return; fi
   echo "== train $name"
   if [ -f "$run/checkpoint.bin" ]; then
     "$BIN"/vote3deep_train --resume "$run"
   else
     # shellcheck disable=SC2086
-    "$BIN"/vote3deep_train --data "$DATA/sim_train,$DATA/hybrid_train,$DATA/real_train:3" \
+    "$BIN"/vote3deep_train --data "$spec" \
       --val-data "$DATA/sim_val,$DATA/real_val" --class "$cls" --model "$model" \
       --filters "$filters" --l1 "$l1" --epochs "$EPOCHS" --threads "$THREADS" --seed 1 \
       $TRAIN_ARGS --out "$run"
@@ -53,7 +58,7 @@ evaluate() {  # evaluate NAME CLASS SET: moderate AP of run NAME's best model on
   [ -f "$run/eval_$set.json" ] && return
   "$BIN"/vote3deep_detect "$DATA/$set/velodyne" --calib "$DATA/$set/calib" --models "$run/model" \
     --classes "$cls" --threads "$THREADS" --output "$run/det_$set" --overwrite > /dev/null
-  "$BIN"/vote3deep_eval --gt "$DATA/$set/label_2" --results "$run/det_$set" --metric image \
+  "$BIN"/vote3deep_eval --gt "$DATA/$set/label_2" --results "$run/det_$set" --metric all \
     --json "$run/eval_$set.json.partial" > /dev/null
   mv "$run/eval_$set.json.partial" "$run/eval_$set.json"
 }
@@ -141,5 +146,40 @@ PY
     for cls in $CLASSES; do "$BIN"/vote3deep_plot --spec "$OUT/models_$cls.json" --out "$OUT/models_$cls.png"; done
     cat "$OUT/models.md"
     ;;
-  *) echo "studies.sh: unknown study '$STUDY' (sparsity or models)" >&2; exit 2 ;;
+  sim2real)
+    for cls in $CLASSES; do
+      m="$(default_model "$cls")"
+      train "${cls}_${m}8_sim" "$cls" "$m" 8 0 "$DATA/sim_train"
+      train "${cls}_${m}8_sim_hybrid" "$cls" "$m" 8 0 "$DATA/sim_train,$DATA/hybrid_train"
+      train "${cls}_${m}8_sim_hybrid_real" "$cls" "$m" 8 0
+      for v in sim sim_hybrid sim_hybrid_real; do
+        for set in sim_val real_val; do evaluate "${cls}_${m}8_$v" "$cls" "$set"; done
+      done
+    done
+    python3 - "$OUT" "$CLASSES" > "$OUT/sim2real.md" <<'PY'
+import json, sys
+out, classes = sys.argv[1], sys.argv[2].split()
+names = {"sim": "(1) simulated only", "sim_hybrid": "(2) simulated + hybrid",
+         "sim_hybrid_real": "(3) simulated + hybrid + real (weight 3)"}
+def get(run, s, cls, metric, key):
+    try:
+        d = json.load(open(f"{run}/eval_{s}.json"))[metric][cls.lower()]["moderate"]
+        return "%.1f" % d[key] if d["n_gt"] > 0 and d[key] is not None else "n/a"
+    except (KeyError, FileNotFoundError):
+        return "n/a"
+print("| class | training data | sim_val 2D | real_val 2D (benchmark) | real_val 2D (at recall levels) "
+      "| real_val BEV (at recall levels) |")
+print("|---|---|---:|---:|---:|---:|")
+for cls in classes:
+    m = "B" if cls == "Car" else "D"
+    for v, label in names.items():
+        run = f"{out}/runs/{cls}_{m}8_{v}"
+        print(f"| {cls} | {label} | {get(run, 'sim_val', cls, 'image', 'AP_11')} "
+              f"| {get(run, 'real_val', cls, 'image', 'AP_11')} "
+              f"| {get(run, 'real_val', cls, 'image', 'AP_11_recall')} "
+              f"| {get(run, 'real_val', cls, 'bev', 'AP_11_recall')} |")
+PY
+    cat "$OUT/sim2real.md"
+    ;;
+  *) echo "studies.sh: unknown study '$STUDY' (sparsity, models or sim2real)" >&2; exit 2 ;;
 esac
