@@ -83,32 +83,7 @@ case "$STUDY" in
         fi
       done
     done
-    python3 - "$OUT" "$CLASSES" "$L1S" > "$OUT/sparsity.md" <<'PY'
-import json, statistics, sys
-out, classes, l1s = sys.argv[1], sys.argv[2].split(), sys.argv[3].split()
-def ap(run, s, cls):
-    try:
-        d = json.load(open(f"{run}/eval_{s}.json"))["image"][cls.lower()]["moderate"]
-        return "%.1f" % d["AP_11"] if d["n_gt"] > 0 else "n/a"
-    except (KeyError, FileNotFoundError):
-        return "n/a"
-print("| class | L1 | ms per frame (mean ± std) | frames | moderate AP sim_val | moderate AP real_val "
-      "| non-zero cells per layer (%) | output cells per layer |")
-print("|---|---:|---:|---:|---:|---:|---|---|")
-for cls in classes:
-    model = "B" if cls == "Car" else "D"
-    for l1 in l1s:
-        run = f"{out}/runs/{cls}_{model}8_l1_{l1}"
-        t = json.load(open(f"{run}/timing.json"))
-        frames = t["frames"]
-        ms = [f["class_ms"][cls] for f in frames]
-        nl = len(frames[0]["layers"][cls])
-        nz = [statistics.mean(f["layers"][cls][k]["fraction_nonzero"] for f in frames) for k in range(nl)]
-        co = [statistics.mean(f["layers"][cls][k]["cells_out"] for f in frames) for k in range(nl)]
-        print(f"| {cls} | {l1} | {statistics.mean(ms):.0f} ± {statistics.pstdev(ms):.0f} | {len(ms)} "
-              f"| {ap(run, 'sim_val', cls)} | {ap(run, 'real_val', cls)} "
-              f"| {' / '.join('%.1f' % (100 * v) for v in nz)} | {' / '.join('%.0f' % v for v in co)} |")
-PY
+    python3 scripts/study_tables.py sparsity "$OUT" "$CLASSES" "$L1S" > "$OUT/sparsity.md"
     cat "$OUT/sparsity.md"
     ;;
   models)
@@ -121,28 +96,7 @@ PY
         done
       done
     done
-    python3 - "$OUT" "$CLASSES" "$MODELS" "$FILTERS" <<'PY'
-import json, sys
-out, classes, models, filters = sys.argv[1], *[a.split() for a in sys.argv[2:]]
-md = ["| class | model | " + " | ".join(f"{f} filters" for f in filters) + " |",
-      "|---|---|" + "---:|" * len(filters)]
-for cls in classes:
-    series = []
-    for m in models:
-        ys = []
-        for f in filters:
-            try:
-                ys.append(json.load(open(f"{out}/runs/{cls}_{m}{f}/eval_sim_val.json"))
-                          ["image"][cls.lower()]["moderate"]["AP_11"])
-            except (KeyError, FileNotFoundError):
-                ys.append(None)
-        series.append({"label": f"Model {m}", "x": [int(f) for f in filters], "y": ys})
-        md.append(f"| {cls} | {m} | " + " | ".join("-" if y is None else "%.1f" % y for y in ys) + " |")
-    json.dump({"title": f"{cls}: moderate image-plane AP on sim_val (Fig. 4)",
-               "x_label": "filters per hidden layer", "y_label": "AP %", "series": series},
-              open(f"{out}/models_{cls}.json", "w"))
-open(f"{out}/models.md", "w").write("\n".join(md) + "\n")
-PY
+    python3 scripts/study_tables.py models "$OUT" "$CLASSES" "$MODELS" "$FILTERS"
     for cls in $CLASSES; do "$BIN"/vote3deep_plot --spec "$OUT/models_$cls.json" --out "$OUT/models_$cls.png"; done
     cat "$OUT/models.md"
     ;;
@@ -156,29 +110,7 @@ PY
         for set in sim_val real_val; do evaluate "${cls}_${m}8_$v" "$cls" "$set"; done
       done
     done
-    python3 - "$OUT" "$CLASSES" > "$OUT/sim2real.md" <<'PY'
-import json, sys
-out, classes = sys.argv[1], sys.argv[2].split()
-names = {"sim": "(1) simulated only", "sim_hybrid": "(2) simulated + hybrid",
-         "sim_hybrid_real": "(3) simulated + hybrid + real (weight 3)"}
-def get(run, s, cls, metric, key):
-    try:
-        d = json.load(open(f"{run}/eval_{s}.json"))[metric][cls.lower()]["moderate"]
-        return "%.1f" % d[key] if d["n_gt"] > 0 and d[key] is not None else "n/a"
-    except (KeyError, FileNotFoundError):
-        return "n/a"
-print("| class | training data | sim_val 2D | real_val 2D (benchmark) | real_val 2D (at recall levels) "
-      "| real_val BEV (at recall levels) |")
-print("|---|---|---:|---:|---:|---:|")
-for cls in classes:
-    m = "B" if cls == "Car" else "D"
-    for v, label in names.items():
-        run = f"{out}/runs/{cls}_{m}8_{v}"
-        print(f"| {cls} | {label} | {get(run, 'sim_val', cls, 'image', 'AP_11')} "
-              f"| {get(run, 'real_val', cls, 'image', 'AP_11')} "
-              f"| {get(run, 'real_val', cls, 'image', 'AP_11_recall')} "
-              f"| {get(run, 'real_val', cls, 'bev', 'AP_11_recall')} |")
-PY
+    python3 scripts/study_tables.py sim2real "$OUT" "$CLASSES" > "$OUT/sim2real.md"
     cat "$OUT/sim2real.md"
     ;;
   *) echo "studies.sh: unknown study '$STUDY' (sparsity, models or sim2real)" >&2; exit 2 ;;
