@@ -75,7 +75,7 @@ int run(int argc, char** argv) {
   std::string filters = "8", epochs = "100", threads = "0", seed = "1", hnm_every = "10",
               hnm_per_frame = "10", val_every = "5", orientations = "4", min_points = "5", l1 = "0",
               hnm_threshold = "-0.5", val_threshold = "-0.5", stop_after = "0",
-              hnm_max_overlap = "0.25", output_percentile = "50";
+              hnm_max_overlap = "0.25", output_percentile = "50", positive_fraction = "0";
   po::options_description desc(
       "vote3deep_train: train a Vote3Deep class model on KITTI-layout data (velodyne/, label_2/,\n"
       "calib/) by the paper's procedure; the defaults are the paper's settings.  Under\n"
@@ -107,6 +107,9 @@ int run(int argc, char** argv) {
       "false positives mined per training frame")("hnm-threshold",
                                                   po::value(&hnm_threshold)->default_value("-0.5"),
                                                   "detector score threshold while mining")(
+      "positive-fraction", po::value(&positive_fraction)->default_value("0"),
+      "draw (augmented) positives often enough to make at least this fraction of each epoch's "
+      "examples once mining has added negatives (0: each example once, the paper's)")(
       "output-percentile", po::value(&output_percentile)->default_value("50"),
       "percentile of the training labels' sizes that detections report (the fixed box is the "
       "95th; 0: report the fixed box)")(
@@ -165,6 +168,8 @@ int run(int argc, char** argv) {
     o.hnm.score_threshold =
         static_cast<float>(app::parseReal("--hnm-threshold", hnm_threshold, -1e6, 1e6));
     o.hnm.max_overlap = app::parseReal("--hnm-max-overlap", hnm_max_overlap, 0.0, 1.0);
+    o.positive_fraction =
+        static_cast<float>(app::parseReal("--positive-fraction", positive_fraction, 0.0, 0.99));
     o.output_percentile =
         static_cast<float>(app::parseReal("--output-percentile", output_percentile, 0.0, 100.0));
     o.val_every = app::parseInteger<int>("--val-every", val_every, 1);

@@ -38,6 +38,10 @@ for set in kitti_sample kitti_extra; do
 done
 "$BIN"/vote3deep_eval --gt "$OUT/real_val/label_2" --results "$OUT/detections" \
   --split "$OUT/real_val/ids.txt" --metric all --json "$OUT/eval_real_val.json"
+echo "-- the same, AP at actual recall levels (the 7 frames hold under 40 objects per class, which"
+echo "   caps the benchmark's sampling above)"
+"$BIN"/vote3deep_eval --gt "$OUT/real_val/label_2" --results "$OUT/detections" \
+  --split "$OUT/real_val/ids.txt" --metric image --recall-sampled
 
 echo "== 3. pictures of a validation frame"
 "$BIN"/vote3deep_demo data/kitti_extra/velodyne/000016.bin --models data/models \

@@ -217,6 +217,7 @@ json optionsToJson(const TrainerOptions& o) {
               {"seed", o.seed},
               {"threads", o.threads},
               {"hnm_every", o.hnm_every},
+              {"positive_fraction", o.positive_fraction},
               {"hnm_per_frame", o.hnm.per_frame},
               {"hnm_threshold", o.hnm.score_threshold},
               {"hnm_max_overlap", o.hnm.max_overlap},
@@ -243,6 +244,7 @@ TrainerOptions optionsFromJson(const json& j) {
   o.seed = j.at("seed");
   o.threads = j.at("threads");
   o.hnm_every = j.at("hnm_every");
+  o.positive_fraction = j.value("positive_fraction", 0.0f);  // absent in older runs: off
   o.hnm.per_frame = j.at("hnm_per_frame");
   o.hnm.score_threshold = j.at("hnm_threshold");
   o.hnm.max_overlap = j.at("hnm_max_overlap");
@@ -267,6 +269,8 @@ void validateOptions(const TrainerOptions& o) {
   if (!(o.output_percentile >= 0.0f && o.output_percentile <= 100.0f))
     bad("output percentile must be in [0, 100]");
   if (o.hnm_every < 0) bad("hnm_every must be >= 0");
+  if (!(o.positive_fraction >= 0.0f && o.positive_fraction < 1.0f))
+    bad("positive fraction must be in [0, 1)");
   if (o.hnm.per_frame < 0) bad("hnm per frame must be >= 0");
   if (o.val_every < 1) bad("val_every must be >= 1");
   if (o.min_points < 0) bad("min_points must be >= 0");
@@ -453,11 +457,21 @@ int Trainer::train(const ProgressCallback& progress, int max_epochs) {
 void Trainer::runEpoch(const ProgressCallback& progress, EpochRecord& rec) {
   const auto t0 = std::chrono::steady_clock::now();
   const int epoch = epoch_ + 1;
-  // The epoch's example list: each example repeated by its folder's weight, shuffled.
+  // The epoch's example list: each example repeated by its folder's weight (positives boosted
+  // to positive_fraction of the list), shuffled.
+  auto frameWeight = [&](std::size_t i) {
+    return training_.frames()[static_cast<std::size_t>(examples_[i].frame)].weight;
+  };
+  double pos_w = 0.0, neg_w = 0.0;
+  for (std::size_t i = 0; i < examples_.size(); ++i)
+    (examples_[i].label > 0 ? pos_w : neg_w) += frameWeight(i);
+  double boost = 1.0;
+  const double f = options_.positive_fraction;
+  if (f > 0.0 && pos_w > 0.0 && neg_w > 0.0) boost = std::max(1.0, f * neg_w / ((1.0 - f) * pos_w));
   std::vector<std::uint32_t> order;
   order.reserve(examples_.size());
   for (std::size_t i = 0; i < examples_.size(); ++i) {
-    const double w = training_.frames()[static_cast<std::size_t>(examples_[i].frame)].weight;
+    const double w = frameWeight(i) * (examples_[i].label > 0 ? boost : 1.0);
     int copies = static_cast<int>(std::floor(w));
     const double frac = w - copies;
     if (frac > 0.0) {

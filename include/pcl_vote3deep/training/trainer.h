@@ -50,7 +50,13 @@ struct TrainerOptions {
   int threads = 0;          ///< 0: OpenMP's default
   int hnm_every = 10;       ///< epochs between hard negative mining rounds (0: never)
   HardNegativeOptions hnm;  ///< per_frame = 10
-  int val_every = 5;        ///< epochs between validations (the last epoch always validates)
+  /// Each epoch draws the positives (freshly augmented) often enough to make at least this
+  /// fraction of its examples (0: each example once, the paper's; it balances only the first
+  /// epochs, before mining adds negatives).  Mining 10-50 negatives per frame on a few hundred
+  /// frames outnumbers a few hundred pedestrians 30:1, and the hinge loss then drives every
+  /// score below the detection threshold.
+  float positive_fraction = 0.0f;
+  int val_every = 5;  ///< epochs between validations (the last epoch always validates)
   ValidationOptions validation;
   int orientations = 4;  ///< bins over the span (4 over pi = 8 over 2 pi)
   float cell_size = 0.2f;
