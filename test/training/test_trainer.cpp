@@ -166,3 +166,33 @@ TEST(Trainer, BadDataIsReportedBeforeTraining) {
                                  std::vector<std::string>{"999999"}, "training"),
                TrainingDataError);
 }
+
+TEST(Trainer, PositiveFractionDrawsPositivesToTheirShare) {
+  // Mining adds negatives after epoch 2; with positive_fraction 0.5 the later epochs draw the
+  // (augmented) positives as often as all negatives together, without it once each.
+  auto run = [](float fraction) {
+    TrainerOptions o = tinyOptions();
+    o.hnm.per_frame = 20;
+    o.hnm.score_threshold = -5.0f;  // mine plenty, so negatives outnumber positives
+    o.positive_fraction = fraction;
+    o.epochs = 3;
+    o.val_every = 3;
+    const fs::path dir = test::freshTestDir("trainer_fraction");
+    Trainer t(o, trainSet(), valSets(), dir.string());
+    t.train();
+    return t.history();
+  };
+  const auto plain = run(0.0f), balanced = run(0.5f);
+  ASSERT_EQ(plain.size(), 3u);
+  ASSERT_EQ(balanced.size(), 3u);
+  // Epoch 1 (before mining) is the same example list either way: balanced by construction.
+  EXPECT_EQ(plain[0].examples, balanced[0].examples);
+  const EpochRecord& p = plain[2];
+  const EpochRecord& b = balanced[2];
+  ASSERT_GT(p.negatives, 2 * p.positives) << "mining did not outnumber the positives";
+  EXPECT_EQ(p.examples, p.positives + p.negatives);
+  // Positives drawn about negatives / positives times each (rounding per example).
+  EXPECT_EQ(b.negatives, p.negatives);
+  const double drawn_pos = static_cast<double>(b.examples - b.negatives);
+  EXPECT_NEAR(drawn_pos / static_cast<double>(b.examples), 0.5, 0.05);
+}
