@@ -103,7 +103,8 @@ float Hdl64eSensor::expectedReflectance(const Material& material, float albedo, 
 }
 
 SensorReturn Hdl64eSensor::sampleReturn(const Material& material, float albedo, float cos_incidence,
-                                        float range, SimRandom& rng, int laser) const {
+                                        float range, SimRandom& rng, int laser,
+                                        float reflectance_scale) const {
   SensorReturn ret;
   const float p = detectionProbability(material, albedo, cos_incidence, range);
   if (p <= 0.0f || rng.uniform() >= p) return ret;
@@ -113,6 +114,7 @@ SensorReturn Hdl64eSensor::sampleReturn(const Material& material, float albedo, 
   if (material.retroreflective) r -= 0.1f * static_cast<float>(rng.uniform());
   r += static_cast<float>(rng.normal()) * params_.reflectance_noise;
   if (laser >= 0 && laser < kNumLasers) r = refl_gain_[laser] * r + refl_offset_[laser];
+  r *= reflectance_scale;
   // KITTI stores reflectance with 0.01 resolution.
   ret.reflectance = std::round(std::clamp(r, 0.0f, 1.0f) * 100.0f) / 100.0f;
   ret.valid = true;

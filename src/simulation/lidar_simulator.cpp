@@ -89,14 +89,19 @@ void LidarSimulator::castRaysImpl(const RayCaster& caster, const Scene& scene,
       for (int pass = 0; pass < 4 && h.hit(); ++pass) {
         const Material& mat = materialProperties(h.material);
         float albedo = mat.albedo * transmission;
+        float reflectance_scale = 1.0f;
         if (!mat.retroreflective && h.material != MaterialId::Glass && h.object >= 0 &&
-            static_cast<std::size_t>(h.object) < scene.objects.size())
+            static_cast<std::size_t>(h.object) < scene.objects.size()) {
           albedo *= scene.objects[h.object].albedo_scale;
+          if (h.material == MaterialId::CarPaint)
+            reflectance_scale = scene.objects[h.object].paint_reflectance_scale;
+        }
         if (mat.albedo_spread > 0.0f)
           albedo = std::max(0.0f, albedo + mat.albedo_spread * static_cast<float>(rng.normal()));
         const float cos_inc = -h.normal.dot(dir);
         const float t0 = h.t;
-        r = sensor_.sampleReturn(mat, albedo, cos_inc, t0, rng, lasers[base + k]);
+        r = sensor_.sampleReturn(mat, albedo, cos_inc, t0, rng, lasers[base + k],
+                                 reflectance_scale);
         if (h.material == MaterialId::Foliage) {
           // A crown is a volume: returns come from inside it, and a pulse that misses the
           // leaves goes on (unattenuated) to what lies behind.

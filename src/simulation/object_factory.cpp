@@ -9,12 +9,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace pcl_vote3deep {
 
 namespace {
 
 constexpr float kPi = 3.14159265358979f;
+
+// Vehicle paints whose 905 nm intensity is near 0 (see randomVehicleShape): their share and the
+// largest factor on their reported reflectance (uniform in 0 .. it); the other paints report
+// 1 .. kLightPaintMaxScale times the albedo's reflectance.  Tuned to the points in the Car boxes
+// of data/kitti_sample + data/kitti_extra (docs/simulation.md, "Dark car paint").
+constexpr double kDarkPaintShare = 0.3;
+constexpr double kDarkPaintMaxScale = 0.1;
+constexpr double kLightPaintMaxScale = 1.5;
 
 // Frustum from a to b (radii r0 at a, r1 at b): a limb or a tube.
 void addLimb(TriangleMesh& m, const Eigen::Vector3f& a, const Eigen::Vector3f& b, float r0,
@@ -112,7 +122,21 @@ SceneObject grounded(SceneObject o) {
 VehicleShape ObjectFactory::randomVehicleShape(ObjectClass c, SimRandom& rng) {
   VehicleShape s;
   s.object_class = c;
-  s.albedo_scale = static_cast<float>(rng.uniform(0.35, 1.6));
+  const double brightness = rng.uniform();
+  s.albedo_scale = static_cast<float>(0.35 + (1.6 - 0.35) * brightness);  // uniform(0.35, 1.6)
+  // Paint colour at 905 nm: a share of the paints (black, dark blue/grey, many metallics) return
+  // with a reported intensity near 0 -- KITTI cars within 40 m have 57 % of their points below
+  // 0.05 -- while the pulse still returns as from any painted surface, so only the reported
+  // reflectance is scaled (VehicleShape::paint_reflectance_scale), not albedo_scale.  Drawn from
+  // a stream keyed by the brightness draw so that the caller's stream, and with it the scene, is
+  // the same as without it.
+  std::uint64_t key = 0;
+  static_assert(sizeof(key) == sizeof(brightness));
+  std::memcpy(&key, &brightness, sizeof(key));
+  SimRandom paint(key, 0x5041494E54ull /* "PAINT" */);
+  s.paint_reflectance_scale = static_cast<float>(paint.bernoulli(kDarkPaintShare)
+                                                     ? paint.uniform(0.0, kDarkPaintMaxScale)
+                                                     : paint.uniform(1.0, kLightPaintMaxScale));
   if (c == ObjectClass::Van) {
     s.length = static_cast<float>(rng.uniform(4.4, 6.0));
     s.width = static_cast<float>(rng.uniform(1.8, 2.2));
@@ -144,6 +168,7 @@ SceneObject ObjectFactory::makeVehicle(const VehicleShape& s) {
   SceneObject o;
   o.object_class = s.object_class;
   o.albedo_scale = s.albedo_scale;
+  o.paint_reflectance_scale = s.paint_reflectance_scale;
   TriangleMesh& m = o.mesh;
   const float L = s.length, W = s.width, H = s.height, r = s.wheel_radius;
   const float xf = 0.5f * L - 0.01f, xr = -0.5f * L + 0.01f;  // plates/lights add the 1 cm

@@ -251,3 +251,38 @@ TEST(SimToRealComparison, DefaultSimulatorStaysCloseToTheRealFrames) {
     EXPECT_LE(v, bound[i]) << r.quantity << ": simulated " << r.simulated << ", real " << r.real;
   }
 }
+
+// Dark car paint (object_factory.cpp, kDarkPaintShare): KITTI cars within 40 m with >= 30
+// points in their box have on average 57 % of those points below reflectance 0.05 (11 cars in
+// kitti_sample + kitti_extra); the simulator before the dark paints gave 18 %.  The defaults give
+// ~38 % (the share is held down by the classifier AUC, README "Realism"), so the band is
+// 0.30-0.75: it fails if the dark paints go, or if cars turn darker than real ones.  The points
+// are those the scan attributes to each car (seed 11, frames 0-5).
+TEST(SimToRealComparison, SimulatedCarsAreAboutAsDarkAsRealOnes) {
+  const FrameSimulator sim(SimulationConfig(), defaultKittiCalibration());
+  double dark_sum = 0.0;
+  int cars = 0;
+  for (int i = 0; i < 6; ++i) {
+    Scene scene;
+    SimulatedScan scan;
+    sim.simulate(11, i, scene, scan);
+    std::vector<int> points(scene.objects.size(), 0), dark(scene.objects.size(), 0);
+    for (std::size_t k = 0; k < scan.cloud.size(); ++k) {
+      const int o = scan.point_object[k];
+      if (o < 0 || static_cast<std::size_t>(o) >= scene.objects.size()) continue;
+      ++points[o];
+      if (scan.cloud[k].intensity < 0.05f) ++dark[o];
+    }
+    for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+      if (scene.objects[o].object_class != ObjectClass::Car || points[o] < 30) continue;
+      if (scene.objects[o].position.head<2>().norm() > 40.0f) continue;
+      dark_sum += static_cast<double>(dark[o]) / points[o];
+      ++cars;
+    }
+  }
+  ASSERT_GE(cars, 15);
+  const double dark_fraction = dark_sum / cars;
+  std::printf("%d cars, mean dark fraction %.3f (real 0.566)\n", cars, dark_fraction);
+  EXPECT_GE(dark_fraction, 0.30);
+  EXPECT_LE(dark_fraction, 0.75);
+}

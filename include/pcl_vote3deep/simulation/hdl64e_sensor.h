@@ -117,9 +117,11 @@ class Hdl64eSensor {
   float expectedReflectance(const Material& material, float albedo, float cos_incidence,
                             float range) const;
   /// Samples the return of a pulse that hit a surface at true range `range`.
-  /// laser >= 0 applies that laser's reflectance calibration.
+  /// laser >= 0 applies that laser's reflectance calibration.  reflectance_scale multiplies
+  /// the expected reflectance only (before noise and calibration), not the return probability.
   SensorReturn sampleReturn(const Material& material, float albedo, float cos_incidence,
-                            float range, SimRandom& rng, int laser = -1) const;
+                            float range, SimRandom& rng, int laser = -1,
+                            float reflectance_scale = 1.0f) const;
   /// Reflectance calibration of laser i: reported = gain * r + offset.
   float laserReflectanceGain(int laser) const { return refl_gain_[laser]; }
   float laserReflectanceOffset(int laser) const { return refl_offset_[laser]; }

@@ -18,6 +18,8 @@ struct VehicleShape {
   float trunk_fraction = 0.20f;  ///< share of the length behind the rear window
   float wheel_radius = 0.32f;
   float albedo_scale = 1.0f;  ///< paint brightness factor (dark to white cars)
+  /// Factor on the paint's reported reflectance only (dark paint: ~0; it still returns).
+  float paint_reflectance_scale = 1.0f;
 };
 
 /// Pose of a person.

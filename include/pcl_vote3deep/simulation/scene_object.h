@@ -41,6 +41,9 @@ struct SceneObject {
   bool moving = false;  ///< for statistics only (parked vs moving vehicles)
   /// Per-object brightness factor applied to every material albedo (paint colour, clothing).
   float albedo_scale = 1.0f;
+  /// Factor on the reported reflectance (not the return probability) of the object's CarPaint:
+  /// dark paints at 905 nm answer, but with an intensity near 0 (KITTI cars).  1 = as the albedo.
+  float paint_reflectance_scale = 1.0f;
 
   bool isLabelled() const { return object_class != ObjectClass::Background; }
   /// Object -> velodyne transform.
