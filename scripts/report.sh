@@ -34,10 +34,13 @@ for set in kitti_sample kitti_extra; do
   done < "data/$set/ImageSets/val.txt"
 done
 
+# AP is measured on every detection above score -1, as benchmark submissions report: the models'
+# own thresholds (best F1 on sim_val, scripts/calibrate_thresholds.sh) trade recall for a short
+# list, which lowers AP a little (README, Results).
 evaluate() {  # evaluate NAME DATA_DIR ORIENTATIONS
   local name=$1 data=$2 n=$3
   "$BIN"/vote3deep_detect "$data/velodyne" --calib "$data/calib" --models data/models \
-    --output "$OUT/det_${name}_n$n" --orientations "$n" --overwrite \
+    --output "$OUT/det_${name}_n$n" --orientations "$n" --overwrite --threshold -1 \
     --stats "$OUT/det_${name}_n$n.json" > "$OUT/det_${name}_n$n.log" 2>&1
   "$BIN"/vote3deep_eval --gt "$data/label_2" --results "$OUT/det_${name}_n$n" --metric all \
     --json "$OUT/eval_${name}_n$n.json" > "$OUT/eval_${name}_n$n.txt"

@@ -1,0 +1,84 @@
+// vote3deep_model: shows a model file (class, boxes, orientations, threshold, architecture,
+// provenance) and writes a copy with another detection score threshold, the one model setting a
+// user tunes after training (e.g. to the best-F1 score on a validation set:
+// scripts/calibrate_thresholds.sh).
+#include <boost/program_options.hpp>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "app_common.h"
+#include "pcl_vote3deep/engine/model_file.h"
+
+namespace po = boost::program_options;
+using namespace pcl_vote3deep;
+
+namespace {
+
+void print(const std::string& path, const Model& m) {
+  const ModelMetadata& md = m.metadata;
+  const KernelSize rf = m.network->receptiveField();
+  std::printf("%s\n  class %s, cell %.2f m, %d orientation bins over %.0f deg\n", path.c_str(),
+              md.class_name.c_str(), md.cell_size, md.orientation_bins,
+              md.orientation_span * 180.0 / 3.14159265358979);
+  std::printf("  fixed box %.2f x %.2f x %.2f m, reported box %.2f x %.2f x %.2f m\n",
+              md.box.length, md.box.width, md.box.height, md.detectionBox().length,
+              md.detectionBox().width, md.detectionBox().height);
+  std::printf("  score threshold %.4g, NMS overlap %.2f, features %s\n", md.score_threshold,
+              md.nms_overlap, md.features.c_str());
+  std::printf("  %zu layers, receptive field %dx%dx%d cells, %zu parameters\n",
+              m.network->numLayers(), rf.x, rf.y, rf.z, m.network->parameterCount());
+  for (std::size_t i = 0; i < m.network->numLayers(); ++i) {
+    const auto& l = m.network->layer(i);
+    std::printf("    layer %zu: %dx%dx%d, %d -> %d maps%s\n", i + 1, l.kernel().x, l.kernel().y,
+                l.kernel().z, l.inChannels(), l.outChannels(), l.relu() ? ", ReLU" : "");
+  }
+  std::printf("  provenance: %s\n", md.provenance.c_str());
+}
+
+int run(int argc, char** argv) {
+  std::string file, out, threshold, note;
+  po::options_description desc(
+      "vote3deep_model FILE [--set-threshold T --out FILE2 [--note TEXT]]: show a model file, or "
+      "write a copy with another score threshold\nOptions");
+  desc.add_options()("help,h", "show this help")("file", po::value(&file)->required(),
+                                                 "model file (.v3dmodel)")(
+      "set-threshold", po::value(&threshold), "detection score threshold of the copy")(
+      "out,o", po::value(&out), "where to write the copy (may be FILE itself)")(
+      "note", po::value(&note), "why, recorded in the copy's provenance");
+  po::positional_options_description pos;
+  pos.add("file", 1);
+  po::variables_map vm;
+  if (!app::parseCommandLine(argc, argv, desc, pos, vm)) return app::kExitSuccess;
+  if (threshold.empty() != out.empty())
+    throw app::UsageError("--set-threshold and --out go together");
+  Model m;
+  {
+    app::InputScope scope(file);
+    m = loadModel(file);
+  }
+  if (threshold.empty()) {
+    print(file, m);
+    return app::kExitSuccess;
+  }
+  const float t = static_cast<float>(app::parseReal("--set-threshold", threshold, -1e6, 1e6));
+  const std::string edit = "score_threshold " + std::to_string(m.metadata.score_threshold) +
+                           " -> " + std::to_string(t) + (note.empty() ? "" : ": " + note);
+  // Provenance is the trainer's JSON object; the edit is appended to its "edits" list (free-text
+  // provenance gets it as a line).
+  nlohmann::json p = nlohmann::json::parse(m.metadata.provenance, nullptr, false);
+  if (p.is_object()) {
+    p["edits"].push_back(edit);
+    m.metadata.provenance = p.dump();
+  } else {
+    m.metadata.provenance += (m.metadata.provenance.empty() ? "" : "\n") + edit;
+  }
+  m.metadata.score_threshold = t;
+  saveModel(out, *m.network, m.metadata);
+  std::printf("wrote %s (%s)\n", out.c_str(), edit.c_str());
+  return app::kExitSuccess;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return app::runApp("vote3deep_model", argc, argv, run); }
