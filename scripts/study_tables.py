@@ -52,14 +52,19 @@ def sparsity(out, classes, l1s):
 def models(out, classes, letters, filters):
     md = ["| class | model | " + " | ".join(f"{f} filters" for f in filters) + " |",
           "|---|---|" + "---:|" * len(filters)]
+    # As the paper's Fig. 4: AP over the models (A = 1 ... E = 5), one curve per filter count.
+    order = "ABCDE"
     for cls in classes:
-        series = []
+        table = {m: [ap(f"{out}/runs/{cls}_{m}{f}", "sim_val", cls) for f in filters]
+                 for m in letters}
         for m in letters:
-            ys = [ap(f"{out}/runs/{cls}_{m}{f}", "sim_val", cls) for f in filters]
-            series.append({"label": f"Model {m}", "x": [int(f) for f in filters], "y": ys})
-            md.append(f"| {cls} | {m} | " + " | ".join(fmt(y) for y in ys) + " |")
+            md.append(f"| {cls} | {m} | " + " | ".join(fmt(y) for y in table[m]) + " |")
+        ms = sorted(letters, key=order.index)
+        series = [{"label": f"{f} filters", "x": [order.index(m) + 1 for m in ms],
+                   "y": [table[m][k] for m in ms]} for k, f in enumerate(filters)]
         json.dump({"title": f"{cls}: moderate image-plane AP on sim_val (Fig. 4)",
-                   "x_label": "filters per hidden layer", "y_label": "AP %", "series": series},
+                   "x_label": "model (A=1 B=2 C=3 D=4 E=5)", "y_label": "AP %",
+                   "series": series},
                   open(f"{out}/models_{cls}.json", "w"))
     open(f"{out}/models.md", "w").write("\n".join(md) + "\n")
 
