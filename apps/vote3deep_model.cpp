@@ -9,6 +9,7 @@
 
 #include "app_common.h"
 #include "pcl_vote3deep/engine/model_file.h"
+#include "pcl_vote3deep/geometry/angle.h"
 
 namespace po = boost::program_options;
 using namespace pcl_vote3deep;
@@ -20,7 +21,7 @@ void print(const std::string& path, const Model& m) {
   const KernelSize rf = m.network->receptiveField();
   std::printf("%s\n  class %s, cell %.2f m, %d orientation bins over %.0f deg\n", path.c_str(),
               md.class_name.c_str(), md.cell_size, md.orientation_bins,
-              md.orientation_span * 180.0 / 3.14159265358979);
+              md.orientation_span * 180.0 / kPi);
   std::printf("  fixed box %.2f x %.2f x %.2f m, reported box %.2f x %.2f x %.2f m\n",
               md.box.length, md.box.width, md.box.height, md.detectionBox().length,
               md.detectionBox().width, md.detectionBox().height);

@@ -1,5 +1,6 @@
 #include "pcl_vote3deep/training/crop_extractor.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -110,13 +111,10 @@ std::vector<TrainingExample> CropExtractor::randomNegatives(
     const float heading = static_cast<float>(bins_.heading(k));
     const OrientedBox box =
         OrientedBox::fromCenter(c, box_.length, box_.width, box_.height, heading);
-    bool clear = true;
-    for (const OrientedBox& o : frame.keep_out)
-      if (bevOverlap(box, o) > 0.0) {
-        clear = false;
-        break;
-      }
-    if (!clear) continue;
+    const auto overlaps = [&box](const OrientedBox& o) { return bevOverlap(box, o) > 0.0; };
+    if (std::any_of(frame.objects.begin(), frame.objects.end(), overlaps) ||
+        std::any_of(frame.neutral.begin(), frame.neutral.end(), overlaps))
+      continue;
     out.push_back(cut(cloud, c, heading, -1, ExampleSource::kRandomNegative, frame_index));
   }
   return out;

@@ -29,16 +29,13 @@ std::vector<TrainingExample> mineHardNegatives(const Model& model, const Trainin
   std::vector<TrainingExample> out;
   for (const Detection& d : dets) {
     if (static_cast<int>(out.size()) >= options.per_frame) break;
-    bool false_positive = true;
-    for (const OrientedBox& o : frame.objects)
-      if (bevOverlap(d.box, o) >= options.max_overlap) {
-        false_positive = false;
-        break;
-      }
-    for (const OrientedBox& o : frame.neutral)
-      if (false_positive && bevOverlap(d.box, o) >= options.neutral_max_overlap)
-        false_positive = false;
-    if (!false_positive) continue;
+    const auto reaches = [&d](double limit) {
+      return [&d, limit](const OrientedBox& o) { return bevOverlap(d.box, o) >= limit; };
+    };
+    if (std::any_of(frame.objects.begin(), frame.objects.end(), reaches(options.max_overlap)) ||
+        std::any_of(frame.neutral.begin(), frame.neutral.end(),
+                    reaches(options.neutral_max_overlap)))
+      continue;  // on a real object, or a neutral one: not a false positive
     TrainingExample e = extractor.cut(
         *cloud, d.box.center(), static_cast<float>(extractor.bins().heading(d.orientation_bin)), -1,
         ExampleSource::kMinedNegative, frame_index);

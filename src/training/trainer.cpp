@@ -103,13 +103,6 @@ TrainingExample getExample(ByteReader& r, bool with_points) {
   return e;
 }
 
-// Checkpoints and logs go through io's checked atomic writer (a ".partial" renamed into place).
-void writeFileAtomically(const std::string& path, const std::vector<std::uint8_t>& bytes) {
-  writeWholeFileAtomic(path, std::string(bytes.begin(), bytes.end()));
-}
-void writeTextAtomically(const std::string& path, const std::string& text) {
-  writeWholeFileAtomic(path, text);
-}
 std::vector<std::uint8_t> readFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw TrainingDataError(path + ": cannot read");
@@ -304,7 +297,7 @@ Trainer::Trainer(const TrainerOptions& options, TrainingSet training,
   net_->initializeHe(static_cast<std::uint32_t>(mixSeed(options_.seed, 0x4845)));
   if (comm_->rank() == 0) {
     fs::create_directories(run_dir_);
-    writeTextAtomically((fs::path(run_dir_) / "run.json").string(), optionsJson());
+    writeWholeFileAtomic((fs::path(run_dir_) / "run.json").string(), optionsJson());
   }
 }
 
@@ -658,7 +651,8 @@ void Trainer::writeCheckpoint() const {
   w.put<std::uint64_t>(mined.size());
   for (const TrainingExample* e : mined) putExample(w, *e, false);
   w.put<std::uint32_t>(crc32(w.b.data(), w.b.size()));
-  writeFileAtomically((fs::path(run_dir_) / "checkpoint.bin").string(), w.b);
+  writeWholeFileAtomic((fs::path(run_dir_) / "checkpoint.bin").string(),
+                       std::string(w.b.begin(), w.b.end()));
 }
 
 std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, Communicator::Ptr comm,
@@ -760,7 +754,7 @@ void Trainer::writeLogs() const {
     }
     csv << "\n";
   }
-  writeTextAtomically((fs::path(run_dir_) / "log.csv").string(), csv.str());
+  writeWholeFileAtomic((fs::path(run_dir_) / "log.csv").string(), csv.str());
 
   // Curves.
   std::vector<CurveSeries> loss(3);

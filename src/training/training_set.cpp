@@ -85,7 +85,6 @@ TrainingSet TrainingSet::load(const std::vector<DataFolder>& folders, const std:
         const std::string t = lower(o.type);
         if (t != cls && (neutral.empty() || t != neutral)) continue;
         const OrientedBox box = sensorBoxFromLabel(o, f.calibration);
-        f.keep_out.push_back(box);
         if (t == cls) {
           f.objects.push_back(box);
           f.object_lines.push_back(static_cast<int>(li) + 1);

@@ -118,7 +118,8 @@ class Hdl64eSensor {
                             float range) const;
   /// Samples the return of a pulse that hit a surface at true range `range`.
   /// laser >= 0 applies that laser's reflectance calibration.  reflectance_scale multiplies
-  /// the expected reflectance only (before noise and calibration), not the return probability.
+  /// the reported reflectance (after noise and calibration, so a dark paint reports ~0), not
+  /// the return probability.
   SensorReturn sampleReturn(const Material& material, float albedo, float cos_incidence,
                             float range, SimRandom& rng, int laser = -1,
                             float reflectance_scale = 1.0f) const;

@@ -62,7 +62,8 @@ class CropExtractor {
 
   /// count random negatives of a frame: centres at random points of the cloud (inside the
   /// left camera's image when the frame has a calibration, as the detector sees it), a random
-  /// bin, the class box there overlapping none of the frame's keep-out boxes (bird's-eye view).
+  /// bin, the class box there overlapping none of the frame's objects or neutral boxes
+  /// (bird's-eye view).
   /// Deterministic in seed.
   std::vector<TrainingExample> randomNegatives(const pcl::PointCloud<pcl::PointXYZI>& cloud,
                                                const TrainingFrame& frame, int frame_index,

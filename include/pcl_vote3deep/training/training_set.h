@@ -39,10 +39,9 @@ struct TrainingFrame {
   std::vector<KittiObject> labels;   ///< every label of the frame (evaluation ground truth)
   std::vector<OrientedBox> objects;  ///< sensor-frame boxes of the class's labels
   std::vector<int> object_lines;     ///< their line numbers in the label file (1-based)
-  /// Boxes no random negative may overlap: the class's and its neutral type's (Van for Car,
-  /// Person_sitting for Pedestrian).
-  std::vector<OrientedBox> keep_out;
-  std::vector<OrientedBox> neutral;  ///< the neutral type's boxes alone (keep_out minus objects)
+  /// Sensor-frame boxes of the class's neutral type (Van for Car, Person_sitting for
+  /// Pedestrian): with `objects`, the boxes no random negative may overlap.
+  std::vector<OrientedBox> neutral;
 };
 
 class TrainingSet {
