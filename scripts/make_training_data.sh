@@ -6,8 +6,11 @@
 #   real_train     the real frames of data/*/ImageSets/train.txt (10 full scans)
 #   real_val       the real frames of data/*/ImageSets/val.txt (7, never trained on)
 #   hybrid_train   40 hybrid frames, seed 13: simulated objects inserted into real_train's scans
+#   sim_vru       300 simulated frames, seed 21, with data/simulation/vru_rich.json's class mix
+#                  (pedestrians and cyclists 3-4x as often: the Pedestrian/Cyclist models' positives)
+#   hybrid_vru     60 hybrid frames, seed 23, the same class mix, on real_train's scans
 # Usage: bash scripts/make_training_data.sh [OUT]   (default build/training-data; needs build/)
-# SIM_TRAIN_FRAMES, SIM_VAL_FRAMES and HYBRID_FRAMES change the counts. About a minute on 2 cores;
+# SIM_TRAIN_FRAMES, SIM_VAL_FRAMES, HYBRID_FRAMES, VRU_FRAMES and HYBRID_VRU_FRAMES change the counts. About a minute on 2 cores;
 # folders already complete are kept (the simulator resumes and refuses other settings).
 # Real frames are KITTI training data, CC BY-NC-SA 3.0 (see data/kitti_sample/README.md).
 set -euo pipefail
@@ -42,4 +45,9 @@ echo "== simulated frames"
 echo "== hybrid frames (simulated objects in the real training scans)"
 "$BIN"/vote3deep_simulate --out "$OUT/hybrid_train" --frames "${HYBRID_FRAMES:-40}" --seed 13 \
   --background "$OUT/real_train" --threads "$THREADS"
+echo "== pedestrian- and cyclist-rich frames (data/simulation/vru_rich.json)"
+"$BIN"/vote3deep_simulate --out "$OUT/sim_vru" --frames "${VRU_FRAMES:-300}" --seed 21 \
+  --config data/simulation/vru_rich.json --threads "$THREADS"
+"$BIN"/vote3deep_simulate --out "$OUT/hybrid_vru" --frames "${HYBRID_VRU_FRAMES:-60}" --seed 23 \
+  --config data/simulation/vru_rich.json --background "$OUT/real_train" --threads "$THREADS"
 echo "== training data in $OUT"

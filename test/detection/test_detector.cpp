@@ -127,6 +127,50 @@ TEST(Vote3DeepDetector, DetectionsReportTheModelsOutputBox) {
   EXPECT_LT((b.front().box.center() - a.front().box.center()).norm(), 1e-5f);
 }
 
+TEST(Vote3DeepDetector, EachModelRunsOnTheBinsItWasTrainedFor) {
+  // A car model for 4 bins beside a pedestrian model for 2: the pass runs 4 bins, the
+  // pedestrian network only on bins 0 and 2 (headings 0 and 90 degrees), unless N is set.
+  Vote3DeepDetector<pcl::PointXYZI> det;
+  det.addModel(templateModel("Car", 4.0f, 1.6f, 1.4f, 4, 300.0f));
+  det.addModel(templateModel("Pedestrian", 0.6f, 0.6f, 1.6f, 2, 5.0f));
+  ASSERT_EQ(det.orientationBins().count(), 4);
+  EXPECT_TRUE(det.orientationBins().isCoarseBin(2, 2));
+  EXPECT_FALSE(det.orientationBins().isCoarseBin(1, 2));
+  EXPECT_FALSE(det.orientationBins().isCoarseBin(0, 3));  // 3 does not divide 4
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_TRUE(det.runsOnBin(0, k)) << k;
+    EXPECT_EQ(det.runsOnBin(1, k), k % 2 == 0) << k;
+  }
+  EXPECT_FALSE(det.runsOnBin(2, 0));  // no such model
+  const auto cloud = objectCloud({carAt(12.0f, -4.0f, 0.0f)});
+  addSolidBox(*cloud,
+              OrientedBox::fromCenter(Eigen::Vector3f(8.0f, 5.0f, -0.8f), 0.6f, 0.6f, 1.6f, 0.0f));
+  const auto dets = run(det, cloud);
+  int car_bins = 0, ped = 0;
+  bool ped_found = false;
+  for (const Detection& d : dets) {
+    if (d.class_name == "Car") ++car_bins;
+    if (d.class_name != "Pedestrian") continue;
+    ++ped;
+    ped_found |= (d.box.center().head<2>() - Eigen::Vector2f(8.0f, 5.0f)).norm() < 0.3f;
+    EXPECT_EQ(d.orientation_bin % 2, 0) << "a 2-bin model reported bin " << d.orientation_bin;
+  }
+  EXPECT_TRUE(ped_found);
+  EXPECT_GT(car_bins, 0);
+  // The pedestrian network saw exactly what it sees alone at its own 2 bins.
+  Vote3DeepDetector<pcl::PointXYZI> alone;
+  alone.addModel(templateModel("Pedestrian", 0.6f, 0.6f, 1.6f, 2, 5.0f));
+  const auto ped_alone = run(alone, cloud);
+  EXPECT_EQ(alone.getLastTiming().layer_stats.at("Pedestrian")[0].cells_in,
+            det.getLastTiming().layer_stats.at("Pedestrian")[0].cells_in);
+  int ped_alone_count = 0;
+  for (const Detection& d : ped_alone) ped_alone_count += d.class_name == "Pedestrian";
+  EXPECT_EQ(ped_alone_count, ped);
+  // An explicit N runs every model on every bin.
+  det.setNumOrientations(4);
+  for (int k = 0; k < 4; ++k) EXPECT_TRUE(det.runsOnBin(1, k)) << k;
+}
+
 TEST(Vote3DeepDetector, NmsKeepsOneBoxPerObjectAndSeparatesNeighbours) {
   Vote3DeepDetector<pcl::PointXYZI> det;
   det.addModel(templateModel("Car", 4.0f, 1.6f, 1.4f, 8, 300.0f));

@@ -38,6 +38,12 @@ class OrientationBins {
   double heading(int k) const { return k * width(); }
   /// Yaw the cloud is rotated by for bin k (VoxelFeatureEstimation::setYaw): -theta_k.
   double gridYaw(int k) const { return -heading(k); }
+  /// Whether bin k is also a bin of the coarser set of `coarse_count` bins over the same span:
+  /// coarse_count divides count() and theta_k is one of the coarse set's headings.  A model
+  /// trained for fewer orientations runs on these bins of a finer pass.
+  bool isCoarseBin(int k, int coarse_count) const {
+    return coarse_count >= 1 && count_ % coarse_count == 0 && k % (count_ / coarse_count) == 0;
+  }
   /// The bin whose heading is nearest to `heading` (modulo span).
   int binOf(double h) const {
     const double a = wrapAnglePositive(h, span_);

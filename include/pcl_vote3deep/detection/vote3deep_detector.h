@@ -92,7 +92,9 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   const std::vector<Model>& getModels() const { return models_; }
 
   /// Number of orientations N over the span (pi by default).  0 (the default) takes the
-  /// largest orientation_bins of the models.
+  /// largest orientation_bins of the models, and each model runs on the bins of its own
+  /// orientation_bins where that count divides N (a model trained for 2 bins runs on bins 0 and
+  /// 2 of 4: OrientationBins::isCoarseBin); n > 0 runs every model on all n bins.
   void setNumOrientations(int n);
   int getNumOrientations() const { return num_orientations_; }
   /// Orientation span: pi (headings modulo a half turn, default) or 2 pi.
@@ -100,6 +102,8 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   double getOrientationSpan() const { return span_; }
   /// The bins detect() uses.
   OrientationBins orientationBins() const;
+  /// Whether model `mi` (index into getModels()) runs on bin k of orientationBins().
+  bool runsOnBin(std::size_t mi, int k) const;
 
   /// Score threshold for one class (overrides the model's score_threshold).
   void setScoreThreshold(const std::string& class_name, float threshold);

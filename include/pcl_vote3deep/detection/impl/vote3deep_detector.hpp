@@ -88,6 +88,16 @@ OrientationBins Vote3DeepDetector<PointT>::orientationBins() const {
 }
 
 template <typename PointT>
+bool Vote3DeepDetector<PointT>::runsOnBin(std::size_t mi, int k) const {
+  const OrientationBins bins = orientationBins();
+  if (mi >= models_.size() || k < 0 || k >= bins.count()) return false;
+  const int own = models_[mi].metadata.orientation_bins;
+  // An explicit N, or a model count that does not divide N: every bin.
+  if (num_orientations_ != 0 || own < 1 || bins.count() % own != 0) return true;
+  return bins.isCoarseBin(k, own);
+}
+
+template <typename PointT>
 void Vote3DeepDetector<PointT>::setScoreThreshold(const std::string& class_name, float threshold) {
   if (!std::isfinite(threshold))
     throw std::invalid_argument("Vote3DeepDetector::setScoreThreshold: non-finite threshold");
@@ -255,7 +265,7 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
       const float heading = static_cast<float>(bins.heading(k));
       for (std::size_t mi = 0; mi < models_.size(); ++mi) {
         const Model& m = models_[mi];
-        if (m.metadata.cell_size != cell_size) continue;
+        if (m.metadata.cell_size != cell_size || !runsOnBin(mi, k)) continue;
         auto tc = std::chrono::steady_clock::now();
         std::vector<ScoredCell> cells;
         if (!grid.empty())
@@ -293,6 +303,12 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
 
   t0 = std::chrono::steady_clock::now();
   std::vector<Detection> candidates;
+  std::vector<int> model_passes(models_.size(), 0);  // passes each model ran in
+  for (int p = 0; p < n_passes; ++p)
+    for (std::size_t mi = 0; mi < models_.size(); ++mi)
+      if (models_[mi].metadata.cell_size == cell_sizes[static_cast<std::size_t>(p / n_bins)] &&
+          runsOnBin(mi, p % n_bins))
+        ++model_passes[mi];
   for (const PassResult& r : passes) {
     timing_.features_ms += r.features_ms;
     timing_.occupied_cells += r.cells;
@@ -308,7 +324,7 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
         acc[l].cells_voted += s[l].cells_voted;
         acc[l].multiply_adds += s[l].multiply_adds;
         acc[l].multiply_adds_nonzero += s[l].multiply_adds_nonzero;
-        acc[l].fraction_nonzero += s[l].fraction_nonzero / n_bins;
+        acc[l].fraction_nonzero += s[l].fraction_nonzero / std::max(1, model_passes[mi]);
         acc[l].seconds += s[l].seconds;
       }
     }
