@@ -7,6 +7,9 @@
 //   detector_benchmark [--models DIR] [--orientations 1,2,4,8] [--threads 1,2] [--repeats 3]
 //                      [--json FILE] [--memory-frames 1000]
 //
+// Orientation count 0 is the models' own: N = the largest of their counts, each model on the
+// bins of its own count (Vote3DeepDetector::runsOnBin); its rows say "own".
+//
 // Without --models, the bundled data/models are used if present, else He-initialised networks
 // of the paper's test-submission architectures (Car Model B, Pedestrian and Cyclist Model D,
 // 8 filters) -- their timing is labelled "untrained" (trained models are sparser or denser
@@ -208,19 +211,22 @@ int main(int argc, char** argv) {
           const DetectionTiming& tm = det.getLastTiming();
           total.push_back(median(runs));
           feat.push_back(median(runs_feat));
-          cells.push_back(static_cast<double>(tm.occupied_cells) / n);
+          const int n_bins = det.orientationBins().count();
+          cells.push_back(static_cast<double>(tm.occupied_cells) / n_bins);
           for (auto& [c, v] : runs_cls) cls_ms[c].push_back(median(v));
           for (const auto& [c, ls] : tm.layer_stats) {
             auto& lc = layer_cells[c];
             lc.resize(ls.size());
             for (std::size_t l = 0; l < ls.size(); ++l)
-              lc[l].push_back(static_cast<double>(ls[l].cells_out) / n);
+              lc[l].push_back(static_cast<double>(ls[l].cells_out) / n_bins);
           }
         }
         const double rss = peakRssMiB();
-        std::printf("%-7s %4d %3d | %9.1f |", camera ? "camera" : "360", n, t, median(total));
+        std::printf("%-7s %4s %3d | %9.1f |", camera ? "camera" : "360",
+                    n == 0 ? "own" : std::to_string(n).c_str(), t, median(total));
         nlohmann::json row = {{"view", camera ? "camera" : "360"},
-                              {"orientations", n},
+                              {"orientations", det.orientationBins().count()},
+                              {"orientations_requested", n},  // 0: the models' own
                               {"threads", t},
                               {"frames", total.size()},
                               {"total_ms_median", median(total)},
@@ -245,10 +251,10 @@ int main(int argc, char** argv) {
       "occupied input cells per orientation\n");
   for (const Model& m : models) {
     const std::string& c = m.metadata.class_name;
-    std::printf("  %s layer output cells per orientation (camera view, N = %d):", c.c_str(),
-                orientations.back());
+    std::printf("  %s layer output cells per orientation (camera view, N = %s):", c.c_str(),
+                orientations.back() == 0 ? "own" : std::to_string(orientations.back()).c_str());
     for (const auto& row : out)
-      if (row["view"] == "camera" && row["orientations"] == orientations.back() &&
+      if (row["view"] == "camera" && row["orientations_requested"] == orientations.back() &&
           row["threads"] == threads.back())
         for (double v : row["layer_cells_out_median"][c]) std::printf(" %.0f", v);
     std::printf("\n");

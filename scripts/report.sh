@@ -14,7 +14,9 @@ cd "$(dirname "$0")/.."
 BIN=build/apps
 OUT="${1:-build/report}"
 SIM_FRAMES="${SIM_FRAMES:-40}"
-ORIENTATIONS="${ORIENTATIONS:-2 4 8}"
+# 0 = the models' own orientation counts (each model on the bins it was trained for): the
+# headline accuracy and timing; the others run every model at that N (the N trade-off).
+ORIENTATIONS="${ORIENTATIONS:-0 2 4 8}"
 MEMORY_FRAMES="${MEMORY_FRAMES:-1000}"
 REPEATS="${REPEATS:-3}"
 SIM_SEED=90210  # never used for training data (vote3deep_train runs use seeds 1-100)
@@ -62,23 +64,24 @@ st = json.load(open(f"{out}/det_{name}_n{n}.json"))["summary"]
 def ap(c, key="AP_11"):
     d = ev["image"].get(c.lower(), {}).get("moderate", {})
     return "%.2f" % d[key] if d.get("n_gt", 0) > 0 and d.get(key) is not None else "-"
-print(f"| {n} | {name} | {ap('Car')} | {ap('Pedestrian')} | {ap('Cyclist')} "
+label = "own" if n == "0" else n
+print(f"| {label} | {name} | {ap('Car')} | {ap('Pedestrian')} | {ap('Cyclist')} "
       f"| {ap('Car', 'AP_11_recall')} | {st['total_ms_median']:.0f} |")
 PY
   done
 done
-cp "$OUT"/eval_sim_val_n4.txt "$OUT"/accuracy_sim_val.txt 2>/dev/null || true
-cp "$OUT"/eval_real_val_n4.txt "$OUT"/accuracy_real_val.txt 2>/dev/null || true
+cp "$OUT"/eval_sim_val_n0.txt "$OUT"/accuracy_sim_val.txt 2>/dev/null || true
+cp "$OUT"/eval_real_val_n0.txt "$OUT"/accuracy_real_val.txt 2>/dev/null || true
 # The real validation set has under 40 objects per class: AP at actual recall levels beside the
 # benchmark's capped sampling.
-"$BIN"/vote3deep_eval --gt "$OUT/real_val/label_2" --results "$OUT/det_real_val_n4" --metric all \
+"$BIN"/vote3deep_eval --gt "$OUT/real_val/label_2" --results "$OUT/det_real_val_n0" --metric all \
   --recall-sampled > "$OUT/accuracy_real_val_recall.txt"
 
 echo "== timing on the real frames"
-build/bench/detector_benchmark --orientations 4 --threads 1,2 --repeats "$REPEATS" \
+build/bench/detector_benchmark --orientations 0 --threads 1,2 --repeats "$REPEATS" \
   --memory-frames "$MEMORY_FRAMES" --json "$OUT/timing.json" | tee "$OUT/timing.txt"
 if [ "${ENGINE_PARALLEL:-1}" = 1 ]; then
-  build/bench/detector_benchmark --orientations 4 --threads 2 --repeats "$REPEATS" \
+  build/bench/detector_benchmark --orientations 0 --threads 2 --repeats "$REPEATS" \
     --engine-parallel | tee "$OUT/timing_engine_parallel.txt"
 fi
 echo "== report in $OUT"

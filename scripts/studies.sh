@@ -13,7 +13,7 @@
 # Usage: bash scripts/studies.sh sparsity|models|sim2real [OUT]   (default OUT: build/studies)
 # Needs build/ and the training data of scripts/make_training_data.sh (DATA, default
 # build/training-data; made if missing). Other settings: CLASSES (default "Car Pedestrian Cyclist"),
-# EPOCHS (30), THREADS (all cores), TRAIN_ARGS (extra vote3deep_train options; default the bundled
+# EPOCHS (30), THREADS (all cores), TRAIN_FOLDERS, TRAIN_ARGS (extra vote3deep_train options; default the bundled
 # models' mining settings). Every run is resumable: rerunning the command skips finished runs and
 # resumes an interrupted one from its checkpoint.
 set -euo pipefail
@@ -29,15 +29,21 @@ TRAIN_ARGS="${TRAIN_ARGS:---hnm-max-overlap 0.5 --hnm-per-frame 50}"
 TIMING_FRAMES="${TIMING_FRAMES:-200}"
 L1S="${L1S:-0 1e-3 1e-2 1e-1}"
 MODELS="${MODELS:-A B C D E}"
+# The training folders (under DATA, FOLDER[:WEIGHT]), the bundled models' by default; the studies
+# in the README before the pedestrian/cyclist-rich folders existed used "sim_train hybrid_train
+# real_train:3".
+TRAIN_FOLDERS="${TRAIN_FOLDERS:-sim_train sim_vru hybrid_train hybrid_vru real_train:3}"
 FILTERS="${FILTERS:-8 16 32}"
 mkdir -p "$OUT/runs"
 [ -d "$DATA/sim_train" ] || bash scripts/make_training_data.sh "$DATA"
+
+folders() { local out="" f; for f in "$@"; do out="${out:+$out,}$DATA/$f"; done; echo "$out"; }
 
 default_model() { case "$1" in Car) echo B ;; *) echo D ;; esac; }
 
 train() {  # train NAME CLASS MODEL FILTERS L1 [DATA_SPEC]: one resumable run in OUT/runs/NAME
   local name=$1 cls=$2 model=$3 filters=$4 l1=$5 run="$OUT/runs/$1"
-  local spec="${6:-$DATA/sim_train,$DATA/hybrid_train,$DATA/real_train:3}"
+  local spec="${6:-$(folders $TRAIN_FOLDERS)}"
   if [ -f "$run/done" ]; then return; fi
   echo "== train $name"
   if [ -f "$run/checkpoint.bin" ]; then
@@ -103,8 +109,13 @@ case "$STUDY" in
   sim2real)
     for cls in $CLASSES; do
       m="$(default_model "$cls")"
-      train "${cls}_${m}8_sim" "$cls" "$m" 8 0 "$DATA/sim_train"
-      train "${cls}_${m}8_sim_hybrid" "$cls" "$m" 8 0 "$DATA/sim_train,$DATA/hybrid_train"
+      # (1) the sim_* folders of TRAIN_FOLDERS, (2) + the hybrid_* ones, (3) all of them
+      sim=() hyb=()
+      for f in $TRAIN_FOLDERS; do
+        case "$f" in sim_*) sim+=("$f") ;; hybrid_*) hyb+=("$f") ;; esac
+      done
+      train "${cls}_${m}8_sim" "$cls" "$m" 8 0 "$(folders "${sim[@]}")"
+      train "${cls}_${m}8_sim_hybrid" "$cls" "$m" 8 0 "$(folders "${sim[@]}" "${hyb[@]}")"
       train "${cls}_${m}8_sim_hybrid_real" "$cls" "$m" 8 0
       for v in sim sim_hybrid sim_hybrid_real; do
         for set in sim_val real_val; do evaluate "${cls}_${m}8_$v" "$cls" "$set"; done
