@@ -314,5 +314,26 @@ inline int runApp(const char* app_name, int argc, char** argv,
   return kExitError;
 }
 
+/// The command line as a shell would re-run it: arguments joined by spaces, each one with
+/// characters outside [A-Za-z0-9_./:=,+-] single-quoted (for provenance records).
+inline std::string commandLine(int argc, char** argv) {
+  std::string out;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool plain = !a.empty() && a.find_first_not_of(
+                                         "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghij"
+                                         "klmnopqrstuvwxyz0123456789_./:=,+-") == std::string::npos;
+    if (i > 0) out += ' ';
+    if (plain) {
+      out += a;
+      continue;
+    }
+    out += '\'';
+    for (const char c : a) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    out += '\'';
+  }
+  return out;
+}
+
 }  // namespace app
 }  // namespace pcl_vote3deep

@@ -156,6 +156,7 @@ int run(int argc, char** argv) {
     if (model.size() != 1 || std::string("ABCDEabcde").find(model[0]) == std::string::npos)
       throw app::UsageError("--model must be one of A, B, C, D, E, not '" + model + "'");
     TrainerOptions o;
+    o.command_line = app::commandLine(argc, argv);
     o.class_name = cls;
     o.model = static_cast<char>(std::toupper(static_cast<unsigned char>(model[0])));
     o.hidden_filters = app::parseInteger<int>("--filters", filters, 1, 1024);

@@ -16,6 +16,7 @@
 #include "pcl_vote3deep/io/file_io.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 #include "pcl_vote3deep/training/class_box.h"
+#include "pcl_vote3deep/training/source_version.h"
 #include "pcl_vote3deep/training/training_curves.h"
 
 namespace pcl_vote3deep {
@@ -221,7 +222,8 @@ json optionsToJson(const TrainerOptions& o) {
               {"cell_size", o.cell_size},
               {"min_points", o.min_points},
               {"percentile", o.percentile},
-              {"output_percentile", o.output_percentile}};
+              {"output_percentile", o.output_percentile},
+              {"command_line", o.command_line}};
 }
 TrainerOptions optionsFromJson(const json& j) {
   TrainerOptions o;
@@ -250,6 +252,7 @@ TrainerOptions optionsFromJson(const json& j) {
   o.percentile = j.at("percentile");
   // Runs started before the output box existed reported the class box.
   o.output_percentile = j.value("output_percentile", 0.0f);
+  o.command_line = j.value("command_line", std::string());
   return o;
 }
 
@@ -398,9 +401,16 @@ Model Trainer::currentModel() const {
 std::string Trainer::provenance() const {
   json opts = optionsToJson(options_);
   opts.erase("threads");  // results do not depend on it (tested): keep models comparable
-  json j{{"trainer", "vote3deep_train"},     {"options", opts},
-         {"training", setToJson(training_)}, {"training_frames", training_.frames().size()},
-         {"positives", numPositives()},      {"epochs_done", epoch_},
+  opts.erase("command_line");
+  json j{{"trainer", "vote3deep_train"},
+         {"options", opts},
+         {"command", options_.command_line},
+         {"source_version", sourceVersion()},
+         {"library_version", libraryVersion()},
+         {"training", setToJson(training_)},
+         {"training_frames", training_.frames().size()},
+         {"positives", numPositives()},
+         {"epochs_done", epoch_},
          {"best_epoch", best_epoch_}};
   if (!history_.empty() && !history_.back().validation.empty()) {
     json v = json::array();

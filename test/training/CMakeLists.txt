@@ -11,7 +11,8 @@ target_compile_definitions(test_training PRIVATE
   VOTE3DEEP_BINARY_DIR="${PROJECT_BINARY_DIR}"
   TRAINING_SIM_DIR="${TRAINING_SIM_DIR}")
 target_include_directories(test_training PRIVATE ${PROJECT_SOURCE_DIR}/test)
-target_link_libraries(test_training PRIVATE pcl_vote3deep_training GTest::gtest GTest::gtest_main)
+target_link_libraries(test_training PRIVATE pcl_vote3deep_training nlohmann_json::nlohmann_json GTest::gtest
+  GTest::gtest_main)
 gtest_discover_tests(test_training DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED training_sim_frames)
 

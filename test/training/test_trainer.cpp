@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <nlohmann/json.hpp>
 
 #include "common/test_dirs.h"
+#include "pcl_vote3deep/training/source_version.h"
 #include "pcl_vote3deep/training/trainer.h"
 
 using namespace pcl_vote3deep;
@@ -37,6 +39,7 @@ TrainerOptions tinyOptions() {
   o.validation.score_threshold = 0.0f;
   o.seed = 7;
   o.threads = 2;
+  o.command_line = "vote3deep_train --test 'tiny options'";
   return o;
 }
 
@@ -90,7 +93,15 @@ TEST(Trainer, TinyModelLearnsOnSimulatedFrames) {
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   const Model m = loadModel((dir / "last.v3dmodel").string());
   EXPECT_EQ(m.metadata.box.length, b.length);
-  EXPECT_NE(m.metadata.provenance.find("vote3deep_train"), std::string::npos);
+  // Provenance names the command and the code (git describe at build time) that made it.
+  const auto prov = nlohmann::json::parse(m.metadata.provenance);
+  EXPECT_EQ(prov.at("trainer"), "vote3deep_train");
+  EXPECT_EQ(prov.at("command"), "vote3deep_train --test 'tiny options'");
+  EXPECT_EQ(prov.at("source_version"), std::string(sourceVersion()));
+  EXPECT_FALSE(std::string(sourceVersion()).empty());
+  EXPECT_EQ(prov.at("library_version"), std::string(libraryVersion()));
+  EXPECT_EQ(prov.at("options").at("seed"), 7);
+  EXPECT_EQ(prov.at("options").count("command_line"), 0u);  // once, at the top level
 }
 
 TEST(Trainer, ResumeGivesTheUninterruptedModel) {

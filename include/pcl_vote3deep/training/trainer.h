@@ -64,6 +64,9 @@ struct TrainerOptions {
   float percentile = 95.0f;  ///< of the training labels' dimensions -> the class box
   /// ... -> the box detections report (ModelMetadata::output_box); 0: the class box itself.
   float output_percentile = 50.0f;
+  /// How the run was started (e.g. the app's command line), recorded in the models' provenance
+  /// beside the source version; empty: not recorded.
+  std::string command_line;
 };
 
 /// One epoch's figures (one CSV row).
