@@ -13,7 +13,7 @@
 # Usage: bash scripts/studies.sh sparsity|models|sim2real [OUT]   (default OUT: build/studies)
 # Needs build/ and the training data of scripts/make_training_data.sh (DATA, default
 # build/training-data; made if missing). Other settings: CLASSES (default "Car Pedestrian Cyclist"),
-# EPOCHS (30), THREADS (all cores), TRAIN_FOLDERS, TRAIN_ARGS (extra vote3deep_train options; default the bundled
+# EPOCHS (30), THREADS (all cores), TRAIN_FOLDERS, MODELS_L1, TRAIN_ARGS (extra vote3deep_train options; default the bundled
 # models' mining settings). Every run is resumable: rerunning the command skips finished runs and
 # resumes an interrupted one from its checkpoint.
 set -euo pipefail
@@ -29,6 +29,7 @@ TRAIN_ARGS="${TRAIN_ARGS:---hnm-max-overlap 0.5 --hnm-per-frame 50}"
 TIMING_FRAMES="${TIMING_FRAMES:-200}"
 L1S="${L1S:-0 1e-3 1e-2 1e-1}"
 MODELS="${MODELS:-A B C D E}"
+MODELS_L1="${MODELS_L1:-0}"  # the models study's L1 penalty
 # The training folders (under DATA, FOLDER[:WEIGHT]), the bundled models' by default; the studies
 # in the README before the pedestrian/cyclist-rich folders existed used "sim_train hybrid_train
 # real_train:3".
@@ -97,7 +98,7 @@ case "$STUDY" in
       for model in $MODELS; do
         for f in $FILTERS; do
           name="${cls}_${model}${f}"
-          train "$name" "$cls" "$model" "$f" 0
+          train "$name" "$cls" "$model" "$f" "$MODELS_L1"
           evaluate "$name" "$cls" sim_val
         done
       done
