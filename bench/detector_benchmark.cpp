@@ -214,11 +214,16 @@ int main(int argc, char** argv) {
           const int n_bins = det.orientationBins().count();
           cells.push_back(static_cast<double>(tm.occupied_cells) / n_bins);
           for (auto& [c, v] : runs_cls) cls_ms[c].push_back(median(v));
-          for (const auto& [c, ls] : tm.layer_stats) {
+          for (std::size_t mi = 0; mi < models.size(); ++mi) {
+            const std::string& c = models[mi].metadata.class_name;
+            const auto it = tm.layer_stats.find(c);
+            if (it == tm.layer_stats.end()) continue;
+            int runs_on = 0;  // the bins this model ran on (its own count, or all)
+            for (int k = 0; k < n_bins; ++k) runs_on += det.runsOnBin(mi, k);
             auto& lc = layer_cells[c];
-            lc.resize(ls.size());
-            for (std::size_t l = 0; l < ls.size(); ++l)
-              lc[l].push_back(static_cast<double>(ls[l].cells_out) / n_bins);
+            lc.resize(it->second.size());
+            for (std::size_t l = 0; l < it->second.size(); ++l)
+              lc[l].push_back(static_cast<double>(it->second[l].cells_out) / std::max(1, runs_on));
           }
         }
         const double rss = peakRssMiB();
@@ -251,8 +256,9 @@ int main(int argc, char** argv) {
       "occupied input cells per orientation\n");
   for (const Model& m : models) {
     const std::string& c = m.metadata.class_name;
-    std::printf("  %s layer output cells per orientation (camera view, N = %s):", c.c_str(),
-                orientations.back() == 0 ? "own" : std::to_string(orientations.back()).c_str());
+    std::printf(
+        "  %s layer output cells per orientation it ran on (camera view, N = %s):", c.c_str(),
+        orientations.back() == 0 ? "own" : std::to_string(orientations.back()).c_str());
     for (const auto& row : out)
       if (row["view"] == "camera" && row["orientations_requested"] == orientations.back() &&
           row["threads"] == threads.back())
