@@ -14,7 +14,8 @@
 # Needs build/ and the training data of scripts/make_training_data.sh (DATA, default
 # build/training-data; made if missing). Other settings: CLASSES (default "Car Pedestrian Cyclist"),
 # EPOCHS (30), THREADS (all cores), TRAIN_FOLDERS, MODELS_L1, TRAIN_ARGS (extra vote3deep_train options; default the bundled
-# models' mining settings). Every run is resumable: rerunning the command skips finished runs and
+# models' mining settings), SPARSITY_TIMING=0 (train and evaluate now, time in a later rerun on an
+# idle machine). Every run is resumable: rerunning the command skips finished runs and
 # resumes an interrupted one from its checkpoint.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -81,6 +82,7 @@ case "$STUDY" in
         evaluate "$name" "$cls" sim_val
         evaluate "$name" "$cls" real_val
         run="$OUT/runs/$name"
+        [ "${SPARSITY_TIMING:-1}" = 1 ] || continue  # timing later, on an idle machine
         if [ ! -f "$run/timing.json" ]; then
           echo "== time $name on $TIMING_FRAMES frames"
           "$BIN"/vote3deep_detect "$OUT/timing_frames/velodyne" --calib "$OUT/timing_frames/calib" \
@@ -90,6 +92,10 @@ case "$STUDY" in
         fi
       done
     done
+    if [ "${SPARSITY_TIMING:-1}" != 1 ]; then
+      echo "== trained and evaluated; rerun without SPARSITY_TIMING=0 on an idle machine to time"
+      exit 0
+    fi
     python3 scripts/study_tables.py sparsity "$OUT" "$CLASSES" "$L1S" > "$OUT/sparsity.md"
     cat "$OUT/sparsity.md"
     ;;
