@@ -49,15 +49,15 @@ train() {  # train NAME CLASS MODEL FILTERS L1 [DATA_SPEC]: one resumable run in
   if [ -f "$run/done" ]; then return; fi
   echo "== train $name"
   if [ -f "$run/checkpoint.bin" ]; then
-    "$BIN"/vote3deep_train --resume "$run"
+    "$BIN"/vote3deep_train --resume "$run" || return 1
   else
     # shellcheck disable=SC2086
     "$BIN"/vote3deep_train --data "$spec" \
       --val-data "$DATA/sim_val,$DATA/real_val" --class "$cls" --model "$model" \
       --filters "$filters" --l1 "$l1" --epochs "$EPOCHS" --threads "$THREADS" --seed 1 \
-      $TRAIN_ARGS --out "$run"
+      $TRAIN_ARGS --out "$run" || return 1
   fi
-  mkdir -p "$run/model" && cp "$run/best.v3dmodel" "$run/model/"
+  mkdir -p "$run/model" && cp "$run/best.v3dmodel" "$run/model/" || return 1
   touch "$run/done"
 }
 
@@ -104,7 +104,12 @@ case "$STUDY" in
       for model in $MODELS; do
         for f in $FILTERS; do
           name="${cls}_${model}${f}"
-          train "$name" "$cls" "$model" "$f" "$MODELS_L1"
+          # A model that cannot be built for the class's receptive field (Model E's 5^3 + 3^3
+          # layers span 7 cells; a pedestrian box is 5 cells wide) is reported as n/a.
+          if ! train "$name" "$cls" "$model" "$f" "$MODELS_L1"; then
+            echo "== $name failed (see above): n/a in the table"
+            continue
+          fi
           evaluate "$name" "$cls" sim_val
         done
       done

@@ -60,8 +60,11 @@ def models(out, classes, letters, filters):
         for m in letters:
             md.append(f"| {cls} | {m} | " + " | ".join(fmt(y) for y in table[m]) + " |")
         ms = sorted(letters, key=order.index)
-        series = [{"label": f"{f} filters", "x": [order.index(m) + 1 for m in ms],
-                   "y": [table[m][k] for m in ms]} for k, f in enumerate(filters)]
+        # Models that could not be built or evaluated (n/a) are left out of the curves.
+        series = [{"label": f"{f} filters",
+                   "x": [order.index(m) + 1 for m in ms if table[m][k] is not None],
+                   "y": [table[m][k] for m in ms if table[m][k] is not None]}
+                  for k, f in enumerate(filters)]
         json.dump({"title": f"{cls}: moderate image-plane AP on sim_val (Fig. 4)",
                    "x_label": "model (A=1 B=2 C=3 D=4 E=5)", "y_label": "AP %",
                    "series": series},
