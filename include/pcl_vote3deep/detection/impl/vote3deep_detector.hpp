@@ -232,6 +232,7 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
     double features_ms = 0;
     std::vector<double> class_ms;
     std::vector<std::vector<LayerStats>> stats;  // per model
+    std::vector<char> ran;                       // per model: its network ran in this pass
     std::size_t cells = 0;
   };
   std::vector<PassResult> passes(static_cast<std::size_t>(n_bins) * cell_sizes.size());
@@ -262,10 +263,12 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
       r.cells = grid.size();
       r.class_ms.assign(models_.size(), 0.0);
       r.stats.resize(models_.size());
+      r.ran.assign(models_.size(), 0);
       const float heading = static_cast<float>(bins.heading(k));
       for (std::size_t mi = 0; mi < models_.size(); ++mi) {
         const Model& m = models_[mi];
         if (m.metadata.cell_size != cell_size || !runsOnBin(mi, k)) continue;
+        r.ran[mi] = 1;
         auto tc = std::chrono::steady_clock::now();
         std::vector<ScoredCell> cells;
         if (!grid.empty())
@@ -304,11 +307,8 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
   t0 = std::chrono::steady_clock::now();
   std::vector<Detection> candidates;
   std::vector<int> model_passes(models_.size(), 0);  // passes each model ran in
-  for (int p = 0; p < n_passes; ++p)
-    for (std::size_t mi = 0; mi < models_.size(); ++mi)
-      if (models_[mi].metadata.cell_size == cell_sizes[static_cast<std::size_t>(p / n_bins)] &&
-          runsOnBin(mi, p % n_bins))
-        ++model_passes[mi];
+  for (const PassResult& r : passes)
+    for (std::size_t mi = 0; mi < r.ran.size(); ++mi) model_passes[mi] += r.ran[mi];
   for (const PassResult& r : passes) {
     timing_.features_ms += r.features_ms;
     timing_.occupied_cells += r.cells;
