@@ -146,3 +146,26 @@ TEST_F(DetectApp, UsageAndInputErrors) {
       run(VOTE3DEEP_DETECT_APP, "/nonexistent.bin " + models_ + " --output x", dir_ / "u5.log"), 1);
   EXPECT_NE(slurp(dir_ / "u5.log").find("/nonexistent.bin"), std::string::npos);
 }
+
+TEST_F(DetectApp, CropVolumeOption) {
+  const fs::path frame = kSample / "velodyne" / "000000.bin";
+  const std::string in = "\"" + frame.string() + "\" " + models_ + " --output ";
+  // The default crop finds the template models' objects on a real scan ...
+  ASSERT_EQ(run(VOTE3DEEP_DETECT_APP, in + "\"" + (dir_ / "all").string() + "\"", dir_ / "all.log"),
+            0)
+      << slurp(dir_ / "all.log");
+  EXPECT_FALSE(slurp(dir_ / "all" / "000000.txt").empty());
+  // ... a crop below the ground keeps no point, so no detection.
+  ASSERT_EQ(run(VOTE3DEEP_DETECT_APP,
+                in + "\"" + (dir_ / "none").string() + "\" --crop=-80,-80,-20,80,80,-10",
+                dir_ / "none.log"),
+            0)
+      << slurp(dir_ / "none.log");
+  EXPECT_TRUE(fs::exists(dir_ / "none" / "000000.txt"));
+  EXPECT_TRUE(slurp(dir_ / "none" / "000000.txt").empty());
+  // Malformed crops are usage errors naming the option.
+  for (const char* bad : {"--crop=1,2,3", "--crop=-1,-1,-1,1,1,x", "--crop=0,0,1,1,1,0"}) {
+    EXPECT_EQ(run(VOTE3DEEP_DETECT_APP, in + "x " + bad, dir_ / "bad.log"), 2) << bad;
+    EXPECT_NE(slurp(dir_ / "bad.log").find("--crop"), std::string::npos) << bad;
+  }
+}

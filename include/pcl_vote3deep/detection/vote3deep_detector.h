@@ -121,7 +121,11 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   void setMaxDetectionsPerClass(int n);
 
   /// Crop volume in the sensor frame (inclusive), applied before discretisation.  Default:
-  /// x, y in [-80, 80] m, z in [-3, 3] m.
+  /// x, y in [-80, 80] m, z in [-3, 1] m: for a sensor 1.73 m above the road (KITTI), everything
+  /// up to 2.7 m above it, the z range of VoxelNet and SECOND.  Points above z = 1 m reach no
+  /// receptive field of an object centred below z = -0.1 m (the bundled models' fields are 2.2 m
+  /// tall); dropping them saves ~13 % of the camera-view time at unchanged AP (README).  Set it
+  /// for other mounting heights.
   void setCropBox(const Eigen::Vector3f& min_pt, const Eigen::Vector3f& max_pt);
   void getCropBox(Eigen::Vector3f& min_pt, Eigen::Vector3f& max_pt) const;
 
@@ -164,7 +168,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   NmsOverlap nms_measure_ = NmsOverlap::kBev;
   int max_per_class_ = 0;
   Eigen::Vector3f crop_min_{-80.0f, -80.0f, -3.0f};
-  Eigen::Vector3f crop_max_{80.0f, 80.0f, 3.0f};
+  Eigen::Vector3f crop_max_{80.0f, 80.0f, 1.0f};
   std::optional<KittiCalibration> calib_;
   int image_width_ = kKittiImageWidth, image_height_ = kKittiImageHeight;
   int num_threads_ = 0;
