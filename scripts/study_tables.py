@@ -5,6 +5,7 @@
   study_tables.py models OUT "CLASSES" "MODELS" "FILTERS"  -> OUT/models.md, OUT/models_<cls>.json
   study_tables.py sim2real OUT "CLASSES"                   -> markdown on stdout
 """
+import glob
 import json
 import statistics
 import sys
@@ -57,6 +58,13 @@ def models(out, classes, letters, filters):
     for cls in classes:
         table = {m: [ap(f"{out}/runs/{cls}_{m}{f}", "sim_val", cls) for f in filters]
                  for m in letters}
+        # Model A has no hidden layer: the same network for every filter count, trained once.
+        if "A" in table:
+            a = next((y for y in table["A"] if y is not None), None)
+            if a is None:
+                a = next((ap(r, "sim_val", cls) for r in sorted(glob.glob(f"{out}/runs/{cls}_A*"))
+                          if ap(r, "sim_val", cls) is not None), None)
+            table["A"] = [a] * len(filters)
         for m in letters:
             md.append(f"| {cls} | {m} | " + " | ".join(fmt(y) for y in table[m]) + " |")
         ms = sorted(letters, key=order.index)
