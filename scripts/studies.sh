@@ -4,7 +4,8 @@
 #              class -> detection time per frame (mean +- std over TIMING_FRAMES camera-view
 #              simulated frames, 2 threads), moderate image-plane AP on sim_val and real_val, and
 #              the fraction of non-zero cells per layer  => OUT/sparsity.md
-#   models     the paper's Fig. 4: Models A-E (MODELS) x hidden filters (FILTERS, default 8 16 32)
+#   models     the paper's Fig. 4: Models A-E (MODELS) x hidden filters (FILTERS, default 8 16 32;
+#              Model A has no hidden layer and is trained once for all counts)
 #              per class -> moderate image-plane AP on sim_val => OUT/models.md, OUT/models_<class>.png
 #   sim2real   does the simulator do its job: the class's default model trained on (1) simulated
 #              frames only, (2) simulated + hybrid, (3) those + the real training frames -> moderate
@@ -104,6 +105,12 @@ case "$STUDY" in
       for model in $MODELS; do
         for f in $FILTERS; do
           name="${cls}_${model}${f}"
+          # Model A has no hidden layer, so its network does not depend on the filter count: one
+          # run serves every count (study_tables.py reads it for each).
+          if [ "$model" = A ] && compgen -G "$OUT/runs/${cls}_A*/done" > /dev/null &&
+            [ ! -f "$OUT/runs/$name/done" ]; then
+            continue
+          fi
           # A model that cannot be built for the class's receptive field (Model E's 5^3 + 3^3
           # layers span 7 cells; a pedestrian box is 5 cells wide) is reported as n/a.
           if ! train "$name" "$cls" "$model" "$f" "$MODELS_L1"; then
