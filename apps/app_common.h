@@ -19,7 +19,8 @@
 // * What is caught: UsageError and boost::program_options::error -> 2; IoError (already names
 //   file and line) -> 1; any other std::exception -> 1, prefixed with the input being processed
 //   (InputScope) when there is one; std::bad_alloc -> 1, "FILE: out of memory"; anything else -> 1.
-// * Options: parseInteger / parseReal / parseIntList turn option text into numbers and throw
+// * Options: parseInteger / parseReal / parseIntList / parseRealList turn option text into numbers
+// and throw
 //   UsageError naming the option for anything else ("-1" for an unsigned, "1,abc", 1e400, ...).
 //   Read unsigned options as std::string and convert with parseInteger: Boost's lexical_cast
 //   takes "-1" as 2^64-1.
@@ -239,11 +240,12 @@ inline double parseReal(const std::string& option, const std::string& text,
   return v;
 }
 
-/// Comma-separated integers ("1,2"), each in [lo, hi]; at least one.
-inline std::vector<int> parseIntList(const std::string& option, const std::string& text,
-                                     int lo = std::numeric_limits<int>::lowest(),
-                                     int hi = std::numeric_limits<int>::max()) {
-  std::vector<int> out;
+namespace detail {
+/// Splits a comma-separated list and converts every item with parse(item); at least one item,
+/// none empty.
+template <typename T, typename Parse>
+std::vector<T> parseList(const std::string& option, const std::string& text, Parse parse) {
+  std::vector<T> out;
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = text.find(',', start);
@@ -251,11 +253,27 @@ inline std::vector<int> parseIntList(const std::string& option, const std::strin
         text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     if (item.empty())
       throw UsageError(option + " '" + text + "': empty item in a comma-separated list");
-    out.push_back(parseInteger<int>(option, item, lo, hi));
+    out.push_back(parse(item));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
   return out;
+}
+}  // namespace detail
+
+/// Comma-separated integers ("1,2"), each in [lo, hi]; at least one.
+inline std::vector<int> parseIntList(const std::string& option, const std::string& text,
+                                     int lo = std::numeric_limits<int>::lowest(),
+                                     int hi = std::numeric_limits<int>::max()) {
+  return detail::parseList<int>(option, text, [&](const std::string& item) {
+    return parseInteger<int>(option, item, lo, hi);
+  });
+}
+
+/// Comma-separated real numbers ("-80,1.5"); at least one.
+inline std::vector<double> parseRealList(const std::string& option, const std::string& text) {
+  return detail::parseList<double>(
+      option, text, [&](const std::string& item) { return parseReal(option, item); });
 }
 
 // ---- command line --------------------------------------------------------------------------

@@ -118,6 +118,19 @@ int body(int argc, char** argv) {
                                          orientations_text = "0", threads_text = "0", nms_text,
                                          nms_measure = "bev", threshold_text;
   std::string crop;
+  Vote3DeepDetector<pcl::PointXYZI> detector;
+  std::string crop_help =
+      "crop volume in the sensor frame in metres, --crop=XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX (default ";
+  {
+    Eigen::Vector3f lo, hi;
+    detector.getCropBox(lo, hi);
+    for (int a = 0; a < 6; ++a) {
+      char v[32];
+      std::snprintf(v, sizeof(v), "%s%g", a ? "," : "", a < 3 ? lo[a] : hi[a - 3]);
+      crop_help += v;
+    }
+    crop_help += ")";
+  }
   bool overwrite = false;
   po::options_description opts("vote3deep_detect INPUT... --output DIR [options]");
   opts.add_options()("help,h", "this help")("output,o", po::value(&output),
@@ -131,10 +144,8 @@ int body(int argc, char** argv) {
       "orientations", po::value(&orientations_text),
       "orientations N over 180 degrees (default: the models')")(
       "threads,t", po::value(&threads_text), "threads (default: all cores)")(
-      "crop", po::value(&crop),
-      "crop volume in the sensor frame in metres, --crop=XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX "
-      "(default -80,-80,-3,80,80,1)")("stats", po::value(&stats_file),
-                                      "JSON file: per-frame timing, cells, sparsity, memory")(
+      "crop", po::value(&crop), crop_help.c_str())(
+      "stats", po::value(&stats_file), "JSON file: per-frame timing, cells, sparsity, memory")(
       "overwrite", po::bool_switch(&overwrite), "redo frames whose result file exists")(
       "shard", po::value(&shard), "K/N: only every N-th frame from offset K")(
       "nms-overlap", po::value(&nms_text),
@@ -174,21 +185,18 @@ int body(int argc, char** argv) {
     app::InputScope scope(models_dir);
     models = app::loadModelDirectory(models_dir, wanted);
   }
-  Vote3DeepDetector<pcl::PointXYZI> detector;
   detector.setModels(models);
   detector.setNumOrientations(orientations);
   detector.setNumThreads(threads);
   if (!crop.empty()) {
-    std::vector<float> c;
-    std::stringstream ss(crop);
-    for (std::string v; std::getline(ss, v, ',');)
-      c.push_back(static_cast<float>(app::parseReal("--crop", v)));
+    const std::vector<double> c = app::parseRealList("--crop", crop);
     if (c.size() != 6)
       throw UsageError("--crop '" + crop + "' is not XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX");
     for (int a = 0; a < 3; ++a)
       if (!(c[a] <= c[a + 3]))
         throw UsageError("--crop '" + crop + "': a minimum exceeds its maximum");
-    detector.setCropBox(Eigen::Vector3f(c[0], c[1], c[2]), Eigen::Vector3f(c[3], c[4], c[5]));
+    detector.setCropBox(Eigen::Vector3d(c[0], c[1], c[2]).cast<float>(),
+                        Eigen::Vector3d(c[3], c[4], c[5]).cast<float>());
   }
   if (nms_measure != "bev" && nms_measure != "3d")
     throw UsageError("--nms '" + nms_measure + "' is neither bev nor 3d");

@@ -58,12 +58,11 @@ def models(out, classes, letters, filters):
     for cls in classes:
         table = {m: [ap(f"{out}/runs/{cls}_{m}{f}", "sim_val", cls) for f in filters]
                  for m in letters}
-        # Model A has no hidden layer: the same network for every filter count, trained once.
+        # Model A has no hidden layer: the same network for every filter count, trained once
+        # (studies.sh), so its run of whichever count serves all of them.
         if "A" in table:
-            a = next((y for y in table["A"] if y is not None), None)
-            if a is None:
-                a = next((ap(r, "sim_val", cls) for r in sorted(glob.glob(f"{out}/runs/{cls}_A*"))
-                          if ap(r, "sim_val", cls) is not None), None)
+            runs = sorted(glob.glob(f"{out}/runs/{cls}_A*"))
+            a = next((y for y in map(lambda r: ap(r, "sim_val", cls), runs) if y is not None), None)
             table["A"] = [a] * len(filters)
         for m in letters:
             md.append(f"| {cls} | {m} | " + " | ".join(fmt(y) for y in table[m]) + " |")

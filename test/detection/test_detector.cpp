@@ -290,8 +290,8 @@ TEST(Vote3DeepDetector, HostileCloudsGiveDefinedResults) {
   EXPECT_TRUE(run(det, cloud).empty());  // NaN / inf coordinates are skipped
   // Two million random points.
   std::mt19937 rng(5);
-  std::uniform_real_distribution<float> ux(-70.0f, 70.0f), uz(-2.0f, 1.0f),
-      ui(0.0f, 1.0f);  // inside the default crop
+  // z inside the default crop volume, so every point reaches the detector.
+  std::uniform_real_distribution<float> ux(-70.0f, 70.0f), uz(-2.0f, 1.0f), ui(0.0f, 1.0f);
   cloud->clear();
   cloud->resize(2000000);
   for (auto& p : cloud->points) p.x = ux(rng), p.y = ux(rng), p.z = uz(rng), p.intensity = ui(rng);

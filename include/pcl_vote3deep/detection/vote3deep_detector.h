@@ -124,8 +124,8 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// x, y in [-80, 80] m, z in [-3, 1] m: for a sensor 1.73 m above the road (KITTI), everything
   /// up to 2.7 m above it, the z range of VoxelNet and SECOND.  Points above z = 1 m reach no
   /// receptive field of an object centred below z = -0.1 m (the bundled models' fields are 2.2 m
-  /// tall); dropping them saves ~13 % of the camera-view time at unchanged AP (README).  Set it
-  /// for other mounting heights.
+  /// tall); dropping them removes ~10 % of the occupied cells at unchanged AP (README, Detection:
+  /// height crop).  Set it for other mounting heights.
   void setCropBox(const Eigen::Vector3f& min_pt, const Eigen::Vector3f& max_pt);
   void getCropBox(Eigen::Vector3f& min_pt, Eigen::Vector3f& max_pt) const;
 
