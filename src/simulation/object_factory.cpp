@@ -513,19 +513,85 @@ SceneObject ObjectFactory::makePole(SimRandom& rng) {
   return o;
 }
 
+namespace {
+/// A sign plate of half-size s whose top is at height top, on the +x face of a post: square
+/// (or rectangular) or round.
+void addSignPlate(TriangleMesh& m, float s, float top, SimRandom& rng) {
+  if (rng.bernoulli(0.5)) {
+    const float hw = s * static_cast<float>(rng.uniform(1.0, 1.6));
+    m.addBox(Eigen::Vector3f(0.03f, -hw, top - 2 * s), Eigen::Vector3f(0.05f, hw, top),
+             MaterialId::SignFace);
+  } else {
+    Eigen::Affine3f pose = at(0.04f, 0.0f, top - s);
+    pose.rotate(Eigen::AngleAxisf(kPi / 2, Eigen::Vector3f::UnitY()));
+    m.addCylinder(s, 0.02f, 12, MaterialId::SignFace, pose);
+  }
+}
+}  // namespace
+
 SceneObject ObjectFactory::makeSign(SimRandom& rng) {
   SceneObject o;
-  const float h = static_cast<float>(rng.uniform(2.0, 2.8));
-  o.mesh.addCylinder(0.03f, h, 6, MaterialId::PoleMetal);
-  const float s = static_cast<float>(rng.uniform(0.25, 0.4));
-  if (rng.bernoulli(0.5)) {
-    o.mesh.addBox(Eigen::Vector3f(0.03f, -s, h - 2 * s), Eigen::Vector3f(0.05f, s, h),
-                  MaterialId::SignFace);
-  } else {
-    Eigen::Affine3f pose = at(0.04f, 0.0f, h - s);
-    pose.rotate(Eigen::AngleAxisf(kPi / 2, Eigen::Vector3f::UnitY()));
-    o.mesh.addCylinder(s, 0.02f, 12, MaterialId::SignFace, pose);
+  // 40 % of the posts carry two or three plates stacked (KITTI's crossings: priority sign with
+  // street names and supplementary plates), and are a little taller.
+  const int plates = rng.bernoulli(0.4) ? rng.uniformInt(2, 3) : 1;
+  const float h = static_cast<float>(rng.uniform(2.0, 2.8)) + 0.3f * (plates - 1);
+  o.mesh.addCylinder(plates > 1 ? 0.04f : 0.03f, h, 6, MaterialId::PoleMetal);
+  float top = h;
+  for (int i = 0; i < plates; ++i) {
+    const float s = static_cast<float>(rng.uniform(0.2, 0.4));
+    addSignPlate(o.mesh, s, top, rng);
+    top -= 2 * s + 0.05f;
   }
+  return o;
+}
+
+SceneObject ObjectFactory::makeTrafficLight(SimRandom& rng) {
+  SceneObject o;
+  const float h = static_cast<float>(rng.uniform(3.0, 4.5));
+  const float r = static_cast<float>(rng.uniform(0.05, 0.08));
+  o.mesh.addCylinder(r, h, 8, MaterialId::PoleMetal);
+  // Main signal head (three lights) at the top, facing +x, with a back plate.
+  const float hw = static_cast<float>(rng.uniform(0.13, 0.18));
+  const float hh = static_cast<float>(rng.uniform(0.75, 1.0));
+  o.mesh.addBox(Eigen::Vector3f(r, -hw, h - hh), Eigen::Vector3f(r + 0.25f, hw, h),
+                MaterialId::PoleMetal);
+  if (rng.bernoulli(0.5))
+    o.mesh.addBox(Eigen::Vector3f(r - 0.02f, -hw - 0.12f, h - hh - 0.1f),
+                  Eigen::Vector3f(r, hw + 0.12f, h + 0.1f), MaterialId::SignFace);
+  // Pedestrian signal (two lights) lower down, often facing across the road.
+  if (rng.bernoulli(0.6)) {
+    const float top = static_cast<float>(rng.uniform(2.1, 2.6));
+    o.mesh.addBox(Eigen::Vector3f(-0.14f, r, top - 0.55f), Eigen::Vector3f(0.14f, r + 0.22f, top),
+                  MaterialId::PoleMetal);
+  }
+  // Push-button box at hand height.
+  if (rng.bernoulli(0.7))
+    o.mesh.addBox(Eigen::Vector3f(-0.06f, -r - 0.1f, 1.0f), Eigen::Vector3f(0.06f, -r, 1.3f),
+                  MaterialId::PoleMetal);
+  // A sign or street-name plate under the head.
+  if (rng.bernoulli(0.4)) addSignPlate(o.mesh, 0.2f, h - hh - 0.15f, rng);
+  return o;
+}
+
+SceneObject ObjectFactory::makeCabinet(SimRandom& rng) {
+  SceneObject o;
+  o.albedo_scale = static_cast<float>(rng.uniform(0.6, 1.6));
+  const float w = static_cast<float>(rng.uniform(0.4, 0.9));
+  const float d = static_cast<float>(rng.uniform(0.25, 0.45));
+  const float h = static_cast<float>(rng.uniform(0.9, 1.6));
+  o.mesh.addBox(Eigen::Vector3f(-0.5f * d, -0.5f * w, 0.0f), Eigen::Vector3f(0.5f * d, 0.5f * w, h),
+                rng.bernoulli(0.5) ? MaterialId::PoleMetal : MaterialId::Wall);
+  return o;
+}
+
+SceneObject ObjectFactory::makeDelineator(SimRandom& rng) {
+  SceneObject o;
+  const float w = static_cast<float>(rng.uniform(0.2, 0.32));
+  const float h = static_cast<float>(rng.uniform(0.9, 1.3));
+  o.mesh.addBox(Eigen::Vector3f(-0.15f, -0.25f, 0.0f), Eigen::Vector3f(0.15f, 0.25f, 0.08f),
+                MaterialId::PoleMetal);  // foot
+  o.mesh.addBox(Eigen::Vector3f(-0.03f, -0.5f * w, 0.08f), Eigen::Vector3f(0.03f, 0.5f * w, h),
+                MaterialId::SignFace);  // red-and-white retro-reflective board
   return o;
 }
 

@@ -304,7 +304,38 @@ class Builder {
   }
 
   // ---- street sides: buildings, fences, parking rows, clutter, trees -------------------
+  // Traffic lights at the four corners of a crossing (KITTI's crossings carry signal posts,
+  // controller cabinets and several signs: the pedestrian false alarms on real frames).
+  void placeCrossingSignals() {
+    if (scene_.layout != RoadLayout::Crossing) return;
+    const float a = xc_ - 0.5f * wc_, b = xc_ + 0.5f * wc_;
+    for (float cx : {a - 0.6f, b + 0.6f})
+      for (int side = -1; side <= 1; side += 2) {
+        const float cy = side > 0 ? y_left_ + 0.5f : y_right_ - 0.5f;
+        const float z = gz_ + curb_;
+        if (rng_.bernoulli(0.85)) {
+          SceneObject o = ObjectFactory::makeTrafficLight(rng_);
+          // The head faces the oncoming traffic of the street it guards.
+          tryPlace(o, cx + static_cast<float>(rng_.uniform(-0.3, 0.3)), cy, z,
+                   (cx < xc_ ? kPi : 0.0f) + jitter(10.0f), 0.2f);
+        }
+        if (rng_.bernoulli(0.5)) {
+          SceneObject o = ObjectFactory::makeSign(rng_);
+          tryPlace(o, cx + (cx < xc_ ? -1.0f : 1.0f) * static_cast<float>(rng_.uniform(0.8, 3.0)),
+                   cy + side * static_cast<float>(rng_.uniform(0.0, 0.5)), z,
+                   static_cast<float>(rng_.uniform(0, 2 * kPi)), 0.2f);
+        }
+        if (rng_.bernoulli(0.3)) {
+          SceneObject o = ObjectFactory::makeCabinet(rng_);
+          tryPlace(o, cx + (cx < xc_ ? -1.0f : 1.0f) * static_cast<float>(rng_.uniform(2.0, 5.0)),
+                   cy + side * static_cast<float>(rng_.uniform(0.8, 1.8)), z, side > 0 ? 0.0f : kPi,
+                   0.2f);
+        }
+      }
+  }
+
   void buildSides() {
+    placeCrossingSignals();
     const bool parking = scene_.layout == RoadLayout::ParkingRows;
     const int parking_side = rng_.bernoulli(0.5) ? 1 : -1;
     for (int side = -1; side <= 1; side += 2) {
@@ -402,16 +433,25 @@ class Builder {
       for (int i = 0; i < n_clutter; ++i) {
         const float t = static_cast<float>(rng_.uniform(lo, hi));
         const double u = rng_.uniform();
-        if (u < 0.22) {
+        // Shares: poles 0.19, signs 0.18, traffic lights 0.05, cabinets 0.05, delineators 0.04,
+        // bollards 0.19, bins 0.19, bushes 0.11.
+        if (u < 0.19) {
           place(ObjectFactory::makePole(rng_), t, 0.4f, 0.3f);
-        } else if (u < 0.42) {
+        } else if (u < 0.37) {
           place(ObjectFactory::makeSign(rng_), t, 0.35f, 0.3f);
-        } else if (u < 0.65) {  // a row of bollards along the curb
+        } else if (u < 0.42) {
+          place(ObjectFactory::makeTrafficLight(rng_), t, 0.4f, 0.3f);
+        } else if (u < 0.47) {
+          place(ObjectFactory::makeCabinet(rng_), t, static_cast<float>(rng_.uniform(0.5, 2.5)),
+                0.2f);
+        } else if (u < 0.51) {
+          place(ObjectFactory::makeDelineator(rng_), t, 0.3f, 0.2f);
+        } else if (u < 0.70) {  // a row of bollards along the curb
           const int k = rng_.uniformInt(1, 5);
           const float gap = static_cast<float>(rng_.uniform(1.2, 2.0));
           for (int j = 0; j < k; ++j)
             place(ObjectFactory::makeBollard(rng_), t + j * gap, 0.3f, 0.2f);
-        } else if (u < 0.88) {
+        } else if (u < 0.89) {
           place(ObjectFactory::makeTrashBin(rng_), t, static_cast<float>(rng_.uniform(0.4, 3.0)),
                 0.2f);
         } else {

@@ -80,6 +80,32 @@ TEST(SceneGenerator, ScenesHaveStreetsClutterAndNonOverlappingRoadUsers) {
   EXPECT_GT((layouts[0] > 0) + (layouts[1] > 0) + (layouts[2] > 0), 1);
 }
 
+// Crossings carry signal posts at their corners (3-4.5 m tall, a pole's footprint): more of
+// them than the other layouts, whose sidewalks get one now and then.
+TEST(SceneGenerator, CrossingsHaveTrafficLights) {
+  const SceneGenerator gen;
+  int crossing = 0, other = 0, posts_crossing = 0, posts_other = 0;
+  for (int f = 0; f < 24; ++f) {
+    const Scene s = gen.generate(3, f);
+    int posts = 0;
+    for (const SceneObject& o : s.objects) {
+      if (o.isLabelled()) continue;
+      const OrientedBox b = o.labelBox();
+      // Traffic-light posts and the shortest street lights share this size range.
+      posts += b.height >= 3.0f && b.height <= 4.65f && std::max(b.length, b.width) <= 0.9f &&
+               b.bottom_center.head<2>().norm() < 80.0f;
+    }
+    if (s.layout == RoadLayout::Crossing)
+      ++crossing, posts_crossing += posts;
+    else
+      ++other, posts_other += posts;
+  }
+  ASSERT_GT(crossing, 0);
+  ASSERT_GT(other, 0);
+  EXPECT_GT(static_cast<double>(posts_crossing) / crossing,
+            static_cast<double>(posts_other) / other + 2.0);
+}
+
 TEST(FrameSimulator, FramesAreReproducibleAndKittiLike) {
   const FrameSimulator sim(SimulationConfig(), defaultKittiCalibration());
   Scene scene;

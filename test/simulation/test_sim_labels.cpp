@@ -2,6 +2,7 @@
 // label lines (2D box, truncation, occlusion, alpha, rotation_y), computed here independently.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "pcl_vote3deep/geometry/angle.h"
@@ -211,6 +212,74 @@ TEST(ObjectFactory, ShapesInKittiRanges) {
   int car_points = scan.object_points[1];
   EXPECT_GT(glass_hits, 100);
   EXPECT_GT(car_points, 200);
+}
+
+namespace {
+/// Triangles of material m whose centroid lies at object-frame height in [z0, z1].
+int trianglesAt(const TriangleMesh& mesh, MaterialId m, float z0, float z1) {
+  int n = 0;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    if (mesh.materials[t] != m) continue;
+    float z = 0;
+    for (int k = 0; k < 3; ++k) z += mesh.vertices[mesh.triangles[t][k]].z() / 3.0f;
+    n += z >= z0 && z <= z1;
+  }
+  return n;
+}
+}  // namespace
+
+// The street furniture that drew the pedestrian model's false alarms on real frames: posts with
+// signal heads, push buttons and several signs, cabinets and warning boards, in their sizes.
+TEST(ObjectFactory, PedestrianSizedStreetFurniture) {
+  SimRandom rng(11);
+  int buttons = 0, multi_plate = 0;
+  for (int i = 0; i < 60; ++i) {
+    const SceneObject tl = ObjectFactory::makeTrafficLight(rng);
+    EXPECT_EQ(tl.object_class, ObjectClass::Background);
+    const OrientedBox b = tl.labelBox();
+    EXPECT_GE(b.height, 3.0f);
+    EXPECT_LE(b.height, 4.65f);
+    EXPECT_LE(std::max(b.length, b.width), 0.9f);
+    // Signal head: metal at the top, wider than the pole.
+    EXPECT_GE(trianglesAt(tl.mesh, MaterialId::PoleMetal, b.height - 1.2f, b.height + 0.01f), 12);
+    buttons += trianglesAt(tl.mesh, MaterialId::PoleMetal, 1.0f, 1.3f) > 0 &&
+               trianglesAt(tl.mesh, MaterialId::PoleMetal, 1.0f, 1.3f) !=
+                   trianglesAt(tl.mesh, MaterialId::PoleMetal, 1.31f, 1.6f);
+    const OrientedBox c = ObjectFactory::makeCabinet(rng).labelBox();
+    EXPECT_GE(c.height, 0.9f);
+    EXPECT_LE(c.height, 1.6f);
+    EXPECT_GE(c.width, 0.4f);
+    EXPECT_LE(c.width, 0.9f);
+    const SceneObject d = ObjectFactory::makeDelineator(rng);
+    EXPECT_GE(d.labelBox().height, 0.9f);
+    EXPECT_LE(d.labelBox().height, 1.3f);
+    EXPECT_GT(trianglesAt(d.mesh, MaterialId::SignFace, 0.1f, 1.3f), 0);
+    // Plates = disjoint height intervals of the sign sheeting (stacked 5 cm apart).
+    const SceneObject s = ObjectFactory::makeSign(rng);
+    std::vector<std::pair<float, float>> spans;
+    for (std::size_t t = 0; t < s.mesh.triangles.size(); ++t) {
+      if (s.mesh.materials[t] != MaterialId::SignFace) continue;
+      float lo = 1e9f, hi = -1e9f;
+      for (int k = 0; k < 3; ++k) {
+        lo = std::min(lo, s.mesh.vertices[s.mesh.triangles[t][k]].z());
+        hi = std::max(hi, s.mesh.vertices[s.mesh.triangles[t][k]].z());
+      }
+      spans.emplace_back(lo, hi);
+    }
+    std::sort(spans.begin(), spans.end());
+    int plates = 0;
+    float end = -1e9f;
+    for (const auto& [lo, hi] : spans) {
+      if (lo > end + 0.01f) ++plates;
+      end = std::max(end, hi);
+    }
+    EXPECT_GE(plates, 1);
+    EXPECT_LE(plates, 3);
+    multi_plate += plates > 1;
+  }
+  EXPECT_GT(buttons, 25);  // 70 % of the posts
+  EXPECT_GT(multi_plate, 8);
+  EXPECT_LT(multi_plate, 40);
 }
 
 TEST(LidarSimulator, TiltedSensorReportsPointsInItsOwnFrame) {

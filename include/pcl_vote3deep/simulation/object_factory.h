@@ -54,7 +54,16 @@ class ObjectFactory {
   static SceneObject makeTree(SimRandom& rng);
   static SceneObject makeBush(SimRandom& rng);
   static SceneObject makePole(SimRandom& rng);  ///< street light / utility pole
-  static SceneObject makeSign(SimRandom& rng);  ///< traffic sign on a post
+  /// Traffic sign post: one plate, or (40 %) two or three stacked.
+  static SceneObject makeSign(SimRandom& rng);
+  /// Traffic-light post: signal head at the top, often a pedestrian signal lower down, a
+  /// push-button box at hand height and a sign plate -- pedestrian-sized vertical clutter (the
+  /// bundled pedestrian model's false alarms on real frames sat on such posts).
+  static SceneObject makeTrafficLight(SimRandom& rng);
+  /// Street cabinet (traffic-signal controller, utility box): 0.4-0.9 m wide, 0.9-1.6 m tall.
+  static SceneObject makeCabinet(SimRandom& rng);
+  /// Red-and-white delineator / warning board on a foot, 0.9-1.3 m tall.
+  static SceneObject makeDelineator(SimRandom& rng);
   static SceneObject makeBollard(SimRandom& rng);
   static SceneObject makeTrashBin(SimRandom& rng);
   /// A hedge of the given length along the object's x axis (overlapping noisy blobs).
