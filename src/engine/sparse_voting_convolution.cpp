@@ -392,8 +392,8 @@ struct SparseVotingConvolution::Impl {
   }
 
   /// wp[((dx * ky + dy) * cin + c) * lanes + m * cout + o] = w(dx, dy, kz - 1 - m, c, o).
-  static std::vector<float> pack(const SparseVotingConvolution& L, const Geometry& g) {
-    std::vector<float> wp(static_cast<std::size_t>(g.kx) * g.ky * g.cin * g.lanes, 0.0f);
+  static detail::AlignedFloats pack(const SparseVotingConvolution& L, const Geometry& g) {
+    detail::AlignedFloats wp(static_cast<std::size_t>(g.kx) * g.ky * g.cin * g.lanes, 0.0f);
     for (int dx = 0; dx < g.kx; ++dx)
       for (int dy = 0; dy < g.ky; ++dy)
         for (int dz = 0; dz < g.kz; ++dz)
@@ -409,11 +409,11 @@ struct SparseVotingConvolution::Impl {
   }
 
   /// detail::TileJob::wz from wp (empty where the short-vote kernel is not used).
-  static std::vector<float> padFront(const std::vector<float>& wp, const Geometry& g) {
+  static detail::AlignedFloats padFront(const detail::AlignedFloats& wp, const Geometry& g) {
     const int regs = detail::narrowRegisters(g.lanes);
     if (regs == 0) return {};
     const std::size_t blocks = wp.size() / g.lanes, block = 32 * static_cast<std::size_t>(regs);
-    std::vector<float> wz(blocks * block, 0.0f);
+    detail::AlignedFloats wz(blocks * block, 0.0f);
     for (std::size_t b = 0; b < blocks; ++b)
       std::copy(wp.begin() + b * g.lanes, wp.begin() + (b + 1) * g.lanes,
                 wz.begin() + b * block + 16 * regs);
@@ -491,8 +491,8 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
         "SparseVotingConvolution::forward: output cells would leave the coordinate range +-" +
         std::to_string(kMaxCellCoord));
   const Geometry g = Impl::geometry(*this, si);
-  const std::vector<float> wp = Impl::pack(*this, g);
-  const std::vector<float> wz = Impl::padFront(wp, g);
+  const detail::AlignedFloats wp = Impl::pack(*this, g);
+  const detail::AlignedFloats wz = Impl::padFront(wp, g);
   const TileList tl = makeTiles(si, g);
   const int ntiles = static_cast<int>(tl.tiles.size());
   if (res_pool.size() < static_cast<std::size_t>(ntiles)) res_pool.resize(ntiles);
@@ -657,7 +657,7 @@ void SparseVotingConvolution::backward(const LayerCache& cache, const std::vecto
   if (si.coords.size() != cache.cells_in)
     throw std::invalid_argument("SparseVotingConvolution::backward: corrupt cache");
   const Geometry g = Impl::geometry(*this, si);
-  const std::vector<float> wp = Impl::pack(*this, g);
+  const detail::AlignedFloats wp = Impl::pack(*this, g);
   std::vector<float> gwp(wp.size(), 0.0f);
   std::vector<float> gin(si.f.size(), 0.0f);
   const TileList tl = makeTiles(si, g);

@@ -3,10 +3,40 @@
 // translation unit and chosen at run time (the default build stays baseline x86-64).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <new>
+#include <vector>
 
 namespace pcl_vote3deep {
 namespace detail {
+
+/// Allocator of 64-byte aligned storage: packed weights start on a cache line, so that the
+/// kernels' 16-float loads at multiples of 16 floats never straddle two lines.
+template <class T>
+struct AlignedAllocator {
+  using value_type = T;
+  AlignedAllocator() = default;
+  template <class U>
+  AlignedAllocator(const AlignedAllocator<U>&) {}
+  T* allocate(std::size_t n) {
+    const std::size_t bytes = (n * sizeof(T) + 63) / 64 * 64;
+    void* p = std::aligned_alloc(64, bytes == 0 ? 64 : bytes);
+    if (!p) throw std::bad_alloc();
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, std::size_t) { std::free(p); }
+  template <class U>
+  bool operator==(const AlignedAllocator<U>&) const {
+    return true;
+  }
+  template <class U>
+  bool operator!=(const AlignedAllocator<U>&) const {
+    return false;
+  }
+};
+using AlignedFloats = std::vector<float, AlignedAllocator<float>>;
 
 /// One tile of the voting loop.  The tile's output columns are (tx, ty), 0 <= tx < tile_x,
 /// 0 <= ty < tile_y; its input window is window_x x window_y columns (tile + kernel - 1), whose

@@ -1,9 +1,10 @@
 // AVX-512 voting kernels.  This translation unit alone is compiled with -mavx512f/-mavx512vl
 // (see CMakeLists.txt); it includes no Eigen/PCL headers and is only called after a run-time
-// CPU check (selectVoteTile()).  Two kernels:
-//  - short votes (kz * Cout <= 13 lanes, e.g. the final 1-map layer): voteColumnNarrow(), one
-//    FMA per non-zero input feature and tap, with the weights shifted by unaligned loads from
-//    zero-padded copies (wz);
+// CPU check (selectVoteTile()).  Three kernels:
+//  - short votes (kz * Cout <= 13 lanes, e.g. the final 1-map layer): one FMA per non-zero input
+//    feature and tap, either with the weights shifted by unaligned loads from zero-padded copies
+//    (wz; voteColumnNarrow(), votes of up to 7 lanes) or with aligned loads and one lane permute
+//    per cell and tap (voteColumnShift(), 8 lanes and more: the car's 23x9x9 score layer);
 //  - otherwise each input cell's vote vector -- kz * Cout lanes, padded to a multiple of 16 --
 //    is sum_c h[c] * wp[c][:]; the votes of one input column for one tap are summed in
 //    registers and added to the output column's dense z array (voteColumnGroup()).
@@ -169,9 +170,97 @@ inline void voteColumnNarrow(const TileJob& j, std::int32_t r0, std::int32_t r1,
   }
 }
 
+/// Lane permutations for voteColumnShift(): idx[d] moves lane i - d to lane i (lanes below d
+/// are masked to zero).
+struct ShiftIndex {
+  alignas(64) std::int32_t idx[16][16];
+  ShiftIndex() {
+    for (int d = 0; d < 16; ++d)
+      for (int i = 0; i < 16; ++i) idx[d][i] = i >= d ? i - d : 15;
+  }
+};
+const ShiftIndex& shiftIndex() {
+  static const ShiftIndex t;
+  return t;
+}
+
+/// Short vote vectors (kz * Cout = L <= 16 lanes in one register), the alternative to
+/// voteColumnNarrow(): segments as there (votes within 16 lanes of `base`), but each cell's vote
+/// is summed unshifted -- one aligned load and one FMA per non-zero feature and tap -- and then
+/// placed by one lane permute per cell and tap.  Loads never straddle cache lines (wp is 64-byte
+/// aligned, 16 floats per tap and channel).
+template <int G>
+inline void voteColumnShift(const TileJob& j, std::int32_t r0, std::int32_t r1, const float* w0,
+                            float* const* cols, const ShiftIndex& si) {
+  const int cout = j.cout, zlo = j.zlo;
+  const int span = 17 - j.kz * cout;
+  const std::size_t tap_stride = static_cast<std::size_t>(j.cin) * 16;
+  const std::int32_t *ez = j.nz_z, *ec = j.nz_c;
+  const float* ev = j.nz_v;
+  const std::int32_t e1 = j.nz_start[r1];
+  for (std::int32_t e = j.nz_start[r0]; e < e1;) {
+    const int base = (ez[e] - zlo) * cout;
+    __m512 acc[G];
+    for (int g = 0; g < G; ++g) acc[g] = _mm512_setzero_ps();
+    while (e < e1) {
+      const int z = ez[e];
+      const int d = (z - zlo) * cout - base;
+      if (d >= span) break;
+      __m512 v[G];
+      for (int g = 0; g < G; ++g) v[g] = _mm512_setzero_ps();
+      do {
+        const __m512 hb = _mm512_set1_ps(ev[e]);
+        const float* w = w0 + static_cast<std::size_t>(ec[e]) * 16;
+        for (int g = 0; g < G; ++g)
+          v[g] = _mm512_fmadd_ps(hb, _mm512_load_ps(w + g * tap_stride), v[g]);
+        ++e;
+      } while (e < e1 && ez[e] == z);
+      const __m512i idx = _mm512_load_si512(si.idx[d]);
+      const __mmask16 keep = static_cast<__mmask16>(0xFFFFu << d);
+      for (int g = 0; g < G; ++g)
+        acc[g] = _mm512_add_ps(acc[g], _mm512_maskz_permutexvar_ps(keep, idx, v[g]));
+    }
+    for (int g = 0; g < G; ++g) {
+      float* a = cols[g] + base;
+      _mm512_storeu_ps(a, _mm512_add_ps(_mm512_loadu_ps(a), acc[g]));
+    }
+  }
+}
+
+using ShiftGroupFn = void (*)(const TileJob&, std::int32_t, std::int32_t, const float*,
+                              float* const*, const ShiftIndex&);
+
+void voteShift(const TileJob& j) {
+  constexpr int kMaxG = 9;
+  static constexpr ShiftGroupFn kGroup[9] = {
+      voteColumnShift<1>, voteColumnShift<2>, voteColumnShift<3>,
+      voteColumnShift<4>, voteColumnShift<5>, voteColumnShift<6>,
+      voteColumnShift<7>, voteColumnShift<8>, voteColumnShift<9>};
+  const std::size_t tap_stride = static_cast<std::size_t>(j.cin) * 16;
+  const ShiftIndex& si = shiftIndex();
+  traverseTileColumns(j, [&](std::int32_t r0, std::int32_t r1, const float* wp_dx, int dy0, int dy1,
+                             float* const* col_row) {
+    const int taps = dy1 - dy0 + 1;
+    const int passes = (taps + kMaxG - 1) / kMaxG;
+    float* cols[kMaxG];
+    for (int p = 0, dy = dy0; p < passes; ++p) {
+      const int G = (dy1 + 1 - dy + (passes - p) - 1) / (passes - p);
+      for (int g = 0; g < G; ++g) cols[g] = col_row[-(dy + g)];
+      kGroup[G - 1](j, r0, r1, wp_dx + dy * tap_stride, cols, si);
+      dy += G;
+    }
+  });
+}
+
 /// Smallest span (16 R + 1 - L) for which voteColumnNarrow() beats the permute kernel: below
 /// it a run of adjacent cells flushes nearly every cell.
 constexpr int kNarrowMinSpan = 4;
+/// Shortest vote (L = kz * Cout lanes) for which voteColumnShift() beats voteColumnNarrow():
+/// measured on KITTI 000000 (vote3deep_bench, 1 thread, the same build, interleaved runs): the
+/// car's final 23x9x9 layer (L = 9) 57.2-58.2 ms against 63.8-89.2 ms, the pedestrian's 3x1x7
+/// network (L = 7) 50.0-50.6 ms against 48.1-48.5 ms.  Shorter votes fit more cells into one
+/// segment, which favours the shifted loads of the narrow kernel.
+constexpr int kShiftMinLanes = 8;
 /// Most registers per parity voteColumnNarrow() uses (G * R, two sets of them + temporaries).
 constexpr int kNarrowMaxRegs = 9;
 
@@ -235,7 +324,8 @@ void voteT(const TileJob& j) {
 void voteTileAvx512(const TileJob& j) {
   switch (j.lanes / 16) {
     case 1:
-      if (j.wz && 17 - j.kz * j.cout >= kNarrowMinSpan) return voteNarrow<1>(j);
+      if (j.wz && 17 - j.kz * j.cout >= kNarrowMinSpan)
+        return j.kz * j.cout >= kShiftMinLanes ? voteShift(j) : voteNarrow<1>(j);
       return j.cin == 8 ? voteT<1, 8>(j) : voteT<1, 0>(j);
     case 2:
       return j.cin == 8 ? voteT<2, 8>(j) : (j.cin == 6 ? voteT<2, 6>(j) : voteT<2, 0>(j));
