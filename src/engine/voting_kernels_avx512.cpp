@@ -198,23 +198,29 @@ inline void voteColumnShift(const TileJob& j, std::int32_t r0, std::int32_t r1, 
   const std::int32_t *ez = j.nz_z, *ec = j.nz_c;
   const float* ev = j.nz_v;
   const std::int32_t e1 = j.nz_start[r1];
+  // v[g] += the entries of the cell at e (same z), unshifted; advances e past the cell.
+  auto cellVotes = [&](std::int32_t& e, __m512* v) {
+    const int z = ez[e];
+    do {
+      const __m512 hb = _mm512_set1_ps(ev[e]);
+      const float* w = w0 + static_cast<std::size_t>(ec[e]) * 16;
+      for (int g = 0; g < G; ++g)
+        v[g] = _mm512_fmadd_ps(hb, _mm512_load_ps(w + g * tap_stride), v[g]);
+      ++e;
+    } while (e < e1 && ez[e] == z);
+  };
   for (std::int32_t e = j.nz_start[r0]; e < e1;) {
     const int base = (ez[e] - zlo) * cout;
+    // The segment's first cell sits at the window's start: no permute.
     __m512 acc[G];
     for (int g = 0; g < G; ++g) acc[g] = _mm512_setzero_ps();
+    cellVotes(e, acc);
     while (e < e1) {
-      const int z = ez[e];
-      const int d = (z - zlo) * cout - base;
+      const int d = (ez[e] - zlo) * cout - base;
       if (d >= span) break;
       __m512 v[G];
       for (int g = 0; g < G; ++g) v[g] = _mm512_setzero_ps();
-      do {
-        const __m512 hb = _mm512_set1_ps(ev[e]);
-        const float* w = w0 + static_cast<std::size_t>(ec[e]) * 16;
-        for (int g = 0; g < G; ++g)
-          v[g] = _mm512_fmadd_ps(hb, _mm512_load_ps(w + g * tap_stride), v[g]);
-        ++e;
-      } while (e < e1 && ez[e] == z);
+      cellVotes(e, v);
       const __m512i idx = _mm512_load_si512(si.idx[d]);
       const __mmask16 keep = static_cast<__mmask16>(0xFFFFu << d);
       for (int g = 0; g < G; ++g)
