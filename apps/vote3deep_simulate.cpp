@@ -29,6 +29,7 @@
 #include "pcl_vote3deep/simulation/hybrid_dataset.h"
 #include "pcl_vote3deep/simulation/kitti_dataset_writer.h"
 #include "pcl_vote3deep/simulation/simulation_config.h"
+#include "pcl_vote3deep/simulation/simulator_revision.h"
 
 namespace po = boost::program_options;
 using namespace pcl_vote3deep;
@@ -53,6 +54,7 @@ std::string settingsJson(std::uint64_t seed, const SimulationConfig& config,
                          std::size_t num_backgrounds) {
   nlohmann::json j;
   j["generator"] = background.empty() ? "simulated" : "hybrid";
+  j["simulator_revision"] = kSimulatorRevision;
   j["seed"] = seed;
   j["config"] = nlohmann::json::parse(simulationConfigToJson(config));
   Eigen::Matrix<double, 3, 4, Eigen::RowMajor> p2 = calib.P[2], tr = calib.Tr_velo_to_cam;

@@ -190,6 +190,20 @@ TEST(AppReliability, SimulateResumeChecksSettingsAndWholeFrames) {
   EXPECT_NE(readBytes(dir / "d" / "velodyne" / "000001.bin"), frame1);
   EXPECT_RUN(run(base + " --seed 7 --overwrite"), 0, "wrote 2 frames");
   EXPECT_EQ(readBytes(dir / "d" / "velodyne" / "000001.bin"), frame1);
+  // A folder written by another simulator revision (same settings, other frames): refused.
+  {
+    const fs::path manifest = dir / "d" / "vote3deep_dataset.json";
+    const std::string m = readBytes(manifest);
+    const std::string key = "\"simulator_revision\":";
+    const std::size_t at = m.find(key);
+    ASSERT_NE(at, std::string::npos) << m.substr(0, 200);
+    std::string older = m;
+    const std::size_t v = older.find_first_of("0123456789", at + key.size());
+    older.replace(v, older.find_first_not_of("0123456789", v) - v, "1");
+    writeBytes(manifest, older);
+    EXPECT_RUN(run(base + " --seed 7"), 1, "other settings", "/simulator_revision", "--overwrite");
+    writeBytes(manifest, m);
+  }
   // A truncated .bin (100 bytes, and one cut at a multiple of 16) is redone, not trusted.
   fs::resize_file(dir / "d" / "velodyne" / "000001.bin", 100);
   EXPECT_RUN(run(base + " --seed 7"), 0, "wrote 1 frames (1 already complete, skipped; 1 damaged");

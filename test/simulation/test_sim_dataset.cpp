@@ -2,6 +2,8 @@
 // project's readers; resume skips finished frames; configs are validated with clear errors.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -11,6 +13,7 @@
 #include "pcl_vote3deep/simulation/default_calibration.h"
 #include "pcl_vote3deep/simulation/frame_simulator.h"
 #include "pcl_vote3deep/simulation/scene_generator.h"
+#include "pcl_vote3deep/simulation/simulator_revision.h"
 
 using namespace pcl_vote3deep;
 namespace fs = std::filesystem;
@@ -104,6 +107,31 @@ TEST(SceneGenerator, CrossingsHaveTrafficLights) {
   ASSERT_GT(other, 0);
   EXPECT_GT(static_cast<double>(posts_crossing) / crossing,
             static_cast<double>(posts_other) / other + 2.0);
+}
+
+// The default scenes of seed 1 (frames 0-3), reduced to integers that do not depend on the CPU
+// (no ray casting: object and triangle counts, positions rounded to 10 cm), pinned to
+// kSimulatorRevision: a change of the scenes fails here until the revision is bumped (so that
+// vote3deep_simulate stops resuming folders of the old scenes) and the numbers are updated.
+TEST(SimulatorRevision, FingerprintOfTheDefaultScenes) {
+  const SceneGenerator gen;
+  long objects = 0, triangles = 0, labelled = 0, position = 0;
+  for (int f = 0; f < 4; ++f) {
+    const Scene s = gen.generate(1, f);
+    objects += static_cast<long>(s.objects.size());
+    labelled += static_cast<long>(s.labelledObjects().size());
+    for (const SceneObject& o : s.objects) {
+      triangles += static_cast<long>(o.mesh.triangles.size());
+      position += std::lround(10.0f * (std::abs(o.position.x()) + std::abs(o.position.y())));
+    }
+  }
+  std::printf("revision %d: objects %ld, labelled %ld, triangles %ld, position %ld\n",
+              kSimulatorRevision, objects, labelled, triangles, position);
+  ASSERT_EQ(kSimulatorRevision, 2) << "update the fingerprint below with the revision";
+  EXPECT_EQ(objects, 1643);
+  EXPECT_EQ(labelled, 145);
+  EXPECT_EQ(triangles, 491462);
+  EXPECT_EQ(position, 1337808);
 }
 
 TEST(FrameSimulator, FramesAreReproducibleAndKittiLike) {
