@@ -18,6 +18,9 @@ cd "$(dirname "$0")/.."
 BIN="${BIN:-build/apps}"
 OUT="${1:-build/training-data}"
 THREADS="$(nproc)"
+# --overwrite: a folder another simulator revision or other settings wrote is regenerated; one
+# this simulator wrote with these settings resumes (finished frames are kept).
+SIM=("$BIN"/vote3deep_simulate --overwrite)
 mkdir -p "$OUT"
 
 copy_split() {  # copy_split SPLIT DEST: the listed real frames of both bundled sets
@@ -38,16 +41,16 @@ echo "== real frames (data/*/ImageSets/{train,val}.txt)"
 copy_split train "$OUT/real_train"
 copy_split val "$OUT/real_val"
 echo "== simulated frames"
-"$BIN"/vote3deep_simulate --out "$OUT/sim_train" --frames "${SIM_TRAIN_FRAMES:-150}" --seed 11 \
+"${SIM[@]}" --out "$OUT/sim_train" --frames "${SIM_TRAIN_FRAMES:-150}" --seed 11 \
   --threads "$THREADS"
-"$BIN"/vote3deep_simulate --out "$OUT/sim_val" --frames "${SIM_VAL_FRAMES:-30}" --seed 12 \
+"${SIM[@]}" --out "$OUT/sim_val" --frames "${SIM_VAL_FRAMES:-30}" --seed 12 \
   --threads "$THREADS"
 echo "== hybrid frames (simulated objects in the real training scans)"
-"$BIN"/vote3deep_simulate --out "$OUT/hybrid_train" --frames "${HYBRID_FRAMES:-40}" --seed 13 \
+"${SIM[@]}" --out "$OUT/hybrid_train" --frames "${HYBRID_FRAMES:-40}" --seed 13 \
   --background "$OUT/real_train" --threads "$THREADS"
 echo "== pedestrian- and cyclist-rich frames (data/simulation/vru_rich.json)"
-"$BIN"/vote3deep_simulate --out "$OUT/sim_vru" --frames "${VRU_FRAMES:-300}" --seed 21 \
+"${SIM[@]}" --out "$OUT/sim_vru" --frames "${VRU_FRAMES:-300}" --seed 21 \
   --config data/simulation/vru_rich.json --threads "$THREADS"
-"$BIN"/vote3deep_simulate --out "$OUT/hybrid_vru" --frames "${HYBRID_VRU_FRAMES:-60}" --seed 23 \
+"${SIM[@]}" --out "$OUT/hybrid_vru" --frames "${HYBRID_VRU_FRAMES:-60}" --seed 23 \
   --config data/simulation/vru_rich.json --background "$OUT/real_train" --threads "$THREADS"
 echo "== training data in $OUT"
