@@ -410,7 +410,7 @@ struct SparseVotingConvolution::Impl {
 
   /// detail::TileJob::wz from wp (empty where the short-vote kernel is not used).
   static detail::AlignedFloats padFront(const detail::AlignedFloats& wp, const Geometry& g) {
-    const int regs = detail::narrowRegisters(g.lanes);
+    const int regs = detail::narrowRegisters(g.lanes, g.kz * g.cout);
     if (regs == 0) return {};
     const std::size_t blocks = wp.size() / g.lanes, block = 32 * static_cast<std::size_t>(regs);
     detail::AlignedFloats wz(blocks * block, 0.0f);

@@ -73,18 +73,36 @@ struct TileJob {
   /// Zero-padded weights for the AVX-512 short-vote kernel (null if not built): per tap and
   /// channel a block of 32 * R floats, the lanes floats of wp at 16 * R and zeros around, so
   /// that R unaligned 16-lane loads at 16 * R - s (+ 16 k) are the vote vector shifted up by s
-  /// lanes (tap = dx * ky + dy), R = narrowRegisters(lanes).
+  /// lanes (tap = dx * ky + dy), R = narrowRegisters(lanes, kz * cout).
   const float* wz = nullptr;
   float* const* columns = nullptr;  ///< tile_x * tile_y output column pointers
   float* grad_wp = nullptr;         ///< backward only: same layout as wp
   float* grad_in = nullptr;         ///< backward only: per sorted input cell, cin each
 };
 
-/// Registers per tap (16 lanes each) of the AVX-512 short-vote kernel for a padded vote length
-/// of `lanes`, 0 where that kernel is not used.  Used for 16 lanes only: R = 3 for 32-lane
-/// votes (3x3x3 8->8 on sparse input) passed the tests but was not faster than the permute
-/// kernel (vote time 6.2-7.0 vs 6.2-6.4 ms on KITTI 000000).
-inline int narrowRegisters(int lanes) { return lanes == 16 ? 1 : 0; }
+/// The AVX-512 kernel for short votes (vote_lanes = kz * Cout of at most 13, padded to lanes =
+/// 16; one FMA per non-zero input feature and tap), or kNone where the general kernels run:
+///  - kNarrow (votes of up to 7 lanes): weights loaded pre-shifted from zero-padded copies
+///    (TileJob::wz, one register per tap: narrowRegisters());
+///  - kShift (8-13 lanes, the car's 23x9x9 score layer): aligned loads and one lane permute per
+///    cell and tap.  Measured on KITTI 000000 (vote3deep_bench, 1 thread, interleaved runs of one
+///    build): the car's final layer (9 lanes) 57.2-58.2 ms against 63.8-89.2 ms with kNarrow, the
+///    pedestrian's 3x1x7 network (7 lanes) 50.0-50.6 ms against 48.1-48.5 ms: shorter votes fit
+///    more cells into one segment, which favours kNarrow.
+/// Below a span of 17 - vote_lanes = 4 lanes a run of adjacent cells flushes nearly every cell,
+/// and the permute kernel of the general case is faster.  R = 3 for 32-lane votes (3x3x3 8->8 on
+/// sparse input) passed the tests but was not faster than the permute kernel (vote time 6.2-7.0
+/// vs 6.2-6.4 ms on KITTI 000000).
+enum class ShortVoteKernel { kNone, kNarrow, kShift };
+inline ShortVoteKernel shortVoteKernel(int lanes, int vote_lanes) {
+  if (lanes != 16 || 17 - vote_lanes < 4) return ShortVoteKernel::kNone;
+  return vote_lanes >= 8 ? ShortVoteKernel::kShift : ShortVoteKernel::kNarrow;
+}
+/// Registers per tap (16 lanes each) of the kNarrow kernel's padded weights, 0 where it is not
+/// used (no TileJob::wz is built).
+inline int narrowRegisters(int lanes, int vote_lanes) {
+  return shortVoteKernel(lanes, vote_lanes) == ShortVoteKernel::kNarrow ? 1 : 0;
+}
 
 /// Forward: accumulates every input cell's votes into the output columns.
 using VoteTileFn = void (*)(const TileJob&);

@@ -236,37 +236,37 @@ inline void voteColumnShift(const TileJob& j, std::int32_t r0, std::int32_t r1, 
 using ShiftGroupFn = void (*)(const TileJob&, std::int32_t, std::int32_t, const float*,
                               float* const*, const ShiftIndex&);
 
-void voteShift(const TileJob& j) {
-  constexpr int kMaxG = 9;
-  static constexpr ShiftGroupFn kGroup[9] = {
-      voteColumnShift<1>, voteColumnShift<2>, voteColumnShift<3>,
-      voteColumnShift<4>, voteColumnShift<5>, voteColumnShift<6>,
-      voteColumnShift<7>, voteColumnShift<8>, voteColumnShift<9>};
-  const std::size_t tap_stride = static_cast<std::size_t>(j.cin) * 16;
-  const ShiftIndex& si = shiftIndex();
+/// Calls group(G, r0, r1, wp_dx, dy, cols) for every non-empty input column of the tile and tap
+/// row dx (traverseTileColumns()), its taps dy0..dy1 split evenly into passes of G <= kMaxG taps
+/// starting at dy; cols[g] is the output column of tap dy + g.
+template <int kMaxG, class Group>
+inline void traverseTapGroups(const TileJob& j, Group&& group) {
   traverseTileColumns(j, [&](std::int32_t r0, std::int32_t r1, const float* wp_dx, int dy0, int dy1,
                              float* const* col_row) {
     const int taps = dy1 - dy0 + 1;
     const int passes = (taps + kMaxG - 1) / kMaxG;
     float* cols[kMaxG];
     for (int p = 0, dy = dy0; p < passes; ++p) {
-      const int G = (dy1 + 1 - dy + (passes - p) - 1) / (passes - p);
+      const int G = (dy1 + 1 - dy + (passes - p) - 1) / (passes - p);  // even split, <= kMaxG
       for (int g = 0; g < G; ++g) cols[g] = col_row[-(dy + g)];
-      kGroup[G - 1](j, r0, r1, wp_dx + dy * tap_stride, cols, si);
+      group(G, r0, r1, wp_dx, dy, cols);
       dy += G;
     }
   });
 }
 
-/// Smallest span (16 R + 1 - L) for which voteColumnNarrow() beats the permute kernel: below
-/// it a run of adjacent cells flushes nearly every cell.
-constexpr int kNarrowMinSpan = 4;
-/// Shortest vote (L = kz * Cout lanes) for which voteColumnShift() beats voteColumnNarrow():
-/// measured on KITTI 000000 (vote3deep_bench, 1 thread, the same build, interleaved runs): the
-/// car's final 23x9x9 layer (L = 9) 57.2-58.2 ms against 63.8-89.2 ms, the pedestrian's 3x1x7
-/// network (L = 7) 50.0-50.6 ms against 48.1-48.5 ms.  Shorter votes fit more cells into one
-/// segment, which favours the shifted loads of the narrow kernel.
-constexpr int kShiftMinLanes = 8;
+void voteShift(const TileJob& j) {
+  static constexpr ShiftGroupFn kGroup[9] = {
+      voteColumnShift<1>, voteColumnShift<2>, voteColumnShift<3>,
+      voteColumnShift<4>, voteColumnShift<5>, voteColumnShift<6>,
+      voteColumnShift<7>, voteColumnShift<8>, voteColumnShift<9>};
+  const std::size_t tap_stride = static_cast<std::size_t>(j.cin) * 16;
+  const ShiftIndex& si = shiftIndex();
+  traverseTapGroups<9>(
+      j, [&](int G, std::int32_t r0, std::int32_t r1, const float* wp_dx, int dy,
+             float* const* cols) { kGroup[G - 1](j, r0, r1, wp_dx + dy * tap_stride, cols, si); });
+}
+
 /// Most registers per parity voteColumnNarrow() uses (G * R, two sets of them + temporaries).
 constexpr int kNarrowMaxRegs = 9;
 
@@ -280,25 +280,16 @@ constexpr NarrowGroupFn narrowGroup() {
 
 template <int R>
 void voteNarrow(const TileJob& j) {
-  constexpr int kMaxG = kNarrowMaxRegs / R;
   static constexpr NarrowGroupFn kGroup[9] = {
       narrowGroup<1, R>(), narrowGroup<2, R>(), narrowGroup<3, R>(),
       narrowGroup<4, R>(), narrowGroup<5, R>(), narrowGroup<6, R>(),
       narrowGroup<7, R>(), narrowGroup<8, R>(), narrowGroup<9, R>()};
   const std::size_t tap_stride = static_cast<std::size_t>(j.cin) * 32 * R;
-  traverseTileColumns(j, [&](std::int32_t r0, std::int32_t r1, const float* wp_dx, int dy0, int dy1,
-                             float* const* col_row) {
+  traverseTapGroups<kNarrowMaxRegs / R>(j, [&](int G, std::int32_t r0, std::int32_t r1,
+                                               const float* wp_dx, int dy, float* const* cols) {
     // wp_dx points into wp (lanes floats per tap and channel); wz has 32 R per tap and channel.
     const float* wz_dx = j.wz + static_cast<std::size_t>(wp_dx - j.wp) / j.lanes * (32 * R);
-    const int taps = dy1 - dy0 + 1;
-    const int passes = (taps + kMaxG - 1) / kMaxG;
-    float* cols[kMaxG];
-    for (int p = 0, dy = dy0; p < passes; ++p) {
-      const int G = (dy1 + 1 - dy + (passes - p) - 1) / (passes - p);  // even split, <= kMaxG
-      for (int g = 0; g < G; ++g) cols[g] = col_row[-(dy + g)];
-      kGroup[G - 1](j, r0, r1, wz_dx + dy * tap_stride, cols);
-      dy += G;
-    }
+    kGroup[G - 1](j, r0, r1, wz_dx + dy * tap_stride, cols);
   });
 }
 
@@ -330,8 +321,15 @@ void voteT(const TileJob& j) {
 void voteTileAvx512(const TileJob& j) {
   switch (j.lanes / 16) {
     case 1:
-      if (j.wz && 17 - j.kz * j.cout >= kNarrowMinSpan)
-        return j.kz * j.cout >= kShiftMinLanes ? voteShift(j) : voteNarrow<1>(j);
+      switch (shortVoteKernel(j.lanes, j.kz * j.cout)) {
+        case ShortVoteKernel::kShift:
+          return voteShift(j);
+        case ShortVoteKernel::kNarrow:
+          if (j.wz) return voteNarrow<1>(j);
+          break;
+        case ShortVoteKernel::kNone:
+          break;
+      }
       return j.cin == 8 ? voteT<1, 8>(j) : voteT<1, 0>(j);
     case 2:
       return j.cin == 8 ? voteT<2, 8>(j) : (j.cin == 6 ? voteT<2, 6>(j) : voteT<2, 0>(j));

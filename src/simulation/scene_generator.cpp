@@ -313,21 +313,22 @@ class Builder {
       for (int side = -1; side <= 1; side += 2) {
         const float cy = side > 0 ? y_left_ + 0.5f : y_right_ - 0.5f;
         const float z = gz_ + curb_;
+        const float away = cx < xc_ ? -1.0f : 1.0f;  // along the sidewalk, off the crossing
         if (rng_.bernoulli(0.85)) {
           SceneObject o = ObjectFactory::makeTrafficLight(rng_);
           // The head faces the oncoming traffic of the street it guards.
           tryPlace(o, cx + static_cast<float>(rng_.uniform(-0.3, 0.3)), cy, z,
-                   (cx < xc_ ? kPi : 0.0f) + jitter(10.0f), 0.2f);
+                   (away < 0 ? kPi : 0.0f) + jitter(10.0f), 0.2f);
         }
         if (rng_.bernoulli(0.5)) {
           SceneObject o = ObjectFactory::makeSign(rng_);
-          tryPlace(o, cx + (cx < xc_ ? -1.0f : 1.0f) * static_cast<float>(rng_.uniform(0.8, 3.0)),
+          tryPlace(o, cx + away * static_cast<float>(rng_.uniform(0.8, 3.0)),
                    cy + side * static_cast<float>(rng_.uniform(0.0, 0.5)), z,
                    static_cast<float>(rng_.uniform(0, 2 * kPi)), 0.2f);
         }
         if (rng_.bernoulli(0.3)) {
           SceneObject o = ObjectFactory::makeCabinet(rng_);
-          tryPlace(o, cx + (cx < xc_ ? -1.0f : 1.0f) * static_cast<float>(rng_.uniform(2.0, 5.0)),
+          tryPlace(o, cx + away * static_cast<float>(rng_.uniform(2.0, 5.0)),
                    cy + side * static_cast<float>(rng_.uniform(0.8, 1.8)), z, side > 0 ? 0.0f : kPi,
                    0.2f);
         }
