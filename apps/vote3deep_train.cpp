@@ -98,7 +98,9 @@ int run(int argc, char** argv) {
       "val-data", po::value(&val_data),
       "validation folders DIR[,DIR...]: each is its own validation set (the first picks 'best')")(
       "out", po::value(&out), "run folder: checkpoint, best/last models, log.csv, PNG curves")(
-      "resume", po::value(&resume), "continue the run in this folder exactly where it stopped")(
+      "resume", po::value(&resume),
+      "continue the run in this folder exactly where it stopped (with --epochs: extend a "
+      "finished or shorter run to that many epochs)")(
       "threads", po::value(&threads)->default_value("0"), "threads (0: all cores)")(
       "seed", po::value(&seed)->default_value("1"), "random seed")(
       "hnm-every", po::value(&hnm_every)->default_value("10"),
@@ -141,8 +143,20 @@ int run(int argc, char** argv) {
   std::unique_ptr<Trainer> trainer;
   if (!resume.empty()) {
     if (!data.empty() || !out.empty())
-      throw app::UsageError("--resume takes the run folder only (options come from run.json)");
+      throw app::UsageError(
+          "--resume takes the run folder (and --epochs to extend it) only: the other options "
+          "come from run.json");
     trainer = Trainer::resume(resume, comm);
+    if (!vm["epochs"].defaulted()) {
+      const int e = app::parseInteger<int>("--epochs", epochs, 1, 1000000);
+      if (e < trainer->epochsDone())
+        throw app::UsageError("--epochs " + epochs + ": the run in " + resume + " has done " +
+                              std::to_string(trainer->epochsDone()) + " epochs already");
+      if (root && e != trainer->options().epochs)
+        std::cout << "extending " << resume << " from " << trainer->options().epochs << " to " << e
+                  << " epochs\n";
+      trainer->extendTo(e, "(extended: --resume " + resume + " --epochs " + epochs + ")", progress);
+    }
     if (root)
       std::cout << "resuming " << resume << " after epoch " << trainer->epochsDone() << " of "
                 << trainer->options().epochs << "\n";

@@ -189,7 +189,7 @@ int main(int argc, char** argv) {
           det.setParallelism(Vote3DeepDetector<pcl::PointXYZI>::Parallelism::kEngine);
         std::vector<double> total, feat, cells;
         std::map<std::string, std::vector<double>> cls_ms;
-        std::map<std::string, std::vector<std::vector<double>>> layer_cells;
+        std::map<std::string, std::vector<std::vector<double>>> layer_cells, layer_voted, layer_ms;
         for (const Frame& f : frames) {
           if (!camera && !f.full_scan) continue;
           if (camera)
@@ -199,6 +199,7 @@ int main(int argc, char** argv) {
           det.setInputCloud(f.cloud);
           std::vector<double> runs, runs_feat;
           std::map<std::string, std::vector<double>> runs_cls;
+          std::map<std::string, std::vector<std::vector<double>>> runs_layer_ms;
           std::vector<Detection> d;
           det.detect(d);  // warm-up (page faults, thread pool)
           for (int r = 0; r < repeats; ++r) {
@@ -207,6 +208,11 @@ int main(int argc, char** argv) {
             runs.push_back(tm.total_ms);
             runs_feat.push_back(tm.features_ms);
             for (const auto& [c, ms] : tm.class_ms) runs_cls[c].push_back(ms);
+            for (const auto& [c, st] : tm.layer_stats) {
+              auto& v = runs_layer_ms[c];
+              v.resize(st.size());
+              for (std::size_t l = 0; l < st.size(); ++l) v[l].push_back(1e3 * st[l].seconds);
+            }
           }
           const DetectionTiming& tm = det.getLastTiming();
           total.push_back(median(runs));
@@ -220,10 +226,16 @@ int main(int argc, char** argv) {
             if (it == tm.layer_stats.end()) continue;
             int runs_on = 0;  // the bins this model ran on (its own count, or all)
             for (int k = 0; k < n_bins; ++k) runs_on += det.runsOnBin(mi, k);
-            auto& lc = layer_cells[c];
+            auto &lc = layer_cells[c], &lv = layer_voted[c], &lm = layer_ms[c];
             lc.resize(it->second.size());
-            for (std::size_t l = 0; l < it->second.size(); ++l)
-              lc[l].push_back(static_cast<double>(it->second[l].cells_out) / std::max(1, runs_on));
+            lv.resize(it->second.size());
+            lm.resize(it->second.size());
+            for (std::size_t l = 0; l < it->second.size(); ++l) {
+              const double per = 1.0 / std::max(1, runs_on);
+              lc[l].push_back(static_cast<double>(it->second[l].cells_out) * per);
+              lv[l].push_back(static_cast<double>(it->second[l].cells_voted) * per);
+              lm[l].push_back(median(runs_layer_ms[c][l]) * per);
+            }
           }
         }
         const double rss = peakRssMiB();
@@ -242,9 +254,14 @@ int main(int argc, char** argv) {
           const std::string& c = m.metadata.class_name;
           std::printf(" %13.1f", median(cls_ms[c]));
           row["class_ms_median"][c] = median(cls_ms[c]);
-          std::vector<double> per_layer;
-          for (const auto& v : layer_cells[c]) per_layer.push_back(median(v));
-          row["layer_cells_out_median"][c] = per_layer;
+          const auto medians = [](const std::vector<std::vector<double>>& layers) {
+            std::vector<double> m;
+            for (const auto& v : layers) m.push_back(median(v));
+            return m;
+          };
+          row["layer_cells_out_median"][c] = medians(layer_cells[c]);
+          row["layer_cells_voted_median"][c] = medians(layer_voted[c]);
+          row["layer_ms_median"][c] = medians(layer_ms[c]);
         }
         std::printf(" | %8.1f %9.0f | %8.0f\n", median(feat), median(cells), rss);
         out.push_back(row);
@@ -254,15 +271,22 @@ int main(int argc, char** argv) {
   std::printf(
       "class ms: network time summed over the orientations (thread time); cells: "
       "occupied input cells per orientation\n");
+  std::printf(
+      "per layer and orientation it ran on (camera view, N = %s, %d thread(s)): voted cells -> "
+      "output cells (the score layer keeps none), thread ms\n",
+      orientations.back() == 0 ? "own" : std::to_string(orientations.back()).c_str(),
+      threads.back());
   for (const Model& m : models) {
     const std::string& c = m.metadata.class_name;
-    std::printf(
-        "  %s layer output cells per orientation it ran on (camera view, N = %s):", c.c_str(),
-        orientations.back() == 0 ? "own" : std::to_string(orientations.back()).c_str());
+    std::printf("  %-10s", c.c_str());
     for (const auto& row : out)
       if (row["view"] == "camera" && row["orientations_requested"] == orientations.back() &&
           row["threads"] == threads.back())
-        for (double v : row["layer_cells_out_median"][c]) std::printf(" %.0f", v);
+        for (std::size_t l = 0; l < row["layer_ms_median"][c].size(); ++l)
+          std::printf("  L%zu %.0f -> %.0f, %.1f ms", l + 1,
+                      row["layer_cells_voted_median"][c][l].get<double>(),
+                      row["layer_cells_out_median"][c][l].get<double>(),
+                      row["layer_ms_median"][c][l].get<double>());
     std::printf("\n");
   }
 

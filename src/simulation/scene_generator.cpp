@@ -113,6 +113,13 @@ class Builder {
     return true;
   }
   float jitter(float deg) { return static_cast<float>(rng_.normal()) * deg * kPi / 180.0f; }
+  /// With probability p, a turn of lo..hi degrees either way (else 0): the vehicles that do not
+  /// follow the road axes (the real frames' cars: 11 of 32 more than 9 degrees off them).
+  float turn(float p, float lo, float hi) {
+    if (!rng_.bernoulli(p)) return 0.0f;
+    const float deg = static_cast<float>(rng_.uniform(lo, hi));
+    return (rng_.bernoulli(0.5) ? deg : -deg) * kPi / 180.0f;
+  }
 
   // The recording car's roof around the sensor rack: it absorbs the lowest lasers towards the
   // rear (the real sample's lowest rings lose 15-40% of their firings, mostly behind the car).
@@ -511,11 +518,15 @@ class Builder {
     addSlab({a, b, side > 0 ? y_back : y_back - depth, side > 0 ? y_back + depth : y_back,
              gz_ + curb_ + 0.001f},
             0.0f, MaterialId::Asphalt, MaterialId::Asphalt);
-    const float pitch = static_cast<float>(rng_.uniform(2.4, 2.8));
+    // Perpendicular bays, or angled ones (45 or 60 degrees to the aisle, KITTI's 002155): a
+    // lot's cars then stand diagonally to the road (docs/simulation.md, headings).
+    const double u = rng_.uniform();
+    const float angle = u < 0.55 ? 0.5f * kPi : (u < 0.8 ? 0.25f * kPi : kPi / 3.0f);
+    const float pitch = static_cast<float>(rng_.uniform(2.4, 2.8)) / std::sin(angle);
     for (int row = 0; row < 2; ++row) {
       const float yc = y_back + side * (row == 0 ? 3.0f : depth - 3.0f);
       for (float x = a + 1.5f; x < b - 1.5f; x += pitch)
-        slots_.push_back({x, yc, (row == 0 ? side : -side) * 0.5f * kPi});
+        slots_.push_back({x, yc, (row == 0 ? side : -side) * angle});
     }
     // A building or fence behind the lot.
     SceneObject bld = ObjectFactory::makeBuilding(
@@ -570,8 +581,9 @@ class Builder {
       const float x = alongPosition(-E_, E_);
       if (scene_.layout == RoadLayout::Crossing && std::abs(x - xc_) < 0.5f * wc_ + 5.0f)
         return false;
-      const float yaw =
-          (side > 0 ? kPi : 0.0f) + (rng_.bernoulli(0.15) ? kPi : 0.0f) + jitter(2.0f);
+      const float yaw = (side > 0 ? kPi : 0.0f) + (rng_.bernoulli(0.15) ? kPi : 0.0f) +
+                        jitter(2.0f) + turn(0.15f, 4.0f, 15.0f) +  // some pull in or out
+                        bend_ * x;
       return tryPlace(o, x, y, gz_, yaw, 0.4f);
     }
     const Lane& l = lanes_list_[rng_.uniformInt(0, static_cast<int>(lanes_list_.size()) - 1)];
@@ -580,7 +592,8 @@ class Builder {
         l.along_x ? alongPosition(l.lo, l.hi) : static_cast<float>(rng_.uniform(l.lo, l.hi));
     const float yaw =
         (l.along_x ? (l.dir > 0 ? 0.0f : kPi) : (l.dir > 0 ? 0.5f * kPi : -0.5f * kPi)) +
-        jitter(2.5f);
+        jitter(2.5f) + turn(0.3f, 5.0f, 25.0f) +  // lane changes, turns
+        (l.along_x ? bend_ * t : 0.0f);
     SceneObject& obj = o;
     obj.moving = true;
     return l.along_x ? tryPlace(o, t, l.c + off, gz_, yaw, 1.0f)
@@ -646,7 +659,8 @@ class Builder {
         if (rng_.bernoulli(p_.parking_lane_occupancy) &&
             !(scene_.layout == RoadLayout::Crossing &&
               std::abs(x + 0.5f * len - xc_) < 0.5f * wc_ + 6.0f)) {
-          const float yaw = (side > 0 ? kPi : 0.0f) + jitter(2.0f);
+          const float yaw = (side > 0 ? kPi : 0.0f) + jitter(2.0f) + turn(0.1f, 3.0f, 10.0f) +
+                            bend_ * (x + 0.5f * len);
           tryPlace(o, x + 0.5f * len, yc + side * static_cast<float>(rng_.uniform(-0.1, 0.25)), gz_,
                    yaw, 0.3f);
         }
@@ -656,6 +670,13 @@ class Builder {
   }
 
   void placeRoadUsers() {
+    // A bend: the road's heading drifts by bend_ rad per metre along it (a curve of radius
+    // 100-330 m), so vehicles far ahead or behind are turned with it.  Only the vehicles turn
+    // (the road, kerbs and buildings stay straight): what the car detector sees of a distant car
+    // on a curve is the car turned.
+    bend_ = rng_.bernoulli(0.35)
+                ? static_cast<float>(rng_.uniform(0.003, 0.01)) * (rng_.bernoulli(0.5) ? 1 : -1)
+                : 0.0f;
     fillParkingLanes();
     const int n = rng_.uniformInt(p_.min_objects, p_.max_objects);
     for (int i = 0; i < n; ++i) {
@@ -696,6 +717,7 @@ class Builder {
   std::vector<Lane> lanes_list_;
   std::vector<Slot> slots_;
   int lanes_ = 1, lanes_c_ = 1;
+  float bend_ = 0;  // heading drift along the road (rad / m), placeRoadUsers()
   float lane_w_ = 3.3f, park_r_ = 0, park_l_ = 0, y_right_ = 0, y_left_ = 0, curb_ = 0.12f;
   float sw_r_ = 3, sw_l_ = 3, E_ = 80, xc_ = 1e9f, wc_ = 0, swc_ = 0;
   float flat_ = 18.0f;  // flat ground behind the sidewalks before the terrain starts (m)

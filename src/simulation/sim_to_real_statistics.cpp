@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
+#include "pcl_vote3deep/geometry/angle.h"
 #include "pcl_vote3deep/simulation/logistic_regression.h"
 #include "pcl_vote3deep/simulation/realism_statistics.h"
 #include "pcl_vote3deep/simulation/sim_random.h"
@@ -46,8 +47,12 @@ SimToRealFrame SimToRealStatistics::compute(const pcl::PointCloud<pcl::PointXYZI
   RealismParameters rp;
   rp.object_type = params_.car_type;
   const RealismStatistics counter(rp);
+  const double turned = params_.car_turned_degrees * kPi / 180.0;
   for (const auto& label : labels) {
-    if (label.type != params_.car_type || label.occlusion > params_.car_max_occlusion) continue;
+    if (label.type != params_.car_type) continue;
+    ++f.cars_labelled;
+    f.cars_turned += axisOffset(label.rotation_y) > turned;
+    if (label.occlusion > params_.car_max_occlusion) continue;
     // A full scan sees a car the camera truncates; a camera-view crop cuts it.
     if (!f.full_scan && label.truncation > params_.car_max_truncation) continue;
     const Eigen::Vector3d bottom = calib.rectToVelodyne(label.location.cast<double>());
@@ -120,8 +125,11 @@ SimToRealSummary SimToRealStatistics::summarize(const std::vector<SimToRealFrame
   s.frames = static_cast<int>(frames.size());
   double points = 0, cells = 0, ground = 0, far = 0, dark = 0, rsum = 0, rsq = 0;
   std::vector<int> cars;
+  int turned = 0;
   for (const auto& f : frames) {
     cars.insert(cars.end(), f.car_points.begin(), f.car_points.end());
+    s.cars_labelled += f.cars_labelled;
+    turned += f.cars_turned;
     if (!f.full_scan) continue;
     ++s.full_frames;
     points += static_cast<double>(f.points);
@@ -147,6 +155,7 @@ SimToRealSummary SimToRealStatistics::summarize(const std::vector<SimToRealFrame
   }
   s.cars = static_cast<int>(cars.size());
   s.car_points_median = median(cars);
+  if (s.cars_labelled > 0) s.cars_turned_fraction = static_cast<double>(turned) / s.cars_labelled;
   const int bins = params_.histogram_bins;
   s.mean_reflectance_histogram = histogram(s.cells, kIntensityMean, bins);
   s.planar_histogram = histogram(s.cells, kPlanar, bins);
@@ -262,6 +271,9 @@ SimToRealComparison SimToRealStatistics::compare(const SimToRealSummary& sim,
   std::snprintf(name, sizeof name, "car points, cars at %.0f-%.0f m (median)",
                 params_.car_min_range, params_.car_max_range);
   rel(name, sim.car_points_median, real.car_points_median, 0.20);
+  std::snprintf(name, sizeof name, "cars turned > %.0f deg from the axes (fraction of labels)",
+                params_.car_turned_degrees);
+  rel(name, sim.cars_turned_fraction, real.cars_turned_fraction, 0.30);
   auto tv = [&](const std::string& q, const std::vector<double>& a, const std::vector<double>& b) {
     SimToRealRow row;
     row.quantity = q;

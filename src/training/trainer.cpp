@@ -421,6 +421,27 @@ std::string Trainer::provenance() const {
   return j.dump();
 }
 
+void Trainer::extendTo(int epochs, const std::string& note, const ProgressCallback& progress) {
+  if (epochs < epoch_)
+    throw std::invalid_argument("Trainer::extendTo: the run in " + run_dir_ + " has done " +
+                                std::to_string(epoch_) + " epochs, more than " +
+                                std::to_string(epochs));
+  const int old_end = options_.epochs;
+  if (epochs == old_end) return;
+  options_.epochs = epochs;
+  if (!note.empty()) options_.command_line += " " + note;
+  // The round a run ending here skipped (train() mines only before a further epoch).
+  if (epoch_ == old_end && epoch_ < epochs && options_.hnm_every > 0 &&
+      epoch_ % options_.hnm_every == 0 && options_.hnm.per_frame > 0 && !history_.empty())
+    mine(progress, history_.back());
+  if (comm_->rank() == 0) {
+    writeWholeFileAtomic((fs::path(run_dir_) / "run.json").string(), optionsJson());
+    writeCheckpoint();
+    writeLogs();
+  }
+  comm_->barrier();
+}
+
 int Trainer::train(const ProgressCallback& progress, int max_epochs) {
   int done = 0;
   while (epoch_ < options_.epochs && (max_epochs < 0 || done < max_epochs)) {

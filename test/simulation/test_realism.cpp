@@ -133,10 +133,12 @@ TEST(RealismComparison, SimulatedFramesMatchTheRealSampleFrames) {
   const RealismSummary real_summary = realSummary(stats);
   ASSERT_GE(real_summary.objects, 2);
 
-  // Simulated: the shipped defaults, frames 0..N-1 of seed 1 (more frames for more cars).
+  // Simulated: the shipped defaults, frames 0..15 of seed 1 (more frames for more cars).  With
+  // 8 frames the ground fraction is a sample effect: the heading draws of simulator revision 3
+  // moved it from within 25 % to +27.7 % on 8 frames; 16 give +23.2 %, 24 give +19.0 %.
   const FrameSimulator sim(SimulationConfig(), defaultKittiCalibration());
   std::vector<FrameStatistics> sim_frames;
-  for (int i = 0; i < 8; ++i) {
+  for (int i = 0; i < 16; ++i) {
     const SimulatedFrame f = sim.simulate(1, i);
     sim_frames.push_back(stats.compute(f.cloud, f.labels, sim.calibration()));
   }

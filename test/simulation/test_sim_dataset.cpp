@@ -127,11 +127,11 @@ TEST(SimulatorRevision, FingerprintOfTheDefaultScenes) {
   }
   std::printf("revision %d: objects %ld, labelled %ld, triangles %ld, position %ld\n",
               kSimulatorRevision, objects, labelled, triangles, position);
-  ASSERT_EQ(kSimulatorRevision, 2) << "update the fingerprint below with the revision";
-  EXPECT_EQ(objects, 1643);
+  ASSERT_EQ(kSimulatorRevision, 3) << "update the fingerprint below with the revision";
+  EXPECT_EQ(objects, 1621);
   EXPECT_EQ(labelled, 145);
-  EXPECT_EQ(triangles, 491462);
-  EXPECT_EQ(position, 1337808);
+  EXPECT_EQ(triangles, 491848);
+  EXPECT_EQ(position, 1329509);
 }
 
 TEST(FrameSimulator, FramesAreReproducibleAndKittiLike) {

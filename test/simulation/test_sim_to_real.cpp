@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "pcl_vote3deep/geometry/angle.h"
 #include "pcl_vote3deep/simulation/logistic_regression.h"
 #include "pcl_vote3deep/simulation/sim_random.h"
 #include "pcl_vote3deep/simulation/sim_to_real_statistics.h"
@@ -200,6 +201,43 @@ TEST(SimToRealStatistics, FrameFiguresOfAConstructedScan) {
   EXPECT_DOUBLE_EQ(s2.cells_per_frame, static_cast<double>(f.cells));
 }
 
+TEST(SimToRealStatistics, TurnedCarsAreCountedFromEveryCarLabel) {
+  // Headings in the rectified camera frame; a quarter turn or a half turn from an axis is on an
+  // axis.  Occlusion, truncation and range do not matter; other types are not cars.
+  const double deg = kPi / 180.0;
+  const double ry[] = {0.0,
+                       5 * deg,
+                       -8.9 * deg,
+                       9.1 * deg,
+                       0.5 * kPi + 20 * deg,
+                       kPi - 3 * deg,
+                       -0.5 * kPi - 44 * deg,
+                       45 * deg};
+  std::vector<KittiObject> labels;
+  for (double r : ry) {
+    KittiObject o;
+    o.type = "Car";
+    o.rotation_y = static_cast<float>(r);
+    o.occlusion = 3;
+    o.location = Eigen::Vector3f(0.0f, 1.5f, 90.0f);
+    o.height = 1.5f, o.width = 1.6f, o.length = 3.9f;
+    labels.push_back(o);
+  }
+  labels.push_back(labels[4]);
+  labels.back().type = "Van";
+  const SimToRealStatistics stats;
+  pcl::PointCloud<pcl::PointXYZI> empty;
+  const SimToRealFrame f = stats.compute(empty, labels, KittiCalibration());
+  EXPECT_EQ(f.cars_labelled, 8);
+  EXPECT_EQ(f.cars_turned, 4);        // 9.1, 20, 44 and 45 degrees
+  EXPECT_TRUE(f.car_points.empty());  // 90 m: outside the car-points window
+  const SimToRealSummary s = stats.summarize({f, f});
+  EXPECT_EQ(s.cars_labelled, 16);
+  EXPECT_DOUBLE_EQ(s.cars_turned_fraction, 0.5);
+  EXPECT_NEAR(axisOffset(-0.5 * kPi - 44 * deg), 44 * deg, 1e-12);
+  EXPECT_NEAR(axisOffset(3 * kPi + 10 * deg), 10 * deg, 1e-12);
+}
+
 // ---- the simulator's main figures against the real frames in data/ ----------------------------
 //
 // The shipped defaults, frames 0-19 of seeds 1-4, against the 17 real frames (kitti_sample +
@@ -246,7 +284,7 @@ TEST(SimToRealComparison, DefaultSimulatorStaysCloseToTheRealFrames) {
   const SimToRealComparison c = stats.compare(simulated, real, 1);
   std::printf("%s", simToRealMarkdownTable(c, simulated, real).c_str());
   // Regression bounds, row by row (relative gaps as fractions, TV and AUC absolute).
-  const double bound[] = {0.15, 0.15, 0.15, 0.40, 0.30, 0.15, 0.45, 0.09, 0.08, 0.08, 0.63};
+  const double bound[] = {0.15, 0.15, 0.15, 0.40, 0.30, 0.15, 0.45, 0.35, 0.09, 0.08, 0.08, 0.63};
   ASSERT_EQ(c.rows.size(), sizeof bound / sizeof bound[0]);
   for (std::size_t i = 0; i < c.rows.size(); ++i) {
     const SimToRealRow& r = c.rows[i];

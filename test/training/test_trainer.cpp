@@ -130,6 +130,39 @@ TEST(Trainer, ResumeGivesTheUninterruptedModel) {
   EXPECT_EQ(ha->numExamples(), r->numExamples());
 }
 
+TEST(Trainer, ExtendedRunIsTheLongerRun) {
+  // A 4-epoch run ends on a mining epoch (hnm_every 2) and so skips that round; extended to 6
+  // epochs it must still be the run started with 6.
+  const fs::path a = test::freshTestDir("trainer_six_epochs");
+  const fs::path b = test::freshTestDir("trainer_four_then_six");
+  TrainerOptions six = tinyOptions();
+  six.epochs = 6;
+  Trainer ta(six, trainSet(), valSets(), a.string());
+  ta.train();
+  {
+    Trainer t(tinyOptions(), trainSet(), valSets(), b.string());
+    EXPECT_EQ(t.train(), 4);
+  }
+  auto r = Trainer::resume(b.string(), nullptr);
+  EXPECT_THROW(r->extendTo(3, ""), std::invalid_argument);
+  r->extendTo(6, "(extended)");
+  EXPECT_EQ(r->train(), 2);
+  EXPECT_EQ(ta.network().flatParameters(), r->network().flatParameters());
+  ASSERT_EQ(r->history().size(), 6u);
+  for (std::size_t e = 0; e < 6; ++e) {
+    EXPECT_EQ(ta.history()[e].loss, r->history()[e].loss) << e;
+    EXPECT_EQ(ta.history()[e].mined_added, r->history()[e].mined_added) << e;
+  }
+  EXPECT_GT(r->history()[3].mined_added, 0u);  // the round the 4-epoch run skipped
+  EXPECT_EQ(ta.numExamples(), r->numExamples());
+  const auto prov =
+      nlohmann::json::parse(loadModel((b / "last.v3dmodel").string()).metadata.provenance);
+  EXPECT_EQ(prov.at("options").at("epochs"), 6);
+  EXPECT_EQ(prov.at("command"), "vote3deep_train --test 'tiny options' (extended)");
+  // And the extension survives a further resume.
+  EXPECT_EQ(Trainer::resume(b.string(), nullptr)->options().epochs, 6);
+}
+
 TEST(Trainer, ThreadCountDoesNotChangeTheModel) {
   const fs::path a = test::freshTestDir("trainer_threads1");
   const fs::path b = test::freshTestDir("trainer_threads2");

@@ -46,6 +46,10 @@ struct SimToRealParameters {
   float car_max_truncation = 0.3f;
   /// Fewer returns: not counted (the simulator labels such objects DontCare).
   int car_min_points = 5;
+  /// Headings: a labelled car (any range, occlusion and truncation) more than this far from
+  /// the sensor's axes (degrees, geometry/angle.h axisOffset()) counts as turned -- diagonal
+  /// parking, curved roads, turning traffic.
+  float car_turned_degrees = 9.0f;
   // Classifier: cells drawn per set (balanced), share used for training, L2 penalty.
   int classifier_cells = 20000;
   float classifier_train_fraction = 0.5f;
@@ -65,6 +69,7 @@ struct SimToRealFrame {
   std::size_t points = 0, cells = 0, ground_points = 0, far_points = 0, dark_points = 0;
   double reflectance_sum = 0, reflectance_sq_sum = 0;
   std::vector<int> car_points;                 ///< returns of each counted car
+  int cars_labelled = 0, cars_turned = 0;      ///< every car label; those turned (headings)
   std::vector<CellSample> cells_above_ground;  ///< full scans only
 };
 
@@ -80,6 +85,8 @@ struct SimToRealSummary {
   double points_per_frame = 0;
   int cars = 0;
   double car_points_median = 0;
+  int cars_labelled = 0;
+  double cars_turned_fraction = 0;  ///< turned cars / labelled cars, all frames
   std::vector<double> mean_reflectance_histogram, planar_histogram, linear_histogram;
   std::vector<CellSample> cells;  ///< every full scan's cells above the ground
 };

@@ -110,6 +110,14 @@ class Trainer {
       const std::string& run_dir, Communicator::Ptr comm,
       const std::vector<TrainingSet>* validation_override = nullptr);
 
+  /// Raises the run's last epoch to `epochs` (a finished run goes on; the paper trains 100
+  /// epochs, a shorter run can be extended to them).  The extended run is the run that was
+  /// started with `epochs` from the start: a run that ended on a mining epoch skipped that
+  /// round (no mining after the last epoch), so it is done here.  `note` is appended to the
+  /// recorded command line (provenance).  Throws std::invalid_argument if `epochs` is below
+  /// the epochs done.
+  void extendTo(int epochs, const std::string& note, const ProgressCallback& progress = nullptr);
+
   /// Trains until the last epoch, or until max_epochs more epochs were done (-1: no limit).
   /// Returns the number of epochs done in this call.
   int train(const ProgressCallback& progress = nullptr, int max_epochs = -1);
