@@ -103,6 +103,7 @@ int main(int argc, char** argv) {
   std::vector<int> orientations{1, 2, 4, 8}, threads{1, 2};
   int repeats = 3, memory_frames = 0;
   bool engine_parallel = false;  // threads inside each layer instead of over the orientations
+  bool camera_only = false;      // skip the 360-degree rows (quick A/B runs)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -125,12 +126,14 @@ int main(int argc, char** argv) {
         json_path = next();
       else if (a == "--engine-parallel")
         engine_parallel = true;
+      else if (a == "--camera-only")
+        camera_only = true;
       else if (a == "--memory-frames")
         memory_frames = std::max(0, std::stoi(next()));
       else {
         std::cerr << "usage: detector_benchmark [--models DIR] [--orientations 1,2,4] "
                      "[--threads 1,2] [--repeats N] [--json FILE] [--memory-frames N] "
-                     "[--engine-parallel]\n";
+                     "[--engine-parallel] [--camera-only]\n";
         return 2;
       }
     } catch (const std::exception&) {
@@ -179,6 +182,7 @@ int main(int argc, char** argv) {
 
   nlohmann::json out = nlohmann::json::array();
   for (const bool camera : {true, false}) {
+    if (!camera && camera_only) continue;
     for (const int n : orientations) {
       for (const int t : threads) {
         Vote3DeepDetector<pcl::PointXYZI> det;

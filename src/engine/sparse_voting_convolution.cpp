@@ -65,9 +65,12 @@ struct SortedInput {
     return static_cast<std::int32_t>(hash.find(packColumn(x, y)));
   }
 
-  /// Builds from n cells (coords[i], features f + i * cin); cells with all-zero features (and
-  /// rows listed in none) are skipped when skip_zero.  rows_of[i] is the row reported back.
-  void build(const CellCoord* cc, const float* feat, std::size_t n, int channels) {
+  /// Builds from n cells (coords[i], features feat + i * cin); cells with all-zero features
+  /// are skipped.  rows[k] is the input row of sorted cell k.  The dense features f are built
+  /// when `dense`, the flat non-zero lists when `nonzero_lists` (each kernel reads one of them;
+  /// the other would be written for nothing).
+  void build(const CellCoord* cc, const float* feat, std::size_t n, int channels,
+             bool dense_features = true, bool nonzero_lists = true) {
     cin = channels;
     // Branch-free (a cell's zero pattern is unpredictable): every cell is written, the count
     // advances for active ones.
@@ -84,13 +87,15 @@ struct SortedInput {
     coords.resize(na);
     z.resize(na);
     rows.resize(na);
-    f.resize(na * static_cast<std::size_t>(cin));
+    f.resize(dense_features ? na * static_cast<std::size_t>(cin) : 0);
     // Sized for all features (the lists are written branch-free, see below); only the first
     // nonzero entries are meaningful.
-    nz_start.resize(na + 1);
-    nz_z.resize(na * static_cast<std::size_t>(cin));
-    nz_c.resize(na * static_cast<std::size_t>(cin));
-    nz_v.resize(na * static_cast<std::size_t>(cin));
+    const std::size_t nz_size = nonzero_lists ? na * static_cast<std::size_t>(cin) : 0;
+    nz_start.resize(nonzero_lists ? na + 1 : 0);
+    nz_z.resize(nz_size);
+    nz_c.resize(nz_size);
+    nz_v.resize(nz_size);
+    nonzero = 0;
     col_x.clear();
     col_y.clear();
     col_start.clear();
@@ -147,21 +152,24 @@ struct SortedInput {
       if (!std::is_sorted(b, e, by_z)) std::sort(b, e, by_z);
     }
     std::int32_t e = 0;  // non-zero entries so far
-    nz_start[0] = 0;
+    if (nonzero_lists) nz_start[0] = 0;
     for (std::size_t k = 0; k < na; ++k) {
       const std::int32_t i = order[k];
       coords[k] = cc[i];
       z[k] = cc[i].z;
       rows[k] = i;
       const float* src = feat + static_cast<std::size_t>(i) * cin;
-      float* dst = &f[k * cin];
-      for (int c = 0; c < cin; ++c) {
-        const float v = src[c];
-        dst[c] = v;
-        nz_z[e] = z[k], nz_c[e] = c, nz_v[e] = v;
-        e += v != 0.0f;
+      if (dense_features) std::copy(src, src + cin, &f[k * cin]);
+      if (nonzero_lists) {
+        for (int c = 0; c < cin; ++c) {
+          const float v = src[c];
+          nz_z[e] = z[k], nz_c[e] = c, nz_v[e] = v;
+          e += v != 0.0f;
+        }
+        nz_start[k + 1] = e;
+      } else {
+        for (int c = 0; c < cin; ++c) e += src[c] != 0.0f;
       }
-      nz_start[k + 1] = e;
     }
     nonzero = static_cast<std::size_t>(e);
   }
@@ -187,8 +195,8 @@ struct TileResult {
   std::vector<ScoredCell> scores;
   std::size_t voted = 0;
   std::uint64_t nnz = 0;
-  void clear() {
-    coords.clear(), features.clear(), pre.clear(), kept.clear(), scores.clear();
+  void clear() {  // features keep their size (TileResult is reused; see run())
+    coords.clear(), pre.clear(), kept.clear(), scores.clear();
     voted = 0, nnz = 0;
   }
 };
@@ -279,7 +287,8 @@ bool buildTile(const SortedInput& in, const Geometry& g, int tile_x, int tile_y,
   if (s.nslots == 0) return false;
   // + 16: the AVX-512 kernel's register window may add (zeros) up to 16 floats past the votes.
   s.stride = ((s.zt * g.cout + g.lanes + 16) + 15) / 16 * 16;
-  s.acc.assign(static_cast<std::size_t>(s.nslots) * s.stride, 0.0f);
+  const std::size_t need = static_cast<std::size_t>(s.nslots) * s.stride;
+  s.acc.assign(need, 0.0f);
   s.columns.assign(ncols + g.ky + 1, nullptr);
   for (std::size_t c = 0; c < ncols; ++c)
     if (s.slot[c] >= 0)
@@ -312,7 +321,8 @@ detail::TileJob makeJob(const SortedInput& in, const Geometry& g, const TileScra
   return j;
 }
 
-/// Calls fn(tx, ty, zi, column_values) for every voted cell of the tile in emission order.
+/// Calls fn(tx, ty, zi, column_values) for every voted cell of the tile in emission order
+/// (column_values: the cell's cout accumulated values, writable).
 template <class Fn>
 void forEachVoted(const Geometry& g, const TileScratch& s, Fn&& fn) {
   const int W = s.words;
@@ -483,7 +493,11 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
   static thread_local SortedInput si_pool;
   static thread_local std::vector<TileResult> res_pool;
   SortedInput& si = si_pool;
-  si.build(in.coords().data(), in.row(0), in.size(), in_channels_);
+  const detail::VoteTileFn vote = detail::selectVoteTile();
+  const int vote_lanes = kernel_.z * out_channels_;
+  const bool nz_lists = detail::readsNonzeroLists(vote, (vote_lanes + 15) / 16 * 16, vote_lanes);
+  si.build(in.coords().data(), in.row(0), in.size(), in_channels_, !nz_lists || cache != nullptr,
+           nz_lists);
   if (!si.coords.empty() && (std::max(-si.xmin, si.xmax) + kernel_.x / 2 > kMaxCellCoord ||
                              std::max(-si.ymin, si.ymax) + kernel_.y / 2 > kMaxCellCoord ||
                              std::max(-si.zmin, si.zmax) + kernel_.z / 2 > kMaxCellCoord))
@@ -497,7 +511,6 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
   const int ntiles = static_cast<int>(tl.tiles.size());
   if (res_pool.size() < static_cast<std::size_t>(ntiles)) res_pool.resize(ntiles);
   std::vector<TileResult>& res = res_pool;
-  const detail::VoteTileFn vote = detail::selectVoteTile();
   const int cout = out_channels_;
   const bool relu = relu_;
   const bool want_cache = cache != nullptr;
@@ -512,7 +525,9 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
 #pragma omp parallel if (parallel)
   {
     // Per-thread buffers live across calls (OpenMP keeps its threads): no page faults per call.
-    static thread_local TileScratch s;
+    // (One TLS look-up per region: every use of a thread_local in a shared library is a call.)
+    static thread_local TileScratch s_tls;
+    TileScratch& s = s_tls;
 #pragma omp for schedule(dynamic, 1)
     for (int t = 0; t < ntiles; ++t) {
       res[t].clear();
@@ -525,7 +540,8 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
       if (scores) {
         r.scores.reserve(s.nvoted / 4 + 16);
       } else {
-        r.features.resize(s.nvoted * cout);
+        // Grown, never cleared: every value up to coords.size() * cout is written below.
+        if (r.features.size() < s.nvoted * cout) r.features.resize(s.nvoted * cout);
         r.coords.reserve(s.nvoted);
       }
       float* fout = r.features.data();
@@ -533,7 +549,7 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
         r.pre.reserve(s.nvoted * cout);
         r.kept.reserve(s.nvoted);
       }
-      forEachVoted(g, s, [&](int tx, int ty, int zi, const float* v) {
+      const auto emit = [&](int tx, int ty, int zi, const float* v) {
         ++r.voted;
         const CellCoord c{x0 + tx, y0 + ty, zbase + zi};
         if (want_cache)
@@ -566,8 +582,8 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
         } else if (want_cache) {
           r.kept.push_back(-1);
         }
-      });
-      if (!scores) r.features.resize(r.coords.size() * cout);
+      };
+      forEachVoted(g, s, emit);
     }
   }
 
@@ -593,7 +609,7 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
 #pragma omp parallel for schedule(dynamic, 16) if (parallel)
     for (int t = 0; t < ntiles; ++t) {
       std::copy(res[t].coords.begin(), res[t].coords.end(), coords.begin() + off_out[t]);
-      std::copy(res[t].features.begin(), res[t].features.end(),
+      std::copy(res[t].features.begin(), res[t].features.begin() + res[t].coords.size() * cout,
                 feats.data() + off_out[t] * static_cast<std::size_t>(cout));
     }
     out->reset(cout);
@@ -666,8 +682,7 @@ void SparseVotingConvolution::backward(const LayerCache& cache, const std::vecto
   for (const auto& tile : tl.tiles) {
     if (!buildTile(si, g, tile.first, tile.second, s)) continue;
     // Fill the output columns with dLoss/dz of the voted cells, in emission order.
-    forEachVoted(g, s, [&](int, int, int, const float* v) {
-      float* dz = const_cast<float*>(v);
+    forEachVoted(g, s, [&](int, int, int, float* dz) {
       if (voted >= cache.cells_voted)
         throw std::invalid_argument(
             "SparseVotingConvolution::backward: cache does not match the layer");

@@ -118,6 +118,9 @@ void voteTileAvx512(const TileJob& job);
 /// The fastest forward kernel this CPU runs (AVX-512 when supported and not disabled by the
 /// environment variable VOTE3DEEP_DISABLE_SIMD=1).
 VoteTileFn selectVoteTile();
+/// Whether kernel fn reads TileJob's non-zero lists (nz_*: the AVX-512 short-vote kernels) --
+/// otherwise it reads the dense features in_f.
+bool readsNonzeroLists(VoteTileFn fn, int lanes, int vote_lanes);
 /// Name of the kernel selectVoteTile() picks ("avx512" or "generic").
 const char* voteKernelName();
 /// Test hook: force the generic kernel (true) or restore automatic selection (false).

@@ -87,6 +87,15 @@ VoteTileFn selectVoteTile() {
   return &voteTileGeneric;
 }
 
+bool readsNonzeroLists(VoteTileFn fn, int lanes, int vote_lanes) {
+#if defined(VOTE3DEEP_HAVE_AVX512_KERNELS)
+  return fn == &voteTileAvx512 && shortVoteKernel(lanes, vote_lanes) != ShortVoteKernel::kNone;
+#else
+  (void)fn, (void)lanes, (void)vote_lanes;
+  return false;
+#endif
+}
+
 const char* voteKernelName() { return selectVoteTile() == &voteTileGeneric ? "generic" : "avx512"; }
 
 void forceGenericKernel(bool force) { g_force_generic.store(force ? 1 : 0); }

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <limits>
+
 #include "engine_test_utils.h"
 #include "pcl_vote3deep/engine/score_threshold.h"
 
@@ -140,6 +142,30 @@ TEST_P(DenseEquivalence, SpreadOutAndTallInputs) {
   }
   EXPECT_EQ(found, cl_out.size());
   EXPECT_GT(out.size(), cl_out.size());
+}
+
+TEST_P(DenseEquivalence, ManyTilesAndANonFiniteInputInBetween) {
+  // Inputs spread over many output tiles, one call after another on the same thread (the
+  // per-thread tile buffers and per-tile results are reused across tiles and calls).  A call
+  // with non-finite features in between must not leave anything behind for the next call.
+  std::mt19937 rng(4242);
+  const std::vector<Case> cases = {{{3, 3, 3}, 8, 8}, {{7, 3, 9}, 8, 1}, {{3, 1, 7}, 8, 1}};
+  for (const Case& c : cases) {
+    SparseVotingConvolution L(c.cin, c.cout, c.k, c.cout > 1);
+    randomizeLayer(L, rng);
+    const SparseFeatureGrid in =
+        randomGrid(rng, c.cin, 900, CellCoord{-150, -120, -6}, CellCoord{150, 120, 6}, true, true);
+    const std::string what = std::to_string(c.k.x) + "x" + std::to_string(c.k.y) + "x" +
+                             std::to_string(c.k.z) + " " + std::to_string(c.cout) + " maps";
+    expectMatchesReference(L, in, what + ", first call");
+    SparseFeatureGrid bad = in;
+    for (std::size_t r = 0; r < bad.size(); r += 97)
+      bad.row(r)[0] =
+          r % 2 ? std::numeric_limits<float>::infinity() : std::numeric_limits<float>::quiet_NaN();
+    SparseFeatureGrid out_bad;
+    L.forward(bad, out_bad);
+    expectMatchesReference(L, in, what + ", after a non-finite input");
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Kernels, DenseEquivalence, ::testing::Values(false, true),
