@@ -67,8 +67,8 @@ struct SortedInput {
 
   /// Builds from n cells (coords[i], features feat + i * cin); cells with all-zero features
   /// are skipped.  rows[k] is the input row of sorted cell k.  The dense features f are built
-  /// when `dense`, the flat non-zero lists when `nonzero_lists` (each kernel reads one of them;
-  /// the other would be written for nothing).
+  /// when `dense_features`, the flat non-zero lists when `nonzero_lists` (each kernel reads one
+  /// of them; the other would be written for nothing).  `nonzero` is counted either way.
   void build(const CellCoord* cc, const float* feat, std::size_t n, int channels,
              bool dense_features = true, bool nonzero_lists = true) {
     cin = channels;
@@ -287,8 +287,7 @@ bool buildTile(const SortedInput& in, const Geometry& g, int tile_x, int tile_y,
   if (s.nslots == 0) return false;
   // + 16: the AVX-512 kernel's register window may add (zeros) up to 16 floats past the votes.
   s.stride = ((s.zt * g.cout + g.lanes + 16) + 15) / 16 * 16;
-  const std::size_t need = static_cast<std::size_t>(s.nslots) * s.stride;
-  s.acc.assign(need, 0.0f);
+  s.acc.assign(static_cast<std::size_t>(s.nslots) * s.stride, 0.0f);
   s.columns.assign(ncols + g.ky + 1, nullptr);
   for (std::size_t c = 0; c < ncols; ++c)
     if (s.slot[c] >= 0)
@@ -391,7 +390,7 @@ struct SparseVotingConvolution::Impl {
     g.kx = L.kernel_.x, g.ky = L.kernel_.y, g.kz = L.kernel_.z;
     g.I = g.kx / 2, g.J = g.ky / 2, g.K = g.kz / 2;
     g.cin = L.in_channels_, g.cout = L.out_channels_;
-    g.lanes = (g.kz * g.cout + 15) / 16 * 16;
+    g.lanes = detail::paddedLanes(g.kz * g.cout);
     const int zspan = in.col_x.empty() ? 1 : in.zmax - in.zmin + g.kz;
     const long stride = static_cast<long>(zspan) * g.cout + g.lanes;
     const long budget = 48 * 1024;  // floats of output columns per tile (L2 resident)
@@ -494,8 +493,7 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
   static thread_local std::vector<TileResult> res_pool;
   SortedInput& si = si_pool;
   const detail::VoteTileFn vote = detail::selectVoteTile();
-  const int vote_lanes = kernel_.z * out_channels_;
-  const bool nz_lists = detail::readsNonzeroLists(vote, (vote_lanes + 15) / 16 * 16, vote_lanes);
+  const bool nz_lists = detail::readsNonzeroLists(vote, kernel_.z * out_channels_);
   si.build(in.coords().data(), in.row(0), in.size(), in_channels_, !nz_lists || cache != nullptr,
            nz_lists);
   if (!si.coords.empty() && (std::max(-si.xmin, si.xmax) + kernel_.x / 2 > kMaxCellCoord ||
@@ -549,7 +547,7 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
         r.pre.reserve(s.nvoted * cout);
         r.kept.reserve(s.nvoted);
       }
-      const auto emit = [&](int tx, int ty, int zi, const float* v) {
+      forEachVoted(g, s, [&](int tx, int ty, int zi, const float* v) {
         ++r.voted;
         const CellCoord c{x0 + tx, y0 + ty, zbase + zi};
         if (want_cache)
@@ -582,8 +580,7 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
         } else if (want_cache) {
           r.kept.push_back(-1);
         }
-      };
-      forEachVoted(g, s, emit);
+      });
     }
   }
 
@@ -669,7 +666,9 @@ void SparseVotingConvolution::backward(const LayerCache& cache, const std::vecto
         "SparseVotingConvolution::backward: gradient buffers have the wrong size");
 
   SortedInput si;
-  si.build(cache.in_coords.data(), cache.in_features.data(), cache.in_coords.size(), cin);
+  // backTileGeneric() reads the dense features only.
+  si.build(cache.in_coords.data(), cache.in_features.data(), cache.in_coords.size(), cin, true,
+           false);
   if (si.coords.size() != cache.cells_in)
     throw std::invalid_argument("SparseVotingConvolution::backward: corrupt cache");
   const Geometry g = Impl::geometry(*this, si);

@@ -93,6 +93,10 @@ struct TileJob {
 /// and the permute kernel of the general case is faster.  R = 3 for 32-lane votes (3x3x3 8->8 on
 /// sparse input) passed the tests but was not faster than the permute kernel (vote time 6.2-7.0
 /// vs 6.2-6.4 ms on KITTI 000000).
+/// TileJob::lanes of a layer whose votes are vote_lanes = kz * Cout long: padded to whole
+/// 16-float registers.
+inline int paddedLanes(int vote_lanes) { return (vote_lanes + 15) / 16 * 16; }
+
 enum class ShortVoteKernel { kNone, kNarrow, kShift };
 inline ShortVoteKernel shortVoteKernel(int lanes, int vote_lanes) {
   if (lanes != 16 || 17 - vote_lanes < 4) return ShortVoteKernel::kNone;
@@ -120,7 +124,7 @@ void voteTileAvx512(const TileJob& job);
 VoteTileFn selectVoteTile();
 /// Whether kernel fn reads TileJob's non-zero lists (nz_*: the AVX-512 short-vote kernels) --
 /// otherwise it reads the dense features in_f.
-bool readsNonzeroLists(VoteTileFn fn, int lanes, int vote_lanes);
+bool readsNonzeroLists(VoteTileFn fn, int vote_lanes);
 /// Name of the kernel selectVoteTile() picks ("avx512" or "generic").
 const char* voteKernelName();
 /// Test hook: force the generic kernel (true) or restore automatic selection (false).

@@ -87,11 +87,12 @@ VoteTileFn selectVoteTile() {
   return &voteTileGeneric;
 }
 
-bool readsNonzeroLists(VoteTileFn fn, int lanes, int vote_lanes) {
+bool readsNonzeroLists(VoteTileFn fn, int vote_lanes) {
 #if defined(VOTE3DEEP_HAVE_AVX512_KERNELS)
-  return fn == &voteTileAvx512 && shortVoteKernel(lanes, vote_lanes) != ShortVoteKernel::kNone;
+  return fn == &voteTileAvx512 &&
+         shortVoteKernel(paddedLanes(vote_lanes), vote_lanes) != ShortVoteKernel::kNone;
 #else
-  (void)fn, (void)lanes, (void)vote_lanes;
+  (void)fn, (void)vote_lanes;
   return false;
 #endif
 }

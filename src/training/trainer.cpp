@@ -431,8 +431,9 @@ void Trainer::extendTo(int epochs, const std::string& note, const ProgressCallba
   options_.epochs = epochs;
   if (!note.empty()) options_.command_line += " " + note;
   // The round a run ending here skipped (train() mines only before a further epoch).
-  if (epoch_ == old_end && epoch_ < epochs && options_.hnm_every > 0 &&
-      epoch_ % options_.hnm_every == 0 && options_.hnm.per_frame > 0 && !history_.empty())
+  // (epochs > old_end here: equal returned above, smaller than epoch_ <= old_end threw.)
+  if (epoch_ == old_end && options_.hnm_every > 0 && epoch_ % options_.hnm_every == 0 &&
+      options_.hnm.per_frame > 0 && !history_.empty())
     mine(progress, history_.back());
   if (comm_->rank() == 0) {
     writeWholeFileAtomic((fs::path(run_dir_) / "run.json").string(), optionsJson());

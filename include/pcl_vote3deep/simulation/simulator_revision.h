@@ -14,7 +14,8 @@ namespace pcl_vote3deep {
 /// 1: issue 11's defaults (dark paint, furniture-less clutter), up to 47a9858.
 /// 2: street furniture -- traffic-light posts, multi-plate signs, cabinets, delineators (c0ae4d7).
 /// 3: headings -- angled parking bays (45 and 60 degrees), turning and lane-changing traffic,
-///    cars pulling in or out at the curb.
+///    cars pulling in or out at the curb or askew in parking lanes, bends that turn the
+///    vehicles along the road (1bde822).
 constexpr int kSimulatorRevision = 3;
 
 }  // namespace pcl_vote3deep
