@@ -276,6 +276,24 @@ inline std::vector<double> parseRealList(const std::string& option, const std::s
       option, text, [&](const std::string& item) { return parseReal(option, item); });
 }
 
+/// Comma-separated names ("Car,Cyclist"); at least one, none empty.
+inline std::vector<std::string> parseNameList(const std::string& option, const std::string& text) {
+  return detail::parseList<std::string>(option, text, [](const std::string& item) { return item; });
+}
+
+/// The inverse of parseNameList: names joined by commas.
+inline std::string joinNames(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ",") + n;
+  return out;
+}
+
+/// --refine-heading's text: class names, or "none" for no class.
+inline std::vector<std::string> parseRefinedClasses(const std::string& option,
+                                                    const std::string& text) {
+  return text == "none" ? std::vector<std::string>() : parseNameList(option, text);
+}
+
 // ---- command line --------------------------------------------------------------------------
 
 /// Parses argv against opts (and positional arguments pos), records the options text as the

@@ -19,6 +19,7 @@
 
 #include "app_common.h"
 #include "model_directory.h"
+#include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/io/kitti_box.h"
 #include "pcl_vote3deep/io/kitti_label.h"
@@ -44,7 +45,8 @@ std::string sibling(const fs::path& frame, const std::string& folder, const std:
 
 int body(int argc, char** argv) {
   std::string frame, calib_file, image_file, labels_file, models_dir, prefix,
-      orientations_text = "0", threads_text = "0", threshold_text, top_text = "0";
+      orientations_text = "0", threads_text = "0", threshold_text, top_text = "0",
+      refine_heading = app::joinNames(defaultHeadingRefinementClasses());
   po::options_description opts("vote3deep_demo FRAME [options]");
   opts.add_options()("help,h", "this help")(
       "calib", po::value(&calib_file), "KITTI calib file (default: the frame's in a KITTI tree)")(
@@ -54,8 +56,10 @@ int body(int argc, char** argv) {
       "out", po::value(&prefix), "output prefix (default: the frame id)")(
       "orientations", po::value(&orientations_text), "orientations (default: the models')")(
       "threads", po::value(&threads_text), "threads (default: all cores)")(
-      "threshold", po::value(&threshold_text),
-      "score threshold for every class (default: the models')")(
+      "refine-heading", po::value(&refine_heading)->default_value(refine_heading),
+      "classes whose headings are fitted to their points, or 'none' (README: heading "
+      "refinement)")("threshold", po::value(&threshold_text),
+                     "score threshold for every class (default: the models')")(
       "top", po::value(&top_text), "at most this many detections per class (default: all)")(
       "frame", po::value(&frame), "the point cloud");
   po::positional_options_description pos;
@@ -90,6 +94,7 @@ int body(int argc, char** argv) {
   detector.setModels(models);
   detector.setNumOrientations(orientations);
   detector.setNumThreads(threads);
+  detector.setHeadingRefinement(app::parseRefinedClasses("--refine-heading", refine_heading));
   detector.setNmsOverlap(models.front().metadata.nms_overlap);
   detector.setMaxDetectionsPerClass(app::parseInteger<int>("--top", top_text, 0, 1 << 20));
   if (!threshold_text.empty()) {

@@ -30,6 +30,7 @@
 
 #include "app_common.h"
 #include "model_directory.h"
+#include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/io/file_io.h"
 #include "pcl_vote3deep/io/frame_source.h"
@@ -132,6 +133,7 @@ int body(int argc, char** argv) {
     crop_help += ")";
   }
   bool overwrite = false;
+  std::string refine_heading = app::joinNames(defaultHeadingRefinementClasses());
   po::options_description opts("vote3deep_detect INPUT... --output DIR [options]");
   opts.add_options()("help,h", "this help")("output,o", po::value(&output),
                                             "folder for the KITTI result files (<id>.txt)")(
@@ -147,6 +149,9 @@ int body(int argc, char** argv) {
       "crop", po::value(&crop), crop_help.c_str())(
       "stats", po::value(&stats_file), "JSON file: per-frame timing, cells, sparsity, memory")(
       "overwrite", po::bool_switch(&overwrite), "redo frames whose result file exists")(
+      "refine-heading", po::value(&refine_heading)->default_value(refine_heading),
+      "classes whose headings are fitted to their points within their orientation bin, or "
+      "'none' for the paper's bin headings (README: heading refinement)")(
       "shard", po::value(&shard), "K/N: only every N-th frame from offset K")(
       "nms-overlap", po::value(&nms_text),
       "NMS: maximum overlap of kept boxes (default: the models')")(
@@ -171,12 +176,7 @@ int body(int argc, char** argv) {
     shard_k = app::parseInteger<int>("--shard", shard.substr(0, slash), 0, shard_n - 1);
   }
   std::set<std::string> wanted;
-  {
-    std::stringstream ss(classes);
-    for (std::string c; std::getline(ss, c, ',');)
-      if (!c.empty()) wanted.insert(c);
-    if (wanted.empty()) throw UsageError("--classes is empty");
-  }
+  for (const std::string& c : app::parseNameList("--classes", classes)) wanted.insert(c);
 
   // Models.
   if (models_dir.empty()) models_dir = app::defaultModelDirectory(argv[0]);
@@ -188,6 +188,7 @@ int body(int argc, char** argv) {
   detector.setModels(models);
   detector.setNumOrientations(orientations);
   detector.setNumThreads(threads);
+  detector.setHeadingRefinement(app::parseRefinedClasses("--refine-heading", refine_heading));
   if (!crop.empty()) {
     const std::vector<double> c = app::parseRealList("--crop", crop);
     if (c.size() != 6)

@@ -25,24 +25,10 @@ using namespace pcl_vote3deep;
 
 namespace {
 
-std::vector<std::string> splitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= s.size()) {
-    const std::size_t comma = s.find(',', start);
-    const std::string item = s.substr(start, comma == std::string::npos ? comma : comma - start);
-    if (item.empty()) throw app::UsageError("empty folder name in '" + s + "'");
-    out.push_back(item);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
 SimToRealSummary measure(const SimToRealStatistics& stats, const std::string& dirs,
                          std::size_t max_frames, int& frames_read) {
   std::vector<SimToRealFrame> frames;
-  for (const std::string& dir : splitList(dirs)) {
+  for (const std::string& dir : app::parseNameList("folders", dirs)) {
     const FrameSource src(dir);
     std::size_t n = 0;
     for (const std::string& id : src.ids()) {

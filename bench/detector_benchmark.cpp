@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/paper_models.h"
 #include "pcl_vote3deep/io/frame_source.h"
@@ -189,6 +190,7 @@ int main(int argc, char** argv) {
         det.setModels(models);
         det.setNumOrientations(n);
         det.setNumThreads(t);
+        det.setHeadingRefinement(defaultHeadingRefinementClasses());  // as vote3deep_detect
         if (engine_parallel)
           det.setParallelism(Vote3DeepDetector<pcl::PointXYZI>::Parallelism::kEngine);
         std::vector<double> total, feat, cells;
@@ -298,6 +300,7 @@ int main(int argc, char** argv) {
     Vote3DeepDetector<pcl::PointXYZI> det;
     det.setModels(models);
     det.setNumThreads(threads.back());
+    det.setHeadingRefinement(defaultHeadingRefinementClasses());
     std::vector<Detection> d;
     const double start = currentRssMiB();
     double after_first = 0;

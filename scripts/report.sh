@@ -3,7 +3,8 @@
 #   accuracy.md     image-plane 2D AP (the paper's metric), AOS, BEV AP, 3D AP, 11/40-point, per
 #                   class, on (a) a simulated validation set from a seed never used in training and
 #                   (b) the real frames no model was trained on (data/*/ImageSets/val.txt)
-#   orientations.md the N trade-off: moderate image AP and time per frame for N orientations
+#   orientations.md the N trade-off: moderate image AP and time per frame for N orientations, and
+#                   the models' own N with the paper's bin headings (no heading refinement)
 #   timing.md       whole-detector timing on the 17 real frames (camera view and 360, 1 and 2
 #                   threads, per class), and peak memory over a long batch
 # Usage: bash scripts/report.sh [OUT]   (default build/report; needs a build in build/)
@@ -39,10 +40,11 @@ done
 # AP is measured on every detection above score -1, as benchmark submissions report: the models'
 # own thresholds (best F1 on sim_val, scripts/calibrate_thresholds.sh) trade recall for a short
 # list, which lowers AP a little (README, Results).
-evaluate() {  # evaluate NAME DATA_DIR ORIENTATIONS
+evaluate() {  # evaluate NAME DATA_DIR ORIENTATIONS [vote3deep_detect options]
   local name=$1 data=$2 n=$3
+  shift 3
   "$BIN"/vote3deep_detect "$data/velodyne" --calib "$data/calib" --models data/models \
-    --output "$OUT/det_${name}_n$n" --orientations "$n" --overwrite --threshold -1 \
+    --output "$OUT/det_${name}_n$n" --orientations "$n" --overwrite --threshold -1 "$@" \
     --stats "$OUT/det_${name}_n$n.json" > "$OUT/det_${name}_n$n.log" 2>&1
   "$BIN"/vote3deep_eval --gt "$data/label_2" --results "$OUT/det_${name}_n$n" --metric all \
     --json "$OUT/eval_${name}_n$n.json" > "$OUT/eval_${name}_n$n.txt"
@@ -53,22 +55,29 @@ echo "== accuracy and the N trade-off"
   echo "| N | set | Car mod. AP (2D) | Pedestrian mod. AP (2D) | Cyclist mod. AP (2D) | Car mod. AP at recall levels | median ms/frame |"
   echo "|---:|---|---:|---:|---:|---:|---:|"
 } > "$OUT/orientations.md"
-for n in $ORIENTATIONS; do
-  for set in sim_val real_val; do
-    evaluate "$set" "$OUT/$set" "$n"
-    python3 - "$OUT" "$set" "$n" >> "$OUT/orientations.md" <<'PY'
+row() {  # row NAME SET N LABEL: one line of orientations.md
+  python3 - "$OUT" "$1" "$3" "$4" "$2" >> "$OUT/orientations.md" <<'PY'
 import json, sys
-out, name, n = sys.argv[1:]
+out, name, n, label, set_name = sys.argv[1:]
 ev = json.load(open(f"{out}/eval_{name}_n{n}.json"))
 st = json.load(open(f"{out}/det_{name}_n{n}.json"))["summary"]
 def ap(c, key="AP_11"):
     d = ev["image"].get(c.lower(), {}).get("moderate", {})
     return "%.2f" % d[key] if d.get("n_gt", 0) > 0 and d.get(key) is not None else "-"
-label = "own" if n == "0" else n
-print(f"| {label} | {name} | {ap('Car')} | {ap('Pedestrian')} | {ap('Cyclist')} "
+print(f"| {label} | {set_name} | {ap('Car')} | {ap('Pedestrian')} | {ap('Cyclist')} "
       f"| {ap('Car', 'AP_11_recall')} | {st['total_ms_median']:.0f} |")
 PY
+}
+for n in $ORIENTATIONS; do
+  for set in sim_val real_val; do
+    evaluate "$set" "$OUT/$set" "$n"
+    row "$set" "$set" "$n" "$([ "$n" = 0 ] && echo own || echo "$n")"
   done
+done
+# The paper's boxes: every detection at its bin's heading (no heading refinement).
+for set in sim_val real_val; do
+  evaluate "${set}_binheading" "$OUT/$set" 0 --refine-heading none
+  row "${set}_binheading" "$set" 0 "own, bin headings (paper)"
 done
 cp "$OUT"/eval_sim_val_n0.txt "$OUT"/accuracy_sim_val.txt 2>/dev/null || true
 cp "$OUT"/eval_real_val_n0.txt "$OUT"/accuracy_real_val.txt 2>/dev/null || true

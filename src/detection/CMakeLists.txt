@@ -2,6 +2,7 @@
 vote3deep_add_module(detection
   SOURCES
     detection.cpp
+    heading_refinement.cpp
     non_maximum_suppression.cpp
     score_local_maxima.cpp
     vote3deep_detector.cpp

@@ -142,6 +142,10 @@ TEST_F(DetectApp, UsageAndInputErrors) {
                 dir_ / "u4.log"),
             2);
   EXPECT_NE(slurp(dir_ / "u4.log").find("Cyclist"), std::string::npos);
+  EXPECT_EQ(run(VOTE3DEEP_DETECT_APP, in + models_ + " --output x --refine-heading Car,,Cyclist",
+                dir_ / "u6.log"),
+            2);
+  EXPECT_NE(slurp(dir_ / "u6.log").find("--refine-heading"), std::string::npos);
   EXPECT_EQ(
       run(VOTE3DEEP_DETECT_APP, "/nonexistent.bin " + models_ + " --output x", dir_ / "u5.log"), 1);
   EXPECT_NE(slurp(dir_ / "u5.log").find("/nonexistent.bin"), std::string::npos);

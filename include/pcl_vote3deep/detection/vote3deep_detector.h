@@ -136,6 +136,18 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   void clearCalibration() { calib_.reset(); }
   bool hasCalibration() const { return calib_.has_value(); }
 
+  /// Heading refinement (off by default; not in the paper): after NMS, each detection of the
+  /// given classes gets the heading within +- half a bin width of its bin's that best fits the
+  /// points of its footprint (refineHeading, detection/heading_refinement.h): the points within
+  /// `margin` m of the box's footprint, from `clearance` m above its bottom up to its top.  The
+  /// heading is not wrapped: it stays on its bin's side of a half turn.  Meant for box-shaped
+  /// classes (cars); README (Detection: heading refinement) has what it changes per class,
+  /// measured.  An empty list switches it off.  Throws std::invalid_argument for a margin or
+  /// clearance outside [0, 10] m.
+  void setHeadingRefinement(const std::vector<std::string>& classes, float margin = 0.2f,
+                            float clearance = 0.3f);
+  const std::vector<std::string>& getHeadingRefinement() const { return refine_classes_; }
+
   /// Threads (0: OpenMP's default).
   void setNumThreads(int n);
   int getNumThreads() const { return num_threads_; }
@@ -159,6 +171,9 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
  private:
   /// Indices of the input points inside the crop volume and (with a calibration) the frustum.
   std::vector<int> croppedIndices() const;
+  /// Heading refinement of the detections (setHeadingRefinement) on the kept points.
+  void refineHeadings(std::vector<Detection>& detections, const pcl::Indices& kept,
+                      const OrientationBins& bins) const;
 
   std::vector<Model> models_;
   std::map<std::string, float> thresholds_;
@@ -172,6 +187,8 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   std::optional<KittiCalibration> calib_;
   int image_width_ = kKittiImageWidth, image_height_ = kKittiImageHeight;
   int num_threads_ = 0;
+  std::vector<std::string> refine_classes_;
+  float refine_margin_ = 0.2f, refine_clearance_ = 0.3f;
   Parallelism parallelism_ = Parallelism::kOrientations;
   DetectionTiming timing_;
 };

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/score_local_maxima.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
@@ -151,6 +152,48 @@ void Vote3DeepDetector<PointT>::setCalibration(const KittiCalibration& calib, in
   calib_ = calib;
   image_width_ = image_width;
   image_height_ = image_height;
+}
+
+template <typename PointT>
+void Vote3DeepDetector<PointT>::setHeadingRefinement(const std::vector<std::string>& classes,
+                                                     float margin, float clearance) {
+  if (!(margin >= 0.0f && margin <= 10.0f) || !(clearance >= 0.0f && clearance <= 10.0f))
+    throw std::invalid_argument(
+        "Vote3DeepDetector::setHeadingRefinement: margin and clearance must be in [0, 10] m");
+  refine_classes_ = classes;
+  refine_margin_ = margin;
+  refine_clearance_ = clearance;
+}
+
+template <typename PointT>
+void Vote3DeepDetector<PointT>::refineHeadings(std::vector<Detection>& detections,
+                                               const pcl::Indices& kept,
+                                               const OrientationBins& bins) const {
+  HeadingSearch search;
+  search.half_width = 0.5 * bins.width();
+  const PointCloud& cloud = *input_;
+  std::vector<Eigen::Vector2f> pts;
+  for (Detection& d : detections) {
+    OrientedBox& b = d.box;
+    if (std::find(refine_classes_.begin(), refine_classes_.end(), d.class_name) ==
+        refine_classes_.end())
+      continue;
+    const float c = std::cos(b.yaw), s = std::sin(b.yaw);
+    const float hx = 0.5f * b.length + refine_margin_, hy = 0.5f * b.width + refine_margin_;
+    const float z0 = b.bottom_center.z() + refine_clearance_, z1 = b.bottom_center.z() + b.height;
+    // Box-frame bound check first (cheap), points kept in the sensor frame.
+    pts.clear();
+    for (const auto i : kept) {
+      const PointT& p = cloud[i];
+      if (p.z < z0 || p.z > z1) continue;
+      const float dx = p.x - b.bottom_center.x(), dy = p.y - b.bottom_center.y();
+      const float u = c * dx + s * dy, v = -s * dx + c * dy;
+      if (std::abs(u) <= hx && std::abs(v) <= hy) pts.emplace_back(dx, dy);
+    }
+    // Not wrapped: the heading stays within half a bin of the bin's, on the bin's side of a
+    // half turn (wrapping a refined 0 - epsilon to pi - epsilon would flip the reported direction).
+    b.yaw = static_cast<float>(refineHeading(pts, b.yaw, search));
+  }
 }
 
 template <typename PointT>
@@ -333,6 +376,7 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
   timing_.candidates = candidates.size();
   detections = nonMaximumSuppression(std::move(candidates), nms_overlap_, nms_measure_,
                                      calib_ ? 0 : max_per_class_);
+  if (!refine_classes_.empty()) refineHeadings(detections, *kept, bins);
   if (calib_) {
     std::vector<Detection> in_image;
     in_image.reserve(detections.size());

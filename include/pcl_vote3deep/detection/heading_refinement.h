@@ -1,0 +1,45 @@
+// HeadingRefinement: a detection's heading, refined from its points within its bin.
+//
+// The paper's detector reports each box at the heading of the orientation bin it scored in
+// (theta_k, OrientationBins): with N bins over a half turn, up to half a bin width (22.5 deg at
+// N = 4) off the object.  Cars turned off the sensor's axes (a third of the real sample's) then
+// miss the image-plane overlap of 0.7 although they are found.  This step, not in the paper and
+// off by default, fits the heading to the points of the box's footprint: the rectangle
+// orientation that best explains them as the visible L of a box (the closeness criterion of
+// Zhang et al., "Efficient L-Shape Fitting for Vehicle Detection Using Laser Scanners", IV 2017),
+// searched over theta_k +- half a bin width.  README (Detection: heading refinement) has what it
+// changes, measured.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace pcl_vote3deep {
+
+struct HeadingSearch {
+  double half_width = 0.0;     ///< search heading +- half_width (rad), >= 0
+  double step = 0.0174533;     ///< search step (rad), > 0 (default 1 deg)
+  double min_distance = 0.01;  ///< closeness floor d0 (m), > 0: bounds one point's weight
+  int min_points = 8;          ///< fewer points: the heading is returned unchanged
+};
+
+/// The heading in [heading - half_width, heading + half_width] (on the search grid, and the
+/// input heading itself) whose rectangle fits `points` (ground-plane x, y) best by the closeness
+/// criterion: each point counts 1 / max(d, d0), d its distance to the nearer of the rectangle's
+/// two nearest edges.  Ties keep the heading nearest the input.  Non-finite points are skipped.
+/// Throws std::invalid_argument for a negative half width, a non-positive step or d0, or more
+/// than 100000 search steps.
+double refineHeading(const std::vector<Eigen::Vector2f>& points, double heading,
+                     const HeadingSearch& search);
+
+/// The classes the apps (vote3deep_detect, vote3deep_demo, detector_benchmark) refine unless told
+/// otherwise: cars, where it was measured to help; cyclists lost by it (README).  The library's
+/// detector refines nothing by default (the paper's bin headings).
+inline std::vector<std::string> defaultHeadingRefinementClasses() { return {"Car"}; }
+
+/// The closeness score of one heading (the criterion refineHeading maximises).
+double headingCloseness(const std::vector<Eigen::Vector2f>& points, double heading,
+                        double min_distance);
+
+}  // namespace pcl_vote3deep
