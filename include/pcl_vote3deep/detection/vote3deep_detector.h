@@ -144,7 +144,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// classes (cars); README (Detection: heading refinement) has what it changes per class,
   /// measured.  An empty list switches it off.  Throws std::invalid_argument for a margin or
   /// clearance outside [0, 10] m.
-  void setHeadingRefinement(const std::vector<std::string>& classes, float margin = 0.2f,
+  void setHeadingRefinement(const std::vector<std::string>& classes, float margin = 0.4f,
                             float clearance = 0.3f);
   const std::vector<std::string>& getHeadingRefinement() const { return refine_classes_; }
 
@@ -188,7 +188,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   int image_width_ = kKittiImageWidth, image_height_ = kKittiImageHeight;
   int num_threads_ = 0;
   std::vector<std::string> refine_classes_;
-  float refine_margin_ = 0.2f, refine_clearance_ = 0.3f;
+  float refine_margin_ = 0.4f, refine_clearance_ = 0.3f;
   Parallelism parallelism_ = Parallelism::kOrientations;
   DetectionTiming timing_;
 };
