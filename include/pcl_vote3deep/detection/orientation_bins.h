@@ -10,6 +10,8 @@
 // With span = pi (the default) headings theta and theta + pi share a bin: boxes are symmetric
 // under a half turn, so 2D, bird's-eye and 3D overlaps do not change, and the detector reports
 // theta_k in [0, pi); orientation similarity (AOS) then scores only the axis, not the direction.
+// Heading refinement (Vote3DeepDetector::setHeadingRefinement) may move a box's yaw by up to half
+// a bin width from theta_k, unwrapped: it stays on its bin's side of the half turn.
 #pragma once
 
 #include <cmath>

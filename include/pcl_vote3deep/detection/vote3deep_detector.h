@@ -14,7 +14,9 @@
 //     centred on the cell centre with the bin's heading theta_k;
 //  5. duplicates are pruned by greedy non-maximum suppression on the 3D boxes per class (rotated
 //     ground-plane IoU by default, rotated 3D IoU on request; see setNmsOverlap);
-//  6. with a calibration, each box gets its KITTI result line (camera-frame box, projected 2D
+//  6. optionally (setHeadingRefinement; the apps do it for cars), each box's heading is fitted
+//     to the points of its footprint within half a bin of theta_k (detection/heading_refinement.h);
+//  7. with a calibration, each box gets its KITTI result line (camera-frame box, projected 2D
 //     image box, alpha); boxes that do not project into the image are dropped.
 // Results do not depend on the number of threads (tested).
 #pragma once
