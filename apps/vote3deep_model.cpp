@@ -1,11 +1,14 @@
 // vote3deep_model: shows a model file (class, boxes, orientations, threshold, architecture,
-// provenance) and writes a copy with another detection score threshold, the one model setting a
-// user tunes after training (e.g. to the best-F1 score on a validation set:
-// scripts/calibrate_thresholds.sh).
+// provenance) and writes a copy with another detection score threshold or orientation count, the
+// model settings a user tunes after training: the threshold e.g. to the best-F1 score on a
+// validation set (scripts/calibrate_thresholds.sh), the number of orientation bins the detector
+// runs the network at (e.g. fewer than it was trained for, for speed, when heading refinement
+// recovers the accuracy).  Each change is recorded in the copy's provenance.
 #include <boost/program_options.hpp>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "app_common.h"
 #include "pcl_vote3deep/engine/model_file.h"
@@ -38,45 +41,59 @@ void print(const std::string& path, const Model& m) {
 }
 
 int run(int argc, char** argv) {
-  std::string file, out, threshold, note;
+  std::string file, out, threshold, bins_text, note;
   po::options_description desc(
-      "vote3deep_model FILE [--set-threshold T --out FILE2 [--note TEXT]]: show a model file, or "
-      "write a copy with another score threshold\nOptions");
+      "vote3deep_model FILE [--set-threshold T] [--set-bins N] --out FILE2 [--note TEXT]: show a "
+      "model file, or write a copy with another score threshold or orientation count\nOptions");
   desc.add_options()("help,h", "show this help")("file", po::value(&file)->required(),
                                                  "model file (.v3dmodel)")(
       "set-threshold", po::value(&threshold), "detection score threshold of the copy")(
+      "set-bins", po::value(&bins_text),
+      "orientation bins (over the model's span) the detector runs the copy at")(
       "out,o", po::value(&out), "where to write the copy (may be FILE itself)")(
       "note", po::value(&note), "why, recorded in the copy's provenance");
   po::positional_options_description pos;
   pos.add("file", 1);
   po::variables_map vm;
   if (!app::parseCommandLine(argc, argv, desc, pos, vm)) return app::kExitSuccess;
-  if (threshold.empty() != out.empty())
-    throw app::UsageError("--set-threshold and --out go together");
+  const bool edit_any = !threshold.empty() || !bins_text.empty();
+  if (edit_any != !out.empty())
+    throw app::UsageError("--out goes with --set-threshold or --set-bins, and they with it");
   Model m;
   {
     app::InputScope scope(file);
     m = loadModel(file);
   }
-  if (threshold.empty()) {
+  if (!edit_any) {
     print(file, m);
     return app::kExitSuccess;
   }
-  const float t = static_cast<float>(app::parseReal("--set-threshold", threshold, -1e6, 1e6));
-  const std::string edit = "score_threshold " + std::to_string(m.metadata.score_threshold) +
-                           " -> " + std::to_string(t) + (note.empty() ? "" : ": " + note);
-  // Provenance is the trainer's JSON object; the edit is appended to its "edits" list (free-text
-  // provenance gets it as a line).
-  nlohmann::json p = nlohmann::json::parse(m.metadata.provenance, nullptr, false);
-  if (p.is_object()) {
-    p["edits"].push_back(edit);
-    m.metadata.provenance = p.dump();
-  } else {
-    m.metadata.provenance += (m.metadata.provenance.empty() ? "" : "\n") + edit;
+  std::vector<std::string> edits;
+  const std::string why = note.empty() ? "" : ": " + note;
+  if (!threshold.empty()) {
+    const float t = static_cast<float>(app::parseReal("--set-threshold", threshold, -1e6, 1e6));
+    edits.push_back("score_threshold " + std::to_string(m.metadata.score_threshold) + " -> " +
+                    std::to_string(t) + why);
+    m.metadata.score_threshold = t;
   }
-  m.metadata.score_threshold = t;
+  if (!bins_text.empty()) {
+    const int n = app::parseInteger<int>("--set-bins", bins_text, 1, 360);
+    edits.push_back("orientation_bins " + std::to_string(m.metadata.orientation_bins) + " -> " +
+                    std::to_string(n) + why);
+    m.metadata.orientation_bins = n;
+  }
+  // Provenance is the trainer's JSON object; the edits are appended to its "edits" list
+  // (free-text provenance gets them as lines).
+  nlohmann::json p = nlohmann::json::parse(m.metadata.provenance, nullptr, false);
+  for (const std::string& e : edits) {
+    if (p.is_object())
+      p["edits"].push_back(e);
+    else
+      m.metadata.provenance += (m.metadata.provenance.empty() ? "" : "\n") + e;
+  }
+  if (p.is_object()) m.metadata.provenance = p.dump();
   saveModel(out, *m.network, m.metadata);
-  std::printf("wrote %s (%s)\n", out.c_str(), edit.c_str());
+  for (const std::string& e : edits) std::printf("wrote %s (%s)\n", out.c_str(), e.c_str());
   return app::kExitSuccess;
 }
 
