@@ -11,22 +11,24 @@ if(TARGET vote3deep_model)
   vote3deep_add_app_test(NAME vote3deep_model_show EXPECT pass
     COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel
     REGEX "class Car.*reported box")
-  vote3deep_add_app_test(NAME vote3deep_model_set_threshold EXPECT pass
-    COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel --set-threshold 1.25
-            --out ${CMAKE_CURRENT_BINARY_DIR}/car_t.v3dmodel --note test
-    OUTPUT_FILE ${CMAKE_CURRENT_BINARY_DIR}/car_t.v3dmodel)
-  vote3deep_add_app_test(NAME vote3deep_model_show_copy EXPECT pass
-    COMMAND vote3deep_model ${CMAKE_CURRENT_BINARY_DIR}/car_t.v3dmodel
-    REGEX "score threshold 1.25.*edits")
-  set_tests_properties(vote3deep_model_show_copy PROPERTIES DEPENDS vote3deep_model_set_threshold)
-  vote3deep_add_app_test(NAME vote3deep_model_set_bins EXPECT pass
-    COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel --set-bins 3
-            --out ${CMAKE_CURRENT_BINARY_DIR}/car_b.v3dmodel --note test
-    OUTPUT_FILE ${CMAKE_CURRENT_BINARY_DIR}/car_b.v3dmodel)
-  vote3deep_add_app_test(NAME vote3deep_model_show_bins EXPECT pass
-    COMMAND vote3deep_model ${CMAKE_CURRENT_BINARY_DIR}/car_b.v3dmodel
-    REGEX "3 orientation bins.*orientation_bins [0-9]+ -> 3: test")
-  set_tests_properties(vote3deep_model_show_bins PROPERTIES DEPENDS vote3deep_model_set_bins)
+  # Each edit: write a copy with it, then show the copy (the new value and the recorded edit).
+  foreach(edit "threshold|--set-threshold|1.25|score threshold 1.25.*edits"
+               "bins|--set-bins|3|3 orientation bins.*orientation_bins [0-9]+ -> 3: test")
+    string(REPLACE "|" ";" edit "${edit}")
+    list(GET edit 0 what)
+    list(GET edit 1 option)
+    list(GET edit 2 value)
+    list(GET edit 3 regex)
+    vote3deep_add_app_test(NAME vote3deep_model_set_${what} EXPECT pass
+      COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel ${option} ${value}
+              --out ${CMAKE_CURRENT_BINARY_DIR}/car_${what}.v3dmodel --note test
+      OUTPUT_FILE ${CMAKE_CURRENT_BINARY_DIR}/car_${what}.v3dmodel)
+    vote3deep_add_app_test(NAME vote3deep_model_show_${what} EXPECT pass
+      COMMAND vote3deep_model ${CMAKE_CURRENT_BINARY_DIR}/car_${what}.v3dmodel
+      REGEX "${regex}")
+    set_tests_properties(vote3deep_model_show_${what} PROPERTIES
+      DEPENDS vote3deep_model_set_${what})
+  endforeach()
   vote3deep_add_app_test(NAME vote3deep_model_bad_bins EXPECT fail
     COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel --set-bins 0
             --out ${CMAKE_CURRENT_BINARY_DIR}/car_b0.v3dmodel
