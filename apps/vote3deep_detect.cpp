@@ -335,6 +335,7 @@ int body(int argc, char** argv) {
                               {"failed", failures.count()},
                               {"detections", detections_total},
                               {"orientations", detector.orientationBins().count()},
+                              {"refine_heading", detector.getHeadingRefinement()},
                               {"threads", threads},
                               {"total_ms_mean", total_ms.mean()},
                               {"total_ms_std", total_ms.stddev()},

@@ -5,7 +5,7 @@ vote3deep_add_gtest(test_detection
 if(TARGET vote3deep_detect AND TARGET vote3deep_eval)
   vote3deep_add_gtest(test_detect_app
     SOURCES test_detect_app.cpp
-    LIBS pcl_vote3deep_detection)
+    LIBS pcl_vote3deep_detection nlohmann_json::nlohmann_json)
   target_compile_definitions(test_detect_app PRIVATE
     VOTE3DEEP_DETECT_APP="$<TARGET_FILE:vote3deep_detect>"
     VOTE3DEEP_EVAL_APP="$<TARGET_FILE:vote3deep_eval>")

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
@@ -81,6 +82,9 @@ TEST_F(DetectApp, WritesResultsTheEvaluatorScoresAndResumes) {
   const std::string log = slurp(dir_ / "detect.log");
   EXPECT_NE(log.find("time per frame"), std::string::npos) << log;
   EXPECT_NE(slurp(dir_ / "stats.json").find("\"total_ms\""), std::string::npos);
+  // The summary records which classes had their headings fitted (the default: cars).
+  const auto stats = nlohmann::json::parse(slurp(dir_ / "stats.json"));
+  EXPECT_EQ(stats.at("summary").at("refine_heading"), nlohmann::json::array({"Car"}));
   // The evaluator scores the results.
   ASSERT_EQ(run(VOTE3DEEP_EVAL_APP,
                 "--gt \"" + (kSample / "label_2").string() + "\" --results \"" + out.string() +

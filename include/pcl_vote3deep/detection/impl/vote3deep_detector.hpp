@@ -181,7 +181,7 @@ void Vote3DeepDetector<PointT>::refineHeadings(std::vector<Detection>& detection
     const float c = std::cos(b.yaw), s = std::sin(b.yaw);
     const float hx = 0.5f * b.length + refine_margin_, hy = 0.5f * b.width + refine_margin_;
     const float z0 = b.bottom_center.z() + refine_clearance_, z1 = b.bottom_center.z() + b.height;
-    // Box-frame bound check first (cheap), points kept in the sensor frame.
+    // The points of the footprint (box frame), kept relative to the box centre.
     pts.clear();
     for (const auto i : kept) {
       const PointT& p = cloud[i];
