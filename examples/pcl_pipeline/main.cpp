@@ -8,6 +8,7 @@
 #include <pcl/filters/extract_indices.h>
 #include <pcl/filters/passthrough.h>
 #include <pcl/io/pcd_io.h>
+#include <pcl_vote3deep/detection/heading_refinement.h>
 #include <pcl_vote3deep/detection/vote3deep_detector.h>
 #include <pcl_vote3deep/engine/model_file.h>
 #include <pcl_vote3deep/io/point_cloud_io.h>
@@ -41,6 +42,8 @@ int main(int argc, char** argv) {
     for (const auto& e : std::filesystem::directory_iterator(argv[2]))
       if (e.path().extension() == ".v3dmodel")
         detector.addModel(pcl_vote3deep::loadModel(e.path().string()));
+    // Car headings fitted to their points, as vote3deep_detect does (not in the paper).
+    detector.setHeadingRefinement(pcl_vote3deep::defaultHeadingRefinementClasses());
     detector.setInputCloud(cropped);
     std::vector<pcl_vote3deep::Detection> detections;
     detector.detect(detections);
