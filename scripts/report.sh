@@ -8,8 +8,9 @@
 #   timing.md       whole-detector timing on the 17 real frames (camera view and 360, 1 and 2
 #                   threads, per class), and peak memory over a long batch
 # Usage: bash scripts/report.sh [OUT]   (default build/report; needs a build in build/)
-# Takes ~8 min on a 2-core machine with the README's settings (defaults: longer); SIM_FRAMES, ORIENTATIONS, MEMORY_FRAMES, REPEATS and
-# ENGINE_PARALLEL=0 (skip the engine-parallel timing) adjust it.
+# Takes ~8 min on a 2-core machine with the README's settings (the defaults take longer);
+# SIM_FRAMES, ORIENTATIONS, MEMORY_FRAMES, REPEATS and ENGINE_PARALLEL=0 (skip the engine-parallel
+# timing) adjust it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=build/apps
