@@ -288,7 +288,7 @@ inline std::string joinNames(const std::vector<std::string>& names) {
   return out;
 }
 
-/// --refine-heading's text: class names, or "none" for no class.
+/// --refine-heading's and --refine-centre's text: class names, or "none" for no class.
 inline std::vector<std::string> parseRefinedClasses(const std::string& option,
                                                     const std::string& text) {
   return text == "none" ? std::vector<std::string>() : parseNameList(option, text);

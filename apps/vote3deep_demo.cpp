@@ -19,6 +19,7 @@
 
 #include "app_common.h"
 #include "model_directory.h"
+#include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/io/kitti_box.h"
@@ -46,7 +47,8 @@ std::string sibling(const fs::path& frame, const std::string& folder, const std:
 int body(int argc, char** argv) {
   std::string frame, calib_file, image_file, labels_file, models_dir, prefix,
       orientations_text = "0", threads_text = "0", threshold_text, top_text = "0",
-      refine_heading = app::joinNames(defaultHeadingRefinementClasses());
+      refine_heading = app::joinNames(defaultHeadingRefinementClasses()),
+      refine_centre = app::joinNames(defaultCentreRefinementClasses());
   po::options_description opts("vote3deep_demo FRAME [options]");
   opts.add_options()("help,h", "this help")(
       "calib", po::value(&calib_file), "KITTI calib file (default: the frame's in a KITTI tree)")(
@@ -58,8 +60,11 @@ int body(int argc, char** argv) {
       "threads", po::value(&threads_text), "threads (default: all cores)")(
       "refine-heading", po::value(&refine_heading)->default_value(refine_heading),
       "classes whose headings are fitted to their points, or 'none' (README: heading "
-      "refinement)")("threshold", po::value(&threshold_text),
-                     "score threshold for every class (default: the models')")(
+      "refinement)")("refine-centre", po::value(&refine_centre)->default_value(refine_centre),
+                     "classes whose centres are moved onto their points across the line of "
+                     "sight, or 'none' (README: centre refinement)")(
+      "threshold", po::value(&threshold_text),
+      "score threshold for every class (default: the models')")(
       "top", po::value(&top_text), "at most this many detections per class (default: all)")(
       "frame", po::value(&frame), "the point cloud");
   po::positional_options_description pos;
@@ -95,6 +100,7 @@ int body(int argc, char** argv) {
   detector.setNumOrientations(orientations);
   detector.setNumThreads(threads);
   detector.setHeadingRefinement(app::parseRefinedClasses("--refine-heading", refine_heading));
+  detector.setCentreRefinement(app::parseRefinedClasses("--refine-centre", refine_centre));
   detector.setNmsOverlap(models.front().metadata.nms_overlap);
   detector.setMaxDetectionsPerClass(app::parseInteger<int>("--top", top_text, 0, 1 << 20));
   if (!threshold_text.empty()) {

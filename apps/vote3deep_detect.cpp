@@ -30,6 +30,7 @@
 
 #include "app_common.h"
 #include "model_directory.h"
+#include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/io/file_io.h"
@@ -134,6 +135,7 @@ int body(int argc, char** argv) {
   }
   bool overwrite = false;
   std::string refine_heading = app::joinNames(defaultHeadingRefinementClasses());
+  std::string refine_centre = app::joinNames(defaultCentreRefinementClasses());
   po::options_description opts("vote3deep_detect INPUT... --output DIR [options]");
   opts.add_options()("help,h", "this help")("output,o", po::value(&output),
                                             "folder for the KITTI result files (<id>.txt)")(
@@ -152,6 +154,9 @@ int body(int argc, char** argv) {
       "refine-heading", po::value(&refine_heading)->default_value(refine_heading),
       "classes whose headings are fitted to their points within their orientation bin, or "
       "'none' for the paper's bin headings (README: heading refinement)")(
+      "refine-centre", po::value(&refine_centre)->default_value(refine_centre),
+      "classes whose centres are moved across the line of sight onto their points, or 'none' "
+      "for the paper's score-cell centres (README: centre refinement)")(
       "shard", po::value(&shard), "K/N: only every N-th frame from offset K")(
       "nms-overlap", po::value(&nms_text),
       "NMS: maximum overlap of kept boxes (default: the models')")(
@@ -189,6 +194,7 @@ int body(int argc, char** argv) {
   detector.setNumOrientations(orientations);
   detector.setNumThreads(threads);
   detector.setHeadingRefinement(app::parseRefinedClasses("--refine-heading", refine_heading));
+  detector.setCentreRefinement(app::parseRefinedClasses("--refine-centre", refine_centre));
   if (!crop.empty()) {
     const std::vector<double> c = app::parseRealList("--crop", crop);
     if (c.size() != 6)
@@ -336,6 +342,7 @@ int body(int argc, char** argv) {
                               {"detections", detections_total},
                               {"orientations", detector.orientationBins().count()},
                               {"refine_heading", detector.getHeadingRefinement()},
+                              {"refine_centre", detector.getCentreRefinement()},
                               {"threads", threads},
                               {"total_ms_mean", total_ms.mean()},
                               {"total_ms_std", total_ms.stddev()},

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/paper_models.h"
@@ -191,6 +192,7 @@ int main(int argc, char** argv) {
         det.setNumOrientations(n);
         det.setNumThreads(t);
         det.setHeadingRefinement(defaultHeadingRefinementClasses());  // as vote3deep_detect
+        det.setCentreRefinement(defaultCentreRefinementClasses());
         if (engine_parallel)
           det.setParallelism(Vote3DeepDetector<pcl::PointXYZI>::Parallelism::kEngine);
         std::vector<double> total, feat, cells;
@@ -301,6 +303,7 @@ int main(int argc, char** argv) {
     det.setModels(models);
     det.setNumThreads(threads.back());
     det.setHeadingRefinement(defaultHeadingRefinementClasses());
+    det.setCentreRefinement(defaultCentreRefinementClasses());
     std::vector<Detection> d;
     const double start = currentRssMiB();
     double after_first = 0;

@@ -1,6 +1,7 @@
 # detection: Vote3DeepDetector (N orientations, class networks, fixed boxes, 3D NMS), detections.
 vote3deep_add_module(detection
   SOURCES
+    centre_refinement.cpp
     detection.cpp
     heading_refinement.cpp
     non_maximum_suppression.cpp

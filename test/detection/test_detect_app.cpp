@@ -82,9 +82,12 @@ TEST_F(DetectApp, WritesResultsTheEvaluatorScoresAndResumes) {
   const std::string log = slurp(dir_ / "detect.log");
   EXPECT_NE(log.find("time per frame"), std::string::npos) << log;
   EXPECT_NE(slurp(dir_ / "stats.json").find("\"total_ms\""), std::string::npos);
-  // The summary records which classes had their headings fitted (the default: cars).
+  // The summary records which classes had their headings fitted (the default: cars) and their
+  // centres moved onto their points (pedestrians, cyclists).
   const auto stats = nlohmann::json::parse(slurp(dir_ / "stats.json"));
   EXPECT_EQ(stats.at("summary").at("refine_heading"), nlohmann::json::array({"Car"}));
+  EXPECT_EQ(stats.at("summary").at("refine_centre"),
+            nlohmann::json::array({"Pedestrian", "Cyclist"}));
   // The evaluator scores the results.
   ASSERT_EQ(run(VOTE3DEEP_EVAL_APP,
                 "--gt \"" + (kSample / "label_2").string() + "\" --results \"" + out.string() +
@@ -150,6 +153,10 @@ TEST_F(DetectApp, UsageAndInputErrors) {
                 dir_ / "u6.log"),
             2);
   EXPECT_NE(slurp(dir_ / "u6.log").find("--refine-heading"), std::string::npos);
+  EXPECT_EQ(run(VOTE3DEEP_DETECT_APP, in + models_ + " --output x --refine-centre ,Pedestrian",
+                dir_ / "u7.log"),
+            2);
+  EXPECT_NE(slurp(dir_ / "u7.log").find("--refine-centre"), std::string::npos);
   EXPECT_EQ(
       run(VOTE3DEEP_DETECT_APP, "/nonexistent.bin " + models_ + " --output x", dir_ / "u5.log"), 1);
   EXPECT_NE(slurp(dir_ / "u5.log").find("/nonexistent.bin"), std::string::npos);

@@ -150,6 +150,19 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
                             float clearance = 0.3f);
   const std::vector<std::string>& getHeadingRefinement() const { return refine_classes_; }
 
+  /// Centre refinement (off by default; not in the paper): after NMS (and after the heading
+  /// refinement), each detection of the given classes is moved across the sensor's line of
+  /// sight onto the mean of the points of its footprint (refineCentreAcrossRay,
+  /// detection/centre_refinement.h): the points within `margin` m of the footprint, from
+  /// `clearance` m above its bottom up to its top.  The sensor is the input cloud's
+  /// `sensor_origin_` (the origin for KITTI scans).  Meant for small, round classes (pedestrians,
+  /// cyclists); README (Detection: centre refinement) has what it changes per class, measured.
+  /// An empty list switches it off.  Throws std::invalid_argument for a margin or clearance
+  /// outside [0, 10] m.
+  void setCentreRefinement(const std::vector<std::string>& classes, float margin = 0.2f,
+                           float clearance = 0.3f);
+  const std::vector<std::string>& getCentreRefinement() const { return centre_classes_; }
+
   /// Threads (0: OpenMP's default).
   void setNumThreads(int n);
   int getNumThreads() const { return num_threads_; }
@@ -173,9 +186,14 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
  private:
   /// Indices of the input points inside the crop volume and (with a calibration) the frustum.
   std::vector<int> croppedIndices() const;
-  /// Heading refinement of the detections (setHeadingRefinement) on the kept points.
-  void refineHeadings(std::vector<Detection>& detections, const pcl::Indices& kept,
-                      const OrientationBins& bins) const;
+  /// Heading and centre refinement of the detections (setHeadingRefinement,
+  /// setCentreRefinement) on the kept points.
+  void refineBoxes(std::vector<Detection>& detections, const pcl::Indices& kept,
+                   const OrientationBins& bins) const;
+  /// The ground-plane points (x, y) of `kept` within `margin` of `box`'s footprint and from
+  /// `clearance` above its bottom up to its top.
+  void footprintPoints(const OrientedBox& box, float margin, float clearance,
+                       const pcl::Indices& kept, std::vector<Eigen::Vector2f>& out) const;
 
   std::vector<Model> models_;
   std::map<std::string, float> thresholds_;
@@ -191,6 +209,8 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   int num_threads_ = 0;
   std::vector<std::string> refine_classes_;
   float refine_margin_ = 0.4f, refine_clearance_ = 0.3f;
+  std::vector<std::string> centre_classes_;
+  float centre_margin_ = 0.2f, centre_clearance_ = 0.3f;
   Parallelism parallelism_ = Parallelism::kOrientations;
   DetectionTiming timing_;
 };

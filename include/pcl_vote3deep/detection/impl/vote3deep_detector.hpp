@@ -9,6 +9,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/score_local_maxima.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
@@ -166,33 +167,60 @@ void Vote3DeepDetector<PointT>::setHeadingRefinement(const std::vector<std::stri
 }
 
 template <typename PointT>
-void Vote3DeepDetector<PointT>::refineHeadings(std::vector<Detection>& detections,
-                                               const pcl::Indices& kept,
-                                               const OrientationBins& bins) const {
+void Vote3DeepDetector<PointT>::setCentreRefinement(const std::vector<std::string>& classes,
+                                                    float margin, float clearance) {
+  if (!(margin >= 0.0f && margin <= 10.0f) || !(clearance >= 0.0f && clearance <= 10.0f))
+    throw std::invalid_argument(
+        "Vote3DeepDetector::setCentreRefinement: margin and clearance must be in [0, 10] m");
+  centre_classes_ = classes;
+  centre_margin_ = margin;
+  centre_clearance_ = clearance;
+}
+
+template <typename PointT>
+void Vote3DeepDetector<PointT>::footprintPoints(const OrientedBox& b, float margin, float clearance,
+                                                const pcl::Indices& kept,
+                                                std::vector<Eigen::Vector2f>& out) const {
+  const PointCloud& cloud = *input_;
+  const float c = std::cos(b.yaw), s = std::sin(b.yaw);
+  const float hx = 0.5f * b.length + margin, hy = 0.5f * b.width + margin;
+  const float z0 = b.bottom_center.z() + clearance, z1 = b.bottom_center.z() + b.height;
+  out.clear();
+  for (const auto i : kept) {
+    const PointT& p = cloud[i];
+    if (p.z < z0 || p.z > z1) continue;
+    const float dx = p.x - b.bottom_center.x(), dy = p.y - b.bottom_center.y();
+    const float u = c * dx + s * dy, v = -s * dx + c * dy;
+    if (std::abs(u) <= hx && std::abs(v) <= hy) out.emplace_back(p.x, p.y);
+  }
+}
+
+template <typename PointT>
+void Vote3DeepDetector<PointT>::refineBoxes(std::vector<Detection>& detections,
+                                            const pcl::Indices& kept,
+                                            const OrientationBins& bins) const {
+  const auto listed = [](const std::vector<std::string>& v, const std::string& name) {
+    return std::find(v.begin(), v.end(), name) != v.end();
+  };
   HeadingSearch search;
   search.half_width = 0.5 * bins.width();
-  const PointCloud& cloud = *input_;
+  const Eigen::Vector2f sensor = input_->sensor_origin_.template head<2>();
   std::vector<Eigen::Vector2f> pts;
   for (Detection& d : detections) {
     OrientedBox& b = d.box;
-    if (std::find(refine_classes_.begin(), refine_classes_.end(), d.class_name) ==
-        refine_classes_.end())
-      continue;
-    const float c = std::cos(b.yaw), s = std::sin(b.yaw);
-    const float hx = 0.5f * b.length + refine_margin_, hy = 0.5f * b.width + refine_margin_;
-    const float z0 = b.bottom_center.z() + refine_clearance_, z1 = b.bottom_center.z() + b.height;
-    // The points of the footprint (box frame), kept relative to the box centre.
-    pts.clear();
-    for (const auto i : kept) {
-      const PointT& p = cloud[i];
-      if (p.z < z0 || p.z > z1) continue;
-      const float dx = p.x - b.bottom_center.x(), dy = p.y - b.bottom_center.y();
-      const float u = c * dx + s * dy, v = -s * dx + c * dy;
-      if (std::abs(u) <= hx && std::abs(v) <= hy) pts.emplace_back(dx, dy);
+    if (listed(refine_classes_, d.class_name)) {
+      footprintPoints(b, refine_margin_, refine_clearance_, kept, pts);
+      // Relative to the box centre (the closeness criterion is translation-invariant, the
+      // floats' precision is not).  Not wrapped: the heading stays within half a bin of the
+      // bin's, on the bin's side of a half turn (wrapping a refined 0 - epsilon to
+      // pi - epsilon would flip the reported direction).
+      for (Eigen::Vector2f& p : pts) p -= b.bottom_center.head<2>();
+      b.yaw = static_cast<float>(refineHeading(pts, b.yaw, search));
     }
-    // Not wrapped: the heading stays within half a bin of the bin's, on the bin's side of a
-    // half turn (wrapping a refined 0 - epsilon to pi - epsilon would flip the reported direction).
-    b.yaw = static_cast<float>(refineHeading(pts, b.yaw, search));
+    if (listed(centre_classes_, d.class_name) && sensor.allFinite()) {
+      footprintPoints(b, centre_margin_, centre_clearance_, kept, pts);
+      b.bottom_center.head<2>() = refineCentreAcrossRay(pts, b.bottom_center.head<2>(), sensor);
+    }
   }
 }
 
@@ -376,7 +404,7 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
   timing_.candidates = candidates.size();
   detections = nonMaximumSuppression(std::move(candidates), nms_overlap_, nms_measure_,
                                      calib_ ? 0 : max_per_class_);
-  if (!refine_classes_.empty()) refineHeadings(detections, *kept, bins);
+  if (!refine_classes_.empty() || !centre_classes_.empty()) refineBoxes(detections, *kept, bins);
   if (calib_) {
     std::vector<Detection> in_image;
     in_image.reserve(detections.size());

@@ -1,0 +1,35 @@
+// CentreRefinement: a detection's centre, moved across the line of sight onto its points.
+//
+// The paper's detector places each box at the centre of the score cell it won (0.2 m cells for
+// pedestrians and cyclists), and the network's peak lies a cell or so beside a small object as
+// often as on it.  A pedestrian 20 m away is ~23 pixels wide, so 0.1 m of lateral error costs a
+// sixth of its image-plane overlap: on the simulated selection frames, placing the boxes at the
+// labels' lateral positions (an oracle) raised moderate pedestrian AP from 61 to 72.  This step,
+// not in the paper and off in the library by default, moves the centre along the direction
+// across the sensor's line of sight to the mean of the points of its footprint: a person's or a
+// rider's visible surface is about symmetric across the ray, so that mean is the object's
+// centre there, while along the ray the points lie on the near surface only and the centre is
+// kept.  README (Detection: centre refinement) has what it changes per class, measured.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace pcl_vote3deep {
+
+/// `centre` moved along the unit direction perpendicular to the ray from `sensor` to it, by the
+/// mean offset of the finite `points` (ground-plane x, y) along that direction; unchanged with
+/// fewer than `min_points` finite points or with the centre at the sensor.  Throws
+/// std::invalid_argument for a non-finite centre or sensor.
+Eigen::Vector2f refineCentreAcrossRay(const std::vector<Eigen::Vector2f>& points,
+                                      const Eigen::Vector2f& centre, const Eigen::Vector2f& sensor,
+                                      int min_points = 3);
+
+/// The classes the apps (vote3deep_detect, vote3deep_demo, detector_benchmark) refine unless told
+/// otherwise: the small, round classes where it was measured to help (README).
+inline std::vector<std::string> defaultCentreRefinementClasses() {
+  return {"Pedestrian", "Cyclist"};
+}
+
+}  // namespace pcl_vote3deep
