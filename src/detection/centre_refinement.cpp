@@ -1,5 +1,7 @@
 #include "pcl_vote3deep/detection/centre_refinement.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace pcl_vote3deep {
@@ -22,6 +24,22 @@ Eigen::Vector2f refineCentreAcrossRay(const std::vector<Eigen::Vector2f>& points
   }
   if (n == 0 || n < min_points) return centre;
   return centre + static_cast<float>(sum / n) * across;
+}
+
+std::optional<float> groundHeight(std::vector<float> heights, int min_points) {
+  heights.erase(
+      std::remove_if(heights.begin(), heights.end(), [](float h) { return !std::isfinite(h); }),
+      heights.end());
+  if (heights.empty() || heights.size() < static_cast<std::size_t>(std::max(1, min_points)))
+    return std::nullopt;
+  const std::size_t mid = heights.size() / 2;
+  std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(mid),
+                   heights.end());
+  float m = heights[mid];
+  if (heights.size() % 2 == 0)  // the mean of the two middle heights
+    m = 0.5f * (m + *std::max_element(heights.begin(),
+                                      heights.begin() + static_cast<std::ptrdiff_t>(mid)));
+  return m;
 }
 
 }  // namespace pcl_vote3deep

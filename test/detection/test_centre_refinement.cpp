@@ -2,6 +2,7 @@
 // keeps its range; the detector applies it only to the classes it is asked to.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -136,4 +137,64 @@ TEST(Vote3DeepDetector, CentreRefinementUsesTheCloudsSensorOrigin) {
   EXPECT_GT(std::abs(plain.front().box.bottom_center.x() - truth.bottom_center.x()), 0.02f);
   EXPECT_NEAR(refined.front().box.bottom_center.x(), truth.bottom_center.x(), 0.015f);
   EXPECT_NEAR(refined.front().box.bottom_center.y(), plain.front().box.bottom_center.y(), 0.015f);
+}
+
+TEST(CentreRefinement, GroundHeightIsTheMedian) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> h(-2.0f, 1.0f);
+  for (int n = 5; n < 60; ++n) {
+    std::vector<float> v(static_cast<std::size_t>(n));
+    for (float& x : v) x = h(rng);
+    std::vector<float> sorted = v;
+    std::sort(sorted.begin(), sorted.end());
+    const std::size_t m = sorted.size() / 2;
+    const float ref = n % 2 ? sorted[m] : 0.5f * (sorted[m - 1] + sorted[m]);
+    const auto got = groundHeight(v);
+    ASSERT_TRUE(got.has_value()) << n;
+    EXPECT_FLOAT_EQ(*got, ref) << n;
+  }
+  EXPECT_FALSE(groundHeight({1.0f, 2.0f, 3.0f, 4.0f}).has_value());  // < 5 heights
+  EXPECT_FALSE(groundHeight({}, 0).has_value());
+  const float nan = std::nanf("");
+  EXPECT_FLOAT_EQ(*groundHeight({nan, 1.0f, INFINITY, 2.0f, 3.0f}, 3), 2.0f);
+  EXPECT_FALSE(groundHeight({nan, 1.0f, INFINITY, 2.0f, 3.0f}, 4).has_value());
+}
+
+TEST(Vote3DeepDetector, CentreRefinementPutsTheBottomOnTheGround) {
+  // A pedestrian-sized block standing on a flat ground at a height between the score cells'.
+  const float ground = -1.63f;
+  const OrientedBox truth = OrientedBox::fromCenter(Eigen::Vector3f(12.0f, -3.0f, ground + 0.85f),
+                                                    0.6f, 0.6f, 1.7f, 0.0f);
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
+  test::addSolidBox(*cloud, truth);
+  pcl::PointCloud<pcl::PointXYZI> road;
+  // The road around it: beyond the template's kernel (0.5 m) and within the ground ring.
+  for (float x = 10.0f; x < 14.0f; x += 0.25f)
+    for (float y = -5.0f; y < -1.0f; y += 0.25f) {
+      const float beyond = std::max(std::abs(x - 12.0f), std::abs(y + 3.0f));
+      if (beyond < 0.8f || beyond > 2.0f) continue;
+      pcl::PointXYZI p;
+      p.x = x;
+      p.y = y;
+      p.z = ground;
+      p.intensity = 0.2f;
+      road.push_back(p);
+    }
+  *cloud += road;
+  Vote3DeepDetector<pcl::PointXYZI> det;
+  det.addModel(test::templateModel("Pedestrian", 0.6f, 0.6f, 1.7f, 2, 10.0f));
+  det.setNumThreads(1);
+  det.setInputCloud(cloud);
+  std::vector<Detection> plain, refined;
+  det.detect(plain);
+  ASSERT_FALSE(plain.empty());
+  // The strongest detection is the block's; its bottom lies on a score cell's height.
+  ASSERT_LT((plain.front().box.bottom_center.head<2>() - truth.bottom_center.head<2>()).norm(),
+            0.3f);
+  EXPECT_GT(std::abs(plain.front().box.bottom_center.z() - ground), 0.02f);
+  det.setCentreRefinement({"Pedestrian"});
+  det.detect(refined);
+  ASSERT_EQ(refined.size(), plain.size());
+  EXPECT_NEAR(refined.front().box.bottom_center.z(), ground, 1e-4f);
+  EXPECT_FLOAT_EQ(refined.front().box.height, plain.front().box.height);
 }

@@ -1,18 +1,23 @@
-// CentreRefinement: a detection's centre, moved across the line of sight onto its points.
+// CentreRefinement: a detection's centre, moved onto its points across the line of sight and
+// onto the local ground.
 //
 // The paper's detector places each box at the centre of the score cell it won (0.2 m cells for
 // pedestrians and cyclists), and the network's peak lies a cell or so beside a small object as
 // often as on it.  A pedestrian 20 m away is ~23 pixels wide, so 0.1 m of lateral error costs a
 // sixth of its image-plane overlap: on the simulated selection frames, placing the boxes at the
 // labels' lateral positions (an oracle) raised moderate pedestrian AP from 61 to 72.  This step,
-// not in the paper and off in the library by default, moves the centre along the direction
-// across the sensor's line of sight to the mean of the points of its footprint: a person's or a
-// rider's visible surface is about symmetric across the ray, so that mean is the object's
-// centre there, while along the ray the points lie on the near surface only and the centre is
-// kept.  README (Detection: centre refinement) has what it changes per class, measured.
+// not in the paper and off in the library by default, moves the centre
+//  - across the sensor's line of sight to the mean of the points of its footprint: a person's or
+//    a rider's visible surface is about symmetric across the ray, so that mean is the object's
+//    centre there, while along the ray the points lie on the near surface only and the centre is
+//    kept;
+//  - vertically, the box's bottom to the local ground: the median height of the points in a ring
+//    around the footprint near the box's bottom (the score cell's height is quantised to 0.2 m).
+// README (Detection: centre refinement) has what it changes per class, measured.
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +30,20 @@ namespace pcl_vote3deep {
 Eigen::Vector2f refineCentreAcrossRay(const std::vector<Eigen::Vector2f>& points,
                                       const Eigen::Vector2f& centre, const Eigen::Vector2f& sensor,
                                       int min_points = 3);
+
+/// Where the ground is looked for around a box (GroundRing): points whose footprint distance
+/// (the larger of the two box-frame distances beyond the box's half extents) lies in
+/// [inner, outer] m and whose height is within `band` m of the box's bottom.
+struct GroundRing {
+  float inner = 0.2f;  ///< m beyond the footprint: clear of the object's own points
+  float outer = 1.7f;  ///< m beyond the footprint
+  float band = 0.4f;   ///< m above and below the box's bottom
+  int min_points = 5;  ///< fewer ground points: the bottom is kept
+};
+
+/// The local ground height: the median of `heights` (the ring's points), or nothing with fewer
+/// than `min_points` finite heights.  Non-finite heights are skipped.
+std::optional<float> groundHeight(std::vector<float> heights, int min_points = 5);
 
 /// The classes the apps (vote3deep_detect, vote3deep_demo, detector_benchmark) refine unless told
 /// otherwise: the small, round classes where it was measured to help (README).

@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/detection.h"
 #include "pcl_vote3deep/detection/non_maximum_suppression.h"
 #include "pcl_vote3deep/detection/orientation_bins.h"
@@ -151,14 +152,15 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   const std::vector<std::string>& getHeadingRefinement() const { return refine_classes_; }
 
   /// Centre refinement (off by default; not in the paper): after NMS (and after the heading
-  /// refinement), each detection of the given classes is moved across the sensor's line of
-  /// sight onto the mean of the points of its footprint (refineCentreAcrossRay,
-  /// detection/centre_refinement.h): the points within `margin` m of the footprint, from
-  /// `clearance` m above its bottom up to its top.  The sensor is the input cloud's
-  /// `sensor_origin_` (the origin for KITTI scans).  Meant for small, round classes (pedestrians,
-  /// cyclists); README (Detection: centre refinement) has what it changes per class, measured.
-  /// An empty list switches it off.  Throws std::invalid_argument for a margin or clearance
-  /// outside [0, 10] m.
+  /// refinement), each detection of the given classes has its bottom moved to the local ground
+  /// (groundHeight of the points in a GroundRing around its footprint) and its centre moved
+  /// across the sensor's line of sight onto the mean of the points of its footprint
+  /// (refineCentreAcrossRay, detection/centre_refinement.h): the points within `margin` m of the
+  /// footprint, from `clearance` m above its bottom up to its top.  The sensor is the input
+  /// cloud's `sensor_origin_` (the origin for KITTI scans).  Meant for small, round classes
+  /// (pedestrians, cyclists); README (Detection: centre refinement) has what it changes per
+  /// class, measured.  An empty list switches it off.  Throws std::invalid_argument for a margin
+  /// or clearance outside [0, 10] m.
   void setCentreRefinement(const std::vector<std::string>& classes, float margin = 0.2f,
                            float clearance = 0.3f);
   const std::vector<std::string>& getCentreRefinement() const { return centre_classes_; }
@@ -194,6 +196,9 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// `clearance` above its bottom up to its top.
   void footprintPoints(const OrientedBox& box, float margin, float clearance,
                        const pcl::Indices& kept, std::vector<Eigen::Vector2f>& out) const;
+  /// The heights of the points of `kept` in `ring` around `box`'s footprint.
+  void ringHeights(const OrientedBox& box, const GroundRing& ring, const pcl::Indices& kept,
+                   std::vector<float>& out) const;
 
   std::vector<Model> models_;
   std::map<std::string, float> thresholds_;

@@ -196,6 +196,23 @@ void Vote3DeepDetector<PointT>::footprintPoints(const OrientedBox& b, float marg
 }
 
 template <typename PointT>
+void Vote3DeepDetector<PointT>::ringHeights(const OrientedBox& b, const GroundRing& ring,
+                                            const pcl::Indices& kept,
+                                            std::vector<float>& out) const {
+  const PointCloud& cloud = *input_;
+  const float c = std::cos(b.yaw), s = std::sin(b.yaw);
+  out.clear();
+  for (const auto i : kept) {
+    const PointT& p = cloud[i];
+    if (!(std::abs(p.z - b.bottom_center.z()) <= ring.band)) continue;
+    const float dx = p.x - b.bottom_center.x(), dy = p.y - b.bottom_center.y();
+    const float beyond = std::max(std::abs(c * dx + s * dy) - 0.5f * b.length,
+                                  std::abs(-s * dx + c * dy) - 0.5f * b.width);
+    if (beyond >= ring.inner && beyond <= ring.outer) out.push_back(p.z);
+  }
+}
+
+template <typename PointT>
 void Vote3DeepDetector<PointT>::refineBoxes(std::vector<Detection>& detections,
                                             const pcl::Indices& kept,
                                             const OrientationBins& bins) const {
@@ -205,7 +222,9 @@ void Vote3DeepDetector<PointT>::refineBoxes(std::vector<Detection>& detections,
   HeadingSearch search;
   search.half_width = 0.5 * bins.width();
   const Eigen::Vector2f sensor = input_->sensor_origin_.template head<2>();
+  const GroundRing ring;
   std::vector<Eigen::Vector2f> pts;
+  std::vector<float> heights;
   for (Detection& d : detections) {
     OrientedBox& b = d.box;
     if (listed(refine_classes_, d.class_name)) {
@@ -218,6 +237,8 @@ void Vote3DeepDetector<PointT>::refineBoxes(std::vector<Detection>& detections,
       b.yaw = static_cast<float>(refineHeading(pts, b.yaw, search));
     }
     if (listed(centre_classes_, d.class_name) && sensor.allFinite()) {
+      ringHeights(b, ring, kept, heights);
+      if (const auto ground = groundHeight(heights, ring.min_points)) b.bottom_center.z() = *ground;
       footprintPoints(b, centre_margin_, centre_clearance_, kept, pts);
       b.bottom_center.head<2>() = refineCentreAcrossRay(pts, b.bottom_center.head<2>(), sensor);
     }
