@@ -4,7 +4,8 @@
 #                   class, on (a) a simulated validation set from a seed never used in training and
 #                   (b) the real frames no model was trained on (data/*/ImageSets/val.txt)
 #   orientations.md the N trade-off: moderate image AP and time per frame for N orientations, and
-#                   the models' own N with the paper's bin headings (no heading refinement)
+#                   the models' own N with the paper's boxes (bin headings, score-cell centres:
+#                   no heading or centre refinement)
 #   timing.md       whole-detector timing on the 17 real frames (camera view and 360, 1 and 2
 #                   threads, per class), and peak memory over a long batch
 # Usage: bash scripts/report.sh [OUT]   (default build/report; needs a build in build/)
@@ -75,10 +76,11 @@ for n in $ORIENTATIONS; do
     row "$set" "$set" "$n" "$([ "$n" = 0 ] && echo own || echo "$n")"
   done
 done
-# The paper's boxes: every detection at its bin's heading (no heading refinement).
+# The paper's boxes: every detection at its bin's heading and its score cell's centre (no heading
+# or centre refinement).
 for set in sim_val real_val; do
-  evaluate "${set}_binheading" "$OUT/$set" 0 --refine-heading none
-  row "${set}_binheading" "$set" 0 "own, bin headings (paper)"
+  evaluate "${set}_paperboxes" "$OUT/$set" 0 --refine-heading none --refine-centre none
+  row "${set}_paperboxes" "$set" 0 "own, paper's boxes (no refinement)"
 done
 cp "$OUT"/eval_sim_val_n0.txt "$OUT"/accuracy_sim_val.txt 2>/dev/null || true
 cp "$OUT"/eval_real_val_n0.txt "$OUT"/accuracy_real_val.txt 2>/dev/null || true
