@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 
+#include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/model_file.h"
 #include "pcl_vote3deep/engine/paper_models.h"
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
@@ -45,6 +46,14 @@ inline Model templateModel(const std::string& cls, float l, float w, float h, in
   m.metadata.orientation_bins = bins;
   m.metadata.score_threshold = threshold;
   return m;
+}
+
+/// `det` with the one model `m`, one thread, on `cloud`.
+inline void useTemplateModel(Vote3DeepDetector<pcl::PointXYZI>& det, const Model& m,
+                             const pcl::PointCloud<pcl::PointXYZI>::ConstPtr& cloud) {
+  det.addModel(m);
+  det.setNumThreads(1);
+  det.setInputCloud(cloud);
 }
 
 /// A solid lattice of points (spacing 0.1 m) filling `box`, with intensity 0.5.

@@ -87,9 +87,7 @@ TEST(Vote3DeepDetector, CentreRefinementMovesListedClassesOnly) {
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
   test::addSolidBox(*cloud, truth);
   Vote3DeepDetector<pcl::PointXYZI> det;
-  det.addModel(test::templateModel("Pedestrian", 0.6f, 0.6f, 1.7f, 2, 20.0f));
-  det.setNumThreads(1);
-  det.setInputCloud(cloud);
+  test::useTemplateModel(det, test::templateModel("Pedestrian", 0.6f, 0.6f, 1.7f, 2, 20.0f), cloud);
   std::vector<Detection> plain, refined, other;
   det.detect(plain);
   ASSERT_FALSE(plain.empty());
@@ -125,9 +123,7 @@ TEST(Vote3DeepDetector, CentreRefinementUsesTheCloudsSensorOrigin) {
   test::addSolidBox(*cloud, truth);
   cloud->sensor_origin_ = Eigen::Vector4f(12.0f, 10.0f, 0.0f, 0.0f);
   Vote3DeepDetector<pcl::PointXYZI> det;
-  det.addModel(test::templateModel("Pedestrian", 0.6f, 0.6f, 1.7f, 2, 20.0f));
-  det.setNumThreads(1);
-  det.setInputCloud(cloud);
+  test::useTemplateModel(det, test::templateModel("Pedestrian", 0.6f, 0.6f, 1.7f, 2, 20.0f), cloud);
   std::vector<Detection> plain, refined;
   det.detect(plain);
   det.setCentreRefinement({"Pedestrian"});
@@ -182,9 +178,7 @@ TEST(Vote3DeepDetector, CentreRefinementPutsTheBottomOnTheGround) {
     }
   *cloud += road;
   Vote3DeepDetector<pcl::PointXYZI> det;
-  det.addModel(test::templateModel("Pedestrian", 0.6f, 0.6f, 1.7f, 2, 10.0f));
-  det.setNumThreads(1);
-  det.setInputCloud(cloud);
+  test::useTemplateModel(det, test::templateModel("Pedestrian", 0.6f, 0.6f, 1.7f, 2, 10.0f), cloud);
   std::vector<Detection> plain, refined;
   det.detect(plain);
   ASSERT_FALSE(plain.empty());

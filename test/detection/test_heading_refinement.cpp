@@ -114,9 +114,7 @@ TEST(Vote3DeepDetector, HeadingRefinementFitsListedClassesOnly) {
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
   test::addSolidBox(*cloud, truth);
   Vote3DeepDetector<pcl::PointXYZI> det;
-  det.addModel(test::templateModel("Car", 4.0f, 1.6f, 1.4f, 4, 200.0f));
-  det.setNumThreads(1);
-  det.setInputCloud(cloud);
+  test::useTemplateModel(det, test::templateModel("Car", 4.0f, 1.6f, 1.4f, 4, 200.0f), cloud);
   std::vector<Detection> plain, refined, other;
   det.detect(plain);
   ASSERT_FALSE(plain.empty());

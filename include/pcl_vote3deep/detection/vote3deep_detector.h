@@ -196,6 +196,8 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// `clearance` above its bottom up to its top.
   void footprintPoints(const OrientedBox& box, float margin, float clearance,
                        const pcl::Indices& kept, std::vector<Eigen::Vector2f>& out) const;
+  /// Throws std::invalid_argument (naming `setter`) for a margin or clearance outside [0, 10] m.
+  static void checkFootprintWindow(const char* setter, float margin, float clearance);
   /// The heights of the points of `kept` in `ring` around `box`'s footprint.
   void ringHeights(const OrientedBox& box, const GroundRing& ring, const pcl::Indices& kept,
                    std::vector<float>& out) const;

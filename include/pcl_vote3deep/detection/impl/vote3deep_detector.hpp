@@ -156,11 +156,17 @@ void Vote3DeepDetector<PointT>::setCalibration(const KittiCalibration& calib, in
 }
 
 template <typename PointT>
+void Vote3DeepDetector<PointT>::checkFootprintWindow(const char* setter, float margin,
+                                                     float clearance) {
+  if (!(margin >= 0.0f && margin <= 10.0f) || !(clearance >= 0.0f && clearance <= 10.0f))
+    throw std::invalid_argument(std::string("Vote3DeepDetector::") + setter +
+                                ": margin and clearance must be in [0, 10] m");
+}
+
+template <typename PointT>
 void Vote3DeepDetector<PointT>::setHeadingRefinement(const std::vector<std::string>& classes,
                                                      float margin, float clearance) {
-  if (!(margin >= 0.0f && margin <= 10.0f) || !(clearance >= 0.0f && clearance <= 10.0f))
-    throw std::invalid_argument(
-        "Vote3DeepDetector::setHeadingRefinement: margin and clearance must be in [0, 10] m");
+  checkFootprintWindow("setHeadingRefinement", margin, clearance);
   refine_classes_ = classes;
   refine_margin_ = margin;
   refine_clearance_ = clearance;
@@ -169,9 +175,7 @@ void Vote3DeepDetector<PointT>::setHeadingRefinement(const std::vector<std::stri
 template <typename PointT>
 void Vote3DeepDetector<PointT>::setCentreRefinement(const std::vector<std::string>& classes,
                                                     float margin, float clearance) {
-  if (!(margin >= 0.0f && margin <= 10.0f) || !(clearance >= 0.0f && clearance <= 10.0f))
-    throw std::invalid_argument(
-        "Vote3DeepDetector::setCentreRefinement: margin and clearance must be in [0, 10] m");
+  checkFootprintWindow("setCentreRefinement", margin, clearance);
   centre_classes_ = classes;
   centre_margin_ = margin;
   centre_clearance_ = clearance;
