@@ -8,6 +8,7 @@
 #include <pcl/filters/extract_indices.h>
 #include <pcl/filters/passthrough.h>
 #include <pcl/io/pcd_io.h>
+#include <pcl_vote3deep/detection/centre_refinement.h>
 #include <pcl_vote3deep/detection/heading_refinement.h>
 #include <pcl_vote3deep/detection/vote3deep_detector.h>
 #include <pcl_vote3deep/engine/model_file.h>
@@ -42,8 +43,10 @@ int main(int argc, char** argv) {
     for (const auto& e : std::filesystem::directory_iterator(argv[2]))
       if (e.path().extension() == ".v3dmodel")
         detector.addModel(pcl_vote3deep::loadModel(e.path().string()));
-    // Car headings fitted to their points, as vote3deep_detect does (not in the paper).
+    // Car headings fitted to their points, pedestrians and cyclists put on the ground and onto
+    // their points across the line of sight, as vote3deep_detect does (not in the paper).
     detector.setHeadingRefinement(pcl_vote3deep::defaultHeadingRefinementClasses());
+    detector.setCentreRefinement(pcl_vote3deep::defaultCentreRefinementClasses());
     detector.setInputCloud(cropped);
     std::vector<pcl_vote3deep::Detection> detections;
     detector.detect(detections);
