@@ -133,6 +133,12 @@ TEST(Vote3DeepDetector, CentreRefinementUsesTheCloudsSensorOrigin) {
   EXPECT_GT(std::abs(plain.front().box.bottom_center.x() - truth.bottom_center.x()), 0.02f);
   EXPECT_NEAR(refined.front().box.bottom_center.x(), truth.bottom_center.x(), 0.015f);
   EXPECT_NEAR(refined.front().box.bottom_center.y(), plain.front().box.bottom_center.y(), 0.015f);
+  // A non-finite sensor origin: the centres are kept, nothing fails.
+  cloud->sensor_origin_ = Eigen::Vector4f(NAN, 10.0f, 0.0f, 0.0f);
+  std::vector<Detection> unknown;
+  det.detect(unknown);
+  ASSERT_EQ(unknown.size(), plain.size());
+  EXPECT_EQ(unknown.front().box.bottom_center, plain.front().box.bottom_center);
 }
 
 TEST(CentreRefinement, GroundHeightIsTheMedian) {

@@ -197,6 +197,8 @@ TEST(Vote3DeepDetector, SameResultForAnyThreadCount) {
     det.addModel(templateModel("Pedestrian", 0.6f, 0.6f, 1.6f, 4, 30.0f));
     det.setNumThreads(std::abs(t));
     if (t < 0) det.setParallelism(Vote3DeepDetector<pcl::PointXYZI>::Parallelism::kEngine);
+    det.setHeadingRefinement({"Car"});  // the refinements are per box: thread-independent too
+    det.setCentreRefinement({"Pedestrian"});
     results.push_back(run(det, cloud));
   }
   ASSERT_FALSE(results[0].empty());
@@ -258,6 +260,9 @@ TEST(Vote3DeepDetector, HostileCloudsGiveDefinedResults) {
   m.metadata.orientation_bins = 2;
   m.metadata.score_threshold = 5.0f;
   det.addModel(m);
+  // The refinements after NMS see the same hostile points.
+  det.setHeadingRefinement({"Pedestrian"});
+  det.setCentreRefinement({"Pedestrian"});
   std::vector<Detection> out;
   // No cloud set.
   EXPECT_THROW(det.detect(out), std::runtime_error);
@@ -301,6 +306,10 @@ TEST(Vote3DeepDetector, HostileCloudsGiveDefinedResults) {
   det.setMaxDetectionsPerClass(100);
   const auto many = run(det, cloud);
   EXPECT_LE(many.size(), 100u);
+  for (const Detection& d : many) {
+    EXPECT_TRUE(d.box.bottom_center.allFinite());
+    EXPECT_TRUE(std::isfinite(d.box.yaw));
+  }
   EXPECT_EQ(det.getLastTiming().input_points, 2000000u);
 }
 
