@@ -149,7 +149,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// clearance outside [0, 10] m.
   void setHeadingRefinement(const std::vector<std::string>& classes, float margin = 0.4f,
                             float clearance = 0.3f);
-  const std::vector<std::string>& getHeadingRefinement() const { return refine_classes_; }
+  const std::vector<std::string>& getHeadingRefinement() const { return heading_.classes; }
 
   /// Centre refinement (off by default; not in the paper): after NMS (and after the heading
   /// refinement), each detection of the given classes has its bottom moved to the local ground
@@ -163,7 +163,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// or clearance outside [0, 10] m.
   void setCentreRefinement(const std::vector<std::string>& classes, float margin = 0.2f,
                            float clearance = 0.3f);
-  const std::vector<std::string>& getCentreRefinement() const { return centre_classes_; }
+  const std::vector<std::string>& getCentreRefinement() const { return centre_.classes; }
 
   /// Threads (0: OpenMP's default).
   void setNumThreads(int n);
@@ -196,8 +196,11 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// `clearance` above its bottom up to its top.
   void footprintPoints(const OrientedBox& box, float margin, float clearance,
                        const pcl::Indices& kept, std::vector<Eigen::Vector2f>& out) const;
-  /// Throws std::invalid_argument (naming `setter`) for a margin or clearance outside [0, 10] m.
-  static void checkFootprintWindow(const char* setter, float margin, float clearance);
+  /// `classes` with this footprint window; throws std::invalid_argument (naming `setter`) for a
+  /// margin or clearance outside [0, 10] m.
+  struct Refinement;
+  static Refinement makeRefinement(const char* setter, const std::vector<std::string>& classes,
+                                   float margin, float clearance);
   /// The heights of the points of `kept` in `ring` around `box`'s footprint.
   void ringHeights(const OrientedBox& box, const GroundRing& ring, const pcl::Indices& kept,
                    std::vector<float>& out) const;
@@ -214,10 +217,14 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   std::optional<KittiCalibration> calib_;
   int image_width_ = kKittiImageWidth, image_height_ = kKittiImageHeight;
   int num_threads_ = 0;
-  std::vector<std::string> refine_classes_;
-  float refine_margin_ = 0.4f, refine_clearance_ = 0.3f;
-  std::vector<std::string> centre_classes_;
-  float centre_margin_ = 0.2f, centre_clearance_ = 0.3f;
+  /// One refinement's classes and footprint window (margin beyond the box, clearance above its
+  /// bottom).
+  struct Refinement {
+    std::vector<std::string> classes;
+    float margin = 0.0f, clearance = 0.0f;
+    bool applies(const std::string& class_name) const;
+  };
+  Refinement heading_{{}, 0.4f, 0.3f}, centre_{{}, 0.2f, 0.3f};
   Parallelism parallelism_ = Parallelism::kOrientations;
   DetectionTiming timing_;
 };

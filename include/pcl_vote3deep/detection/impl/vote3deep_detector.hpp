@@ -156,29 +156,29 @@ void Vote3DeepDetector<PointT>::setCalibration(const KittiCalibration& calib, in
 }
 
 template <typename PointT>
-void Vote3DeepDetector<PointT>::checkFootprintWindow(const char* setter, float margin,
-                                                     float clearance) {
+bool Vote3DeepDetector<PointT>::Refinement::applies(const std::string& class_name) const {
+  return std::find(classes.begin(), classes.end(), class_name) != classes.end();
+}
+
+template <typename PointT>
+typename Vote3DeepDetector<PointT>::Refinement Vote3DeepDetector<PointT>::makeRefinement(
+    const char* setter, const std::vector<std::string>& classes, float margin, float clearance) {
   if (!(margin >= 0.0f && margin <= 10.0f) || !(clearance >= 0.0f && clearance <= 10.0f))
     throw std::invalid_argument(std::string("Vote3DeepDetector::") + setter +
                                 ": margin and clearance must be in [0, 10] m");
+  return Refinement{classes, margin, clearance};
 }
 
 template <typename PointT>
 void Vote3DeepDetector<PointT>::setHeadingRefinement(const std::vector<std::string>& classes,
                                                      float margin, float clearance) {
-  checkFootprintWindow("setHeadingRefinement", margin, clearance);
-  refine_classes_ = classes;
-  refine_margin_ = margin;
-  refine_clearance_ = clearance;
+  heading_ = makeRefinement("setHeadingRefinement", classes, margin, clearance);
 }
 
 template <typename PointT>
 void Vote3DeepDetector<PointT>::setCentreRefinement(const std::vector<std::string>& classes,
                                                     float margin, float clearance) {
-  checkFootprintWindow("setCentreRefinement", margin, clearance);
-  centre_classes_ = classes;
-  centre_margin_ = margin;
-  centre_clearance_ = clearance;
+  centre_ = makeRefinement("setCentreRefinement", classes, margin, clearance);
 }
 
 template <typename PointT>
@@ -220,9 +220,6 @@ template <typename PointT>
 void Vote3DeepDetector<PointT>::refineBoxes(std::vector<Detection>& detections,
                                             const pcl::Indices& kept,
                                             const OrientationBins& bins) const {
-  const auto listed = [](const std::vector<std::string>& v, const std::string& name) {
-    return std::find(v.begin(), v.end(), name) != v.end();
-  };
   HeadingSearch search;
   search.half_width = 0.5 * bins.width();
   const Eigen::Vector2f sensor = input_->sensor_origin_.template head<2>();
@@ -231,8 +228,8 @@ void Vote3DeepDetector<PointT>::refineBoxes(std::vector<Detection>& detections,
   std::vector<float> heights;
   for (Detection& d : detections) {
     OrientedBox& b = d.box;
-    if (listed(refine_classes_, d.class_name)) {
-      footprintPoints(b, refine_margin_, refine_clearance_, kept, pts);
+    if (heading_.applies(d.class_name)) {
+      footprintPoints(b, heading_.margin, heading_.clearance, kept, pts);
       // Relative to the box centre (the closeness criterion is translation-invariant, the
       // floats' precision is not).  Not wrapped: the heading stays within half a bin of the
       // bin's, on the bin's side of a half turn (wrapping a refined 0 - epsilon to
@@ -240,10 +237,10 @@ void Vote3DeepDetector<PointT>::refineBoxes(std::vector<Detection>& detections,
       for (Eigen::Vector2f& p : pts) p -= b.bottom_center.head<2>();
       b.yaw = static_cast<float>(refineHeading(pts, b.yaw, search));
     }
-    if (listed(centre_classes_, d.class_name) && sensor.allFinite()) {
+    if (centre_.applies(d.class_name) && sensor.allFinite()) {
       ringHeights(b, ring, kept, heights);
       if (const auto ground = groundHeight(heights, ring.min_points)) b.bottom_center.z() = *ground;
-      footprintPoints(b, centre_margin_, centre_clearance_, kept, pts);
+      footprintPoints(b, centre_.margin, centre_.clearance, kept, pts);
       b.bottom_center.head<2>() = refineCentreAcrossRay(pts, b.bottom_center.head<2>(), sensor);
     }
   }
@@ -429,7 +426,7 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
   timing_.candidates = candidates.size();
   detections = nonMaximumSuppression(std::move(candidates), nms_overlap_, nms_measure_,
                                      calib_ ? 0 : max_per_class_);
-  if (!refine_classes_.empty() || !centre_classes_.empty()) refineBoxes(detections, *kept, bins);
+  if (!heading_.classes.empty() || !centre_.classes.empty()) refineBoxes(detections, *kept, bins);
   if (calib_) {
     std::vector<Detection> in_image;
     in_image.reserve(detections.size());
