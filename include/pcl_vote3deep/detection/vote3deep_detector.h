@@ -16,6 +16,9 @@
 //     ground-plane IoU by default, rotated 3D IoU on request; see setNmsOverlap);
 //  6. optionally (setHeadingRefinement; the apps do it for cars), each box's heading is fitted
 //     to the points of its footprint within half a bin of theta_k (detection/heading_refinement.h);
+//     optionally (setCentreRefinement; the apps do it for pedestrians and cyclists), each box's
+//     bottom is put on the local ground and its centre onto its points across the line of sight
+//     (detection/centre_refinement.h);
 //  7. with a calibration, each box gets its KITTI result line (camera-frame box, projected 2D
 //     image box, alpha); boxes that do not project into the image are dropped.
 // Results do not depend on the number of threads (tested).
@@ -196,9 +199,15 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// `clearance` above its bottom up to its top.
   void footprintPoints(const OrientedBox& box, float margin, float clearance,
                        const pcl::Indices& kept, std::vector<Eigen::Vector2f>& out) const;
+  /// One refinement's classes and footprint window (margin beyond the box, clearance above its
+  /// bottom).
+  struct Refinement {
+    std::vector<std::string> classes;
+    float margin = 0.0f, clearance = 0.0f;
+    bool applies(const std::string& class_name) const;
+  };
   /// `classes` with this footprint window; throws std::invalid_argument (naming `setter`) for a
   /// margin or clearance outside [0, 10] m.
-  struct Refinement;
   static Refinement makeRefinement(const char* setter, const std::vector<std::string>& classes,
                                    float margin, float clearance);
   /// The heights of the points of `kept` in `ring` around `box`'s footprint.
@@ -217,13 +226,6 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   std::optional<KittiCalibration> calib_;
   int image_width_ = kKittiImageWidth, image_height_ = kKittiImageHeight;
   int num_threads_ = 0;
-  /// One refinement's classes and footprint window (margin beyond the box, clearance above its
-  /// bottom).
-  struct Refinement {
-    std::vector<std::string> classes;
-    float margin = 0.0f, clearance = 0.0f;
-    bool applies(const std::string& class_name) const;
-  };
   Refinement heading_{{}, 0.4f, 0.3f}, centre_{{}, 0.2f, 0.3f};
   Parallelism parallelism_ = Parallelism::kOrientations;
   DetectionTiming timing_;
