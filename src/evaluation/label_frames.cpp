@@ -3,8 +3,9 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
+
+#include "pcl_vote3deep/io/file_io.h"
 
 namespace pcl_vote3deep {
 
@@ -23,13 +24,12 @@ std::vector<std::string> listLabelIds(const std::string& dir) {
 }
 
 std::vector<std::string> readIdList(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw IoError(path, "cannot open id list");
+  // An id list holds frame ids, one a line: 64 MiB holds millions of them.
+  constexpr std::uint64_t kMaxIdListBytes = 64 << 20;
   std::vector<std::string> ids;
-  std::string line;
-  int line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
+  for (const TextLine& l : readTextLines(path, kMaxIdListBytes, "id list")) {
+    const std::string& line = l.text;
+    const int line_no = l.number;
     std::istringstream ss(line);
     std::string id, extra;
     if (!(ss >> id)) continue;

@@ -42,6 +42,27 @@ std::string readWholeFile(const std::string& path, std::uint64_t max_bytes) {
   return bytes;
 }
 
+std::vector<TextLine> readTextLines(const std::string& path, std::uint64_t max_bytes,
+                                    const std::string& what) {
+  if (fileSize(path) > max_bytes)
+    throw IoError(path, what + " is larger than " + std::to_string(max_bytes) + " bytes");
+  const std::string bytes = readWholeFile(path, max_bytes);
+  std::vector<TextLine> lines;
+  int number = 0;
+  for (std::size_t begin = 0; begin < bytes.size();) {
+    std::size_t end = bytes.find('\n', begin);
+    if (end == std::string::npos) end = bytes.size();
+    ++number;
+    std::size_t stop = end;
+    if (stop > begin && bytes[stop - 1] == '\r') --stop;
+    const std::size_t first = bytes.find_first_not_of(" \t", begin);
+    if (first != std::string::npos && first < stop)
+      lines.push_back({number, bytes.substr(begin, stop - begin)});
+    begin = end + 1;
+  }
+  return lines;
+}
+
 void writeWholeFile(const std::string& path, const std::string& bytes) {
   FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) throw IoError(path, "cannot be opened for writing" + errnoText(errno));

@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
-#include <fstream>
 #include <set>
+
+#include "pcl_vote3deep/io/file_io.h"
 
 namespace fs = std::filesystem;
 
@@ -51,16 +52,14 @@ std::vector<std::string> FrameSource::splitIds(const std::string& split) const {
   fs::path p = split;
   std::error_code ec;
   if (!fs::exists(p, ec)) p = fs::path(dir_) / "ImageSets" / (split + ".txt");
-  std::ifstream f(p);
-  if (!f) throw IoError(p.string(), "split file cannot be opened");
+  // A split lists frame ids, one a line: 64 MiB holds millions of them.
+  constexpr std::uint64_t kMaxSplitBytes = 64 << 20;
   std::vector<std::string> out;
-  std::string id;
-  int line = 0;
-  while (std::getline(f, id)) {
-    ++line;
-    id.erase(0, id.find_first_not_of(" \t\r"));
-    id.erase(id.find_last_not_of(" \t\r") + 1);
-    if (id.empty()) continue;
+  for (const TextLine& l : readTextLines(p.string(), kMaxSplitBytes, "split file")) {
+    std::string id = l.text;
+    const int line = l.number;
+    id.erase(0, id.find_first_not_of(" \t"));
+    id.erase(id.find_last_not_of(" \t") + 1);
     if (!std::binary_search(ids_.begin(), ids_.end(), id))
       throw IoError(p.string(), "frame '" + id + "' has no point cloud in " + dir_, line);
     out.push_back(id);

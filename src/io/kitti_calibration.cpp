@@ -5,7 +5,6 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <iomanip>
 #include <limits>
 #include <map>
@@ -24,19 +23,12 @@ struct Entry {
 };
 
 std::map<std::string, Entry> readEntries(const std::string& path) {
-  // A calib file is ~1 KB: refuse anything big before reading it line by line.
+  // A calib file is ~1 KB: refuse anything big before reading it.
   constexpr std::uint64_t kMaxCalibBytes = 1 << 20;
-  if (fileSize(path) > kMaxCalibBytes)
-    throw IoError(path, "calib file is larger than " + std::to_string(kMaxCalibBytes) + " bytes");
-  std::ifstream f(path);
-  if (!f) throw IoError(path, "cannot be opened for reading (missing or unreadable calib file)");
   std::map<std::string, Entry> entries;
-  std::string text;
-  int line = 0;
-  while (std::getline(f, text)) {
-    ++line;
-    if (!text.empty() && text.back() == '\r') text.pop_back();
-    if (text.find_first_not_of(" \t") == std::string::npos) continue;
+  for (const TextLine& l : readTextLines(path, kMaxCalibBytes, "calib file")) {
+    const std::string& text = l.text;
+    const int line = l.number;
     const auto colon = text.find(':');
     if (colon == std::string::npos) throw IoError(path, "line has no 'KEY:' prefix", line);
     std::string key = text.substr(0, colon);

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <sstream>
 
 #include "pcl_vote3deep/io/file_io.h"
@@ -96,20 +95,9 @@ std::string formatKittiLabelLine(const KittiObject& o) {
 std::vector<KittiObject> readKittiLabels(const std::string& path) {
   // A frame's label file holds at most a few hundred lines: refuse anything huge up front.
   constexpr std::uint64_t kMaxLabelBytes = 64 << 20;
-  if (fileSize(path) > kMaxLabelBytes)
-    throw IoError(path, "label file is larger than " + std::to_string(kMaxLabelBytes) + " bytes");
-  std::ifstream f(path);
-  if (!f) throw IoError(path, "cannot be opened for reading (missing or unreadable label file)");
   std::vector<KittiObject> objects;
-  std::string text;
-  int line = 0;
-  while (std::getline(f, text)) {
-    ++line;
-    if (!text.empty() && text.back() == '\r') text.pop_back();
-    if (text.find_first_not_of(" \t") == std::string::npos) continue;
-    objects.push_back(parseKittiLabelLine(text, path, line));
-  }
-  if (f.bad()) throw IoError(path, "read failed");
+  for (const TextLine& l : readTextLines(path, kMaxLabelBytes, "label file"))
+    objects.push_back(parseKittiLabelLine(l.text, path, l.number));
   return objects;
 }
 

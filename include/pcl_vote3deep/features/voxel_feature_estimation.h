@@ -163,6 +163,8 @@ class VoxelFeatureEstimation : public pcl::Filter<PointT> {
   /// src_index_[order_[t]] the input index of sorted_pts_[t], cell_coords_[c] the cell.  Fills
   /// stats_ (all but occupied_cells).
   void groupPoints();
+  /// Mean x, y, z and intensity of cell c's points (its centroid and mean reflectance).
+  void cellMean(std::size_t c, double* mean) const;
   /// Computes the 6 features of cell c into f; centroid into cen.
   void cellFeatures(std::size_t c, float* f, double* cen) const;
 

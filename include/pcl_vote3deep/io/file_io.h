@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "pcl_vote3deep/io/io_error.h"
 
@@ -16,6 +17,18 @@ std::uint64_t fileSize(const std::string& path);
 /// Reads the whole file.  Throws IoError if it is missing or unreadable, larger than max_bytes,
 /// or if memory for it cannot be allocated.
 std::string readWholeFile(const std::string& path, std::uint64_t max_bytes);
+
+/// One line of a text file: its 1-based number and its text without the line break.
+struct TextLine {
+  int number = 0;
+  std::string text;
+};
+
+/// Reads a text file of at most max_bytes (what names the kind of file in the errors, e.g.
+/// "label file") and returns its lines that hold more than spaces and tabs, without their "\n" or
+/// "\r\n".  Throws IoError if the file is missing, unreadable or larger than max_bytes.
+std::vector<TextLine> readTextLines(const std::string& path, std::uint64_t max_bytes,
+                                    const std::string& what);
 
 /// Writes bytes to path (created or truncated).  Throws IoError if the file cannot be opened or
 /// if writing, flushing or closing it fails.

@@ -372,12 +372,8 @@ void VoxelFeatureEstimation<PointT>::groupPoints() {
 }
 
 template <typename PointT>
-inline void VoxelFeatureEstimation<PointT>::cellFeatures(std::size_t c, float* f,
-                                                         double* cen) const {
+inline void VoxelFeatureEstimation<PointT>::cellMean(std::size_t c, double* mean) const {
   const std::uint32_t b = cell_begin_[c], e = cell_begin_[c + 1];
-  const std::uint32_t n = e - b;
-  const double inv_n = 1.0 / static_cast<double>(n);
-  // Pass 1: centroid and mean reflectance.
   double sx = 0.0, sy = 0.0, sz = 0.0, si = 0.0;
   for (std::uint32_t t = b; t < e; ++t) {
     const GridPoint& p = sorted_pts_[t];
@@ -386,7 +382,23 @@ inline void VoxelFeatureEstimation<PointT>::cellFeatures(std::size_t c, float* f
     sz += p.z;
     si += p.intensity;
   }
-  const double mx = sx * inv_n, my = sy * inv_n, mz = sz * inv_n, mi = si * inv_n;
+  const double inv_n = 1.0 / static_cast<double>(e - b);
+  mean[0] = sx * inv_n;
+  mean[1] = sy * inv_n;
+  mean[2] = sz * inv_n;
+  mean[3] = si * inv_n;
+}
+
+template <typename PointT>
+inline void VoxelFeatureEstimation<PointT>::cellFeatures(std::size_t c, float* f,
+                                                         double* cen) const {
+  const std::uint32_t b = cell_begin_[c], e = cell_begin_[c + 1];
+  const std::uint32_t n = e - b;
+  const double inv_n = 1.0 / static_cast<double>(n);
+  // Pass 1: centroid and mean reflectance.
+  double mean[4];
+  cellMean(c, mean);
+  const double mx = mean[0], my = mean[1], mz = mean[2], mi = mean[3];
   cen[0] = mx;
   cen[1] = my;
   cen[2] = mz;
@@ -505,23 +517,14 @@ void VoxelFeatureEstimation<PointT>::applyFilter(PointCloud& output) {
   const std::size_t cells = cell_coords_.size();
   output.resize(cells);
   for (std::size_t c = 0; c < cells; ++c) {
-    const std::uint32_t b = cell_begin_[c], e = cell_begin_[c + 1];
-    double sx = 0.0, sy = 0.0, sz = 0.0, si = 0.0;
-    for (std::uint32_t t = b; t < e; ++t) {
-      const GridPoint& p = sorted_pts_[t];
-      sx += p.x;
-      sy += p.y;
-      sz += p.z;
-      si += p.intensity;
-    }
-    const double inv_n = 1.0 / static_cast<double>(e - b);
+    double mean[4];
+    cellMean(c, mean);
     PointT& o = output[c];
-    o = (*input_)[src_index_[order_[b]]];
-    o.x = static_cast<float>(sx * inv_n);
-    o.y = static_cast<float>(sy * inv_n);
-    o.z = static_cast<float>(sz * inv_n);
-    if constexpr (pcl::traits::has_intensity_v<PointT>)
-      o.intensity = static_cast<float>(si * inv_n);
+    o = (*input_)[src_index_[order_[cell_begin_[c]]]];
+    o.x = static_cast<float>(mean[0]);
+    o.y = static_cast<float>(mean[1]);
+    o.z = static_cast<float>(mean[2]);
+    if constexpr (pcl::traits::has_intensity_v<PointT>) o.intensity = static_cast<float>(mean[3]);
   }
   output.width = static_cast<std::uint32_t>(cells);
   output.height = 1;
