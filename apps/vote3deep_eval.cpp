@@ -2,6 +2,7 @@
 // -- image-plane, bird's-eye-view and 3D AP and AOS, 11-point and 40-point interpolation --
 // printed as tables, optionally written as JSON and as PR curve plots.
 #include <boost/program_options.hpp>
+#include <cstdint>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -23,6 +24,9 @@ int run(int argc, char** argv) {
   std::string gt_dir, results_dir, calib_dir, split, metric = "all", json_path, plots_dir,
                                                      image_dir;
   bool loose = false, project = false, recall_sampled = false;
+  int bootstrap = 0;
+  double confidence = 0.9;
+  std::uint64_t seed = 1;
   po::options_description desc(
       "vote3deep_eval: evaluate KITTI-format results (16 fields with score; a missing file is a\n"
       "frame without detections) against KITTI labels by the object benchmark's rules.\n"
@@ -46,13 +50,23 @@ int run(int argc, char** argv) {
       "recompute each result's 2D box by projecting its 3D box with --calib and discard "
       "results outside the image (as the paper does)")(
       "image-dir", po::value(&image_dir),
-      "image_2 folder giving each frame's image size for --project-3d (default: next to --gt)");
+      "image_2 folder giving each frame's image size for --project-3d (default: next to --gt)")(
+      "bootstrap", po::value(&bootstrap)->default_value(0),
+      "also give every AP a percentile-bootstrap interval over frames from this many "
+      "resamples (e.g. 1000; frames drawn with replacement; printed and in --json)")(
+      "confidence", po::value(&confidence)->default_value(0.9),
+      "central coverage of the --bootstrap interval, in (0, 1)")(
+      "seed", po::value(&seed)->default_value(1), "seed of the --bootstrap resamples");
   po::variables_map vm;
   if (!app::parseCommandLine(argc, argv, desc, po::positional_options_description(), vm))
     return app::kExitSuccess;
   if (metric != "image" && metric != "bev" && metric != "3d" && metric != "all")
     throw app::UsageError("--metric must be image, bev, 3d or all, not '" + metric + "'");
   if (project && calib_dir.empty()) throw app::UsageError("--project-3d needs --calib");
+  if (bootstrap < 0 || bootstrap > 1000000)
+    throw app::UsageError("--bootstrap must be in [0, 1000000], not " + std::to_string(bootstrap));
+  if (!(confidence > 0.0 && confidence < 1.0))
+    throw app::UsageError("--confidence must be in (0, 1)");
 
   {
     std::vector<std::string> ids;
@@ -110,6 +124,9 @@ int run(int argc, char** argv) {
     opt.image = opt.orientation = metric == "image" || metric == "all";
     opt.bev = metric == "bev" || metric == "all";
     opt.box3d = metric == "3d" || metric == "all";
+    opt.bootstrap.resamples = bootstrap;
+    opt.bootstrap.confidence = confidence;
+    opt.bootstrap.seed = seed;
     const KittiEvaluator evaluator(opt);
     const KittiEvaluationResult result = evaluator.evaluate(gt, results);
 
@@ -118,6 +135,9 @@ int run(int argc, char** argv) {
               << " (Car / Pedestrian / Cyclist)\n\n";
     for (KittiMetric m : result.metrics())
       std::cout << formatKittiResultTable(result, m, recall_sampled) << "\n";
+    if (bootstrap > 0)
+      for (KittiMetric m : result.metrics())
+        std::cout << formatKittiIntervalTable(result, m, recall_sampled) << "\n";
     if (!recall_sampled)
       for (KittiClass cls : kKittiClasses) {
         const KittiMetric m = result.metrics().front();

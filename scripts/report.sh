@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # The results report's tables, regenerated from the bundled models (data/models) on this machine:
+#   intervals_*.txt the 2D AP's 90 % bootstrap interval over frames (BOOTSTRAP resamples)
 #   accuracy.md     image-plane 2D AP (the paper's metric), AOS, BEV AP, 3D AP, 11/40-point, per
 #                   class, on (a) a simulated validation set from a seed never used in training and
 #                   (b) the real frames no model was trained on (data/*/ImageSets/val.txt)
@@ -10,13 +11,16 @@
 #                   threads, per class), and peak memory over a long batch
 # Usage: bash scripts/report.sh [OUT]   (default build/report; needs a build in build/)
 # Takes ~8 min on a 2-core machine with the README's settings (the defaults take longer);
-# SIM_FRAMES, ORIENTATIONS, MEMORY_FRAMES, REPEATS and ENGINE_PARALLEL=0 (skip the engine-parallel
-# timing) adjust it.
+# SIM_FRAMES, ORIENTATIONS, MEMORY_FRAMES, REPEATS, BOOTSTRAP and ENGINE_PARALLEL=0 (skip the
+# engine-parallel timing) adjust it.  SIM_FRAMES >= 100 gives every class >= 41 moderate objects:
+# with fewer the benchmark's sampling caps AP below 100 even for a perfect detector (29 cyclists:
+# 72.7), and the intervals are wide.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=build/apps
 OUT="${1:-build/report}"
-SIM_FRAMES="${SIM_FRAMES:-40}"
+SIM_FRAMES="${SIM_FRAMES:-100}"
+BOOTSTRAP="${BOOTSTRAP:-1000}"
 # 0 = the models' own orientation counts (each model on the bins it was trained for): the
 # headline accuracy and timing; the others run every model at that N (the N trade-off).
 ORIENTATIONS="${ORIENTATIONS:-0 2 4 8}"
@@ -88,6 +92,12 @@ cp "$OUT"/eval_real_val_n0.txt "$OUT"/accuracy_real_val.txt 2>/dev/null || true
 # benchmark's capped sampling.
 "$BIN"/vote3deep_eval --gt "$OUT/real_val/label_2" --results "$OUT/det_real_val_n0" --metric all \
   --recall-sampled > "$OUT/accuracy_real_val_recall.txt"
+# How far each 2D AP could move with other frames of the same kind: bootstrap over frames.
+"$BIN"/vote3deep_eval --gt "$OUT/sim_val/label_2" --results "$OUT/det_sim_val_n0" --metric image \
+  --bootstrap "$BOOTSTRAP" --json "$OUT/intervals_sim_val.json" > "$OUT/intervals_sim_val.txt"
+"$BIN"/vote3deep_eval --gt "$OUT/real_val/label_2" --results "$OUT/det_real_val_n0" --metric image \
+  --recall-sampled --bootstrap "$BOOTSTRAP" --json "$OUT/intervals_real_val.json" \
+  > "$OUT/intervals_real_val.txt"
 
 echo "== timing on the real frames"
 build/bench/detector_benchmark --orientations 0 --threads 1,2 --repeats "$REPEATS" \

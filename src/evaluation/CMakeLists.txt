@@ -8,4 +8,4 @@ vote3deep_add_module(evaluation
     detection_projection.cpp
     evaluation_report.cpp
   PUBLIC_DEPS pcl_vote3deep_io pcl_vote3deep_render
-  PRIVATE_DEPS nlohmann_json::nlohmann_json Boost::boost)
+  PRIVATE_DEPS nlohmann_json::nlohmann_json Boost::boost OpenMP::OpenMP_CXX)

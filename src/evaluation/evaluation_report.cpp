@@ -58,6 +58,39 @@ std::string formatKittiResultTable(const KittiEvaluationResult& result, KittiMet
   return out.str();
 }
 
+std::string formatKittiIntervalTable(const KittiEvaluationResult& result, KittiMetric metric,
+                                     bool recall_sampled) {
+  std::ostringstream out;
+  if (!result.hasMetric(metric)) return out.str();
+  const KittiApResult& first = result.get(metric, KittiClass::kCar, KittiDifficulty::kEasy);
+  if (first.bootstrap.resamples == 0) return out.str();
+  out << kittiMetricTitle(metric) << " [" << kittiMetricKey(metric) << "], 11-point "
+      << (metric == KittiMetric::kAos ? "AOS" : "AP")
+      << (recall_sampled ? " at actual recall levels" : "") << " and its "
+      << 100.0 * first.bootstrap.confidence << " % bootstrap interval over frames ("
+      << first.bootstrap.resamples << " resamples of " << result.num_frames << " frames)\n";
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), "%-11s | %-22s | %-22s | %-22s\n", "class", "easy", "moderate",
+                "hard");
+  out << buf << std::string(std::string(buf).size() - 1, '-') << "\n";
+  for (KittiClass cls : kKittiClasses) {
+    std::string cells[3];
+    for (KittiDifficulty d : kKittiDifficulties) {
+      const KittiApResult& r = result.get(metric, cls, d);
+      const KittiApInterval& i = recall_sampled ? r.bootstrap.ap_11_recall : r.bootstrap.ap_11;
+      char v[64] = "-";
+      if (r.valid && r.bootstrap.valid > 0)
+        std::snprintf(v, sizeof(v), "%.2f [%.2f, %.2f]", recall_sampled ? r.ap_11_recall : r.ap_11,
+                      i.lower, i.upper);
+      cells[static_cast<int>(d)] = v;
+    }
+    std::snprintf(buf, sizeof(buf), "%-11s | %-22s | %-22s | %-22s\n", kittiClassName(cls).c_str(),
+                  cells[0].c_str(), cells[1].c_str(), cells[2].c_str());
+    out << buf;
+  }
+  return out.str();
+}
+
 std::string kittiResultToJson(const KittiEvaluationResult& result, int indent) {
   nlohmann::json root = nlohmann::json::object();
   for (KittiMetric m : result.metrics()) {
@@ -72,6 +105,23 @@ std::string kittiResultToJson(const KittiEvaluationResult& result, int indent) {
         jd["AP_11_recall"] = r.valid ? nlohmann::json(r.ap_11_recall) : nlohmann::json(nullptr);
         jd["AP_40_recall"] = r.valid ? nlohmann::json(r.ap_40_recall) : nlohmann::json(nullptr);
         jd["n_gt"] = r.n_gt;
+        if (r.bootstrap.resamples > 0) {
+          const KittiApBootstrap& b = r.bootstrap;
+          nlohmann::json jb = {
+              {"resamples", b.resamples}, {"valid", b.valid}, {"confidence", b.confidence}};
+          const std::pair<const char*, const KittiApInterval*> keys[] = {
+              {"AP_11", &b.ap_11},
+              {"AP_40", &b.ap_40},
+              {"AP_11_recall", &b.ap_11_recall},
+              {"AP_40_recall", &b.ap_40_recall}};
+          for (const auto& [key, interval] : keys) {
+            jb[key] = b.valid > 0 ? nlohmann::json({interval->lower, interval->upper})
+                                  : nlohmann::json(nullptr);
+            jb[std::string(key) + "_std"] =
+                b.valid > 0 ? nlohmann::json(interval->std_error) : nlohmann::json(nullptr);
+          }
+          jd["bootstrap"] = jb;
+        }
         jc[kittiDifficultyKey(d)] = jd;
       }
       jm[kittiClassKey(cls)] = jc;

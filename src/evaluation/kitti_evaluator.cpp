@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <random>
 #include <stdexcept>
 
 #include "decimal_value.h"
@@ -330,20 +331,24 @@ struct ClassCurves {
   KittiApResult aos;
 };
 
+/// Curves of one class and difficulty over the frames order lists (indices into frames and
+/// overlaps; a frame listed twice counts twice, as a bootstrap resample draws it).
 ClassCurves evaluateClass(const std::vector<FrameData>& frames,
-                          const std::vector<FrameOverlaps>& overlaps, KittiClass cls,
+                          const std::vector<FrameOverlaps>& overlaps,
+                          const std::vector<std::size_t>& order, KittiClass cls,
                           KittiDifficulty difficulty, double min_overlap, bool compute_aos) {
   ClassCurves out;
-  const std::size_t nf = frames.size();
+  const std::size_t nf = order.size();
   std::vector<CleanedFrame> cleaned(nf);
   int n_gt = 0, n_det = 0;
   std::vector<double> scores;
   for (std::size_t f = 0; f < nf; ++f) {
-    cleaned[f] = cleanFrame(frames[f], cls, difficulty, n_gt);
-    for (const EvalObject& d : frames[f].det)
+    const FrameData& frame = frames[order[f]];
+    cleaned[f] = cleanFrame(frame, cls, difficulty, n_gt);
+    for (const EvalObject& d : frame.det)
       if (sameType(d.type, kittiClassName(cls))) ++n_det;
     const FrameStats s =
-        frameStatistics(frames[f], overlaps[f], cleaned[f], min_overlap, false, false, 0.0);
+        frameStatistics(frame, overlaps[order[f]], cleaned[f], min_overlap, false, false, 0.0);
     scores.insert(scores.end(), s.tp_scores.begin(), s.tp_scores.end());
   }
   const std::vector<double> thresholds = kittiScoreThresholds(scores, n_gt);
@@ -352,8 +357,8 @@ ClassCurves evaluateClass(const std::vector<FrameData>& frames,
   std::vector<double> similarity(nt, 0.0);
   for (std::size_t f = 0; f < nf; ++f)
     for (std::size_t t = 0; t < nt; ++t) {
-      const FrameStats s = frameStatistics(frames[f], overlaps[f], cleaned[f], min_overlap, true,
-                                           compute_aos, thresholds[t]);
+      const FrameStats s = frameStatistics(frames[order[f]], overlaps[order[f]], cleaned[f],
+                                           min_overlap, true, compute_aos, thresholds[t]);
       tp[t] += s.tp;
       fp[t] += s.fp;
       fn[t] += s.fn;
@@ -420,14 +425,132 @@ void checkFrames(const std::vector<FrameLabels>& gt, const std::vector<FrameLabe
 /// The benchmark evaluates orientation only if every detection has one (alpha != -10).  Only
 /// detections of the evaluated classes are looked at, so that label files (whose DontCare
 /// lines carry alpha -10) can serve as results.
-bool orientationAvailable(const std::vector<FrameData>& frames) {
-  for (const auto& f : frames)
-    for (const auto& d : f.det) {
-      if (d.alpha != -10.0) continue;
-      for (KittiClass c : kKittiClasses)
-        if (sameType(d.type, kittiClassName(c))) return false;
-    }
+bool frameHasOrientation(const FrameData& f) {
+  for (const auto& d : f.det) {
+    if (d.alpha != -10.0) continue;
+    for (KittiClass c : kKittiClasses)
+      if (sameType(d.type, kittiClassName(c))) return false;
+  }
   return true;
+}
+
+bool orientationAvailable(const std::vector<FrameData>& frames) {
+  return std::all_of(frames.begin(), frames.end(), frameHasOrientation);
+}
+
+std::vector<std::size_t> allFrames(std::size_t n) {
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  return order;
+}
+
+/// Frames and their overlaps for one metric (AOS uses the image overlaps), computed once.
+struct PreparedFrames {
+  std::vector<FrameData> frames;
+  std::vector<FrameOverlaps> overlaps;
+  std::vector<char> oriented;  // per frame: frameHasOrientation
+};
+
+PreparedFrames prepareFrames(const std::vector<FrameLabels>& gt,
+                             const std::vector<FrameLabels>& res, KittiMetric metric) {
+  checkFrames(gt, res);
+  PreparedFrames p;
+  p.frames.resize(gt.size());
+  for (std::size_t i = 0; i < gt.size(); ++i) p.frames[i] = toFrameData(gt[i], res[i]);
+  const KittiMetric geometry = metric == KittiMetric::kAos ? KittiMetric::kImage : metric;
+  p.overlaps.resize(p.frames.size());
+  p.oriented.resize(p.frames.size());
+  for (std::size_t i = 0; i < p.frames.size(); ++i) {
+    p.overlaps[i] = computeOverlaps(p.frames[i], geometry);
+    p.oriented[i] = frameHasOrientation(p.frames[i]);
+  }
+  return p;
+}
+
+KittiApResult evaluatePrepared(const PreparedFrames& p, const std::vector<std::size_t>& order,
+                               KittiMetric metric, KittiClass cls, KittiDifficulty difficulty,
+                               bool loose) {
+  const bool aos = metric == KittiMetric::kAos;
+  ClassCurves c =
+      evaluateClass(p.frames, p.overlaps, order, cls, difficulty, kittiMinOverlap(cls, loose), aos);
+  if (!aos) return c.ap;
+  c.aos.valid = c.aos.valid && std::all_of(order.begin(), order.end(),
+                                           [&p](std::size_t f) { return p.oriented[f] != 0; });
+  return c.aos;
+}
+
+/// Percentile interval (linear interpolation between order statistics) and standard deviation.
+KittiApInterval percentileInterval(std::vector<double> v, double confidence) {
+  KittiApInterval out;
+  if (v.empty()) return out;
+  std::sort(v.begin(), v.end());
+  auto quantile = [&v](double q) {
+    const double pos = q * static_cast<double>(v.size() - 1);
+    const std::size_t i = static_cast<std::size_t>(std::floor(pos));
+    const std::size_t j = std::min(i + 1, v.size() - 1);
+    return v[i] + (pos - static_cast<double>(i)) * (v[j] - v[i]);
+  };
+  const double tail = 0.5 * (1.0 - confidence);
+  out.lower = quantile(tail);
+  out.upper = quantile(1.0 - tail);
+  double mean = 0.0;
+  for (double x : v) mean += x;
+  mean /= static_cast<double>(v.size());
+  double ss = 0.0;
+  for (double x : v) ss += (x - mean) * (x - mean);
+  out.std_error = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0;
+  return out;
+}
+
+void checkBootstrapOptions(const KittiBootstrapOptions& options) {
+  if (options.resamples < 1)
+    throw std::invalid_argument("KittiEvaluator::bootstrap: resamples must be >= 1");
+  if (!(options.confidence > 0.0 && options.confidence < 1.0))
+    throw std::invalid_argument("KittiEvaluator::bootstrap: confidence must be in (0, 1)");
+}
+
+/// Bootstrap intervals of one class and difficulty for the prepared frames' metric (index 0) and,
+/// with aos (image overlaps only), its orientation similarity (index 1), from the same resamples.
+/// Resamples run on the OpenMP threads; each draws from its own generator, so the result does
+/// not depend on the thread count.
+std::array<KittiApBootstrap, 2> bootstrapPrepared(const PreparedFrames& p, bool aos, KittiClass cls,
+                                                  KittiDifficulty difficulty, bool loose,
+                                                  const KittiBootstrapOptions& options) {
+  const std::size_t nf = p.frames.size();
+  const int n = options.resamples;
+  // Per resample and curve: valid, ap_11, ap_40, ap_11_recall, ap_40_recall.
+  std::vector<std::array<std::array<double, 5>, 2>> drawn(static_cast<std::size_t>(n));
+  const double min_overlap = kittiMinOverlap(cls, loose);
+#pragma omp parallel for schedule(dynamic, 8)
+  for (int b = 0; b < n; ++b) {
+    std::mt19937_64 rng(options.seed + static_cast<std::uint64_t>(b));
+    std::vector<std::size_t> order(nf);
+    for (std::size_t& f : order) f = static_cast<std::size_t>(rng() % nf);
+    ClassCurves c = evaluateClass(p.frames, p.overlaps, order, cls, difficulty, min_overlap, aos);
+    if (aos)
+      c.aos.valid = c.aos.valid && std::all_of(order.begin(), order.end(),
+                                               [&p](std::size_t f) { return p.oriented[f] != 0; });
+    const KittiApResult* curves[2] = {&c.ap, &c.aos};
+    for (int k = 0; k < 2; ++k) {
+      const KittiApResult& r = *curves[k];
+      drawn[static_cast<std::size_t>(b)][k] = {r.valid ? 1.0 : 0.0, r.ap_11, r.ap_40,
+                                               r.ap_11_recall, r.ap_40_recall};
+    }
+  }
+  std::array<KittiApBootstrap, 2> out;
+  for (int k = 0; k < (aos ? 2 : 1); ++k) {
+    std::array<std::vector<double>, 4> values;
+    for (const auto& d : drawn)
+      if (d[k][0] != 0.0)
+        for (int v = 0; v < 4; ++v) values[v].push_back(d[k][v + 1]);
+    KittiApBootstrap& o = out[k];
+    o.resamples = n;
+    o.valid = static_cast<int>(values[0].size());
+    o.confidence = options.confidence;
+    KittiApInterval* intervals[4] = {&o.ap_11, &o.ap_40, &o.ap_11_recall, &o.ap_40_recall};
+    for (int v = 0; v < 4; ++v) *intervals[v] = percentileInterval(values[v], options.confidence);
+  }
+  return out;
 }
 
 }  // namespace
@@ -435,32 +558,37 @@ bool orientationAvailable(const std::vector<FrameData>& frames) {
 KittiEvaluationResult KittiEvaluator::evaluate(const std::vector<FrameLabels>& ground_truth,
                                                const std::vector<FrameLabels>& results) const {
   checkFrames(ground_truth, results);
-  std::vector<FrameData> frames(ground_truth.size());
-  for (std::size_t i = 0; i < frames.size(); ++i)
-    frames[i] = toFrameData(ground_truth[i], results[i]);
-
+  const bool with_bootstrap = options_.bootstrap.resamples > 0 && !ground_truth.empty();
+  if (with_bootstrap) checkBootstrapOptions(options_.bootstrap);
   KittiEvaluationResult out;
-  out.num_frames = frames.size();
-  const bool aos_possible = orientationAvailable(frames);
+  out.num_frames = ground_truth.size();
   const std::pair<KittiMetric, bool> geometric[] = {{KittiMetric::kImage, options_.image},
                                                     {KittiMetric::kBev, options_.bev},
                                                     {KittiMetric::k3d, options_.box3d}};
   for (const auto& [metric, enabled] : geometric) {
     if (!enabled) continue;
-    std::vector<FrameOverlaps> overlaps(frames.size());
-    for (std::size_t i = 0; i < frames.size(); ++i)
-      overlaps[i] = computeOverlaps(frames[i], metric);
+    const PreparedFrames p = prepareFrames(ground_truth, results, metric);
+    const bool aos_possible = orientationAvailable(p.frames);
+    const std::vector<std::size_t> all = allFrames(p.frames.size());
     const bool with_aos = metric == KittiMetric::kImage && options_.orientation;
     out.setMetricComputed(metric);
     if (with_aos) out.setMetricComputed(KittiMetric::kAos);
     for (KittiClass cls : kKittiClasses)
       for (KittiDifficulty diff : kKittiDifficulties) {
-        ClassCurves c = evaluateClass(frames, overlaps, cls, diff,
+        ClassCurves c = evaluateClass(p.frames, p.overlaps, all, cls, diff,
                                       kittiMinOverlap(cls, options_.loose_overlap), with_aos);
-        out.get(metric, cls, diff) = std::move(c.ap);
+        KittiApResult& ap = out.get(metric, cls, diff);
+        ap = std::move(c.ap);
+        std::array<KittiApBootstrap, 2> intervals;
+        if (with_bootstrap)
+          intervals =
+              bootstrapPrepared(p, with_aos, cls, diff, options_.loose_overlap, options_.bootstrap);
+        ap.bootstrap = intervals[0];
         if (with_aos) {
-          c.aos.valid = c.aos.valid && aos_possible;
-          out.get(KittiMetric::kAos, cls, diff) = std::move(c.aos);
+          KittiApResult& aos = out.get(KittiMetric::kAos, cls, diff);
+          aos = std::move(c.aos);
+          aos.valid = aos.valid && aos_possible;
+          aos.bootstrap = intervals[1];
         }
       }
   }
@@ -470,20 +598,21 @@ KittiEvaluationResult KittiEvaluator::evaluate(const std::vector<FrameLabels>& g
 KittiApResult KittiEvaluator::evaluate(const std::vector<FrameLabels>& ground_truth,
                                        const std::vector<FrameLabels>& results, KittiMetric metric,
                                        KittiClass cls, KittiDifficulty difficulty) const {
-  checkFrames(ground_truth, results);
-  std::vector<FrameData> frames(ground_truth.size());
-  for (std::size_t i = 0; i < frames.size(); ++i)
-    frames[i] = toFrameData(ground_truth[i], results[i]);
-  const KittiMetric geometry = metric == KittiMetric::kAos ? KittiMetric::kImage : metric;
-  std::vector<FrameOverlaps> overlaps(frames.size());
-  for (std::size_t i = 0; i < frames.size(); ++i)
-    overlaps[i] = computeOverlaps(frames[i], geometry);
+  const PreparedFrames p = prepareFrames(ground_truth, results, metric);
+  return evaluatePrepared(p, allFrames(p.frames.size()), metric, cls, difficulty,
+                          options_.loose_overlap);
+}
+
+KittiApBootstrap KittiEvaluator::bootstrap(const std::vector<FrameLabels>& ground_truth,
+                                           const std::vector<FrameLabels>& results,
+                                           KittiMetric metric, KittiClass cls,
+                                           KittiDifficulty difficulty,
+                                           const KittiBootstrapOptions& options) const {
+  checkBootstrapOptions(options);
+  const PreparedFrames p = prepareFrames(ground_truth, results, metric);
+  if (p.frames.empty()) throw std::invalid_argument("KittiEvaluator::bootstrap: no frames");
   const bool aos = metric == KittiMetric::kAos;
-  ClassCurves c = evaluateClass(frames, overlaps, cls, difficulty,
-                                kittiMinOverlap(cls, options_.loose_overlap), aos);
-  if (!aos) return c.ap;
-  c.aos.valid = c.aos.valid && orientationAvailable(frames);
-  return c.aos;
+  return bootstrapPrepared(p, aos, cls, difficulty, options_.loose_overlap, options)[aos ? 1 : 0];
 }
 
 }  // namespace pcl_vote3deep

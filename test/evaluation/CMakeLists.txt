@@ -2,6 +2,7 @@ vote3deep_add_gtest(test_evaluation
   SOURCES
     box_overlap_test.cpp
     kitti_evaluator_test.cpp
+    kitti_bootstrap_test.cpp
     kitti_sample_evaluation_test.cpp
     evaluation_report_test.cpp
   LIBS pcl_vote3deep_evaluation nlohmann_json::nlohmann_json)

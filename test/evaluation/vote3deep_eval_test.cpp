@@ -84,6 +84,40 @@ TEST(Vote3DeepEvalApp, SampleAgainstItself) {
   EXPECT_TRUE(jb.contains("bev"));
 }
 
+TEST(Vote3DeepEvalApp, BootstrapIntervals) {
+  // The sample's labels against a results folder that finds the cars of half the frames: the
+  // intervals printed and in the JSON, bracketing the AP; the same seed gives the same interval.
+  const fs::path dir = tempDir("eval_app_bootstrap");
+  const std::string labels = kSample + "/label_2";
+  fs::create_directories(dir / "results");
+  int k = 0;
+  for (const auto& e : fs::directory_iterator(labels))
+    if (k++ % 2 == 0) fs::copy_file(e.path(), dir / "results" / e.path().filename());
+  const std::string args = "--gt " + labels + " --results " + (dir / "results").string() +
+                           " --metric image --bootstrap 200 --confidence 0.8 --json ";
+  ASSERT_EQ(run(args + (dir / "a.json").string(), dir / "log.txt"), 0) << slurp(dir / "log.txt");
+  EXPECT_NE(slurp(dir / "log.txt").find("80 % bootstrap interval over frames (200 resamples of 8"),
+            std::string::npos)
+      << slurp(dir / "log.txt");
+  ASSERT_EQ(run(args + (dir / "b.json").string(), dir / "log_b.txt"), 0);
+  const auto j = nlohmann::json::parse(slurp(dir / "a.json"));
+  EXPECT_EQ(j, nlohmann::json::parse(slurp(dir / "b.json")));
+  const auto& car = j.at("image").at("car").at("moderate");
+  const auto& b = car.at("bootstrap");
+  EXPECT_EQ(b.at("resamples").get<int>(), 200);
+  EXPECT_NEAR(b.at("confidence").get<double>(), 0.8, 1e-12);
+  const double lo = b.at("AP_11_recall")[0], hi = b.at("AP_11_recall")[1];
+  const double ap = car.at("AP_11_recall");
+  EXPECT_LT(lo, hi);
+  EXPECT_LE(lo, ap);
+  EXPECT_GE(hi, ap);
+  EXPECT_GT(b.at("AP_11_recall_std").get<double>(), 0.0);
+  EXPECT_TRUE(j.at("aos").at("car").at("moderate").contains("bootstrap"));
+  // Bad settings are usage errors.
+  EXPECT_EQ(run("--gt x --results y --bootstrap -3", dir / "log2.txt"), 2);
+  EXPECT_EQ(run("--gt x --results y --bootstrap 10 --confidence 1", dir / "log3.txt"), 2);
+}
+
 TEST(Vote3DeepEvalApp, ProjectedResults) {
   const fs::path dir = tempDir("eval_app_project");
   const std::string labels = kSample + "/label_2";

@@ -1,7 +1,8 @@
 // Evaluation reports: a KittiEvaluationResult as a text table per metric, as JSON
 // {metric: {class: {difficulty: {"AP_11", "AP_40", "AP_11_recall", "AP_40_recall", "n_gt"}}}} (AP
-// in percent, null where a class has neither ground truth nor detections), and as precision-recall
-// curve files and PNG plots.
+// in percent, null where a class has neither ground truth nor detections; with a "bootstrap"
+// object {resamples, valid, confidence, AP_11: [lower, upper], AP_11_std, ...} where evaluate()
+// computed the intervals), and as precision-recall curve files and PNG plots.
 #pragma once
 
 #include <string>
@@ -16,6 +17,12 @@ namespace pcl_vote3deep {
 /// recall_sampled prints KittiApResult::ap_11_recall / ap_40_recall instead of the benchmark's.
 std::string formatKittiResultTable(const KittiEvaluationResult& result, KittiMetric metric,
                                    bool recall_sampled = false);
+
+/// Where evaluate() computed bootstrap intervals (KittiEvaluator::Options::bootstrap): a table of
+/// one metric's 11-point AP with its interval, "AP [lower, upper]" per class and difficulty;
+/// empty otherwise.
+std::string formatKittiIntervalTable(const KittiEvaluationResult& result, KittiMetric metric,
+                                     bool recall_sampled = false);
 
 /// The JSON text of every computed metric (keys image, bev, 3d, aos; car, pedestrian, cyclist;
 /// easy, moderate, hard).

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,6 +19,30 @@ namespace pcl_vote3deep {
 struct FrameLabels {
   std::string id;                    ///< frame id, e.g. "000042"
   std::vector<KittiObject> objects;  ///< in file order
+};
+
+/// Settings of a bootstrap over frames (KittiEvaluator::bootstrap).
+struct KittiBootstrapOptions {
+  int resamples = 1000;     ///< resamples drawn, >= 1 (0 in Options: no bootstrap)
+  double confidence = 0.9;  ///< central coverage of the interval, in (0, 1)
+  std::uint64_t seed = 1;   ///< resample b draws from a generator seeded with seed + b
+};
+
+/// A percentile interval of an AP (percent) and the standard deviation of its resampled values.
+struct KittiApInterval {
+  double lower = 0.0;
+  double upper = 0.0;
+  double std_error = 0.0;
+};
+
+/// How far an AP can move with the frames: the spread of the AP over resamples of the frames
+/// (drawn with replacement, as many as the set holds).  Frames are the unit because detections
+/// and ground truth are matched within a frame, and a scene's objects are not independent.
+struct KittiApBootstrap {
+  int resamples = 0;  ///< resamples drawn
+  int valid = 0;      ///< resamples whose AP was valid (the class had ground truth or detections)
+  double confidence = 0.0;
+  KittiApInterval ap_11, ap_40, ap_11_recall, ap_40_recall;
 };
 
 /// AP of one metric, class and difficulty, with the precision-recall curve behind it.
@@ -46,6 +71,9 @@ struct KittiApResult {
   /// The 41 interpolated values the AP is read from: entry i is the maximum of the raw values
   /// at thresholds i, i+1, ...; 0 past the last threshold.
   std::vector<double> precision;
+  /// The AP's bootstrap interval over frames; resamples == 0 where it was not computed
+  /// (KittiEvaluator::Options::bootstrap).
+  KittiApBootstrap bootstrap;
 };
 
 /// Results of all computed metrics, classes and difficulties.
@@ -79,6 +107,8 @@ class KittiEvaluator {
     bool orientation = true;     ///< AOS (computed on the image matches; needs `image`)
     bool bev = true;             ///< bird's-eye-view AP
     bool box3d = true;           ///< 3D AP
+    /// Resamples > 0: every KittiApResult of evaluate() also carries its bootstrap interval.
+    KittiBootstrapOptions bootstrap{0, 0.9, 1};
   };
 
   KittiEvaluator() = default;
@@ -97,6 +127,15 @@ class KittiEvaluator {
   KittiApResult evaluate(const std::vector<FrameLabels>& ground_truth,
                          const std::vector<FrameLabels>& results, KittiMetric metric,
                          KittiClass cls, KittiDifficulty difficulty) const;
+
+  /// Percentile-bootstrap interval of one metric, class and difficulty over the frames: each
+  /// resample evaluates ground_truth.size() frames drawn with replacement (overlaps computed
+  /// once).  Throws std::invalid_argument for mismatched or no frames, resamples < 1, or a
+  /// confidence outside (0, 1).
+  KittiApBootstrap bootstrap(const std::vector<FrameLabels>& ground_truth,
+                             const std::vector<FrameLabels>& results, KittiMetric metric,
+                             KittiClass cls, KittiDifficulty difficulty,
+                             const KittiBootstrapOptions& options = KittiBootstrapOptions()) const;
 
  private:
   Options options_;
