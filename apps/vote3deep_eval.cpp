@@ -3,6 +3,7 @@
 // printed as tables, optionally written as JSON and as PR curve plots.
 #include <boost/program_options.hpp>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -22,7 +23,7 @@ namespace {
 
 int run(int argc, char** argv) {
   std::string gt_dir, results_dir, calib_dir, split, metric = "all", json_path, plots_dir,
-                                                     image_dir;
+                                                     image_dir, compare_dir;
   bool loose = false, project = false, recall_sampled = false;
   int bootstrap = 0;
   double confidence = 0.9;
@@ -56,7 +57,11 @@ int run(int argc, char** argv) {
       "resamples (e.g. 1000; frames drawn with replacement; printed and in --json)")(
       "confidence", po::value(&confidence)->default_value(0.9),
       "central coverage of the --bootstrap interval, in (0, 1)")(
-      "seed", po::value(&seed)->default_value(1), "seed of the --bootstrap resamples");
+      "seed", po::value(&seed)->default_value(1), "seed of the --bootstrap resamples")(
+      "compare", po::value(&compare_dir),
+      "a second result folder: print AP(--results) - AP(--compare) per class and difficulty with "
+      "its paired-bootstrap interval (both drawn on the same frames; --bootstrap resamples, "
+      "1000 if not given) and how often each led");
   po::variables_map vm;
   if (!app::parseCommandLine(argc, argv, desc, po::positional_options_description(), vm))
     return app::kExitSuccess;
@@ -67,6 +72,9 @@ int run(int argc, char** argv) {
     throw app::UsageError("--bootstrap must be in [0, 1000000], not " + std::to_string(bootstrap));
   if (!(confidence > 0.0 && confidence < 1.0))
     throw app::UsageError("--confidence must be in (0, 1)");
+  if (!compare_dir.empty() && project)
+    throw app::UsageError("--compare does not take --project-3d (project both folders first)");
+  const int compare_resamples = bootstrap > 0 ? bootstrap : 1000;
 
   {
     std::vector<std::string> ids;
@@ -149,6 +157,44 @@ int run(int argc, char** argv) {
                     << 100.0 * ((n + 3) / 4) / 11.0 << ", 40-point " << 100.0 * (n - 1) / 40.0
                     << "); --recall-sampled gives AP at actual recall levels\n";
       }
+    if (!compare_dir.empty()) {
+      std::size_t compare_found = 0;
+      const std::vector<FrameLabels> other =
+          loadLabelFrames(compare_dir, ids, MissingLabelFile::kEmpty, &compare_found);
+      if (compare_found == 0)
+        throw IoError(compare_dir, "none of the " + std::to_string(ids.size()) +
+                                       " ground-truth frames has a result file <id>.txt here");
+      KittiBootstrapOptions bo = opt.bootstrap;
+      bo.resamples = compare_resamples;
+      std::cout << "difference " << results_dir << " - " << compare_dir << ", 11-point "
+                << (recall_sampled ? "AP at actual recall levels" : "AP")
+                << ", percentage points, with its " << 100.0 * confidence
+                << " % paired-bootstrap interval and the share of resamples each led ("
+                << bo.resamples << " resamples of " << ids.size() << " frames)\n";
+      for (KittiMetric m : result.metrics()) {
+        std::cout << kittiMetricTitle(m) << " [" << kittiMetricKey(m) << "]\n";
+        for (KittiClass cls : kKittiClasses) {
+          std::cout << "  " << kittiClassName(cls) << ":";
+          for (KittiDifficulty d : kKittiDifficulties) {
+            const KittiApComparison c = evaluator.compare(gt, results, other, m, cls, d, bo);
+            const double da =
+                recall_sampled ? c.a.ap_11_recall - c.b.ap_11_recall : c.a.ap_11 - c.b.ap_11;
+            const KittiApInterval& i =
+                recall_sampled ? c.difference.ap_11_recall : c.difference.ap_11;
+            char v[160];
+            if (c.difference.valid == 0)
+              std::snprintf(v, sizeof(v), "  %s -", kittiDifficultyKey(d).c_str());
+            else
+              std::snprintf(v, sizeof(v), "  %s %+.2f [%+.2f, %+.2f] (led %.0f %% / %.0f %%)",
+                            kittiDifficultyKey(d).c_str(), da, i.lower, i.upper,
+                            100.0 * c.share_a_better, 100.0 * c.share_b_better);
+            std::cout << v;
+          }
+          std::cout << "\n";
+        }
+      }
+      std::cout << "\n";
+    }
     if (!json_path.empty()) {
       writeKittiResultJson(result, json_path);
       std::cout << "wrote " << json_path << "\n";

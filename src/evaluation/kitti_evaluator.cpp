@@ -509,47 +509,60 @@ void checkBootstrapOptions(const KittiBootstrapOptions& options) {
     throw std::invalid_argument("KittiEvaluator::bootstrap: confidence must be in (0, 1)");
 }
 
+/// What one resample gives: valid, ap_11, ap_40, ap_11_recall, ap_40_recall.
+using Drawn = std::array<double, 5>;
+
+Drawn drawnValues(const KittiApResult& r) {
+  return {r.valid ? 1.0 : 0.0, r.ap_11, r.ap_40, r.ap_11_recall, r.ap_40_recall};
+}
+
+/// The frames resample b draws: nf indices with replacement, from its own generator (seed + b),
+/// so a resample is the same whatever the thread that draws it.
+std::vector<std::size_t> resampleOrder(std::size_t nf, const KittiBootstrapOptions& options,
+                                       int b) {
+  std::mt19937_64 rng(options.seed + static_cast<std::uint64_t>(b));
+  std::vector<std::size_t> order(nf);
+  for (std::size_t& f : order) f = static_cast<std::size_t>(rng() % nf);
+  return order;
+}
+
+KittiApBootstrap summarise(const std::vector<Drawn>& drawn, const KittiBootstrapOptions& options) {
+  std::array<std::vector<double>, 4> values;
+  for (const Drawn& d : drawn)
+    if (d[0] != 0.0)
+      for (int v = 0; v < 4; ++v) values[v].push_back(d[v + 1]);
+  KittiApBootstrap o;
+  o.resamples = options.resamples;
+  o.valid = static_cast<int>(values[0].size());
+  o.confidence = options.confidence;
+  KittiApInterval* intervals[4] = {&o.ap_11, &o.ap_40, &o.ap_11_recall, &o.ap_40_recall};
+  for (int v = 0; v < 4; ++v) *intervals[v] = percentileInterval(values[v], options.confidence);
+  return o;
+}
+
 /// Bootstrap intervals of one class and difficulty for the prepared frames' metric (index 0) and,
-/// with aos (image overlaps only), its orientation similarity (index 1), from the same resamples.
-/// Resamples run on the OpenMP threads; each draws from its own generator, so the result does
-/// not depend on the thread count.
+/// with aos (image overlaps only), its orientation similarity (index 1), from the same resamples,
+/// on the OpenMP threads.
 std::array<KittiApBootstrap, 2> bootstrapPrepared(const PreparedFrames& p, bool aos, KittiClass cls,
                                                   KittiDifficulty difficulty, bool loose,
                                                   const KittiBootstrapOptions& options) {
-  const std::size_t nf = p.frames.size();
   const int n = options.resamples;
-  // Per resample and curve: valid, ap_11, ap_40, ap_11_recall, ap_40_recall.
-  std::vector<std::array<std::array<double, 5>, 2>> drawn(static_cast<std::size_t>(n));
+  std::array<std::vector<Drawn>, 2> drawn;
+  for (auto& d : drawn) d.resize(static_cast<std::size_t>(n));
   const double min_overlap = kittiMinOverlap(cls, loose);
 #pragma omp parallel for schedule(dynamic, 8)
   for (int b = 0; b < n; ++b) {
-    std::mt19937_64 rng(options.seed + static_cast<std::uint64_t>(b));
-    std::vector<std::size_t> order(nf);
-    for (std::size_t& f : order) f = static_cast<std::size_t>(rng() % nf);
+    const std::vector<std::size_t> order = resampleOrder(p.frames.size(), options, b);
     ClassCurves c = evaluateClass(p.frames, p.overlaps, order, cls, difficulty, min_overlap, aos);
     if (aos)
       c.aos.valid = c.aos.valid && std::all_of(order.begin(), order.end(),
                                                [&p](std::size_t f) { return p.oriented[f] != 0; });
-    const KittiApResult* curves[2] = {&c.ap, &c.aos};
-    for (int k = 0; k < 2; ++k) {
-      const KittiApResult& r = *curves[k];
-      drawn[static_cast<std::size_t>(b)][k] = {r.valid ? 1.0 : 0.0, r.ap_11, r.ap_40,
-                                               r.ap_11_recall, r.ap_40_recall};
-    }
+    drawn[0][static_cast<std::size_t>(b)] = drawnValues(c.ap);
+    drawn[1][static_cast<std::size_t>(b)] = drawnValues(c.aos);
   }
   std::array<KittiApBootstrap, 2> out;
-  for (int k = 0; k < (aos ? 2 : 1); ++k) {
-    std::array<std::vector<double>, 4> values;
-    for (const auto& d : drawn)
-      if (d[k][0] != 0.0)
-        for (int v = 0; v < 4; ++v) values[v].push_back(d[k][v + 1]);
-    KittiApBootstrap& o = out[k];
-    o.resamples = n;
-    o.valid = static_cast<int>(values[0].size());
-    o.confidence = options.confidence;
-    KittiApInterval* intervals[4] = {&o.ap_11, &o.ap_40, &o.ap_11_recall, &o.ap_40_recall};
-    for (int v = 0; v < 4; ++v) *intervals[v] = percentileInterval(values[v], options.confidence);
-  }
+  out[0] = summarise(drawn[0], options);
+  if (aos) out[1] = summarise(drawn[1], options);
   return out;
 }
 
@@ -613,6 +626,46 @@ KittiApBootstrap KittiEvaluator::bootstrap(const std::vector<FrameLabels>& groun
   if (p.frames.empty()) throw std::invalid_argument("KittiEvaluator::bootstrap: no frames");
   const bool aos = metric == KittiMetric::kAos;
   return bootstrapPrepared(p, aos, cls, difficulty, options_.loose_overlap, options)[aos ? 1 : 0];
+}
+
+KittiApComparison KittiEvaluator::compare(const std::vector<FrameLabels>& ground_truth,
+                                          const std::vector<FrameLabels>& results_a,
+                                          const std::vector<FrameLabels>& results_b,
+                                          KittiMetric metric, KittiClass cls,
+                                          KittiDifficulty difficulty,
+                                          const KittiBootstrapOptions& options) const {
+  checkBootstrapOptions(options);
+  const PreparedFrames pa = prepareFrames(ground_truth, results_a, metric);
+  const PreparedFrames pb = prepareFrames(ground_truth, results_b, metric);
+  const std::size_t nf = pa.frames.size();
+  if (nf == 0) throw std::invalid_argument("KittiEvaluator::compare: no frames");
+  const bool loose = options_.loose_overlap;
+  KittiApComparison out;
+  out.a = evaluatePrepared(pa, allFrames(nf), metric, cls, difficulty, loose);
+  out.b = evaluatePrepared(pb, allFrames(nf), metric, cls, difficulty, loose);
+  const int n = options.resamples;
+  std::vector<Drawn> drawn(static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(dynamic, 8)
+  for (int b = 0; b < n; ++b) {
+    const std::vector<std::size_t> order = resampleOrder(nf, options, b);
+    const Drawn da = drawnValues(evaluatePrepared(pa, order, metric, cls, difficulty, loose));
+    const Drawn db = drawnValues(evaluatePrepared(pb, order, metric, cls, difficulty, loose));
+    Drawn& d = drawn[static_cast<std::size_t>(b)];
+    d[0] = da[0] != 0.0 && db[0] != 0.0 ? 1.0 : 0.0;
+    for (int v = 1; v < 5; ++v) d[v] = da[v] - db[v];
+  }
+  out.difference = summarise(drawn, options);
+  int a_better = 0, b_better = 0;
+  for (const Drawn& d : drawn) {
+    if (d[0] == 0.0) continue;
+    a_better += d[1] > 0.0;
+    b_better += d[1] < 0.0;
+  }
+  if (out.difference.valid > 0) {
+    out.share_a_better = a_better / static_cast<double>(out.difference.valid);
+    out.share_b_better = b_better / static_cast<double>(out.difference.valid);
+  }
+  return out;
 }
 
 }  // namespace pcl_vote3deep

@@ -168,3 +168,69 @@ TEST(KittiBootstrap, CountsResamplesWithoutTheClassAndRejectsBadSettings) {
       ev.bootstrap(gt, shorter, KittiMetric::kImage, KittiClass::kCar, KittiDifficulty::kEasy, o),
       std::invalid_argument);
 }
+
+TEST(KittiBootstrap, PairedComparisonMatchesCopiedResamples) {
+  std::mt19937 rng(21);
+  const KittiEvaluator ev;
+  std::vector<FrameLabels> gt, a;
+  randomFrames(rng, 30, gt, a);
+  // b: a with every frame's first detection dropped in a third of the frames.
+  std::vector<FrameLabels> b = a;
+  for (std::size_t f = 0; f < b.size(); f += 3)
+    if (!b[f].objects.empty()) b[f].objects.erase(b[f].objects.begin());
+  KittiBootstrapOptions o;
+  o.resamples = 60;
+  o.seed = 3;
+  const KittiApComparison c =
+      ev.compare(gt, a, b, KittiMetric::kImage, KittiClass::kCar, KittiDifficulty::kEasy, o);
+  EXPECT_DOUBLE_EQ(
+      c.a.ap_11,
+      ev.evaluate(gt, a, KittiMetric::kImage, KittiClass::kCar, KittiDifficulty::kEasy).ap_11);
+  EXPECT_DOUBLE_EQ(
+      c.b.ap_11,
+      ev.evaluate(gt, b, KittiMetric::kImage, KittiClass::kCar, KittiDifficulty::kEasy).ap_11);
+  // Reference: copy each resample's frames for both result sets.
+  std::vector<double> diffs;
+  int a_better = 0;
+  for (int r = 0; r < o.resamples; ++r) {
+    std::mt19937_64 g(o.seed + static_cast<std::uint64_t>(r));
+    std::vector<FrameLabels> gr, ar, br;
+    for (std::size_t i = 0; i < gt.size(); ++i) {
+      const std::size_t f = static_cast<std::size_t>(g() % gt.size());
+      gr.push_back(gt[f]);
+      ar.push_back(a[f]);
+      br.push_back(b[f]);
+    }
+    const KittiApResult ra =
+        ev.evaluate(gr, ar, KittiMetric::kImage, KittiClass::kCar, KittiDifficulty::kEasy);
+    const KittiApResult rb =
+        ev.evaluate(gr, br, KittiMetric::kImage, KittiClass::kCar, KittiDifficulty::kEasy);
+    if (!ra.valid || !rb.valid) continue;
+    diffs.push_back(ra.ap_11 - rb.ap_11);
+    a_better += ra.ap_11 > rb.ap_11;
+  }
+  ASSERT_EQ(c.difference.valid, static_cast<int>(diffs.size()));
+  EXPECT_NEAR(c.difference.ap_11.lower, percentile(diffs, 0.05), 1e-9);
+  EXPECT_NEAR(c.difference.ap_11.upper, percentile(diffs, 0.95), 1e-9);
+  EXPECT_NEAR(c.share_a_better, a_better / static_cast<double>(diffs.size()), 1e-12);
+  EXPECT_GT(c.difference.ap_11.upper, c.difference.ap_11.lower);
+}
+
+TEST(KittiBootstrap, ComparisonWithItselfIsZeroAndChecksFrames) {
+  std::mt19937 rng(4);
+  std::vector<FrameLabels> gt, a;
+  randomFrames(rng, 20, gt, a);
+  const KittiEvaluator ev;
+  KittiBootstrapOptions o;
+  o.resamples = 30;
+  const KittiApComparison c =
+      ev.compare(gt, a, a, KittiMetric::kBev, KittiClass::kCar, KittiDifficulty::kEasy, o);
+  EXPECT_EQ(c.difference.ap_11.lower, 0.0);
+  EXPECT_EQ(c.difference.ap_11.upper, 0.0);
+  EXPECT_EQ(c.share_a_better, 0.0);
+  EXPECT_EQ(c.share_b_better, 0.0);
+  std::vector<FrameLabels> shorter(a.begin(), a.end() - 1);
+  EXPECT_THROW(
+      ev.compare(gt, a, shorter, KittiMetric::kBev, KittiClass::kCar, KittiDifficulty::kEasy, o),
+      std::invalid_argument);
+}

@@ -113,6 +113,22 @@ TEST(Vote3DeepEvalApp, BootstrapIntervals) {
   EXPECT_GE(hi, ap);
   EXPECT_GT(b.at("AP_11_recall_std").get<double>(), 0.0);
   EXPECT_TRUE(j.at("aos").at("car").at("moderate").contains("bootstrap"));
+  // --compare: the labels themselves against the half-found results lead in every resample
+  // that holds a car the half lacks, never trail.
+  ASSERT_EQ(run("--gt " + labels + " --results " + labels + " --compare " +
+                    (dir / "results").string() + " --metric bev --bootstrap 100",
+                dir / "log_cmp.txt"),
+            0)
+      << slurp(dir / "log_cmp.txt");
+  const std::string cmp = slurp(dir / "log_cmp.txt");
+  EXPECT_NE(cmp.find("paired-bootstrap interval"), std::string::npos) << cmp;
+  const auto car_line = cmp.find("  Car:");
+  ASSERT_NE(car_line, std::string::npos) << cmp;
+  EXPECT_NE(cmp.find("/ 0 %)", car_line), std::string::npos) << cmp;
+  EXPECT_NE(
+      run("--gt " + labels + " --results " + labels + " --compare " + (dir / "nowhere").string(),
+          dir / "log_cmp2.txt"),
+      0);
   // Bad settings are usage errors.
   EXPECT_EQ(run("--gt x --results y --bootstrap -3", dir / "log2.txt"), 2);
   EXPECT_EQ(run("--gt x --results y --bootstrap 10 --confidence 1", dir / "log3.txt"), 2);

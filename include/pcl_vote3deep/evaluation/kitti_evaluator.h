@@ -76,6 +76,15 @@ struct KittiApResult {
   KittiApBootstrap bootstrap;
 };
 
+/// Two detectors' results on the same frames: their APs and the bootstrap interval of the
+/// difference a - b, each resample drawing the same frames for both (a paired bootstrap).
+struct KittiApComparison {
+  KittiApResult a, b;           ///< on all frames
+  KittiApBootstrap difference;  ///< intervals of AP(a) - AP(b), percentage points
+  double share_a_better = 0.0;  ///< share of valid resamples where AP_11(a) > AP_11(b)
+  double share_b_better = 0.0;  ///< ... and AP_11(a) < AP_11(b) (the rest are ties)
+};
+
 /// Results of all computed metrics, classes and difficulties.
 class KittiEvaluationResult {
  public:
@@ -136,6 +145,15 @@ class KittiEvaluator {
                              const std::vector<FrameLabels>& results, KittiMetric metric,
                              KittiClass cls, KittiDifficulty difficulty,
                              const KittiBootstrapOptions& options = KittiBootstrapOptions()) const;
+
+  /// Paired bootstrap of two result sets on the same ground truth: whether a difference in AP
+  /// holds beyond the frames drawn.  Throws like bootstrap(), and for results_b misaligned with
+  /// ground_truth.
+  KittiApComparison compare(const std::vector<FrameLabels>& ground_truth,
+                            const std::vector<FrameLabels>& results_a,
+                            const std::vector<FrameLabels>& results_b, KittiMetric metric,
+                            KittiClass cls, KittiDifficulty difficulty,
+                            const KittiBootstrapOptions& options = KittiBootstrapOptions()) const;
 
  private:
   Options options_;
