@@ -3,7 +3,7 @@
 # apps' exit codes and messages on bad input (apps/app_common.h).
 vote3deep_add_gtest(test_reader_fuzz
   SOURCES test_reader_fuzz.cpp
-  LIBS pcl_vote3deep_io pcl_vote3deep_engine pcl_io)
+  LIBS pcl_vote3deep_io pcl_vote3deep_engine pcl_vote3deep_evaluation pcl_io)
 vote3deep_add_gtest(test_reliability
   SOURCES test_reliability.cpp
   LIBS pcl_vote3deep_io pcl_vote3deep_evaluation pcl_vote3deep_render pcl_io)

@@ -28,6 +28,7 @@
 #include "child_process.h"
 #include "common/test_dirs.h"
 #include "pcl_vote3deep/engine/model_file.h"
+#include "pcl_vote3deep/evaluation/label_frames.h"
 #include "pcl_vote3deep/io/kitti_calibration.h"
 #include "pcl_vote3deep/io/kitti_label.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
@@ -136,6 +137,9 @@ std::vector<Reader> makeReaders(const fs::path& dir) {
   Reader calib{"calib", ".txt", [](const std::string& p) { KittiCalibration::load(p); }, {}, true};
   calib.samples.push_back(readBytes(kSample + "/calib/000000.txt"));
   readers.push_back(calib);
+  Reader ids{"idlist", ".txt", [](const std::string& p) { readIdList(p); }, {}, true};
+  ids.samples.push_back("000000\n000001\r\n\n  000007  \n");
+  readers.push_back(ids);
   Reader model{"model", ".v3d", [](const std::string& p) { loadModel(p); }, {}, false};
   {
     Network net(paperModel('B', KernelSize{5, 5, 3}, 4));
