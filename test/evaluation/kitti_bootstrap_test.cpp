@@ -1,6 +1,7 @@
 // KittiEvaluator::bootstrap against a reference that copies every resample's frames and
 // evaluates them from scratch, and on sets whose spread follows by construction.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -233,4 +234,36 @@ TEST(KittiBootstrap, ComparisonWithItselfIsZeroAndChecksFrames) {
   EXPECT_THROW(
       ev.compare(gt, a, shorter, KittiMetric::kBev, KittiClass::kCar, KittiDifficulty::kEasy, o),
       std::invalid_argument);
+}
+
+TEST(KittiBootstrap, SameIntervalsOnOneAndTwoThreads) {
+  std::mt19937 rng(8);
+  std::vector<FrameLabels> gt, res;
+  randomFrames(rng, 25, gt, res);
+  KittiEvaluator::Options opt;
+  opt.bootstrap.resamples = 64;
+  const KittiEvaluator ev(opt);
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const KittiEvaluationResult one = ev.evaluate(gt, res);
+  omp_set_num_threads(2);
+  const KittiEvaluationResult two = ev.evaluate(gt, res);
+  omp_set_num_threads(saved);
+  for (KittiMetric m :
+       {KittiMetric::kImage, KittiMetric::kAos, KittiMetric::kBev, KittiMetric::k3d})
+    for (KittiDifficulty d : kKittiDifficulties) {
+      const KittiApBootstrap& a = one.get(m, KittiClass::kCar, d).bootstrap;
+      const KittiApBootstrap& b = two.get(m, KittiClass::kCar, d).bootstrap;
+      EXPECT_EQ(a.resamples, 64);
+      EXPECT_EQ(a.valid, b.valid);
+      EXPECT_EQ(a.ap_11.lower, b.ap_11.lower);
+      EXPECT_EQ(a.ap_40.upper, b.ap_40.upper);
+      EXPECT_EQ(a.ap_11_recall.std_error, b.ap_11_recall.std_error);
+    }
+  // Without Options::bootstrap the results carry none.
+  EXPECT_EQ(KittiEvaluator()
+                .evaluate(gt, res)
+                .get(KittiMetric::kImage, KittiClass::kCar, KittiDifficulty::kEasy)
+                .bootstrap.resamples,
+            0);
 }
