@@ -14,6 +14,7 @@
 #include "pcl_vote3deep/evaluation/evaluation_report.h"
 #include "pcl_vote3deep/evaluation/kitti_evaluator.h"
 #include "pcl_vote3deep/evaluation/label_frames.h"
+#include "pcl_vote3deep/io/file_io.h"
 
 namespace po = boost::program_options;
 namespace fs = std::filesystem;
@@ -23,7 +24,7 @@ namespace {
 
 int run(int argc, char** argv) {
   std::string gt_dir, results_dir, calib_dir, split, metric = "all", json_path, plots_dir,
-                                                     image_dir, compare_dir;
+                                                     image_dir, compare_dir, compare_json;
   bool loose = false, project = false, recall_sampled = false;
   int bootstrap = 0;
   double confidence = 0.9;
@@ -61,7 +62,8 @@ int run(int argc, char** argv) {
       "compare", po::value(&compare_dir),
       "a second result folder: print AP(--results) - AP(--compare) per class and difficulty with "
       "its paired-bootstrap interval (both drawn on the same frames; --bootstrap resamples, "
-      "1000 if not given) and how often each led");
+      "1000 if not given) and how often each led")("compare-json", po::value(&compare_json),
+                                                   "write the --compare figures to this JSON file");
   po::variables_map vm;
   if (!app::parseCommandLine(argc, argv, desc, po::positional_options_description(), vm))
     return app::kExitSuccess;
@@ -74,6 +76,8 @@ int run(int argc, char** argv) {
     throw app::UsageError("--confidence must be in (0, 1)");
   if (!compare_dir.empty() && project)
     throw app::UsageError("--compare does not take --project-3d (project both folders first)");
+  if (!compare_json.empty() && compare_dir.empty())
+    throw app::UsageError("--compare-json needs --compare");
   const int compare_resamples = bootstrap > 0 ? bootstrap : 1000;
 
   {
@@ -166,6 +170,7 @@ int run(int argc, char** argv) {
                                        " ground-truth frames has a result file <id>.txt here");
       KittiBootstrapOptions bo = opt.bootstrap;
       bo.resamples = compare_resamples;
+      std::vector<KittiComparisonEntry> compared;
       std::cout << "difference " << results_dir << " - " << compare_dir << ", 11-point "
                 << (recall_sampled ? "AP at actual recall levels" : "AP")
                 << ", percentage points, with its " << 100.0 * confidence
@@ -176,7 +181,8 @@ int run(int argc, char** argv) {
         for (KittiClass cls : kKittiClasses) {
           std::cout << "  " << kittiClassName(cls) << ":";
           for (KittiDifficulty d : kKittiDifficulties) {
-            const KittiApComparison c = evaluator.compare(gt, results, other, m, cls, d, bo);
+            compared.push_back({m, cls, d, evaluator.compare(gt, results, other, m, cls, d, bo)});
+            const KittiApComparison& c = compared.back().comparison;
             const double da =
                 recall_sampled ? c.a.ap_11_recall - c.b.ap_11_recall : c.a.ap_11 - c.b.ap_11;
             const KittiApInterval& i =
@@ -194,6 +200,10 @@ int run(int argc, char** argv) {
         }
       }
       std::cout << "\n";
+      if (!compare_json.empty()) {
+        writeWholeFile(compare_json, kittiComparisonToJson(compared) + "\n");
+        std::cout << "wrote " << compare_json << "\n";
+      }
     }
     if (!json_path.empty()) {
       writeKittiResultJson(result, json_path);

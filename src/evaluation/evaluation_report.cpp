@@ -91,6 +91,50 @@ std::string formatKittiIntervalTable(const KittiEvaluationResult& result, KittiM
   return out.str();
 }
 
+namespace {
+
+nlohmann::json bootstrapJson(const KittiApBootstrap& b) {
+  nlohmann::json jb = {
+      {"resamples", b.resamples}, {"valid", b.valid}, {"confidence", b.confidence}};
+  const std::pair<const char*, const KittiApInterval*> keys[] = {{"AP_11", &b.ap_11},
+                                                                 {"AP_40", &b.ap_40},
+                                                                 {"AP_11_recall", &b.ap_11_recall},
+                                                                 {"AP_40_recall", &b.ap_40_recall}};
+  for (const auto& [key, interval] : keys) {
+    jb[key] =
+        b.valid > 0 ? nlohmann::json({interval->lower, interval->upper}) : nlohmann::json(nullptr);
+    jb[std::string(key) + "_std"] =
+        b.valid > 0 ? nlohmann::json(interval->std_error) : nlohmann::json(nullptr);
+  }
+  return jb;
+}
+
+nlohmann::json apJson(const KittiApResult& r) {
+  auto v = [&r](double x) { return r.valid ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  return {{"AP_11", v(r.ap_11)},
+          {"AP_40", v(r.ap_40)},
+          {"AP_11_recall", v(r.ap_11_recall)},
+          {"AP_40_recall", v(r.ap_40_recall)},
+          {"n_gt", r.n_gt}};
+}
+
+}  // namespace
+
+std::string kittiComparisonToJson(const std::vector<KittiComparisonEntry>& entries, int indent) {
+  nlohmann::json root = nlohmann::json::object();
+  for (const KittiComparisonEntry& e : entries) {
+    const KittiApComparison& c = e.comparison;
+    const bool valid = c.difference.valid > 0;
+    root[kittiMetricKey(e.metric)][kittiClassKey(e.cls)][kittiDifficultyKey(e.difficulty)] = {
+        {"a", apJson(c.a)},
+        {"b", apJson(c.b)},
+        {"difference", bootstrapJson(c.difference)},
+        {"share_a_better", valid ? nlohmann::json(c.share_a_better) : nlohmann::json(nullptr)},
+        {"share_b_better", valid ? nlohmann::json(c.share_b_better) : nlohmann::json(nullptr)}};
+  }
+  return root.dump(indent);
+}
+
 std::string kittiResultToJson(const KittiEvaluationResult& result, int indent) {
   nlohmann::json root = nlohmann::json::object();
   for (KittiMetric m : result.metrics()) {
@@ -99,29 +143,8 @@ std::string kittiResultToJson(const KittiEvaluationResult& result, int indent) {
       nlohmann::json jc = nlohmann::json::object();
       for (KittiDifficulty d : kKittiDifficulties) {
         const KittiApResult& r = result.get(m, cls, d);
-        nlohmann::json jd = nlohmann::json::object();
-        jd["AP_11"] = r.valid ? nlohmann::json(r.ap_11) : nlohmann::json(nullptr);
-        jd["AP_40"] = r.valid ? nlohmann::json(r.ap_40) : nlohmann::json(nullptr);
-        jd["AP_11_recall"] = r.valid ? nlohmann::json(r.ap_11_recall) : nlohmann::json(nullptr);
-        jd["AP_40_recall"] = r.valid ? nlohmann::json(r.ap_40_recall) : nlohmann::json(nullptr);
-        jd["n_gt"] = r.n_gt;
-        if (r.bootstrap.resamples > 0) {
-          const KittiApBootstrap& b = r.bootstrap;
-          nlohmann::json jb = {
-              {"resamples", b.resamples}, {"valid", b.valid}, {"confidence", b.confidence}};
-          const std::pair<const char*, const KittiApInterval*> keys[] = {
-              {"AP_11", &b.ap_11},
-              {"AP_40", &b.ap_40},
-              {"AP_11_recall", &b.ap_11_recall},
-              {"AP_40_recall", &b.ap_40_recall}};
-          for (const auto& [key, interval] : keys) {
-            jb[key] = b.valid > 0 ? nlohmann::json({interval->lower, interval->upper})
-                                  : nlohmann::json(nullptr);
-            jb[std::string(key) + "_std"] =
-                b.valid > 0 ? nlohmann::json(interval->std_error) : nlohmann::json(nullptr);
-          }
-          jd["bootstrap"] = jb;
-        }
+        nlohmann::json jd = apJson(r);
+        if (r.bootstrap.resamples > 0) jd["bootstrap"] = bootstrapJson(r.bootstrap);
         jc[kittiDifficultyKey(d)] = jd;
       }
       jm[kittiClassKey(cls)] = jc;

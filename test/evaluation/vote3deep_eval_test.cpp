@@ -115,16 +115,25 @@ TEST(Vote3DeepEvalApp, BootstrapIntervals) {
   EXPECT_TRUE(j.at("aos").at("car").at("moderate").contains("bootstrap"));
   // --compare: the labels themselves against the half-found results lead in every resample
   // that holds a car the half lacks, never trail.
-  ASSERT_EQ(run("--gt " + labels + " --results " + labels + " --compare " +
-                    (dir / "results").string() + " --metric bev --bootstrap 100",
-                dir / "log_cmp.txt"),
-            0)
+  ASSERT_EQ(
+      run("--gt " + labels + " --results " + labels + " --compare " + (dir / "results").string() +
+              " --metric bev --bootstrap 100 --compare-json " + (dir / "cmp.json").string(),
+          dir / "log_cmp.txt"),
+      0)
       << slurp(dir / "log_cmp.txt");
   const std::string cmp = slurp(dir / "log_cmp.txt");
   EXPECT_NE(cmp.find("paired-bootstrap interval"), std::string::npos) << cmp;
   const auto car_line = cmp.find("  Car:");
   ASSERT_NE(car_line, std::string::npos) << cmp;
   EXPECT_NE(cmp.find("/ 0 %)", car_line), std::string::npos) << cmp;
+  const auto jc = nlohmann::json::parse(slurp(dir / "cmp.json"));
+  const auto& cm = jc.at("bev").at("car").at("moderate");
+  EXPECT_EQ(cm.at("difference").at("resamples").get<int>(), 100);
+  EXPECT_GE(cm.at("a").at("AP_11").get<double>(), cm.at("b").at("AP_11").get<double>());
+  EXPECT_EQ(cm.at("share_b_better").get<double>(), 0.0);
+  EXPECT_LE(cm.at("difference").at("AP_11")[0].get<double>(),
+            cm.at("difference").at("AP_11")[1].get<double>());
+  EXPECT_EQ(run("--gt x --results y --compare-json z.json", dir / "log_cmp3.txt"), 2);
   EXPECT_NE(
       run("--gt " + labels + " --results " + labels + " --compare " + (dir / "nowhere").string(),
           dir / "log_cmp2.txt"),

@@ -24,6 +24,20 @@ std::string formatKittiResultTable(const KittiEvaluationResult& result, KittiMet
 std::string formatKittiIntervalTable(const KittiEvaluationResult& result, KittiMetric metric,
                                      bool recall_sampled = false);
 
+/// A paired comparison of one metric, class and difficulty (KittiEvaluator::compare).
+struct KittiComparisonEntry {
+  KittiMetric metric = KittiMetric::kImage;
+  KittiClass cls = KittiClass::kCar;
+  KittiDifficulty difficulty = KittiDifficulty::kModerate;
+  KittiApComparison comparison;
+};
+
+/// {metric: {class: {difficulty: {"a": {AP_11, AP_40, AP_11_recall, AP_40_recall}, "b": {...},
+/// "difference": {resamples, valid, confidence, AP_11: [lower, upper], AP_11_std, ...},
+/// "share_a_better", "share_b_better"}}}}: APs in percent, differences in percentage points,
+/// null where undefined.
+std::string kittiComparisonToJson(const std::vector<KittiComparisonEntry>& entries, int indent = 2);
+
 /// The JSON text of every computed metric (keys image, bev, 3d, aos; car, pedestrian, cyclist;
 /// easy, moderate, hard).
 std::string kittiResultToJson(const KittiEvaluationResult& result, int indent = 2);
