@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The results report's tables, regenerated from the bundled models (data/models) on this machine:
 #   intervals_*.txt the 2D AP's 90 % bootstrap interval over frames (BOOTSTRAP resamples)
+#   refinement_vs_paper_boxes.txt  the refinements' 2D AP minus the paper's boxes', paired
+#                   bootstrap (COMPARE_RESAMPLES, default 500)
 #   accuracy.md     image-plane 2D AP (the paper's metric), AOS, BEV AP, 3D AP, 11/40-point, per
 #                   class, on (a) a simulated validation set from a seed never used in training and
 #                   (b) the real frames no model was trained on (data/*/ImageSets/val.txt)
@@ -10,7 +12,7 @@
 #   timing.md       whole-detector timing on the 17 real frames (camera view and 360, 1 and 2
 #                   threads, per class), and peak memory over a long batch
 # Usage: bash scripts/report.sh [OUT]   (default build/report; needs a build in build/)
-# Takes ~5 min on a 2-core machine with the README's settings (the defaults take longer);
+# Takes ~8 min on a 2-core machine with the README's settings (the defaults take longer);
 # SIM_FRAMES, ORIENTATIONS, MEMORY_FRAMES, REPEATS, BOOTSTRAP and ENGINE_PARALLEL=0 (skip the
 # engine-parallel timing) adjust it.  SIM_FRAMES >= 100 gives every class >= 41 moderate objects:
 # with fewer the benchmark's sampling caps AP below 100 even for a perfect detector (29 cyclists:
@@ -98,6 +100,10 @@ cp "$OUT"/eval_real_val_n0.txt "$OUT"/accuracy_real_val.txt 2>/dev/null || true
 "$BIN"/vote3deep_eval --gt "$OUT/real_val/label_2" --results "$OUT/det_real_val_n0" --metric image \
   --recall-sampled --bootstrap "$BOOTSTRAP" --json "$OUT/intervals_real_val.json" \
   > "$OUT/intervals_real_val.txt"
+# Whether the refinements beat the paper's boxes beyond the frames' noise: paired bootstrap.
+"$BIN"/vote3deep_eval --gt "$OUT/sim_val/label_2" --results "$OUT/det_sim_val_n0" --metric image \
+  --compare "$OUT/det_sim_val_paperboxes_n0" --bootstrap "${COMPARE_RESAMPLES:-500}" \
+  --compare-json "$OUT/refinement_vs_paper_boxes.json" > "$OUT/refinement_vs_paper_boxes.txt"
 
 echo "== timing on the real frames"
 build/bench/detector_benchmark --orientations 0 --threads 1,2 --repeats "$REPEATS" \
