@@ -3,7 +3,6 @@
 // printed as tables, optionally written as JSON and as PR curve plots.
 #include <boost/program_options.hpp>
 #include <cstdint>
-#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -176,29 +175,11 @@ int run(int argc, char** argv) {
                 << ", percentage points, with its " << 100.0 * confidence
                 << " % paired-bootstrap interval and the share of resamples each led ("
                 << bo.resamples << " resamples of " << ids.size() << " frames)\n";
-      for (KittiMetric m : result.metrics()) {
-        std::cout << kittiMetricTitle(m) << " [" << kittiMetricKey(m) << "]\n";
-        for (KittiClass cls : kKittiClasses) {
-          std::cout << "  " << kittiClassName(cls) << ":";
-          for (KittiDifficulty d : kKittiDifficulties) {
+      for (KittiMetric m : result.metrics())
+        for (KittiClass cls : kKittiClasses)
+          for (KittiDifficulty d : kKittiDifficulties)
             compared.push_back({m, cls, d, evaluator.compare(gt, results, other, m, cls, d, bo)});
-            const KittiApComparison& c = compared.back().comparison;
-            const double da =
-                recall_sampled ? c.a.ap_11_recall - c.b.ap_11_recall : c.a.ap_11 - c.b.ap_11;
-            const KittiApInterval& i =
-                recall_sampled ? c.difference.ap_11_recall : c.difference.ap_11;
-            char v[160];
-            if (c.difference.valid == 0)
-              std::snprintf(v, sizeof(v), "  %s -", kittiDifficultyKey(d).c_str());
-            else
-              std::snprintf(v, sizeof(v), "  %s %+.2f [%+.2f, %+.2f] (led %.0f %% / %.0f %%)",
-                            kittiDifficultyKey(d).c_str(), da, i.lower, i.upper,
-                            100.0 * c.share_a_better, 100.0 * c.share_b_better);
-            std::cout << v;
-          }
-          std::cout << "\n";
-        }
-      }
+      std::cout << formatKittiComparisonTable(compared, recall_sampled);
       std::cout << "\n";
       if (!compare_json.empty()) {
         writeWholeFile(compare_json, kittiComparisonToJson(compared) + "\n");

@@ -120,6 +120,32 @@ nlohmann::json apJson(const KittiApResult& r) {
 
 }  // namespace
 
+std::string formatKittiComparisonTable(const std::vector<KittiComparisonEntry>& entries,
+                                       bool recall_sampled) {
+  std::ostringstream out;
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    const KittiComparisonEntry& e = entries[k];
+    const bool new_metric = k == 0 || entries[k - 1].metric != e.metric;
+    const bool new_class = new_metric || entries[k - 1].cls != e.cls;
+    if (new_class && k > 0) out << "\n";
+    if (new_metric) out << kittiMetricTitle(e.metric) << " [" << kittiMetricKey(e.metric) << "]\n";
+    if (new_class) out << "  " << kittiClassName(e.cls) << ":";
+    const KittiApComparison& c = e.comparison;
+    const double d = recall_sampled ? c.a.ap_11_recall - c.b.ap_11_recall : c.a.ap_11 - c.b.ap_11;
+    const KittiApInterval& i = recall_sampled ? c.difference.ap_11_recall : c.difference.ap_11;
+    char v[160];
+    if (c.difference.valid == 0)
+      std::snprintf(v, sizeof(v), "  %s -", kittiDifficultyKey(e.difficulty).c_str());
+    else
+      std::snprintf(v, sizeof(v), "  %s %+.2f [%+.2f, %+.2f] (led %.0f %% / %.0f %%)",
+                    kittiDifficultyKey(e.difficulty).c_str(), d, i.lower, i.upper,
+                    100.0 * c.share_a_better, 100.0 * c.share_b_better);
+    out << v;
+  }
+  if (!entries.empty()) out << "\n";
+  return out.str();
+}
+
 std::string kittiComparisonToJson(const std::vector<KittiComparisonEntry>& entries, int indent) {
   nlohmann::json root = nlohmann::json::object();
   for (const KittiComparisonEntry& e : entries) {

@@ -422,7 +422,8 @@ void checkFrames(const std::vector<FrameLabels>& gt, const std::vector<FrameLabe
                                   res[i].id + "'");
 }
 
-/// The benchmark evaluates orientation only if every detection has one (alpha != -10).  Only
+/// The benchmark evaluates orientation only if every detection has one (alpha != -10): whether
+/// this frame's do (a set has orientation where every frame has, drawnOriented).  Only
 /// detections of the evaluated classes are looked at, so that label files (whose DontCare
 /// lines carry alpha -10) can serve as results.
 bool frameHasOrientation(const FrameData& f) {
@@ -434,37 +435,51 @@ bool frameHasOrientation(const FrameData& f) {
   return true;
 }
 
-bool orientationAvailable(const std::vector<FrameData>& frames) {
-  return std::all_of(frames.begin(), frames.end(), frameHasOrientation);
-}
-
 std::vector<std::size_t> allFrames(std::size_t n) {
   std::vector<std::size_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = i;
   return order;
 }
 
-/// Frames and their overlaps for one metric (AOS uses the image overlaps), computed once.
+/// The frames, converted once, and their overlaps for one metric (AOS uses the image overlaps).
 struct PreparedFrames {
   std::vector<FrameData> frames;
-  std::vector<FrameOverlaps> overlaps;
   std::vector<char> oriented;  // per frame: frameHasOrientation
+  std::vector<FrameOverlaps> overlaps;
 };
 
 PreparedFrames prepareFrames(const std::vector<FrameLabels>& gt,
-                             const std::vector<FrameLabels>& res, KittiMetric metric) {
+                             const std::vector<FrameLabels>& res) {
   checkFrames(gt, res);
   PreparedFrames p;
   p.frames.resize(gt.size());
-  for (std::size_t i = 0; i < gt.size(); ++i) p.frames[i] = toFrameData(gt[i], res[i]);
-  const KittiMetric geometry = metric == KittiMetric::kAos ? KittiMetric::kImage : metric;
-  p.overlaps.resize(p.frames.size());
-  p.oriented.resize(p.frames.size());
-  for (std::size_t i = 0; i < p.frames.size(); ++i) {
-    p.overlaps[i] = computeOverlaps(p.frames[i], geometry);
+  p.oriented.resize(gt.size());
+  for (std::size_t i = 0; i < gt.size(); ++i) {
+    p.frames[i] = toFrameData(gt[i], res[i]);
     p.oriented[i] = frameHasOrientation(p.frames[i]);
   }
   return p;
+}
+
+/// Fills p.overlaps for metric (the image overlaps for AOS).
+void computeMetricOverlaps(PreparedFrames& p, KittiMetric metric) {
+  const KittiMetric geometry = metric == KittiMetric::kAos ? KittiMetric::kImage : metric;
+  p.overlaps.resize(p.frames.size());
+  for (std::size_t i = 0; i < p.frames.size(); ++i)
+    p.overlaps[i] = computeOverlaps(p.frames[i], geometry);
+}
+
+PreparedFrames prepareFrames(const std::vector<FrameLabels>& gt,
+                             const std::vector<FrameLabels>& res, KittiMetric metric) {
+  PreparedFrames p = prepareFrames(gt, res);
+  computeMetricOverlaps(p, metric);
+  return p;
+}
+
+/// The benchmark's orientation rule (frameHasOrientation) over the frames order draws.
+bool drawnOriented(const PreparedFrames& p, const std::vector<std::size_t>& order) {
+  return std::all_of(order.begin(), order.end(),
+                     [&p](std::size_t f) { return p.oriented[f] != 0; });
 }
 
 KittiApResult evaluatePrepared(const PreparedFrames& p, const std::vector<std::size_t>& order,
@@ -474,8 +489,7 @@ KittiApResult evaluatePrepared(const PreparedFrames& p, const std::vector<std::s
   ClassCurves c =
       evaluateClass(p.frames, p.overlaps, order, cls, difficulty, kittiMinOverlap(cls, loose), aos);
   if (!aos) return c.ap;
-  c.aos.valid = c.aos.valid && std::all_of(order.begin(), order.end(),
-                                           [&p](std::size_t f) { return p.oriented[f] != 0; });
+  c.aos.valid = c.aos.valid && drawnOriented(p, order);
   return c.aos;
 }
 
@@ -554,9 +568,7 @@ std::array<KittiApBootstrap, 2> bootstrapPrepared(const PreparedFrames& p, bool 
   for (int b = 0; b < n; ++b) {
     const std::vector<std::size_t> order = resampleOrder(p.frames.size(), options, b);
     ClassCurves c = evaluateClass(p.frames, p.overlaps, order, cls, difficulty, min_overlap, aos);
-    if (aos)
-      c.aos.valid = c.aos.valid && std::all_of(order.begin(), order.end(),
-                                               [&p](std::size_t f) { return p.oriented[f] != 0; });
+    if (aos) c.aos.valid = c.aos.valid && drawnOriented(p, order);
     drawn[0][static_cast<std::size_t>(b)] = drawnValues(c.ap);
     drawn[1][static_cast<std::size_t>(b)] = drawnValues(c.aos);
   }
@@ -570,7 +582,6 @@ std::array<KittiApBootstrap, 2> bootstrapPrepared(const PreparedFrames& p, bool 
 
 KittiEvaluationResult KittiEvaluator::evaluate(const std::vector<FrameLabels>& ground_truth,
                                                const std::vector<FrameLabels>& results) const {
-  checkFrames(ground_truth, results);
   const bool with_bootstrap = options_.bootstrap.resamples > 0 && !ground_truth.empty();
   if (with_bootstrap) checkBootstrapOptions(options_.bootstrap);
   KittiEvaluationResult out;
@@ -578,11 +589,12 @@ KittiEvaluationResult KittiEvaluator::evaluate(const std::vector<FrameLabels>& g
   const std::pair<KittiMetric, bool> geometric[] = {{KittiMetric::kImage, options_.image},
                                                     {KittiMetric::kBev, options_.bev},
                                                     {KittiMetric::k3d, options_.box3d}};
+  PreparedFrames p = prepareFrames(ground_truth, results);
+  const std::vector<std::size_t> all = allFrames(p.frames.size());
+  const bool aos_possible = drawnOriented(p, all);
   for (const auto& [metric, enabled] : geometric) {
     if (!enabled) continue;
-    const PreparedFrames p = prepareFrames(ground_truth, results, metric);
-    const bool aos_possible = orientationAvailable(p.frames);
-    const std::vector<std::size_t> all = allFrames(p.frames.size());
+    computeMetricOverlaps(p, metric);
     const bool with_aos = metric == KittiMetric::kImage && options_.orientation;
     out.setMetricComputed(metric);
     if (with_aos) out.setMetricComputed(KittiMetric::kAos);

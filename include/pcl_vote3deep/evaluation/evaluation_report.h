@@ -32,6 +32,13 @@ struct KittiComparisonEntry {
   KittiApComparison comparison;
 };
 
+/// The comparisons as text, entries grouped by metric then class in their order: a title line
+/// per metric, then per class "  Class:  easy +d [lower, upper] (led a % / b %)  moderate ..."
+/// (11-point AP, or at actual recall levels with recall_sampled; "-" where no resample had both
+/// APs).
+std::string formatKittiComparisonTable(const std::vector<KittiComparisonEntry>& entries,
+                                       bool recall_sampled = false);
+
 /// {metric: {class: {difficulty: {"a": {AP_11, AP_40, AP_11_recall, AP_40_recall}, "b": {...},
 /// "difference": {resamples, valid, confidence, AP_11: [lower, upper], AP_11_std, ...},
 /// "share_a_better", "share_b_better"}}}}: APs in percent, differences in percentage points,
