@@ -169,16 +169,12 @@ int run(int argc, char** argv) {
                                        " ground-truth frames has a result file <id>.txt here");
       KittiBootstrapOptions bo = opt.bootstrap;
       bo.resamples = compare_resamples;
-      std::vector<KittiComparisonEntry> compared;
       std::cout << "difference " << results_dir << " - " << compare_dir << ", 11-point "
                 << (recall_sampled ? "AP at actual recall levels" : "AP")
                 << ", percentage points, with its " << 100.0 * confidence
                 << " % paired-bootstrap interval and the share of resamples each led ("
                 << bo.resamples << " resamples of " << ids.size() << " frames)\n";
-      for (KittiMetric m : result.metrics())
-        for (KittiClass cls : kKittiClasses)
-          for (KittiDifficulty d : kKittiDifficulties)
-            compared.push_back({m, cls, d, evaluator.compare(gt, results, other, m, cls, d, bo)});
+      const std::vector<KittiComparisonEntry> compared = evaluator.compare(gt, results, other, bo);
       std::cout << formatKittiComparisonTable(compared, recall_sampled);
       std::cout << "\n";
       if (!compare_json.empty()) {

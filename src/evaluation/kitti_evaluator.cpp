@@ -578,6 +578,73 @@ std::array<KittiApBootstrap, 2> bootstrapPrepared(const PreparedFrames& p, bool 
   return out;
 }
 
+/// The paired bootstrap of one class and difficulty for two prepared result sets (the same
+/// frames, overlaps of one metric): index 0 the metric, index 1 (with aos, image overlaps only)
+/// its orientation similarity, both from the same resamples and curves, on the OpenMP threads.
+std::array<KittiApComparison, 2> comparePrepared(const PreparedFrames& pa, const PreparedFrames& pb,
+                                                 bool aos, KittiClass cls,
+                                                 KittiDifficulty difficulty, bool loose,
+                                                 const KittiBootstrapOptions& options) {
+  const std::size_t nf = pa.frames.size();
+  const double min_overlap = kittiMinOverlap(cls, loose);
+  // Both of one resample's curves; AOS is valid only where the frames drawn carry orientations.
+  auto curves = [&](const PreparedFrames& p, const std::vector<std::size_t>& order) {
+    ClassCurves c = evaluateClass(p.frames, p.overlaps, order, cls, difficulty, min_overlap, aos);
+    if (aos) c.aos.valid = c.aos.valid && drawnOriented(p, order);
+    return c;
+  };
+  std::array<KittiApComparison, 2> out;
+  {
+    const std::vector<std::size_t> all = allFrames(nf);
+    ClassCurves a = curves(pa, all), b = curves(pb, all);
+    out[0].a = std::move(a.ap);
+    out[0].b = std::move(b.ap);
+    out[1].a = std::move(a.aos);
+    out[1].b = std::move(b.aos);
+  }
+  const int n = options.resamples;
+  std::array<std::vector<Drawn>, 2> drawn;
+  for (auto& d : drawn) d.resize(static_cast<std::size_t>(n));
+  auto difference = [](const KittiApResult& ra, const KittiApResult& rb) {
+    const Drawn da = drawnValues(ra), db = drawnValues(rb);
+    Drawn d;
+    d[0] = da[0] != 0.0 && db[0] != 0.0 ? 1.0 : 0.0;
+    for (int v = 1; v < 5; ++v) d[v] = da[v] - db[v];
+    return d;
+  };
+#pragma omp parallel for schedule(dynamic, 8)
+  for (int b = 0; b < n; ++b) {
+    const std::vector<std::size_t> order = resampleOrder(nf, options, b);
+    const ClassCurves ca = curves(pa, order), cb = curves(pb, order);
+    drawn[0][static_cast<std::size_t>(b)] = difference(ca.ap, cb.ap);
+    if (aos) drawn[1][static_cast<std::size_t>(b)] = difference(ca.aos, cb.aos);
+  }
+  for (int k = 0; k < (aos ? 2 : 1); ++k) {
+    KittiApComparison& c = out[static_cast<std::size_t>(k)];
+    c.difference = summarise(drawn[static_cast<std::size_t>(k)], options);
+    int a_better = 0, b_better = 0;
+    for (const Drawn& d : drawn[static_cast<std::size_t>(k)]) {
+      if (d[0] == 0.0) continue;
+      a_better += d[1] > 0.0;
+      b_better += d[1] < 0.0;
+    }
+    if (c.difference.valid > 0) {
+      c.share_a_better = a_better / static_cast<double>(c.difference.valid);
+      c.share_b_better = b_better / static_cast<double>(c.difference.valid);
+    }
+  }
+  return out;
+}
+
+/// Both result sets prepared on the same ground truth (compare()'s checks).
+std::pair<PreparedFrames, PreparedFrames> preparePair(const std::vector<FrameLabels>& gt,
+                                                      const std::vector<FrameLabels>& a,
+                                                      const std::vector<FrameLabels>& b) {
+  std::pair<PreparedFrames, PreparedFrames> p{prepareFrames(gt, a), prepareFrames(gt, b)};
+  if (p.first.frames.empty()) throw std::invalid_argument("KittiEvaluator::compare: no frames");
+  return p;
+}
+
 }  // namespace
 
 KittiEvaluationResult KittiEvaluator::evaluate(const std::vector<FrameLabels>& ground_truth,
@@ -647,36 +714,38 @@ KittiApComparison KittiEvaluator::compare(const std::vector<FrameLabels>& ground
                                           KittiDifficulty difficulty,
                                           const KittiBootstrapOptions& options) const {
   checkBootstrapOptions(options);
-  const PreparedFrames pa = prepareFrames(ground_truth, results_a, metric);
-  const PreparedFrames pb = prepareFrames(ground_truth, results_b, metric);
-  const std::size_t nf = pa.frames.size();
-  if (nf == 0) throw std::invalid_argument("KittiEvaluator::compare: no frames");
-  const bool loose = options_.loose_overlap;
-  KittiApComparison out;
-  out.a = evaluatePrepared(pa, allFrames(nf), metric, cls, difficulty, loose);
-  out.b = evaluatePrepared(pb, allFrames(nf), metric, cls, difficulty, loose);
-  const int n = options.resamples;
-  std::vector<Drawn> drawn(static_cast<std::size_t>(n));
-#pragma omp parallel for schedule(dynamic, 8)
-  for (int b = 0; b < n; ++b) {
-    const std::vector<std::size_t> order = resampleOrder(nf, options, b);
-    const Drawn da = drawnValues(evaluatePrepared(pa, order, metric, cls, difficulty, loose));
-    const Drawn db = drawnValues(evaluatePrepared(pb, order, metric, cls, difficulty, loose));
-    Drawn& d = drawn[static_cast<std::size_t>(b)];
-    d[0] = da[0] != 0.0 && db[0] != 0.0 ? 1.0 : 0.0;
-    for (int v = 1; v < 5; ++v) d[v] = da[v] - db[v];
+  auto [pa, pb] = preparePair(ground_truth, results_a, results_b);
+  computeMetricOverlaps(pa, metric);
+  computeMetricOverlaps(pb, metric);
+  const bool aos = metric == KittiMetric::kAos;
+  return comparePrepared(pa, pb, aos, cls, difficulty, options_.loose_overlap,
+                         options)[aos ? 1 : 0];
+}
+
+std::vector<KittiComparisonEntry> KittiEvaluator::compare(
+    const std::vector<FrameLabels>& ground_truth, const std::vector<FrameLabels>& results_a,
+    const std::vector<FrameLabels>& results_b, const KittiBootstrapOptions& options) const {
+  checkBootstrapOptions(options);
+  auto [pa, pb] = preparePair(ground_truth, results_a, results_b);
+  const std::pair<KittiMetric, bool> geometric[] = {{KittiMetric::kImage, options_.image},
+                                                    {KittiMetric::kBev, options_.bev},
+                                                    {KittiMetric::k3d, options_.box3d}};
+  std::vector<KittiComparisonEntry> out, aos_entries;
+  for (const auto& [metric, enabled] : geometric) {
+    if (!enabled) continue;
+    computeMetricOverlaps(pa, metric);
+    computeMetricOverlaps(pb, metric);
+    const bool with_aos = metric == KittiMetric::kImage && options_.orientation;
+    for (KittiClass cls : kKittiClasses)
+      for (KittiDifficulty diff : kKittiDifficulties) {
+        std::array<KittiApComparison, 2> c =
+            comparePrepared(pa, pb, with_aos, cls, diff, options_.loose_overlap, options);
+        out.push_back({metric, cls, diff, std::move(c[0])});
+        if (with_aos) aos_entries.push_back({KittiMetric::kAos, cls, diff, std::move(c[1])});
+      }
   }
-  out.difference = summarise(drawn, options);
-  int a_better = 0, b_better = 0;
-  for (const Drawn& d : drawn) {
-    if (d[0] == 0.0) continue;
-    a_better += d[1] > 0.0;
-    b_better += d[1] < 0.0;
-  }
-  if (out.difference.valid > 0) {
-    out.share_a_better = a_better / static_cast<double>(out.difference.valid);
-    out.share_b_better = b_better / static_cast<double>(out.difference.valid);
-  }
+  // evaluate()'s metric order (kKittiMetrics): AOS last.
+  out.insert(out.end(), aos_entries.begin(), aos_entries.end());
   return out;
 }
 

@@ -267,3 +267,53 @@ TEST(KittiBootstrap, SameIntervalsOnOneAndTwoThreads) {
                 .bootstrap.resamples,
             0);
 }
+
+TEST(KittiBootstrap, AllMetricsComparisonEqualsTheSingleCalls) {
+  std::mt19937 rng(17);
+  std::vector<FrameLabels> gt, a;
+  randomFrames(rng, 24, gt, a);
+  std::vector<FrameLabels> b = a;
+  for (std::size_t f = 1; f < b.size(); f += 2)
+    if (!b[f].objects.empty()) b[f].objects.pop_back();
+  KittiBootstrapOptions o;
+  o.resamples = 40;
+  o.seed = 9;
+  for (const bool bev_only : {false, true}) {
+    KittiEvaluator::Options opt;
+    if (bev_only) opt.image = opt.box3d = opt.orientation = false;
+    const KittiEvaluator ev(opt);
+    const std::vector<KittiComparisonEntry> all = ev.compare(gt, a, b, o);
+    // evaluate()'s metrics, in its order, each with every class and difficulty.
+    const std::vector<KittiMetric> metrics = ev.evaluate(gt, a).metrics();
+    ASSERT_EQ(all.size(), metrics.size() * kKittiClasses.size() * kKittiDifficulties.size());
+    std::size_t k = 0;
+    for (KittiMetric m : metrics)
+      for (KittiClass cls : kKittiClasses)
+        for (KittiDifficulty d : kKittiDifficulties) {
+          const KittiComparisonEntry& e = all[k++];
+          ASSERT_EQ(e.metric, m);
+          ASSERT_EQ(e.cls, cls);
+          ASSERT_EQ(e.difficulty, d);
+          const KittiApComparison one = ev.compare(gt, a, b, m, cls, d, o);
+          EXPECT_EQ(e.comparison.a.valid, one.a.valid);
+          EXPECT_DOUBLE_EQ(e.comparison.a.ap_11, one.a.ap_11);
+          EXPECT_DOUBLE_EQ(e.comparison.b.ap_40, one.b.ap_40);
+          EXPECT_EQ(e.comparison.difference.valid, one.difference.valid);
+          EXPECT_DOUBLE_EQ(e.comparison.difference.ap_11.lower, one.difference.ap_11.lower);
+          EXPECT_DOUBLE_EQ(e.comparison.difference.ap_40_recall.upper,
+                           one.difference.ap_40_recall.upper);
+          EXPECT_DOUBLE_EQ(e.comparison.share_a_better, one.share_a_better);
+        }
+    if (!bev_only) {
+      // The cars differ between a and b, so the comparison is not trivially zero.
+      const KittiApComparison& car = all[1].comparison;  // image, Car, moderate
+      EXPECT_GT(car.difference.valid, 0);
+      EXPECT_GT(car.difference.ap_11.upper - car.difference.ap_11.lower, 0.0);
+    }
+  }
+  std::vector<FrameLabels> shorter(b.begin(), b.end() - 1);
+  EXPECT_THROW(KittiEvaluator().compare(gt, a, shorter, o), std::invalid_argument);
+  KittiBootstrapOptions bad = o;
+  bad.resamples = 0;
+  EXPECT_THROW(KittiEvaluator().compare(gt, a, b, bad), std::invalid_argument);
+}

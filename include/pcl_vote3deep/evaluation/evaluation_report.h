@@ -24,14 +24,6 @@ std::string formatKittiResultTable(const KittiEvaluationResult& result, KittiMet
 std::string formatKittiIntervalTable(const KittiEvaluationResult& result, KittiMetric metric,
                                      bool recall_sampled = false);
 
-/// A paired comparison of one metric, class and difficulty (KittiEvaluator::compare).
-struct KittiComparisonEntry {
-  KittiMetric metric = KittiMetric::kImage;
-  KittiClass cls = KittiClass::kCar;
-  KittiDifficulty difficulty = KittiDifficulty::kModerate;
-  KittiApComparison comparison;
-};
-
 /// The comparisons as text, entries grouped by metric then class in their order: a title line
 /// per metric, then per class "  Class:  easy +d [lower, upper] (led a % / b %)  moderate ..."
 /// (11-point AP, or at actual recall levels with recall_sampled; "-" where no resample had both

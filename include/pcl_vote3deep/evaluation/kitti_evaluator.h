@@ -85,6 +85,14 @@ struct KittiApComparison {
   double share_b_better = 0.0;  ///< ... and AP_11(a) < AP_11(b) (the rest are ties)
 };
 
+/// A paired comparison of one metric, class and difficulty (KittiEvaluator::compare).
+struct KittiComparisonEntry {
+  KittiMetric metric = KittiMetric::kImage;
+  KittiClass cls = KittiClass::kCar;
+  KittiDifficulty difficulty = KittiDifficulty::kModerate;
+  KittiApComparison comparison;
+};
+
 /// Results of all computed metrics, classes and difficulties.
 class KittiEvaluationResult {
  public:
@@ -154,6 +162,16 @@ class KittiEvaluator {
                             const std::vector<FrameLabels>& results_b, KittiMetric metric,
                             KittiClass cls, KittiDifficulty difficulty,
                             const KittiBootstrapOptions& options = KittiBootstrapOptions()) const;
+
+  /// compare() for every metric evaluate() computes (Options: image, bev, box3d, orientation),
+  /// class and difficulty, in evaluate()'s metric order (KittiEvaluationResult::metrics()), then
+  /// class, then difficulty: the frames are converted once, their overlaps computed once per
+  /// metric, and AOS comes from the image metric's resamples (one pass of the curves for both).
+  /// The same figures as the single calls.  Throws like compare().
+  std::vector<KittiComparisonEntry> compare(
+      const std::vector<FrameLabels>& ground_truth, const std::vector<FrameLabels>& results_a,
+      const std::vector<FrameLabels>& results_b,
+      const KittiBootstrapOptions& options = KittiBootstrapOptions()) const;
 
  private:
   Options options_;
