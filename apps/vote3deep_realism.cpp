@@ -63,6 +63,8 @@ nlohmann::json summaryJson(const SimToRealSummary& s, const std::string& dirs) {
           {"reflectance_std", s.reflectance_std},
           {"cars", s.cars},
           {"car_points_median", s.car_points_median},
+          {"far_cars", s.far_cars},
+          {"far_car_cabin_share", s.far_car_cabin_share},
           {"cells_above_ground", s.cells.size()},
           {"mean_reflectance_histogram", s.mean_reflectance_histogram},
           {"c_planar_histogram", s.planar_histogram},

@@ -9,7 +9,8 @@
 namespace pcl_vote3deep {
 
 int RealismStatistics::pointsInBox(const pcl::PointCloud<pcl::PointXYZI>& cloud,
-                                   const KittiObject& label, const KittiCalibration& calib) const {
+                                   const KittiObject& label, const KittiCalibration& calib,
+                                   std::vector<float>* heights) const {
   // Corners 0-3: bottom face in cyclic order, 4-7 above them; corners 1, 3 and 4 are the
   // neighbours of corner 0, so the box is c0 + s*e1 + t*e2 + u*e3 with s, t, u in [0, 1].
   const Eigen::Matrix<double, 3, 8> c = calib.boxCornersVelodyne(label);
@@ -32,6 +33,7 @@ int RealismStatistics::pointsInBox(const pcl::PointCloud<pcl::PointXYZI>& cloud,
     if (s < -m || s > l1 + m || t < -m || t > l2 + m) continue;
     if (u < params_.bottom_clearance || u > l3 + m) continue;
     ++n;
+    if (heights) heights->push_back(static_cast<float>(u / l3));
   }
   return n;
 }

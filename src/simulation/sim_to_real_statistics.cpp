@@ -48,6 +48,7 @@ SimToRealFrame SimToRealStatistics::compute(const pcl::PointCloud<pcl::PointXYZI
   rp.object_type = params_.car_type;
   const RealismStatistics counter(rp);
   const double turned = params_.car_turned_degrees * kPi / 180.0;
+  std::vector<float> heights;
   for (const auto& label : labels) {
     if (label.type != params_.car_type) continue;
     ++f.cars_labelled;
@@ -57,6 +58,16 @@ SimToRealFrame SimToRealStatistics::compute(const pcl::PointCloud<pcl::PointXYZI
     if (!f.full_scan && label.truncation > params_.car_max_truncation) continue;
     const Eigen::Vector3d bottom = calib.rectToVelodyne(label.location.cast<double>());
     const double range = std::hypot(bottom.x(), bottom.y());
+    if (range >= params_.far_car_min_range && range <= params_.far_car_max_range) {
+      heights.clear();
+      const int n = counter.pointsInBox(cloud, label, calib, &heights);
+      if (n >= params_.car_min_points) {
+        ++f.far_cars;
+        f.far_car_points += n;
+        f.far_car_cabin_points += std::count_if(
+            heights.begin(), heights.end(), [this](float h) { return h > params_.cabin_fraction; });
+      }
+    }
     if (range < params_.car_min_range || range > params_.car_max_range) continue;
     const int n = counter.pointsInBox(cloud, label, calib);
     if (n >= params_.car_min_points) f.car_points.push_back(n);
@@ -126,8 +137,12 @@ SimToRealSummary SimToRealStatistics::summarize(const std::vector<SimToRealFrame
   double points = 0, cells = 0, ground = 0, far = 0, dark = 0, rsum = 0, rsq = 0;
   std::vector<int> cars;
   int turned = 0;
+  long far_points = 0, far_cabin = 0;
   for (const auto& f : frames) {
     cars.insert(cars.end(), f.car_points.begin(), f.car_points.end());
+    s.far_cars += f.far_cars;
+    far_points += f.far_car_points;
+    far_cabin += f.far_car_cabin_points;
     s.cars_labelled += f.cars_labelled;
     turned += f.cars_turned;
     if (!f.full_scan) continue;
@@ -155,6 +170,7 @@ SimToRealSummary SimToRealStatistics::summarize(const std::vector<SimToRealFrame
   }
   s.cars = static_cast<int>(cars.size());
   s.car_points_median = median(cars);
+  if (far_points > 0) s.far_car_cabin_share = static_cast<double>(far_cabin) / far_points;
   if (s.cars_labelled > 0) s.cars_turned_fraction = static_cast<double>(turned) / s.cars_labelled;
   const int bins = params_.histogram_bins;
   s.mean_reflectance_histogram = histogram(s.cells, kIntensityMean, bins);
@@ -271,6 +287,11 @@ SimToRealComparison SimToRealStatistics::compare(const SimToRealSummary& sim,
   std::snprintf(name, sizeof name, "car points, cars at %.0f-%.0f m (median)",
                 params_.car_min_range, params_.car_max_range);
   rel(name, sim.car_points_median, real.car_points_median, 0.20);
+  std::snprintf(name, sizeof name,
+                "cars at %.0f-%.0f m: returns above %.0f %% of the box height (pooled share)",
+                params_.far_car_min_range, params_.far_car_max_range,
+                100.0 * params_.cabin_fraction);
+  rel(name, sim.far_car_cabin_share, real.far_car_cabin_share, 0.30);
   std::snprintf(name, sizeof name, "cars turned > %.0f deg from the axes (fraction of labels)",
                 params_.car_turned_degrees);
   rel(name, sim.cars_turned_fraction, real.cars_turned_fraction, 0.30);

@@ -127,7 +127,7 @@ TEST(SimulatorRevision, FingerprintOfTheDefaultScenes) {
   }
   std::printf("revision %d: objects %ld, labelled %ld, triangles %ld, position %ld\n",
               kSimulatorRevision, objects, labelled, triangles, position);
-  ASSERT_EQ(kSimulatorRevision, 3) << "update the fingerprint below with the revision";
+  ASSERT_EQ(kSimulatorRevision, 4) << "update the fingerprint below with the revision";
   EXPECT_EQ(objects, 1621);
   EXPECT_EQ(labelled, 145);
   EXPECT_EQ(triangles, 491848);

@@ -90,7 +90,11 @@ TEST(Hdl64eSensor, ReturnModel) {
             s.detectionProbability(car, 0.4f, 0.1f, 30.0f));
   EXPECT_GT(s.detectionProbability(car, 0.6f, 1.0f, 60.0f),
             s.detectionProbability(car, 0.1f, 1.0f, 60.0f));
-  EXPECT_LT(s.detectionProbability(glass, glass.albedo, 1.0f, 10.0f), 0.35f);
+  // Glass (revision 4): a weak echo near the sensor, next to none far away, below paint at both.
+  EXPECT_LT(s.detectionProbability(glass, glass.albedo, 1.0f, 10.0f),
+            s.detectionProbability(car, 0.4f, 1.0f, 10.0f));
+  EXPECT_GT(s.detectionProbability(glass, glass.albedo, 1.0f, 10.0f), 0.4f);
+  EXPECT_LT(s.detectionProbability(glass, glass.albedo, 1.0f, 40.0f), 0.05f);
   EXPECT_EQ(s.detectionProbability(car, 0.4f, 1.0f, 130.0f), 0.0f);  // beyond 120 m
   EXPECT_EQ(s.detectionProbability(car, 0.4f, 0.01f, 10.0f), 0.0f);  // beyond grazing cutoff
   // Reflectance in 0..1: plates bright, road darker, falling with range.

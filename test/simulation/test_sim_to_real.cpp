@@ -238,6 +238,50 @@ TEST(SimToRealStatistics, TurnedCarsAreCountedFromEveryCarLabel) {
   EXPECT_NEAR(axisOffset(3 * kPi + 10 * deg), 10 * deg, 1e-12);
 }
 
+// Far cars' cabin share: returns above 60 % of the box height over all returns of the cars at
+// 30-60 m with enough points, pooled; returns below the bottom clearance and cars outside the
+// window or with too few returns do not count.
+TEST(SimToRealStatistics, FarCarCabinShare) {
+  const KittiCalibration calib;  // identity: velodyne = rectified coordinates
+  auto car = [](float x) {
+    KittiObject o;
+    o.type = "Car";
+    o.location = Eigen::Vector3f(x, 0.0f, 0.0f);
+    o.height = 1.5f, o.width = 1.6f, o.length = 3.9f;
+    return o;
+  };
+  const std::vector<KittiObject> labels = {car(40.0f), car(50.0f), car(15.0f)};
+  pcl::PointCloud<pcl::PointXYZI> cloud;
+  // Points at fractions (s, t, u) of the box's edges from its corner 0.
+  auto fill = [&](const KittiObject& o, int n, float u) {
+    const Eigen::Matrix<double, 3, 8> c = calib.boxCornersVelodyne(o);
+    for (int i = 0; i < n; ++i) {
+      const double s = (i + 0.5) / n, t = 0.5;
+      const Eigen::Vector3d p = c.col(0) + s * (c.col(1) - c.col(0)) + t * (c.col(3) - c.col(0)) +
+                                u * (c.col(4) - c.col(0));
+      pcl::PointXYZI q;
+      q.x = static_cast<float>(p.x()), q.y = static_cast<float>(p.y()),
+      q.z = static_cast<float>(p.z()), q.intensity = 0.1f;
+      cloud.push_back(q);
+    }
+  };
+  fill(labels[0], 30, 0.3f);  // body
+  fill(labels[0], 10, 0.8f);  // cabin
+  fill(labels[0], 5, 0.05f);  // below the bottom clearance (0.2 m): not counted
+  fill(labels[1], 4, 0.8f);   // too few returns: not counted
+  fill(labels[2], 50, 0.8f);  // 15 m: outside the far window
+  const SimToRealStatistics stats;
+  const SimToRealFrame f = stats.compute(cloud, labels, calib);
+  EXPECT_EQ(f.far_cars, 1);
+  EXPECT_EQ(f.far_car_points, 40);
+  EXPECT_EQ(f.far_car_cabin_points, 10);
+  SimToRealFrame g = f;
+  g.far_car_points = 60, g.far_car_cabin_points = 0;
+  const SimToRealSummary s = stats.summarize({f, g});
+  EXPECT_EQ(s.far_cars, 2);
+  EXPECT_DOUBLE_EQ(s.far_car_cabin_share, 10.0 / 100.0);
+}
+
 // ---- the simulator's main figures against the real frames in data/ ----------------------------
 //
 // The shipped defaults, frames 0-19 of seeds 1-4, against the 17 real frames (kitti_sample +
@@ -284,7 +328,9 @@ TEST(SimToRealComparison, DefaultSimulatorStaysCloseToTheRealFrames) {
   const SimToRealComparison c = stats.compare(simulated, real, 1);
   std::printf("%s", simToRealMarkdownTable(c, simulated, real).c_str());
   // Regression bounds, row by row (relative gaps as fractions, TV and AUC absolute).
-  const double bound[] = {0.15, 0.15, 0.15, 0.40, 0.30, 0.15, 0.45, 0.35, 0.09, 0.08, 0.08, 0.63};
+  // The cabin row (8th) measured -15 % with revision 4's glass, +25 % to +50 % with revision 3's.
+  const double bound[] = {0.15, 0.15, 0.15, 0.40, 0.30, 0.15, 0.45,
+                          0.25, 0.35, 0.09, 0.08, 0.08, 0.63};
   ASSERT_EQ(c.rows.size(), sizeof bound / sizeof bound[0]);
   for (std::size_t i = 0; i < c.rows.size(); ++i) {
     const SimToRealRow& r = c.rows[i];

@@ -95,9 +95,10 @@ class RealismStatistics {
                           const std::vector<KittiObject>& labels,
                           const KittiCalibration& calib) const;
   /// Points of the cloud inside a label's 3D box (grown by the margin, above the bottom
-  /// clearance).
+  /// clearance).  With heights, also each counted point's height above the box's bottom as a
+  /// fraction of the box's height (appended; up to 1 + margin / height).
   int pointsInBox(const pcl::PointCloud<pcl::PointXYZI>& cloud, const KittiObject& label,
-                  const KittiCalibration& calib) const;
+                  const KittiCalibration& calib, std::vector<float>* heights = nullptr) const;
 
   /// Pooled summary of a set of frames.
   RealismSummary summarize(const std::vector<FrameStatistics>& frames) const;

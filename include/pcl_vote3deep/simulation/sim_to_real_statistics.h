@@ -1,7 +1,8 @@
 // SimToRealStatistics: what a network trained on simulated frames sees differently in real ones.
 // Per full 360-degree frame: occupied 0.2 m cells, points per occupied cell, ground-return
 // fraction, share of points beyond 40 m, share of dark returns (reflectance < 0.05),
-// reflectance standard deviation; per labelled car at 5-20 m its returns (median); and for the
+// reflectance standard deviation; per labelled car at 5-20 m its returns (median); for cars at
+// 30-60 m the share of their returns in the top 40 % of the box (the cabin); and for the
 // occupied cells above the ground within 40 m the distributions of mean reflectance, c_planar
 // and c_linear (VoxelFeatureEstimation, the detector's own features) plus the AUC of a
 // logistic-regression classifier told to separate the two sets' cells.  The same code runs on
@@ -46,6 +47,13 @@ struct SimToRealParameters {
   float car_max_truncation = 0.3f;
   /// Fewer returns: not counted (the simulator labels such objects DontCare).
   int car_min_points = 5;
+  /// Far cars' cabins: of the returns in Car boxes at this range window (same occlusion,
+  /// truncation and minimum-point rules), the pooled share above cabin_fraction of the box's
+  /// height -- windows, pillars, seats, roof: real cabins go dark with range faster than the
+  /// body below the belt line (docs/simulation.md, "Car cabins").
+  float far_car_min_range = 30.0f;
+  float far_car_max_range = 60.0f;
+  float cabin_fraction = 0.6f;
   /// Headings: a labelled car (any range, occlusion and truncation) more than this far from
   /// the sensor's axes (degrees, geometry/angle.h axisOffset()) counts as turned -- diagonal
   /// parking, curved roads, turning traffic.
@@ -68,9 +76,11 @@ struct SimToRealFrame {
   bool full_scan = false;
   std::size_t points = 0, cells = 0, ground_points = 0, far_points = 0, dark_points = 0;
   double reflectance_sum = 0, reflectance_sq_sum = 0;
-  std::vector<int> car_points;                 ///< returns of each counted car
-  int cars_labelled = 0, cars_turned = 0;      ///< every car label; those turned (headings)
-  std::vector<CellSample> cells_above_ground;  ///< full scans only
+  std::vector<int> car_points;                        ///< returns of each counted car
+  int far_cars = 0;                                   ///< counted cars in the far window
+  long far_car_points = 0, far_car_cabin_points = 0;  ///< their returns; those in the cabin
+  int cars_labelled = 0, cars_turned = 0;             ///< every car label; those turned (headings)
+  std::vector<CellSample> cells_above_ground;         ///< full scans only
 };
 
 /// A set of frames, pooled.
@@ -85,6 +95,8 @@ struct SimToRealSummary {
   double points_per_frame = 0;
   int cars = 0;
   double car_points_median = 0;
+  int far_cars = 0;
+  double far_car_cabin_share = 0;  ///< cabin returns / returns of the far cars, pooled
   int cars_labelled = 0;
   double cars_turned_fraction = 0;  ///< turned cars / labelled cars, all frames
   std::vector<double> mean_reflectance_histogram, planar_histogram, linear_histogram;

@@ -16,6 +16,10 @@ namespace pcl_vote3deep {
 /// 3: headings -- angled parking bays (45 and 60 degrees), turning and lane-changing traffic,
 ///    cars pulling in or out at the curb or askew in parking lanes, bends that turn the
 ///    vehicles along the road (1bde822).
-constexpr int kSimulatorRevision = 3;
+/// 4: car cabins -- windows return a weak echo near the sensor and almost none far away (glass
+///    albedo 0.02, return probability 0.6; was 0.1 / 0.2) and pass less light to the seats behind
+///    them (two-way pane transmission 0.15, was 0.35): far cars lose their cabin returns as
+///    real ones do (docs/simulation.md, "Car cabins").
+constexpr int kSimulatorRevision = 4;
 
 }  // namespace pcl_vote3deep
