@@ -62,10 +62,9 @@ SimToRealFrame SimToRealStatistics::compute(const pcl::PointCloud<pcl::PointXYZI
       heights.clear();
       const int n = counter.pointsInBox(cloud, label, calib, &heights);
       if (n >= params_.car_min_points) {
-        ++f.far_cars;
-        f.far_car_points += n;
-        f.far_car_cabin_points += std::count_if(
-            heights.begin(), heights.end(), [this](float h) { return h > params_.cabin_fraction; });
+        const auto cabin = std::count_if(heights.begin(), heights.end(),
+                                         [this](float h) { return h > params_.cabin_fraction; });
+        f.far_car_cabin_shares.push_back(static_cast<float>(cabin) / static_cast<float>(n));
       }
     }
     if (range < params_.car_min_range || range > params_.car_max_range) continue;
@@ -137,12 +136,11 @@ SimToRealSummary SimToRealStatistics::summarize(const std::vector<SimToRealFrame
   double points = 0, cells = 0, ground = 0, far = 0, dark = 0, rsum = 0, rsq = 0;
   std::vector<int> cars;
   int turned = 0;
-  long far_points = 0, far_cabin = 0;
+  double cabin_sum = 0;
   for (const auto& f : frames) {
     cars.insert(cars.end(), f.car_points.begin(), f.car_points.end());
-    s.far_cars += f.far_cars;
-    far_points += f.far_car_points;
-    far_cabin += f.far_car_cabin_points;
+    s.far_cars += static_cast<int>(f.far_car_cabin_shares.size());
+    for (float c : f.far_car_cabin_shares) cabin_sum += c;
     s.cars_labelled += f.cars_labelled;
     turned += f.cars_turned;
     if (!f.full_scan) continue;
@@ -170,7 +168,7 @@ SimToRealSummary SimToRealStatistics::summarize(const std::vector<SimToRealFrame
   }
   s.cars = static_cast<int>(cars.size());
   s.car_points_median = median(cars);
-  if (far_points > 0) s.far_car_cabin_share = static_cast<double>(far_cabin) / far_points;
+  if (s.far_cars > 0) s.far_car_cabin_share = cabin_sum / s.far_cars;
   if (s.cars_labelled > 0) s.cars_turned_fraction = static_cast<double>(turned) / s.cars_labelled;
   const int bins = params_.histogram_bins;
   s.mean_reflectance_histogram = histogram(s.cells, kIntensityMean, bins);
@@ -288,7 +286,7 @@ SimToRealComparison SimToRealStatistics::compare(const SimToRealSummary& sim,
                 params_.car_min_range, params_.car_max_range);
   rel(name, sim.car_points_median, real.car_points_median, 0.20);
   std::snprintf(name, sizeof name,
-                "cars at %.0f-%.0f m: returns above %.0f %% of the box height (pooled share)",
+                "cars at %.0f-%.0f m: share of returns above %.0f %% of the box height (mean)",
                 params_.far_car_min_range, params_.far_car_max_range,
                 100.0 * params_.cabin_fraction);
   rel(name, sim.far_car_cabin_share, real.far_car_cabin_share, 0.30);

@@ -238,9 +238,9 @@ TEST(SimToRealStatistics, TurnedCarsAreCountedFromEveryCarLabel) {
   EXPECT_NEAR(axisOffset(3 * kPi + 10 * deg), 10 * deg, 1e-12);
 }
 
-// Far cars' cabin share: returns above 60 % of the box height over all returns of the cars at
-// 30-60 m with enough points, pooled; returns below the bottom clearance and cars outside the
-// window or with too few returns do not count.
+// Far cars' cabin share: per car at 30-60 m with enough returns, those above 60 % of the box
+// height over all of its returns, averaged over the cars; returns below the bottom clearance and
+// cars outside the window or with too few returns do not count.
 TEST(SimToRealStatistics, FarCarCabinShare) {
   const KittiCalibration calib;  // identity: velodyne = rectified coordinates
   auto car = [](float x) {
@@ -272,14 +272,13 @@ TEST(SimToRealStatistics, FarCarCabinShare) {
   fill(labels[2], 50, 0.8f);  // 15 m: outside the far window
   const SimToRealStatistics stats;
   const SimToRealFrame f = stats.compute(cloud, labels, calib);
-  EXPECT_EQ(f.far_cars, 1);
-  EXPECT_EQ(f.far_car_points, 40);
-  EXPECT_EQ(f.far_car_cabin_points, 10);
+  ASSERT_EQ(f.far_car_cabin_shares.size(), 1u);
+  EXPECT_FLOAT_EQ(f.far_car_cabin_shares[0], 10.0f / 40.0f);
   SimToRealFrame g = f;
-  g.far_car_points = 60, g.far_car_cabin_points = 0;
+  g.far_car_cabin_shares = {0.0f, 0.5f};
   const SimToRealSummary s = stats.summarize({f, g});
-  EXPECT_EQ(s.far_cars, 2);
-  EXPECT_DOUBLE_EQ(s.far_car_cabin_share, 10.0 / 100.0);
+  EXPECT_EQ(s.far_cars, 3);
+  EXPECT_NEAR(s.far_car_cabin_share, (0.25 + 0.0 + 0.5) / 3.0, 1e-7);
 }
 
 // ---- the simulator's main figures against the real frames in data/ ----------------------------
@@ -328,7 +327,8 @@ TEST(SimToRealComparison, DefaultSimulatorStaysCloseToTheRealFrames) {
   const SimToRealComparison c = stats.compare(simulated, real, 1);
   std::printf("%s", simToRealMarkdownTable(c, simulated, real).c_str());
   // Regression bounds, row by row (relative gaps as fractions, TV and AUC absolute).
-  // The cabin row (8th) measured -15 % with revision 4's glass, +25 % to +50 % with revision 3's.
+  // The cabin row (8th) measures -9 % here with revision 4's glass; revision 3's gave +35 % and
+  // +38 % on the seed-11 and seed-77 sets (the two real sets differ by 44 % from each other).
   const double bound[] = {0.15, 0.15, 0.15, 0.40, 0.30, 0.15, 0.45,
                           0.25, 0.35, 0.09, 0.08, 0.08, 0.63};
   ASSERT_EQ(c.rows.size(), sizeof bound / sizeof bound[0]);

@@ -47,10 +47,12 @@ struct SimToRealParameters {
   float car_max_truncation = 0.3f;
   /// Fewer returns: not counted (the simulator labels such objects DontCare).
   int car_min_points = 5;
-  /// Far cars' cabins: of the returns in Car boxes at this range window (same occlusion,
-  /// truncation and minimum-point rules), the pooled share above cabin_fraction of the box's
-  /// height -- windows, pillars, seats, roof: real cabins go dark with range faster than the
-  /// body below the belt line (docs/simulation.md, "Car cabins").
+  /// Far cars' cabins: for each Car box in this range window (same occlusion, truncation and
+  /// minimum-point rules), the share of its returns above cabin_fraction of the box's height --
+  /// windows, pillars, seats, roof: real cabins go dark with range faster than the body below
+  /// the belt line (docs/simulation.md, "Car cabins").  The summary takes the mean over cars
+  /// (pooling the returns lets the few cars with many points decide; the mean agrees between
+  /// the two real sets, the pooled share does not).
   float far_car_min_range = 30.0f;
   float far_car_max_range = 60.0f;
   float cabin_fraction = 0.6f;
@@ -76,11 +78,10 @@ struct SimToRealFrame {
   bool full_scan = false;
   std::size_t points = 0, cells = 0, ground_points = 0, far_points = 0, dark_points = 0;
   double reflectance_sum = 0, reflectance_sq_sum = 0;
-  std::vector<int> car_points;                        ///< returns of each counted car
-  int far_cars = 0;                                   ///< counted cars in the far window
-  long far_car_points = 0, far_car_cabin_points = 0;  ///< their returns; those in the cabin
-  int cars_labelled = 0, cars_turned = 0;             ///< every car label; those turned (headings)
-  std::vector<CellSample> cells_above_ground;         ///< full scans only
+  std::vector<int> car_points;                 ///< returns of each counted car
+  std::vector<float> far_car_cabin_shares;     ///< per counted car in the far window (30-60 m)
+  int cars_labelled = 0, cars_turned = 0;      ///< every car label; those turned (headings)
+  std::vector<CellSample> cells_above_ground;  ///< full scans only
 };
 
 /// A set of frames, pooled.
@@ -96,7 +97,7 @@ struct SimToRealSummary {
   int cars = 0;
   double car_points_median = 0;
   int far_cars = 0;
-  double far_car_cabin_share = 0;  ///< cabin returns / returns of the far cars, pooled
+  double far_car_cabin_share = 0;  ///< mean over the far cars of their cabin share
   int cars_labelled = 0;
   double cars_turned_fraction = 0;  ///< turned cars / labelled cars, all frames
   std::vector<double> mean_reflectance_histogram, planar_histogram, linear_histogram;
