@@ -12,7 +12,7 @@
 #   timing.md       whole-detector timing on the 17 real frames (camera view and 360, 1 and 2
 #                   threads, per class), and peak memory over a long batch
 # Usage: bash scripts/report.sh [OUT]   (default build/report; needs a build in build/)
-# Takes ~8 min on a 2-core machine with the README's settings (the defaults take longer);
+# Takes ~4-5 min on a 2-core machine with the README's settings (the defaults take longer);
 # SIM_FRAMES, ORIENTATIONS, MEMORY_FRAMES, REPEATS, BOOTSTRAP and ENGINE_PARALLEL=0 (skip the
 # engine-parallel timing) adjust it.  SIM_FRAMES >= 100 gives every class >= 41 moderate objects:
 # with fewer the benchmark's sampling caps AP below 100 even for a perfect detector (29 cyclists:
