@@ -482,15 +482,30 @@ bool drawnOriented(const PreparedFrames& p, const std::vector<std::size_t>& orde
                      [&p](std::size_t f) { return p.oriented[f] != 0; });
 }
 
+/// One class's curves over the frames order draws; with aos, the orientation similarity is
+/// valid only where every drawn frame's detections carry an orientation (drawnOriented).
+ClassCurves drawnCurves(const PreparedFrames& p, const std::vector<std::size_t>& order,
+                        KittiClass cls, KittiDifficulty difficulty, double min_overlap, bool aos) {
+  ClassCurves c = evaluateClass(p.frames, p.overlaps, order, cls, difficulty, min_overlap, aos);
+  if (aos) c.aos.valid = c.aos.valid && drawnOriented(p, order);
+  return c;
+}
+
+/// The geometric metrics the options enable, in evaluate()'s order (AOS rides on the image one).
+std::vector<KittiMetric> geometricMetrics(const KittiEvaluator::Options& o) {
+  std::vector<KittiMetric> out;
+  if (o.image) out.push_back(KittiMetric::kImage);
+  if (o.bev) out.push_back(KittiMetric::kBev);
+  if (o.box3d) out.push_back(KittiMetric::k3d);
+  return out;
+}
+
 KittiApResult evaluatePrepared(const PreparedFrames& p, const std::vector<std::size_t>& order,
                                KittiMetric metric, KittiClass cls, KittiDifficulty difficulty,
                                bool loose) {
   const bool aos = metric == KittiMetric::kAos;
-  ClassCurves c =
-      evaluateClass(p.frames, p.overlaps, order, cls, difficulty, kittiMinOverlap(cls, loose), aos);
-  if (!aos) return c.ap;
-  c.aos.valid = c.aos.valid && drawnOriented(p, order);
-  return c.aos;
+  ClassCurves c = drawnCurves(p, order, cls, difficulty, kittiMinOverlap(cls, loose), aos);
+  return aos ? std::move(c.aos) : std::move(c.ap);
 }
 
 /// Percentile interval (linear interpolation between order statistics) and standard deviation.
@@ -567,8 +582,7 @@ std::array<KittiApBootstrap, 2> bootstrapPrepared(const PreparedFrames& p, bool 
 #pragma omp parallel for schedule(dynamic, 8)
   for (int b = 0; b < n; ++b) {
     const std::vector<std::size_t> order = resampleOrder(p.frames.size(), options, b);
-    ClassCurves c = evaluateClass(p.frames, p.overlaps, order, cls, difficulty, min_overlap, aos);
-    if (aos) c.aos.valid = c.aos.valid && drawnOriented(p, order);
+    const ClassCurves c = drawnCurves(p, order, cls, difficulty, min_overlap, aos);
     drawn[0][static_cast<std::size_t>(b)] = drawnValues(c.ap);
     drawn[1][static_cast<std::size_t>(b)] = drawnValues(c.aos);
   }
@@ -587,11 +601,8 @@ std::array<KittiApComparison, 2> comparePrepared(const PreparedFrames& pa, const
                                                  const KittiBootstrapOptions& options) {
   const std::size_t nf = pa.frames.size();
   const double min_overlap = kittiMinOverlap(cls, loose);
-  // Both of one resample's curves; AOS is valid only where the frames drawn carry orientations.
   auto curves = [&](const PreparedFrames& p, const std::vector<std::size_t>& order) {
-    ClassCurves c = evaluateClass(p.frames, p.overlaps, order, cls, difficulty, min_overlap, aos);
-    if (aos) c.aos.valid = c.aos.valid && drawnOriented(p, order);
-    return c;
+    return drawnCurves(p, order, cls, difficulty, min_overlap, aos);
   };
   std::array<KittiApComparison, 2> out;
   {
@@ -653,22 +664,17 @@ KittiEvaluationResult KittiEvaluator::evaluate(const std::vector<FrameLabels>& g
   if (with_bootstrap) checkBootstrapOptions(options_.bootstrap);
   KittiEvaluationResult out;
   out.num_frames = ground_truth.size();
-  const std::pair<KittiMetric, bool> geometric[] = {{KittiMetric::kImage, options_.image},
-                                                    {KittiMetric::kBev, options_.bev},
-                                                    {KittiMetric::k3d, options_.box3d}};
   PreparedFrames p = prepareFrames(ground_truth, results);
   const std::vector<std::size_t> all = allFrames(p.frames.size());
-  const bool aos_possible = drawnOriented(p, all);
-  for (const auto& [metric, enabled] : geometric) {
-    if (!enabled) continue;
+  for (KittiMetric metric : geometricMetrics(options_)) {
     computeMetricOverlaps(p, metric);
     const bool with_aos = metric == KittiMetric::kImage && options_.orientation;
     out.setMetricComputed(metric);
     if (with_aos) out.setMetricComputed(KittiMetric::kAos);
     for (KittiClass cls : kKittiClasses)
       for (KittiDifficulty diff : kKittiDifficulties) {
-        ClassCurves c = evaluateClass(p.frames, p.overlaps, all, cls, diff,
-                                      kittiMinOverlap(cls, options_.loose_overlap), with_aos);
+        ClassCurves c =
+            drawnCurves(p, all, cls, diff, kittiMinOverlap(cls, options_.loose_overlap), with_aos);
         KittiApResult& ap = out.get(metric, cls, diff);
         ap = std::move(c.ap);
         std::array<KittiApBootstrap, 2> intervals;
@@ -679,7 +685,6 @@ KittiEvaluationResult KittiEvaluator::evaluate(const std::vector<FrameLabels>& g
         if (with_aos) {
           KittiApResult& aos = out.get(KittiMetric::kAos, cls, diff);
           aos = std::move(c.aos);
-          aos.valid = aos.valid && aos_possible;
           aos.bootstrap = intervals[1];
         }
       }
@@ -727,12 +732,8 @@ std::vector<KittiComparisonEntry> KittiEvaluator::compare(
     const std::vector<FrameLabels>& results_b, const KittiBootstrapOptions& options) const {
   checkBootstrapOptions(options);
   auto [pa, pb] = preparePair(ground_truth, results_a, results_b);
-  const std::pair<KittiMetric, bool> geometric[] = {{KittiMetric::kImage, options_.image},
-                                                    {KittiMetric::kBev, options_.bev},
-                                                    {KittiMetric::k3d, options_.box3d}};
   std::vector<KittiComparisonEntry> out, aos_entries;
-  for (const auto& [metric, enabled] : geometric) {
-    if (!enabled) continue;
+  for (KittiMetric metric : geometricMetrics(options_)) {
     computeMetricOverlaps(pa, metric);
     computeMetricOverlaps(pb, metric);
     const bool with_aos = metric == KittiMetric::kImage && options_.orientation;

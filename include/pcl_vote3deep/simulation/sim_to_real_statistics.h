@@ -79,7 +79,7 @@ struct SimToRealFrame {
   std::size_t points = 0, cells = 0, ground_points = 0, far_points = 0, dark_points = 0;
   double reflectance_sum = 0, reflectance_sq_sum = 0;
   std::vector<int> car_points;                 ///< returns of each counted car
-  std::vector<float> far_car_cabin_shares;     ///< per counted car in the far window (30-60 m)
+  std::vector<float> far_car_cabin_shares;     ///< per counted car at far_car_min/max_range
   int cars_labelled = 0, cars_turned = 0;      ///< every car label; those turned (headings)
   std::vector<CellSample> cells_above_ground;  ///< full scans only
 };
