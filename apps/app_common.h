@@ -26,15 +26,19 @@
 //   takes "-1" as 2^64-1.
 // * InputScope scope("path or --option value"): names what is being processed for messages of
 //   exceptions that do not name it themselves (JSON errors, std::bad_alloc, ...).
-// * Progress: progressLine(text) rewrites one "\r" status line on stderr; every error, warning
-//   and endProgressLine() first ends it, so a message never lands glued to a progress line.
+// * Progress: progressLine(text) rewrites one "\r" status line on stderr (not a terminal: a line
+//   every 30 s); every error, warning and endProgressLine() first ends it, so a message never
+//   lands glued to a progress line.
 // * Batches: BatchFailures::fail(file, message) prints "APP: error: FILE: message (skipped)"
 //   and counts; BatchFailures::finish(total) prints "APP: N of M inputs failed" and returns 3
 //   (or 0 when nothing failed).  Library code never prints: it throws, the app decides.
 #pragma once
 
+#include <unistd.h>
+
 #include <boost/program_options.hpp>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -74,6 +78,9 @@ struct AppState {
   std::string unwound_input;        // innermost scope an exception left through
   bool progress_open = false;
   std::size_t progress_width = 0;
+  int progress_tty = -1;                                  // stderr a terminal? (-1: not asked yet)
+  std::chrono::steady_clock::time_point progress_last{};  // last status line (not a terminal)
+  bool progress_any = false;                              // one was written (not a terminal)
 };
 inline AppState& state() {
   static AppState s;
@@ -117,9 +124,26 @@ inline std::string currentInput() {
 
 // ---- progress line and messages ------------------------------------------------------------
 
-/// Rewrites the one-line progress status on stderr ("\r" + text).
+/// How often progressLine writes when stderr is not a terminal (a log file or a pipe).
+constexpr double kProgressLogSeconds = 30.0;
+
+/// Rewrites the one-line progress status on stderr ("\r" + text).  When stderr is not a
+/// terminal, "\r" rewrites would pile up in the log: the status is written as a line of its own,
+/// at most every kProgressLogSeconds.
 inline void progressLine(const std::string& text) {
   auto& st = detail::state();
+  if (st.progress_tty < 0) st.progress_tty = isatty(fileno(stderr)) ? 1 : 0;
+  if (st.progress_tty == 0) {
+    const auto now = std::chrono::steady_clock::now();
+    if (st.progress_any &&
+        std::chrono::duration<double>(now - st.progress_last).count() < kProgressLogSeconds)
+      return;
+    std::fprintf(stderr, "%s\n", text.c_str());
+    std::fflush(stderr);
+    st.progress_last = now;
+    st.progress_any = true;
+    return;
+  }
   // Pad with blanks so a shorter line fully covers the previous one.
   const std::size_t pad = st.progress_width > text.size() ? st.progress_width - text.size() : 0;
   std::fprintf(stderr, "\r%s%s", text.c_str(), std::string(pad, ' ').c_str());

@@ -71,11 +71,12 @@ void printProgress(const TrainingProgress& p, bool is_root) {
 }
 
 int run(int argc, char** argv) {
-  std::string data, cls = "Car", model = "B", train_ids, val_ids, val_data, out, resume;
+  std::string data, cls = "Car", model = "B", train_ids, val_ids, val_data, out, resume, init;
   std::string filters = "8", epochs = "100", threads = "0", seed = "1", hnm_every = "10",
               hnm_per_frame = "10", val_every = "5", orientations = "4", min_points = "5", l1 = "0",
               hnm_threshold = "-0.5", val_threshold = "-0.5", stop_after = "0",
-              hnm_max_overlap = "0.25", output_percentile = "50", positive_fraction = "0";
+              hnm_max_overlap = "0.25", output_percentile = "50", positive_fraction = "0",
+              learning_rate = "0.001";
   po::options_description desc(
       "vote3deep_train: train a Vote3Deep class model on KITTI-layout data (velodyne/, label_2/,\n"
       "calib/) by the paper's procedure; the defaults are the paper's settings.  Under\n"
@@ -101,6 +102,11 @@ int run(int argc, char** argv) {
       "resume", po::value(&resume),
       "continue the run in this folder exactly where it stopped (with --epochs: extend a "
       "finished or shorter run to that many epochs)")(
+      "init", po::value(&init),
+      "fine-tune: start from this model file's weights and boxes instead of He initialisation "
+      "(--model and --filters default to its architecture)")(
+      "learning-rate", po::value(&learning_rate)->default_value("0.001"),
+      "SGD learning rate (the paper's 1e-3; lower for fine-tuning)")(
       "threads", po::value(&threads)->default_value("0"), "threads (0: all cores)")(
       "seed", po::value(&seed)->default_value("1"), "random seed")(
       "hnm-every", po::value(&hnm_every)->default_value("10"),
@@ -170,11 +176,21 @@ int run(int argc, char** argv) {
     if (model.size() != 1 || std::string("ABCDEabcde").find(model[0]) == std::string::npos)
       throw app::UsageError("--model must be one of A, B, C, D, E, not '" + model + "'");
     TrainerOptions o;
+    if (!init.empty()) {  // --model and --filters default to the init model's architecture
+      const Model m = loadModel(init);
+      const ModelDescription& d = m.network->description();
+      if (vm["model"].defaulted() && d.name.size() == 1) model = d.name;
+      if (vm["filters"].defaulted() && d.layers.size() > 1)
+        filters = std::to_string(d.layers.front().out_channels);
+      o.init_model = init;
+    }
     o.command_line = app::commandLine(argc, argv);
     o.class_name = cls;
     o.model = static_cast<char>(std::toupper(static_cast<unsigned char>(model[0])));
     o.hidden_filters = app::parseInteger<int>("--filters", filters, 1, 1024);
     o.l1_lambda = static_cast<float>(app::parseReal("--l1", l1, 0.0, 1e6));
+    o.sgd.learning_rate =
+        static_cast<float>(app::parseReal("--learning-rate", learning_rate, 1e-12, 10.0));
     o.epochs = app::parseInteger<int>("--epochs", epochs, 1, 1000000);
     o.threads = app::parseInteger<int>("--threads", threads, 0, 4096);
     o.seed = app::parseInteger<std::uint64_t>("--seed", seed);

@@ -223,7 +223,8 @@ json optionsToJson(const TrainerOptions& o) {
               {"min_points", o.min_points},
               {"percentile", o.percentile},
               {"output_percentile", o.output_percentile},
-              {"command_line", o.command_line}};
+              {"command_line", o.command_line},
+              {"init_model", o.init_model}};
 }
 TrainerOptions optionsFromJson(const json& j) {
   TrainerOptions o;
@@ -253,7 +254,22 @@ TrainerOptions optionsFromJson(const json& j) {
   // Runs started before the output box existed reported the class box.
   o.output_percentile = j.value("output_percentile", 0.0f);
   o.command_line = j.value("command_line", std::string());
+  o.init_model = j.value("init_model", std::string());  // absent in older runs: He init
   return o;
+}
+
+/// The run folder's copy of TrainerOptions::init_model.
+constexpr const char* kInitModelFile = "init.v3dmodel";
+
+/// Throws std::invalid_argument if `init` cannot start a run with options `o`.
+void checkInitModel(const Model& init, const TrainerOptions& o) {
+  if (init.metadata.class_name != o.class_name)
+    throw std::invalid_argument("Trainer: init model " + o.init_model + " detects " +
+                                init.metadata.class_name + ", not " + o.class_name);
+  if (std::abs(init.metadata.cell_size - o.cell_size) > 1e-6f)
+    throw std::invalid_argument("Trainer: init model " + o.init_model + " has " +
+                                std::to_string(init.metadata.cell_size) + " m cells, not " +
+                                std::to_string(o.cell_size));
 }
 
 void validateOptions(const TrainerOptions& o) {
@@ -296,10 +312,19 @@ Trainer::Trainer(const TrainerOptions& options, TrainingSet training,
       throw TrainingDataError("validation set " + std::to_string(i + 1) + " (" +
                               validation_[i].folders().front().path + ") has no " +
                               options_.class_name + " labels");
-  prepare();
-  net_->initializeHe(static_cast<std::uint32_t>(mixSeed(options_.seed, 0x4845)));
+  if (options_.init_model.empty()) {
+    prepare();
+    net_->initializeHe(static_cast<std::uint32_t>(mixSeed(options_.seed, 0x4845)));
+  } else {
+    const Model init = loadModel(options_.init_model);
+    prepare(&init);
+    net_->setFlatParameters(init.network->flatParameters());
+  }
   if (comm_->rank() == 0) {
     fs::create_directories(run_dir_);
+    if (!options_.init_model.empty())  // the run's own copy: resume() reads it
+      fs::copy_file(options_.init_model, fs::path(run_dir_) / kInitModelFile,
+                    fs::copy_options::overwrite_existing);
     writeWholeFileAtomic((fs::path(run_dir_) / "run.json").string(), optionsJson());
   }
 }
@@ -312,23 +337,34 @@ std::string Trainer::optionsJson() const {
       .dump(2);
 }
 
-void Trainer::prepare() {
-  // Class box from the training labels, network for its receptive field.
+void Trainer::prepare(const Model* init) {
+  // Class box from the training labels (or the init model), network for its receptive field.
   std::vector<OrientedBox> all;
   for (const TrainingFrame& f : training_.frames())
     all.insert(all.end(), f.objects.begin(), f.objects.end());
   if (all.empty())
     throw TrainingDataError("training set has no " + options_.class_name +
                             " labels: no positive examples");
-  const ObjectBox box = percentileClassBox(all, options_.percentile);
+  if (init) {
+    checkInitModel(*init, options_);
+    init_provenance_ = init->metadata.provenance;
+  }
+  const ObjectBox box = init ? init->metadata.box : percentileClassBox(all, options_.percentile);
   const ModelDescription desc =
       paperModel(options_.model, box, options_.cell_size, options_.hidden_filters);
+  if (init && !(desc == init->network->description()))
+    throw std::invalid_argument("Trainer: init model " + options_.init_model +
+                                " is not the Model " + std::string(1, options_.model) + " with " +
+                                std::to_string(options_.hidden_filters) +
+                                " filters these options build for its box");
   net_ = std::make_shared<Network>(desc);
   metadata_ = ModelMetadata();
   metadata_.class_name = options_.class_name;
   metadata_.cell_size = options_.cell_size;
   metadata_.box = box;
-  if (options_.output_percentile > 0.0f)
+  if (init)
+    metadata_.output_box = init->metadata.output_box;
+  else if (options_.output_percentile > 0.0f)
     metadata_.output_box = percentileClassBox(all, options_.output_percentile);
   metadata_.orientation_bins = options_.orientations;
   metadata_.score_threshold = 0.0f;
@@ -412,6 +448,7 @@ std::string Trainer::provenance() const {
          {"positives", numPositives()},
          {"epochs_done", epoch_},
          {"best_epoch", best_epoch_}};
+  if (!init_provenance_.empty()) j["init_model_provenance"] = init_provenance_;
   if (!history_.empty() && !history_.back().validation.empty()) {
     json v = json::array();
     for (const auto& r : history_.back().validation)
@@ -448,6 +485,11 @@ int Trainer::train(const ProgressCallback& progress, int max_epochs) {
   while (epoch_ < options_.epochs && (max_epochs < 0 || done < max_epochs)) {
     EpochRecord rec;
     rec.epoch = epoch_ + 1;
+    // Fine-tuning: the init model is trained already, so its false positives are mined before
+    // the first epoch (random negatives alone would unlearn them); recorded with epoch 1.
+    if (epoch_ == 0 && !options_.init_model.empty() && options_.hnm_every > 0 &&
+        options_.hnm.per_frame > 0)
+      mine(progress, rec);
     runEpoch(progress, rec);
     ++epoch_;
     if (epoch_ % options_.val_every == 0 || epoch_ == options_.epochs) validate(progress, rec);
@@ -636,9 +678,9 @@ void Trainer::mine(const ProgressCallback& progress, EpochRecord& rec) {
   std::stable_sort(all.begin(), all.end(), [](const TrainingExample& a, const TrainingExample& b) {
     return a.frame < b.frame;
   });
-  rec.mined_added = all.size();
+  rec.mined_added += all.size();
   for (auto& e : all) examples_.push_back(std::move(e));
-  rec.hnm_seconds = secondsSince(t0);
+  rec.hnm_seconds += secondsSince(t0);
 }
 
 void Trainer::validate(const ProgressCallback& progress, EpochRecord& rec) {
@@ -719,7 +761,12 @@ std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, Communicato
     for (const auto& v : run.at("validation"))
       t->validation_.push_back(setFromJson(v, t->options_.class_name, "validation"));
   }
-  t->prepare();
+  if (t->options_.init_model.empty()) {
+    t->prepare();
+  } else {
+    const Model init = loadModel((fs::path(run_dir) / kInitModelFile).string());
+    t->prepare(&init);
+  }
   t->net_->setFlatParameters(r.getFloats());
   const std::vector<float> velocity = r.getFloats();
   t->optimizer_->setState(velocity, head.at("steps").get<std::uint64_t>());

@@ -49,6 +49,16 @@ if(TARGET vote3deep_train)
   vote3deep_add_app_test(NAME vote3deep_train_no_checkpoint EXPECT fail
     COMMAND vote3deep_train --resume ${CMAKE_CURRENT_BINARY_DIR}/never_ran
     REGEX "no checkpoint to resume from")
+  vote3deep_add_app_test(NAME vote3deep_train_missing_init_model EXPECT fail
+    COMMAND vote3deep_train --init ${CMAKE_CURRENT_BINARY_DIR}/no_such.v3dmodel
+            --data ${PROJECT_SOURCE_DIR}/data/kitti_sample
+            --val-data ${PROJECT_SOURCE_DIR}/data/kitti_sample --out ${CMAKE_CURRENT_BINARY_DIR}/bad
+    REGEX "no_such.v3dmodel")
+  vote3deep_add_app_test(NAME vote3deep_train_init_of_another_class EXPECT fail
+    COMMAND vote3deep_train --init ${PROJECT_SOURCE_DIR}/data/models/pedestrian.v3dmodel
+            --data ${PROJECT_SOURCE_DIR}/data/kitti_sample
+            --val-data ${PROJECT_SOURCE_DIR}/data/kitti_sample --out ${CMAKE_CURRENT_BINARY_DIR}/bad
+    REGEX "pedestrian.v3dmodel detects Pedestrian, not Car")
 endif()
 
 # MPI: 2 processes give the model of 1 process (to float rounding; see RunMpiTrainingTest.cmake).

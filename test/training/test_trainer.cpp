@@ -163,6 +163,60 @@ TEST(Trainer, ExtendedRunIsTheLongerRun) {
   EXPECT_EQ(Trainer::resume(b.string(), nullptr)->options().epochs, 6);
 }
 
+TEST(Trainer, FineTuningStartsFromTheInitModelAndResumesFromItsCopy) {
+  const fs::path base = test::freshTestDir("trainer_init_base");
+  TrainerOptions o = tinyOptions();
+  o.epochs = 2;
+  Trainer(o, trainSet(), valSets(), base.string()).train();
+  const fs::path init = base / "init_source.v3dmodel";
+  fs::copy_file(base / "last.v3dmodel", init);
+  const Model m = loadModel(init.string());
+
+  TrainerOptions ft = tinyOptions();
+  ft.init_model = init.string();
+  ft.seed = 8;
+  ft.epochs = 3;
+  const fs::path a = test::freshTestDir("trainer_init_whole");
+  Trainer ta(ft, trainSet(), valSets(), a.string());
+  // The init model's weights and boxes, not He initialisation or the labels' percentiles.
+  EXPECT_EQ(ta.network().flatParameters(), m.network->flatParameters());
+  EXPECT_EQ(ta.metadata().box.length, m.metadata.box.length);
+  EXPECT_EQ(ta.metadata().output_box.width, m.metadata.output_box.width);
+  EXPECT_TRUE(fs::exists(a / "init.v3dmodel"));
+  ta.train();
+  ASSERT_EQ(ta.history().size(), 3u);
+  EXPECT_GT(ta.history()[0].mined_added, 0u);  // mined before the first epoch
+  EXPECT_GT(ta.history()[0].mined, 0u);        // and trained on in it
+  EXPECT_NE(ta.network().flatParameters(), m.network->flatParameters());
+  const auto prov =
+      nlohmann::json::parse(loadModel((a / "last.v3dmodel").string()).metadata.provenance);
+  EXPECT_EQ(prov.at("init_model_provenance"), m.metadata.provenance);
+  EXPECT_EQ(prov.at("options").at("init_model"), init.string());
+
+  // Interrupted after epoch 1, the source model deleted: resume reads the run folder's copy.
+  const fs::path b = test::freshTestDir("trainer_init_interrupted");
+  EXPECT_EQ(Trainer(ft, trainSet(), valSets(), b.string()).train(nullptr, 1), 1);
+  fs::remove(init);
+  auto r = Trainer::resume(b.string(), nullptr);
+  EXPECT_EQ(r->train(), 2);
+  EXPECT_EQ(bytes(a / "last.v3dmodel"), bytes(b / "last.v3dmodel"));
+
+  // A model of another class, cell size or architecture is refused before training.
+  fs::copy_file(base / "last.v3dmodel", init);
+  TrainerOptions bad = ft;
+  bad.hidden_filters = 8;
+  EXPECT_THROW(Trainer(bad, trainSet(), valSets(), b.string()), std::invalid_argument);
+  bad = ft;
+  bad.class_name = "Pedestrian";
+  EXPECT_THROW(Trainer(bad, trainSet(), valSets(), b.string()), std::invalid_argument);
+  bad = ft;
+  bad.cell_size = 0.25f;
+  EXPECT_THROW(Trainer(bad, trainSet(), valSets(), b.string()), std::invalid_argument);
+  bad = ft;
+  bad.init_model = (b / "missing.v3dmodel").string();
+  EXPECT_THROW(Trainer(bad, trainSet(), valSets(), b.string()), ModelFileError);
+}
+
 TEST(Trainer, ThreadCountDoesNotChangeTheModel) {
   const fs::path a = test::freshTestDir("trainer_threads1");
   const fs::path b = test::freshTestDir("trainer_threads2");

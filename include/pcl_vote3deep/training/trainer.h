@@ -67,6 +67,12 @@ struct TrainerOptions {
   /// How the run was started (e.g. the app's command line), recorded in the models' provenance
   /// beside the source version; empty: not recorded.
   std::string command_line;
+  /// Fine-tuning: the model file whose network (weights and architecture) and boxes (fixed and
+  /// reported) the run starts from, instead of He initialisation and the training labels'
+  /// percentiles (empty: the paper's).  Its class and cell size must be this run's, its network
+  /// the one `model` and `hidden_filters` build for its box.  The run folder keeps a copy
+  /// (init.v3dmodel) that resume() reads.  With mining on, a round runs before the first epoch.
+  std::string init_model;
 };
 
 /// One epoch's figures (one CSV row).
@@ -78,7 +84,9 @@ struct EpochRecord {
   double examples_per_s = 0, seconds = 0;
   std::vector<double> sparsity;  ///< per hidden layer: mean fraction of non-zero activations
   std::vector<ValidationResult> validation;  ///< per validation set (empty if not validated)
-  std::size_t mined_added = 0;               ///< negatives added after this epoch
+  /// Negatives added after this epoch (fine-tuning: epoch 1's also counts the round mined
+  /// before it).
+  std::size_t mined_added = 0;
   double hnm_seconds = 0, validation_seconds = 0;
 };
 
@@ -99,8 +107,9 @@ class Trainer {
   /// A new run in run_dir (created; existing checkpoints there are overwritten).  Reads every
   /// training frame, computes the class box, builds the network and the initial examples.
   /// Throws TrainingDataError (bad data: unreadable clouds, a label outside its cloud, a class
-  /// with no usable examples, an empty validation set) or std::invalid_argument (options), all
-  /// before any training.
+  /// with no usable examples, an empty validation set), ModelFileError (an unreadable
+  /// init_model) or std::invalid_argument (options, an init_model of another class, cell size
+  /// or architecture), all before any training.
   Trainer(const TrainerOptions& options, TrainingSet training, std::vector<TrainingSet> validation,
           const std::string& run_dir, Communicator::Ptr comm = nullptr);
 
@@ -145,7 +154,9 @@ class Trainer {
 
  private:
   Trainer() = default;
-  void prepare();
+  /// Boxes, network, extractor, optimiser and the initial examples; `init` (fine-tuning): the
+  /// model whose boxes and architecture the run takes (its weights are set by the caller).
+  void prepare(const Model* init = nullptr);
   void runEpoch(const ProgressCallback& progress, EpochRecord& rec);
   void mine(const ProgressCallback& progress, EpochRecord& rec);
   void validate(const ProgressCallback& progress, EpochRecord& rec);
@@ -170,6 +181,7 @@ class Trainer {
   std::vector<EpochRecord> history_;
   double best_ap_ = -1.0;
   int best_epoch_ = 0;
+  std::string init_provenance_;  ///< the init model's provenance (fine-tuning), recorded in ours
 };
 
 }  // namespace pcl_vote3deep
