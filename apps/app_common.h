@@ -46,6 +46,7 @@
 #include <functional>
 #include <limits>
 #include <new>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -78,9 +79,8 @@ struct AppState {
   std::string unwound_input;        // innermost scope an exception left through
   bool progress_open = false;
   std::size_t progress_width = 0;
-  int progress_tty = -1;                                  // stderr a terminal? (-1: not asked yet)
-  std::chrono::steady_clock::time_point progress_last{};  // last status line (not a terminal)
-  bool progress_any = false;                              // one was written (not a terminal)
+  int progress_tty = -1;  // stderr a terminal? (-1: not asked yet)
+  std::optional<std::chrono::steady_clock::time_point> progress_last;  // not a terminal: last line
 };
 inline AppState& state() {
   static AppState s;
@@ -135,13 +135,12 @@ inline void progressLine(const std::string& text) {
   if (st.progress_tty < 0) st.progress_tty = isatty(fileno(stderr)) ? 1 : 0;
   if (st.progress_tty == 0) {
     const auto now = std::chrono::steady_clock::now();
-    if (st.progress_any &&
-        std::chrono::duration<double>(now - st.progress_last).count() < kProgressLogSeconds)
+    if (st.progress_last &&
+        std::chrono::duration<double>(now - *st.progress_last).count() < kProgressLogSeconds)
       return;
     std::fprintf(stderr, "%s\n", text.c_str());
     std::fflush(stderr);
     st.progress_last = now;
-    st.progress_any = true;
     return;
   }
   // Pad with blanks so a shorter line fully covers the previous one.

@@ -322,9 +322,10 @@ Trainer::Trainer(const TrainerOptions& options, TrainingSet training,
   }
   if (comm_->rank() == 0) {
     fs::create_directories(run_dir_);
-    if (!options_.init_model.empty())  // the run's own copy: resume() reads it
-      fs::copy_file(options_.init_model, fs::path(run_dir_) / kInitModelFile,
-                    fs::copy_options::overwrite_existing);
+    const fs::path copy = fs::path(run_dir_) / kInitModelFile;  // resume() reads it
+    if (!options_.init_model.empty() &&
+        !(fs::exists(copy) && fs::equivalent(options_.init_model, copy)))
+      fs::copy_file(options_.init_model, copy, fs::copy_options::overwrite_existing);
     writeWholeFileAtomic((fs::path(run_dir_) / "run.json").string(), optionsJson());
   }
 }
