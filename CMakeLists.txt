@@ -11,6 +11,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# ccache, when installed (scripts/setup.sh installs it): rebuilds of a fresh clone or another
+# worktree reuse objects, since paths under the source tree are hashed relative to it.
+find_program(VOTE3DEEP_CCACHE ccache)
+if(VOTE3DEEP_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} ${VOTE3DEEP_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} ${VOTE3DEEP_CCACHE})
+endif()
 include(GNUInstallDirs)
 option(BUILD_SHARED_LIBS "Build shared libraries" ON)
 # Installed apps find the installed libraries wherever the prefix is.

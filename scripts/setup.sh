@@ -17,7 +17,7 @@ PACKAGES=(
   nlohmann-json3-dev libpng-dev zlib1g-dev libembree-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
-  clang-format
+  clang-format ccache
 )
 if [ "${WITH_BASELINES:-0}" = 1 ]; then
   PACKAGES+=(libopen3d-dev libtorch-dev)
