@@ -8,7 +8,7 @@
 //   body(argc, argv) parses options, calls the library and returns an exit code.  runApp catches
 //   everything that escapes it and prints ONE line on stderr, "APP: error: ..." (or
 //   "APP: usage error: ...", followed by the usage text given to setUsage()).
-// * Exit codes (README, "Reliability"):
+// * Exit codes (docs/reliability.md):
 //       0  kExitSuccess          success
 //       1  kExitError            error: a bad input file (the message names it, and the line for
 //                                text files) or a runtime failure (write failed, out of memory)

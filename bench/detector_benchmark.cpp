@@ -13,7 +13,7 @@
 // Without --models, the bundled data/models are used if present, else He-initialised networks
 // of the paper's test-submission architectures (Car Model B, Pedestrian and Cyclist Model D,
 // 8 filters) -- their timing is labelled "untrained" (trained models are sparser or denser
-// depending on the L1 penalty, see the README).
+// depending on the L1 penalty: docs/results.md, sparsity study).
 #include <sys/resource.h>
 
 #include <algorithm>

@@ -12,7 +12,7 @@
 #   timing.md       whole-detector timing on the 17 real frames (camera view and 360, 1 and 2
 #                   threads, per class), and peak memory over a long batch
 # Usage: bash scripts/report.sh [OUT]   (default build/report; needs a build in build/)
-# Takes ~4-5 min on a 2-core machine with the README's settings (the defaults take longer);
+# Takes ~4-5 min on a 2-core machine with the settings in docs/results.md (defaults: longer);
 # SIM_FRAMES, ORIENTATIONS, MEMORY_FRAMES, REPEATS, BOOTSTRAP and ENGINE_PARALLEL=0 (skip the
 # engine-parallel timing) adjust it.  SIM_FRAMES >= 100 gives every class >= 41 moderate objects:
 # with fewer the benchmark's sampling caps AP below 100 even for a perfect detector (29 cyclists:
@@ -47,7 +47,7 @@ done
 
 # AP is measured on every detection above score -1, as benchmark submissions report: the models'
 # own thresholds (best F1 on sim_val, scripts/calibrate_thresholds.sh) trade recall for a short
-# list, which lowers AP a little (README, Results).
+# list, which lowers AP a little (docs/results.md).
 evaluate() {  # evaluate NAME DATA_DIR ORIENTATIONS [vote3deep_detect options]
   local name=$1 data=$2 n=$3
   shift 3

@@ -32,9 +32,9 @@ TIMING_FRAMES="${TIMING_FRAMES:-200}"
 L1S="${L1S:-0 1e-3 1e-2 1e-1}"
 MODELS="${MODELS:-A B C D E}"
 MODELS_L1="${MODELS_L1:-0}"  # the models study's L1 penalty
-# The training folders (under DATA, FOLDER[:WEIGHT]), the bundled models' by default; the studies
-# in the README before the pedestrian/cyclist-rich folders existed used "sim_train hybrid_train
-# real_train:3".
+# The training folders (under DATA, FOLDER[:WEIGHT]), the bundled models' by default; the car
+# studies in docs/results.md without the pedestrian/cyclist-rich folders use "sim_train
+# hybrid_train real_train:3".
 TRAIN_FOLDERS="${TRAIN_FOLDERS:-sim_train sim_vru hybrid_train hybrid_vru real_train:3}"
 FILTERS="${FILTERS:-8 16 32}"
 mkdir -p "$OUT/runs"

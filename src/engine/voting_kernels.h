@@ -85,14 +85,12 @@ struct TileJob {
 ///  - kNarrow (votes of up to 7 lanes): weights loaded pre-shifted from zero-padded copies
 ///    (TileJob::wz, one register per tap: narrowRegisters());
 ///  - kShift (8-13 lanes, the car's 23x9x9 score layer): aligned loads and one lane permute per
-///    cell and tap.  Measured on KITTI 000000 (vote3deep_bench, 1 thread, interleaved runs of one
-///    build): the car's final layer (9 lanes) 57.2-58.2 ms against 63.8-89.2 ms with kNarrow, the
-///    pedestrian's 3x1x7 network (7 lanes) 50.0-50.6 ms against 48.1-48.5 ms: shorter votes fit
-///    more cells into one segment, which favours kNarrow.
+///    cell and tap.  It beats kNarrow on the car's 9-lane votes, while kNarrow stays ahead on
+///    7-lane votes (the pedestrian's 3x1x7 network): shorter votes fit more cells into one
+///    segment, which favours kNarrow (docs/engine.md, "How it is fast").
 /// Below a span of 17 - vote_lanes = 4 lanes a run of adjacent cells flushes nearly every cell,
 /// and the permute kernel of the general case is faster.  R = 3 for 32-lane votes (3x3x3 8->8 on
-/// sparse input) passed the tests but was not faster than the permute kernel (vote time 6.2-7.0
-/// vs 6.2-6.4 ms on KITTI 000000).
+/// sparse input) is not used: it is correct but no faster than the permute kernel.
 /// TileJob::lanes of a layer whose votes are vote_lanes = kz * Cout long: padded to whole
 /// 16-float registers.
 inline int paddedLanes(int vote_lanes) { return (vote_lanes + 15) / 16 * 16; }

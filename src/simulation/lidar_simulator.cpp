@@ -83,9 +83,8 @@ void LidarSimulator::castRaysImpl(const RayCaster& caster, const Scene& scene,
       // A pulse that passes through glass (no return from the pane) goes on to whatever lies
       // behind it: seats, the far side of the car, the scene beyond -- attenuated by the pane
       // both ways (kPaneTransmission: two-way transmission of tinted automotive glass at 905 nm,
-      // ~0.4 one way; revision 4: 0.15, was 0.35, which let seat backs return out to 40 m and
-      // beyond while real cabins go dark there -- docs/simulation.md, "Car cabins").  At most 3
-      // panes.
+      // ~0.4 one way; more light through the panes lets seat backs return out to 40 m and beyond,
+      // while real cabins go dark there -- docs/simulation.md, "Car cabins").  At most 3 panes.
       constexpr float kPaneTransmission = 0.15f;
       float transmission = 1.0f;
       for (int pass = 0; pass < 4 && h.hit(); ++pass) {

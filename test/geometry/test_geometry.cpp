@@ -11,7 +11,7 @@
 using namespace pcl_vote3deep;
 
 namespace {
-// The straightforward wrap the project used to write four times.
+// The straightforward loop wrap: the reference wrapAngle() must agree with.
 double loopWrap(double a) {
   while (a > kPi) a -= kTwoPi;
   while (a < -kPi) a += kTwoPi;

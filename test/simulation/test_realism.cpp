@@ -1,7 +1,7 @@
 // Realism comparison: simulated frames against the real KITTI sample frames on points per frame,
 // ground-return fraction, reflectance (histogram distance and mean) and points per car at
 // 10-20 m.  The tolerances are the aim (each within 25% of the real frames' values);
-// the side-by-side table is printed and written to <build>/realism_table.md for the README.
+// the side-by-side table is printed and written to <build>/realism_table.md (docs/simulation.md).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -133,9 +133,9 @@ TEST(RealismComparison, SimulatedFramesMatchTheRealSampleFrames) {
   const RealismSummary real_summary = realSummary(stats);
   ASSERT_GE(real_summary.objects, 2);
 
-  // Simulated: the shipped defaults, frames 0..15 of seed 1 (more frames for more cars).  With
-  // 8 frames the ground fraction is a sample effect: the heading draws of simulator revision 3
-  // moved it from within 25 % to +27.7 % on 8 frames; 16 give +23.2 %, 24 give +19.0 %.
+  // Simulated: the shipped defaults, frames 0..15 of seed 1: more frames for more cars, and on
+  // 8 frames the ground fraction depends on the sample's scenes by nearly the tolerance
+  // (docs/simulation.md, "Headings").
   const FrameSimulator sim(SimulationConfig(), defaultKittiCalibration());
   std::vector<FrameStatistics> sim_frames;
   for (int i = 0; i < 16; ++i) {

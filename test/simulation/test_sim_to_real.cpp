@@ -286,9 +286,9 @@ TEST(SimToRealStatistics, FarCarCabinShare) {
 // The shipped defaults, frames 0-19 of seeds 1-4, against the 17 real frames (kitti_sample +
 // kitti_extra; 15 full scans).  Everything is deterministic (seeded scenes, noise, RANSAC and
 // classifier draw), so these bounds cannot flake; they sit a little outside what the defaults
-// reach (README, "Realism") so that a change which moves the simulator back towards the old
-// figures fails.  The old defaults measured: cells -39 %, points per cell +50 %, beyond 40 m
-// -80 %, dark -79 %, mean-reflectance TV 0.16, c_planar TV 0.17, c_linear TV 0.17, AUC 0.69.
+// reach (docs/simulation.md, "Realism: what the detector sees") so that a change which moves the
+// simulator back towards the defaults before the sim-to-real work (that table's "simulated
+// before" column) fails.
 
 #include "pcl_vote3deep/io/frame_source.h"
 #include "pcl_vote3deep/simulation/default_calibration.h"
@@ -317,18 +317,16 @@ TEST(SimToRealComparison, DefaultSimulatorStaysCloseToTheRealFrames) {
   ASSERT_EQ(real.full_frames, 15);
   ASSERT_EQ(simulated.full_frames, 80);
   // The car row rests on 4 real cars (6.8, 7.3, 13.5 and 17.2 m) and ~160 simulated ones here.
-  // Its median jumps with the sample (per-car counts are bimodal: broadside or end-on): before
-  // the street furniture of 2026-12-17 the defaults gave -2 % on frames 0-11 of seed 1 and
-  // -33 % on these 80 frames, after it -53 % and -41 % (other seeds: 723 -> 1076, 1014 -> 1055,
-  // 915 -> 876 points), so its bound guards against gross regressions only.  The
+  // Its median jumps with the sample (per-car counts are bimodal: broadside or end-on; per-seed
+  // figures in docs/simulation.md), so its bound guards against gross regressions only.  The
   // pose-controlled check is HybridFrame.SimulatedCarInPlaceOfARealCarGetsAsManyPoints.
   EXPECT_EQ(real.cars, 4);
   EXPECT_GE(simulated.cars, 100);
   const SimToRealComparison c = stats.compare(simulated, real, 1);
   std::printf("%s", simToRealMarkdownTable(c, simulated, real).c_str());
   // Regression bounds, row by row (relative gaps as fractions, TV and AUC absolute).
-  // The cabin row (8th) measures -9 % here with revision 4's glass; revision 3's gave +35 % and
-  // +38 % on the seed-11 and seed-77 sets (the two real sets differ by 44 % from each other).
+  // The cabin row (8th) guards against the gross mismatch only: the two real sets differ by
+  // 44 % from each other on it (docs/simulation.md, "Car cabins").
   const double bound[] = {0.15, 0.15, 0.15, 0.40, 0.30, 0.15, 0.45,
                           0.25, 0.35, 0.09, 0.08, 0.08, 0.63};
   ASSERT_EQ(c.rows.size(), sizeof bound / sizeof bound[0]);
@@ -341,8 +339,8 @@ TEST(SimToRealComparison, DefaultSimulatorStaysCloseToTheRealFrames) {
 
 // Dark car paint (object_factory.cpp, kDarkPaintShare): KITTI cars within 40 m with >= 30
 // points in their box have on average 57 % of those points below reflectance 0.05 (11 cars in
-// kitti_sample + kitti_extra); the simulator before the dark paints gave 18 %.  The defaults give
-// ~38 % (the share is held down by the classifier AUC, README "Realism"), so the band is
+// kitti_sample + kitti_extra).  The defaults give ~38 % (the share is held down by the
+// classifier AUC, docs/simulation.md: sensor model, "Dark car paint"), so the band is
 // 0.30-0.75: it fails if the dark paints go, or if cars turn darker than real ones.  The points
 // are those the scan attributes to each car (seed 11, frames 0-5).
 TEST(SimToRealComparison, SimulatedCarsAreAboutAsDarkAsRealOnes) {

@@ -4,16 +4,17 @@
 // The paper's detector places each box at the centre of the score cell it won (0.2 m cells for
 // pedestrians and cyclists), and the network's peak lies a cell or so beside a small object as
 // often as on it.  A pedestrian 20 m away is ~23 pixels wide, so 0.1 m of lateral error costs a
-// sixth of its image-plane overlap: on the simulated selection frames, placing the boxes at the
-// labels' lateral positions (an oracle) raised moderate pedestrian AP from 61 to 72.  This step,
-// not in the paper and off in the library by default, moves the centre
+// sixth of its image-plane overlap, and the lateral position is what limits the pedestrians' AP
+// on simulated frames (docs/detection.md, "Choices and measurements").  This step, not in the
+// paper and off in the library by default, moves the centre
 //  - across the sensor's line of sight to the mean of the points of its footprint: a person's or
 //    a rider's visible surface is about symmetric across the ray, so that mean is the object's
 //    centre there, while along the ray the points lie on the near surface only and the centre is
 //    kept;
 //  - vertically, the box's bottom to the local ground: the median height of the points in a ring
 //    around the footprint near the box's bottom (the score cell's height is quantised to 0.2 m).
-// README (Detection: centre refinement) has what it changes per class, measured.
+// docs/detection.md ("Centre refinement", "Choices and measurements") has what it changes per
+// class.
 #pragma once
 
 #include <Eigen/Core>
@@ -46,7 +47,7 @@ struct GroundRing {
 std::optional<float> groundHeight(std::vector<float> heights, int min_points = 5);
 
 /// The classes the apps (vote3deep_detect, vote3deep_demo, detector_benchmark) refine unless told
-/// otherwise: the small, round classes where it was measured to help (README).
+/// otherwise: the small, round classes where it helps (docs/detection.md).
 inline std::vector<std::string> defaultCentreRefinementClasses() {
   return {"Pedestrian", "Cyclist"};
 }

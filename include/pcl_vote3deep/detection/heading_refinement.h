@@ -7,8 +7,8 @@
 // off by default, fits the heading to the points of the box's footprint: the rectangle
 // orientation that best explains them as the visible L of a box (the closeness criterion of
 // Zhang et al., "Efficient L-Shape Fitting for Vehicle Detection Using Laser Scanners", IV 2017),
-// searched over theta_k +- half a bin width.  README (Detection: heading refinement) has what it
-// changes, measured.
+// searched over theta_k +- half a bin width.  docs/detection.md ("Heading refinement", "Choices
+// and measurements") has what it changes per class.
 #pragma once
 
 #include <Eigen/Core>
@@ -34,7 +34,7 @@ double refineHeading(const std::vector<Eigen::Vector2f>& points, double heading,
                      const HeadingSearch& search);
 
 /// The classes the apps (vote3deep_detect, vote3deep_demo, detector_benchmark) refine unless told
-/// otherwise: cars, where it was measured to help; cyclists lost by it (README).  The library's
+/// otherwise: cars, where it helps; cyclists lose by it (docs/detection.md).  The library's
 /// detector refines nothing by default (the paper's bin headings).
 inline std::vector<std::string> defaultHeadingRefinementClasses() { return {"Car"}; }
 

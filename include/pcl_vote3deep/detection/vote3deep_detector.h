@@ -118,7 +118,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// NMS: maximum overlap between two kept detections of a class (default 0.1), measured on the
   /// boxes in 3D space: their rotated ground-plane footprints (kBev, default) or their rotated
   /// 3D volumes (k3d).  kBev is the default because the score grid is 3D and one object scores
-  /// at several heights: 3D IoU lets those stacked duplicates through (README, measured), while
+  /// at several heights: 3D IoU lets those stacked duplicates through (docs/detection.md), while
   /// footprints still keep objects behind each other apart, which is the point of NMS in 3D
   /// rather than in the image.
   void setNmsOverlap(double overlap, NmsOverlap measure = NmsOverlap::kBev);
@@ -130,8 +130,8 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// x, y in [-80, 80] m, z in [-3, 1] m: for a sensor 1.73 m above the road (KITTI), everything
   /// up to 2.7 m above it, the z range of VoxelNet and SECOND.  Points above z = 1 m reach no
   /// receptive field of an object centred below z = -0.1 m (the bundled models' fields are 2.2 m
-  /// tall); dropping them removes ~10 % of the occupied cells at unchanged AP (README, Detection:
-  /// height crop).  Set it for other mounting heights.
+  /// tall); dropping them removes ~10 % of the occupied cells at unchanged AP
+  /// (docs/detection.md: height crop).  Set it for other mounting heights.
   void setCropBox(const Eigen::Vector3f& min_pt, const Eigen::Vector3f& max_pt);
   void getCropBox(Eigen::Vector3f& min_pt, Eigen::Vector3f& max_pt) const;
 
@@ -147,8 +147,8 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// points of its footprint (refineHeading, detection/heading_refinement.h): the points within
   /// `margin` m of the box's footprint, from `clearance` m above its bottom up to its top.  The
   /// heading is not wrapped: it stays on its bin's side of a half turn.  Meant for box-shaped
-  /// classes (cars); README (Detection: heading refinement) has what it changes per class,
-  /// measured.  An empty list switches it off.  Throws std::invalid_argument for a margin or
+  /// classes (cars); docs/detection.md (heading refinement) has what it changes per class.  An
+  /// empty list switches it off.  Throws std::invalid_argument for a margin or
   /// clearance outside [0, 10] m.
   void setHeadingRefinement(const std::vector<std::string>& classes, float margin = 0.4f,
                             float clearance = 0.3f);
@@ -161,8 +161,8 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// (refineCentreAcrossRay, detection/centre_refinement.h): the points within `margin` m of the
   /// footprint, from `clearance` m above its bottom up to its top.  The sensor is the input
   /// cloud's `sensor_origin_` (the origin for KITTI scans).  Meant for small, round classes
-  /// (pedestrians, cyclists); README (Detection: centre refinement) has what it changes per
-  /// class, measured.  An empty list switches it off.  Throws std::invalid_argument for a margin
+  /// (pedestrians, cyclists); docs/detection.md (centre refinement) has what it changes per
+  /// class.  An empty list switches it off.  Throws std::invalid_argument for a margin
   /// or clearance outside [0, 10] m.
   void setCentreRefinement(const std::vector<std::string>& classes, float margin = 0.2f,
                            float clearance = 0.3f);
@@ -175,7 +175,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// Where the threads go.  kOrientations (default): the orientation passes run in parallel,
   /// each (features + every class network) single-threaded; with a single pass the engine's
   /// inner parallelism is used instead.  kEngine: passes one after another, each network layer
-  /// parallel inside the engine.  README: measured on the real frames (detector_benchmark).
+  /// parallel inside the engine.  detector_benchmark --engine-parallel compares the two.
   enum class Parallelism { kOrientations, kEngine };
   void setParallelism(Parallelism p) { parallelism_ = p; }
   Parallelism getParallelism() const { return parallelism_; }

@@ -51,8 +51,8 @@ struct ModelMetadata {
   /// it differs from `box`; 0 x 0 x 0 (default, and absent in older files) = `box`.  The fixed
   /// 95th-percentile box sets the receptive field and the training crops (paper section III),
   /// but reported at that size a perfectly placed car box overlaps its label's image box by
-  /// less than 0.7 for most cars (README, "Box size"), so the trainer stores the labels' median
-  /// size here.
+  /// less than 0.7 for most cars (docs/detection.md, "The reported box"), so the trainer stores the
+  /// labels' median size here.
   ObjectBox output_box;
   int orientation_bins = 8;              ///< N orientations the detector runs the network at
   float orientation_span = 3.14159265f;  ///< rad the N bins span: pi (default) or 2 pi

@@ -36,7 +36,7 @@ void saveVelodyneBin(const std::string& path, const pcl::PointCloud<pcl::PointXY
 /// 8-64-bit integers) are converted to float; files without intensity load with intensity 0.
 /// Every size a header declares is checked against the file's size and hard limits (2^28
 /// points, 1 MiB of header) before anything is allocated.  Throws IoError naming the file (and
-/// the line for text) for unknown extensions or bad files; README "Reliability" lists what each
+/// the line for text) for unknown extensions or bad files; docs/reliability.md lists what each
 /// format refuses.
 CloudLoadStats loadPointCloud(const std::string& path, pcl::PointCloud<pcl::PointXYZI>& cloud);
 

@@ -1,7 +1,7 @@
 // BirdEyeView: renders a velodyne cloud top-down into an RgbImage -- points coloured by height or
 // by reflectance, range rings, the sensor, and KITTI label boxes (their footprints, corners from
 // KittiCalibration::boxCornersVelodyne, heading edge marked) -- plus a side-by-side layout of
-// several views with titles, e.g. a simulated frame next to a real one for the README.
+// several views with titles, e.g. a simulated frame next to a real one.
 #pragma once
 
 #include <pcl/point_cloud.h>

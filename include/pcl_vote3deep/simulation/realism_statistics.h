@@ -2,7 +2,7 @@
 // points per frame, fraction of ground returns (RANSAC ground plane, the same estimator for both),
 // reflectance histogram and mean, and points per labelled object at a given range -- computed the
 // same way on real and simulated KITTI frames, summarised over a set of frames and compared side
-// by side with a relative tolerance (a markdown table for the README).
+// by side with a relative tolerance (a markdown table for docs/simulation.md).
 #pragma once
 
 #include <pcl/point_cloud.h>

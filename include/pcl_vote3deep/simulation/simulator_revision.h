@@ -11,15 +11,15 @@
 
 namespace pcl_vote3deep {
 
-/// 1: issue 11's defaults (dark paint, furniture-less clutter), up to 47a9858.
-/// 2: street furniture -- traffic-light posts, multi-plate signs, cabinets, delineators (c0ae4d7).
+/// What each revision added (docs/simulation.md, "Simulator revisions", has the commits and what
+/// each changed in the figures):
+/// 1: the sim-to-real defaults with dark car paint.
+/// 2: street furniture -- traffic-light posts, multi-plate signs, cabinets, delineators.
 /// 3: headings -- angled parking bays (45 and 60 degrees), turning and lane-changing traffic,
 ///    cars pulling in or out at the curb or askew in parking lanes, bends that turn the
-///    vehicles along the road (1bde822).
-/// 4: car cabins -- windows return a weak echo near the sensor and almost none far away (glass
-///    albedo 0.02, return probability 0.6; was 0.1 / 0.2) and pass less light to the seats behind
-///    them (two-way pane transmission 0.15, was 0.35): far cars lose their cabin returns as
-///    real ones do (docs/simulation.md, "Car cabins").
+///    vehicles along the road.
+/// 4: car cabins -- windows return a weak echo near the sensor and almost none far away and pass
+///    little light to the seats behind them: far cars lose their cabin returns as real ones do.
 constexpr int kSimulatorRevision = 4;
 
 }  // namespace pcl_vote3deep
