@@ -22,6 +22,8 @@ include(GNUInstallDirs)
 option(BUILD_SHARED_LIBS "Build shared libraries" ON)
 # Installed apps find the installed libraries wherever the prefix is.
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+# The bundled models' install folder (bundledModelDirectory(), pcl_vote3deep_MODEL_DIR).
+set(VOTE3DEEP_INSTALL_MODELDIR ${CMAKE_INSTALL_DATADIR}/pcl_vote3deep/models)
 
 option(VOTE3DEEP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VOTE3DEEP_BUILD_APPS "Build the command-line apps" ON)
@@ -78,14 +80,21 @@ endif()
 
 # ---- install & package config -------------------------------------------------
 install(DIRECTORY include/pcl_vote3deep DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The bundled models, found by bundledModelDirectory() next to the installed library.
+install(DIRECTORY data/models/ DESTINATION ${VOTE3DEEP_INSTALL_MODELDIR}
+        FILES_MATCHING PATTERN "*.v3dmodel" PATTERN "*.md")
 install(EXPORT pcl_vote3deepTargets NAMESPACE pcl_vote3deep::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_vote3deep)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/pcl_vote3deepConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/pcl_vote3deepConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_vote3deep)
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_vote3deep
+  PATH_VARS VOTE3DEEP_INSTALL_MODELDIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pcl_vote3deepConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pcl_vote3deepConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/pcl_vote3deepConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_vote3deep)
+
+# ---- pkg-config file, Debian package (cpack -G DEB) ---------------------------------
+include(Vote3DeepPackaging)

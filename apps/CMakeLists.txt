@@ -4,9 +4,4 @@ file(GLOB VOTE3DEEP_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vo
 foreach(src ${VOTE3DEEP_APP_SOURCES})
   get_filename_component(app ${src} NAME_WE)
   vote3deep_add_app(${app} SOURCES ${src} LIBS pcl_vote3deep nlohmann_json::nlohmann_json)
-  target_compile_definitions(${app} PRIVATE
-    VOTE3DEEP_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/data/models")
 endforeach()
-# The bundled models, found by installed apps at <prefix>/share/pcl_vote3deep/models.
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pcl_vote3deep/models
-        FILES_MATCHING PATTERN "*.v3dmodel" PATTERN "*.md")

@@ -1,11 +1,8 @@
-// model_directory.h: where the apps find model files, and loading a folder of them.
+// model_directory.h: loading a folder of model files (the apps' --models).
 // Header-only, for the apps (vote3deep_detect, vote3deep_demo).
 #pragma once
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
 #include <set>
 #include <string>
@@ -15,25 +12,8 @@
 #include "pcl_vote3deep/engine/model_file.h"
 #include "pcl_vote3deep/io/kitti_calibration.h"
 
-#ifndef VOTE3DEEP_SOURCE_MODEL_DIR
-#define VOTE3DEEP_SOURCE_MODEL_DIR ""
-#endif
-
 namespace pcl_vote3deep {
 namespace app {
-
-/// The bundled models: $VOTE3DEEP_MODEL_DIR if set, else <prefix>/share/pcl_vote3deep/models
-/// next to an installed app, else the source tree's data/models.
-inline std::string defaultModelDirectory(const char* argv0) {
-  namespace fs = std::filesystem;
-  if (const char* env = std::getenv("VOTE3DEEP_MODEL_DIR")) return env;
-  std::error_code ec;
-  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) exe = fs::path(argv0);
-  const fs::path installed = exe.parent_path().parent_path() / "share" / "pcl_vote3deep" / "models";
-  if (fs::is_directory(installed, ec)) return installed.string();
-  return VOTE3DEEP_SOURCE_MODEL_DIR;
-}
 
 /// Loads every *.v3dmodel in dir whose class is in `classes` (all if empty), sorted by file
 /// name.  Throws IoError if dir is not a folder, ModelFileError for a bad model, and

@@ -22,6 +22,7 @@
 #include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
+#include "pcl_vote3deep/engine/bundled_model_directory.h"
 #include "pcl_vote3deep/io/kitti_box.h"
 #include "pcl_vote3deep/io/kitti_label.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
@@ -78,7 +79,7 @@ int body(int argc, char** argv) {
   if (image_file.empty()) image_file = sibling(frame, "image_2", ".png");
   if (labels_file.empty()) labels_file = sibling(frame, "label_2", ".txt");
   if (prefix.empty()) prefix = fs::path(frame).stem().string();
-  if (models_dir.empty()) models_dir = app::defaultModelDirectory(argv[0]);
+  if (models_dir.empty()) models_dir = bundledModelDirectory();
 
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
   {

@@ -33,6 +33,7 @@
 #include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
+#include "pcl_vote3deep/engine/bundled_model_directory.h"
 #include "pcl_vote3deep/io/file_io.h"
 #include "pcl_vote3deep/io/frame_source.h"
 #include "pcl_vote3deep/io/kitti_box.h"
@@ -184,7 +185,7 @@ int body(int argc, char** argv) {
   for (const std::string& c : app::parseNameList("--classes", classes)) wanted.insert(c);
 
   // Models.
-  if (models_dir.empty()) models_dir = app::defaultModelDirectory(argv[0]);
+  if (models_dir.empty()) models_dir = bundledModelDirectory();
   std::vector<Model> models;
   {
     app::InputScope scope(models_dir);

@@ -10,7 +10,10 @@ function(vote3deep_add_module name)
   set(tgt pcl_vote3deep_${name})
   add_library(${tgt} ${M_SOURCES})
   add_library(pcl_vote3deep::${name} ALIAS ${tgt})
-  set_target_properties(${tgt} PROPERTIES EXPORT_NAME ${name})
+  # Versioned SONAME: libpcl_vote3deep_NAME.so.MAJOR.MINOR (0.x releases break the ABI at
+  # each minor version, as the package config's SameMinorVersion says).
+  set_target_properties(${tgt} PROPERTIES EXPORT_NAME ${name} VERSION ${PROJECT_VERSION}
+                        SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
   target_include_directories(${tgt} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

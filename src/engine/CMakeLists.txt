@@ -7,7 +7,8 @@ set(VOTE3DEEP_ENGINE_SOURCES
   model_description.cpp
   paper_models.cpp
   hinge_loss.cpp
-  model_file.cpp)
+  model_file.cpp
+  bundled_model_directory.cpp)
 # The AVX-512 voting kernel lives in its own translation unit (raw pointers, no Eigen), compiled
 # with AVX-512 flags and only called after a run-time CPU check; everything else stays baseline.
 set(VOTE3DEEP_ENGINE_AVX512 OFF)
@@ -22,6 +23,16 @@ vote3deep_add_module(engine
   SOURCES ${VOTE3DEEP_ENGINE_SOURCES}
   PUBLIC_DEPS Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE_DEPS nlohmann_json::nlohmann_json ZLIB::ZLIB)
+# bundledModelDirectory(): the installed models relative to the installed library (and to the
+# apps, for a static build), so a relocated install tree finds its own; in the build tree the
+# source tree's models.
+file(RELATIVE_PATH VOTE3DEEP_LIBDIR_TO_MODELS ${CMAKE_INSTALL_FULL_LIBDIR}
+     ${CMAKE_INSTALL_PREFIX}/${VOTE3DEEP_INSTALL_MODELDIR})
+file(RELATIVE_PATH VOTE3DEEP_BINDIR_TO_MODELS ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_PREFIX}/${VOTE3DEEP_INSTALL_MODELDIR})
+set_source_files_properties(bundled_model_directory.cpp PROPERTIES COMPILE_DEFINITIONS
+  "VOTE3DEEP_LIBDIR_TO_MODELS=\"${VOTE3DEEP_LIBDIR_TO_MODELS}\";VOTE3DEEP_BINDIR_TO_MODELS=\"${VOTE3DEEP_BINDIR_TO_MODELS}\";VOTE3DEEP_BUILD_DIR=\"${PROJECT_BINARY_DIR}\";VOTE3DEEP_SOURCE_MODEL_DIR=\"${PROJECT_SOURCE_DIR}/data/models\"")
+target_link_libraries(pcl_vote3deep_engine PRIVATE ${CMAKE_DL_LIBS})
 if(VOTE3DEEP_ENGINE_AVX512)
   target_compile_definitions(pcl_vote3deep_engine PRIVATE VOTE3DEEP_HAVE_AVX512_KERNELS=1)
 endif()

@@ -27,3 +27,38 @@ add_test(NAME example_pcl_pipeline
     -DEXPECT_REGEX=detections
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer_test.cmake)
 set_tests_properties(example_pcl_pipeline PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED v3d_install)
+
+# The header's \code examples, as examples/header_examples runs them, against the install tree
+# (a project(x CXX) consumer: the package config enables C for PCL's VTK itself).
+add_test(NAME install_tree_header_examples
+  COMMAND ${CMAKE_COMMAND}
+    -DPREFIX=${V3D_INSTALL_PREFIX}
+    -DCONSUMER_SRC=${PROJECT_SOURCE_DIR}/examples/header_examples
+    -DCONSUMER_BUILD=${PROJECT_BINARY_DIR}/example_header_examples
+    -DRUN_ARGS=${PROJECT_SOURCE_DIR}/data/kitti_sample/velodyne/000000.bin
+    -DEXE=header_examples
+    "-DEXPECT_REGEX=bundledModelDirectory: ${V3D_INSTALL_PREFIX}/share/pcl_vote3deep/models: Car\nVote3DeepDetector: [0-9]+ detections at 2 orientations\nVoxelFeatureEstimation: [1-9]"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer_test.cmake)
+set_tests_properties(install_tree_header_examples PROPERTIES TIMEOUT 600
+                     FIXTURES_REQUIRED v3d_install)
+
+# Every \code example of include/ and every doc snippet marked <!-- tested: FILE --> is the text
+# of a program under examples/ (which the tests here build and run).
+add_test(NAME snippets_match_examples
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_snippets.cmake)
+
+# The Debian package: built from this tree, unpacked, consumed by CMake and pkg-config.
+find_program(V3D_DPKG_DEB dpkg-deb)
+find_program(V3D_PKG_CONFIG pkg-config)
+find_program(V3D_READELF readelf)
+if(V3D_DPKG_DEB AND V3D_PKG_CONFIG AND V3D_READELF AND BUILD_SHARED_LIBS)
+  add_test(NAME deb_package
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+      -DSCRATCH=${PROJECT_BINARY_DIR}/deb_test -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+      -DCLOUD=${PROJECT_SOURCE_DIR}/data/kitti_sample/velodyne/000000.bin
+      -DVERSION=${PROJECT_VERSION}
+      -DSOVERSION=${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_deb_test.cmake)
+  set_tests_properties(deb_package PROPERTIES TIMEOUT 900)
+endif()

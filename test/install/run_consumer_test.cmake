@@ -8,6 +8,7 @@ function(run)
   message(STATUS "${out}")
   set(last_output "${out}" PARENT_SCOPE)
 endfunction()
+unset(ENV{VOTE3DEEP_MODEL_DIR})  # consumers must find the install tree's own models
 file(REMOVE_RECURSE ${CONSUMER_BUILD})
 run(${CMAKE_COMMAND} -S ${CONSUMER_SRC} -B ${CONSUMER_BUILD} -DCMAKE_PREFIX_PATH=${PREFIX}
     -DCMAKE_BUILD_TYPE=Release)

@@ -63,10 +63,9 @@ struct DetectionTiming {
  * 3D boxes with scores, from a pcl::PointCloud.
  *
  * \code
+ * const std::string models = pcl_vote3deep::bundledModelDirectory();
  * pcl_vote3deep::Vote3DeepDetector<pcl::PointXYZI> detector;
- * detector.addModel(pcl_vote3deep::loadModel("data/models/car.v3dmodel"));
- * detector.setNumOrientations(4);
- * detector.setCalibration(pcl_vote3deep::KittiCalibration::load("calib/000000.txt"));
+ * detector.addModel(pcl_vote3deep::loadModel(models + "/car.v3dmodel"));  // runs at its bins
  * detector.setInputCloud(cloud);
  * std::vector<pcl_vote3deep::Detection> detections;
  * detector.detect(detections);

@@ -1,0 +1,50 @@
+// detect_library CLOUD
+//
+// The README's library snippet as a program: the bundled car, pedestrian and cyclist models,
+// found by the library (bundledModelDirectory()), run on one cloud (.bin/.pcd/.ply) with the
+// models' own settings, as vote3deep_detect does; prints one line per detection.  The test
+// snippets_match_examples checks that the README's snippet is this program's text.
+#include <pcl_vote3deep/detection/centre_refinement.h>
+#include <pcl_vote3deep/detection/heading_refinement.h>
+#include <pcl_vote3deep/detection/vote3deep_detector.h>
+#include <pcl_vote3deep/engine/bundled_model_directory.h>
+#include <pcl_vote3deep/engine/model_file.h>
+#include <pcl_vote3deep/io/point_cloud_io.h>
+
+#include <iostream>
+#include <string>
+#include <vector>
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::cerr << "usage: detect_library CLOUD\n";
+    return 2;
+  }
+  try {
+    pcl::PointCloud<pcl::PointXYZI>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZI>);
+    pcl_vote3deep::loadPointCloud(argv[1], *cloud);
+
+    const std::string models = pcl_vote3deep::bundledModelDirectory();
+    pcl_vote3deep::Vote3DeepDetector<pcl::PointXYZI> detector;
+    for (const char* name : {"car", "pedestrian", "cyclist"})
+      detector.addModel(pcl_vote3deep::loadModel(models + "/" + name + ".v3dmodel"));
+    detector.setHeadingRefinement(pcl_vote3deep::defaultHeadingRefinementClasses());
+    detector.setCentreRefinement(pcl_vote3deep::defaultCentreRefinementClasses());
+    detector.setInputCloud(cloud);                     // setIndices() is honoured
+    std::vector<pcl_vote3deep::Detection> detections;  // class, score, sensor-frame box
+    detector.detect(detections);
+
+    std::cout << "models " << models << "\n";
+    for (const pcl_vote3deep::Detection& d : detections) {
+      const Eigen::Vector3f c = d.box.center();
+      std::cout << d.class_name << " " << d.score << " at " << c.x() << " " << c.y() << " " << c.z()
+                << " yaw " << d.box.yaw << "\n";
+    }
+    std::cout << detections.size() << " detections, " << detector.orientationBins().count()
+              << " orientations\n";
+    return detections.empty() ? 1 : 0;
+  } catch (const std::exception& e) {
+    std::cerr << "detect_library: error: " << e.what() << "\n";
+    return 1;
+  }
+}
