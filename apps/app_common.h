@@ -172,6 +172,13 @@ inline void printWarning(const std::string& message) {
   std::fflush(stderr);
 }
 
+/// "APP: warning: WHAT is deprecated, use USE (...)": an old option spelling still accepted
+/// for one release (docs/apps.md).
+inline void warnDeprecated(const std::string& what, const std::string& use) {
+  printWarning(what + " is deprecated, use " + use +
+               " (the old spelling is removed in the next release)");
+}
+
 /// The message for an exception: IoError as it is (it names file and line); others prefixed
 /// with `input` (or the current InputScope) unless they already start with it.
 inline std::string describeException(const std::exception& e, std::string input = std::string()) {
@@ -299,6 +306,19 @@ inline std::vector<double> parseRealList(const std::string& option, const std::s
       option, text, [&](const std::string& item) { return parseReal(option, item); });
 }
 
+/// --crop's one syntax in every app: "XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX" (sensor frame, metres;
+/// written --crop=... so a leading minus is not read as an option).  Returns the six numbers;
+/// throws UsageError naming the option for another count or a minimum above its maximum.
+inline std::vector<double> parseCrop(const std::string& option, const std::string& text) {
+  const std::vector<double> c = parseRealList(option, text);
+  if (c.size() != 6)
+    throw UsageError(option + " '" + text + "' is not XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX");
+  for (int a = 0; a < 3; ++a)
+    if (!(c[a] <= c[a + 3]))
+      throw UsageError(option + " '" + text + "': a minimum exceeds its maximum");
+  return c;
+}
+
 /// Comma-separated names ("Car,Cyclist"); at least one, none empty.
 inline std::vector<std::string> parseNameList(const std::string& option, const std::string& text) {
   return detail::parseList<std::string>(option, text, [](const std::string& item) { return item; });
@@ -319,18 +339,125 @@ inline std::vector<std::string> parseRefinedClasses(const std::string& option,
 
 // ---- command line --------------------------------------------------------------------------
 
+/// An option's old spelling (docs/apps.md), still accepted for one release: the argument is
+/// rewritten to the new spelling and a deprecation warning names both.
+struct DeprecatedSpelling {
+  std::string old_spelling;  ///< as typed: "--out", "-c", "--gt"
+  /// What it becomes: an option ("--output"), or "" when its value is now a positional
+  /// argument (e.g. "--results DIR" -> "DIR").
+  std::string new_spelling;
+  /// The warning's "use ..." text (default: new_spelling).
+  std::string advice = std::string();
+};
+
+namespace detail {
+/// True for a number with a leading minus ("-1.5", "-40", "-1e3"), which Boost would take for a
+/// short option.
+inline bool isNegativeNumber(const std::string& s) {
+  if (s.size() < 2 || s[0] != '-') return false;
+  char* end = nullptr;
+  std::strtod(s.c_str(), &end);
+  return end != s.c_str() && *end == '\0';
+}
+inline bool isNumber(const std::string& s) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  std::strtod(s.c_str(), &end);
+  return end != s.c_str() && *end == '\0';
+}
+}  // namespace detail
+
+/// The arguments after argv[0], in the apps' one convention (docs/apps.md):
+/// * every old spelling in `deprecated` becomes its new one (one warning each);
+/// * "--crop X Y Z X Y Z" (six numbers, the old vote3deep_features form) becomes
+///   "--crop=X,Y,Z,X,Y,Z" (warning);
+/// * "--option -1.5" becomes "--option=-1.5" when --option takes a value, so negative numbers
+///   are values, not short options.
+inline std::vector<std::string> normalizeArguments(
+    int argc, char** argv, const boost::program_options::options_description& opts,
+    const std::vector<DeprecatedSpelling>& deprecated) {
+  std::vector<std::string> out;
+  const auto takesValue = [&](const std::string& long_name) {
+    const auto* d = opts.find_nothrow(long_name, false);
+    return d && d->semantic()->max_tokens() > 0;
+  };
+  for (int i = 1; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg == "--") {
+      for (; i < argc; ++i) out.push_back(argv[i]);
+      break;
+    }
+    std::string name = arg, value;
+    bool has_value = false;
+    if (detail::startsWith(arg, "--")) {
+      const std::size_t eq = arg.find('=');
+      if (eq != std::string::npos) {
+        name = arg.substr(0, eq);
+        value = arg.substr(eq + 1);
+        has_value = true;
+      }
+    }
+    for (const DeprecatedSpelling& d : deprecated) {
+      if (name != d.old_spelling) continue;
+      warnDeprecated(d.old_spelling, !d.advice.empty()        ? d.advice
+                                     : d.new_spelling.empty() ? "a positional argument"
+                                                              : d.new_spelling);
+      if (d.new_spelling.empty()) {  // the value is positional now
+        if (has_value)
+          out.push_back(value);
+        else if (i + 1 < argc)
+          out.push_back(argv[++i]);
+        name.clear();
+      } else {
+        name = d.new_spelling;
+      }
+      break;
+    }
+    if (name.empty()) continue;
+    if (name == "--crop" && !has_value && i + 6 < argc) {
+      bool six = true;
+      for (int k = 1; k <= 6; ++k) six = six && detail::isNumber(argv[i + k]);
+      if (six) {
+        std::string joined;
+        for (int k = 1; k <= 6; ++k) joined += std::string(k > 1 ? "," : "") + argv[i + k];
+        warnDeprecated("--crop with six separate numbers", "--crop=" + joined);
+        out.push_back("--crop=" + joined);
+        i += 6;
+        continue;
+      }
+    }
+    if (has_value) {
+      out.push_back(name + "=" + value);
+    } else if (detail::startsWith(name, "--") && i + 1 < argc &&
+               detail::isNegativeNumber(argv[i + 1]) && takesValue(name.substr(2))) {
+      out.push_back(name + "=" + argv[++i]);
+    } else {
+      out.push_back(name);
+    }
+  }
+  return out;
+}
+
 /// Parses argv against opts (and positional arguments pos), records the options text as the
-/// usage shown after a usage error, and prints it for --help.  Returns false when --help was
-/// given (the app then exits 0); Boost's parse errors propagate (runApp: exit 2).
+/// usage shown after a usage error, and prints it for -h/--help.  No arguments at all is a
+/// usage error (the usage is printed, exit 2).  Old spellings in `deprecated` still work, with
+/// a warning (normalizeArguments).  Returns false when --help was given (the app then exits 0);
+/// Boost's parse errors propagate (runApp: exit 2).
 inline bool parseCommandLine(int argc, char** argv,
                              const boost::program_options::options_description& opts,
                              const boost::program_options::positional_options_description& pos,
-                             boost::program_options::variables_map& vm) {
+                             boost::program_options::variables_map& vm,
+                             const std::vector<DeprecatedSpelling>& deprecated = {}) {
   namespace po = boost::program_options;
   std::ostringstream usage;
   usage << opts;
   setUsage(usage.str());
-  po::store(po::command_line_parser(argc, argv).options(opts).positional(pos).run(), vm);
+  if (argc <= 1) throw UsageError("no arguments given");
+  po::store(po::command_line_parser(normalizeArguments(argc, argv, opts, deprecated))
+                .options(opts)
+                .positional(pos)
+                .run(),
+            vm);
   if (vm.count("help")) {
     std::printf("%s\n", usage.str().c_str());
     return false;

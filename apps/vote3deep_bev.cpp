@@ -1,12 +1,15 @@
 // vote3deep_bev: bird's-eye-view PNG of one or more LiDAR frames side by side, with their KITTI
 // label boxes -- e.g. a simulated frame next to a real one.
 //
-//   vote3deep_bev --out bev.png data/kitti_sample:000000 /tmp/sim:000003
-//   vote3deep_bev --out bev.png frame.bin --labels frame.txt --calib calib.txt
+//   vote3deep_bev -o bev.png data/kitti_sample:000000 /tmp/sim:000003
+//   vote3deep_bev -o bev.png frame.bin --labels frame.txt --calib calib.txt
+//   vote3deep_bev -o bev.png data/kitti_sample:000000 --detections results/000000.json
 //
 // An INPUT is a cloud file (.bin, .pcd, .ply; an existing file wins, so names holding ':' work)
 // or DIR:ID (a KITTI-layout or plain folder read through FrameSource; its labels and
-// calibration are drawn when present).  A bad input is named and skipped, the others are drawn,
+// calibration are drawn when present).  --detections draws vote3deep_detect's result file of
+// either format (a KITTI .txt or a sensor-frame .json) over it.  The picture has a legend and a
+// distance scale.  A bad input is named and skipped, the others are drawn,
 // and the exit status is 3 (app_common.h); with no readable input nothing is written (exit 1).
 #include <algorithm>
 #include <boost/program_options.hpp>
@@ -21,6 +24,7 @@
 #include "pcl_vote3deep/io/frame_source.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 #include "pcl_vote3deep/render/bird_eye_view.h"
+#include "result_files.h"
 
 namespace po = boost::program_options;
 using namespace pcl_vote3deep;
@@ -32,9 +36,11 @@ struct Input {
   std::vector<KittiObject> labels;
   std::optional<KittiCalibration> calib;
   std::string name;
+  std::vector<BevBox> boxes;  ///< ground truth (with a calibration) and detections
 };
 
-Input loadInput(const std::string& spec, const std::string& labels, const std::string& calib) {
+Input loadInput(const std::string& spec, const std::string& labels, const std::string& calib,
+                const std::string& detections, const BirdEyeView& bev) {
   Input in;
   std::error_code ec;
   const auto colon = spec.rfind(':');
@@ -55,6 +61,11 @@ Input loadInput(const std::string& spec, const std::string& labels, const std::s
   }
   if (!labels.empty()) in.labels = readKittiLabels(labels);
   if (!calib.empty()) in.calib = KittiCalibration::load(calib);
+  if (in.calib) in.boxes = bev.boxesFromLabels(in.labels, *in.calib);
+  if (!detections.empty()) {
+    const std::vector<BevBox> d = app::readResultBoxes(detections, in.calib, bev);
+    in.boxes.insert(in.boxes.end(), d.begin(), d.end());
+  }
   return in;
 }
 
@@ -63,18 +74,21 @@ constexpr double kMaxPanelSide = 20000;
 
 int run(int argc, char** argv) {
   {
-    std::string out, labels, calib, colour;
+    std::string out, labels, calib, colour, detections;
     std::vector<std::string> inputs, titles;
     BirdEyeViewOptions opt;
     po::options_description desc(
         "vote3deep_bev: bird's-eye-view PNG of LiDAR frames side by side\n"
-        "usage: vote3deep_bev --out OUT.png INPUT [INPUT...]\n"
+        "usage: vote3deep_bev INPUT [INPUT...] -o OUT.png\n"
         "  INPUT: DIR:ID (KITTI-layout / cloud folder, labels and calib drawn when present)\n"
         "         or a cloud file (.bin/.pcd/.ply)\noptions");
-    desc.add_options()("help,h", "this help")("out,o", po::value(&out)->required(), "output PNG")(
+    desc.add_options()("help,h", "this help")("output,o", po::value(&out), "PNG file to write")(
         "input", po::value(&inputs)->composing(), "input frames (positional)")(
         "labels", po::value(&labels), "label_2 file for a single cloud-file input")(
-        "calib", po::value(&calib), "calib file for a single cloud-file input")(
+        "detections", po::value(&detections),
+        "vote3deep_detect result file for a single input: KITTI .txt (through --calib or the "
+        "frame's calibration; without one in KITTI's axes without a calibration) or .json")(
+        "calib,c", po::value(&calib), "calib file for a single cloud-file input")(
         "title", po::value(&titles)->composing(), "title per input (repeat; default: the id)")(
         "colour", po::value(&colour)->default_value("height"), "height | reflectance")(
         "x-min", po::value(&opt.x_min)->default_value(opt.x_min), "area shown (m, forward)")(
@@ -82,23 +96,15 @@ int run(int argc, char** argv) {
         "y-min", po::value(&opt.y_min)->default_value(opt.y_min), "area shown (m, left)")(
         "y-max", po::value(&opt.y_max)->default_value(opt.y_max), "")(
         "resolution", po::value(&opt.resolution)->default_value(opt.resolution), "m per pixel");
-    {
-      std::ostringstream usage;
-      usage << desc;
-      app::setUsage(usage.str());
-    }
     po::positional_options_description pos;
     pos.add("input", -1);
     po::variables_map vm;
-    po::store(po::command_line_parser(argc, argv).options(desc).positional(pos).run(), vm);
-    if (vm.count("help") || argc == 1) {
-      std::cout << desc << "\n";
-      return 0;
-    }
-    po::notify(vm);
+    if (!app::parseCommandLine(argc, argv, desc, pos, vm, {{"--out", "--output", "-o/--output"}}))
+      return app::kExitSuccess;
     if (inputs.empty()) throw app::UsageError("no INPUT given");
-    if ((!labels.empty() || !calib.empty()) && inputs.size() != 1)
-      throw app::UsageError("--labels / --calib need exactly one INPUT");
+    if (out.empty()) throw app::UsageError("-o/--output OUT.png is required");
+    if ((!labels.empty() || !calib.empty() || !detections.empty()) && inputs.size() != 1)
+      throw app::UsageError("--labels / --calib / --detections need exactly one INPUT");
     if (colour == "height")
       opt.colour = BevColourMode::Height;
     else if (colour == "reflectance")
@@ -124,11 +130,11 @@ int run(int argc, char** argv) {
     for (std::size_t i = 0; i < inputs.size(); ++i) {
       try {
         const app::InputScope scope(inputs[i]);
-        const Input in = loadInput(inputs[i], labels, calib);
+        const Input in = loadInput(inputs[i], labels, calib, detections, bev);
         const std::string title = i < titles.size() ? titles[i] : in.name;
-        images.push_back(bev.render(in.cloud, in.labels, in.calib ? &*in.calib : nullptr, title));
+        images.push_back(bev.render(in.cloud, in.boxes, title));
         std::cout << inputs[i] << ": " << in.cloud.size() << " points, " << in.labels.size()
-                  << " labels\n";
+                  << " labels, " << in.boxes.size() << " boxes drawn\n";
       } catch (const std::exception& e) {
         failures.fail(inputs[i], e);
       }

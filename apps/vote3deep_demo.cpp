@@ -1,9 +1,12 @@
 // vote3deep_demo: detection on one frame, shown -- prints the detections and writes a
-// bird's-eye-view PNG (points, detections coloured by class, ground truth outlined in white)
-// and, with an image and a calibration, the camera image with the projected 3D boxes.
+// bird's-eye-view PNG (points, detections thick and ground truth thin, both in their class
+// colour, a legend and a distance scale) and, with an image and a calibration, the camera image
+// with the projected 3D boxes and the same legend.  Without a calibration the detections are
+// still drawn (in the sensor frame); the ground truth needs one.
 //
-//   vote3deep_demo FRAME [--calib FILE] [--image FILE] [--labels FILE] [--models DIR]
-//                  [--out PREFIX] [--orientations N] [--threads T] [--threshold S] [--top K]
+//   vote3deep_demo FRAME [-c|--calib FILE] [--image FILE] [--labels FILE] [-m|--models DIR]
+//                  [--classes A,B] [-o|--output PREFIX] [--orientations N] [-t|--threads T]
+//                  [--threshold S] [--top K]
 //
 // FRAME is a cloud file (.bin, .pcd, .ply).  In a KITTI tree (.../velodyne/ID.bin) the frame's
 // calib/, image_2/ and label_2/ files are used unless given.  Writes PREFIX_bev.png and
@@ -46,19 +49,22 @@ std::string sibling(const fs::path& frame, const std::string& folder, const std:
 }
 
 int body(int argc, char** argv) {
-  std::string frame, calib_file, image_file, labels_file, models_dir, prefix,
+  std::string frame, calib_file, image_file, labels_file, models_dir, prefix, classes,
       orientations_text = "0", threads_text = "0", threshold_text, top_text = "0",
       refine_heading = app::joinNames(defaultHeadingRefinementClasses()),
       refine_centre = app::joinNames(defaultCentreRefinementClasses());
   po::options_description opts("vote3deep_demo FRAME [options]");
   opts.add_options()("help,h", "this help")(
-      "calib", po::value(&calib_file), "KITTI calib file (default: the frame's in a KITTI tree)")(
+      "calib,c", po::value(&calib_file), "KITTI calib file (default: the frame's in a KITTI tree)")(
       "image", po::value(&image_file), "camera image PNG (default: the frame's image_2)")(
       "labels", po::value(&labels_file), "ground-truth label file (default: the frame's label_2)")(
-      "models", po::value(&models_dir), "folder of *.v3dmodel files (default: bundled)")(
-      "out", po::value(&prefix), "output prefix (default: the frame id)")(
+      "models,m", po::value(&models_dir), "folder of *.v3dmodel files (default: bundled)")(
+      "classes", po::value(&classes),
+      "classes to detect, e.g. Car,Pedestrian (default: every class the models folder holds)")(
+      "output,o", po::value(&prefix),
+      "output prefix: writes PREFIX_bev.png, PREFIX_camera.png (default: the frame id)")(
       "orientations", po::value(&orientations_text), "orientations (default: the models')")(
-      "threads", po::value(&threads_text), "threads (default: all cores)")(
+      "threads,t", po::value(&threads_text), "threads (default: all cores)")(
       "refine-heading", po::value(&refine_heading)->default_value(refine_heading),
       "classes whose headings are fitted to their points, or 'none' (README: heading "
       "refinement)")("refine-centre", po::value(&refine_centre)->default_value(refine_centre),
@@ -71,7 +77,8 @@ int body(int argc, char** argv) {
   po::positional_options_description pos;
   pos.add("frame", 1);
   po::variables_map vm;
-  if (!app::parseCommandLine(argc, argv, opts, pos, vm)) return app::kExitSuccess;
+  if (!app::parseCommandLine(argc, argv, opts, pos, vm, {{"--out", "--output", "-o/--output"}}))
+    return app::kExitSuccess;
   if (frame.empty()) throw UsageError("no FRAME given");
   const int orientations = app::parseInteger<int>("--orientations", orientations_text, 0, 360);
   const int threads = app::parseInteger<int>("--threads", threads_text, 0, 1024);
@@ -89,7 +96,10 @@ int body(int argc, char** argv) {
   std::vector<Model> models;
   {
     app::InputScope scope(models_dir);
-    models = app::loadModelDirectory(models_dir, {});
+    std::set<std::string> wanted;
+    if (!classes.empty())
+      for (const std::string& c : app::parseNameList("--classes", classes)) wanted.insert(c);
+    models = app::loadModelDirectory(models_dir, wanted);
   }
   std::optional<KittiCalibration> calib;
   if (!calib_file.empty()) calib = KittiCalibration::load(calib_file);
@@ -126,7 +136,7 @@ int body(int argc, char** argv) {
                 d.score, c.x(), c.y(), c.z(), d.box.length, d.box.width, d.box.height, d.box.yaw);
   }
 
-  // Bird's eye view: ground truth outlined in white, detections in their class colour.
+  // Bird's eye view: ground truth thin, detections thick, both in their class colour.
   BirdEyeViewOptions bo;
   bo.draw_labels = false;
   if (calib) {  // the camera's view: forward only
@@ -136,13 +146,11 @@ int body(int argc, char** argv) {
     bo.y_max = 35;
   }
   BirdEyeView bev(bo);
-  RgbImage image = bev.render(*cloud, {}, nullptr, fs::path(frame).stem().string());
-  if (calib)
-    for (const KittiObject& l : labels)
-      if (l.type != "DontCare" && l.length > 0)
-        bev.drawBox(image, sensorBoxFromLabel(l, *calib), {255, 255, 255}, 1);
-  for (const Detection& d : dets)
-    bev.drawBox(image, d.box, BirdEyeView::labelColour(d.class_name), 2);
+  std::vector<BevBox> boxes;
+  if (calib) boxes = bev.boxesFromLabels(labels, *calib);
+  for (BevBox& b : boxes) b.ground_truth = true;  // label_2 lines, even with a score field
+  for (const Detection& d : dets) boxes.push_back(BevBox{d.box, d.class_name, false});
+  RgbImage image = bev.render(*cloud, boxes, fs::path(frame).stem().string());
   const std::string bev_path = prefix + "_bev.png";
   image.savePng(bev_path);
   std::printf("wrote %s\n", bev_path.c_str());
@@ -151,10 +159,13 @@ int body(int argc, char** argv) {
     RgbImage cam = RgbImage::loadPng(image_file);
     for (const KittiObject& l : labels)
       if (l.type != "DontCare" && l.length > 0)
-        drawBoxOnCameraImage(cam, l, *calib, {255, 255, 255}, 1);
+        drawBoxOnCameraImage(cam, l, *calib, BirdEyeView::labelColour(l.type), 1);
     for (const Detection& d : dets)
       if (d.has_camera)
         drawBoxOnCameraImage(cam, d.camera, *calib, BirdEyeView::labelColour(d.class_name), 2);
+    std::vector<LegendEntry> key = bev.legend(boxes);
+    key.pop_back();  // the sensor is not in the camera image
+    drawLegend(cam, key, std::max(1, cam.width() / 600));
     const std::string cam_path = prefix + "_camera.png";
     cam.savePng(cam_path);
     std::printf("wrote %s\n", cam_path.c_str());

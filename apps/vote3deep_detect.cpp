@@ -1,11 +1,13 @@
-// vote3deep_detect: batch detection -- point clouds in, one KITTI result file per frame out.
+// vote3deep_detect: batch detection -- point clouds in, one result file per frame out.
 //
-//   vote3deep_detect INPUT... --output DIR [--models DIR] [--calib DIR|FILE]
-//                    [--classes Car,Pedestrian,Cyclist] [--orientations N] [--threads T]
+//   vote3deep_detect INPUT... -o DIR [--format kitti|json] [-m DIR] [-c DIR|FILE]
+//                    [--classes Car,Pedestrian,Cyclist] [--orientations N] [-t T]
 //                    [--stats FILE] [--overwrite] [--shard K/N]
 //
 // INPUT: .bin / .pcd / .ply files and folders of them (a KITTI folder's velodyne/ is read too).
-// Frames are identified by file stem; results go to DIR/<id>.txt (16 fields with score), written
+// Frames are identified by file stem; results go to DIR/<id>.txt (--format kitti: KITTI's 16
+// fields with score, camera frame; without --calib in KITTI's axes without a calibration) or
+// DIR/<id>.json (--format json: sensor-frame boxes, io/detection_json.h), written
 // atomically.  Frames whose result file exists are skipped unless --overwrite, so an interrupted
 // batch resumes where it stopped.  --shard K/N takes every N-th frame from offset K (frames
 // sorted by id), so GNU parallel or a Slurm array can split a folder with no coordination.
@@ -34,6 +36,7 @@
 #include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/bundled_model_directory.h"
+#include "pcl_vote3deep/io/detection_json.h"
 #include "pcl_vote3deep/io/file_io.h"
 #include "pcl_vote3deep/io/frame_source.h"
 #include "pcl_vote3deep/io/kitti_box.h"
@@ -117,9 +120,9 @@ std::string fmtMs(const RunningStat& s) {
 
 int body(int argc, char** argv) {
   std::vector<std::string> inputs, classes_list;
-  std::string output, models_dir, calib, classes = "Car,Pedestrian,Cyclist", stats_file, shard,
-                                         orientations_text = "0", threads_text = "0", nms_text,
-                                         nms_measure = "bev", threshold_text;
+  std::string output, models_dir, calib, classes, stats_file, shard,
+      orientations_text = "0", threads_text = "0", nms_text, nms_measure = "bev", threshold_text,
+      format = "kitti";
   std::string crop;
   Vote3DeepDetector<pcl::PointXYZI> detector;
   std::string crop_help =
@@ -139,13 +142,18 @@ int body(int argc, char** argv) {
   std::string refine_centre = app::joinNames(defaultCentreRefinementClasses());
   po::options_description opts("vote3deep_detect INPUT... --output DIR [options]");
   opts.add_options()("help,h", "this help")("output,o", po::value(&output),
-                                            "folder for the KITTI result files (<id>.txt)")(
+                                            "folder for the result files (<id>.txt or <id>.json)")(
+      "format", po::value(&format)->default_value(format),
+      "kitti: KITTI result lines (camera frame; needs --calib for KITTI's own frame, else "
+      "KITTI's axes without a calibration: x = -y_sensor, y = -z_sensor, z = x_sensor, 2D box "
+      "0); json: sensor-frame boxes (x forward, y left, z up), class, score")(
       "models,m", po::value(&models_dir),
       "folder of *.v3dmodel files (default: the bundled models)")(
       "calib,c", po::value(&calib),
       "KITTI calib folder (calib/<id>.txt) or one calib file for all frames: crops to the "
       "camera's view, fills 2D boxes, drops detections outside the image")(
-      "classes", po::value(&classes)->default_value(classes), "classes to detect")(
+      "classes", po::value(&classes),
+      "classes to detect, e.g. Car,Pedestrian (default: every class the models folder holds)")(
       "orientations", po::value(&orientations_text),
       "orientations N over 180 degrees (default: the models')")(
       "threads,t", po::value(&threads_text), "threads (default: all cores)")(
@@ -171,7 +179,10 @@ int body(int argc, char** argv) {
   po::variables_map vm;
   if (!app::parseCommandLine(argc, argv, opts, pos, vm)) return app::kExitSuccess;
   if (inputs.empty()) throw UsageError("no INPUT given");
-  if (output.empty()) throw UsageError("--output is required");
+  if (output.empty()) throw UsageError("-o/--output DIR is required");
+  if (format != "kitti" && format != "json")
+    throw UsageError("--format '" + format + "' is neither kitti nor json");
+  const bool json = format == "json";
   const int orientations = app::parseInteger<int>("--orientations", orientations_text, 0, 360);
   const int threads = app::parseInteger<int>("--threads", threads_text, 0, 1024);
   int shard_k = 0, shard_n = 1;
@@ -182,7 +193,8 @@ int body(int argc, char** argv) {
     shard_k = app::parseInteger<int>("--shard", shard.substr(0, slash), 0, shard_n - 1);
   }
   std::set<std::string> wanted;
-  for (const std::string& c : app::parseNameList("--classes", classes)) wanted.insert(c);
+  if (!classes.empty())
+    for (const std::string& c : app::parseNameList("--classes", classes)) wanted.insert(c);
 
   // Models.
   if (models_dir.empty()) models_dir = bundledModelDirectory();
@@ -197,12 +209,7 @@ int body(int argc, char** argv) {
   detector.setHeadingRefinement(app::parseRefinedClasses("--refine-heading", refine_heading));
   detector.setCentreRefinement(app::parseRefinedClasses("--refine-centre", refine_centre));
   if (!crop.empty()) {
-    const std::vector<double> c = app::parseRealList("--crop", crop);
-    if (c.size() != 6)
-      throw UsageError("--crop '" + crop + "' is not XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX");
-    for (int a = 0; a < 3; ++a)
-      if (!(c[a] <= c[a + 3]))
-        throw UsageError("--crop '" + crop + "': a minimum exceeds its maximum");
+    const std::vector<double> c = app::parseCrop("--crop", crop);
     detector.setCropBox(Eigen::Vector3d(c[0], c[1], c[2]).cast<float>(),
                         Eigen::Vector3d(c[3], c[4], c[5]).cast<float>());
   }
@@ -244,6 +251,11 @@ int body(int argc, char** argv) {
   std::cerr << ", classes";
   for (const Model& m : models) std::cerr << " " << m.metadata.class_name;
   std::cerr << ", " << detector.orientationBins().count() << " orientations\n";
+  if (!json && calib.empty())
+    app::printWarning(
+        "no --calib: the KITTI result lines are in KITTI's axes without a calibration "
+        "(x = -y_sensor, y = -z_sensor, z = x_sensor, 2D box 0); --format json writes "
+        "sensor-frame boxes");
 
   const KittiCalibration uncalibrated = app::axisSwapCalibration();
   app::BatchFailures failures;
@@ -255,7 +267,7 @@ int body(int argc, char** argv) {
   pcl::PointCloud<pcl::PointXYZI>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZI>);
   for (std::size_t i = 0; i < mine.size(); ++i) {
     const Frame& f = mine[i];
-    const std::string out_path = (fs::path(output) / (f.id + ".txt")).string();
+    const std::string out_path = (fs::path(output) / (f.id + (json ? ".json" : ".txt"))).string();
     char line[160];
     std::snprintf(line, sizeof(line), "[%zu/%zu] %s", i + 1, mine.size(), f.id.c_str());
     app::progressLine(line);
@@ -276,22 +288,26 @@ int body(int argc, char** argv) {
       detector.setInputCloud(cloud);
       std::vector<Detection> dets;
       detector.detect(dets);
-      std::vector<KittiObject> lines;
-      for (const Detection& d : dets) {
-        if (d.has_camera) {
-          lines.push_back(d.camera);
-        } else {
-          // No calibration: the sensor-frame box in KITTI's camera-style axes.
-          KittiObject o = labelFromSensorBox(d.box, d.class_name, uncalibrated);
-          o.bbox = Eigen::Vector4f(0, 0, 0, 0);
-          o.score = d.score;
-          o.has_score = true;
-          lines.push_back(o);
+      if (json) {
+        writeDetectionFrame(out_path, DetectionFrame{f.id, dets});
+      } else {
+        std::vector<KittiObject> lines;
+        for (const Detection& d : dets) {
+          if (d.has_camera) {
+            lines.push_back(d.camera);
+          } else {
+            // No calibration: the sensor-frame box in KITTI's camera-style axes.
+            KittiObject o = labelFromSensorBox(d.box, d.class_name, uncalibrated);
+            o.bbox = Eigen::Vector4f(0, 0, 0, 0);
+            o.score = d.score;
+            o.has_score = true;
+            lines.push_back(o);
+          }
         }
+        std::string text;
+        for (const KittiObject& o : lines) text += formatKittiLabelLine(o) + '\n';
+        writeWholeFileAtomic(out_path, text);
       }
-      std::string text;
-      for (const KittiObject& o : lines) text += formatKittiLabelLine(o) + '\n';
-      writeWholeFileAtomic(out_path, text);
       const DetectionTiming& t = detector.getLastTiming();
       total_ms.add(t.total_ms);
       nlohmann::json fj = {{"id", f.id},

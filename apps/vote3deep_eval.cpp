@@ -1,6 +1,11 @@
 // vote3deep_eval: KITTI object benchmark evaluation of a results folder against a label folder
 // -- image-plane, bird's-eye-view and 3D AP and AOS, 11-point and 40-point interpolation --
 // printed as tables, optionally written as JSON and as PR curve plots.
+//
+//   vote3deep_eval RESULTS_DIR --labels LABEL_DIR [--calib DIR] [--split FILE] [--json FILE] ...
+//
+// (--gt and --results are the old spellings of --labels and RESULTS_DIR: still accepted for one
+// release, with a deprecation warning.)
 #include <boost/program_options.hpp>
 #include <cstdint>
 #include <filesystem>
@@ -31,10 +36,12 @@ int run(int argc, char** argv) {
   po::options_description desc(
       "vote3deep_eval: evaluate KITTI-format results (16 fields with score; a missing file is a\n"
       "frame without detections) against KITTI labels by the object benchmark's rules.\n"
+      "usage: vote3deep_eval RESULTS_DIR --labels LABEL_DIR [options]\n"
       "Options");
-  desc.add_options()("help,h", "show this help")("gt", po::value(&gt_dir)->required(),
+  desc.add_options()("help,h", "show this help")("labels", po::value(&gt_dir),
                                                  "ground-truth label folder (label_2)")(
-      "results", po::value(&results_dir)->required(), "result folder, one <id>.txt per frame")(
+      "input", po::value(&results_dir),
+      "RESULTS_DIR (positional): result folder, one <id>.txt per frame")(
       "calib", po::value(&calib_dir), "calibration folder (calib), needed by --project-3d")(
       "split", po::value(&split), "file of frame ids to evaluate (default: every label file)")(
       "metric", po::value(&metric)->default_value("all"), "image (2D AP and AOS), bev, 3d or all")(
@@ -63,9 +70,15 @@ int run(int argc, char** argv) {
       "its paired-bootstrap interval (both drawn on the same frames; --bootstrap resamples, "
       "1000 if not given) and how often each led")("compare-json", po::value(&compare_json),
                                                    "write the --compare figures to this JSON file");
+  po::positional_options_description pos;
+  pos.add("input", 1);
   po::variables_map vm;
-  if (!app::parseCommandLine(argc, argv, desc, po::positional_options_description(), vm))
+  if (!app::parseCommandLine(
+          argc, argv, desc, pos, vm,
+          {{"--gt", "--labels"}, {"--results", "", "RESULTS_DIR as an argument"}}))
     return app::kExitSuccess;
+  if (results_dir.empty()) throw app::UsageError("no RESULTS_DIR given");
+  if (gt_dir.empty()) throw app::UsageError("--labels LABEL_DIR is required");
   if (metric != "image" && metric != "bev" && metric != "3d" && metric != "all")
     throw app::UsageError("--metric must be image, bev, 3d or all, not '" + metric + "'");
   if (project && calib_dir.empty()) throw app::UsageError("--project-3d needs --calib");

@@ -1,8 +1,11 @@
 // vote3deep_features: turns a point cloud (.bin / .pcd / .ply) into the Vote3Deep feature grid
 // and writes it as a binary PCD of pcl_vote3deep::VoxelFeature points (one per occupied cell).
 //
-//   vote3deep_features INPUT OUTPUT.pcd [--cell 0.2] [--crop xmin ymin zmin xmax ymax zmax]
+//   vote3deep_features INPUT -o OUTPUT.pcd [--cell 0.2] [--crop=XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX]
 //                      [--yaw RAD] [--centroids]
+//
+// The old spellings (OUTPUT.pcd as a second argument, --crop with six separate numbers) still
+// work for one release, with a deprecation warning (docs/apps.md).
 #include <boost/program_options.hpp>
 #include <chrono>
 #include <cmath>
@@ -24,56 +27,45 @@ namespace po = boost::program_options;
 
 namespace {
 
-const char* kUsage =
-    "Usage: vote3deep_features INPUT OUTPUT.pcd [options]\n"
-    "Computes the Vote3Deep cell features (occupancy, mean and variance of reflectance, linear/\n"
-    "planar/scatter shape factors) of INPUT (.bin KITTI velodyne, .pcd or .ply) and writes one\n"
-    "pcl_vote3deep::VoxelFeature point per occupied cell to OUTPUT.pcd (binary).\n";
-
 int run(int argc, char** argv) {
   float cell = 0.2f;
   float yaw = 0.0f;
-  std::vector<float> crop;
-  std::string input, output;
-  po::options_description opts("Options");
-  opts.add_options()("help", "show this help")(
+  std::string crop_text, output;
+  std::vector<std::string> inputs;
+  po::options_description opts(
+      "vote3deep_features: the Vote3Deep cell features (occupancy, mean and variance of "
+      "reflectance,\nlinear/planar/scatter shape factors) of INPUT (.bin KITTI velodyne, .pcd or "
+      ".ply), one\npcl_vote3deep::VoxelFeature point per occupied cell in OUTPUT.pcd (binary)\n"
+      "usage: vote3deep_features INPUT -o OUTPUT.pcd [options]\noptions");
+  opts.add_options()("help,h", "this help")("output,o", po::value(&output),
+                                            "feature cloud to write (.pcd)")(
       "cell", po::value<float>(&cell)->default_value(0.2f, "0.2"), "cell size in metres")(
-      "crop", po::value<std::vector<float>>(&crop)->multitoken(),
-      "crop box in the sensor frame: xmin ymin zmin xmax ymax zmax (applied before --yaw)")(
+      "crop", po::value(&crop_text),
+      "crop volume in the sensor frame in metres, --crop=XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX "
+      "(applied before --yaw; default: none)")(
       "yaw", po::value<float>(&yaw)->default_value(0.0f, "0"),
       "rotate the cloud by R_z(yaw) (radians, counter-clockwise seen from above) before "
       "discretisation")("centroids",
                         "place each cell's point at the centroid of its points instead of the "
-                        "cell centre");
-  po::options_description hidden;
-  hidden.add_options()("input", po::value<std::string>(&input))("output",
-                                                                po::value<std::string>(&output));
-  po::options_description all;
-  all.add(opts).add(hidden);
+                        "cell centre")("input", po::value(&inputs), "the point cloud (positional)");
   po::positional_options_description pos;
-  pos.add("input", 1).add("output", 1);
-  pcl_vote3deep::app::setUsage(std::string(kUsage) + "\n" + [&] {
-    std::ostringstream o;
-    o << opts;
-    return o.str();
-  }());
+  pos.add("input", -1);
   po::variables_map vm;
-  // No short options, so negative numbers (--crop -40 -40 -3 40 40 1, --yaw -0.5) parse as values.
-  const int style = po::command_line_style::unix_style ^ po::command_line_style::allow_short;
-  po::store(po::command_line_parser(argc, argv).options(all).positional(pos).style(style).run(),
-            vm);
-  if (vm.count("help")) {
-    std::cout << kUsage << opts;
-    return 0;
-  }
-  po::notify(vm);
+  if (!pcl_vote3deep::app::parseCommandLine(argc, argv, opts, pos, vm)) return 0;
   using pcl_vote3deep::app::UsageError;
-  if (input.empty() || output.empty()) throw UsageError("INPUT and OUTPUT.pcd are required");
+  if (inputs.empty()) throw UsageError("no INPUT given");
+  if (inputs.size() == 2 && output.empty()) {  // the old form: INPUT OUTPUT.pcd
+    pcl_vote3deep::app::warnDeprecated("OUTPUT.pcd as a second argument", "-o/--output OUTPUT.pcd");
+    output = inputs[1];
+    inputs.pop_back();
+  }
+  if (inputs.size() != 1) throw UsageError("one INPUT cloud, got " + std::to_string(inputs.size()));
+  const std::string input = inputs.front();
+  if (output.empty()) throw UsageError("-o/--output OUTPUT.pcd is required");
   if (std::filesystem::path(output).extension() != ".pcd")
     throw UsageError("OUTPUT must end in .pcd, got '" + output + "'");
-  if (!crop.empty() && crop.size() != 6)
-    throw UsageError("--crop takes 6 numbers (xmin ymin zmin xmax ymax zmax), got " +
-                     std::to_string(crop.size()));
+  std::vector<double> crop;
+  if (!crop_text.empty()) crop = pcl_vote3deep::app::parseCrop("--crop", crop_text);
   if (!(cell > 0.0f) || !std::isfinite(cell))
     throw UsageError("--cell must be a positive finite size in metres");
   if (!std::isfinite(yaw)) throw UsageError("--yaw must be finite");
@@ -86,8 +78,8 @@ int run(int argc, char** argv) {
   vfe.setCellSize(cell);
   vfe.setYaw(yaw);
   if (!crop.empty())
-    vfe.setCropBox(Eigen::Vector3f(crop[0], crop[1], crop[2]),
-                   Eigen::Vector3f(crop[3], crop[4], crop[5]));
+    vfe.setCropBox(Eigen::Vector3d(crop[0], crop[1], crop[2]).cast<float>(),
+                   Eigen::Vector3d(crop[3], crop[4], crop[5]).cast<float>());
   vfe.setInputCloud(cloud);
   pcl::PointCloud<pcl_vote3deep::VoxelFeature> features;
   const auto t0 = std::chrono::steady_clock::now();

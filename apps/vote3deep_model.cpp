@@ -43,22 +43,28 @@ void print(const std::string& path, const Model& m) {
 int run(int argc, char** argv) {
   std::string file, out, threshold, bins_text, note;
   po::options_description desc(
-      "vote3deep_model FILE [--set-threshold T] [--set-bins N] --out FILE2 [--note TEXT]: show a "
-      "model file, or write a copy with another score threshold or orientation count\nOptions");
-  desc.add_options()("help,h", "show this help")("file", po::value(&file)->required(),
-                                                 "model file (.v3dmodel)")(
+      "vote3deep_model: show a model file, or write a copy with another score threshold or\n"
+      "orientation count\n"
+      "usage: vote3deep_model FILE [--set-threshold T] [--set-bins N -o FILE2 [--note TEXT]]\n"
+      "Options");
+  desc.add_options()("help,h", "show this help")("input", po::value(&file),
+                                                 "FILE (positional): the model file (.v3dmodel)")(
       "set-threshold", po::value(&threshold), "detection score threshold of the copy")(
       "set-bins", po::value(&bins_text),
       "orientation bins (over the model's span) the detector runs the copy at")(
-      "out,o", po::value(&out), "where to write the copy (may be FILE itself)")(
+      "output,o", po::value(&out), "where to write the copy (may be FILE itself)")(
       "note", po::value(&note), "why, recorded in the copy's provenance");
   po::positional_options_description pos;
-  pos.add("file", 1);
+  pos.add("input", 1);
   po::variables_map vm;
-  if (!app::parseCommandLine(argc, argv, desc, pos, vm)) return app::kExitSuccess;
+  if (!app::parseCommandLine(
+          argc, argv, desc, pos, vm,
+          {{"--file", "", "FILE as an argument"}, {"--out", "--output", "-o/--output"}}))
+    return app::kExitSuccess;
+  if (file.empty()) throw app::UsageError("no model FILE given");
   const bool edit_any = !threshold.empty() || !bins_text.empty();
   if (edit_any != !out.empty())
-    throw app::UsageError("--out goes with --set-threshold or --set-bins, and they with it");
+    throw app::UsageError("-o/--output goes with --set-threshold or --set-bins, and they with it");
   Model m;
   {
     app::InputScope scope(file);

@@ -51,15 +51,22 @@ int run(int argc, char** argv) {
       "vote3deep_plot: a line chart PNG from a JSON description\n"
       "  {\"title\", \"x_label\", \"y_label\", \"series\": [{\"label\", \"x\": [..], "
       "\"y\": [..]}]}\n"
+      "usage: vote3deep_plot SPEC.json -o OUT.png [options]\n"
       "Options");
-  desc.add_options()("help,h", "show this help")("spec", po::value(&spec_path)->required(),
-                                                 "JSON chart description")(
-      "out,o", po::value(&out_path)->required(), "PNG file to write")(
+  desc.add_options()("help,h", "show this help")("input", po::value(&spec_path),
+                                                 "SPEC.json (positional): the chart description")(
+      "output,o", po::value(&out_path), "PNG file to write")(
       "width", po::value(&width)->default_value("640"), "image width in pixels")(
       "height", po::value(&height)->default_value("420"), "image height in pixels");
+  po::positional_options_description pos;
+  pos.add("input", 1);
   po::variables_map vm;
-  if (!app::parseCommandLine(argc, argv, desc, po::positional_options_description(), vm))
+  if (!app::parseCommandLine(
+          argc, argv, desc, pos, vm,
+          {{"--spec", "", "SPEC.json as an argument"}, {"--out", "--output", "-o/--output"}}))
     return app::kExitSuccess;
+  if (spec_path.empty()) throw app::UsageError("no SPEC.json given");
+  if (out_path.empty()) throw app::UsageError("-o/--output OUT.png is required");
   const int w = app::parseInteger<int>("--width", width, 200, 8000);
   const int h = app::parseInteger<int>("--height", height, 150, 8000);
 

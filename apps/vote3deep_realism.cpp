@@ -82,20 +82,10 @@ int run(int argc, char** argv) {
       "seed", po::value(&seed_text)->default_value("1"), "classifier cell draw and split")(
       "frames", po::value(&frames_text)->default_value("0"),
       "at most this many frames per folder (0: all)");
-  app::setUsage([&] {
-    std::ostringstream s;
-    s << desc;
-    return s.str();
-  }());
   po::positional_options_description pos;
   pos.add("sim", 1).add("real", 1);
   po::variables_map vm;
-  po::store(po::command_line_parser(argc, argv).options(desc).positional(pos).run(), vm);
-  if (vm.count("help")) {
-    std::cout << desc << "\n";
-    return app::kExitSuccess;
-  }
-  po::notify(vm);
+  if (!app::parseCommandLine(argc, argv, desc, pos, vm)) return app::kExitSuccess;
   if (sim_dirs.empty() || real_dirs.empty())
     throw app::UsageError("two folders needed: SIM_DIR REAL_DIR");
   const auto seed = app::parseInteger<std::uint64_t>("--seed", seed_text);

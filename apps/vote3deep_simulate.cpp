@@ -1,7 +1,7 @@
 // vote3deep_simulate: writes a KITTI-format training/validation data set of simulated
 // Velodyne HDL-64E frames with labels.
 //
-//   vote3deep_simulate --out DIR --frames N [--seed S] [--config FILE] [--threads T]
+//   vote3deep_simulate -o DIR -n FRAMES [--seed S] [--config FILE] [-t THREADS]
 //                      [--calib FILE] [--print-config] [--background DIR] [--overwrite]
 //
 // --background DIR: hybrid frames -- simulated objects inserted into the real scans of DIR
@@ -76,12 +76,12 @@ int run(int argc, char** argv) {
                                                          background;
   po::options_description desc(
       "vote3deep_simulate: simulated HDL-64E frames in KITTI's layout\nOptions");
-  desc.add_options()("help,h", "show this help")(
-      "out,o", po::value(&out), "output directory (created)")("frames,n", po::value(&frames_text),
-                                                              "number of frames (1 .. 1000000)")(
+  desc.add_options()("help,h", "show this help")("output,o", po::value(&out),
+                                                 "output directory (created)")(
+      "frames,n", po::value(&frames_text), "number of frames (1 .. 1000000)")(
       "seed,s", po::value(&seed_text)->default_value("0"),
       "scene seed, 0 .. 2^64-1 (frame i is reproducible from (seed, i))")(
-      "config,c", po::value(&config_path), "JSON simulation config (see --print-config)")(
+      "config", po::value(&config_path), "JSON simulation config (see --print-config)")(
       "threads,t", po::value(&threads_text)->default_value("1"), "OpenMP threads across frames")(
       "calib", po::value(&calib_path), "KITTI calib file to use (default: KITTI frame 000000's)")(
       "print-config", "print the effective config as JSON and exit")(
@@ -89,18 +89,10 @@ int run(int argc, char** argv) {
       "folder of real scans (KITTI layout or .bin/.pcd/.ply, labelled or not): "
       "insert simulated objects into them (hybrid frames)")(
       "overwrite", "replace the frames of an output folder made with other settings");
-  {
-    std::ostringstream usage;
-    usage << desc;
-    app::setUsage(usage.str());
-  }
   po::variables_map vm;
-  po::store(po::parse_command_line(argc, argv, desc), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << desc << "\n";
-    return 0;
-  }
+  if (!app::parseCommandLine(argc, argv, desc, po::positional_options_description(), vm,
+                             {{"--out", "--output", "-o/--output"}, {"-c", "--config"}}))
+    return app::kExitSuccess;
   const std::uint64_t seed = app::parseInteger<std::uint64_t>("--seed", seed_text);
   const int threads = app::parseInteger<int>("--threads", threads_text, 1, 1024);
   SimulationConfig config;
@@ -115,7 +107,7 @@ int run(int argc, char** argv) {
     return 0;
   }
   if (out.empty() || frames_text.empty())
-    throw app::UsageError("--out DIR and --frames N are required (see --help)");
+    throw app::UsageError("-o/--output DIR and -n/--frames N are required (see --help)");
   const int frames = app::parseInteger<int>("--frames", frames_text, 1, kMaxFrames);
   KittiCalibration calib = defaultKittiCalibration();
   if (!calib_path.empty()) calib = KittiCalibration::load(calib_path);

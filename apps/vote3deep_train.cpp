@@ -1,5 +1,11 @@
 // vote3deep_train: trains a class model (Vote3Deep Models A-E) on KITTI-layout data by the
 // paper's procedure (training/trainer.h), on one machine or, under mpirun, on several processes.
+//
+//   vote3deep_train DIR[:WEIGHT] [DIR[:WEIGHT]...] -o RUN_DIR (--val IDS | --val-data DIR) ...
+//   vote3deep_train --resume RUN_DIR [--epochs N]
+//
+// (--data DIRS and --out RUN_DIR are the old spellings: accepted for one release, with a
+// deprecation warning.)
 #include <boost/program_options.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -71,6 +77,7 @@ void printProgress(const TrainingProgress& p, bool is_root) {
 }
 
 int run(int argc, char** argv) {
+  std::vector<std::string> data_dirs;
   std::string data, cls = "Car", model = "B", train_ids, val_ids, val_data, out, resume, init;
   std::string filters = "8", epochs = "100", threads = "0", seed = "1", hnm_every = "10",
               hnm_per_frame = "10", val_every = "5", orientations = "4", min_points = "5", l1 = "0",
@@ -81,12 +88,16 @@ int run(int argc, char** argv) {
       "vote3deep_train: train a Vote3Deep class model on KITTI-layout data (velodyne/, label_2/,\n"
       "calib/) by the paper's procedure; the defaults are the paper's settings.  Under\n"
       "`mpirun -np K` the batches and hard negative mining are split across the processes.\n"
+      "usage: vote3deep_train DIR[:WEIGHT] [DIR[:WEIGHT]...] -o RUN_DIR --val-data DIR "
+      "[options]\n"
+      "       vote3deep_train --resume RUN_DIR [--epochs N]\n"
       "Options");
   desc.add_options()("help,h", "show this help")(
-      "data", po::value(&data),
-      "training folders DIR[:WEIGHT][,DIR[:WEIGHT]...] (real, simulated or hybrid frames; "
-      "WEIGHT = how often each folder's examples are drawn per epoch, default 1)")(
-      "class", po::value(&cls)->default_value("Car"), "class: Car, Pedestrian or Cyclist")(
+      "input", po::value(&data_dirs),
+      "DIR[:WEIGHT] (positional, one or more; commas join several in one argument): training "
+      "folders of real, simulated or hybrid frames; WEIGHT = how often each folder's examples "
+      "are drawn per epoch, default 1")("class", po::value(&cls)->default_value("Car"),
+                                        "class: Car, Pedestrian or Cyclist")(
       "model", po::value(&model)->default_value("B"), "Table I model A, B, C, D or E")(
       "filters", po::value(&filters)->default_value("8"), "feature maps of the hidden layers")(
       "l1", po::value(&l1)->default_value("0"),
@@ -98,7 +109,7 @@ int run(int argc, char** argv) {
       "file of validation frame ids, taken from the --data folders (exclusive with --val-data)")(
       "val-data", po::value(&val_data),
       "validation folders DIR[,DIR...]: each is its own validation set (the first picks 'best')")(
-      "out", po::value(&out), "run folder: checkpoint, best/last models, log.csv, PNG curves")(
+      "output,o", po::value(&out), "run folder: checkpoint, best/last models, log.csv, PNG curves")(
       "resume", po::value(&resume),
       "continue the run in this folder exactly where it stopped (with --epochs: extend a "
       "finished or shorter run to that many epochs)")(
@@ -107,7 +118,7 @@ int run(int argc, char** argv) {
       "(--model and --filters default to its architecture)")(
       "learning-rate", po::value(&learning_rate)->default_value("0.001"),
       "SGD learning rate (the paper's 1e-3; lower for fine-tuning)")(
-      "threads", po::value(&threads)->default_value("0"), "threads (0: all cores)")(
+      "threads,t", po::value(&threads)->default_value("0"), "threads (0: all cores)")(
       "seed", po::value(&seed)->default_value("1"), "random seed")(
       "hnm-every", po::value(&hnm_every)->default_value("10"),
       "epochs between hard negative mining rounds (0: none)")(
@@ -133,9 +144,14 @@ int run(int argc, char** argv) {
       "points a label's box needs to become a positive")(
       "stop-after", po::value(&stop_after)->default_value("0"),
       "stop after this many epochs of this call (0: run to the end; for tests of --resume)");
+  po::positional_options_description pos;
+  pos.add("input", -1);
   po::variables_map vm;
-  if (!app::parseCommandLine(argc, argv, desc, po::positional_options_description(), vm))
+  if (!app::parseCommandLine(argc, argv, desc, pos, vm,
+                             {{"--data", "", "the training folders as arguments"},
+                              {"--out", "--output", "-o/--output"}}))
     return app::kExitSuccess;
+  data = app::joinNames(data_dirs);
 
   const int stop = app::parseInteger<int>("--stop-after", stop_after, 0);
   Communicator::Ptr comm;
@@ -150,7 +166,8 @@ int run(int argc, char** argv) {
   if (!resume.empty()) {
     if (!data.empty() || !out.empty())
       throw app::UsageError(
-          "--resume takes the run folder (and --epochs to extend it) only: the other options "
+          "--resume takes the run folder (and --epochs to extend it) only: the training folders, "
+          "--output and the other options "
           "come from run.json");
     trainer = Trainer::resume(resume, comm);
     if (!vm["epochs"].defaulted()) {
@@ -167,8 +184,8 @@ int run(int argc, char** argv) {
       std::cout << "resuming " << resume << " after epoch " << trainer->epochsDone() << " of "
                 << trainer->options().epochs << "\n";
   } else {
-    if (data.empty()) throw app::UsageError("--data is required");
-    if (out.empty()) throw app::UsageError("--out is required");
+    if (data.empty()) throw app::UsageError("no training folder DIR given");
+    if (out.empty()) throw app::UsageError("-o/--output RUN_DIR is required");
     if (!val_ids.empty() && !val_data.empty())
       throw app::UsageError("--val and --val-data are exclusive");
     if (val_ids.empty() && val_data.empty())

@@ -513,7 +513,7 @@ int run(int argc, char** argv) {
     add("frames", po::value(&frames)->default_value(frames), "comma-separated frame ids");
     add("repeats", po::value(&opt.repeats)->default_value(opt.repeats),
         "timed runs per figure (median)");
-    add("threads", po::value(&threads)->default_value(threads), "comma-separated thread counts");
+    add("threads,t", po::value(&threads)->default_value(threads), "comma-separated thread counts");
     add("cases", po::value(&opt.cases)->default_value(opt.cases), "subset of the cases a..e");
     add("cell-size", po::value(&opt.cell_size)->default_value(opt.cell_size),
         "cell size in metres");

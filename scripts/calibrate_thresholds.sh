@@ -17,7 +17,7 @@ for model in "$MODELS"/*.v3dmodel; do
   mkdir -p "$WORK/$cls/model" && cp "$model" "$WORK/$cls/model/"
   "$BIN"/vote3deep_detect "$VAL/velodyne" --calib "$VAL/calib" --models "$WORK/$cls/model" \
     --classes "$cls" --threshold -1 --output "$WORK/$cls/det" > /dev/null
-  "$BIN"/vote3deep_eval --gt "$VAL/label_2" --results "$WORK/$cls/det" --metric image \
+  "$BIN"/vote3deep_eval "$WORK/$cls/det" --labels "$VAL/label_2" --metric image \
     --plots "$WORK/$cls/plots" > /dev/null
   lower="$(echo "$cls" | tr '[:upper:]' '[:lower:]')"
   read -r t f1 < <(python3 - "$WORK/$cls/plots/image_$lower.csv" <<'PY'
@@ -34,6 +34,6 @@ print("%.4f %.3f" % best if best else "nan 0")
 PY
 )
   if [ "$t" = nan ]; then echo "$model: no true positives on $VAL, threshold kept"; continue; fi
-  "$BIN"/vote3deep_model "$model" --set-threshold "$t" --out "$model" \
+  "$BIN"/vote3deep_model "$model" --set-threshold "$t" -o "$model" \
     --note "best moderate 2D F1 ($f1) on $(basename "$VAL") (scripts/calibrate_thresholds.sh)"
 done

@@ -41,16 +41,16 @@ echo "== real frames (data/*/ImageSets/{train,val}.txt)"
 copy_split train "$OUT/real_train"
 copy_split val "$OUT/real_val"
 echo "== simulated frames"
-"${SIM[@]}" --out "$OUT/sim_train" --frames "${SIM_TRAIN_FRAMES:-150}" --seed 11 \
+"${SIM[@]}" -o "$OUT/sim_train" --frames "${SIM_TRAIN_FRAMES:-150}" --seed 11 \
   --threads "$THREADS"
-"${SIM[@]}" --out "$OUT/sim_val" --frames "${SIM_VAL_FRAMES:-30}" --seed 12 \
+"${SIM[@]}" -o "$OUT/sim_val" --frames "${SIM_VAL_FRAMES:-30}" --seed 12 \
   --threads "$THREADS"
 echo "== hybrid frames (simulated objects in the real training scans)"
-"${SIM[@]}" --out "$OUT/hybrid_train" --frames "${HYBRID_FRAMES:-40}" --seed 13 \
+"${SIM[@]}" -o "$OUT/hybrid_train" --frames "${HYBRID_FRAMES:-40}" --seed 13 \
   --background "$OUT/real_train" --threads "$THREADS"
 echo "== pedestrian- and cyclist-rich frames (data/simulation/vru_rich.json)"
-"${SIM[@]}" --out "$OUT/sim_vru" --frames "${VRU_FRAMES:-300}" --seed 21 \
+"${SIM[@]}" -o "$OUT/sim_vru" --frames "${VRU_FRAMES:-300}" --seed 21 \
   --config data/simulation/vru_rich.json --threads "$THREADS"
-"${SIM[@]}" --out "$OUT/hybrid_vru" --frames "${HYBRID_VRU_FRAMES:-60}" --seed 23 \
+"${SIM[@]}" -o "$OUT/hybrid_vru" --frames "${HYBRID_VRU_FRAMES:-60}" --seed 23 \
   --config data/simulation/vru_rich.json --background "$OUT/real_train" --threads "$THREADS"
 echo "== training data in $OUT"

@@ -32,7 +32,7 @@ SIM_SEED=90210  # never used for training data (vote3deep_train runs use seeds 1
 mkdir -p "$OUT"
 
 echo "== simulated validation set (seed $SIM_SEED, $SIM_FRAMES frames)"
-"$BIN"/vote3deep_simulate --out "$OUT/sim_val" --frames "$SIM_FRAMES" --seed "$SIM_SEED" \
+"$BIN"/vote3deep_simulate -o "$OUT/sim_val" --frames "$SIM_FRAMES" --seed "$SIM_SEED" \
   --threads "$(nproc)" --overwrite
 
 echo "== real validation frames"
@@ -54,7 +54,7 @@ evaluate() {  # evaluate NAME DATA_DIR ORIENTATIONS [vote3deep_detect options]
   "$BIN"/vote3deep_detect "$data/velodyne" --calib "$data/calib" --models data/models \
     --output "$OUT/det_${name}_n$n" --orientations "$n" --overwrite --threshold -1 "$@" \
     --stats "$OUT/det_${name}_n$n.json" > "$OUT/det_${name}_n$n.log" 2>&1
-  "$BIN"/vote3deep_eval --gt "$data/label_2" --results "$OUT/det_${name}_n$n" --metric all \
+  "$BIN"/vote3deep_eval "$OUT/det_${name}_n$n" --labels "$data/label_2" --metric all \
     --json "$OUT/eval_${name}_n$n.json" > "$OUT/eval_${name}_n$n.txt"
 }
 
@@ -92,16 +92,16 @@ cp "$OUT"/eval_sim_val_n0.txt "$OUT"/accuracy_sim_val.txt 2>/dev/null || true
 cp "$OUT"/eval_real_val_n0.txt "$OUT"/accuracy_real_val.txt 2>/dev/null || true
 # The real validation set has under 40 objects per class: AP at actual recall levels beside the
 # benchmark's capped sampling.
-"$BIN"/vote3deep_eval --gt "$OUT/real_val/label_2" --results "$OUT/det_real_val_n0" --metric all \
+"$BIN"/vote3deep_eval "$OUT/det_real_val_n0" --labels "$OUT/real_val/label_2" --metric all \
   --recall-sampled > "$OUT/accuracy_real_val_recall.txt"
 # How far each 2D AP could move with other frames of the same kind: bootstrap over frames.
-"$BIN"/vote3deep_eval --gt "$OUT/sim_val/label_2" --results "$OUT/det_sim_val_n0" --metric image \
+"$BIN"/vote3deep_eval "$OUT/det_sim_val_n0" --labels "$OUT/sim_val/label_2" --metric image \
   --bootstrap "$BOOTSTRAP" --json "$OUT/intervals_sim_val.json" > "$OUT/intervals_sim_val.txt"
-"$BIN"/vote3deep_eval --gt "$OUT/real_val/label_2" --results "$OUT/det_real_val_n0" --metric image \
+"$BIN"/vote3deep_eval "$OUT/det_real_val_n0" --labels "$OUT/real_val/label_2" --metric image \
   --recall-sampled --bootstrap "$BOOTSTRAP" --json "$OUT/intervals_real_val.json" \
   > "$OUT/intervals_real_val.txt"
 # Whether the refinements beat the paper's boxes beyond the frames' noise: paired bootstrap.
-"$BIN"/vote3deep_eval --gt "$OUT/sim_val/label_2" --results "$OUT/det_sim_val_n0" --metric image \
+"$BIN"/vote3deep_eval "$OUT/det_sim_val_n0" --labels "$OUT/sim_val/label_2" --metric image \
   --compare "$OUT/det_sim_val_paperboxes_n0" --bootstrap "${COMPARE_RESAMPLES:-500}" \
   --compare-json "$OUT/refinement_vs_paper_boxes.json" > "$OUT/refinement_vs_paper_boxes.txt"
 

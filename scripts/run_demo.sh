@@ -36,21 +36,21 @@ for set in kitti_sample kitti_extra; do
     echo "$id" >> "$OUT/real_val/ids.txt"
   done < "data/$set/ImageSets/val.txt"
 done
-"$BIN"/vote3deep_eval --gt "$OUT/real_val/label_2" --results "$OUT/detections" \
+"$BIN"/vote3deep_eval "$OUT/detections" --labels "$OUT/real_val/label_2" \
   --split "$OUT/real_val/ids.txt" --metric all --json "$OUT/eval_real_val.json"
 echo "-- the same, AP at actual recall levels (the 7 frames hold under 40 objects per class, which"
 echo "   caps the benchmark's sampling above)"
-"$BIN"/vote3deep_eval --gt "$OUT/real_val/label_2" --results "$OUT/detections" \
+"$BIN"/vote3deep_eval "$OUT/detections" --labels "$OUT/real_val/label_2" \
   --split "$OUT/real_val/ids.txt" --metric image --recall-sampled
 
 echo "== 3. pictures of a validation frame"
 "$BIN"/vote3deep_demo data/kitti_extra/velodyne/000016.bin --models data/models \
-  --out "$OUT/demo_000016" --threads "$THREADS"
+  -o "$OUT/demo_000016" --threads "$THREADS"
 
 echo "== 4. simulated and hybrid frames, cell features"
-"$BIN"/vote3deep_simulate --out "$OUT/sim" --frames 10 --seed 1 --threads "$THREADS"
-"$BIN"/vote3deep_simulate --out "$OUT/hybrid" --frames 4 --seed 1 --background data/kitti_sample
-"$BIN"/vote3deep_bev --out "$OUT/bev_sim_hybrid_real.png" "$OUT/sim:000000" \
+"$BIN"/vote3deep_simulate -o "$OUT/sim" --frames 10 --seed 1 --threads "$THREADS"
+"$BIN"/vote3deep_simulate -o "$OUT/hybrid" --frames 4 --seed 1 --background data/kitti_sample
+"$BIN"/vote3deep_bev -o "$OUT/bev_sim_hybrid_real.png" "$OUT/sim:000000" \
   "$OUT/hybrid:000000" data/kitti_sample:000000
-"$BIN"/vote3deep_features data/kitti_sample/velodyne/000000.bin "$OUT/features/000000.pcd"
+"$BIN"/vote3deep_features data/kitti_sample/velodyne/000000.bin -o "$OUT/features/000000.pcd"
 echo "== demo outputs in $OUT"

@@ -53,10 +53,10 @@ train() {  # train NAME CLASS MODEL FILTERS L1 [DATA_SPEC]: one resumable run in
     "$BIN"/vote3deep_train --resume "$run" || return 1
   else
     # shellcheck disable=SC2086
-    "$BIN"/vote3deep_train --data "$spec" \
+    "$BIN"/vote3deep_train "$spec" \
       --val-data "$DATA/sim_val,$DATA/real_val" --class "$cls" --model "$model" \
       --filters "$filters" --l1 "$l1" --epochs "$EPOCHS" --threads "$THREADS" --seed 1 \
-      $TRAIN_ARGS --out "$run" || return 1
+      $TRAIN_ARGS -o "$run" || return 1
   fi
   mkdir -p "$run/model" && cp "$run/best.v3dmodel" "$run/model/" || return 1
   touch "$run/done"
@@ -70,14 +70,14 @@ evaluate() {  # evaluate NAME CLASS SET: moderate AP of run NAME's best model on
   "$BIN"/vote3deep_detect "$DATA/$set/velodyne" --calib "$DATA/$set/calib" --models "$run/model" \
     --classes "$cls" --threads "$THREADS" --refine-heading none --refine-centre none \
     --output "$run/det_$set" --overwrite > /dev/null
-  "$BIN"/vote3deep_eval --gt "$DATA/$set/label_2" --results "$run/det_$set" --metric all \
+  "$BIN"/vote3deep_eval "$run/det_$set" --labels "$DATA/$set/label_2" --metric all \
     --json "$run/eval_$set.json.partial" > /dev/null
   mv "$run/eval_$set.json.partial" "$run/eval_$set.json"
 }
 
 case "$STUDY" in
   sparsity)
-    "$BIN"/vote3deep_simulate --out "$OUT/timing_frames" --frames "$TIMING_FRAMES" --seed 90210 \
+    "$BIN"/vote3deep_simulate -o "$OUT/timing_frames" --frames "$TIMING_FRAMES" --seed 90210 \
       --threads "$THREADS"
     for cls in $CLASSES; do
       for l1 in $L1S; do
@@ -125,7 +125,7 @@ case "$STUDY" in
       done
     done
     python3 scripts/study_tables.py models "$OUT" "$CLASSES" "$MODELS" "$FILTERS"
-    for cls in $CLASSES; do "$BIN"/vote3deep_plot --spec "$OUT/models_$cls.json" --out "$OUT/models_$cls.png"; done
+    for cls in $CLASSES; do "$BIN"/vote3deep_plot "$OUT/models_$cls.json" -o "$OUT/models_$cls.png"; done
     cat "$OUT/models.md"
     ;;
   sim2real)

@@ -9,4 +9,6 @@ vote3deep_add_module(io
     kitti_calibration.cpp
     kitti_box.cpp
     frame_source.cpp
-  PUBLIC_DEPS pcl_vote3deep_geometry Eigen3::Eigen pcl_common pcl_io)
+    detection_json.cpp
+  PUBLIC_DEPS pcl_vote3deep_geometry Eigen3::Eigen pcl_common pcl_io
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)

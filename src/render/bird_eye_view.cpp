@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "pcl_vote3deep/io/kitti_box.h"
 
@@ -89,15 +90,22 @@ void BirdEyeView::drawCloud(RgbImage& image, const pcl::PointCloud<pcl::PointXYZ
   }
 }
 
-void BirdEyeView::drawLabels(RgbImage& image, const std::vector<KittiObject>& labels,
-                             const KittiCalibration& calib) const {
+std::vector<BevBox> BirdEyeView::boxesFromLabels(const std::vector<KittiObject>& labels,
+                                                 const KittiCalibration& calib) const {
+  std::vector<BevBox> out;
   for (const auto& label : labels) {
     const bool dont_care = label.type == "DontCare";
     if (dont_care && !options_.draw_dont_care) continue;
     if (label.length <= 0 || label.width <= 0 || std::abs(label.location.z()) > 500) continue;
-    drawBox(image, sensorBoxFromLabel(label, calib), labelColour(label.type),
-            options_.box_thickness);
+    out.push_back(BevBox{sensorBoxFromLabel(label, calib), label.type, !label.has_score});
   }
+  return out;
+}
+
+void BirdEyeView::drawLabels(RgbImage& image, const std::vector<KittiObject>& labels,
+                             const KittiCalibration& calib) const {
+  for (const BevBox& b : boxesFromLabels(labels, calib))
+    drawBox(image, b.box, labelColour(b.class_name), b.ground_truth ? 1 : options_.box_thickness);
 }
 
 void BirdEyeView::drawBox(RgbImage& image, const OrientedBox& box, Rgb colour,
@@ -124,23 +132,83 @@ void BirdEyeView::drawSensor(RgbImage& image) const {
   double fl_c, fl_r, rr_c, rr_r;
   toPixel(2.6, 0.9, fl_c, fl_r);
   toPixel(-2.0, -0.9, rr_c, rr_r);
-  const Rgb white{230, 230, 230};
-  image.drawLine(fl_c, fl_r, rr_c, fl_r, white, 1);
-  image.drawLine(rr_c, fl_r, rr_c, rr_r, white, 1);
-  image.drawLine(rr_c, rr_r, fl_c, rr_r, white, 1);
-  image.drawLine(fl_c, rr_r, fl_c, fl_r, white, 1);
+  const Rgb colour = options_.sensor_colour;
+  image.drawLine(fl_c, fl_r, rr_c, fl_r, colour, 1);
+  image.drawLine(rr_c, fl_r, rr_c, rr_r, colour, 1);
+  image.drawLine(rr_c, rr_r, fl_c, rr_r, colour, 1);
+  image.drawLine(fl_c, rr_r, fl_c, fl_r, colour, 1);
   image.fillRect(static_cast<int>(c) - 1, static_cast<int>(r) - 1, static_cast<int>(c) + 1,
-                 static_cast<int>(r) + 1, white);
+                 static_cast<int>(r) + 1, colour);
+}
+
+int BirdEyeView::textScale() const { return std::max(1, imageWidth() / 400); }
+
+void BirdEyeView::drawScale(RgbImage& image) const {
+  const double width_m = imageWidth() * options_.resolution;
+  double length = 1.0;
+  for (const double l : {1.0, 2.0, 5.0, 10.0, 20.0, 50.0})
+    if (l <= width_m / 5.0) length = l;
+  const int scale = textScale();
+  const int bar = static_cast<int>(std::lround(length / options_.resolution));
+  const int margin = 6 * scale;
+  const int x1 = image.width() - 1 - margin, x0 = x1 - bar;
+  const int y = image.height() - 1 - margin;
+  const Rgb white{235, 235, 235};
+  char text[64];
+  if (options_.range_ring_step > 0)
+    std::snprintf(text, sizeof(text), "%g m (rings %g m)", length, options_.range_ring_step);
+  else
+    std::snprintf(text, sizeof(text), "%g m", length);
+  const int text_w = 6 * scale * static_cast<int>(std::string(text).size());
+  image.fillRect(std::min(x0, x1 - text_w) - 3 * scale, y - 13 * scale, x1 + 3 * scale,
+                 y + 3 * scale, Rgb{20, 20, 20});
+  image.drawLine(x0, y, x1, y, white, std::max(1, scale));
+  image.drawLine(x0, y - 3 * scale, x0, y, white, 1);
+  image.drawLine(x1, y - 3 * scale, x1, y, white, 1);
+  image.drawText(x1 - text_w, y - 11 * scale, text, white, scale);
+}
+
+std::vector<LegendEntry> BirdEyeView::legend(const std::vector<BevBox>& boxes) const {
+  std::vector<LegendEntry> out;
+  std::vector<std::string> classes;
+  bool truth = false, detections = false;
+  for (const BevBox& b : boxes) {
+    if (std::find(classes.begin(), classes.end(), b.class_name) == classes.end())
+      classes.push_back(b.class_name);
+    (b.ground_truth ? truth : detections) = true;
+  }
+  std::sort(classes.begin(), classes.end());
+  for (const std::string& c : classes)
+    out.push_back({c, labelColour(c), LegendEntry::Style::kSwatch});
+  const Rgb grey{200, 200, 200};
+  if (truth) out.push_back({"ground truth", grey, LegendEntry::Style::kThinLine});
+  if (detections) out.push_back({"detection", grey, LegendEntry::Style::kThickLine});
+  out.push_back({"sensor (ego car)", options_.sensor_colour, LegendEntry::Style::kOutline});
+  return out;
 }
 
 RgbImage BirdEyeView::render(const pcl::PointCloud<pcl::PointXYZI>& cloud,
                              const std::vector<KittiObject>& labels, const KittiCalibration* calib,
                              const std::string& title) const {
+  return render(cloud,
+                options_.draw_labels && calib != nullptr ? boxesFromLabels(labels, *calib)
+                                                         : std::vector<BevBox>{},
+                title);
+}
+
+RgbImage BirdEyeView::render(const pcl::PointCloud<pcl::PointXYZI>& cloud,
+                             const std::vector<BevBox>& boxes, const std::string& title) const {
   RgbImage image(imageWidth(), imageHeight(), options_.background);
   drawRangeRings(image);
   drawCloud(image, cloud);
-  if (options_.draw_labels && calib != nullptr) drawLabels(image, labels, *calib);
+  // Ground truth first: a detection drawn on its object stays visible.
+  for (const bool truth : {true, false})
+    for (const BevBox& b : boxes)
+      if (b.ground_truth == truth)
+        drawBox(image, b.box, labelColour(b.class_name), truth ? 1 : options_.box_thickness);
   drawSensor(image);
+  if (options_.draw_scale) drawScale(image);
+  if (options_.draw_legend) drawLegend(image, legend(boxes), textScale());
   if (!title.empty()) {
     const int scale = std::max(2, image.width() / 300);
     image.drawText(6 * scale, 6 * scale, title, {255, 255, 255}, scale);

@@ -13,6 +13,7 @@
 
 #include "common/test_dirs.h"
 #include "detection_test_utils.h"
+#include "pcl_vote3deep/io/detection_json.h"
 #include "pcl_vote3deep/io/kitti_label.h"
 
 namespace fs = std::filesystem;
@@ -90,7 +91,7 @@ TEST_F(DetectApp, WritesResultsTheEvaluatorScoresAndResumes) {
             nlohmann::json::array({"Pedestrian", "Cyclist"}));
   // The evaluator scores the results.
   ASSERT_EQ(run(VOTE3DEEP_EVAL_APP,
-                "--gt \"" + (kSample / "label_2").string() + "\" --results \"" + out.string() +
+                "\"" + out.string() + "\" --labels \"" + (kSample / "label_2").string() +
                     "\" --metric all",
                 dir_ / "eval.log"),
             0)
@@ -183,4 +184,55 @@ TEST_F(DetectApp, CropVolumeOption) {
     EXPECT_EQ(run(VOTE3DEEP_DETECT_APP, in + "x " + bad, dir_ / "bad.log"), 2) << bad;
     EXPECT_NE(slurp(dir_ / "bad.log").find("--crop"), std::string::npos) << bad;
   }
+}
+
+TEST_F(DetectApp, FormatJsonWritesSensorFrameBoxesTheKittiLinesNameInTheirAxes) {
+  const std::string in = "\"" + (kSample / "velodyne").string() + "\" " + models_ + " -t 2 ";
+  const fs::path kitti = dir_ / "kitti", json = dir_ / "json";
+  ASSERT_EQ(run(VOTE3DEEP_DETECT_APP, in + "-o \"" + kitti.string() + "\"", dir_ / "k.log"), 0)
+      << slurp(dir_ / "k.log");
+  // Without --calib the KITTI lines say which axes they are in.
+  EXPECT_NE(slurp(dir_ / "k.log").find("no --calib: the KITTI result lines are in KITTI's axes"),
+            std::string::npos)
+      << slurp(dir_ / "k.log");
+  ASSERT_EQ(
+      run(VOTE3DEEP_DETECT_APP, in + "--format json -o \"" + json.string() + "\"", dir_ / "j.log"),
+      0)
+      << slurp(dir_ / "j.log");
+  EXPECT_EQ(slurp(dir_ / "j.log").find("no --calib"), std::string::npos);
+  std::size_t total = 0;
+  for (const std::string& id : stems(kitti)) {
+    const std::vector<KittiObject> lines = readKittiLabels((kitti / (id + ".txt")).string());
+    const DetectionFrame f = readDetectionFrame((json / (id + ".json")).string());
+    EXPECT_EQ(f.frame, id);
+    ASSERT_EQ(f.detections.size(), lines.size()) << id;
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      const Detection& d = f.detections[i];
+      const KittiObject& o = lines[i];
+      EXPECT_EQ(d.class_name, o.type);
+      EXPECT_NEAR(d.score, o.score, 0.006);
+      // KITTI's axes without a calibration: x = -y_sensor, y = -z_sensor, z = x_sensor.
+      EXPECT_NEAR(d.box.bottom_center.x(), o.location.z(), 0.006);
+      EXPECT_NEAR(d.box.bottom_center.y(), -o.location.x(), 0.006);
+      EXPECT_NEAR(d.box.bottom_center.z(), -o.location.y(), 0.006);
+      EXPECT_NEAR(d.box.length, o.length, 0.006);
+      EXPECT_NEAR(d.box.width, o.width, 0.006);
+      EXPECT_NEAR(d.box.height, o.height, 0.006);
+    }
+    total += lines.size();
+  }
+  EXPECT_EQ(stems(kitti).size(), 8u);
+  EXPECT_GT(total, 0u);
+  EXPECT_EQ(run(VOTE3DEEP_DETECT_APP, in + "--format xml -o x", dir_ / "f.log"), 2);
+  EXPECT_NE(slurp(dir_ / "f.log").find("--format 'xml'"), std::string::npos);
+}
+
+TEST_F(DetectApp, ClassesDefaultToTheModelsFolder) {
+  // The folder holds a car and a pedestrian model and no cyclist: no --classes needed.
+  const std::string args = "\"" + (kSample / "velodyne" / "000000.bin").string() +
+                           "\" --models \"" + (dir_ / "models").string() + "\" -o \"" +
+                           (dir_ / "out").string() + "\"";
+  ASSERT_EQ(run(VOTE3DEEP_DETECT_APP, args, dir_ / "c.log"), 0) << slurp(dir_ / "c.log");
+  EXPECT_NE(slurp(dir_ / "c.log").find("classes Car Pedestrian,"), std::string::npos)
+      << slurp(dir_ / "c.log");
 }

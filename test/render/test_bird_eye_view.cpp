@@ -128,3 +128,79 @@ TEST(BirdEyeView, SideBySideLayoutAndPngRoundTrip) {
   EXPECT_EQ(back.data(), im.data());
   std::remove(path.c_str());
 }
+
+namespace {
+
+int countColour(const RgbImage& im, Rgb c, int x0, int y0, int x1, int y1) {
+  int n = 0;
+  for (int y = std::max(0, y0); y < std::min(im.height(), y1); ++y)
+    for (int x = std::max(0, x0); x < std::min(im.width(), x1); ++x) n += same(im.pixel(x, y), c);
+  return n;
+}
+
+BevBox carAt(double x, double y, bool ground_truth) {
+  return BevBox{
+      OrientedBox::fromCenter(Eigen::Vector3f(static_cast<float>(x), static_cast<float>(y), -1.0f),
+                              4.0f, 1.8f, 1.5f, 0.3f),
+      "Car", ground_truth};
+}
+
+}  // namespace
+
+TEST(BirdEyeView, GroundTruthThinDetectionsThickSensorNotWhite) {
+  BirdEyeViewOptions o = plainOptions();
+  o.draw_legend = false;
+  o.draw_scale = false;
+  const BirdEyeView bev(o);
+  pcl::PointCloud<pcl::PointXYZI> empty;
+  const Rgb green = BirdEyeView::labelColour("Car");
+  const int thin = countColour(bev.render(empty, {carAt(10, 0, true)}), green, 0, 0, 200, 200);
+  const int thick = countColour(bev.render(empty, {carAt(10, 0, false)}), green, 0, 0, 200, 200);
+  EXPECT_GT(thin, 20);
+  EXPECT_GT(thick, thin + thin / 2);
+  // The ego marker has its own colour: not white, not a class colour.
+  for (const char* cls : {"Car", "Pedestrian", "Cyclist", "Van", "Misc"})
+    EXPECT_FALSE(same(o.sensor_colour, BirdEyeView::labelColour(cls))) << cls;
+  EXPECT_FALSE(same(o.sensor_colour, Rgb{255, 255, 255}));
+  const RgbImage im = bev.render(empty);
+  double c, r;
+  bev.toPixel(0, 0, c, r);
+  EXPECT_TRUE(same(im.pixel(static_cast<int>(c), static_cast<int>(r) - 1), o.sensor_colour));
+}
+
+TEST(BirdEyeView, LegendListsClassesOutlinesAndSensorAndAScaleIsDrawn) {
+  BirdEyeViewOptions o = plainOptions();
+  o.x_min = -20;
+  o.x_max = 60;
+  o.y_min = -40;
+  o.y_max = 40;
+  o.range_ring_step = 10;
+  const BirdEyeView bev(o);
+  // A Car detection and a Pedestrian ground-truth box far from the corners.
+  BevBox ped = carAt(30, 0, true);
+  ped.class_name = "Pedestrian";
+  const std::vector<BevBox> boxes = {carAt(30, 10, false), ped};
+  const std::vector<LegendEntry> key = bev.legend(boxes);
+  ASSERT_EQ(key.size(), 5u);  // Car, Pedestrian, ground truth, detection, sensor
+  EXPECT_EQ(key[0].text, "Car");
+  EXPECT_EQ(key[1].text, "Pedestrian");
+  EXPECT_EQ(key[2].style, LegendEntry::Style::kThinLine);
+  EXPECT_EQ(key[3].style, LegendEntry::Style::kThickLine);
+  EXPECT_EQ(key[4].text, "sensor (ego car)");
+  EXPECT_EQ(bev.legend({}).size(), 1u);  // only the sensor
+
+  pcl::PointCloud<pcl::PointXYZI> empty;
+  const RgbImage im = bev.render(empty, boxes);
+  const int w = im.width(), h = im.height();
+  // The legend: class swatches in the bottom-left corner.
+  EXPECT_GT(countColour(im, BirdEyeView::labelColour("Car"), 0, h - 80, 60, h), 20);
+  EXPECT_GT(countColour(im, BirdEyeView::labelColour("Pedestrian"), 0, h - 80, 60, h), 20);
+  EXPECT_GT(countColour(im, o.sensor_colour, 0, h - 80, 60, h), 10);
+  // The scale: 800 px are 80 m, so the bar is 10 m = 100 px long, at the bottom right.
+  EXPECT_GE(countColour(im, Rgb{235, 235, 235}, w - 120, h - 10, w, h - 4), 100);
+  // Without them, those corners stay background.
+  o.draw_legend = o.draw_scale = false;
+  const RgbImage bare = BirdEyeView(o).render(empty, boxes);
+  EXPECT_EQ(countColour(bare, BirdEyeView::labelColour("Car"), 0, h - 80, 60, h), 0);
+  EXPECT_EQ(countColour(bare, Rgb{235, 235, 235}, w - 120, h - 10, w, h - 4), 0);
+}

@@ -1,7 +1,8 @@
 // BirdEyeView: renders a velodyne cloud top-down into an RgbImage -- points coloured by height or
-// by reflectance, range rings, the sensor, and KITTI label boxes (their footprints, corners from
-// KittiCalibration::boxCornersVelodyne, heading edge marked) -- plus a side-by-side layout of
-// several views with titles, e.g. a simulated frame next to a real one.
+// by reflectance, range rings, the sensor, sensor-frame boxes (ground truth thin, detections
+// thick, both in their class colour, heading edge marked; KITTI labels through their
+// calibration), a legend and a distance scale -- plus a side-by-side layout of several views
+// with titles, e.g. a simulated frame next to a real one.
 #pragma once
 
 #include <pcl/point_cloud.h>
@@ -13,6 +14,7 @@
 #include "pcl_vote3deep/geometry/oriented_box.h"
 #include "pcl_vote3deep/io/kitti_calibration.h"
 #include "pcl_vote3deep/io/kitti_label.h"
+#include "pcl_vote3deep/render/image_legend.h"
 #include "pcl_vote3deep/render/rgb_image.h"
 
 namespace pcl_vote3deep {
@@ -33,7 +35,17 @@ struct BirdEyeViewOptions {
   double range_ring_step = 10.0;  ///< metres between range rings (0: none)
   bool draw_labels = true;
   bool draw_dont_care = false;  ///< KITTI DontCare lines carry no 3D box; off by default
-  int box_thickness = 2;
+  int box_thickness = 2;        ///< detections; ground truth is drawn 1 pixel wide
+  bool draw_legend = true;      ///< the key at the bottom left (class colours, outlines, sensor)
+  bool draw_scale = true;       ///< a distance scale bar at the bottom right
+  Rgb sensor_colour{255, 150, 40};  ///< the recording car and the sensor (no class uses orange)
+};
+
+/// A box to draw: sensor frame, its class (for the colour), ground truth or a detection.
+struct BevBox {
+  OrientedBox box;
+  std::string class_name;
+  bool ground_truth = false;
 };
 
 class BirdEyeView {
@@ -48,11 +60,19 @@ class BirdEyeView {
   /// Pixel (column, row) of a velodyne (x, y); fractional, may lie outside the image.
   void toPixel(double x, double y, double& col, double& row) const;
 
-  /// A new image with range rings, the cloud, the boxes (if labels and calib are given) and an
-  /// optional title at the top left.
+  /// A new image with range rings, the cloud, the boxes (if labels and calib are given: lines
+  /// with a score are detections, the others ground truth), the sensor, the legend, the scale
+  /// and an optional title at the top left.
   RgbImage render(const pcl::PointCloud<pcl::PointXYZI>& cloud,
                   const std::vector<KittiObject>& labels = {},
                   const KittiCalibration* calib = nullptr, const std::string& title = "") const;
+  /// The same with sensor-frame boxes (e.g. detections read from JSON).
+  RgbImage render(const pcl::PointCloud<pcl::PointXYZI>& cloud, const std::vector<BevBox>& boxes,
+                  const std::string& title = "") const;
+  /// KITTI label lines as sensor-frame boxes through calib (DontCare and boxless lines skipped
+  /// unless draw_dont_care); lines with a score become detections.
+  std::vector<BevBox> boxesFromLabels(const std::vector<KittiObject>& labels,
+                                      const KittiCalibration& calib) const;
 
   void drawRangeRings(RgbImage& image) const;
   void drawCloud(RgbImage& image, const pcl::PointCloud<pcl::PointXYZI>& cloud) const;
@@ -61,6 +81,14 @@ class BirdEyeView {
   /// A sensor-frame box's footprint with its heading marked (e.g. a detection).
   void drawBox(RgbImage& image, const OrientedBox& box, Rgb colour, int thickness = 2) const;
   void drawSensor(RgbImage& image) const;
+  /// A bar of a round length (1, 2, 5, 10, 20 or 50 m: the longest under a fifth of the width)
+  /// at the bottom right, labelled with its length and the range-ring step.
+  void drawScale(RgbImage& image) const;
+  /// The legend of a view of `boxes`: the colour of each class present, the ground-truth and
+  /// detection outlines present, the sensor.
+  std::vector<LegendEntry> legend(const std::vector<BevBox>& boxes) const;
+  /// Text scale of the legend, scale and title for this view's size.
+  int textScale() const;
 
   /// Colour of a label type (Car green, Pedestrian red, Cyclist yellow, Van/Truck cyan, ...).
   static Rgb labelColour(const std::string& type);
