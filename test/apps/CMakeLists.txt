@@ -1,7 +1,8 @@
 # The apps' one command-line convention (docs/apps.md): -h everywhere, no arguments -> usage and
 # exit 2, -o/--output and -t/--threads where an app has them, one --crop syntax, negative numbers
 # as option values, the old spellings still working for one release with a deprecation warning,
-# and vote3deep_detect's two output formats read back by vote3deep_bev.
+# and vote3deep_detect's two output formats read back by vote3deep_bev.  (A REGEX sees stdout
+# followed by stderr.)
 set(data ${PROJECT_SOURCE_DIR}/data)
 set(out ${CMAKE_CURRENT_BINARY_DIR})
 set(frame ${data}/kitti_sample/velodyne/000000.bin)
@@ -59,7 +60,7 @@ endif()
 if(TARGET vote3deep_model)
   vote3deep_add_app_test(NAME vote3deep_model_old_file EXPECT pass
     COMMAND vote3deep_model --file ${data}/models/car.v3dmodel
-    REGEX "--file is deprecated, use FILE as an argument.*class Car")
+    REGEX "class Car.*--file is deprecated, use FILE as an argument")
 endif()
 if(TARGET vote3deep_plot)
   file(WRITE ${out}/plot_spec.json "{\"series\": [{\"label\": \"a\", \"x\": [1, 2], \"y\": [1, 2]}]}")
@@ -85,7 +86,7 @@ endif()
 if(TARGET vote3deep_demo)
   vote3deep_add_app_test(NAME vote3deep_demo_old_out EXPECT pass
     COMMAND vote3deep_demo ${frame} --out ${out}/demo_old -t 2
-    REGEX "--out is deprecated, use -o/--output.*wrote .*demo_old_bev.png"
+    REGEX "wrote .*demo_old_bev.png.*--out is deprecated, use -o/--output"
     OUTPUT_FILE ${out}/demo_old_bev.png)
 endif()
 
@@ -109,7 +110,7 @@ if(TARGET vote3deep_detect AND TARGET vote3deep_bev)
   vote3deep_add_app_test(NAME vote3deep_bev_draws_uncalibrated_kitti EXPECT pass
     COMMAND vote3deep_bev ${frame} --detections ${out}/detect_kitti/000000.txt
             -o ${out}/bev_kitti.png
-    REGEX "no calibration given.*0 labels, [1-9][0-9]* boxes drawn"
+    REGEX "0 labels, [1-9][0-9]* boxes drawn.*no calibration given"
     OUTPUT_FILE ${out}/bev_kitti.png)
   set_tests_properties(vote3deep_bev_draws_uncalibrated_kitti PROPERTIES
     FIXTURES_REQUIRED detect_kitti)

@@ -193,14 +193,14 @@ TEST(BirdEyeView, LegendListsClassesOutlinesAndSensorAndAScaleIsDrawn) {
   const RgbImage im = bev.render(empty, boxes);
   const int w = im.width(), h = im.height();
   // The legend: class swatches in the bottom-left corner.
-  EXPECT_GT(countColour(im, BirdEyeView::labelColour("Car"), 0, h - 80, 60, h), 20);
-  EXPECT_GT(countColour(im, BirdEyeView::labelColour("Pedestrian"), 0, h - 80, 60, h), 20);
-  EXPECT_GT(countColour(im, o.sensor_colour, 0, h - 80, 60, h), 10);
+  EXPECT_GT(countColour(im, BirdEyeView::labelColour("Car"), 0, h - 130, 60, h), 20);
+  EXPECT_GT(countColour(im, BirdEyeView::labelColour("Pedestrian"), 0, h - 130, 60, h), 20);
+  EXPECT_GT(countColour(im, o.sensor_colour, 0, h - 130, 60, h), 10);
   // The scale: 800 px are 80 m, so the bar is 10 m = 100 px long, at the bottom right.
-  EXPECT_GE(countColour(im, Rgb{235, 235, 235}, w - 120, h - 10, w, h - 4), 100);
+  EXPECT_GE(countColour(im, Rgb{235, 235, 235}, w - 130, h - 20, w, h - 8), 100);
   // Without them, those corners stay background.
   o.draw_legend = o.draw_scale = false;
   const RgbImage bare = BirdEyeView(o).render(empty, boxes);
-  EXPECT_EQ(countColour(bare, BirdEyeView::labelColour("Car"), 0, h - 80, 60, h), 0);
-  EXPECT_EQ(countColour(bare, Rgb{235, 235, 235}, w - 120, h - 10, w, h - 4), 0);
+  EXPECT_EQ(countColour(bare, BirdEyeView::labelColour("Car"), 0, h - 130, 60, h), 0);
+  EXPECT_EQ(countColour(bare, Rgb{235, 235, 235}, w - 130, h - 20, w, h - 8), 0);
 }
