@@ -288,26 +288,25 @@ int body(int argc, char** argv) {
       detector.setInputCloud(cloud);
       std::vector<Detection> dets;
       detector.detect(dets);
-      if (json) {
-        writeDetectionFrame(out_path, DetectionFrame{f.id, dets});
-      } else {
-        std::vector<KittiObject> lines;
-        for (const Detection& d : dets) {
-          if (d.has_camera) {
-            lines.push_back(d.camera);
-          } else {
-            // No calibration: the sensor-frame box in KITTI's camera-style axes.
-            KittiObject o = labelFromSensorBox(d.box, d.class_name, uncalibrated);
-            o.bbox = Eigen::Vector4f(0, 0, 0, 0);
-            o.score = d.score;
-            o.has_score = true;
-            lines.push_back(o);
-          }
+      std::vector<KittiObject> lines;
+      for (const Detection& d : dets) {
+        if (d.has_camera) {
+          lines.push_back(d.camera);
+        } else {
+          // No calibration: the sensor-frame box in KITTI's camera-style axes.
+          KittiObject o = labelFromSensorBox(d.box, d.class_name, uncalibrated);
+          o.bbox = Eigen::Vector4f(0, 0, 0, 0);
+          o.score = d.score;
+          o.has_score = true;
+          lines.push_back(o);
         }
-        std::string text;
-        for (const KittiObject& o : lines) text += formatKittiLabelLine(o) + '\n';
-        writeWholeFileAtomic(out_path, text);
       }
+      std::string text;
+      for (const KittiObject& o : lines) text += formatKittiLabelLine(o) + '\n';
+      if (json)
+        writeDetectionFrame(out_path, DetectionFrame{f.id, dets});
+      else
+        writeWholeFileAtomic(out_path, text);
       const DetectionTiming& t = detector.getLastTiming();
       total_ms.add(t.total_ms);
       nlohmann::json fj = {{"id", f.id},
