@@ -7,6 +7,7 @@
 #   SKIP_APT=1 bash scripts/setup.sh # build + demo only (packages already there)
 #   SKIP_DEMO=1 bash scripts/setup.sh
 #   WITH_BASELINES=1 bash scripts/setup.sh  # also Open3D and libtorch for vote3deep_bench
+#   WITHOUT_ROS=1 bash scripts/setup.sh     # no ROS 1 packages (the ROS node is then skipped)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -19,6 +20,16 @@ PACKAGES=(
   libopenmpi-dev openmpi-bin
   clang-format ccache
 )
+# Debian's ROS 1 (roscpp 1.15): the optional ROS node in ros/, built and tested whenever these
+# are installed (docs/ros.md).
+if [ "${WITHOUT_ROS:-0}" != 1 ]; then
+  PACKAGES+=(
+    libroscpp-dev libsensor-msgs-dev libvisualization-msgs-dev libstd-msgs-dev
+    libgeometry-msgs-dev libpcl-conversions-dev libnodeletlib-dev libnodeletlib-tools
+    python3-genmsg python3-gencpp ros-std-msgs ros-geometry-msgs
+    python3-rosmaster python3-roslaunch rosout
+  )
+fi
 if [ "${WITH_BASELINES:-0}" = 1 ]; then
   PACKAGES+=(libopen3d-dev libtorch-dev)
 fi

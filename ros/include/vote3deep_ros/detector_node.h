@@ -1,0 +1,53 @@
+// DetectorNode: the ROS side of vote3deep_ros_node and the Vote3DeepNodelet -- reads the
+// parameters, configures a Vote3DeepDetector from the models folder, subscribes to `points`
+// (sensor_msgs/PointCloud2) and publishes `detections` (vote3deep_ros/DetectionArray) and
+// `detections/markers` (visualization_msgs/MarkerArray) with each input's header.  Each
+// cloud's latency goes to the log (ROS_INFO).  The camera-view restriction is off: the node
+// has no calibration and detects all around the sensor, in the input's frame.
+//
+// Private parameters (~name):
+//   models           folder of *.v3dmodel files (default: the bundled models)
+//   classes          comma-separated classes to detect (default: every model in the folder)
+//   score_threshold  one threshold for every class (default: each model's own)
+//   threads          detector threads (default 0: all cores)
+//   crop_box         [xmin, ymin, zmin, xmax, ymax, zmax] in the input frame, metres
+//                    (default: the detector's, for a sensor 1.73 m above the road)
+//   intensity_field  the PointCloud2 field read as intensity (default: the first of
+//                    intensity, reflectance, reflectivity, i, scalar_Intensity)
+//   intensity_scale  what intensities are divided by to reach the models' [0, 1] (default 1;
+//                    255 for 8-bit drivers; 0 or "auto": from the field's type or range).
+//                    Clouds still above 1 after it are refused with an error, not detected on.
+//   refine_heading, refine_centre  as vote3deep_detect's options (default: Car; Pedestrian,
+//                    Cyclist), "none" for the paper's boxes
+//   queue_size       subscriber queue (default 1: a slow detector drops stale clouds)
+#pragma once
+
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+
+#include <string>
+
+#include "pcl_vote3deep/detection/vote3deep_detector.h"
+#include "vote3deep_ros/point_cloud2_conversion.h"
+
+namespace vote3deep_ros {
+
+class DetectorNode {
+ public:
+  /// Reads the parameters from `private_nh` and subscribes and advertises on `nh`.  Throws
+  /// std::invalid_argument naming the parameter for a bad value, and the library's errors
+  /// (naming the file) for a bad models folder.
+  DetectorNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
+
+  /// Detects on one cloud and publishes the results; a cloud that cannot be converted (no
+  /// intensity, intensity off the models' scale, ...) is logged as an error and not published.
+  void onCloud(const sensor_msgs::PointCloud2ConstPtr& msg);
+
+ private:
+  pcl_vote3deep::Vote3DeepDetector<pcl::PointXYZI> detector_;
+  IntensityOptions intensity_;
+  ros::Subscriber subscriber_;
+  ros::Publisher detections_publisher_, markers_publisher_;
+};
+
+}  // namespace vote3deep_ros
