@@ -100,7 +100,7 @@ target_link_libraries(vote3deep_ros PUBLIC pcl_vote3deep ${_ros_libraries})
 # package/vote3deep_ros/ (package.xml, the plugin description, launch/) found through
 # ROS_PACKAGE_PATH, and package/lib/ (the nodelet library; the node in lib/vote3deep_ros/) found
 # through CMAKE_PREFIX_PATH; the test sets both.  Installed: <prefix>/share/vote3deep_ros,
-# <prefix>/lib and <prefix>/bin, with a link <prefix>/lib/vote3deep_ros/vote3deep_ros_node.
+# <prefix>/lib and <prefix>/bin, with links to the apps in <prefix>/lib/vote3deep_ros/ for rosrun.
 set(VOTE3DEEP_ROS_PACKAGE_PREFIX ${CMAKE_CURRENT_BINARY_DIR}/package)
 set(_package_dir ${VOTE3DEEP_ROS_PACKAGE_PREFIX}/vote3deep_ros)
 file(WRITE ${VOTE3DEEP_ROS_PACKAGE_PREFIX}/.catkin "")
@@ -108,9 +108,13 @@ foreach(f package.xml nodelet_plugins.xml launch/vote3deep.launch)
   configure_file(${f} ${_package_dir}/${f} COPYONLY)
 endforeach()
 
-vote3deep_add_app(vote3deep_ros_node SOURCES src/vote3deep_ros_node.cpp LIBS vote3deep_ros)
-set_target_properties(vote3deep_ros_node PROPERTIES
-  RUNTIME_OUTPUT_DIRECTORY ${VOTE3DEEP_ROS_PACKAGE_PREFIX}/lib/vote3deep_ros)
+# The node, and vote3deep_ros_play (cloud files published as PointCloud2).
+foreach(app vote3deep_ros_node vote3deep_ros_play)
+  vote3deep_add_app(${app} SOURCES src/${app}.cpp LIBS vote3deep_ros)
+  target_include_directories(${app} PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+  set_target_properties(${app} PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${VOTE3DEEP_ROS_PACKAGE_PREFIX}/lib/vote3deep_ros)
+endforeach()
 
 # The nodelet plugin.
 add_library(vote3deep_ros_nodelet SHARED src/vote3deep_nodelet.cpp)
@@ -129,8 +133,9 @@ install(FILES ${_gen_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vote3deep_
 install(CODE "
   set(_dir \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/vote3deep_ros\")
   file(MAKE_DIRECTORY \"\${_dir}\")
-  file(CREATE_LINK ../../${CMAKE_INSTALL_BINDIR}/vote3deep_ros_node
-       \"\${_dir}/vote3deep_ros_node\" SYMBOLIC)")
+  foreach(app vote3deep_ros_node vote3deep_ros_play)
+    file(CREATE_LINK ../../${CMAKE_INSTALL_BINDIR}/\${app} \"\${_dir}/\${app}\" SYMBOLIC)
+  endforeach()")
 
 if(VOTE3DEEP_BUILD_TESTS)
   add_subdirectory(test)

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "point_field.h"
 #include "vote3deep_ros/point_cloud2_conversion.h"
 
 namespace {
@@ -69,12 +70,7 @@ sensor_msgs::PointCloud2 makeCloud(const Layout& layout, const std::vector<doubl
   sensor_msgs::PointCloud2 msg;
   std::uint32_t offset = 0;
   for (const auto& [name, type] : layout.fields) {
-    PointField f;
-    f.name = name;
-    f.offset = offset;
-    f.datatype = type;
-    f.count = 1;
-    msg.fields.push_back(f);
+    vote3deep_ros_test::addPointField(msg, name, offset, type);
     offset += static_cast<std::uint32_t>(sizeOf(type)) + layout.pad;
   }
   msg.point_step = offset;

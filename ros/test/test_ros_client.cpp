@@ -19,6 +19,7 @@
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/model_file.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
+#include "point_field.h"
 
 namespace {
 
@@ -51,12 +52,7 @@ sensor_msgs::PointCloud2 foreignLayout(const pcl::PointCloud<pcl::PointXYZI>& cl
   using sensor_msgs::PointField;
   sensor_msgs::PointCloud2 msg;
   auto field = [&](const char* name, std::uint32_t offset, std::uint8_t type) {
-    PointField f;
-    f.name = name;
-    f.offset = offset;
-    f.datatype = type;
-    f.count = 1;
-    msg.fields.push_back(f);
+    vote3deep_ros_test::addPointField(msg, name, offset, type);
   };
   field("ring", 0, PointField::UINT8);
   field("intensity", 4, PointField::FLOAT32);
