@@ -89,8 +89,6 @@ add_library(vote3deep_ros STATIC src/point_cloud2_conversion.cpp src/detection_m
                                  src/detector_node.cpp)
 add_dependencies(vote3deep_ros vote3deep_ros_messages)
 target_compile_options(vote3deep_ros PRIVATE ${VOTE3DEEP_WARNINGS})
-target_compile_definitions(vote3deep_ros PRIVATE
-  VOTE3DEEP_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/data/models")
 target_include_directories(vote3deep_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${_gen_include}
                            PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 target_include_directories(vote3deep_ros SYSTEM PUBLIC ${_ros_includes})

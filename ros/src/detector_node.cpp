@@ -8,6 +8,7 @@
 #include "model_directory.h"
 #include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
+#include "pcl_vote3deep/engine/bundled_model_directory.h"
 #include "vote3deep_ros/detection_messages.h"
 
 namespace vote3deep_ros {
@@ -58,7 +59,8 @@ double milliseconds(std::chrono::steady_clock::duration d) {
 }  // namespace
 
 DetectorNode::DetectorNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
-  const std::string models_dir = textParam(private_nh, "models", app::defaultModelDirectory(""));
+  std::string models_dir = textParam(private_nh, "models", "");
+  if (models_dir.empty()) models_dir = pcl_vote3deep::bundledModelDirectory();
   const std::string classes = textParam(private_nh, "classes", "");
   std::set<std::string> wanted;
   if (!classes.empty())

@@ -6,7 +6,7 @@
 // has no calibration and detects all around the sensor, in the input's frame.
 //
 // Private parameters (~name):
-//   models           folder of *.v3dmodel files (default: the bundled models)
+//   models           folder of *.v3dmodel files (default: bundledModelDirectory())
 //   classes          comma-separated classes to detect (default: every model in the folder)
 //   score_threshold  one threshold for every class (default: each model's own)
 //   threads          detector threads (default 0: all cores)
