@@ -36,6 +36,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <boost/program_options.hpp>
 #include <cerrno>
 #include <chrono>
@@ -43,13 +44,16 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <functional>
 #include <limits>
 #include <new>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <type_traits>
 #include <vector>
 
@@ -308,14 +312,16 @@ inline std::vector<double> parseRealList(const std::string& option, const std::s
 
 /// --crop's one syntax in every app: "XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX" (sensor frame, metres;
 /// written --crop=... so a leading minus is not read as an option).  Returns the six numbers;
-/// throws UsageError naming the option for another count or a minimum above its maximum.
+/// throws UsageError naming the option for another count or a minimum not below its maximum.
 inline std::vector<double> parseCrop(const std::string& option, const std::string& text) {
   const std::vector<double> c = parseRealList(option, text);
   if (c.size() != 6)
     throw UsageError(option + " '" + text + "' is not XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX");
   for (int a = 0; a < 3; ++a)
-    if (!(c[a] <= c[a + 3]))
-      throw UsageError(option + " '" + text + "': a minimum exceeds its maximum");
+    if (!(c[a] < c[a + 3]))
+      throw UsageError(option + " '" + text +
+                       "': each minimum must be below its maximum (a zero or negative volume "
+                       "holds no points)");
   return c;
 }
 
@@ -331,10 +337,56 @@ inline std::string joinNames(const std::vector<std::string>& names) {
   return out;
 }
 
-/// --refine-heading's and --refine-centre's text: class names, or "none" for no class.
+/// Checks that every name of a class list option is one of `known` (the loaded models' classes,
+/// case-sensitive as in the label files); throws UsageError naming the option and the value.
+inline void checkClassNames(const std::string& option, const std::vector<std::string>& names,
+                            const std::set<std::string>& known) {
+  for (const std::string& n : names)
+    if (!known.count(n)) {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      throw UsageError(option + " '" + n + "': no such class among the models (" + list + ")");
+    }
+}
+
+/// --refine-heading's and --refine-centre's text: class names, or "none" for no class.  With
+/// `known` (the user gave the option), every name must be one of the loaded models' classes.
 inline std::vector<std::string> parseRefinedClasses(const std::string& option,
-                                                    const std::string& text) {
-  return text == "none" ? std::vector<std::string>() : parseNameList(option, text);
+                                                    const std::string& text,
+                                                    const std::set<std::string>* known = nullptr) {
+  const std::vector<std::string> names =
+      text == "none" ? std::vector<std::string>() : parseNameList(option, text);
+  if (known) checkClassNames(option, names, *known);
+  return names;
+}
+
+/// --threads: 0 (all cores) up to 4 threads a core.  More threads than cores gain nothing, and
+/// thousands of them exhaust memory inside the OpenMP runtime, which then aborts the process
+/// with its own message instead of an error.
+inline int parseThreads(const std::string& option, const std::string& text) {
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  try {
+    return parseInteger<int>(option, text, 0, 4 * cores);
+  } catch (const UsageError& e) {
+    throw UsageError(std::string(e.what()) + " (this machine has " + std::to_string(cores) +
+                     " cores; at most 4 threads a core)");
+  }
+}
+
+/// Throws UsageError if `output` (an option's file) is one of `inputs` (files or folders): a
+/// careless --stats naming a cloud would overwrite it.
+inline void refuseOutputOverInput(const std::string& option, const std::string& output,
+                                  const std::vector<std::string>& inputs) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path out = fs::weakly_canonical(output, ec);
+  if (ec) return;
+  for (const std::string& in : inputs) {
+    std::error_code iec;
+    if (fs::weakly_canonical(in, iec) == out && !iec)
+      throw UsageError(option + " '" + output + "' is an input (" + in +
+                       "): it would be overwritten");
+  }
 }
 
 // ---- command line --------------------------------------------------------------------------

@@ -43,6 +43,21 @@ inline std::vector<Model> loadModelDirectory(const std::string& dir,
   return out;
 }
 
+/// Applies --refine-heading and --refine-centre (texts `heading`, `centre`) to the detector.
+/// A value the user gave (not the default) must name classes of the loaded models, as
+/// --classes must: "car" or "Truck" is a usage error, not a silent "none".
+template <typename Detector>
+void applyRefinementOptions(Detector& detector, const boost::program_options::variables_map& vm,
+                            const std::string& heading, const std::string& centre,
+                            const std::vector<Model>& models) {
+  std::set<std::string> loaded;
+  for (const Model& m : models) loaded.insert(m.metadata.class_name);
+  detector.setHeadingRefinement(parseRefinedClasses(
+      "--refine-heading", heading, vm["refine-heading"].defaulted() ? nullptr : &loaded));
+  detector.setCentreRefinement(parseRefinedClasses(
+      "--refine-centre", centre, vm["refine-centre"].defaulted() ? nullptr : &loaded));
+}
+
 /// KITTI's axis convention without a calibration: camera x = -sensor y, y = -z, z = x (the
 /// rotation part of a typical Tr_velo_to_cam), so result lines of uncalibrated clouds are still
 /// in KITTI's camera-style frame.

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "app_common.h"
+#include "intensity_options.h"
 #include "model_directory.h"
 #include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
@@ -51,6 +52,7 @@ std::string sibling(const fs::path& frame, const std::string& folder, const std:
 int body(int argc, char** argv) {
   std::string frame, calib_file, image_file, labels_file, models_dir, prefix, classes,
       orientations_text = "0", threads_text = "0", threshold_text, top_text = "0",
+      intensity_scale_text = "1", intensity_constant_text,
       refine_heading = app::joinNames(defaultHeadingRefinementClasses()),
       refine_centre = app::joinNames(defaultCentreRefinementClasses());
   po::options_description opts("vote3deep_demo FRAME [options]");
@@ -73,7 +75,10 @@ int body(int argc, char** argv) {
       "threshold", po::value(&threshold_text),
       "score threshold for every class (default: the models')")(
       "top", po::value(&top_text), "at most this many detections per class (default: all)")(
-      "frame", po::value(&frame), "the point cloud");
+      "intensity-scale", po::value(&intensity_scale_text)->default_value(intensity_scale_text),
+      app::kIntensityScaleHelp)("intensity-constant", po::value(&intensity_constant_text),
+                                app::kIntensityConstantHelp)("frame", po::value(&frame),
+                                                             "the point cloud");
   po::positional_options_description pos;
   pos.add("frame", 1);
   po::variables_map vm;
@@ -81,7 +86,10 @@ int body(int argc, char** argv) {
     return app::kExitSuccess;
   if (frame.empty()) throw UsageError("no FRAME given");
   const int orientations = app::parseInteger<int>("--orientations", orientations_text, 0, 360);
-  const int threads = app::parseInteger<int>("--threads", threads_text, 0, 1024);
+  const int threads = app::parseThreads("--threads", threads_text);
+  const float intensity_scale = app::parseIntensityScale("--intensity-scale", intensity_scale_text);
+  const std::optional<float> intensity_constant =
+      app::parseIntensityConstant("--intensity-constant", intensity_constant_text);
   if (calib_file.empty()) calib_file = sibling(frame, "calib", ".txt");
   if (image_file.empty()) image_file = sibling(frame, "image_2", ".png");
   if (labels_file.empty()) labels_file = sibling(frame, "label_2", ".txt");
@@ -91,7 +99,7 @@ int body(int argc, char** argv) {
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
   {
     app::InputScope scope(frame);
-    loadPointCloud(frame, *cloud);
+    app::requireIntensity(frame, loadPointCloud(frame, *cloud), *cloud, intensity_constant);
   }
   std::vector<Model> models;
   {
@@ -110,8 +118,8 @@ int body(int argc, char** argv) {
   detector.setModels(models);
   detector.setNumOrientations(orientations);
   detector.setNumThreads(threads);
-  detector.setHeadingRefinement(app::parseRefinedClasses("--refine-heading", refine_heading));
-  detector.setCentreRefinement(app::parseRefinedClasses("--refine-centre", refine_centre));
+  detector.setIntensityScale(intensity_scale);
+  app::applyRefinementOptions(detector, vm, refine_heading, refine_centre, models);
   detector.setNmsOverlap(models.front().metadata.nms_overlap);
   detector.setMaxDetectionsPerClass(app::parseInteger<int>("--top", top_text, 0, 1 << 20));
   if (!threshold_text.empty()) {

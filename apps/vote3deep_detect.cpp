@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "app_common.h"
+#include "intensity_options.h"
 #include "model_directory.h"
 #include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
@@ -59,8 +60,10 @@ bool isCloudFile(const fs::path& p) {
   return e == ".bin" || e == ".pcd" || e == ".ply";
 }
 
-/// Every cloud named by the inputs, sorted by id; duplicate ids are a usage error.
-std::vector<Frame> listFrames(const std::vector<std::string>& inputs) {
+/// Every cloud named by the inputs, sorted by id; duplicate ids are a usage error.  Folder
+/// entries that cannot be read (link loops, dangling links) go to `unreadable`.
+std::vector<Frame> listFrames(const std::vector<std::string>& inputs,
+                              std::vector<UnreadableEntry>& unreadable) {
   std::map<std::string, std::string> by_id;
   auto add = [&](const std::string& id, const std::string& path) {
     const auto [it, fresh] = by_id.emplace(id, path);
@@ -73,11 +76,14 @@ std::vector<Frame> listFrames(const std::vector<std::string>& inputs) {
     if (fs::is_directory(in, ec)) {
       FrameSource src(in);  // throws IoError for a folder without clouds
       for (const std::string& id : src.ids()) add(id, src.cloudPath(id));
+      unreadable.insert(unreadable.end(), src.unreadableEntries().begin(),
+                        src.unreadableEntries().end());
     } else if (fs::exists(in, ec)) {
       if (!isCloudFile(in)) throw IoError(in, "not a point cloud (.bin, .pcd or .ply expected)");
       add(fs::path(in).stem().string(), in);
     } else {
-      throw IoError(in, "no such file or folder");
+      const std::string reason = missingPathReason(in);
+      throw IoError(in, reason == "does not exist" ? "no such file or folder" : reason);
     }
   }
   std::vector<Frame> out;
@@ -123,7 +129,7 @@ int body(int argc, char** argv) {
   std::string output, models_dir, calib, classes, stats_file, shard,
       orientations_text = "0", threads_text = "0", nms_text, nms_measure = "bev", threshold_text,
       format = "kitti";
-  std::string crop;
+  std::string crop, intensity_scale_text = "1", intensity_constant_text;
   Vote3DeepDetector<pcl::PointXYZI> detector;
   std::string crop_help =
       "crop volume in the sensor frame in metres, --crop=XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX (default ";
@@ -172,8 +178,11 @@ int body(int argc, char** argv) {
       "nms", po::value(&nms_measure)->default_value(nms_measure),
       "NMS overlap measure: bev (rotated ground-plane IoU) or 3d (rotated 3D IoU)")(
       "threshold", po::value(&threshold_text),
-      "score threshold for every class (default: each model's)")("input", po::value(&inputs),
-                                                                 "clouds and folders");
+      "score threshold for every class (default: each model's)")(
+      "intensity-scale", po::value(&intensity_scale_text)->default_value(intensity_scale_text),
+      app::kIntensityScaleHelp)("intensity-constant", po::value(&intensity_constant_text),
+                                app::kIntensityConstantHelp)("input", po::value(&inputs),
+                                                             "clouds and folders");
   po::positional_options_description pos;
   pos.add("input", -1);
   po::variables_map vm;
@@ -184,7 +193,10 @@ int body(int argc, char** argv) {
     throw UsageError("--format '" + format + "' is neither kitti nor json");
   const bool json = format == "json";
   const int orientations = app::parseInteger<int>("--orientations", orientations_text, 0, 360);
-  const int threads = app::parseInteger<int>("--threads", threads_text, 0, 1024);
+  const int threads = app::parseThreads("--threads", threads_text);
+  const float intensity_scale = app::parseIntensityScale("--intensity-scale", intensity_scale_text);
+  const std::optional<float> intensity_constant =
+      app::parseIntensityConstant("--intensity-constant", intensity_constant_text);
   int shard_k = 0, shard_n = 1;
   if (!shard.empty()) {
     const auto slash = shard.find('/');
@@ -206,8 +218,8 @@ int body(int argc, char** argv) {
   detector.setModels(models);
   detector.setNumOrientations(orientations);
   detector.setNumThreads(threads);
-  detector.setHeadingRefinement(app::parseRefinedClasses("--refine-heading", refine_heading));
-  detector.setCentreRefinement(app::parseRefinedClasses("--refine-centre", refine_centre));
+  detector.setIntensityScale(intensity_scale);
+  app::applyRefinementOptions(detector, vm, refine_heading, refine_centre, models);
   if (!crop.empty()) {
     const std::vector<double> c = app::parseCrop("--crop", crop);
     detector.setCropBox(Eigen::Vector3d(c[0], c[1], c[2]).cast<float>(),
@@ -236,11 +248,22 @@ int body(int argc, char** argv) {
   }
 
   // Frames of this shard.
-  std::vector<Frame> frames = listFrames(inputs);
+  std::vector<UnreadableEntry> unreadable;
+  std::vector<Frame> frames = listFrames(inputs, unreadable);
   std::vector<Frame> mine;
   for (std::size_t i = 0; i < frames.size(); ++i)
     if (static_cast<int>(i % static_cast<std::size_t>(shard_n)) == shard_k)
       mine.push_back(frames[i]);
+  // No output may overwrite an input.
+  {
+    std::vector<std::string> input_paths = inputs;
+    for (const Frame& f : frames) input_paths.push_back(f.path);
+    if (!stats_file.empty()) app::refuseOutputOverInput("--stats", stats_file, input_paths);
+    if (!calib.empty()) input_paths.push_back(calib);
+    for (const Frame& f : mine)
+      app::refuseOutputOverInput("--output", (fs::path(output) / (f.id + ".txt")).string(),
+                                 input_paths);
+  }
   std::error_code ec;
   fs::create_directories(output, ec);
   if (!fs::is_directory(output, ec)) throw IoError(output, "cannot create the output folder");
@@ -259,6 +282,7 @@ int body(int argc, char** argv) {
 
   const KittiCalibration uncalibrated = app::axisSwapCalibration();
   app::BatchFailures failures;
+  for (const UnreadableEntry& u : unreadable) failures.fail(u.path, u.message);
   RunningStat total_ms;
   std::map<std::string, RunningStat> class_ms;
   nlohmann::json stats_frames = nlohmann::json::array();
@@ -272,12 +296,18 @@ int body(int argc, char** argv) {
     std::snprintf(line, sizeof(line), "[%zu/%zu] %s", i + 1, mine.size(), f.id.c_str());
     app::progressLine(line);
     if (!overwrite && fs::exists(out_path, ec)) {
-      ++skipped;
-      continue;
+      try {
+        readKittiResults(out_path);  // an empty file is a valid 0-detection result
+        ++skipped;
+        continue;
+      } catch (const IoError& e) {
+        app::printWarning(std::string(e.what()) + ": the result does not parse, frame redone");
+      }
     }
     try {
       app::InputScope scope(f.path);
-      loadPointCloud(f.path, *cloud);
+      const CloudLoadStats load = loadPointCloud(f.path, *cloud);
+      app::requireIntensity(f.path, load, *cloud, intensity_constant);
       if (one_calib) {
         detector.setCalibration(*one_calib);
       } else if (!calib_dir.empty()) {
@@ -288,6 +318,13 @@ int body(int argc, char** argv) {
       detector.setInputCloud(cloud);
       std::vector<Detection> dets;
       detector.detect(dets);
+      const std::size_t remain = detector.getLastTiming().input_points;
+      if (remain == 0 || 10 * remain < load.points_read)
+        app::printWarning(f.path + ": " + std::to_string(load.points_read) + " points read, " +
+                          std::to_string(load.points_dropped) + " dropped (not finite), " +
+                          std::to_string(cloud->size() - remain) + " outside the crop volume" +
+                          (calib.empty() ? "" : " or the camera's view") + ", " +
+                          std::to_string(remain) + " remain");
       std::vector<KittiObject> lines;
       for (const Detection& d : dets) {
         if (d.has_camera) {
@@ -340,6 +377,10 @@ int body(int argc, char** argv) {
   }
   app::endProgressLine();
   const double rss_end = peakRssMiB();
+  const std::size_t total = mine.size() + unreadable.size();
+  if (total > 0 && failures.count() == total)
+    throw std::runtime_error("none of the " + std::to_string(total) +
+                             " frames could be read; nothing written");
 
   std::printf("frames: %zu detected, %zu skipped (result exists), %zu failed; %zu detections\n",
               done, skipped, failures.count(), detections_total);
@@ -372,7 +413,7 @@ int body(int argc, char** argv) {
     writeWholeFileAtomic(stats_file,
                          nlohmann::json{{"frames", stats_frames}, {"summary", summary}}.dump(1));
   }
-  return failures.finish(mine.size(), "frames");
+  return failures.finish(total, "frames");
 }
 
 }  // namespace

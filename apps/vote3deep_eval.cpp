@@ -103,8 +103,7 @@ int run(int argc, char** argv) {
     }
     std::vector<FrameLabels> gt = loadLabelFrames(gt_dir, ids, MissingLabelFile::kError);
     std::size_t with_results = 0;
-    std::vector<FrameLabels> results =
-        loadLabelFrames(results_dir, ids, MissingLabelFile::kEmpty, &with_results);
+    std::vector<FrameLabels> results = loadResultFrames(results_dir, ids, &with_results);
     std::cout << "result files: " << with_results << " of " << ids.size()
               << " ground-truth frames have one in " << results_dir
               << " (a missing file counts as no detections)\n";
@@ -175,8 +174,7 @@ int run(int argc, char** argv) {
       }
     if (!compare_dir.empty()) {
       std::size_t compare_found = 0;
-      const std::vector<FrameLabels> other =
-          loadLabelFrames(compare_dir, ids, MissingLabelFile::kEmpty, &compare_found);
+      const std::vector<FrameLabels> other = loadResultFrames(compare_dir, ids, &compare_found);
       if (compare_found == 0)
         throw IoError(compare_dir, "none of the " + std::to_string(ids.size()) +
                                        " ground-truth frames has a result file <id>.txt here");

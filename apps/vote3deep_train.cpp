@@ -84,6 +84,7 @@ int run(int argc, char** argv) {
               hnm_threshold = "-0.5", val_threshold = "-0.5", stop_after = "0",
               hnm_max_overlap = "0.25", output_percentile = "50", positive_fraction = "0",
               learning_rate = "0.001";
+  bool overwrite = false;
   po::options_description desc(
       "vote3deep_train: train a Vote3Deep class model on KITTI-layout data (velodyne/, label_2/,\n"
       "calib/) by the paper's procedure; the defaults are the paper's settings.  Under\n"
@@ -110,6 +111,8 @@ int run(int argc, char** argv) {
       "val-data", po::value(&val_data),
       "validation folders DIR[,DIR...]: each is its own validation set (the first picks 'best')")(
       "output,o", po::value(&out), "run folder: checkpoint, best/last models, log.csv, PNG curves")(
+      "overwrite", po::bool_switch(&overwrite),
+      "start a new run in an -o/--output folder that holds one (its files are replaced)")(
       "resume", po::value(&resume),
       "continue the run in this folder exactly where it stopped (with --epochs: extend a "
       "finished or shorter run to that many epochs)")(
@@ -164,11 +167,14 @@ int run(int argc, char** argv) {
 
   std::unique_ptr<Trainer> trainer;
   if (!resume.empty()) {
-    if (!data.empty() || !out.empty())
-      throw app::UsageError(
-          "--resume takes the run folder (and --epochs to extend it) only: the training folders, "
-          "--output and the other options "
-          "come from run.json");
+    // Everything but the length of the run comes from run.json: an option given with --resume
+    // would be ignored, so it is refused.
+    for (const auto& [name, value] : vm)
+      if (!value.defaulted() && name != "resume" && name != "epochs" && name != "stop-after")
+        throw app::UsageError(
+            "--resume takes the run folder (and --epochs to extend it, --stop-after) only: " +
+            std::string(name == "input" ? "the training folders" : "--" + name) +
+            " and the other options come from run.json");
     trainer = Trainer::resume(resume, comm);
     if (!vm["epochs"].defaulted()) {
       const int e = app::parseInteger<int>("--epochs", epochs, 1, 1000000);
@@ -186,6 +192,15 @@ int run(int argc, char** argv) {
   } else {
     if (data.empty()) throw app::UsageError("no training folder DIR given");
     if (out.empty()) throw app::UsageError("-o/--output RUN_DIR is required");
+    {
+      std::error_code ec;
+      if (std::filesystem::exists(out, ec) && !std::filesystem::is_directory(out, ec))
+        throw IoError(out, "exists and is not a folder (-o/--output names the run folder)");
+      if (std::filesystem::exists(std::filesystem::path(out) / "run.json", ec) && !overwrite)
+        throw app::UsageError("-o/--output " + out +
+                              " holds a training run already: continue it with --resume " + out +
+                              ", or replace it with --overwrite");
+    }
     if (!val_ids.empty() && !val_data.empty())
       throw app::UsageError("--val and --val-data are exclusive");
     if (val_ids.empty() && val_data.empty())
@@ -209,7 +224,7 @@ int run(int argc, char** argv) {
     o.sgd.learning_rate =
         static_cast<float>(app::parseReal("--learning-rate", learning_rate, 1e-12, 10.0));
     o.epochs = app::parseInteger<int>("--epochs", epochs, 1, 1000000);
-    o.threads = app::parseInteger<int>("--threads", threads, 0, 4096);
+    o.threads = app::parseThreads("--threads", threads);
     o.seed = app::parseInteger<std::uint64_t>("--seed", seed);
     o.hnm_every = app::parseInteger<int>("--hnm-every", hnm_every, 0);
     o.hnm.per_frame = app::parseInteger<int>("--hnm-per-frame", hnm_per_frame, 0, 100000);
@@ -240,10 +255,21 @@ int run(int argc, char** argv) {
       for (const auto& id : *vids)
         if (std::find(tids->begin(), tids->end(), id) != tids->end())
           throw app::UsageError("frame " + id + " is in both --train and --val");
-    TrainingSet training = TrainingSet::load(folders, cls, tids, "training");
+    // An id of a --train / --val list that no folder holds: the list file is what to fix.
+    const auto loadListed = [&](const std::optional<std::vector<std::string>>& ids,
+                                const std::string& list, const char* what) {
+      try {
+        return TrainingSet::load(folders, cls, ids, what);
+      } catch (const TrainingDataError& e) {
+        if (ids && std::string(e.what()).find(" id list: ") != std::string::npos)
+          throw IoError(list, e.what());
+        throw;
+      }
+    };
+    TrainingSet training = loadListed(tids, train_ids, "training");
     std::vector<TrainingSet> validation;
     if (vids) {
-      validation.push_back(TrainingSet::load(folders, cls, vids, "validation"));
+      validation.push_back(loadListed(vids, val_ids, "validation"));
     } else {
       for (const DataFolder& f : parseDataFolders(val_data))
         validation.push_back(TrainingSet::load({DataFolder{f.path, 1.0}}, cls, {}, "validation"));

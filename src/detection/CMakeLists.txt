@@ -4,6 +4,7 @@ vote3deep_add_module(detection
     centre_refinement.cpp
     detection.cpp
     heading_refinement.cpp
+    intensity_scale.cpp
     non_maximum_suppression.cpp
     score_local_maxima.cpp
     vote3deep_detector.cpp

@@ -3,7 +3,9 @@
 #include <zlib.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
@@ -31,18 +33,34 @@ std::uint64_t getU64(const std::uint8_t* p) {
   return static_cast<std::uint64_t>(getU32(p)) | (static_cast<std::uint64_t>(getU32(p + 4)) << 32);
 }
 
+std::string num(float v) {
+  char b[32];
+  std::snprintf(b, sizeof(b), "%g", static_cast<double>(v));
+  return b;
+}
+
 void checkMetadata(const ModelMetadata& m, const std::string& who) {
   auto bad = [&](const std::string& what) { throw std::invalid_argument(who + what); };
+  const ModelBounds& k = kModelBounds;
   if (m.class_name.empty()) bad("metadata class_name is empty");
   if (!(m.cell_size > 0.0f) || !std::isfinite(m.cell_size))
     bad("metadata cell_size must be positive");
+  if (!(m.cell_size >= k.min_cell_size && m.cell_size <= k.max_cell_size))
+    bad("metadata cell_size " + num(m.cell_size) + " m is outside [" + num(k.min_cell_size) + ", " +
+        num(k.max_cell_size) + "] m");
   if (!(m.box.length > 0.0f) || !(m.box.width > 0.0f) || !(m.box.height > 0.0f) ||
       !std::isfinite(m.box.length) || !std::isfinite(m.box.width) || !std::isfinite(m.box.height))
     bad("metadata box dimensions must be positive (got " + std::to_string(m.box.length) + " x " +
         std::to_string(m.box.width) + " x " + std::to_string(m.box.height) +
         "; set the class's fixed box, e.g. defaultClassBox() or the 95th percentile of the "
         "training labels)");
+  if (m.box.length > k.max_box_size || m.box.width > k.max_box_size ||
+      m.box.height > k.max_box_size)
+    bad("metadata box " + num(m.box.length) + " x " + num(m.box.width) + " x " + num(m.box.height) +
+        " m has a side over " + num(k.max_box_size) + " m");
   const ObjectBox& o = m.output_box;
+  if (o.length > k.max_box_size || o.width > k.max_box_size || o.height > k.max_box_size)
+    bad("metadata output_box has a side over " + num(k.max_box_size) + " m");
   const bool unset = o.length == 0.0f && o.width == 0.0f && o.height == 0.0f;
   if (!unset && !(o.length > 0.0f && o.width > 0.0f && o.height > 0.0f && std::isfinite(o.length) &&
                   std::isfinite(o.width) && std::isfinite(o.height)))
@@ -59,6 +77,21 @@ void checkMetadata(const ModelMetadata& m, const std::string& who) {
     bad("metadata features \"" + m.features + "\" is not supported (expected \"" +
         std::string(kVoxelFeatureDefinition) + "\")");
   if (!std::isfinite(m.score_threshold)) bad("metadata score_threshold must be finite");
+  if (std::abs(m.score_threshold) > k.max_abs_score_threshold)
+    bad("metadata score_threshold " + num(m.score_threshold) + " is outside [-" +
+        num(k.max_abs_score_threshold) + ", " + num(k.max_abs_score_threshold) + "]");
+  if (!(m.intensity_scale >= k.min_intensity_scale && m.intensity_scale <= k.max_intensity_scale))
+    bad("metadata intensity_scale " + num(m.intensity_scale) + " is outside [" +
+        num(k.min_intensity_scale) + ", " + num(k.max_intensity_scale) + "]");
+}
+
+/// Why parameter value v (index i) is refused, or "" if it is fine.
+std::string parameterProblem(float v, std::size_t i) {
+  if (!std::isfinite(v)) return "parameter " + std::to_string(i) + " is not finite";
+  if (std::abs(v) > kModelBounds.max_abs_parameter)
+    return "parameter " + std::to_string(i) + " has magnitude " + num(std::abs(v)) +
+           ", more than " + num(kModelBounds.max_abs_parameter);
+  return "";
 }
 
 /// Typed access to a JSON member; throws std::invalid_argument naming the path.
@@ -101,8 +134,10 @@ std::uint32_t crc32(const std::uint8_t* data, std::size_t n, std::uint32_t crc) 
 std::vector<std::uint8_t> serializeModel(const Network& net, const ModelMetadata& m) {
   checkMetadata(m, "serializeModel: ");
   const std::vector<float> params = net.flatParameters();
-  for (float v : params)
-    if (!std::isfinite(v)) throw std::invalid_argument("serializeModel: non-finite parameter");
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    const std::string problem = parameterProblem(params[i], i);
+    if (!problem.empty()) throw std::invalid_argument("serializeModel: " + problem);
+  }
   for (std::size_t i = 0; i < net.numLayers(); ++i)
     for (float b : net.layer(i).biases())
       if (b > 0.0f)
@@ -129,6 +164,7 @@ std::vector<std::uint8_t> serializeModel(const Network& net, const ModelMetadata
       {"orientation_span", m.orientation_span},
       {"nms_overlap", m.nms_overlap},
       {"features", m.features},
+      {"intensity_scale", m.intensity_scale},
       {"provenance", m.provenance}};
   if (m.output_box.length > 0.0f)
     meta["output_box"] = {{"length", m.output_box.length},
@@ -172,11 +208,15 @@ Model parseModel(const std::vector<std::uint8_t>& b, const std::string& source) 
   if (16ull + hlen > n)
     fail("truncated: the JSON header needs " + std::to_string(hlen) + " bytes, the file has " +
          std::to_string(n - 16) + " after the file header");
+  // Damage anywhere shows as a checksum mismatch: a header that no longer parses (or no longer
+  // follows the schema) in a file whose checksum fails is reported as the corruption it is.
+  const bool checksum_ok = getU32(&b[n - 4]) == crc32(b.data(), n - 4);
+  const std::string corrupted = "checksum mismatch (file corrupted): ";
   json header;
   try {
     header = json::parse(b.begin() + 16, b.begin() + 16 + hlen);
   } catch (const std::exception& e) {
-    fail(std::string("JSON header does not parse: ") + e.what());
+    fail((checksum_ok ? std::string() : corrupted) + "JSON header does not parse: " + e.what());
   }
   ModelDescription d;
   ModelMetadata m;
@@ -238,6 +278,8 @@ Model parseModel(const std::vector<std::uint8_t>& b, const std::string& source) 
       m.orientation_span = getFloat(meta, "orientation_span", "metadata");
     if (meta.contains("nms_overlap")) m.nms_overlap = getFloat(meta, "nms_overlap", "metadata");
     if (meta.contains("features")) m.features = getString(meta, "features", "metadata");
+    if (meta.contains("intensity_scale"))
+      m.intensity_scale = getFloat(meta, "intensity_scale", "metadata");
     if (meta.contains("output_box")) {
       const json& ob = member(meta, "output_box", "metadata");
       m.output_box.length = getFloat(ob, "length", "metadata.output_box");
@@ -250,7 +292,7 @@ Model parseModel(const std::vector<std::uint8_t>& b, const std::string& source) 
       throw std::invalid_argument("header.parameter_count must be a non-negative integer");
     count = pc.get<std::uint64_t>();
   } catch (const std::invalid_argument& e) {
-    fail(std::string("invalid header: ") + e.what());
+    fail((checksum_ok ? std::string() : corrupted) + "invalid header: " + e.what());
   }
   auto net = std::make_shared<Network>(d);
   if (count != net->parameterCount())
@@ -273,7 +315,8 @@ Model parseModel(const std::vector<std::uint8_t>& b, const std::string& source) 
   for (std::size_t i = 0; i < count; ++i) {
     const std::uint32_t u = getU32(&b[off + 8 + 4 * i]);
     std::memcpy(&params[i], &u, 4);
-    if (!std::isfinite(params[i])) fail("parameter " + std::to_string(i) + " is not finite");
+    const std::string problem = parameterProblem(params[i], i);
+    if (!problem.empty()) fail(problem);
   }
   net->setFlatParameters(params);
   for (std::size_t i = 0; i < net->numLayers(); ++i)
@@ -298,6 +341,9 @@ void saveModel(const std::string& path, const Network& net, const ModelMetadata&
 }
 
 Model loadModel(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw ModelFileError(path, "is a folder, not a model file");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw ModelFileError(path, "cannot open for reading");
   std::vector<std::uint8_t> b((std::istreambuf_iterator<char>(f)),

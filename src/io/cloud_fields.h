@@ -18,8 +18,27 @@
 namespace pcl_vote3deep {
 namespace io_detail {
 
-/// Largest point count any reader accepts (a KITTI frame holds ~120k points).
+/// Largest point count a header may declare (a KITTI frame holds ~120k points); what is
+/// allocated is bounded further by maxCloudPoints() (checkCloudFits).
 constexpr std::uint64_t kMaxCloudPoints = std::uint64_t(1) << 28;
+
+/// Throws IoError naming path if n points are more than maxCloudPoints(); called once the
+/// declared count is known to agree with the file's size, before the points are allocated.
+void checkCloudFits(const std::string& path, std::uint64_t n);
+
+/// The fields' names as intensity: index of the best-ranked intensity name, or -1 (none).
+template <typename Names>
+int bestIntensityField(const Names& names) {
+  int best = -1, best_rank = 1 << 30;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const int r = intensityFieldRank(names[i]);
+    if (r >= 0 && r < best_rank) {
+      best = static_cast<int>(i);
+      best_rank = r;
+    }
+  }
+  return best;
+}
 /// Largest PCD/PLY header read; headers are text of a few hundred bytes plus comments.
 constexpr std::size_t kMaxHeaderBytes = std::size_t(1) << 20;
 /// Largest cloud file read into memory.
@@ -122,8 +141,10 @@ inline double readScalar(const unsigned char* p, ScalarType t, bool swap) {
 /// later).  Returns false for anything else.
 bool parseAsciiNumber(const std::string& token, double& value);
 
-/// Drops non-finite points in place (dense result) and fills the stats.
-CloudLoadStats finishCloud(pcl::PointCloud<pcl::PointXYZI>& cloud, std::uint64_t points_read);
+/// Drops non-finite points in place (dense result) and fills the stats: the intensity field's
+/// name ("" = none, has_intensity false) and the kept points' intensity range.
+CloudLoadStats finishCloud(pcl::PointCloud<pcl::PointXYZI>& cloud, std::uint64_t points_read,
+                           const std::string& intensity_field);
 
 /// a * b, or false on overflow.
 inline bool mulChecked(std::uint64_t a, std::uint64_t b, std::uint64_t& out) {

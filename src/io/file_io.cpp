@@ -13,11 +13,26 @@ namespace {
 std::string errnoText(int err) { return err ? std::string(": ") + std::strerror(err) : ""; }
 }  // namespace
 
+std::string missingPathReason(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (ec == std::errc::too_many_symbolic_link_levels) return "is a symbolic link loop";
+  if (!ec && fs::exists(status)) return "";
+  std::error_code lec;
+  if (fs::is_symlink(fs::symlink_status(path, lec)))
+    return "is a dangling symbolic link (to " + fs::read_symlink(path, lec).string() + ")";
+  return "does not exist";
+}
+
 std::uint64_t fileSize(const std::string& path) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status))
-    throw IoError(path, "cannot be opened: file does not exist");
+  if (ec || !std::filesystem::exists(status)) {
+    const std::string reason = missingPathReason(path);
+    throw IoError(path, reason == "does not exist" ? "cannot be opened: file does not exist"
+                                                   : "cannot be opened: " + reason);
+  }
   if (std::filesystem::is_directory(status)) throw IoError(path, "is a directory, not a file");
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
   if (ec) throw IoError(path, "cannot determine the file size: " + ec.message());
@@ -49,7 +64,9 @@ std::vector<TextLine> readTextLines(const std::string& path, std::uint64_t max_b
   const std::string bytes = readWholeFile(path, max_bytes);
   std::vector<TextLine> lines;
   int number = 0;
-  for (std::size_t begin = 0; begin < bytes.size();) {
+  // A UTF-8 byte-order mark (Windows editors write one) is not part of the first line.
+  const bool bom = bytes.compare(0, 3, "\xEF\xBB\xBF") == 0;
+  for (std::size_t begin = bom ? 3 : 0; begin < bytes.size();) {
     std::size_t end = bytes.find('\n', begin);
     if (end == std::string::npos) end = bytes.size();
     ++number;

@@ -12,6 +12,9 @@ namespace pcl_vote3deep {
 
 namespace {
 
+// A frame's label or result file holds at most a few hundred lines: refuse anything huge up front.
+constexpr std::uint64_t kMaxLabelBytes = 64 << 20;
+
 const char* kFieldNames[16] = {"type",       "truncated",  "occluded",   "alpha",
                                "bbox_left",  "bbox_top",   "bbox_right", "bbox_bottom",
                                "height",     "width",      "length",     "location_x",
@@ -57,6 +60,14 @@ KittiObject parseKittiLabelLine(const std::string& text, const std::string& file
   o.occlusion = static_cast<int>(v[2]);
   o.alpha = v[3];
   o.bbox = Eigen::Vector4f(v[4], v[5], v[6], v[7]);
+  for (int i = 6; i <= 7; ++i)
+    if (v[i] < v[i - 2])
+      throw IoError(file,
+                    std::string("field ") + std::to_string(i + 1) + " (" + kFieldNames[i] +
+                        ") is less than field " + std::to_string(i - 1) + " (" +
+                        kFieldNames[i - 2] + "): '" + tok[static_cast<std::size_t>(i)] + "' < '" +
+                        tok[static_cast<std::size_t>(i - 2)] + "' (an inverted 2D box)",
+                    line);
   o.height = v[8];
   o.width = v[9];
   o.length = v[10];
@@ -93,11 +104,22 @@ std::string formatKittiLabelLine(const KittiObject& o) {
 }
 
 std::vector<KittiObject> readKittiLabels(const std::string& path) {
-  // A frame's label file holds at most a few hundred lines: refuse anything huge up front.
-  constexpr std::uint64_t kMaxLabelBytes = 64 << 20;
   std::vector<KittiObject> objects;
   for (const TextLine& l : readTextLines(path, kMaxLabelBytes, "label file"))
     objects.push_back(parseKittiLabelLine(l.text, path, l.number));
+  return objects;
+}
+
+std::vector<KittiObject> readKittiResults(const std::string& path) {
+  std::vector<KittiObject> objects;
+  for (const TextLine& l : readTextLines(path, kMaxLabelBytes, "result file")) {
+    objects.push_back(parseKittiLabelLine(l.text, path, l.number));
+    if (!objects.back().has_score)
+      throw IoError(path,
+                    "a result line needs 16 fields (the 16th is the score), found 15: a label "
+                    "file given as results?",
+                    l.number);
+  }
   return objects;
 }
 

@@ -169,21 +169,25 @@ PcdHeader parseHeader(const std::string& path, const std::string& bytes) {
 
 struct XyziFields {
   int index[4] = {-1, -1, -1, -1};  // x, y, z, intensity
+  std::string intensity_name;       // "" if the cloud has none
 };
 
 XyziFields findXyzi(const std::string& path, const PcdHeader& h) {
   XyziFields xf;
-  const char* names[4] = {"x", "y", "z", "intensity"};
+  std::vector<std::string> names;
+  for (const PcdField& f : h.fields) names.push_back(f.name);
+  const int intensity = bestIntensityField(names);
+  if (intensity >= 0) xf.intensity_name = names[static_cast<std::size_t>(intensity)];
+  const std::string wanted[4] = {"x", "y", "z", xf.intensity_name};
   for (std::size_t i = 0; i < h.fields.size(); ++i)
-    for (int k = 0; k < 4; ++k)
-      if (h.fields[i].name == names[k]) {
-        if (xf.index[k] >= 0)
-          throw IoError(path, std::string("PCD field '") + names[k] + "' appears twice");
-        if (h.fields[i].count != 1)
-          throw IoError(path, std::string("PCD field '") + names[k] + "' has COUNT " +
-                                  std::to_string(h.fields[i].count) + " (expected 1)");
-        xf.index[k] = static_cast<int>(i);
-      }
+    for (int k = 0; k < 4; ++k) {
+      if (wanted[k].empty() || h.fields[i].name != wanted[k]) continue;
+      if (xf.index[k] >= 0) throw IoError(path, "PCD field '" + wanted[k] + "' appears twice");
+      if (h.fields[i].count != 1)
+        throw IoError(path, "PCD field '" + wanted[k] + "' has COUNT " +
+                                std::to_string(h.fields[i].count) + " (expected 1)");
+      xf.index[k] = static_cast<int>(i);
+    }
   if (xf.index[0] < 0 || xf.index[1] < 0 || xf.index[2] < 0)
     throw IoError(path, "cloud has no x, y, z fields");
   return xf;
@@ -200,6 +204,7 @@ void readAscii(const std::string& path, const std::string& bytes, const PcdHeade
     throw IoError(path, "PCD ascii data is truncated (" + std::to_string(h.points) + " points of " +
                             std::to_string(tokens_per_point) + " values declared, " +
                             std::to_string(remaining) + " bytes of data)");
+  checkCloudFits(path, h.points);
   // Column of each of x, y, z, intensity in a line.
   std::uint64_t column[4] = {0, 0, 0, 0};
   for (int k = 0; k < 4; ++k) {
@@ -293,6 +298,7 @@ CloudLoadStats readPcdFile(const std::string& path, pcl::PointCloud<pcl::PointXY
                                 " bytes, the header declares " + std::to_string(h.points) +
                                 " points of " + std::to_string(h.point_size) +
                                 " bytes = " + std::to_string(data_size));
+      checkCloudFits(path, h.points);
       convertBinary(reinterpret_cast<const unsigned char*>(bytes.data() + h.data_begin), h, xf,
                     false, cloud);
     } else {
@@ -314,6 +320,7 @@ CloudLoadStats readPcdFile(const std::string& path, pcl::PointCloud<pcl::PointXY
         throw IoError(path, "PCD binary_compressed sizes are impossible (" +
                                 std::to_string(compressed) + " bytes cannot hold " +
                                 std::to_string(uncompressed) + ")");
+      checkCloudFits(path, h.points);
       std::vector<unsigned char> raw(uncompressed);
       if (uncompressed > 0 && pcl::lzfDecompress(bytes.data() + h.data_begin + 8, compressed,
                                                  raw.data(), uncompressed) != uncompressed)
@@ -323,7 +330,7 @@ CloudLoadStats readPcdFile(const std::string& path, pcl::PointCloud<pcl::PointXY
   } catch (const std::bad_alloc&) {
     throw IoError(path, "out of memory for " + std::to_string(h.points) + " points");
   }
-  return finishCloud(cloud, h.points);
+  return finishCloud(cloud, h.points, xf.intensity_name);
 }
 
 }  // namespace io_detail

@@ -48,10 +48,6 @@ bool plyType(const std::string& t, ScalarType& out) {
   return false;
 }
 
-bool isIntensityName(const std::string& n) {
-  return n == "intensity" || n == "scalar_intensity" || n == "reflectance";
-}
-
 }  // namespace
 
 CloudLoadStats readPlyFile(const std::string& path, pcl::PointCloud<pcl::PointXYZI>& cloud) {
@@ -137,13 +133,18 @@ CloudLoadStats readPlyFile(const std::string& path, pcl::PointCloud<pcl::PointXY
     throw IoError(path, "PLY vertex count " + std::to_string(vertex->count) + " is more than the " +
                             std::to_string(kMaxCloudPoints) + " points this reader accepts");
   int index[4] = {-1, -1, -1, -1};
+  std::vector<std::string> names;
+  for (const PlyProperty& p : vertex->properties) names.push_back(p.is_list ? "" : p.name);
+  const int intensity = bestIntensityField(names);
+  const std::string intensity_name =
+      intensity >= 0 ? names[static_cast<std::size_t>(intensity)] : std::string();
   for (std::size_t i = 0; i < vertex->properties.size(); ++i) {
     const PlyProperty& p = vertex->properties[i];
-    const int k = p.name == "x"             ? 0
-                  : p.name == "y"           ? 1
-                  : p.name == "z"           ? 2
-                  : isIntensityName(p.name) ? 3
-                                            : -1;
+    const int k = p.name == "x"                                ? 0
+                  : p.name == "y"                              ? 1
+                  : p.name == "z"                              ? 2
+                  : intensity >= 0 && p.name == intensity_name ? 3
+                                                               : -1;
     if (k < 0) continue;
     if (p.is_list) throw IoError(path, "PLY vertex property '" + p.name + "' is a list");
     if (index[k] >= 0) throw IoError(path, "PLY vertex property '" + p.name + "' appears twice");
@@ -170,7 +171,10 @@ CloudLoadStats readPlyFile(const std::string& path, pcl::PointCloud<pcl::PointXY
       if (!mulChecked(e.count, min_item, min_bytes) || min_bytes > remaining + 1)
         throw IoError(path, "PLY element " + e.name + " is truncated (" + std::to_string(e.count) +
                                 " items declared, " + std::to_string(remaining) + " bytes left)");
-      if (is_vertex) cloud.points.reserve(static_cast<std::size_t>(e.count));
+      if (is_vertex) {
+        checkCloudFits(path, e.count);
+        cloud.points.reserve(static_cast<std::size_t>(e.count));
+      }
       for (std::uint64_t item = 0; item < e.count; ++item) {
         double v[4] = {0, 0, 0, 0};
         if (format == PlyFormat::kAscii) {
@@ -259,7 +263,7 @@ CloudLoadStats readPlyFile(const std::string& path, pcl::PointCloud<pcl::PointXY
   } catch (const std::bad_alloc&) {
     throw IoError(path, "out of memory for " + std::to_string(vertex->count) + " points");
   }
-  return finishCloud(cloud, vertex->count);
+  return finishCloud(cloud, vertex->count, intensity_name);
 }
 
 }  // namespace io_detail

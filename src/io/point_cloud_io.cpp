@@ -1,5 +1,7 @@
 #include "pcl_vote3deep/io/point_cloud_io.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -43,9 +45,19 @@ void splitTokens(const std::string& line, std::vector<std::string>& tokens) {
   }
 }
 
-CloudLoadStats finishCloud(pcl::PointCloud<pcl::PointXYZI>& cloud, std::uint64_t points_read) {
+void checkCloudFits(const std::string& path, std::uint64_t n) {
+  if (n > maxCloudPoints())
+    throw IoError(path, std::to_string(n) + " points are more than the " +
+                            std::to_string(maxCloudPoints()) + " this machine's memory holds (" +
+                            std::to_string(kCloudBytesPerPoint) + " bytes a point)");
+}
+
+CloudLoadStats finishCloud(pcl::PointCloud<pcl::PointXYZI>& cloud, std::uint64_t points_read,
+                           const std::string& intensity_field) {
   CloudLoadStats stats;
   stats.points_read = static_cast<std::size_t>(points_read);
+  stats.has_intensity = !intensity_field.empty();
+  stats.intensity_field = intensity_field;
   auto end = std::remove_if(cloud.points.begin(), cloud.points.end(), [&](const pcl::PointXYZI& p) {
     if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) &&
           std::isfinite(p.intensity))) {
@@ -60,6 +72,11 @@ CloudLoadStats finishCloud(pcl::PointCloud<pcl::PointXYZI>& cloud, std::uint64_t
     return false;
   });
   cloud.points.erase(end, cloud.points.end());
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    const float v = cloud.points[i].intensity;
+    stats.intensity_min = i == 0 ? v : std::min(stats.intensity_min, v);
+    stats.intensity_max = i == 0 ? v : std::max(stats.intensity_max, v);
+  }
   cloud.width = static_cast<std::uint32_t>(cloud.size());
   cloud.height = 1;
   cloud.is_dense = true;
@@ -70,11 +87,14 @@ CloudLoadStats finishCloud(pcl::PointCloud<pcl::PointXYZI>& cloud, std::uint64_t
 
 namespace {
 
-std::string lowerExtension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
+std::string lowerCase(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
+  return s;
+}
+
+std::string lowerExtension(const std::string& path) {
+  return lowerCase(std::filesystem::path(path).extension().string());
 }
 
 std::string unknownExtension(const std::string& ext) {
@@ -83,16 +103,32 @@ std::string unknownExtension(const std::string& ext) {
 
 }  // namespace
 
+std::uint64_t maxCloudPoints() {
+  static const std::uint64_t cap = [] {
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+    if (pages <= 0 || page <= 0) return io_detail::kMaxCloudPoints;
+    const std::uint64_t memory =
+        static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page);
+    return std::min(io_detail::kMaxCloudPoints, memory / kCloudBytesPerPoint);
+  }();
+  return cap;
+}
+
+int intensityFieldRank(const std::string& name) {
+  static const char* kNames[] = {"intensity", "scalar_intensity", "reflectance", "remission", "i"};
+  const std::string n = lowerCase(name);
+  for (int r = 0; r < static_cast<int>(sizeof(kNames) / sizeof(kNames[0])); ++r)
+    if (n == kNames[r]) return r;
+  return -1;
+}
+
 CloudLoadStats loadVelodyneBin(const std::string& path, pcl::PointCloud<pcl::PointXYZI>& cloud) {
   const std::uint64_t size = fileSize(path);
   if (size % 16 != 0)
     throw IoError(path, "size " + std::to_string(size) +
                             " bytes is not a multiple of 16 (float32 x, y, z, reflectance)");
   const std::uint64_t n = size / 16;
-  if (n > io_detail::kMaxCloudPoints)
-    throw IoError(
-        path, std::to_string(n) + " points (" + std::to_string(size) + " bytes) is more than the " +
-                  std::to_string(io_detail::kMaxCloudPoints) + " points this reader accepts");
+  io_detail::checkCloudFits(path, n);
   std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!f) throw IoError(path, "cannot be opened for reading");
   cloud.clear();
@@ -118,7 +154,7 @@ CloudLoadStats loadVelodyneBin(const std::string& path, pcl::PointCloud<pcl::Poi
     }
     i += m;
   }
-  return io_detail::finishCloud(cloud, n);
+  return io_detail::finishCloud(cloud, n, "reflectance");
 }
 
 void saveVelodyneBin(const std::string& path, const pcl::PointCloud<pcl::PointXYZI>& cloud) {

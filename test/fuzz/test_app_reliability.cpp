@@ -14,6 +14,7 @@
 #include <regex>
 #include <string>
 
+#include "common/app_run.h"
 #include "common/test_dirs.h"
 
 namespace fs = std::filesystem;
@@ -22,23 +23,9 @@ namespace {
 
 const std::string kSample = std::string(VOTE3DEEP_DATA_DIR) + "/kitti_sample";
 
-struct AppRun {
-  int code = -1;
-  std::string out;
-};
-
-/// Runs a shell command line (stdout and stderr together); code is the exit status, or 128 +
-/// signal if it was killed.
-AppRun run(const std::string& cmd) {
-  AppRun r;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  for (std::size_t n; (n = std::fread(buf, 1, sizeof(buf), p)) > 0;) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
-}
+using pcl_vote3deep::test::AppRun;
+using pcl_vote3deep::test::contains;
+using pcl_vote3deep::test::run;
 
 void writeBytes(const fs::path& path, const std::string& b) {
   std::ofstream f(path, std::ios::binary | std::ios::trunc);
@@ -49,19 +36,6 @@ std::string readBytes(const fs::path& path) {
   std::ifstream f(path, std::ios::binary);
   return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
 }
-
-bool contains(const std::string& s, const std::string& needle) {
-  return s.find(needle) != std::string::npos;
-}
-
-// Runs (evaluates) the command once, then checks its exit status and output.
-#define EXPECT_RUN(command_run, expected_code, ...)                                            \
-  do {                                                                                         \
-    const AppRun r_ = (command_run);                                                           \
-    EXPECT_EQ(r_.code, expected_code) << r_.out;                                               \
-    for (const char* needle : {__VA_ARGS__})                                                   \
-      EXPECT_TRUE(contains(r_.out, needle)) << "output lacks '" << needle << "':\n" << r_.out; \
-  } while (0)
 
 const std::string kFeatures = VOTE3DEEP_FEATURES_APP;
 const std::string kBev = VOTE3DEEP_BEV_APP;

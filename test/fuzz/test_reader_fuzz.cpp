@@ -1,9 +1,11 @@
 // Fuzz test of every reader: the sample PCD (ascii, binary, binary_compressed, double fields),
 // PLY (ascii, binary), velodyne .bin, label, calib and model files are mutated -- truncated at
 // many offsets, random bytes flipped, header numbers replaced by huge / negative / junk values,
-// type words replaced -- and each mutant is read in a child process under a memory limit and a
-// time limit.  Every read must either return a result or throw an error naming the file: never a
-// crash, a hang, an unbounded allocation or an exception of another kind.
+// type words replaced, clouds given other sensors' intensity field names and scales -- and each
+// mutant is read in a child process under a memory limit and a time limit.  Every read must
+// either return a result or throw an error naming the file: never a crash, a hang, an unbounded
+// allocation or an exception of another kind; a cloud read must report its intensity field and
+// range consistently, and the detector's scale decision on it must map it or refuse it.
 //
 // Seeded and quick by default (a few seconds).  A longer run:
 //   VOTE3DEEP_FUZZ_ITERATIONS=20000 VOTE3DEEP_FUZZ_SEED=$RANDOM build/test/fuzz/test_reader_fuzz
@@ -13,6 +15,7 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -27,6 +30,7 @@
 
 #include "child_process.h"
 #include "common/test_dirs.h"
+#include "pcl_vote3deep/detection/intensity_scale.h"
 #include "pcl_vote3deep/engine/model_file.h"
 #include "pcl_vote3deep/evaluation/label_frames.h"
 #include "pcl_vote3deep/io/kitti_calibration.h"
@@ -77,7 +81,23 @@ std::vector<Reader> makeReaders(const fs::path& dir) {
   std::vector<Reader> readers;
   auto cloudReader = [](const std::string& p) {
     pcl::PointCloud<pcl::PointXYZI> c;
-    loadPointCloud(p, c);
+    const CloudLoadStats s = loadPointCloud(p, c);
+    std::vector<float> v;
+    for (const auto& q : c) v.push_back(q.intensity);
+    // No logic_error message names the file: the check reports it as a failure.
+    if (s.has_intensity == s.intensity_field.empty() || s.intensity_min > s.intensity_max)
+      throw std::logic_error("inconsistent intensity field / range in the load stats");
+    if (!c.empty() && (*std::min_element(v.begin(), v.end()) != s.intensity_min ||
+                       *std::max_element(v.begin(), v.end()) != s.intensity_max))
+      throw std::logic_error("load stats range differs from the cloud's");
+    if (!s.has_intensity && s.intensity_max != 0.0f)
+      throw std::logic_error("a cloud without intensity has intensities");
+    // What the detector does with it (as the apps report it, naming the file).
+    try {
+      intensityFactor(v, kAutoIntensityScale, kKittiIntensityScale);
+    } catch (const std::runtime_error& e) {
+      throw IoError(p, e.what());
+    }
   };
   // PCD written by PCL itself, in its three encodings, plus double x y z / uint16 intensity.
   Reader pcd{"pcd", ".pcd", cloudReader, {}, false};
@@ -117,6 +137,17 @@ std::vector<Reader> makeReaders(const fs::path& dir) {
     pcd.samples.push_back(readBytes(tmp));
     w.writeASCII(tmp, d);
     pcd.samples.push_back(readBytes(tmp));
+  }
+  {
+    // A ROS Velodyne driver's layout: x y z intensity ring time, intensity 0-255 as U1.
+    std::ostringstream o;
+    o << "VERSION 0.7\nFIELDS x y z intensity ring time\nSIZE 4 4 4 1 2 4\nTYPE F F F U U F\n"
+         "COUNT 1 1 1 1 1 1\nWIDTH "
+      << cloud.size() << "\nHEIGHT 1\nPOINTS " << cloud.size() << "\nDATA ascii\n";
+    for (const auto& p : cloud)
+      o << p.x << ' ' << p.y << ' ' << p.z << ' ' << static_cast<int>(255 * p.intensity + 0.5f)
+        << " 3 0.05\n";
+    pcd.samples.push_back(o.str());
   }
   readers.push_back(pcd);
   Reader ply{"ply", ".ply", cloudReader, {}, false};
@@ -203,6 +234,34 @@ std::string replaceWord(const std::string& s, std::size_t header_bytes, std::mt1
   return s.substr(0, at) + kTo[rng() % (sizeof(kTo) / sizeof(*kTo))] + s.substr(at + from.size());
 }
 
+std::size_t headerBytes(const std::string& s, bool text);
+
+/// Another sensor's cloud: the intensity field renamed (CloudCompare, Ouster, colour-only
+/// clouds, a duplicated name) or, in a .bin, the reflectance on another scale (8 bit, 16 bit,
+/// negative, tiny, huge).
+std::string foreignCloud(const std::string& s, const Reader& r, std::mt19937_64& rng) {
+  if (r.name == "bin") {
+    static const float kScales[] = {255.0f, 65535.0f, -1.0f, 1e-3f, 1e6f, 4e9f};
+    const float f = kScales[rng() % (sizeof(kScales) / sizeof(*kScales))];
+    std::string m = s;
+    for (std::size_t at = 12; at + 4 <= m.size(); at += 16) {
+      float v;
+      std::memcpy(&v, &m[at], 4);
+      v *= f;
+      std::memcpy(&m[at], &v, 4);
+    }
+    return m;
+  }
+  static const char* kNames[] = {"scalar_Intensity",   "Intensity", "reflectivity", "reflectance",
+                                 "remission",          "i",         "rgb",          "intensity x",
+                                 "intensity intensity"};
+  const std::size_t hb = headerBytes(s, r.text);
+  const std::size_t at = s.find("intensity");
+  if (at == std::string::npos || at > hb) return s;
+  return s.substr(0, at) + kNames[rng() % (sizeof(kNames) / sizeof(*kNames))] +
+         s.substr(at + std::strlen("intensity"));
+}
+
 std::size_t headerBytes(const std::string& s, bool text) {
   if (text) return s.size();
   for (const char* end :
@@ -232,6 +291,8 @@ std::string mutate(const std::string& s, const Reader& r, std::mt19937_64& rng) 
                                   "0x10",
                                   ""};
   std::string m = s;
+  const bool cloud = r.name == "pcd" || r.name == "ply" || r.name == "bin";
+  if (cloud && rng() % 4 == 0) return foreignCloud(s, r, rng);
   switch (rng() % 7) {
     case 0:  // truncate
       m = s.substr(0, rng() % (s.size() + 1));

@@ -130,9 +130,20 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// up to 2.7 m above it, the z range of VoxelNet and SECOND.  Points above z = 1 m reach no
   /// receptive field of an object centred below z = -0.1 m (the bundled models' fields are 2.2 m
   /// tall); dropping them removes ~10 % of the occupied cells at unchanged AP
-  /// (docs/detection.md: height crop).  Set it for other mounting heights.
+  /// (docs/detection.md: height crop).  Set it for other mounting heights.  Throws
+  /// std::invalid_argument unless min < max on every axis (a zero or negative volume would
+  /// silently detect nothing).
   void setCropBox(const Eigen::Vector3f& min_pt, const Eigen::Vector3f& max_pt);
   void getCropBox(Eigen::Vector3f& min_pt, Eigen::Vector3f& max_pt) const;
+
+  /// Full scale of the input clouds' intensities: they run over [0, full_scale] (default 1,
+  /// KITTI's reflectance; 255 or 65535 for most other LiDAR drivers), or kAutoIntensityScale to
+  /// recognise 1, 255 or 65535 per cloud (intensity_scale.h).  detect() maps them onto the
+  /// models' scale (ModelMetadata::intensity_scale) and throws std::runtime_error naming the
+  /// range seen if more than 1% of the points are off this scale.  Throws
+  /// std::invalid_argument for a negative or non-finite value.
+  void setIntensityScale(float full_scale);
+  float getIntensityScale() const { return intensity_scale_; }
 
   /// With a calibration, the cloud is cropped to the camera's view frustum, detections get
   /// their KITTI result line and detections outside the image are dropped.
@@ -188,6 +199,9 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   const DetectionTiming& getLastTiming() const { return timing_; }
 
  private:
+  /// The input, or a copy whose kept points' intensities are mapped onto the models' scale
+  /// (setIntensityScale); throws std::runtime_error if they are not on the cloud's scale.
+  PointCloudConstPtr cloudOnModelScale(const pcl::Indices& kept) const;
   /// Indices of the input points inside the crop volume and (with a calibration) the frustum.
   std::vector<int> croppedIndices() const;
   /// Heading and centre refinement of the detections (setHeadingRefinement,
@@ -222,6 +236,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   int max_per_class_ = 0;
   Eigen::Vector3f crop_min_{-80.0f, -80.0f, -3.0f};
   Eigen::Vector3f crop_max_{80.0f, 80.0f, 1.0f};
+  float intensity_scale_ = 1.0f;
   std::optional<KittiCalibration> calib_;
   int image_width_ = kKittiImageWidth, image_height_ = kKittiImageHeight;
   int num_threads_ = 0;

@@ -17,6 +17,7 @@
 //                     "orientation_bins": 8, "score_threshold": 0.0,
 //                     "orientation_span": 3.14159, "nms_overlap": 0.1,   (optional)
 //                     "features": "vote3deep-6",                         (optional)
+//                     "intensity_scale": 1.0,                            (optional)
 //                     "provenance": "<free text, e.g. a JSON string of the training run>" },
 //       "parameter_count": P }
 //   then       uint64    P again (must match the header and the architecture)
@@ -25,7 +26,9 @@
 // The file ends right after the checksum.  Loading rejects: bad magic, unknown version, bad or
 // truncated header, JSON that does not follow the schema (types, odd positive kernels, channel
 // chaining, linear 1-channel score layer), parameter-count mismatch, truncation, trailing bytes,
-// checksum mismatch, non-finite parameters and positive biases.
+// checksum mismatch (also when the damage makes the header unreadable), non-finite parameters,
+// positive biases and values outside the bounds of kModelBounds (a crafted file with a valid
+// checksum cannot make the detector run at absurd cell sizes or scores).
 #pragma once
 
 #include <cstdint>
@@ -41,8 +44,24 @@ namespace pcl_vote3deep {
 /// mean and variance of reflectance, c_linear, c_planar, c_scatter) at metadata.cell_size.
 constexpr const char* kVoxelFeatureDefinition = "vote3deep-6";
 
-/// Everything about a model that is not a weight.  The keys orientation_span, nms_overlap and
-/// features are optional on read (files written before them load with the defaults).
+/// What a model file may hold; anything outside is refused naming the field.  Wide enough for
+/// any real sensor and class, narrow enough that a loaded model gives finite, sane scores.
+struct ModelBounds {
+  float min_cell_size = 0.01f, max_cell_size = 10.0f;  ///< metres
+  float max_box_size = 100.0f;                         ///< metres, each box dimension
+  float max_abs_score_threshold = 1e6f;
+  float max_abs_parameter = 1e4f;  ///< weights and biases (trained ones are of order 1)
+  float min_intensity_scale = 1e-3f, max_intensity_scale = 1e6f;
+};
+constexpr ModelBounds kModelBounds{};
+
+/// The intensity scale of KITTI's velodyne files (reflectance in [0, 1]): what the bundled
+/// models were trained on, and the default of files without the key.
+constexpr float kKittiIntensityScale = 1.0f;
+
+/// Everything about a model that is not a weight.  The keys orientation_span, nms_overlap,
+/// features and intensity_scale are optional on read (files written before them load with the
+/// defaults).
 struct ModelMetadata {
   std::string class_name = "Car";
   float cell_size = 0.2f;  ///< metres
@@ -59,7 +78,11 @@ struct ModelMetadata {
   float score_threshold = 0.0f;          ///< detection threshold on the score
   float nms_overlap = 0.1f;              ///< NMS: maximum 3D IoU of two kept detections
   std::string features = kVoxelFeatureDefinition;  ///< input feature definition
-  std::string provenance;                          ///< free text / JSON describing the training run
+  /// Full scale of the intensities the model was trained on: they ran over [0, intensity_scale]
+  /// (KITTI: reflectance in [0, 1]).  The detector maps a cloud of another scale onto it
+  /// (Vote3DeepDetector::setIntensityScale) and refuses one clearly off it.
+  float intensity_scale = kKittiIntensityScale;
+  std::string provenance;  ///< free text / JSON describing the training run
 
   /// output_box if set, else box.
   const ObjectBox& detectionBox() const { return output_box.length > 0.0f ? output_box : box; }
@@ -86,15 +109,16 @@ class ModelFileError : public std::runtime_error {
 constexpr std::uint32_t kModelFormatVersion = 1;
 
 /// Serialises net + metadata in the format above.  Throws std::invalid_argument if the
-/// metadata is invalid (non-positive cell size or box, orientation_bins < 1, non-finite values)
-/// or a parameter is non-finite or a bias positive.
+/// metadata is invalid (non-positive cell size or box, orientation_bins < 1, non-finite values,
+/// values outside kModelBounds) or a parameter is non-finite, too large or a bias positive.
 std::vector<std::uint8_t> serializeModel(const Network& net, const ModelMetadata& metadata);
 /// Parses and validates bytes; `source` names the file in error messages.
 Model parseModel(const std::vector<std::uint8_t>& bytes, const std::string& source);
 
 /// Writes the model file (throws ModelFileError if it cannot be written).
 void saveModel(const std::string& path, const Network& net, const ModelMetadata& metadata);
-/// Reads and validates a model file (throws ModelFileError).
+/// Reads and validates a model file (throws ModelFileError, also for a folder or a missing
+/// file).
 Model loadModel(const std::string& path);
 
 /// CRC-32 (IEEE) of bytes, the model file's checksum.

@@ -21,7 +21,8 @@ enum class MissingLabelFile {
 std::vector<std::string> listLabelIds(const std::string& dir);
 
 /// Reads a split file (ImageSets/val.txt style): one id per line, blank lines and surrounding
-/// white space ignored.  Throws IoError naming file and line for a line with several tokens.
+/// white space ignored.  Throws IoError naming file and line for a line with several tokens or
+/// an id listed twice.
 std::vector<std::string> readIdList(const std::string& path);
 
 /// Loads dir/<id>.txt for every id through readKittiLabels (so a bad line throws IoError naming
@@ -30,5 +31,12 @@ std::vector<FrameLabels> loadLabelFrames(const std::string& dir,
                                          const std::vector<std::string>& ids,
                                          MissingLabelFile missing,
                                          std::size_t* files_found = nullptr);
+
+/// Loads result files dir/<id>.txt through readKittiResults: every line needs its score (16
+/// fields), so a label folder given as results is refused; a missing file is a frame without
+/// detections.
+std::vector<FrameLabels> loadResultFrames(const std::string& dir,
+                                          const std::vector<std::string>& ids,
+                                          std::size_t* files_found = nullptr);
 
 }  // namespace pcl_vote3deep

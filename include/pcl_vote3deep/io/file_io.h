@@ -11,6 +11,10 @@
 
 namespace pcl_vote3deep {
 
+/// Why path cannot be used, as a phrase after the path: "is a symbolic link loop", "is a
+/// dangling symbolic link (to TARGET)" or "does not exist"; "" if it exists.
+std::string missingPathReason(const std::string& path);
+
 /// Size of a regular file in bytes.  Throws IoError if it is missing, a directory or unreadable.
 std::uint64_t fileSize(const std::string& path);
 
@@ -26,7 +30,8 @@ struct TextLine {
 
 /// Reads a text file of at most max_bytes (what names the kind of file in the errors, e.g.
 /// "label file") and returns its lines that hold more than spaces and tabs, without their "\n" or
-/// "\r\n".  Throws IoError if the file is missing, unreadable or larger than max_bytes.
+/// "\r\n" and without a leading UTF-8 byte-order mark.  Throws IoError if the file is missing,
+/// unreadable or larger than max_bytes.
 std::vector<TextLine> readTextLines(const std::string& path, std::uint64_t max_bytes,
                                     const std::string& what);
 

@@ -16,18 +16,28 @@
 
 namespace pcl_vote3deep {
 
+/// A folder entry that cannot be read as a cloud: a symbolic link loop (any name) or a
+/// dangling link named like a cloud.
+struct UnreadableEntry {
+  std::string path;
+  std::string message;  ///< e.g. "is a symbolic link loop"
+};
+
 class FrameSource {
  public:
   /// Opens dir.  KITTI layout if dir/velodyne exists, else every .bin/.pcd/.ply in dir.
-  /// Throws IoError if dir does not exist or holds no clouds.
+  /// Throws IoError if dir does not exist (naming a link loop as one) or holds no clouds;
+  /// unreadable entries do not stop the listing (unreadableEntries()).
   explicit FrameSource(const std::string& dir);
 
   bool isKittiLayout() const { return kitti_; }
   const std::string& directory() const { return dir_; }
   /// Frame ids, sorted.
   const std::vector<std::string>& ids() const { return ids_; }
-  /// Ids listed in dir/ImageSets/<split>.txt (or a path to such a file); throws if missing or
-  /// naming an unknown frame.
+  /// Entries of the cloud folder skipped as unreadable, sorted by path; the caller names them.
+  const std::vector<UnreadableEntry>& unreadableEntries() const { return unreadable_; }
+  /// Ids listed in dir/ImageSets/<split>.txt (or a path to such a file); throws IoError naming
+  /// the file and line if it is missing, names an unknown frame or lists a frame twice.
   std::vector<std::string> splitIds(const std::string& split) const;
 
   std::string cloudPath(const std::string& id) const;
@@ -46,6 +56,7 @@ class FrameSource {
   bool kitti_ = false;
   std::vector<std::string> ids_;
   std::vector<std::string> cloud_paths_;
+  std::vector<UnreadableEntry> unreadable_;
 };
 
 }  // namespace pcl_vote3deep

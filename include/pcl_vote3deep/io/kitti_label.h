@@ -29,7 +29,8 @@ struct KittiObject {
 
 /// Parses one label line; file/line are used for the error message.  Throws IoError on a wrong
 /// number of fields (must be 15 or 16), a non-numeric / non-finite numeric field, a non-integer
-/// occlusion, or a negative box dimension (only DontCare may use KITTI's -1).
+/// occlusion, a negative box dimension (only DontCare may use KITTI's -1) or an inverted 2D box
+/// (right < left or bottom < top).
 KittiObject parseKittiLabelLine(const std::string& text, const std::string& file = "<string>",
                                 int line = 0);
 
@@ -38,6 +39,9 @@ std::string formatKittiLabelLine(const KittiObject& object);
 
 /// Reads a label_2 file (blank lines skipped).  Throws IoError naming the file and line.
 std::vector<KittiObject> readKittiLabels(const std::string& path);
+
+/// Reads a result file: as readKittiLabels, but every line needs its score (16 fields).
+std::vector<KittiObject> readKittiResults(const std::string& path);
 
 /// Writes a label_2 file.  Throws IoError if it cannot be written completely.
 void writeKittiLabels(const std::string& path, const std::vector<KittiObject>& objects);

@@ -7,6 +7,7 @@
 #include <pcl/point_types.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 #include "pcl_vote3deep/io/io_error.h"
@@ -17,12 +18,34 @@ namespace pcl_vote3deep {
 /// so no feature of them would be finite.
 constexpr float kMaxAbsIntensity = 1e18f;
 
+/// Peak memory per point of reading and detecting on a cloud: the file's bytes, the cloud, the
+/// cropped copy, the feature grids and scores (vote3deep_detect on 10 M points, measured
+/// 169 bytes a point; docs/reliability.md, "Point cap"), with a margin.
+constexpr std::uint64_t kCloudBytesPerPoint = 176;
+
+/// The most points a reader accepts: what this machine's memory holds at kCloudBytesPerPoint
+/// (at most 2^28).  A larger cloud is refused from its header or size, before allocating.
+std::uint64_t maxCloudPoints();
+
 /// What a load did.
 struct CloudLoadStats {
   std::size_t points_read = 0;             ///< points in the file
   std::size_t points_dropped = 0;          ///< points removed: non-finite, or |intensity| too large
   std::size_t intensity_out_of_range = 0;  ///< of those, |intensity| > kMaxAbsIntensity
+  /// Whether the file has an intensity field (see intensityFieldRank); without one every
+  /// point's intensity is 0, which the models cannot use (the apps refuse such clouds unless
+  /// given a constant).
+  bool has_intensity = true;
+  std::string intensity_field;  ///< the field read as intensity ("reflectance" for .bin)
+  float intensity_min = 0.0f;   ///< range of the kept points' intensities (0, 0 if none)
+  float intensity_max = 0.0f;
 };
+
+/// Whether a PCD/PLY field name is read as intensity, and how strongly: 0 for "intensity", then
+/// "scalar_intensity" (CloudCompare), "reflectance", "remission", "i" (case-insensitive); -1
+/// for any other name.  "reflectivity" (Ouster's calibrated return strength, next to its
+/// "intensity") is not read: a cloud with only it is a cloud without intensity.
+int intensityFieldRank(const std::string& name);
 
 /// Reads a KITTI velodyne .bin file.  Throws IoError if the file is missing or unreadable or
 /// its size is not a multiple of 16 bytes.  The cloud is dense (non-finite points dropped).
@@ -32,11 +55,12 @@ CloudLoadStats loadVelodyneBin(const std::string& path, pcl::PointCloud<pcl::Poi
 void saveVelodyneBin(const std::string& path, const pcl::PointCloud<pcl::PointXYZI>& cloud);
 
 /// Loads .bin, .pcd or .ply (by extension, case-insensitive).  PCD/PLY fields x, y, z and
-/// intensity (PLY: also scalar_intensity or reflectance) of any numeric type (float, double,
-/// 8-64-bit integers) are converted to float; files without intensity load with intensity 0.
-/// Every size a header declares is checked against the file's size and hard limits (2^28
-/// points, 1 MiB of header) before anything is allocated.  Throws IoError naming the file (and
-/// the line for text) for unknown extensions or bad files; docs/reliability.md lists what each
+/// intensity (the best-ranked name of intensityFieldRank) of any numeric type (float, double,
+/// 8-64-bit integers) are converted to float, on the file's own scale; files without intensity
+/// load with intensity 0 and has_intensity false.  Every size a header declares is checked
+/// against the file's size and hard limits (maxCloudPoints(), 1 MiB of header) before anything
+/// is allocated.  Throws IoError naming the file (and the line for text) for unknown extensions
+/// or bad files; docs/reliability.md lists what each
 /// format refuses.
 CloudLoadStats loadPointCloud(const std::string& path, pcl::PointCloud<pcl::PointXYZI>& cloud);
 

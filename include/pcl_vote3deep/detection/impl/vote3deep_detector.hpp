@@ -3,6 +3,7 @@
 
 #include <omp.h>
 #include <pcl/filters/crop_box.h>
+#include <pcl/type_traits.h>
 
 #include <algorithm>
 #include <chrono>
@@ -11,6 +12,7 @@
 
 #include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
+#include "pcl_vote3deep/detection/intensity_scale.h"
 #include "pcl_vote3deep/detection/score_local_maxima.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
@@ -48,6 +50,10 @@ void Vote3DeepDetector<PointT>::addModel(const Model& model) {
                                 std::to_string(model.network->inputChannels()) +
                                 " input channels, the features have " +
                                 std::to_string(kNumVoxelFeatures));
+  if (!models_.empty() && models_.front().metadata.intensity_scale != m.intensity_scale)
+    throw std::invalid_argument("Vote3DeepDetector::addModel: the " + m.class_name +
+                                " model was trained on another intensity scale than the " +
+                                models_.front().metadata.class_name + " model");
   for (const Model& o : models_)
     if (o.metadata.class_name == m.class_name)
       throw std::invalid_argument("Vote3DeepDetector::addModel: a " + m.class_name +
@@ -133,8 +139,9 @@ template <typename PointT>
 void Vote3DeepDetector<PointT>::setCropBox(const Eigen::Vector3f& min_pt,
                                            const Eigen::Vector3f& max_pt) {
   for (int a = 0; a < 3; ++a)
-    if (!(min_pt[a] <= max_pt[a]))
-      throw std::invalid_argument("Vote3DeepDetector::setCropBox: min > max");
+    if (!(min_pt[a] < max_pt[a]))
+      throw std::invalid_argument(
+          "Vote3DeepDetector::setCropBox: min >= max (the crop volume must be positive)");
   crop_min_ = min_pt;
   crop_max_ = max_pt;
 }
@@ -253,6 +260,34 @@ void Vote3DeepDetector<PointT>::setNumThreads(int n) {
 }
 
 template <typename PointT>
+void Vote3DeepDetector<PointT>::setIntensityScale(float full_scale) {
+  if (!(full_scale >= 0.0f) || !std::isfinite(full_scale))
+    throw std::invalid_argument(
+        "Vote3DeepDetector::setIntensityScale: " + std::to_string(full_scale) +
+        " is not a full scale (> 0, or kAutoIntensityScale)");
+  intensity_scale_ = full_scale;
+}
+
+template <typename PointT>
+typename Vote3DeepDetector<PointT>::PointCloudConstPtr Vote3DeepDetector<PointT>::cloudOnModelScale(
+    const pcl::Indices& kept) const {
+  if constexpr (pcl::traits::has_intensity_v<PointT>) {
+    std::vector<float> values;
+    values.reserve(kept.size());
+    for (const auto i : kept) values.push_back((*input_)[i].intensity);
+    const float factor =
+        intensityFactor(values, intensity_scale_, models_.front().metadata.intensity_scale);
+    if (factor == 1.0f) return input_;
+    auto copy = std::make_shared<PointCloud>(*input_);
+    for (const auto i : kept) (*copy)[i].intensity *= factor;
+    return copy;
+  } else {
+    (void)kept;
+    return input_;  // no intensity: the features see 0 (VoxelFeatureEstimation)
+  }
+}
+
+template <typename PointT>
 std::vector<int> Vote3DeepDetector<PointT>::croppedIndices() const {
   std::vector<int> out;
   out.reserve(indices_->size());
@@ -312,6 +347,14 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
     return;
   }
 
+  PointCloudConstPtr features_input;
+  try {
+    features_input = cloudOnModelScale(*kept);
+  } catch (...) {
+    deinitCompute();
+    throw;
+  }
+
   const OrientationBins bins = orientationBins();
   const int n_bins = bins.count();
   // Cell sizes: one feature grid per (bin, cell size), shared by the models of that size.
@@ -346,7 +389,7 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
       PassResult& r = passes[static_cast<std::size_t>(p)];
       auto tf = std::chrono::steady_clock::now();
       VoxelFeatureEstimation<PointT> vfe;
-      vfe.setInputCloud(input_);
+      vfe.setInputCloud(features_input);
       vfe.setIndices(kept);
       vfe.setCellSize(cell_size);
       vfe.setYaw(static_cast<float>(bins.gridYaw(k)));
