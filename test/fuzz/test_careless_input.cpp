@@ -182,7 +182,7 @@ TEST(CarelessInput, IntensityFieldSpellingsAndMissingIntensity) {
   EXPECT_TRUE(s.has_intensity);
   EXPECT_EQ(s.intensity_field, "scalar_Intensity");
   EXPECT_EQ(c[0].intensity, 77.0f);
-  // Ouster: "intensity" is read, "reflectivity" is not (README / docs/reliability.md).
+  // Ouster: "intensity" is read, "reflectivity" is not (docs/reliability.md).
   s = loadPointCloud(pcd("os.pcd", "x y z intensity t reflectivity ring ambient range",
                          "4 4 4 4 4 2 2 2 4", "F F F F U U U U U", "1 2 3 900 0 40 7 5 9"),
                      c);
