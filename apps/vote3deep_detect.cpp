@@ -348,6 +348,7 @@ int body(int argc, char** argv) {
       total_ms.add(t.total_ms);
       nlohmann::json fj = {{"id", f.id},
                            {"points", cloud->size()},
+                           {"intensity_range", {load.intensity_min, load.intensity_max}},
                            {"points_after_crop", t.input_points},
                            {"occupied_cells", t.occupied_cells},
                            {"candidates", t.candidates},

@@ -98,6 +98,11 @@ int run(int argc, char** argv) {
   if (load.intensity_out_of_range > 0)
     std::printf("points dropped:   %zu (|intensity| > %g)\n", load.intensity_out_of_range,
                 static_cast<double>(pcl_vote3deep::kMaxAbsIntensity));
+  if (load.has_intensity)
+    std::printf("intensity:        field '%s', range [%g, %g]\n", load.intensity_field.c_str(),
+                static_cast<double>(load.intensity_min), static_cast<double>(load.intensity_max));
+  else
+    std::printf("intensity:        none in the file (read as 0)\n");
   if (!crop.empty()) std::printf("points cropped:   %zu\n", st.cropped_points);
   if (st.out_of_range_points > 0)
     std::printf("points dropped:   %zu (beyond the cell coordinate range)\n",

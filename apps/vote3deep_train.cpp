@@ -207,6 +207,10 @@ int run(int argc, char** argv) {
       throw app::UsageError("give a validation set: --val ids.txt or --val-data DIR");
     if (model.size() != 1 || std::string("ABCDEabcde").find(model[0]) == std::string::npos)
       throw app::UsageError("--model must be one of A, B, C, D, E, not '" + model + "'");
+    // KITTI's object types, spelt as in the label files: "car" would train on no label.
+    app::checkClassNames(
+        "--class", {cls},
+        {"Car", "Van", "Truck", "Pedestrian", "Person_sitting", "Cyclist", "Tram", "Misc"});
     TrainerOptions o;
     if (!init.empty()) {  // --model and --filters default to the init model's architecture
       const Model m = loadModel(init);

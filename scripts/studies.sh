@@ -52,11 +52,12 @@ train() {  # train NAME CLASS MODEL FILTERS L1 [DATA_SPEC]: one resumable run in
   if [ -f "$run/checkpoint.bin" ]; then
     "$BIN"/vote3deep_train --resume "$run" || return 1
   else
+    # No checkpoint: a run that never finished an epoch starts over (--overwrite).
     # shellcheck disable=SC2086
     "$BIN"/vote3deep_train "$spec" \
       --val-data "$DATA/sim_val,$DATA/real_val" --class "$cls" --model "$model" \
       --filters "$filters" --l1 "$l1" --epochs "$EPOCHS" --threads "$THREADS" --seed 1 \
-      $TRAIN_ARGS -o "$run" || return 1
+      $TRAIN_ARGS -o "$run" --overwrite || return 1
   fi
   mkdir -p "$run/model" && cp "$run/best.v3dmodel" "$run/model/" || return 1
   touch "$run/done"

@@ -217,6 +217,9 @@ TEST(CarelessApps, TrainingRefusesIgnoredOptionsAndOverwrites) {
   EXPECT_RUN(run(kTrain + " --data " + kSample + " --val-data " + kSample +
                  " --threads 100000 --out " + (dir / "new").string()),
              2, "--threads");
+  EXPECT_RUN(run(kTrain + " --data " + kSample + " --val-data " + kSample + " --class car --out " +
+                 (dir / "new").string()),
+             2, "--class 'car'");
 }
 
 // Row 11: a result cut mid-line (or holding "Car 0 0 0") counted as done and was never redone.
