@@ -32,12 +32,26 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
+/// The sample's labels as results: each line with a score of 1 (results need 16 fields).
+std::string scoredLabels(const fs::path& dir) {
+  const fs::path out = dir / "scored";
+  fs::create_directories(out);
+  for (const auto& e : fs::directory_iterator(kSample + "/label_2")) {
+    std::ifstream in(e.path());
+    std::ofstream o(out / e.path().filename());
+    for (std::string line; std::getline(in, line);)
+      if (line.find_first_not_of(" \t\r") != std::string::npos) o << line << " 1\n";
+  }
+  return out.string();
+}
+
 }  // namespace
 
 TEST(Vote3DeepEvalApp, SampleAgainstItself) {
   const fs::path dir = tempDir("eval_app_self");
   const std::string labels = kSample + "/label_2";
-  const int rc = run("--gt " + labels + " --results " + labels + " --json " +
+  const std::string scored = scoredLabels(dir);
+  const int rc = run("--gt " + labels + " --results " + scored + " --json " +
                          (dir / "eval.json").string() + " --plots " + (dir / "plots").string(),
                      dir / "log.txt");
   const std::string log = slurp(dir / "log.txt");
@@ -66,7 +80,7 @@ TEST(Vote3DeepEvalApp, SampleAgainstItself) {
 
   // --split: only the listed frames (000003 holds one easy car).
   std::ofstream(dir / "split.txt") << "000003\n";
-  ASSERT_EQ(run("--gt " + labels + " --results " + labels + " --split " +
+  ASSERT_EQ(run("--gt " + labels + " --results " + scored + " --split " +
                     (dir / "split.txt").string() + " --json " + (dir / "split.json").string(),
                 dir / "log_split.txt"),
             0);
@@ -75,7 +89,7 @@ TEST(Vote3DeepEvalApp, SampleAgainstItself) {
   EXPECT_TRUE(js["image"]["pedestrian"]["easy"]["AP_11"].is_null());
 
   // --metric bev: only that metric in the JSON.
-  ASSERT_EQ(run("--gt " + labels + " --results " + labels + " --metric bev --json " +
+  ASSERT_EQ(run("--gt " + labels + " --results " + scored + " --metric bev --json " +
                     (dir / "bev.json").string(),
                 dir / "log2.txt"),
             0);
@@ -89,9 +103,10 @@ TEST(Vote3DeepEvalApp, BootstrapIntervals) {
   // intervals printed and in the JSON, bracketing the AP; the same seed gives the same interval.
   const fs::path dir = tempDir("eval_app_bootstrap");
   const std::string labels = kSample + "/label_2";
+  const std::string scored = scoredLabels(dir);
   fs::create_directories(dir / "results");
   int k = 0;
-  for (const auto& e : fs::directory_iterator(labels))
+  for (const auto& e : fs::directory_iterator(scored))
     if (k++ % 2 == 0) fs::copy_file(e.path(), dir / "results" / e.path().filename());
   const std::string args = "--gt " + labels + " --results " + (dir / "results").string() +
                            " --metric image --bootstrap 200 --confidence 0.8 --json ";
@@ -116,7 +131,7 @@ TEST(Vote3DeepEvalApp, BootstrapIntervals) {
   // --compare: the labels themselves against the half-found results lead in every resample
   // that holds a car the half lacks, never trail.
   ASSERT_EQ(
-      run("--gt " + labels + " --results " + labels + " --compare " + (dir / "results").string() +
+      run("--gt " + labels + " --results " + scored + " --compare " + (dir / "results").string() +
               " --metric bev --bootstrap 100 --compare-json " + (dir / "cmp.json").string(),
           dir / "log_cmp.txt"),
       0)
@@ -135,7 +150,7 @@ TEST(Vote3DeepEvalApp, BootstrapIntervals) {
             cm.at("difference").at("AP_11")[1].get<double>());
   EXPECT_EQ(run("--gt x --results y --compare-json z.json", dir / "log_cmp3.txt"), 2);
   EXPECT_NE(
-      run("--gt " + labels + " --results " + labels + " --compare " + (dir / "nowhere").string(),
+      run("--gt " + labels + " --results " + scored + " --compare " + (dir / "nowhere").string(),
           dir / "log_cmp2.txt"),
       0);
   // Bad settings are usage errors.
@@ -146,8 +161,9 @@ TEST(Vote3DeepEvalApp, BootstrapIntervals) {
 TEST(Vote3DeepEvalApp, ProjectedResults) {
   const fs::path dir = tempDir("eval_app_project");
   const std::string labels = kSample + "/label_2";
+  const std::string scored = scoredLabels(dir);
   const int rc =
-      run("--gt " + labels + " --results " + labels + " --calib " + kSample +
+      run("--gt " + labels + " --results " + scored + " --calib " + kSample +
               "/calib --project-3d --metric image --json " + (dir / "eval.json").string(),
           dir / "log.txt");
   const std::string log = slurp(dir / "log.txt");

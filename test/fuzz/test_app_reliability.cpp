@@ -106,7 +106,11 @@ TEST(AppReliability, EvaluatorCountsResultFilesAndRefusesNone) {
   EXPECT_RUN(run(kEval + " --gt " + gt + " --results " + (dir / "empty").string()), 1,
              "none of the 8");
   fs::create_directories(dir / "one");
-  fs::copy_file(gt + "/000000.txt", dir / "one" / "000000.txt");
+  {  // a result file: the label lines with a score
+    std::ifstream in(gt + "/000000.txt");
+    std::ofstream o(dir / "one" / "000000.txt");
+    for (std::string line; std::getline(in, line);) o << line << " 1\n";
+  }
   const AppRun b =
       run(kEval + " --gt " + gt + " --results " + (dir / "one").string() + " --metric bev");
   EXPECT_RUN(b, 0, "result files: 1 of 8");
