@@ -1,6 +1,7 @@
 // vote3deep_eval: KITTI object benchmark evaluation of a results folder against a label folder
 // -- image-plane, bird's-eye-view and 3D AP and AOS, 11-point and 40-point interpolation --
-// printed as tables, optionally written as JSON and as PR curve plots.
+// printed as tables, optionally by range from the sensor (--range-bins) and written as JSON and as
+// PR curve plots.
 //
 //   vote3deep_eval RESULTS_DIR --labels LABEL_DIR [--calib DIR] [--split FILE] [--json FILE] ...
 //
@@ -18,6 +19,7 @@
 #include "pcl_vote3deep/evaluation/evaluation_report.h"
 #include "pcl_vote3deep/evaluation/kitti_evaluator.h"
 #include "pcl_vote3deep/evaluation/label_frames.h"
+#include "pcl_vote3deep/evaluation/range_bins.h"
 #include "pcl_vote3deep/io/file_io.h"
 
 namespace po = boost::program_options;
@@ -29,7 +31,7 @@ namespace {
 int run(int argc, char** argv) {
   std::string gt_dir, results_dir, calib_dir, split, metric = "all", json_path, plots_dir,
                                                      image_dir, compare_dir, compare_json;
-  bool loose = false, project = false, recall_sampled = false;
+  bool loose = false, project = false, recall_sampled = false, range_bins = false;
   int bootstrap = 0;
   double confidence = 0.9;
   std::uint64_t seed = 1;
@@ -49,6 +51,10 @@ int run(int argc, char** argv) {
       "write {metric: {class: {difficulty: {AP_11, "
       "AP_40, n_gt}}}} to this file")("plots", po::value(&plots_dir),
                                       "write PR curve PNGs and CSVs into this folder")(
+      "range-bins", po::bool_switch(&range_bins),
+      "also evaluate by range from the sensor, 0-20, 20-40 and 40+ m (ground truth and "
+      "detections each by their own box centre's ground-plane distance, as the Waymo metrics "
+      "break down by range): tables, and a \"range\" key in --json")(
       "recall-sampled", po::bool_switch(&recall_sampled),
       "print AP sampled at actual recall levels instead of the benchmark's threshold-index "
       "sampling, which caps AP for classes with under 40 ground-truth objects")(
@@ -152,6 +158,8 @@ int run(int argc, char** argv) {
     opt.bootstrap.seed = seed;
     const KittiEvaluator evaluator(opt);
     const KittiEvaluationResult result = evaluator.evaluate(gt, results);
+    std::vector<KittiRangeEvaluation> ranges;
+    if (range_bins) ranges = evaluateByRange(evaluator, gt, results, kittiDefaultRangeBins());
 
     std::cout << "KITTI object evaluation: " << ids.size() << " frames, minimum overlap "
               << (loose ? "0.5 / 0.25 / 0.25" : "0.7 / 0.5 / 0.5")
@@ -161,6 +169,8 @@ int run(int argc, char** argv) {
     if (bootstrap > 0)
       for (KittiMetric m : result.metrics())
         std::cout << formatKittiIntervalTable(result, m, recall_sampled) << "\n";
+    for (KittiMetric m : result.metrics())
+      if (!ranges.empty()) std::cout << formatKittiRangeTable(ranges, m, recall_sampled) << "\n";
     if (!recall_sampled)
       for (KittiClass cls : kKittiClasses) {
         const KittiMetric m = result.metrics().front();
@@ -194,7 +204,7 @@ int run(int argc, char** argv) {
       }
     }
     if (!json_path.empty()) {
-      writeKittiResultJson(result, json_path);
+      writeKittiResultJson(result, json_path, ranges);
       std::cout << "wrote " << json_path << "\n";
     }
     if (!plots_dir.empty()) {

@@ -3,7 +3,8 @@
 // model settings a user tunes after training: the threshold e.g. to the best-F1 score on a
 // validation set (scripts/calibrate_thresholds.sh), the number of orientation bins the detector
 // runs the network at (e.g. fewer than it was trained for, for speed, when heading refinement
-// recovers the accuracy).  Each change is recorded in the copy's provenance.
+// recovers the accuracy), the box its detections report (e.g. KITTI's label convention for the
+// class, io/kitti_label_convention.h).  Each change is recorded in the copy's provenance.
 #include <boost/program_options.hpp>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -13,6 +14,7 @@
 #include "app_common.h"
 #include "pcl_vote3deep/engine/model_file.h"
 #include "pcl_vote3deep/geometry/angle.h"
+#include "pcl_vote3deep/io/kitti_label_convention.h"
 
 namespace po = boost::program_options;
 using namespace pcl_vote3deep;
@@ -41,17 +43,22 @@ void print(const std::string& path, const Model& m) {
 }
 
 int run(int argc, char** argv) {
-  std::string file, out, threshold, bins_text, note;
+  std::string file, out, threshold, bins_text, box_text, note;
   po::options_description desc(
-      "vote3deep_model: show a model file, or write a copy with another score threshold or\n"
-      "orientation count\n"
-      "usage: vote3deep_model FILE [--set-threshold T] [--set-bins N -o FILE2 [--note TEXT]]\n"
+      "vote3deep_model: show a model file, or write a copy with another score threshold,\n"
+      "orientation count or reported box\n"
+      "usage: vote3deep_model FILE [--set-threshold T] [--set-bins N] [--set-box L,W,H|kitti] "
+      "-o FILE2 [--note TEXT]]\n"
       "Options");
   desc.add_options()("help,h", "show this help")("input", po::value(&file),
                                                  "FILE (positional): the model file (.v3dmodel)")(
       "set-threshold", po::value(&threshold), "detection score threshold of the copy")(
       "set-bins", po::value(&bins_text),
       "orientation bins (over the model's span) the detector runs the copy at")(
+      "set-box", po::value(&box_text),
+      "the box (length,width,height in m) the copy's detections report, or 'kitti': the mean "
+      "KITTI label of the model's class (Car 3.88 x 1.63 x 1.53, Pedestrian 0.84 x 0.66 x "
+      "1.76, Cyclist 1.76 x 0.60 x 1.74)")(
       "output,o", po::value(&out), "where to write the copy (may be FILE itself)")(
       "note", po::value(&note), "why, recorded in the copy's provenance");
   po::positional_options_description pos;
@@ -62,9 +69,10 @@ int run(int argc, char** argv) {
           {{"--file", "", "FILE as an argument"}, {"--out", "--output", "-o/--output"}}))
     return app::kExitSuccess;
   if (file.empty()) throw app::UsageError("no model FILE given");
-  const bool edit_any = !threshold.empty() || !bins_text.empty();
+  const bool edit_any = !threshold.empty() || !bins_text.empty() || !box_text.empty();
   if (edit_any != !out.empty())
-    throw app::UsageError("-o/--output goes with --set-threshold or --set-bins, and they with it");
+    throw app::UsageError(
+        "-o/--output goes with --set-threshold, --set-bins or --set-box, and they with it");
   Model m;
   {
     app::InputScope scope(file);
@@ -87,6 +95,30 @@ int run(int argc, char** argv) {
     edits.push_back("orientation_bins " + std::to_string(m.metadata.orientation_bins) + " -> " +
                     std::to_string(n) + why);
     m.metadata.orientation_bins = n;
+  }
+  if (!box_text.empty()) {
+    ObjectBox b;
+    if (box_text == "kitti") {
+      const auto k = kittiLabelConvention(m.metadata.class_name);
+      if (!k)
+        throw app::UsageError(
+            "--set-box kitti: KITTI's label convention covers Car, Pedestrian "
+            "and Cyclist, not '" +
+            m.metadata.class_name + "'");
+      b = ObjectBox{k->length.mean, k->width.mean, k->height.mean};
+    } else {
+      const std::vector<double> v = app::parseRealList("--set-box", box_text);
+      if (v.size() != 3 || !(v[0] > 0.0 && v[1] > 0.0 && v[2] > 0.0))
+        throw app::UsageError("--set-box takes three positive sizes L,W,H or 'kitti', not '" +
+                              box_text + "'");
+      b = ObjectBox{static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])};
+    }
+    const ObjectBox& was = m.metadata.detectionBox();
+    char text[160];
+    std::snprintf(text, sizeof(text), "output_box %.2f x %.2f x %.2f -> %.2f x %.2f x %.2f",
+                  was.length, was.width, was.height, b.length, b.width, b.height);
+    edits.push_back(text + why);
+    m.metadata.output_box = b;
   }
   // Provenance is the trainer's JSON object; the edits are appended to its "edits" list
   // (free-text provenance gets them as lines).

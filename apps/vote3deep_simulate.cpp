@@ -3,11 +3,18 @@
 //
 //   vote3deep_simulate -o DIR -n FRAMES [--seed S] [--config FILE] [-t THREADS]
 //                      [--calib FILE] [--print-config] [--background DIR] [--overwrite]
+//                      [--object-bank DIR [--bank-only]]
 //
 // --background DIR: hybrid frames -- simulated objects inserted into the real scans of DIR
 // (KITTI layout or a folder of .bin/.pcd/.ply, labelled or not); frame i uses scan i mod n and
 // its calibration (--calib / the default for scans without one).  A bad or empty background scan
 // is named, its frames are skipped, the run goes on and exits with status 3.
+//
+// --object-bank DIR: every labelled Car, Pedestrian and Cyclist of the real frames of DIR (their
+// points, boxes, classes) is kept in an object bank, and each frame gets some of them inserted
+// (ObjectBankInserter: same range, new azimuth in the camera's view, mirrored at random, free
+// space only, occlusion both ways), on top of its simulated or hybrid content; with --bank-only
+// (needs --background) the real scans get the real objects alone.
 //
 // Output: DIR/velodyne/%06d.bin, DIR/label_2/%06d.txt, DIR/calib/%06d.txt,
 // DIR/ImageSets/{train,val}.txt and DIR/vote3deep_dataset.json (the settings: seed, config,
@@ -28,6 +35,8 @@
 #include "pcl_vote3deep/simulation/frame_simulator.h"
 #include "pcl_vote3deep/simulation/hybrid_dataset.h"
 #include "pcl_vote3deep/simulation/kitti_dataset_writer.h"
+#include "pcl_vote3deep/simulation/object_bank.h"
+#include "pcl_vote3deep/simulation/object_bank_inserter.h"
 #include "pcl_vote3deep/simulation/simulation_config.h"
 #include "pcl_vote3deep/simulation/simulator_revision.h"
 
@@ -51,9 +60,10 @@ nlohmann::json matrixJson(const double* data, int n) { return std::vector<double
 /// What the frames depend on, recorded in the output folder's manifest.
 std::string settingsJson(std::uint64_t seed, const SimulationConfig& config,
                          const KittiCalibration& calib, const std::string& background,
-                         std::size_t num_backgrounds) {
+                         std::size_t num_backgrounds, const std::string& bank_dir,
+                         std::size_t bank_objects, bool bank_only) {
   nlohmann::json j;
-  j["generator"] = background.empty() ? "simulated" : "hybrid";
+  j["generator"] = bank_only ? "bank" : background.empty() ? "simulated" : "hybrid";
   j["simulator_revision"] = kSimulatorRevision;
   j["seed"] = seed;
   j["config"] = nlohmann::json::parse(simulationConfigToJson(config));
@@ -68,12 +78,18 @@ std::string settingsJson(std::uint64_t seed, const SimulationConfig& config,
         {"folder", std::filesystem::absolute(background, ec).lexically_normal().string()},
         {"scans", num_backgrounds}};
   }
+  if (!bank_dir.empty()) {
+    std::error_code ec;
+    j["object_bank"] = {
+        {"folder", std::filesystem::absolute(bank_dir, ec).lexically_normal().string()},
+        {"objects", bank_objects}};
+  }
   return j.dump();
 }
 
 int run(int argc, char** argv) {
   std::string out, config_path, calib_path, frames_text, seed_text = "0", threads_text = "1",
-                                                         background;
+                                                         background, bank_dir;
   po::options_description desc(
       "vote3deep_simulate: simulated HDL-64E frames in KITTI's layout\nOptions");
   desc.add_options()("help,h", "show this help")("output,o", po::value(&out),
@@ -88,7 +104,14 @@ int run(int argc, char** argv) {
       "background", po::value(&background),
       "folder of real scans (KITTI layout or .bin/.pcd/.ply, labelled or not): "
       "insert simulated objects into them (hybrid frames)")(
-      "overwrite", "replace the frames of an output folder made with other settings");
+      "object-bank", po::value(&bank_dir),
+      "folder of real labelled frames (KITTI layout): insert their Car, Pedestrian and Cyclist "
+      "objects (points and boxes) into every frame, turned to new azimuths at the same range "
+      "and mirrored at random")(
+      "bank-only",
+      "with --background and --object-bank: insert only the real objects, no "
+      "simulated ones")("overwrite",
+                        "replace the frames of an output folder made with other settings");
   po::variables_map vm;
   if (!app::parseCommandLine(argc, argv, desc, po::positional_options_description(), vm,
                              {{"--out", "--output", "-o/--output"}, {"-c", "--config"}}))
@@ -112,21 +135,57 @@ int run(int argc, char** argv) {
   KittiCalibration calib = defaultKittiCalibration();
   if (!calib_path.empty()) calib = KittiCalibration::load(calib_path);
 
+  const bool bank_only = vm.count("bank-only") > 0;
+  if (bank_only && (background.empty() || bank_dir.empty()))
+    throw app::UsageError("--bank-only needs --background and --object-bank");
+  ObjectBank bank;
+  if (!bank_dir.empty()) {
+    const app::InputScope scope(bank_dir);
+    bank.addFrames(FrameSource(bank_dir));
+    if (bank.empty())
+      throw IoError(bank_dir,
+                    "holds no labelled Car, Pedestrian or Cyclist with LiDAR points "
+                    "(needs label_2/ and calib/)");
+  }
+  const ObjectBankInserter inserter(bank, BankInsertionParameters(), config.labeling);
+
   const FrameSimulator simulator(config, calib);
   std::unique_ptr<HybridDataset> hybrid;
-  if (!background.empty()) hybrid = std::make_unique<HybridDataset>(background, config, calib);
+  std::unique_ptr<FrameSource> real_scans;
+  if (bank_only)
+    real_scans = std::make_unique<FrameSource>(background);
+  else if (!background.empty())
+    hybrid = std::make_unique<HybridDataset>(background, config, calib);
   const KittiDatasetWriter writer(out, calib);
   DatasetRunOptions run;
   run.num_frames = frames;
   run.threads = threads;
   run.train_fraction = config.train_fraction;
   run.split_seed = seed;
-  run.manifest =
-      settingsJson(seed, config, calib, background, hybrid ? hybrid->numBackgrounds() : 0);
+  run.manifest = settingsJson(seed, config, calib, background,
+                              hybrid       ? hybrid->numBackgrounds()
+                              : real_scans ? real_scans->ids().size()
+                                           : 0,
+                              bank_dir, bank.size(), bank_only);
   run.overwrite = vm.count("overwrite") > 0;
 
   FrameProducer producer;
-  if (!hybrid) {
+  if (real_scans) {
+    producer = [&real_scans, &calib](int frame) {
+      const auto& ids = real_scans->ids();
+      const std::string& id = ids[static_cast<std::size_t>(frame) % ids.size()];
+      SimulatedFrame f;
+      real_scans->loadCloud(id, f.cloud);
+      if (f.cloud.empty())
+        throw IoError(real_scans->cloudPath(id),
+                      "scan has no finite points (empty or all NaN), "
+                      "frame " +
+                          KittiDatasetWriter::frameId(frame));
+      f.labels = real_scans->loadLabels(id).value_or(std::vector<KittiObject>{});
+      f.calibration = real_scans->loadCalibration(id).value_or(calib);
+      return f;
+    };
+  } else if (!hybrid) {
     producer = [&simulator, seed](int frame) { return simulator.simulate(seed, frame); };
   } else {
     producer = [&hybrid, seed](int frame) {
@@ -141,6 +200,16 @@ int run(int argc, char** argv) {
       return std::move(f.frame);
     };
   }
+
+  if (!bank.empty())
+    producer = [base = producer, &inserter, &calib, seed](int frame) {
+      SimulatedFrame f = base(frame);
+      BankInsertion b = inserter.generate(f.cloud, f.labels, f.calibration.value_or(calib),
+                                          seed ^ 0x42414E4B00000000ull /* BANK */, frame);
+      f.cloud = std::move(b.cloud);
+      f.labels = std::move(b.labels);
+      return f;
+    };
 
   app::BatchFailures failures;
   std::size_t failures_reported = 0;

@@ -4,13 +4,19 @@
 #   sim_train     150 simulated frames, seed 11
 #   sim_val        30 simulated frames, seed 12 (never trained on)
 #   real_train     the real frames of data/*/ImageSets/train.txt (10 full scans)
-#   real_val       the real frames of data/*/ImageSets/val.txt (7, never trained on)
+#   real_val       the real frames of data/*/ImageSets/val.txt (10, never trained on)
 #   hybrid_train   40 hybrid frames, seed 13: simulated objects inserted into real_train's scans
 #   sim_vru       300 simulated frames, seed 21, with data/simulation/vru_rich.json's class mix
 #                  (pedestrians and cyclists 3-4x as often: the Pedestrian/Cyclist models' positives)
 #   hybrid_vru     60 hybrid frames, seed 23, the same class mix, on real_train's scans
+#   bank_sim      100 simulated frames, seed 31, with real_train's labelled objects (their real
+#                  points) inserted: turned about the sensor to new azimuths at the same range,
+#                  mirrored at random (vote3deep_simulate --object-bank, docs/simulation.md)
+#   bank_real      40 frames, seed 33: real_train's scans with real_train's objects inserted
+#                  the same way and no simulated ones (--bank-only)
 # Usage: bash scripts/make_training_data.sh [OUT]   (default build/training-data; needs build/)
-# SIM_TRAIN_FRAMES, SIM_VAL_FRAMES, HYBRID_FRAMES, VRU_FRAMES and HYBRID_VRU_FRAMES change the counts. About a minute on 2 cores;
+# SIM_TRAIN_FRAMES, SIM_VAL_FRAMES, HYBRID_FRAMES, VRU_FRAMES, HYBRID_VRU_FRAMES, BANK_SIM_FRAMES
+# and BANK_REAL_FRAMES change the counts. About a minute on 2 cores;
 # folders already complete are kept (the simulator resumes and refuses other settings).
 # Real frames are KITTI training data, CC BY-NC-SA 3.0 (see data/kitti_sample/README.md).
 set -euo pipefail
@@ -23,10 +29,11 @@ THREADS="$(nproc)"
 SIM=("$BIN"/vote3deep_simulate --overwrite)
 mkdir -p "$OUT"
 
-copy_split() {  # copy_split SPLIT DEST: the listed real frames of both bundled sets
+copy_split() {  # copy_split SPLIT DEST: the listed real frames of every bundled set (data/kitti_*)
   local split=$1 dest=$2
   mkdir -p "$dest/velodyne" "$dest/label_2" "$dest/calib" "$dest/image_2"
-  for set in kitti_sample kitti_extra; do
+  for set in $(cd data && ls -d kitti_*); do
+    [ -f "data/$set/ImageSets/$split.txt" ] || continue  # a set may hold validation frames only
     while read -r id; do
       [ -n "$id" ] || continue
       cp "data/$set/velodyne/$id.bin" "$dest/velodyne/"
@@ -53,4 +60,9 @@ echo "== pedestrian- and cyclist-rich frames (data/simulation/vru_rich.json)"
   --config data/simulation/vru_rich.json --threads "$THREADS"
 "${SIM[@]}" -o "$OUT/hybrid_vru" --frames "${HYBRID_VRU_FRAMES:-60}" --seed 23 \
   --config data/simulation/vru_rich.json --background "$OUT/real_train" --threads "$THREADS"
+echo "== real objects of real_train inserted into simulated and real scans (object bank)"
+"${SIM[@]}" --out "$OUT/bank_sim" --frames "${BANK_SIM_FRAMES:-100}" --seed 31 \
+  --object-bank "$OUT/real_train" --threads "$THREADS"
+"${SIM[@]}" --out "$OUT/bank_real" --frames "${BANK_REAL_FRAMES:-40}" --seed 33 \
+  --background "$OUT/real_train" --object-bank "$OUT/real_train" --bank-only --threads "$THREADS"
 echo "== training data in $OUT"

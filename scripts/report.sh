@@ -5,7 +5,8 @@
 #                   bootstrap (COMPARE_RESAMPLES, default 500)
 #   accuracy.md     image-plane 2D AP (the paper's metric), AOS, BEV AP, 3D AP, 11/40-point, per
 #                   class, on (a) a simulated validation set from a seed never used in training and
-#                   (b) the real frames no model was trained on (data/*/ImageSets/val.txt)
+#                   (b) the real frames no model was trained on (data/*/ImageSets/val.txt),
+#                   each also by range from the sensor (0-20, 20-40, 40+ m; eval_*.txt, "range")
 #   orientations.md the N trade-off: moderate image AP and time per frame for N orientations, and
 #                   the models' own N with the paper's boxes (bin headings, score-cell centres:
 #                   no heading or centre refinement)
@@ -37,7 +38,7 @@ echo "== simulated validation set (seed $SIM_SEED, $SIM_FRAMES frames)"
 
 echo "== real validation frames"
 rm -rf "$OUT/real_val" && mkdir -p "$OUT/real_val/label_2" "$OUT/real_val/calib" "$OUT/real_val/velodyne"
-for set in kitti_sample kitti_extra; do
+for set in $(cd data && ls -d kitti_*); do
   while read -r id; do
     [ -n "$id" ] || continue
     for d in label_2 calib; do cp "data/$set/$d/$id.txt" "$OUT/real_val/$d/"; done
@@ -55,7 +56,7 @@ evaluate() {  # evaluate NAME DATA_DIR ORIENTATIONS [vote3deep_detect options]
     --output "$OUT/det_${name}_n$n" --orientations "$n" --overwrite --threshold -1 "$@" \
     --stats "$OUT/det_${name}_n$n.json" > "$OUT/det_${name}_n$n.log" 2>&1
   "$BIN"/vote3deep_eval "$OUT/det_${name}_n$n" --labels "$data/label_2" --metric all \
-    --json "$OUT/eval_${name}_n$n.json" > "$OUT/eval_${name}_n$n.txt"
+    --range-bins --json "$OUT/eval_${name}_n$n.json" > "$OUT/eval_${name}_n$n.txt"
 }
 
 echo "== accuracy and the N trade-off"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job on the bundled data with the bundled models:
-#   1. detection (vote3deep_detect, data/models: Car, Pedestrian, Cyclist) on the 17 bundled real
+#   1. detection (vote3deep_detect, data/models: Car, Pedestrian, Cyclist) on the 20 bundled real
 #      KITTI frames, cropped to the camera's view: one KITTI result file per frame, the
 #      detections per frame and the timing table
 #   2. the evaluator's table (vote3deep_eval) on the real frames that no model was trained on
@@ -19,7 +19,7 @@ rm -rf "$OUT"
 mkdir -p "$OUT/detections" "$OUT/real_val/label_2" "$OUT/features"
 
 echo "== 1. detection with the bundled models on the bundled real frames (camera view)"
-for set in kitti_sample kitti_extra; do
+for set in $(cd data && ls -d kitti_*); do
   "$BIN"/vote3deep_detect "data/$set/velodyne" --calib "data/$set/calib" --models data/models \
     --output "$OUT/detections" --threads "$THREADS" --stats "$OUT/detect_stats_$set.json"
 done
@@ -29,7 +29,7 @@ done
 
 echo "== 2. KITTI evaluation on the real frames no model was trained on"
 : > "$OUT/real_val/ids.txt"
-for set in kitti_sample kitti_extra; do
+for set in $(cd data && ls -d kitti_*); do
   while read -r id; do
     [ -n "$id" ] || continue
     cp "data/$set/label_2/$id.txt" "$OUT/real_val/label_2/"
@@ -37,8 +37,8 @@ for set in kitti_sample kitti_extra; do
   done < "data/$set/ImageSets/val.txt"
 done
 "$BIN"/vote3deep_eval "$OUT/detections" --labels "$OUT/real_val/label_2" \
-  --split "$OUT/real_val/ids.txt" --metric all --json "$OUT/eval_real_val.json"
-echo "-- the same, AP at actual recall levels (the 7 frames hold under 40 objects per class, which"
+  --split "$OUT/real_val/ids.txt" --metric all --range-bins --json "$OUT/eval_real_val.json"
+echo "-- the same, AP at actual recall levels (the 10 frames hold under 40 objects per class, which"
 echo "   caps the benchmark's sampling above)"
 "$BIN"/vote3deep_eval "$OUT/detections" --labels "$OUT/real_val/label_2" \
   --split "$OUT/real_val/ids.txt" --metric image --recall-sampled

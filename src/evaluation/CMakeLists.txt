@@ -5,6 +5,7 @@ vote3deep_add_module(evaluation
     kitti_benchmark.cpp
     kitti_evaluator.cpp
     label_frames.cpp
+    range_bins.cpp
     detection_projection.cpp
     evaluation_report.cpp
   PUBLIC_DEPS pcl_vote3deep_io pcl_vote3deep_render

@@ -1,6 +1,7 @@
 // Tables, JSON and PR curves of an evaluation (see evaluation_report.h).
 #include "pcl_vote3deep/evaluation/evaluation_report.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -161,7 +162,16 @@ std::string kittiComparisonToJson(const std::vector<KittiComparisonEntry>& entri
   return root.dump(indent);
 }
 
-std::string kittiResultToJson(const KittiEvaluationResult& result, int indent) {
+namespace {
+
+/// The highest recall any score threshold reaches (the last, lowest one); -1 without ground truth.
+double highestRecall(const KittiApResult& r) {
+  if (r.n_gt == 0) return -1.0;
+  return r.recall.empty() ? 0.0 : r.recall.back();
+}
+
+/// {metric: {class: {difficulty: ...}}} of every computed metric; with_recall adds recall_max.
+nlohmann::json metricsJson(const KittiEvaluationResult& result, bool with_recall) {
   nlohmann::json root = nlohmann::json::object();
   for (KittiMetric m : result.metrics()) {
     nlohmann::json jm = nlohmann::json::object();
@@ -170,6 +180,10 @@ std::string kittiResultToJson(const KittiEvaluationResult& result, int indent) {
       for (KittiDifficulty d : kKittiDifficulties) {
         const KittiApResult& r = result.get(m, cls, d);
         nlohmann::json jd = apJson(r);
+        if (with_recall) {
+          const double recall = highestRecall(r);
+          jd["recall_max"] = recall < 0.0 ? nlohmann::json(nullptr) : nlohmann::json(recall);
+        }
         if (r.bootstrap.resamples > 0) jd["bootstrap"] = bootstrapJson(r.bootstrap);
         jc[kittiDifficultyKey(d)] = jd;
       }
@@ -177,11 +191,78 @@ std::string kittiResultToJson(const KittiEvaluationResult& result, int indent) {
     }
     root[kittiMetricKey(m)] = jm;
   }
+  return root;
+}
+
+}  // namespace
+
+std::string formatKittiRangeTable(const std::vector<KittiRangeEvaluation>& ranges,
+                                  KittiMetric metric, bool recall_sampled) {
+  std::ostringstream out;
+  if (ranges.empty() || !ranges.front().result.hasMetric(metric)) return out.str();
+  out << kittiMetricTitle(metric) << " [" << kittiMetricKey(metric) << "] by range from the sensor"
+      << " (each object in its own box centre's bin), "
+      << (metric == KittiMetric::kAos ? "AOS" : "AP") << " in %, "
+      << ranges.front().result.num_frames << " frames"
+      << (recall_sampled ? ", sampled at actual recall levels" : "") << "\n";
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), "%-11s %-6s | %-26s | %8s | %10s | %s\n", "", "",
+                "11-point interpolation", "40-point", "hard found", "ground truth counted");
+  out << buf;
+  std::snprintf(buf, sizeof(buf), "%-11s %-6s | %8s %8s %8s | %8s | %10s | %5s %5s %5s\n", "class",
+                "range", "easy", "moderate", "hard", "moderate", "max recall", "easy", "mod",
+                "hard");
+  out << buf << std::string(std::string(buf).size() - 1, '-') << "\n";
+  for (KittiClass cls : kKittiClasses)
+    for (const KittiRangeEvaluation& range : ranges) {
+      std::string cells[5];
+      int n_gt[3];
+      for (KittiDifficulty d : kKittiDifficulties) {
+        const KittiApResult& r = range.result.get(metric, cls, d);
+        const int k = static_cast<int>(d);
+        n_gt[k] = r.n_gt;
+        char v[32] = "-";
+        if (r.valid) std::snprintf(v, sizeof(v), "%.2f", recall_sampled ? r.ap_11_recall : r.ap_11);
+        cells[k] = v;
+      }
+      const KittiApResult& mod = range.result.get(metric, cls, KittiDifficulty::kModerate);
+      const KittiApResult& hard = range.result.get(metric, cls, KittiDifficulty::kHard);
+      char v[32] = "-";
+      if (mod.valid)
+        std::snprintf(v, sizeof(v), "%.2f", recall_sampled ? mod.ap_40_recall : mod.ap_40);
+      cells[3] = v;
+      const double recall = highestRecall(hard);
+      std::snprintf(v, sizeof(v), "%.2f", recall);
+      cells[4] = recall < 0.0 ? "-" : v;
+      std::snprintf(buf, sizeof(buf), "%-11s %-6s | %8s %8s %8s | %8s | %10s | %5d %5d %5d\n",
+                    kittiClassName(cls).c_str(), range.bin.key().c_str(), cells[0].c_str(),
+                    cells[1].c_str(), cells[2].c_str(), cells[3].c_str(), cells[4].c_str(), n_gt[0],
+                    n_gt[1], n_gt[2]);
+      out << buf;
+    }
+  return out.str();
+}
+
+std::string kittiResultToJson(const KittiEvaluationResult& result, int indent,
+                              const std::vector<KittiRangeEvaluation>& ranges) {
+  nlohmann::json root = metricsJson(result, false);
+  if (!ranges.empty()) {
+    nlohmann::json jr = nlohmann::json::object();
+    for (const KittiRangeEvaluation& range : ranges) {
+      nlohmann::json jb = metricsJson(range.result, true);
+      jb["range_m"] = {range.bin.min_m, std::isinf(range.bin.max_m)
+                                            ? nlohmann::json(nullptr)
+                                            : nlohmann::json(range.bin.max_m)};
+      jr[range.bin.key()] = jb;
+    }
+    root["range"] = jr;
+  }
   return root.dump(indent);
 }
 
-void writeKittiResultJson(const KittiEvaluationResult& result, const std::string& path) {
-  writeWholeFile(path, kittiResultToJson(result) + "\n");  // checked after close
+void writeKittiResultJson(const KittiEvaluationResult& result, const std::string& path,
+                          const std::vector<KittiRangeEvaluation>& ranges) {
+  writeWholeFile(path, kittiResultToJson(result, 2, ranges) + "\n");  // checked after close
 }
 
 std::vector<std::string> saveKittiPrCurves(const KittiEvaluationResult& result,

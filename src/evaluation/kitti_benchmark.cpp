@@ -3,6 +3,13 @@
 
 namespace pcl_vote3deep {
 
+bool kittiWithinDifficulty(double bbox_height, int occlusion, double truncation,
+                           KittiDifficulty difficulty) {
+  const int d = static_cast<int>(difficulty);
+  return occlusion <= kKittiMaxOcclusion[d] && truncation <= kKittiMaxTruncation[d] &&
+         bbox_height > kKittiMinHeight[d];
+}
+
 double kittiMinOverlap(KittiClass cls, bool loose) {
   if (cls == KittiClass::kCar) return loose ? 0.5 : 0.7;
   return loose ? 0.25 : 0.5;

@@ -211,8 +211,7 @@ CleanedFrame cleanFrame(const FrameData& f, KittiClass cls, KittiDifficulty diff
       valid_class = 0;
     // Outside the difficulty: too occluded, too truncated, or not taller than the minimum.
     const double height = g.box2d.bottom - g.box2d.top;
-    const bool outside = g.occlusion > kKittiMaxOcclusion[d] ||
-                         g.truncation > kKittiMaxTruncation[d] || height <= kKittiMinHeight[d];
+    const bool outside = !kittiWithinDifficulty(height, g.occlusion, g.truncation, difficulty);
     if (valid_class == 1 && !outside) {
       c.ignored_gt.push_back(0);
       ++n_gt;

@@ -8,6 +8,7 @@ vote3deep_add_module(io
     kitti_label.cpp
     kitti_calibration.cpp
     kitti_box.cpp
+    kitti_label_convention.cpp
     frame_source.cpp
     detection_json.cpp
   PUBLIC_DEPS pcl_vote3deep_geometry Eigen3::Eigen pcl_common pcl_io

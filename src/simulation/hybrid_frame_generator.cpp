@@ -7,7 +7,9 @@
 
 #include "pcl_vote3deep/geometry/angle.h"
 #include "pcl_vote3deep/io/kitti_box.h"
+#include "pcl_vote3deep/simulation/frame_simulator.h"
 #include "pcl_vote3deep/simulation/kitti_labeler.h"
+#include "pcl_vote3deep/simulation/label_annotation.h"
 #include "pcl_vote3deep/simulation/object_factory.h"
 #include "pcl_vote3deep/simulation/ray_caster.h"
 #include "pcl_vote3deep/simulation/sim_random.h"
@@ -206,7 +208,9 @@ HybridFrame HybridFrameGenerator::castAndLabel(const pcl::PointCloud<pcl::PointX
     ins.visible_fraction =
         potential[j] > 0 ? static_cast<float>(blocked_by[j]) / static_cast<float>(potential[j])
                          : 0.0f;
-    ins.label = labeler.labelObject(objects[j], ins.visible_fraction, ins.returns);
+    SimRandom annotation = annotationRandom(FrameSimulator::noiseSeed(seed, frame), j);
+    ins.label =
+        labeler.labelObject(objects[j], ins.visible_fraction, ins.returns, nullptr, &annotation);
     if (ins.label) out.frame.labels.push_back(*ins.label);
     out.inserted.push_back(std::move(ins));
   }

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "pcl_vote3deep/io/kitti_box.h"
+#include "pcl_vote3deep/simulation/label_annotation.h"
 #include "pcl_vote3deep/simulation/sim_random.h"
 
 namespace pcl_vote3deep {
@@ -98,9 +99,13 @@ KittiObject KittiLabeler::dontCare(const Eigen::Vector4d& bbox) {
 
 std::optional<KittiObject> KittiLabeler::labelObject(const SceneObject& object,
                                                      float visible_fraction, int num_points,
-                                                     const Scene* scene) const {
+                                                     const Scene* scene,
+                                                     SimRandom* annotation) const {
   if (!object.isLabelled()) return std::nullopt;
-  const OrientedBox box = scene ? scene->toSensorFrame(object.labelBox()) : object.labelBox();
+  const OrientedBox tight = object.labelBox();
+  const OrientedBox drawn =
+      annotation ? annotatedLabelBox(tight, object.object_class, *annotation) : tight;
+  const OrientedBox box = scene ? scene->toSensorFrame(drawn) : drawn;
   auto label = boxToLabel(box, kittiTypeName(object.object_class));
   if (!label) return std::nullopt;
   if (visible_fraction <= 0.0f && num_points <= 0) return std::nullopt;  // fully hidden
@@ -121,7 +126,8 @@ std::vector<KittiObject> KittiLabeler::label(const Scene& scene, const RayCaster
       continue;  // not in view
     const int pts = i < scan.object_points.size() ? scan.object_points[i] : 0;
     const float vis = visibleFraction(scene, static_cast<int>(i), caster, seed);
-    auto l = labelObject(o, vis, pts, &scene);
+    SimRandom annotation = annotationRandom(seed, i);
+    auto l = labelObject(o, vis, pts, &scene, &annotation);
     if (l) out.push_back(*l);
   }
   // KITTI lists real objects before DontCare regions.

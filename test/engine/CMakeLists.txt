@@ -4,16 +4,18 @@ vote3deep_add_gtest(test_engine
           test_model_file.cpp test_bundled_model_directory.cpp
   LIBS pcl_vote3deep_engine nlohmann_json::nlohmann_json)
 
-# The vote3deep_model app: shows a bundled model, writes copies with another threshold or
-# orientation count (which the app then shows), refuses a bad count, and names a file that is not
-# a model.
+# The vote3deep_model app: shows a bundled model, writes copies with another threshold,
+# orientation count or reported box (which the app then shows), refuses a bad count or box, and
+# names a file that is not a model.
 if(TARGET vote3deep_model)
   vote3deep_add_app_test(NAME vote3deep_model_show EXPECT pass
     COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel
     REGEX "class Car.*reported box")
   # Each edit: write a copy with it, then show the copy (the new value and the recorded edit).
   foreach(edit "threshold|--set-threshold|1.25|score threshold 1.25.*edits"
-               "bins|--set-bins|3|3 orientation bins.*orientation_bins [0-9]+ -> 3: test")
+               "bins|--set-bins|3|3 orientation bins.*orientation_bins [0-9]+ -> 3: test"
+               "kittibox|--set-box|kitti|reported box 3.88 x 1.63 x 1.53 m.*-> 3.88 x 1.63 x 1.53: test"
+               "box|--set-box|4,1.7,1.5|reported box 4.00 x 1.70 x 1.50 m")
     string(REPLACE "|" ";" edit "${edit}")
     list(GET edit 0 what)
     list(GET edit 1 option)
@@ -33,6 +35,10 @@ if(TARGET vote3deep_model)
     COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel --set-bins 0
             --out ${CMAKE_CURRENT_BINARY_DIR}/car_b0.v3dmodel
     REGEX "--set-bins")
+  vote3deep_add_app_test(NAME vote3deep_model_bad_box EXPECT fail
+    COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel --set-box 4,1.7
+            --out ${CMAKE_CURRENT_BINARY_DIR}/car_badbox.v3dmodel
+    REGEX "--set-box takes three")
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/not_a_model.v3dmodel "V3DMODEL but not really")
   vote3deep_add_app_test(NAME vote3deep_model_bad_file EXPECT fail
     COMMAND vote3deep_model ${CMAKE_CURRENT_BINARY_DIR}/not_a_model.v3dmodel

@@ -5,6 +5,7 @@ vote3deep_add_gtest(test_evaluation
     kitti_bootstrap_test.cpp
     kitti_sample_evaluation_test.cpp
     evaluation_report_test.cpp
+    range_bins_test.cpp
   LIBS pcl_vote3deep_evaluation nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 if(TARGET vote3deep_eval)
   vote3deep_add_gtest(test_vote3deep_eval

@@ -98,6 +98,35 @@ TEST(Vote3DeepEvalApp, SampleAgainstItself) {
   EXPECT_TRUE(jb.contains("bev"));
 }
 
+TEST(Vote3DeepEvalApp, RangeBins) {
+  // The sample's labels against themselves by range: a table per metric, and in the JSON per
+  // bin every object found (recall 1), the bins' ground truth adding up to the whole's.
+  const fs::path dir = tempDir("eval_app_range");
+  const std::string labels = kSample + "/label_2";
+  ASSERT_EQ(run("--gt " + labels + " --results " + labels + " --metric bev --range-bins --json " +
+                    (dir / "range.json").string(),
+                dir / "log.txt"),
+            0);
+  const std::string log = slurp(dir / "log.txt");
+  EXPECT_NE(log.find("by range from the sensor"), std::string::npos) << log;
+  const auto j = nlohmann::json::parse(slurp(dir / "range.json"));
+  ASSERT_TRUE(j.contains("range"));
+  int n_gt = 0, bins_with_cars = 0;
+  for (const char* bin : {"0-20", "20-40", "40+"}) {
+    const auto& hard = j.at("range").at(bin).at("bev").at("car").at("hard");
+    n_gt += hard.at("n_gt").get<int>();
+    if (hard.at("n_gt").get<int>() > 0) {
+      ++bins_with_cars;
+      EXPECT_DOUBLE_EQ(hard.at("recall_max").get<double>(), 1.0) << bin;
+      EXPECT_DOUBLE_EQ(hard.at("AP_11_recall").get<double>(), 100.0) << bin;
+    }
+  }
+  EXPECT_EQ(n_gt, j["bev"]["car"]["hard"]["n_gt"].get<int>());
+  EXPECT_GE(bins_with_cars, 2);
+  EXPECT_TRUE(j["range"]["40+"]["range_m"][1].is_null());
+  // Without --range-bins the JSON has no "range" key (the 4-metric layout above).
+}
+
 TEST(Vote3DeepEvalApp, BootstrapIntervals) {
   // The sample's labels against a results folder that finds the cars of half the frames: the
   // intervals printed and in the JSON, bracketing the AP; the same seed gives the same interval.

@@ -127,7 +127,8 @@ TEST(SimulatorRevision, FingerprintOfTheDefaultScenes) {
   }
   std::printf("revision %d: objects %ld, labelled %ld, triangles %ld, position %ld\n",
               kSimulatorRevision, objects, labelled, triangles, position);
-  ASSERT_EQ(kSimulatorRevision, 4) << "update the fingerprint below with the revision";
+  // Revision 5 changed the labels only (label_annotation.h): the scenes are revision 4's.
+  ASSERT_EQ(kSimulatorRevision, 5) << "update the fingerprint below with the revision";
   EXPECT_EQ(objects, 1621);
   EXPECT_EQ(labelled, 145);
   EXPECT_EQ(triangles, 491848);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pcl_vote3deep/evaluation/kitti_evaluator.h"
+#include "pcl_vote3deep/evaluation/range_bins.h"
 
 namespace pcl_vote3deep {
 
@@ -37,11 +38,23 @@ std::string formatKittiComparisonTable(const std::vector<KittiComparisonEntry>& 
 /// null where undefined.
 std::string kittiComparisonToJson(const std::vector<KittiComparisonEntry>& entries, int indent = 2);
 
+/// One metric by range (evaluateByRange): a row per class and bin with the 11-point AP of the
+/// three difficulties (at actual recall levels with recall_sampled), the moderate 40-point AP,
+/// the highest recall any threshold reaches on hard ground truth (the share of the bin's hard
+/// objects found at all) and the ground-truth counts; "-" where undefined.
+std::string formatKittiRangeTable(const std::vector<KittiRangeEvaluation>& ranges,
+                                  KittiMetric metric, bool recall_sampled = false);
+
 /// The JSON text of every computed metric (keys image, bev, 3d, aos; car, pedestrian, cyclist;
-/// easy, moderate, hard).
-std::string kittiResultToJson(const KittiEvaluationResult& result, int indent = 2);
+/// easy, moderate, hard).  With ranges, a key "range" holds per bin (its key, e.g. "0-20")
+/// {"range_m": [min, max or null], metric: {class: {difficulty: {AP_11, AP_40, AP_11_recall,
+/// AP_40_recall, n_gt, recall_max}}}}, recall_max the highest recall of any threshold (null
+/// without ground truth).
+std::string kittiResultToJson(const KittiEvaluationResult& result, int indent = 2,
+                              const std::vector<KittiRangeEvaluation>& ranges = {});
 /// Writes kittiResultToJson to a file; throws IoError if it cannot be written.
-void writeKittiResultJson(const KittiEvaluationResult& result, const std::string& path);
+void writeKittiResultJson(const KittiEvaluationResult& result, const std::string& path,
+                          const std::vector<KittiRangeEvaluation>& ranges = {});
 
 /// For every computed metric and class, writes <dir>/<metric>_<class>.png -- the curves of the
 /// three difficulties drawn as KITTI draws them, the 41 interpolated precisions (orientation

@@ -32,6 +32,12 @@ constexpr std::array<double, 3> kKittiMinHeight = {40.0, 25.0, 25.0};
 constexpr std::array<int, 3> kKittiMaxOcclusion = {0, 1, 2};
 constexpr std::array<double, 3> kKittiMaxTruncation = {0.15, 0.30, 0.50};
 
+/// Whether a ground-truth object with this 2D box height (px), occlusion level and truncation
+/// counts in `difficulty`: taller than its minimum height, no more occluded or truncated than
+/// its limits (each level includes the easier ones).
+bool kittiWithinDifficulty(double bbox_height, int occlusion, double truncation,
+                           KittiDifficulty difficulty);
+
 /// Minimum overlap for a match: 0.7 Car, 0.5 Pedestrian/Cyclist (the benchmark's), or with
 /// `loose` 0.5 / 0.25 / 0.25 (the easier variant common in 3D detection papers).  The same
 /// values apply to the image, BEV and 3D overlaps; kAos uses the image ones.

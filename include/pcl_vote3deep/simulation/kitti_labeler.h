@@ -2,7 +2,8 @@
 // way KITTI's annotators did: only objects inside the left colour camera's view (P2), the 2D
 // box as the projected 3D box clipped to 1242x375, truncation as the share of the unclipped
 // projected box outside the image, occlusion 0-2 from ray-cast visibility, alpha and
-// rotation_y in KITTI's conventions, and tiny / nearly pointless objects as DontCare.
+// rotation_y in KITTI's conventions, the box sizes as KITTI's annotators drew them
+// (label_annotation.h), and tiny / nearly pointless objects as DontCare.
 #pragma once
 
 #include <optional>
@@ -13,6 +14,7 @@
 #include "pcl_vote3deep/simulation/lidar_simulator.h"
 #include "pcl_vote3deep/simulation/ray_caster.h"
 #include "pcl_vote3deep/simulation/scene.h"
+#include "pcl_vote3deep/simulation/sim_random.h"
 
 namespace pcl_vote3deep {
 
@@ -58,10 +60,14 @@ class KittiLabeler {
   /// The full label of one object given its visible fraction and LiDAR return count
   /// (nullopt: not labelled).  DontCare lines carry only the 2D box (KITTI's -1/-10/-1000).
   /// `scene` (optional) supplies the sensor tilt: the box is converted to the velodyne frame.
+  /// `annotation` (optional) draws the annotators' box (annotatedLabelBox); without it the label
+  /// is the mesh's tight box.
   std::optional<KittiObject> labelObject(const SceneObject& object, float visible_fraction,
-                                         int num_points, const Scene* scene = nullptr) const;
+                                         int num_points, const Scene* scene = nullptr,
+                                         SimRandom* annotation = nullptr) const;
 
-  /// Labels of every labelled object of a scanned scene.
+  /// Labels of every labelled object of a scanned scene, annotated as KITTI's annotators box
+  /// (object i drawing from annotationRandom(seed, i)).
   std::vector<KittiObject> label(const Scene& scene, const RayCaster& caster,
                                  const SimulatedScan& scan, std::uint64_t seed) const;
 

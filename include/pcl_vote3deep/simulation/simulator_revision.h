@@ -20,6 +20,9 @@ namespace pcl_vote3deep {
 ///    vehicles along the road.
 /// 4: car cabins -- windows return a weak echo near the sensor and almost none far away and pass
 ///    little light to the seats behind them: far cars lose their cabin returns as real ones do.
-constexpr int kSimulatorRevision = 4;
+/// 5: labels drawn as KITTI's annotators draw them (label_annotation.h): pedestrians boxed
+///    around arms and stride, cyclists' width around bicycle and rider; scenes and returns are
+///    those of revision 4.
+constexpr int kSimulatorRevision = 5;
 
 }  // namespace pcl_vote3deep
