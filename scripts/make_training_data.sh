@@ -61,8 +61,8 @@ echo "== pedestrian- and cyclist-rich frames (data/simulation/vru_rich.json)"
 "${SIM[@]}" -o "$OUT/hybrid_vru" --frames "${HYBRID_VRU_FRAMES:-60}" --seed 23 \
   --config data/simulation/vru_rich.json --background "$OUT/real_train" --threads "$THREADS"
 echo "== real objects of real_train inserted into simulated and real scans (object bank)"
-"${SIM[@]}" --out "$OUT/bank_sim" --frames "${BANK_SIM_FRAMES:-100}" --seed 31 \
+"${SIM[@]}" -o "$OUT/bank_sim" --frames "${BANK_SIM_FRAMES:-100}" --seed 31 \
   --object-bank "$OUT/real_train" --threads "$THREADS"
-"${SIM[@]}" --out "$OUT/bank_real" --frames "${BANK_REAL_FRAMES:-40}" --seed 33 \
+"${SIM[@]}" -o "$OUT/bank_real" --frames "${BANK_REAL_FRAMES:-40}" --seed 33 \
   --background "$OUT/real_train" --object-bank "$OUT/real_train" --bank-only --threads "$THREADS"
 echo "== training data in $OUT"
