@@ -23,7 +23,7 @@ if(TARGET vote3deep_model)
     list(GET edit 3 regex)
     vote3deep_add_app_test(NAME vote3deep_model_set_${what} EXPECT pass
       COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel ${option} ${value}
-              --out ${CMAKE_CURRENT_BINARY_DIR}/car_${what}.v3dmodel --note test
+              -o ${CMAKE_CURRENT_BINARY_DIR}/car_${what}.v3dmodel --note test
       OUTPUT_FILE ${CMAKE_CURRENT_BINARY_DIR}/car_${what}.v3dmodel)
     vote3deep_add_app_test(NAME vote3deep_model_show_${what} EXPECT pass
       COMMAND vote3deep_model ${CMAKE_CURRENT_BINARY_DIR}/car_${what}.v3dmodel
@@ -33,11 +33,11 @@ if(TARGET vote3deep_model)
   endforeach()
   vote3deep_add_app_test(NAME vote3deep_model_bad_bins EXPECT fail
     COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel --set-bins 0
-            --out ${CMAKE_CURRENT_BINARY_DIR}/car_b0.v3dmodel
+            -o ${CMAKE_CURRENT_BINARY_DIR}/car_b0.v3dmodel
     REGEX "--set-bins")
   vote3deep_add_app_test(NAME vote3deep_model_bad_box EXPECT fail
     COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel --set-box 4,1.7
-            --out ${CMAKE_CURRENT_BINARY_DIR}/car_badbox.v3dmodel
+            -o ${CMAKE_CURRENT_BINARY_DIR}/car_badbox.v3dmodel
     REGEX "--set-box takes three")
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/not_a_model.v3dmodel "V3DMODEL but not really")
   vote3deep_add_app_test(NAME vote3deep_model_bad_file EXPECT fail
