@@ -53,7 +53,7 @@ endif()
 # render sit beside the flow and use io (simulation also features).  Each module owns its
 # subdirectory.
 # Order matters: a module may only link the ones before it.
-foreach(module engine geometry io features render evaluation simulation detection training)
+foreach(module geometry engine io features render evaluation simulation detection training)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt
      AND NOT module IN_LIST VOTE3DEEP_SKIP_MODULES)
     add_subdirectory(src/${module})
@@ -65,6 +65,9 @@ add_library(pcl_vote3deep INTERFACE)
 target_link_libraries(pcl_vote3deep INTERFACE ${VOTE3DEEP_MODULE_TARGETS})
 install(TARGETS pcl_vote3deep EXPORT pcl_vote3deepTargets)
 
+if(VOTE3DEEP_BUILD_APPS OR VOTE3DEEP_BUILD_BENCHMARKS)
+  add_subdirectory(apps/common)  # what apps and benchmarks share (static, not installed)
+endif()
 if(VOTE3DEEP_BUILD_APPS)
   add_subdirectory(apps)
 endif()

@@ -3,5 +3,6 @@
 file(GLOB VOTE3DEEP_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vote3deep_*.cpp)
 foreach(src ${VOTE3DEEP_APP_SOURCES})
   get_filename_component(app ${src} NAME_WE)
-  vote3deep_add_app(${app} SOURCES ${src} LIBS pcl_vote3deep nlohmann_json::nlohmann_json)
+  vote3deep_add_app(${app} SOURCES ${src}
+                    LIBS pcl_vote3deep vote3deep_app_common nlohmann_json::nlohmann_json)
 endforeach()

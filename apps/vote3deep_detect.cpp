@@ -12,8 +12,6 @@
 // batch resumes where it stopped.  --shard K/N takes every N-th frame from offset K (frames
 // sorted by id), so GNU parallel or a Slurm array can split a folder with no coordination.
 // A frame that fails is named with the reason and skipped; the exit status is then 3.
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <boost/program_options.hpp>
 #include <chrono>
@@ -37,12 +35,14 @@
 #include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/bundled_model_directory.h"
+#include "pcl_vote3deep/geometry/median.h"
 #include "pcl_vote3deep/io/detection_json.h"
 #include "pcl_vote3deep/io/file_io.h"
 #include "pcl_vote3deep/io/frame_source.h"
 #include "pcl_vote3deep/io/kitti_box.h"
 #include "pcl_vote3deep/io/kitti_label.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
+#include "process_memory.h"
 
 namespace po = boost::program_options;
 namespace fs = std::filesystem;
@@ -91,12 +91,6 @@ std::vector<Frame> listFrames(const std::vector<std::string>& inputs,
   return out;
 }
 
-double peakRssMiB() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024.0;  // Linux: KiB
-}
-
 struct RunningStat {
   std::vector<double> v;
   void add(double x) { v.push_back(x); }
@@ -110,12 +104,7 @@ struct RunningStat {
     for (double x : v) s += (x - m) * (x - m);
     return std::sqrt(s / (v.size() - 1));
   }
-  double median() const {
-    if (v.empty()) return 0;
-    std::vector<double> c = v;
-    std::nth_element(c.begin(), c.begin() + c.size() / 2, c.end());
-    return c[c.size() / 2];
-  }
+  double median() const { return medianElement(v); }
 };
 
 std::string fmtMs(const RunningStat& s) {
@@ -287,7 +276,7 @@ int body(int argc, char** argv) {
   std::map<std::string, RunningStat> class_ms;
   nlohmann::json stats_frames = nlohmann::json::array();
   std::size_t done = 0, skipped = 0, detections_total = 0;
-  const double rss_start = peakRssMiB();
+  const double rss_start = app::peakRssMiB();
   pcl::PointCloud<pcl::PointXYZI>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZI>);
   for (std::size_t i = 0; i < mine.size(); ++i) {
     const Frame& f = mine[i];
@@ -357,7 +346,7 @@ int body(int argc, char** argv) {
                            {"crop_ms", t.crop_ms},
                            {"features_ms", t.features_ms},
                            {"nms_ms", t.nms_ms},
-                           {"peak_rss_mib", peakRssMiB()}};
+                           {"peak_rss_mib", app::peakRssMiB()}};
       for (const auto& [cls, ms] : t.class_ms) {
         class_ms[cls].add(ms);
         fj["class_ms"][cls] = ms;
@@ -377,7 +366,7 @@ int body(int argc, char** argv) {
     }
   }
   app::endProgressLine();
-  const double rss_end = peakRssMiB();
+  const double rss_end = app::peakRssMiB();
   const std::size_t total = mine.size() + unreadable.size();
   if (total > 0 && failures.count() == total)
     throw std::runtime_error("none of the " + std::to_string(total) +

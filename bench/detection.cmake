@@ -6,6 +6,6 @@ if(TARGET pcl_vote3deep_detection)
   target_compile_options(detector_benchmark PRIVATE ${VOTE3DEEP_WARNINGS})
   target_compile_definitions(detector_benchmark PRIVATE
     VOTE3DEEP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-  target_link_libraries(detector_benchmark PRIVATE pcl_vote3deep_detection
+  target_link_libraries(detector_benchmark PRIVATE pcl_vote3deep_detection vote3deep_app_common
                         nlohmann_json::nlohmann_json)
 endif()

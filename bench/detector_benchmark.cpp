@@ -14,63 +14,35 @@
 // of the paper's test-submission architectures (Car Model B, Pedestrian and Cyclist Model D,
 // 8 filters) -- their timing is labelled "untrained" (trained models are sparser or denser
 // depending on the L1 penalty: docs/results.md, sparsity study).
-#include <sys/resource.h>
-
 #include <algorithm>
+#include <boost/program_options.hpp>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <iostream>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "app_common.h"
 #include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/paper_models.h"
+#include "pcl_vote3deep/geometry/median.h"
 #include "pcl_vote3deep/io/frame_source.h"
+#include "process_memory.h"
 
 namespace fs = std::filesystem;
+namespace po = boost::program_options;
 using namespace pcl_vote3deep;
+using app::currentRssMiB;
+using app::peakRssMiB;
 
 namespace {
-
-double peakRssMiB() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024.0;
-}
-
-/// Current resident memory (MiB) from /proc/self/statm: unlike the peak, it shows growth.
-double currentRssMiB() {
-  FILE* f = std::fopen("/proc/self/statm", "r");
-  if (!f) return 0;
-  long pages_total = 0, pages_resident = 0;
-  const int n = std::fscanf(f, "%ld %ld", &pages_total, &pages_resident);
-  std::fclose(f);
-  return n == 2 ? pages_resident * 4096.0 / (1024.0 * 1024.0) : 0;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
-std::vector<int> intList(const std::string& s) {
-  std::vector<int> out;
-  std::size_t start = 0;
-  while (start <= s.size()) {
-    const std::size_t comma = s.find(',', start);
-    out.push_back(std::stoi(s.substr(start, comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
 
 struct Frame {
   std::string name;
@@ -97,52 +69,32 @@ std::vector<Model> untrainedPaperModels() {
   return out;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // rows appear as they are measured
   std::string models_dir = std::string(VOTE3DEEP_DATA_DIR) + "/models", json_path;
-  std::vector<int> orientations{1, 2, 4, 8}, threads{1, 2};
-  int repeats = 3, memory_frames = 0;
-  bool engine_parallel = false;  // threads inside each layer instead of over the orientations
-  bool camera_only = false;      // skip the 360-degree rows (quick A/B runs)
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << "detector_benchmark: " << a << " needs a value\n";
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    try {
-      if (a == "--models")
-        models_dir = next();
-      else if (a == "--orientations")
-        orientations = intList(next());
-      else if (a == "--threads")
-        threads = intList(next());
-      else if (a == "--repeats")
-        repeats = std::max(1, std::stoi(next()));
-      else if (a == "--json")
-        json_path = next();
-      else if (a == "--engine-parallel")
-        engine_parallel = true;
-      else if (a == "--camera-only")
-        camera_only = true;
-      else if (a == "--memory-frames")
-        memory_frames = std::max(0, std::stoi(next()));
-      else {
-        std::cerr << "usage: detector_benchmark [--models DIR] [--orientations 1,2,4] "
-                     "[--threads 1,2] [--repeats N] [--json FILE] [--memory-frames N] "
-                     "[--engine-parallel] [--camera-only]\n";
-        return 2;
-      }
-    } catch (const std::exception&) {
-      std::cerr << "detector_benchmark: bad value for " << a << "\n";
-      return 2;
-    }
-  }
+  std::string orientations_text, threads_text, repeats_text, memory_frames_text;
+  po::options_description opts("detector_benchmark options");
+  opts.add_options()("help,h", "this help")(
+      "models", po::value(&models_dir)->default_value(models_dir), "folder of .v3dmodel files")(
+      "orientations", po::value(&orientations_text)->default_value("1,2,4,8"),
+      "orientation counts to time (0: the models' own)")(
+      "threads", po::value(&threads_text)->default_value("1,2"), "thread counts to time")(
+      "repeats", po::value(&repeats_text)->default_value("3"), "timed runs per frame")(
+      "json", po::value(&json_path), "also write the rows as JSON to FILE")(
+      "memory-frames", po::value(&memory_frames_text)->default_value("0"),
+      "then run this many frames and report resident memory (0: skip)")(
+      "engine-parallel", "threads inside each layer instead of over the orientations")(
+      "camera-only", "skip the 360-degree rows (quick A/B runs)");
+  po::variables_map vm;
+  if (!app::parseCommandLine(argc, argv, opts, {}, vm)) return app::kExitSuccess;
+  const std::vector<int> orientations =
+      app::parseIntList("--orientations", orientations_text, 0, 360);
+  const std::vector<int> threads = app::parseIntList("--threads", threads_text, 1, 1024);
+  const int repeats = app::parseInteger<int>("--repeats", repeats_text, 1, 1000000);
+  const int memory_frames =
+      app::parseInteger<int>("--memory-frames", memory_frames_text, 0, 100000000);
+  const bool engine_parallel = vm.count("engine-parallel") > 0;
+  const bool camera_only = vm.count("camera-only") > 0;
 
   std::vector<Model> models;
   std::string model_note = "bundled models (" + models_dir + ")";
@@ -326,11 +278,14 @@ int main(int argc, char** argv) {
                    {"peak_rss_mib", peakRssMiB()}});
   }
   if (!json_path.empty()) {
-    FILE* f = std::fopen(json_path.c_str(), "w");
-    if (!f || std::fputs(out.dump(1).c_str(), f) < 0 || std::fclose(f) != 0) {
-      std::cerr << "detector_benchmark: cannot write " << json_path << "\n";
-      return 1;
-    }
+    std::ofstream f(json_path);
+    f << out.dump(1);
+    f.close();
+    if (!f) throw std::runtime_error(json_path + ": cannot write");
   }
-  return 0;
+  return app::kExitSuccess;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return app::runApp("detector_benchmark", argc, argv, run); }

@@ -14,8 +14,8 @@ add_executable(vote3deep_bench
 target_compile_options(vote3deep_bench PRIVATE ${VOTE3DEEP_WARNINGS})
 target_compile_definitions(vote3deep_bench PRIVATE
   VOTE3DEEP_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/data/kitti_sample")
-target_link_libraries(vote3deep_bench PRIVATE pcl_vote3deep nlohmann_json::nlohmann_json
-  Boost::program_options OpenMP::OpenMP_CXX)
+target_link_libraries(vote3deep_bench PRIVATE pcl_vote3deep vote3deep_app_common
+  nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 set_target_properties(vote3deep_bench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS vote3deep_bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

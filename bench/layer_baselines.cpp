@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "dense_reference_conv.h"
+#include "pcl_vote3deep/geometry/median.h"
 #ifdef VOTE3DEEP_BENCH_HAVE_TORCH
 #include "torch_baseline.h"
 #endif
@@ -26,12 +27,6 @@ using Clock = std::chrono::steady_clock;
 
 double seconds(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 DenseBox grow(const DenseBox& b, int I, int J, int K) {

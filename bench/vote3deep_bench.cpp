@@ -32,12 +32,13 @@
 #include <string>
 #include <vector>
 
-#include "../apps/app_common.h"
+#include "app_common.h"
 #include "layer_baselines.h"
 #include "pcl_vote3deep/engine/network.h"
 #include "pcl_vote3deep/engine/sparse_feature_grid.h"
 #include "pcl_vote3deep/engine/sparse_voting_convolution.h"
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
+#include "pcl_vote3deep/geometry/median.h"
 #include "pcl_vote3deep/io/file_io.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 #include "peak_flops.h"
@@ -99,21 +100,6 @@ Machine describeMachine(const std::vector<int>& threads, double peak_seconds) {
   std::ifstream la("/proc/loadavg");
   std::getline(la, m.loadavg);
   return m;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-std::vector<std::string> splitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
 }
 
 // ---- grids --------------------------------------------------------------------------------
@@ -539,7 +525,7 @@ int run(int argc, char** argv) {
     }
     po::notify(vm);
     opt.baselines = !vm.count("no-baselines");
-    opt.frames = splitList(frames);
+    opt.frames = app::parseNameList("--frames", frames);
     opt.threads = app::parseIntList("--threads", threads, 1, 1024);
     if (opt.quick && vm["repeats"].defaulted()) opt.repeats = 1;
     if (!(opt.keep_quantile >= 0.0 && opt.keep_quantile < 1.0))

@@ -4,7 +4,7 @@
 #         [-DNOT_REGEX=<regex>] -P RunAppTest.cmake
 # EXPECT=fail: the command must exit non-zero and its output must match REGEX.
 # EXPECT=<code> (a number, e.g. 2): the command must exit with exactly that status (the codes of
-# apps/app_common.h: 1 error, 2 usage error, 3 batch with failed inputs).
+# apps/common/app_common.h: 1 error, 2 usage error, 3 batch with failed inputs).
 # EXPECT=pass: the command must exit 0, its output must match REGEX (if given) and OUTPUT_FILE
 # (if given) must exist and be non-empty afterwards.
 if(NOT DEFINED CMD OR NOT DEFINED EXPECT)

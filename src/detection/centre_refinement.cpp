@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "pcl_vote3deep/geometry/median.h"
+
 namespace pcl_vote3deep {
 
 Eigen::Vector2f refineCentreAcrossRay(const std::vector<Eigen::Vector2f>& points,
@@ -32,14 +34,7 @@ std::optional<float> groundHeight(std::vector<float> heights, int min_points) {
       heights.end());
   if (heights.empty() || heights.size() < static_cast<std::size_t>(std::max(1, min_points)))
     return std::nullopt;
-  const std::size_t mid = heights.size() / 2;
-  std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(mid),
-                   heights.end());
-  float m = heights[mid];
-  if (heights.size() % 2 == 0)  // the mean of the two middle heights
-    m = 0.5f * (m + *std::max_element(heights.begin(),
-                                      heights.begin() + static_cast<std::ptrdiff_t>(mid)));
-  return m;
+  return static_cast<float>(median(std::move(heights)));
 }
 
 }  // namespace pcl_vote3deep

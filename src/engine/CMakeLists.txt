@@ -1,4 +1,5 @@
-# Engine: sparse grid, voting convolution, networks, model files.  Plain C++ + Eigen, no PCL.
+# Engine: sparse grid, voting convolution, networks, model files.  Plain C++ + Eigen, no PCL
+# (geometry for pi and angles).
 set(VOTE3DEEP_ENGINE_SOURCES
   sparse_feature_grid.cpp
   sparse_voting_convolution.cpp
@@ -21,7 +22,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64" AND
 endif()
 vote3deep_add_module(engine
   SOURCES ${VOTE3DEEP_ENGINE_SOURCES}
-  PUBLIC_DEPS Eigen3::Eigen OpenMP::OpenMP_CXX
+  PUBLIC_DEPS pcl_vote3deep_geometry Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE_DEPS nlohmann_json::nlohmann_json ZLIB::ZLIB)
 # bundledModelDirectory(): the installed models relative to the installed library (and to the
 # apps, for a static build), so a relocated install tree finds its own; in the build tree the

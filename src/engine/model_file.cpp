@@ -10,6 +10,8 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
+#include "pcl_vote3deep/engine/byte_stream.h"
+
 namespace pcl_vote3deep {
 
 namespace {
@@ -18,20 +20,6 @@ constexpr char kMagic[8] = {'V', '3', 'D', 'M', 'O', 'D', 'E', 'L'};
 constexpr std::uint32_t kMaxHeader = 16u << 20;
 
 using json = nlohmann::json;
-
-void putU32(std::vector<std::uint8_t>& b, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) b.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-}
-void putU64(std::vector<std::uint8_t>& b, std::uint64_t v) {
-  for (int i = 0; i < 8; ++i) b.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-}
-std::uint32_t getU32(const std::uint8_t* p) {
-  return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
-         (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
-}
-std::uint64_t getU64(const std::uint8_t* p) {
-  return static_cast<std::uint64_t>(getU32(p)) | (static_cast<std::uint64_t>(getU32(p + 4)) << 32);
-}
 
 std::string num(float v) {
   char b[32];
@@ -67,9 +55,7 @@ void checkMetadata(const ModelMetadata& m, const std::string& who) {
     bad("metadata output_box dimensions must all be positive (or all 0: the fixed box)");
   if (m.orientation_bins < 1 || m.orientation_bins > 360)
     bad("metadata orientation_bins must be in [1, 360]");
-  const double kPiD = 3.14159265358979323846;
-  if (!(std::abs(m.orientation_span - kPiD) < 1e-4 ||
-        std::abs(m.orientation_span - 2 * kPiD) < 1e-4))
+  if (!(std::abs(m.orientation_span - kPi) < 1e-4 || std::abs(m.orientation_span - kTwoPi) < 1e-4))
     bad("metadata orientation_span must be pi or 2 pi");
   if (!(m.nms_overlap >= 0.0f && m.nms_overlap <= 1.0f))
     bad("metadata nms_overlap must be in [0, 1]");
@@ -175,20 +161,14 @@ std::vector<std::uint8_t> serializeModel(const Network& net, const ModelMetadata
                  {"metadata", meta},
                  {"parameter_count", params.size()}};
   const std::string h = header.dump(1);
-  std::vector<std::uint8_t> b;
-  b.reserve(32 + h.size() + 4 * params.size());
-  for (char c : kMagic) b.push_back(static_cast<std::uint8_t>(c));
-  putU32(b, kModelFormatVersion);
-  putU32(b, static_cast<std::uint32_t>(h.size()));
-  for (char c : h) b.push_back(static_cast<std::uint8_t>(c));
-  putU64(b, params.size());
-  for (float v : params) {
-    std::uint32_t u;
-    std::memcpy(&u, &v, 4);
-    putU32(b, u);
-  }
-  putU32(b, crc32(b.data(), b.size()));
-  return b;
+  ByteWriter w;
+  w.putBytes(kMagic, sizeof kMagic);
+  w.put<std::uint32_t>(kModelFormatVersion);
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(h.size()));
+  w.putBytes(h.data(), h.size());
+  w.putFloats(params);
+  w.put<std::uint32_t>(crc32(w.bytes().data(), w.bytes().size()));
+  return w.release();
 }
 
 Model parseModel(const std::vector<std::uint8_t>& b, const std::string& source) {
@@ -199,18 +179,21 @@ Model parseModel(const std::vector<std::uint8_t>& b, const std::string& source) 
          " bytes, too short for the file header");
   if (std::memcmp(b.data(), kMagic, 8) != 0)
     fail("not a Vote3Deep model file (bad magic, expected \"V3DMODEL\")");
-  const std::uint32_t version = getU32(&b[8]);
+  // Every read below is inside the sizes checked first (the reader's own check is a backstop).
+  ByteReader<> r(b, 8, source);
+  const auto version = r.get<std::uint32_t>();
   if (version != kModelFormatVersion)
     fail("unsupported model format version " + std::to_string(version) +
          " (this build reads version " + std::to_string(kModelFormatVersion) + ")");
-  const std::uint32_t hlen = getU32(&b[12]);
+  const auto hlen = r.get<std::uint32_t>();
   if (hlen == 0 || hlen > kMaxHeader) fail("invalid JSON header length " + std::to_string(hlen));
   if (16ull + hlen > n)
     fail("truncated: the JSON header needs " + std::to_string(hlen) + " bytes, the file has " +
          std::to_string(n - 16) + " after the file header");
   // Damage anywhere shows as a checksum mismatch: a header that no longer parses (or no longer
   // follows the schema) in a file whose checksum fails is reported as the corruption it is.
-  const bool checksum_ok = getU32(&b[n - 4]) == crc32(b.data(), n - 4);
+  const bool checksum_ok =
+      ByteReader<>(b, n - 4, source).get<std::uint32_t>() == crc32(b.data(), n - 4);
   const std::string corrupted = "checksum mismatch (file corrupted): ";
   json header;
   try {
@@ -304,17 +287,17 @@ Model parseModel(const std::vector<std::uint8_t>& b, const std::string& source) 
          std::to_string(n));
   if (n > expected)
     fail(std::to_string(n - expected) + " unexpected trailing bytes after the checksum");
-  const std::uint32_t stored = getU32(&b[n - 4]);
+  const std::uint32_t stored = ByteReader<>(b, n - 4, source).get<std::uint32_t>();
   const std::uint32_t actual = crc32(b.data(), n - 4);
   if (stored != actual) fail("checksum mismatch (file corrupted)");
-  const std::size_t off = 16 + hlen;
-  if (getU64(&b[off]) != count)
-    fail("parameter block holds " + std::to_string(getU64(&b[off])) + " values, header says " +
+  ByteReader<> params_reader(b, 16 + hlen, source);
+  const auto stored_count = params_reader.get<std::uint64_t>();
+  if (stored_count != count)
+    fail("parameter block holds " + std::to_string(stored_count) + " values, header says " +
          std::to_string(count));
   std::vector<float> params(count);
   for (std::size_t i = 0; i < count; ++i) {
-    const std::uint32_t u = getU32(&b[off + 8 + 4 * i]);
-    std::memcpy(&params[i], &u, 4);
+    params[i] = params_reader.get<float>();
     const std::string problem = parameterProblem(params[i], i);
     if (!problem.empty()) fail(problem);
   }

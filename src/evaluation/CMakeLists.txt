@@ -4,6 +4,7 @@ vote3deep_add_module(evaluation
     box_overlap.cpp
     kitti_benchmark.cpp
     kitti_evaluator.cpp
+    kitti_bootstrap.cpp
     label_frames.cpp
     range_bins.cpp
     detection_projection.cpp

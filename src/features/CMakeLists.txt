@@ -3,6 +3,7 @@
 vote3deep_add_module(features
   SOURCES
     voxel_feature_estimation.cpp
+    cell_grouping.cpp
   PUBLIC_DEPS pcl_vote3deep_engine pcl_common pcl_filters)
 # Let the compiler inline the template's helpers inside the shared library (they are not meant
 # to be interposed).

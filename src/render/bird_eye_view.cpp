@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "pcl_vote3deep/geometry/angle.h"
 #include "pcl_vote3deep/io/kitti_box.h"
 
 namespace pcl_vote3deep {
@@ -59,7 +60,7 @@ void BirdEyeView::drawRangeRings(RgbImage& image) const {
   for (double r = options_.range_ring_step; r <= max_r; r += options_.range_ring_step) {
     const int segments = std::max(64, static_cast<int>(r * 8));
     for (int k = 0; k < segments; ++k) {
-      const double a0 = 2 * M_PI * k / segments, a1 = 2 * M_PI * (k + 1) / segments;
+      const double a0 = kTwoPi * k / segments, a1 = kTwoPi * (k + 1) / segments;
       double c0, r0, c1, r1;
       toPixel(r * std::cos(a0), r * std::sin(a0), c0, r0);
       toPixel(r * std::cos(a1), r * std::sin(a1), c1, r1);

@@ -10,6 +10,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pcl_vote3deep/geometry/angle.h"
+#include "pcl_vote3deep/geometry/median.h"
+
 namespace pcl_vote3deep {
 
 float GroundPlane::tilt() const { return std::acos(std::min(1.0f, std::abs(normal.z()))); }
@@ -40,7 +43,7 @@ bool BackgroundGroundPlane::compute(const pcl::PointCloud<pcl::PointXYZI>& cloud
   seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
   seg.setMethodType(pcl::SAC_RANSAC);
   seg.setAxis(Eigen::Vector3f(0, 0, 1));
-  seg.setEpsAngle(params_.max_tilt_deg * static_cast<float>(M_PI) / 180.0f);
+  seg.setEpsAngle(params_.max_tilt_deg * kPiF / 180.0f);
   seg.setDistanceThreshold(params_.distance_threshold);
   seg.setMaxIterations(params_.max_iterations);
   seg.setInputCloud(candidates);
@@ -79,10 +82,8 @@ bool BackgroundGroundPlane::compute(const pcl::PointCloud<pcl::PointXYZI>& cloud
   for (const auto& p : *inlier_xyz_)
     zs[cellKey(static_cast<int>(std::floor(p.x)), static_cast<int>(std::floor(p.y)))].push_back(
         p.z);
-  for (auto& [key, z] : zs) {
-    std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
-    cells_[key] = Cell{z[z.size() / 2], static_cast<int>(z.size())};
-  }
+  for (auto& [key, z] : zs)
+    cells_[key] = Cell{medianElementInPlace(z.begin(), z.end()), static_cast<int>(z.size())};
   tree_ = std::make_shared<pcl::KdTreeFLANN<pcl::PointXYZ>>();
   tree_->setInputCloud(inlier_xy_);
   valid_ = true;
@@ -114,8 +115,7 @@ float BackgroundGroundPlane::localHeight(float x, float y, int* support) const {
     }
   if (support) *support = n_points;
   if (n_points < params_.local_min_points || n_cells == 0) return plane_z;
-  std::nth_element(medians, medians + n_cells / 2, medians + n_cells);
-  return medians[n_cells / 2];
+  return medianElementInPlace(medians, medians + n_cells);
 }
 
 bool BackgroundGroundPlane::isGround(const Eigen::Vector3f& p) const {

@@ -9,24 +9,17 @@
 #include <map>
 
 #include "pcl_vote3deep/geometry/angle.h"
+#include "pcl_vote3deep/geometry/median.h"
 
 namespace pcl_vote3deep {
 
 namespace {
-
-constexpr float kTwoPiF = static_cast<float>(kTwoPi);
 
 float azimuthOf(const pcl::PointXYZI& p) { return std::atan2(p.y, p.x); }
 float elevationOf(const pcl::PointXYZI& p) {
   return std::atan2(p.z, std::sqrt(p.x * p.x + p.y * p.y));
 }
 float rangeOf(const pcl::PointXYZI& p) { return std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z); }
-
-float median(std::vector<float> v) {
-  if (v.empty()) return 0.0f;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 /// Elevation of a ring as a function of azimuth: e0 + a cos(az) + b sin(az).  The recording
 /// car's pitch and roll tilt every ring this way (on KITTI's frames by up to ~0.2 deg).
@@ -61,7 +54,7 @@ ElevationProfile fitProfile(const std::vector<float>& az, const std::vector<floa
     prof.a = static_cast<float>(x[1]);
     prof.b = static_cast<float>(x[2]);
     // Reject outliers (points of a neighbouring laser, near returns) beyond 0.25 deg.
-    const float tol = 0.25f * static_cast<float>(M_PI) / 180.0f;
+    const float tol = 0.25f * kPiF / 180.0f;
     for (std::size_t i = 0; i < az.size(); ++i) use[i] = std::abs(el[i] - prof.at(az[i])) < tol;
   }
   return prof;
@@ -83,8 +76,7 @@ void BackgroundRayPattern::splitOrdered(const pcl::PointCloud<pcl::PointXYZI>& c
   // the turn).
   ring.assign(cloud.size(), -1);
   const double step = params_.default_azimuth_step;
-  const double jump_back = -5.0 * M_PI / 180.0;
-  const auto wrap = [](double a) { return wrapAngle(a); };
+  const double jump_back = -5.0 * kPi / 180.0;
   bool first = true;
   double scan_start = 0, prev = 0, prev_rel = 0, swept = 0;
   int current = 0;
@@ -95,20 +87,20 @@ void BackgroundRayPattern::splitOrdered(const pcl::PointCloud<pcl::PointXYZI>& c
     if (first) {
       scan_start = az;
       prev = az;
-      prev_rel = wrap(az - scan_start + 1.5 * step);
+      prev_rel = wrapAngle(az - scan_start + 1.5 * step);
       first = false;
       ring[i] = 0;
       continue;
     }
-    const double d = wrap(az - prev);
-    const double rel = wrap(az - scan_start + 1.5 * step);
+    const double d = wrapAngle(az - prev);
+    const double rel = wrapAngle(az - scan_start + 1.5 * step);
     prev = az;
     if (d < jump_back) {
       ++current;
       swept = 0;
     } else {
       swept += d;
-      if (prev_rel < 0 && rel >= 0 && swept > M_PI) {
+      if (prev_rel < 0 && rel >= 0 && swept > kPi) {
         ++current;
         swept = 0;
       }
@@ -123,7 +115,7 @@ void BackgroundRayPattern::splitByElevation(const pcl::PointCloud<pcl::PointXYZI
   std::vector<float> centres = params_.ring_elevations;
   if (centres.empty()) {
     // Histogram of far-field elevations (0.05 deg bins), peaks at least 0.25 deg apart.
-    const float bin = 0.05f * static_cast<float>(M_PI) / 180.0f;
+    const float bin = 0.05f * kPiF / 180.0f;
     std::map<int, int> hist;
     for (const auto& p : cloud)
       if (std::isfinite(p.x) && rangeOf(p) > 15.0f)
@@ -195,8 +187,7 @@ void BackgroundRayPattern::compute(const pcl::PointCloud<pcl::PointXYZI>& cloud)
   constexpr int kCoverBins = 72;
   std::vector<char> covered(kCoverBins, 0);
   auto coverBin = [](float az) {
-    const int b =
-        static_cast<int>(std::floor((az + static_cast<float>(M_PI)) / kTwoPiF * kCoverBins));
+    const int b = static_cast<int>(std::floor((az + kPiF) / kTwoPiF * kCoverBins));
     return std::clamp(b, 0, kCoverBins - 1);
   };
   for (std::size_t i = 0; i < ring.size(); ++i)
@@ -240,7 +231,7 @@ void BackgroundRayPattern::compute(const pcl::PointCloud<pcl::PointXYZI>& cloud)
       }
     }
     std::sort(by_az.begin(), by_az.end());
-    const float fallback = far_el.size() >= 20 ? median(far_el) : median(all_el);
+    const float fallback = far_el.size() >= 20 ? medianElement(far_el) : medianElement(all_el);
     info.elevation = fallback;
     const ElevationProfile prof = fitProfile(far_az, far_el, fallback);
     info.elevation = prof.e0;
@@ -253,7 +244,7 @@ void BackgroundRayPattern::compute(const pcl::PointCloud<pcl::PointXYZI>& cloud)
     // a little off the sensor axis, so the median alone overestimates the step).
     float step = params_.default_azimuth_step;
     if (gaps.size() >= 50) {
-      const float g = median(gaps);
+      const float g = medianElement(gaps);
       double sum = 0;
       int n = 0;
       for (float x : gaps)
@@ -286,8 +277,8 @@ void BackgroundRayPattern::compute(const pcl::PointCloud<pcl::PointXYZI>& cloud)
               ? std::min(rangeOf(cloud[by_az[k].second]), rangeOf(cloud[by_az[k1].second]))
               : std::numeric_limits<float>::infinity();
       for (int j = 1; j <= missing; ++j) {
-        float az = a0 + gap * static_cast<float>(j) / static_cast<float>(missing + 1);
-        if (az > static_cast<float>(M_PI)) az -= kTwoPiF;
+        const float az =
+            wrapAngleOnce(a0 + gap * static_cast<float>(j) / static_cast<float>(missing + 1));
         if (!covered[coverBin(az)]) continue;
         ScanRay ray;
         ray.direction = direction(prof.at(az), az);

@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pcl_vote3deep/geometry/angle.h"
+
 namespace pcl_vote3deep {
 
 namespace {
-constexpr float kDegToRad = 3.14159265358979323846f / 180.0f;
+constexpr float kDegToRad = kPiF / 180.0f;
 }
 
 Hdl64eSensor::Hdl64eSensor(const SensorParameters& params) : params_(params) {
@@ -44,9 +46,9 @@ float Hdl64eSensor::nominalElevation(int laser) const {
 }
 
 Eigen::Vector3f Hdl64eSensor::rayDirection(int laser, int step) const {
-  const float az = 2.0f * 3.14159265358979323846f * static_cast<float>(step) /
-                       static_cast<float>(params_.azimuth_steps) +
-                   azimuth_offset_[laser];
+  const float az =
+      2.0f * kPiF * static_cast<float>(step) / static_cast<float>(params_.azimuth_steps) +
+      azimuth_offset_[laser];
   const float el = elevation_[laser];
   return Eigen::Vector3f(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
 }

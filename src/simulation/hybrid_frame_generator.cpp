@@ -282,7 +282,7 @@ HybridFrame HybridFrameGenerator::generate(const pcl::PointCloud<pcl::PointXYZI>
           yaw = (rng.bernoulli(0.5) ? 0.0f : static_cast<float>(kPi)) +
                 static_cast<float>(rng.normal(0.0, 0.08));
         else
-          yaw = static_cast<float>(rng.uniform(-M_PI, M_PI));
+          yaw = static_cast<float>(rng.uniform(-kPi, kPi));
         object.position = Eigen::Vector3f(x, y, ground.localHeight(x, y));
         object.yaw = wrapAngle(yaw);
         const OrientedBox box = object.labelBox();

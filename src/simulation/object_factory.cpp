@@ -12,11 +12,11 @@
 #include <cstdint>
 #include <cstring>
 
+#include "pcl_vote3deep/geometry/angle.h"
+
 namespace pcl_vote3deep {
 
 namespace {
-
-constexpr float kPi = 3.14159265358979f;
 
 // Vehicle paints whose 905 nm intensity is near 0 (see randomVehicleShape): their share and the
 // largest factor on their reported reflectance (uniform in 0 .. it); the other paints report
@@ -50,7 +50,7 @@ Eigen::Affine3f at(float x, float y, float z) {
 void addWheel(TriangleMesh& m, float x, float y, float r, float width) {
   // The cylinder's local z maps to -y: it spans [y, y + width].
   Eigen::Affine3f pose = at(x, y + width, r);
-  pose.rotate(Eigen::AngleAxisf(kPi / 2, Eigen::Vector3f::UnitX()));
+  pose.rotate(Eigen::AngleAxisf(kPiF / 2, Eigen::Vector3f::UnitX()));
   m.addCylinder(r, width, 14, MaterialId::Tire, pose);
 }
 
@@ -58,7 +58,7 @@ void addWheel(TriangleMesh& m, float x, float y, float r, float width) {
 void addBikeWheel(TriangleMesh& m, float x, float r) {
   const int n = 14;
   for (int i = 0; i < n; ++i) {
-    const float a0 = 2 * kPi * i / n, a1 = 2 * kPi * (i + 1) / n;
+    const float a0 = 2 * kPiF * i / n, a1 = 2 * kPiF * (i + 1) / n;
     const Eigen::Vector3f p0(x + r * std::cos(a0), 0.0f, r + r * std::sin(a0));
     const Eigen::Vector3f p1(x + r * std::cos(a1), 0.0f, r + r * std::sin(a1));
     addLimb(m, p0, p1, 0.025f, 0.025f, MaterialId::Tire, 4);
@@ -242,7 +242,7 @@ PersonShape ObjectFactory::randomPersonShape(SimRandom& rng, bool sitting) {
   p.shoulder_width = p.height * static_cast<float>(rng.uniform(0.23, 0.28));
   p.depth = static_cast<float>(rng.uniform(0.2, 0.32));
   p.clothing_albedo_scale = static_cast<float>(rng.uniform(0.4, 1.6));
-  p.gait_phase = static_cast<float>(rng.uniform(0, 2 * kPi));
+  p.gait_phase = static_cast<float>(rng.uniform(0, 2 * kPiF));
   if (sitting) {
     p.pose = PedestrianPose::Sitting;
   } else {
@@ -377,7 +377,7 @@ SceneObject ObjectFactory::makeCyclist(const PersonShape& rider, float bike_leng
                  at(shoulder_c.x() + 0.1f, 0.0f, shoulder_c.z() + 0.08f + head_r));
   const float crank = 0.17f;
   for (int side = -1; side <= 1; side += 2) {
-    const float phase = rider.gait_phase + (side > 0 ? 0.0f : kPi);
+    const float phase = rider.gait_phase + (side > 0 ? 0.0f : kPiF);
     const Eigen::Vector3f pedal =
         bb + Eigen::Vector3f(crank * std::cos(phase), side * 0.12f, crank * std::sin(phase));
     const Eigen::Vector3f h = hip + Eigen::Vector3f(0, side * 0.09f, 0);
@@ -523,7 +523,7 @@ void addSignPlate(TriangleMesh& m, float s, float top, SimRandom& rng) {
              MaterialId::SignFace);
   } else {
     Eigen::Affine3f pose = at(0.04f, 0.0f, top - s);
-    pose.rotate(Eigen::AngleAxisf(kPi / 2, Eigen::Vector3f::UnitY()));
+    pose.rotate(Eigen::AngleAxisf(kPiF / 2, Eigen::Vector3f::UnitY()));
     m.addCylinder(s, 0.02f, 12, MaterialId::SignFace, pose);
   }
 }

@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 
+#include "pcl_vote3deep/geometry/angle.h"
 #include "pcl_vote3deep/simulation/object_factory.h"
 #include "pcl_vote3deep/simulation/sim_random.h"
 
@@ -18,7 +19,6 @@ namespace pcl_vote3deep {
 
 namespace {
 
-constexpr float kPi = 3.14159265358979f;
 constexpr float kFar = 150.0f;       // ground extends to +-150 m (beyond the 120 m range)
 constexpr float kBackdrop = 115.0f;  // backdrop objects within this range of the sensor
 
@@ -67,8 +67,8 @@ class Builder {
         gz_(-mount_height) {
     auto clipped = [&](double sigma) { return std::clamp(rng_.normal(), -2.0, 2.0) * sigma; };
     gz_ -= static_cast<float>(clipped(p.mount_height_sigma));
-    scene_.sensor_roll = static_cast<float>(clipped(p.sensor_tilt_sigma_deg * kPi / 180.0));
-    scene_.sensor_pitch = static_cast<float>(clipped(p.sensor_tilt_sigma_deg * kPi / 180.0));
+    scene_.sensor_roll = static_cast<float>(clipped(p.sensor_tilt_sigma_deg * kPiF / 180.0));
+    scene_.sensor_pitch = static_cast<float>(clipped(p.sensor_tilt_sigma_deg * kPiF / 180.0));
     scene_.seed = seed;
     scene_.frame = frame;
     scene_.ground_z = gz_;
@@ -112,13 +112,13 @@ class Builder {
     add(std::move(o));
     return true;
   }
-  float jitter(float deg) { return static_cast<float>(rng_.normal()) * deg * kPi / 180.0f; }
+  float jitter(float deg) { return static_cast<float>(rng_.normal()) * deg * kPiF / 180.0f; }
   /// With probability p, a turn of lo..hi degrees either way (else 0): the vehicles that do not
   /// follow the road axes (the real frames' cars: 11 of 32 more than 9 degrees off them).
   float turn(float p, float lo, float hi) {
     if (!rng_.bernoulli(p)) return 0.0f;
     const float deg = static_cast<float>(rng_.uniform(lo, hi));
-    return (rng_.bernoulli(0.5) ? deg : -deg) * kPi / 180.0f;
+    return (rng_.bernoulli(0.5) ? deg : -deg) * kPiF / 180.0f;
   }
 
   // The recording car's roof around the sensor rack: it absorbs the lowest lasers towards the
@@ -154,7 +154,7 @@ class Builder {
       hill_amp_[i] = static_cast<float>(rng_.uniform(0.0, p_.terrain_undulation));
       hill_fx_[i] = static_cast<float>(rng_.uniform(0.02, 0.08));
       hill_fy_[i] = static_cast<float>(rng_.uniform(0.03, 0.1));
-      hill_ph_[i] = static_cast<float>(rng_.uniform(0.0, 2.0 * kPi));
+      hill_ph_[i] = static_cast<float>(rng_.uniform(0.0, 2.0 * kPiF));
     }
     if (scene_.layout == RoadLayout::Crossing) {
       xc_ = static_cast<float>(rng_.uniform(12.0, 45.0)) * (rng_.bernoulli(0.8) ? 1.0f : -1.0f);
@@ -325,19 +325,19 @@ class Builder {
           SceneObject o = ObjectFactory::makeTrafficLight(rng_);
           // The head faces the oncoming traffic of the street it guards.
           tryPlace(o, cx + static_cast<float>(rng_.uniform(-0.3, 0.3)), cy, z,
-                   (away < 0 ? kPi : 0.0f) + jitter(10.0f), 0.2f);
+                   (away < 0 ? kPiF : 0.0f) + jitter(10.0f), 0.2f);
         }
         if (rng_.bernoulli(0.5)) {
           SceneObject o = ObjectFactory::makeSign(rng_);
           tryPlace(o, cx + away * static_cast<float>(rng_.uniform(0.8, 3.0)),
                    cy + side * static_cast<float>(rng_.uniform(0.0, 0.5)), z,
-                   static_cast<float>(rng_.uniform(0, 2 * kPi)), 0.2f);
+                   static_cast<float>(rng_.uniform(0, 2 * kPiF)), 0.2f);
         }
         if (rng_.bernoulli(0.3)) {
           SceneObject o = ObjectFactory::makeCabinet(rng_);
           tryPlace(o, cx + away * static_cast<float>(rng_.uniform(2.0, 5.0)),
-                   cy + side * static_cast<float>(rng_.uniform(0.8, 1.8)), z, side > 0 ? 0.0f : kPi,
-                   0.2f);
+                   cy + side * static_cast<float>(rng_.uniform(0.8, 1.8)), z,
+                   side > 0 ? 0.0f : kPiF, 0.2f);
         }
       }
   }
@@ -369,7 +369,7 @@ class Builder {
                 ObjectFactory::makeBuilding(len, static_cast<float>(rng_.uniform(8.0, 15.0)),
                                             static_cast<float>(rng_.uniform(4.0, 20.0)), rng_);
             bld.position = Eigen::Vector3f(x + 0.5f * len, y_back + side * setback, gz_ + curb_);
-            bld.yaw = side > 0 ? 0.0f : kPi;
+            bld.yaw = side > 0 ? 0.0f : kPiF;
             add(std::move(bld));
           } else if (u < p_.building_probability + 0.5f * (1.0f - p_.open_fraction) * rest) {
             SceneObject f = ObjectFactory::makeFence(len, rng_);
@@ -385,7 +385,7 @@ class Builder {
               w.position = Eigen::Vector3f(
                   x + 0.5f * len, y_back + side * static_cast<float>(rng_.uniform(5.0, 15.0)),
                   gz_ + curb_);
-              w.yaw = side > 0 ? 0.0f : kPi;
+              w.yaw = side > 0 ? 0.0f : kPiF;
               add(std::move(w));
             }
           } else {  // hedge / open yard with bushes and a house behind
@@ -395,12 +395,12 @@ class Builder {
             bld.position = Eigen::Vector3f(
                 x + 0.5f * len, y_back + side * static_cast<float>(rng_.uniform(5.0, 12.0)),
                 gz_ + curb_);
-            bld.yaw = side > 0 ? 0.0f : kPi;
+            bld.yaw = side > 0 ? 0.0f : kPiF;
             add(std::move(bld));
             for (float bx = x; bx < x + len; bx += static_cast<float>(rng_.uniform(1.5, 4.0))) {
               SceneObject bush = ObjectFactory::makeBush(rng_);
               tryPlace(bush, bx, y_back + side * static_cast<float>(rng_.uniform(0.6, 2.5)),
-                       gz_ + curb_, static_cast<float>(rng_.uniform(0, kPi)), 0.0f);
+                       gz_ + curb_, static_cast<float>(rng_.uniform(0, kPiF)), 0.0f);
             }
           }
           // Hedges line many front yards (and the sample's streets are lined with green).
@@ -430,7 +430,7 @@ class Builder {
         from_curb = std::clamp(from_curb, 0.2f, std::max(0.2f, w - 0.2f));
         const float c =
             curb_at_low ? (along_x ? s.y0 : s.x0) + from_curb : (along_x ? s.y1 : s.x1) - from_curb;
-        const float yaw = static_cast<float>(rng_.uniform(0, 2 * kPi));
+        const float yaw = static_cast<float>(rng_.uniform(0, 2 * kPiF));
         if (along_x) return tryPlace(o, t, c, s.z, yaw, margin);
         return tryPlace(o, c, t, s.z, yaw, margin);
       };
@@ -477,7 +477,7 @@ class Builder {
       const float d = static_cast<float>(rng_.uniform(0.8, flat_ - 1.0f));
       SceneObject o =
           rng_.bernoulli(0.35) ? ObjectFactory::makeTree(rng_) : ObjectFactory::makeBush(rng_);
-      tryPlace(o, px, y_back + side * d, gz_ + curb_, static_cast<float>(rng_.uniform(0, kPi)),
+      tryPlace(o, px, y_back + side * d, gz_ + curb_, static_cast<float>(rng_.uniform(0, kPiF)),
                0.0f);
     }
   }
@@ -506,7 +506,7 @@ class Builder {
                                             static_cast<float>(rng_.uniform(3.0, 12.0)), rng_);
           }
           o.position = Eigen::Vector3f(x, y_back + side * d, z);
-          o.yaw = (side > 0 ? 0.0f : kPi) + (u < 0.75 ? 0.0f : jitter(15.0f));
+          o.yaw = (side > 0 ? 0.0f : kPiF) + (u < 0.75 ? 0.0f : jitter(15.0f));
           add(std::move(o));
         }
       }
@@ -521,7 +521,7 @@ class Builder {
     // Perpendicular bays, or angled ones (45 or 60 degrees to the aisle, KITTI's 002155): a
     // lot's cars then stand diagonally to the road (docs/simulation.md, headings).
     const double u = rng_.uniform();
-    const float angle = u < 0.55 ? 0.5f * kPi : (u < 0.8 ? 0.25f * kPi : kPi / 3.0f);
+    const float angle = u < 0.55 ? 0.5f * kPiF : (u < 0.8 ? 0.25f * kPiF : kPiF / 3.0f);
     const float pitch = static_cast<float>(rng_.uniform(2.4, 2.8)) / std::sin(angle);
     for (int row = 0; row < 2; ++row) {
       const float yc = y_back + side * (row == 0 ? 3.0f : depth - 3.0f);
@@ -532,7 +532,7 @@ class Builder {
     SceneObject bld = ObjectFactory::makeBuilding(
         b - a, 10.0f, static_cast<float>(rng_.uniform(4.0, 15.0)), rng_);
     bld.position = Eigen::Vector3f(0.5f * (a + b), y_back + side * (depth + 1.0f), gz_ + curb_);
-    bld.yaw = side > 0 ? 0.0f : kPi;
+    bld.yaw = side > 0 ? 0.0f : kPiF;
     add(std::move(bld));
   }
 
@@ -570,7 +570,7 @@ class Builder {
     const bool parked = rng_.bernoulli(p_.parked_fraction);
     if (parked && !slots_.empty() && rng_.bernoulli(0.7)) {
       const Slot& s = slots_[rng_.uniformInt(0, static_cast<int>(slots_.size()) - 1)];
-      const float flip = rng_.bernoulli(0.3) ? kPi : 0.0f;
+      const float flip = rng_.bernoulli(0.3) ? kPiF : 0.0f;
       return tryPlace(o, s.x + static_cast<float>(rng_.uniform(-0.15, 0.15)), s.y,
                       gz_ + curb_ + 0.001f, s.yaw + flip + jitter(2.0f), 0.25f);
     }
@@ -581,7 +581,7 @@ class Builder {
       const float x = alongPosition(-E_, E_);
       if (scene_.layout == RoadLayout::Crossing && std::abs(x - xc_) < 0.5f * wc_ + 5.0f)
         return false;
-      const float yaw = (side > 0 ? kPi : 0.0f) + (rng_.bernoulli(0.15) ? kPi : 0.0f) +
+      const float yaw = (side > 0 ? kPiF : 0.0f) + (rng_.bernoulli(0.15) ? kPiF : 0.0f) +
                         jitter(2.0f) + turn(0.15f, 4.0f, 15.0f) +  // some pull in or out
                         bend_ * x;
       return tryPlace(o, x, y, gz_, yaw, 0.4f);
@@ -591,7 +591,7 @@ class Builder {
     const float t =
         l.along_x ? alongPosition(l.lo, l.hi) : static_cast<float>(rng_.uniform(l.lo, l.hi));
     const float yaw =
-        (l.along_x ? (l.dir > 0 ? 0.0f : kPi) : (l.dir > 0 ? 0.5f * kPi : -0.5f * kPi)) +
+        (l.along_x ? (l.dir > 0 ? 0.0f : kPiF) : (l.dir > 0 ? 0.5f * kPiF : -0.5f * kPiF)) +
         jitter(2.5f) + turn(0.3f, 5.0f, 25.0f) +  // lane changes, turns
         (l.along_x ? bend_ * t : 0.0f);
     SceneObject& obj = o;
@@ -613,9 +613,9 @@ class Builder {
       x = static_cast<float>(rng_.uniform(s.x0 + 0.4, s.x1 - 0.4));
       y = static_cast<float>(rng_.uniform(std::max(s.y0, -E_), std::min(s.y1, E_)));
     }
-    float yaw = static_cast<float>(rng_.uniform(0, 2 * kPi));
+    float yaw = static_cast<float>(rng_.uniform(0, 2 * kPiF));
     if (along_heading && rng_.bernoulli(0.7))
-      yaw = (along_x ? 0.0f : 0.5f * kPi) + (rng_.bernoulli(0.5) ? kPi : 0.0f) + jitter(10.0f);
+      yaw = (along_x ? 0.0f : 0.5f * kPiF) + (rng_.bernoulli(0.5) ? kPiF : 0.0f) + jitter(10.0f);
     return tryPlace(o, x, y, s.z, yaw, 0.15f);
   }
 
@@ -626,7 +626,7 @@ class Builder {
     if (scene_.layout == RoadLayout::Crossing && rng_.bernoulli(0.6))
       x = xc_ - 0.5f * wc_ - 2.5f + static_cast<float>(rng_.uniform(-1.0, 1.0));
     const float y = static_cast<float>(rng_.uniform(y_right_ + 0.4f, y_left_ - 0.4f));
-    const float yaw = (rng_.bernoulli(0.5) ? 0.5f : -0.5f) * kPi + jitter(15.0f);
+    const float yaw = (rng_.bernoulli(0.5) ? 0.5f : -0.5f) * kPiF + jitter(15.0f);
     return tryPlace(o, x, y, gz_, yaw, 0.15f);
   }
 
@@ -638,7 +638,7 @@ class Builder {
     const float t =
         l.along_x ? alongPosition(l.lo, l.hi) : static_cast<float>(rng_.uniform(l.lo, l.hi));
     const float yaw =
-        (l.along_x ? (l.dir > 0 ? 0.0f : kPi) : (l.dir > 0 ? 0.5f * kPi : -0.5f * kPi)) +
+        (l.along_x ? (l.dir > 0 ? 0.0f : kPiF) : (l.dir > 0 ? 0.5f * kPiF : -0.5f * kPiF)) +
         jitter(4.0f);
     o.moving = true;
     return l.along_x ? tryPlace(o, t, l.c + off, gz_, yaw, 0.5f)
@@ -659,7 +659,7 @@ class Builder {
         if (rng_.bernoulli(p_.parking_lane_occupancy) &&
             !(scene_.layout == RoadLayout::Crossing &&
               std::abs(x + 0.5f * len - xc_) < 0.5f * wc_ + 6.0f)) {
-          const float yaw = (side > 0 ? kPi : 0.0f) + jitter(2.0f) + turn(0.1f, 3.0f, 10.0f) +
+          const float yaw = (side > 0 ? kPiF : 0.0f) + jitter(2.0f) + turn(0.1f, 3.0f, 10.0f) +
                             bend_ * (x + 0.5f * len);
           tryPlace(o, x + 0.5f * len, yc + side * static_cast<float>(rng_.uniform(-0.1, 0.25)), gz_,
                    yaw, 0.3f);

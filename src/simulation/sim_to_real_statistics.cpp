@@ -11,6 +11,7 @@
 
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
 #include "pcl_vote3deep/geometry/angle.h"
+#include "pcl_vote3deep/geometry/median.h"
 #include "pcl_vote3deep/simulation/logistic_regression.h"
 #include "pcl_vote3deep/simulation/realism_statistics.h"
 #include "pcl_vote3deep/simulation/sim_random.h"
@@ -27,7 +28,7 @@ bool SimToRealStatistics::isFullScan(const pcl::PointCloud<pcl::PointXYZI>& clou
   for (const auto& p : cloud) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
     const double az = std::atan2(static_cast<double>(p.y), static_cast<double>(p.x));  // -pi..pi
-    const int s = std::clamp(static_cast<int>((az + M_PI) / (2 * M_PI) * 36.0), 0, 35);
+    const int s = std::clamp(static_cast<int>((az + kPi) / kTwoPi * 36.0), 0, 35);
     ++counts[s];
   }
   int covered = 0;
@@ -119,13 +120,6 @@ std::vector<double> histogram(const std::vector<CellSample>& cells, int channel,
   if (!cells.empty())
     for (double& v : h) v /= static_cast<double>(cells.size());
   return h;
-}
-
-double median(std::vector<int> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
 }  // namespace

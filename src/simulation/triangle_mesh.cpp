@@ -3,13 +3,12 @@
 
 #include <cmath>
 
+#include "pcl_vote3deep/geometry/angle.h"
 #include "pcl_vote3deep/simulation/sim_random.h"
 
 namespace pcl_vote3deep {
 
-namespace {
-constexpr float kTwoPi = 6.28318530717958647692f;
-}
+namespace {}
 
 void TriangleMesh::clear() {
   vertices.clear();
@@ -69,7 +68,7 @@ void TriangleMesh::addFrustum(float r0, float r1, float height, int segments, Ma
   if (segments < 3) segments = 3;
   const int base = static_cast<int>(vertices.size());
   for (int i = 0; i < segments; ++i) {
-    const float a = kTwoPi * static_cast<float>(i) / static_cast<float>(segments);
+    const float a = kTwoPiF * static_cast<float>(i) / static_cast<float>(segments);
     const float c = std::cos(a), s = std::sin(a);
     vertices.push_back(pose * Eigen::Vector3f(r0 * c, r0 * s, 0.0f));
     vertices.push_back(pose * Eigen::Vector3f(r1 * c, r1 * s, height));
@@ -99,9 +98,9 @@ void TriangleMesh::addEllipsoid(const Eigen::Vector3f& semi, int rings, int segm
   };
   vertices.push_back(pose * Eigen::Vector3f(0, 0, semi.z() * jitter()));
   for (int r = 1; r < rings; ++r) {
-    const float th = 3.14159265358979f * static_cast<float>(r) / static_cast<float>(rings);
+    const float th = kPiF * static_cast<float>(r) / static_cast<float>(rings);
     for (int s = 0; s < segments; ++s) {
-      const float ph = kTwoPi * static_cast<float>(s) / static_cast<float>(segments);
+      const float ph = kTwoPiF * static_cast<float>(s) / static_cast<float>(segments);
       const float k = jitter();
       vertices.push_back(pose * Eigen::Vector3f(semi.x() * std::sin(th) * std::cos(ph) * k,
                                                 semi.y() * std::sin(th) * std::sin(ph) * k,

@@ -18,6 +18,10 @@ vote3deep_add_module(training
     detection_validation.cpp
     training_curves.cpp
     trainer.cpp
+    trainer_checkpoint.cpp
+    trainer_logs.cpp
+    trainer_json.cpp
+    example_encoding.cpp
     mpi_communicator.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/source_version.cpp
   PUBLIC_DEPS pcl_vote3deep_engine pcl_vote3deep_detection pcl_vote3deep_evaluation

@@ -1,3 +1,6 @@
+// Trainer: the training loop -- the examples of a run, epochs of SGD, hard negative mining and
+// validation rounds (checkpoints and resume: trainer_checkpoint.cpp; logs and curves:
+// trainer_logs.cpp).
 #include "pcl_vote3deep/training/trainer.h"
 
 #include <omp.h>
@@ -5,19 +8,19 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 
+#include "example_encoding.h"
 #include "pcl_vote3deep/engine/hinge_loss.h"
 #include "pcl_vote3deep/io/file_io.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 #include "pcl_vote3deep/training/class_box.h"
 #include "pcl_vote3deep/training/source_version.h"
-#include "pcl_vote3deep/training/training_curves.h"
+#include "run_folder.h"
+#include "trainer_json.h"
 
 namespace pcl_vote3deep {
 
@@ -26,240 +29,9 @@ using nlohmann::json;
 
 namespace {
 
-constexpr char kCheckpointMagic[8] = {'V', '3', 'D', 'T', 'R', 'A', 'I', 'N'};
-constexpr std::uint32_t kCheckpointVersion = 1;
-
 double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
-
-// ---- little binary writer/reader for checkpoints and gathered examples ----
-struct ByteWriter {
-  std::vector<std::uint8_t> b;
-  template <typename T>
-  void put(const T& v) {
-    const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
-    b.insert(b.end(), p, p + sizeof(T));
-  }
-  void putFloats(const std::vector<float>& v) {
-    put<std::uint64_t>(v.size());
-    const auto* p = reinterpret_cast<const std::uint8_t*>(v.data());
-    b.insert(b.end(), p, p + v.size() * sizeof(float));
-  }
-  void putString(const std::string& s) {
-    put<std::uint64_t>(s.size());
-    b.insert(b.end(), s.begin(), s.end());
-  }
-};
-struct ByteReader {
-  const std::vector<std::uint8_t>& b;
-  std::size_t pos = 0;
-  std::string source;
-  template <typename T>
-  T get() {
-    if (pos + sizeof(T) > b.size()) throw TrainingDataError(source + ": truncated");
-    T v;
-    std::memcpy(&v, b.data() + pos, sizeof(T));
-    pos += sizeof(T);
-    return v;
-  }
-  std::vector<float> getFloats() {
-    const auto n = get<std::uint64_t>();
-    if (n > (b.size() - pos) / sizeof(float)) throw TrainingDataError(source + ": truncated");
-    std::vector<float> v(n);
-    std::memcpy(v.data(), b.data() + pos, n * sizeof(float));
-    pos += n * sizeof(float);
-    return v;
-  }
-  std::string getString() {
-    const auto n = get<std::uint64_t>();
-    if (n > b.size() - pos) throw TrainingDataError(source + ": truncated");
-    std::string s(b.begin() + pos, b.begin() + pos + n);
-    pos += n;
-    return s;
-  }
-};
-
-void putExample(ByteWriter& w, const TrainingExample& e, bool with_points) {
-  w.put<std::int32_t>(e.frame);
-  w.put<std::int32_t>(e.label);
-  w.put<std::uint8_t>(static_cast<std::uint8_t>(e.source));
-  w.put<float>(e.heading);
-  w.put<float>(e.centre.x());
-  w.put<float>(e.centre.y());
-  w.put<float>(e.centre.z());
-  w.put<float>(e.score);
-  if (with_points) w.putFloats(e.points);
-}
-TrainingExample getExample(ByteReader& r, bool with_points) {
-  TrainingExample e;
-  e.frame = r.get<std::int32_t>();
-  e.label = r.get<std::int32_t>();
-  e.source = static_cast<ExampleSource>(r.get<std::uint8_t>());
-  e.heading = r.get<float>();
-  const float x = r.get<float>(), y = r.get<float>(), z = r.get<float>();
-  e.centre = Eigen::Vector3f(x, y, z);
-  e.score = r.get<float>();
-  if (with_points) e.points = r.getFloats();
-  return e;
-}
-
-std::vector<std::uint8_t> readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw TrainingDataError(path + ": cannot read");
-  return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in),
-                                   std::istreambuf_iterator<char>());
-}
-
-json validationToJson(const ValidationResult& v) {
-  return json{{"valid", v.valid},
-              {"ap_image", v.ap_image},
-              {"ap_bev", v.ap_bev},
-              {"ap_3d", v.ap_3d},
-              {"ap40_image", v.ap40_image},
-              {"ap40_3d", v.ap40_3d},
-              {"n_gt", v.n_gt},
-              {"n_detections", v.n_detections},
-              {"recall", v.recall},
-              {"precision", v.precision},
-              {"ap_image_loose", v.ap_image_loose},
-              {"ap_3d_loose", v.ap_3d_loose}};
-}
-ValidationResult validationFromJson(const json& j) {
-  ValidationResult v;
-  v.valid = j.at("valid");
-  v.ap_image = j.at("ap_image");
-  v.ap_bev = j.at("ap_bev");
-  v.ap_3d = j.at("ap_3d");
-  v.ap40_image = j.at("ap40_image");
-  v.ap40_3d = j.at("ap40_3d");
-  v.ap_image_loose = j.at("ap_image_loose");
-  v.ap_3d_loose = j.at("ap_3d_loose");
-  v.n_gt = j.at("n_gt");
-  v.n_detections = j.at("n_detections");
-  v.recall = j.at("recall").get<std::vector<double>>();
-  v.precision = j.at("precision").get<std::vector<double>>();
-  return v;
-}
-json recordToJson(const EpochRecord& r) {
-  json v = json::array();
-  for (const auto& x : r.validation) v.push_back(validationToJson(x));
-  return json{{"epoch", r.epoch},
-              {"loss", r.loss},
-              {"hinge", r.hinge},
-              {"l1", r.l1},
-              {"accuracy", r.accuracy},
-              {"examples", r.examples},
-              {"positives", r.positives},
-              {"negatives", r.negatives},
-              {"mined", r.mined},
-              {"examples_per_s", r.examples_per_s},
-              {"seconds", r.seconds},
-              {"sparsity", r.sparsity},
-              {"validation", v},
-              {"mined_added", r.mined_added},
-              {"hnm_seconds", r.hnm_seconds},
-              {"validation_seconds", r.validation_seconds}};
-}
-EpochRecord recordFromJson(const json& j) {
-  EpochRecord r;
-  r.epoch = j.at("epoch");
-  r.loss = j.at("loss");
-  r.hinge = j.at("hinge");
-  r.l1 = j.at("l1");
-  r.accuracy = j.at("accuracy");
-  r.examples = j.at("examples");
-  r.positives = j.at("positives");
-  r.negatives = j.at("negatives");
-  r.mined = j.at("mined");
-  r.examples_per_s = j.at("examples_per_s");
-  r.seconds = j.at("seconds");
-  r.sparsity = j.at("sparsity").get<std::vector<double>>();
-  for (const auto& v : j.at("validation")) r.validation.push_back(validationFromJson(v));
-  r.mined_added = j.at("mined_added");
-  r.hnm_seconds = j.at("hnm_seconds");
-  r.validation_seconds = j.at("validation_seconds");
-  return r;
-}
-
-json setToJson(const TrainingSet& s) {
-  json folders = json::array();
-  for (const DataFolder& f : s.folders())
-    folders.push_back(json{{"path", f.path}, {"weight", f.weight}});
-  json j{{"folders", folders}};
-  if (s.ids()) j["ids"] = *s.ids();
-  return j;
-}
-TrainingSet setFromJson(const json& j, const std::string& class_name, const std::string& what) {
-  std::vector<DataFolder> folders;
-  for (const auto& f : j.at("folders")) folders.push_back(DataFolder{f.at("path"), f.at("weight")});
-  std::optional<std::vector<std::string>> ids;
-  if (j.contains("ids")) ids = j.at("ids").get<std::vector<std::string>>();
-  return TrainingSet::load(folders, class_name, ids, what);
-}
-
-json optionsToJson(const TrainerOptions& o) {
-  return json{{"class_name", o.class_name},
-              {"model", std::string(1, o.model)},
-              {"hidden_filters", o.hidden_filters},
-              {"l1_lambda", o.l1_lambda},
-              {"epochs", o.epochs},
-              {"batch_size", o.batch_size},
-              {"learning_rate", o.sgd.learning_rate},
-              {"momentum", o.sgd.momentum},
-              {"weight_decay", o.sgd.weight_decay},
-              {"seed", o.seed},
-              {"threads", o.threads},
-              {"hnm_every", o.hnm_every},
-              {"positive_fraction", o.positive_fraction},
-              {"hnm_per_frame", o.hnm.per_frame},
-              {"hnm_threshold", o.hnm.score_threshold},
-              {"hnm_max_overlap", o.hnm.max_overlap},
-              {"val_every", o.val_every},
-              {"val_threshold", o.validation.score_threshold},
-              {"val_max_detections", o.validation.max_detections},
-              {"orientations", o.orientations},
-              {"cell_size", o.cell_size},
-              {"min_points", o.min_points},
-              {"percentile", o.percentile},
-              {"output_percentile", o.output_percentile},
-              {"command_line", o.command_line},
-              {"init_model", o.init_model}};
-}
-TrainerOptions optionsFromJson(const json& j) {
-  TrainerOptions o;
-  o.class_name = j.at("class_name");
-  o.model = j.at("model").get<std::string>().at(0);
-  o.hidden_filters = j.at("hidden_filters");
-  o.l1_lambda = j.at("l1_lambda");
-  o.epochs = j.at("epochs");
-  o.batch_size = j.at("batch_size");
-  o.sgd.learning_rate = j.at("learning_rate");
-  o.sgd.momentum = j.at("momentum");
-  o.sgd.weight_decay = j.at("weight_decay");
-  o.seed = j.at("seed");
-  o.threads = j.at("threads");
-  o.hnm_every = j.at("hnm_every");
-  o.positive_fraction = j.value("positive_fraction", 0.0f);  // absent in older runs: off
-  o.hnm.per_frame = j.at("hnm_per_frame");
-  o.hnm.score_threshold = j.at("hnm_threshold");
-  o.hnm.max_overlap = j.at("hnm_max_overlap");
-  o.val_every = j.at("val_every");
-  o.validation.score_threshold = j.at("val_threshold");
-  o.validation.max_detections = j.at("val_max_detections");
-  o.orientations = j.at("orientations");
-  o.cell_size = j.at("cell_size");
-  o.min_points = j.at("min_points");
-  o.percentile = j.at("percentile");
-  // Runs started before the output box existed reported the class box.
-  o.output_percentile = j.value("output_percentile", 0.0f);
-  o.command_line = j.value("command_line", std::string());
-  o.init_model = j.value("init_model", std::string());  // absent in older runs: He init
-  return o;
-}
-
-/// The run folder's copy of TrainerOptions::init_model.
-constexpr const char* kInitModelFile = "init.v3dmodel";
 
 /// Throws std::invalid_argument if `init` cannot start a run with options `o`.
 void checkInitModel(const Model& init, const TrainerOptions& o) {
@@ -326,16 +98,8 @@ Trainer::Trainer(const TrainerOptions& options, TrainingSet training,
     if (!options_.init_model.empty() &&
         !(fs::exists(copy) && fs::equivalent(options_.init_model, copy)))
       fs::copy_file(options_.init_model, copy, fs::copy_options::overwrite_existing);
-    writeWholeFileAtomic((fs::path(run_dir_) / "run.json").string(), optionsJson());
+    writeWholeFileAtomic((fs::path(run_dir_) / kRunFile).string(), optionsJson());
   }
-}
-
-std::string Trainer::optionsJson() const {
-  json v = json::array();
-  for (const TrainingSet& s : validation_) v.push_back(setToJson(s));
-  return json{
-      {"options", optionsToJson(options_)}, {"training", setToJson(training_)}, {"validation", v}}
-      .dump(2);
 }
 
 void Trainer::prepare(const Model* init) {
@@ -436,7 +200,7 @@ Model Trainer::currentModel() const {
 }
 
 std::string Trainer::provenance() const {
-  json opts = optionsToJson(options_);
+  json opts = options_;
   opts.erase("threads");  // results do not depend on it (tested): keep models comparable
   opts.erase("command_line");
   json j{{"trainer", "vote3deep_train"},
@@ -444,7 +208,7 @@ std::string Trainer::provenance() const {
          {"command", options_.command_line},
          {"source_version", sourceVersion()},
          {"library_version", libraryVersion()},
-         {"training", setToJson(training_)},
+         {"training", trainingSetJson(training_)},
          {"training_frames", training_.frames().size()},
          {"positives", numPositives()},
          {"epochs_done", epoch_},
@@ -474,7 +238,7 @@ void Trainer::extendTo(int epochs, const std::string& note, const ProgressCallba
       options_.hnm.per_frame > 0 && !history_.empty())
     mine(progress, history_.back());
   if (comm_->rank() == 0) {
-    writeWholeFileAtomic((fs::path(run_dir_) / "run.json").string(), optionsJson());
+    writeWholeFileAtomic((fs::path(run_dir_) / kRunFile).string(), optionsJson());
     writeCheckpoint();
     writeLogs();
   }
@@ -669,9 +433,9 @@ void Trainer::mine(const ProgressCallback& progress, EpochRecord& rec) {
   w.put<std::uint32_t>(n_local);
   for (const auto& e : local) putExample(w, e, true);
   std::vector<TrainingExample> all;
-  const auto blobs = comm_->allGather(w.b);
+  const auto blobs = comm_->allGather(w.bytes());
   for (const auto& blob : blobs) {
-    ByteReader r{blob, 0, "gathered negatives"};
+    ByteReader<TrainingDataError> r(blob, 0, "gathered negatives");
     const auto n = r.get<std::uint32_t>();
     for (std::uint32_t i = 0; i < n; ++i) all.push_back(getExample(r, true));
   }
@@ -706,167 +470,6 @@ void Trainer::validate(const ProgressCallback& progress, EpochRecord& rec) {
     const Model m = currentModel();
     saveModel((fs::path(run_dir_) / "best.v3dmodel").string(), *m.network, m.metadata);
   }
-}
-
-void Trainer::writeCheckpoint() const {
-  ByteWriter w;
-  w.b.insert(w.b.end(), kCheckpointMagic, kCheckpointMagic + 8);
-  w.put<std::uint32_t>(kCheckpointVersion);
-  json hist = json::array();
-  for (const auto& r : history_) hist.push_back(recordToJson(r));
-  const json head{{"run", json::parse(optionsJson())}, {"epoch", epoch_},
-                  {"steps", optimizer_->steps()},      {"best_ap", best_ap_},
-                  {"best_epoch", best_epoch_},         {"history", hist}};
-  w.putString(head.dump());
-  w.putFloats(net_->flatParameters());
-  w.putFloats(optimizer_->velocity());
-  std::vector<const TrainingExample*> mined;
-  for (const auto& e : examples_)
-    if (e.source == ExampleSource::kMinedNegative) mined.push_back(&e);
-  w.put<std::uint64_t>(mined.size());
-  for (const TrainingExample* e : mined) putExample(w, *e, false);
-  w.put<std::uint32_t>(crc32(w.b.data(), w.b.size()));
-  writeWholeFileAtomic((fs::path(run_dir_) / "checkpoint.bin").string(),
-                       std::string(w.b.begin(), w.b.end()));
-}
-
-std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, Communicator::Ptr comm,
-                                         const std::vector<TrainingSet>* validation_override) {
-  const std::string path = (fs::path(run_dir) / "checkpoint.bin").string();
-  if (!fs::is_regular_file(path)) throw TrainingDataError(path + ": no checkpoint to resume from");
-  const std::vector<std::uint8_t> bytes = readFile(path);
-  if (bytes.size() < 16 || std::memcmp(bytes.data(), kCheckpointMagic, 8) != 0)
-    throw TrainingDataError(path + ": not a vote3deep training checkpoint");
-  std::uint32_t stored_crc;
-  std::memcpy(&stored_crc, bytes.data() + bytes.size() - 4, 4);
-  if (crc32(bytes.data(), bytes.size() - 4) != stored_crc)
-    throw TrainingDataError(path + ": checksum mismatch (damaged checkpoint)");
-  ByteReader r{bytes, 8, path};
-  if (r.get<std::uint32_t>() != kCheckpointVersion)
-    throw TrainingDataError(path + ": unknown checkpoint version");
-  json head;
-  try {
-    head = json::parse(r.getString());
-  } catch (const std::exception& e) {
-    throw TrainingDataError(path + ": bad header: " + e.what());
-  }
-  std::unique_ptr<Trainer> t(new Trainer());
-  t->run_dir_ = run_dir;
-  t->comm_ = comm ? comm : std::make_shared<SingleProcessCommunicator>();
-  const json& run = head.at("run");
-  t->options_ = optionsFromJson(run.at("options"));
-  t->training_ = setFromJson(run.at("training"), t->options_.class_name, "training");
-  if (validation_override) {
-    t->validation_ = *validation_override;
-  } else {
-    for (const auto& v : run.at("validation"))
-      t->validation_.push_back(setFromJson(v, t->options_.class_name, "validation"));
-  }
-  if (t->options_.init_model.empty()) {
-    t->prepare();
-  } else {
-    const Model init = loadModel((fs::path(run_dir) / kInitModelFile).string());
-    t->prepare(&init);
-  }
-  t->net_->setFlatParameters(r.getFloats());
-  const std::vector<float> velocity = r.getFloats();
-  t->optimizer_->setState(velocity, head.at("steps").get<std::uint64_t>());
-  t->epoch_ = head.at("epoch");
-  t->best_ap_ = head.at("best_ap");
-  t->best_epoch_ = head.at("best_epoch");
-  for (const auto& h : head.at("history")) t->history_.push_back(recordFromJson(h));
-  // Mined negatives: re-cut from their frames.
-  const auto n_mined = r.get<std::uint64_t>();
-  std::vector<TrainingExample> mined;
-  for (std::uint64_t i = 0; i < n_mined; ++i) mined.push_back(getExample(r, false));
-  int loaded = -1;
-  pcl::PointCloud<pcl::PointXYZI>::Ptr view;
-  std::vector<std::size_t> idx(mined.size());
-  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
-  std::stable_sort(idx.begin(), idx.end(),
-                   [&](std::size_t a, std::size_t b) { return mined[a].frame < mined[b].frame; });
-  std::vector<TrainingExample> recut(mined.size());
-  for (std::size_t i : idx) {
-    const TrainingExample& m = mined[i];
-    if (m.frame < 0 || m.frame >= static_cast<int>(t->training_.frames().size()))
-      throw TrainingDataError(path + ": mined negative of an unknown frame");
-    if (m.frame != loaded) {
-      const TrainingFrame& f = t->training_.frames()[static_cast<std::size_t>(m.frame)];
-      pcl::PointCloud<pcl::PointXYZI> cloud;
-      loadPointCloud(f.cloud_path, cloud);
-      view = cameraViewCloud(cloud, f.calibration);
-      loaded = m.frame;
-    }
-    TrainingExample e =
-        t->extractor_->cut(*view, m.centre, m.heading, -1, ExampleSource::kMinedNegative, m.frame);
-    e.score = m.score;
-    recut[i] = std::move(e);
-  }
-  for (auto& e : recut) t->examples_.push_back(std::move(e));
-  return t;
-}
-
-void Trainer::writeLogs() const {
-  std::ostringstream csv;
-  const std::size_t n_hidden = net_->numLayers() - 1;
-  csv << "epoch,loss,hinge,l1,accuracy,examples,positives,negatives,mined,examples_per_s,"
-         "seconds,hnm_seconds,validation_seconds";
-  for (std::size_t l = 0; l < n_hidden; ++l) csv << ",sparsity_layer" << l;
-  for (std::size_t v = 0; v < validation_.size(); ++v)
-    for (const char* col : {"ap_image_moderate", "ap_bev_moderate", "ap_3d_moderate",
-                            "ap_image_moderate_loose", "ap_3d_moderate_loose"})
-      csv << ",val" << v + 1 << "_" << col;
-  csv << "\n";
-  for (const EpochRecord& r : history_) {
-    csv << r.epoch << "," << r.loss << "," << r.hinge << "," << r.l1 << "," << r.accuracy << ","
-        << r.examples << "," << r.positives << "," << r.negatives << "," << r.mined << ","
-        << r.examples_per_s << "," << r.seconds << "," << r.hnm_seconds << ","
-        << r.validation_seconds;
-    for (std::size_t l = 0; l < n_hidden; ++l)
-      csv << "," << (l < r.sparsity.size() ? r.sparsity[l] : 0.0);
-    for (std::size_t v = 0; v < validation_.size(); ++v) {
-      if (v < r.validation.size())
-        csv << "," << r.validation[v].ap_image << "," << r.validation[v].ap_bev << ","
-            << r.validation[v].ap_3d << "," << r.validation[v].ap_image_loose << ","
-            << r.validation[v].ap_3d_loose;
-      else
-        csv << ",,,,,";
-    }
-    csv << "\n";
-  }
-  writeWholeFileAtomic((fs::path(run_dir_) / "log.csv").string(), csv.str());
-
-  // Curves.
-  std::vector<CurveSeries> loss(3);
-  loss[0] = CurveSeries{"loss", {}, {}, Rgb{0, 0, 0}};
-  loss[1] = CurveSeries{"hinge", {}, {}, Rgb{200, 40, 40}};
-  loss[2] = CurveSeries{"L1", {}, {}, Rgb{40, 40, 200}};
-  for (const EpochRecord& r : history_) {
-    for (auto& s : loss) s.x.push_back(r.epoch);
-    loss[0].y.push_back(r.loss);
-    loss[1].y.push_back(r.hinge);
-    loss[2].y.push_back(r.l1);
-  }
-  if (options_.l1_lambda == 0.0f) loss.pop_back();
-  drawCurves(loss, "Training loss (" + options_.class_name + ")", "epoch", "loss per example")
-      .savePng((fs::path(run_dir_) / "loss.png").string());
-  const Rgb colors[] = {Rgb{0, 110, 0}, Rgb{200, 40, 40}, Rgb{40, 40, 200}, Rgb{150, 100, 0}};
-  std::vector<CurveSeries> ap;
-  for (std::size_t v = 0; v < validation_.size(); ++v) {
-    CurveSeries img{"val" + std::to_string(v + 1) + " 2D", {}, {}, colors[(2 * v) % 4]};
-    CurveSeries b3{"val" + std::to_string(v + 1) + " 3D", {}, {}, colors[(2 * v + 1) % 4]};
-    for (const EpochRecord& r : history_)
-      if (v < r.validation.size()) {
-        img.x.push_back(r.epoch);
-        img.y.push_back(r.validation[v].ap_image);
-        b3.x.push_back(r.epoch);
-        b3.y.push_back(r.validation[v].ap_3d);
-      }
-    ap.push_back(img);
-    ap.push_back(b3);
-  }
-  drawCurves(ap, "Validation AP, moderate (" + options_.class_name + ")", "epoch", "AP %")
-      .savePng((fs::path(run_dir_) / "ap.png").string());
 }
 
 double Trainer::benchmarkForwardBackward(std::size_t count) {

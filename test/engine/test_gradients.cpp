@@ -31,7 +31,10 @@ std::vector<char> pattern(const LayerCache& c) {
   return p;
 }
 
-int g_skipped = 0, g_compared = 0;
+/// How many finite-difference comparisons a check made, and how many it skipped at a ReLU kink.
+struct Comparisons {
+  int compared = 0, skipped = 0;
+};
 
 // Loss = sum coef(cell, o) * h(cell, o) + L1 penalty.
 double layerLoss(const SparseVotingConvolution& L, const SparseFeatureGrid& in, float lambda,
@@ -48,17 +51,19 @@ double layerLoss(const SparseVotingConvolution& L, const SparseFeatureGrid& in, 
   return loss;
 }
 
-void checkClose(double analytic, double numeric, const std::string& what, bool smooth = true) {
+void checkClose(Comparisons& n, double analytic, double numeric, const std::string& what,
+                bool smooth) {
   if (!smooth) {
-    ++g_skipped;
+    ++n.skipped;
     return;
   }
-  ++g_compared;
+  ++n.compared;
   const double tol = 1e-2 * std::max(1.0, std::fabs(numeric)) + 1e-3;
   EXPECT_NEAR(analytic, numeric, tol) << what;
 }
 
-void checkLayer(KernelSize k, int cin, int cout, bool relu, float lambda, unsigned seed) {
+Comparisons checkLayer(KernelSize k, int cin, int cout, bool relu, float lambda, unsigned seed) {
+  Comparisons n;
   std::mt19937 rng(seed);
   SparseVotingConvolution L(cin, cout, k, relu);
   randomizeLayer(L, rng, 0.2f);
@@ -72,7 +77,8 @@ void checkLayer(KernelSize k, int cin, int cout, bool relu, float lambda, unsign
   L.l1Penalty(cache, lambda, g);
   std::vector<float> gin, gw, gb;
   L.backward(cache, g, &gin, gw, gb);
-  ASSERT_EQ(gin.size(), in.size() * cin);
+  EXPECT_EQ(gin.size(), in.size() * cin);
+  if (gin.size() != in.size() * cin) return n;
   const std::string tag = std::to_string(k.x) + "x" + std::to_string(k.y) + "x" +
                           std::to_string(k.z) + " " + std::to_string(cin) + "->" +
                           std::to_string(cout) + (relu ? " relu" : "") +
@@ -88,7 +94,7 @@ void checkLayer(KernelSize k, int cin, int cout, bool relu, float lambda, unsign
     const double lp = layerLoss(P, in, lambda, &pp);
     P.weights()[i] -= 2 * eps;
     const double lm = layerLoss(P, in, lambda, &pm);
-    checkClose(gw[i], (lp - lm) / (2 * eps), tag + " weight " + std::to_string(i),
+    checkClose(n, gw[i], (lp - lm) / (2 * eps), tag + " weight " + std::to_string(i),
                pp == base && pm == base);
   }
   for (int o = 0; o < cout; ++o) {
@@ -97,7 +103,7 @@ void checkLayer(KernelSize k, int cin, int cout, bool relu, float lambda, unsign
     const double lp = layerLoss(P, in, lambda, &pp);
     P.biases()[o] = L.biases()[o] - eps;
     const double lm = layerLoss(P, in, lambda, &pm);
-    checkClose(gb[o], (lp - lm) / (2 * eps), tag + " bias " + std::to_string(o),
+    checkClose(n, gb[o], (lp - lm) / (2 * eps), tag + " bias " + std::to_string(o),
                pp == base && pm == base);
   }
   std::uniform_int_distribution<std::size_t> pr(0, in.size() - 1);
@@ -109,18 +115,17 @@ void checkLayer(KernelSize k, int cin, int cout, bool relu, float lambda, unsign
     const double lp = layerLoss(L, P, lambda, &pp);
     P.row(r)[c] -= 2 * eps;
     const double lm = layerLoss(L, P, lambda, &pm);
-    checkClose(gin[r * cin + c], (lp - lm) / (2 * eps), tag + " input " + std::to_string(r),
+    checkClose(n, gin[r * cin + c], (lp - lm) / (2 * eps), tag + " input " + std::to_string(r),
                pp == base && pm == base);
   }
+  return n;
 }
 
 TEST(Gradients, LinearLayer) { checkLayer(KernelSize{3, 3, 3}, 3, 2, false, 0.0f, 1); }
 TEST(Gradients, ComparedMostPoints) {
-  // Runs after the layer checks in the same binary only when filtered together; on its own it
-  // re-runs one ReLU case and requires that kinks did not make most comparisons skip.
-  g_skipped = g_compared = 0;
-  checkLayer(KernelSize{3, 3, 3}, 4, 5, true, 0.2f, 11);
-  EXPECT_GT(g_compared, 2 * g_skipped);
+  // One ReLU case: kinks must not make most finite-difference comparisons skip.
+  const Comparisons n = checkLayer(KernelSize{3, 3, 3}, 4, 5, true, 0.2f, 11);
+  EXPECT_GT(n.compared, 2 * n.skipped);
 }
 TEST(Gradients, ReluLayer) { checkLayer(KernelSize{3, 3, 3}, 4, 5, true, 0.0f, 2); }
 TEST(Gradients, AnisotropicReluLayerWithL1) {
@@ -204,7 +209,7 @@ TEST(Gradients, ThreeLayerNetworkWithHingeLossAndL1) {
     const double loss = networkLoss(net, crop, centre, label, lambda, &grads, &base);
     ASSERT_GT(loss, 0.0);
     const float eps = 1e-3f;
-    int checked = 0;
+    Comparisons n;
     for (std::size_t li = 0; li < net.numLayers(); ++li) {
       for (int t = 0; t < 8; ++t) {
         const bool bias = t == 0;
@@ -218,13 +223,12 @@ TEST(Gradients, ThreeLayerNetworkWithHingeLossAndL1) {
         vec[i] = orig;
         const double an = bias ? grads.biases(li)[i] : grads.weights(li)[i];
         checkClose(
-            an, (lp - lm) / (2 * eps),
+            n, an, (lp - lm) / (2 * eps),
             "layer " + std::to_string(li) + (bias ? " bias " : " weight ") + std::to_string(i),
             pp == base && pm == base);
-        checked += pp == base && pm == base;
       }
     }
-    EXPECT_GE(checked, 16);
+    EXPECT_GE(n.compared, 16);
   }
 }
 

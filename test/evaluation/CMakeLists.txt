@@ -1,15 +1,15 @@
 vote3deep_add_gtest(test_evaluation
   SOURCES
-    box_overlap_test.cpp
-    kitti_evaluator_test.cpp
-    kitti_bootstrap_test.cpp
-    kitti_sample_evaluation_test.cpp
-    evaluation_report_test.cpp
-    range_bins_test.cpp
+    test_box_overlap.cpp
+    test_kitti_evaluator.cpp
+    test_kitti_bootstrap.cpp
+    test_kitti_sample_evaluation.cpp
+    test_evaluation_report.cpp
+    test_range_bins.cpp
   LIBS pcl_vote3deep_evaluation nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 if(TARGET vote3deep_eval)
   vote3deep_add_gtest(test_vote3deep_eval
-    SOURCES vote3deep_eval_test.cpp
+    SOURCES test_vote3deep_eval.cpp
     LIBS pcl_vote3deep_evaluation nlohmann_json::nlohmann_json)
   add_dependencies(test_vote3deep_eval vote3deep_eval)
   target_compile_definitions(test_vote3deep_eval PRIVATE

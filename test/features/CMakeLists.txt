@@ -14,8 +14,9 @@ if(TARGET vote3deep_features)
     VOTE3DEEP_FEATURES_APP="$<TARGET_FILE:vote3deep_features>")
   add_dependencies(test_features_app vote3deep_features)
 endif()
-# The same unit tests through the portable scalar path (no SSE2 intrinsics), header-only.
+# The same unit tests through the portable scalar path (no SSE2 intrinsics): the template from
+# its header, the cell grouping compiled here without SIMD instead of linked from the library.
 vote3deep_add_gtest(test_features_scalar
-  SOURCES test_voxel_feature_estimation.cpp
+  SOURCES test_voxel_feature_estimation.cpp ${PROJECT_SOURCE_DIR}/src/features/cell_grouping.cpp
   LIBS pcl_vote3deep_engine pcl_common pcl_filters)
 target_compile_definitions(test_features_scalar PRIVATE PCL_NO_PRECOMPILE PCL_VOTE3DEEP_NO_SIMD)

@@ -2,7 +2,7 @@
 # and scales among them) in child processes under memory and time limits, the hostile-input
 # defects of the io / evaluation / simulation libraries, foreign and careless input (0-255
 # intensity, link loops, damaged results, crafted models), and the apps' exit codes and messages
-# on bad input (apps/app_common.h).
+# on bad input (apps/common/app_common.h).
 vote3deep_add_gtest(test_reader_fuzz
   SOURCES test_reader_fuzz.cpp
   LIBS pcl_vote3deep_io pcl_vote3deep_engine pcl_vote3deep_evaluation pcl_vote3deep_detection

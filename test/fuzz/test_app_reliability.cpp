@@ -1,6 +1,6 @@
 // The apps on hostile input, as a user with messy data would run them: exit codes of
-// apps/app_common.h (0 ok, 1 error, 2 usage, 3 batch with failed inputs), every message naming
-// the file or option at fault, batches that skip a bad input and go on, the evaluator's
+// apps/common/app_common.h (0 ok, 1 error, 2 usage, 3 batch with failed inputs), every message
+// naming the file or option at fault, batches that skip a bad input and go on, the evaluator's
 // result-file count, the simulator's resume manifest, and write failures.  Each case failed
 // before the reliability fixes.
 #include <gtest/gtest.h>

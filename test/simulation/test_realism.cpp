@@ -1,11 +1,9 @@
 // Realism comparison: simulated frames against the real KITTI sample frames on points per frame,
 // ground-return fraction, reflectance (histogram distance and mean) and points per car at
-// 10-20 m.  The tolerances are the aim (each within 25% of the real frames' values);
-// the side-by-side table is printed and written to <build>/realism_table.md (docs/simulation.md).
+// 10-20 m.  The tolerances are the aim (each within 25% of the real frames' values).
+// The side-by-side tables are recorded as test properties (realism_table, realism_table_hybrid);
+// scripts/realism_tables.sh writes them to Markdown files (docs/simulation.md).
 #include <gtest/gtest.h>
-
-#include <cstdio>
-#include <fstream>
 
 #include "pcl_vote3deep/io/frame_source.h"
 #include "pcl_vote3deep/simulation/default_calibration.h"
@@ -146,9 +144,7 @@ TEST(RealismComparison, SimulatedFramesMatchTheRealSampleFrames) {
   ASSERT_GE(sim_summary.objects, 2);
 
   const std::vector<RealismRow> rows = compareRealism(real_summary, sim_summary, 0.25);
-  const std::string table = realismMarkdownTable(rows, real_summary, sim_summary);
-  std::printf("%s", table.c_str());
-  std::ofstream(std::string(VOTE3DEEP_BINARY_DIR) + "/realism_table.md") << table;
+  RecordProperty("realism_table", realismMarkdownTable(rows, real_summary, sim_summary));
   for (const auto& row : rows)
     EXPECT_TRUE(row.within()) << row.quantity << ": real " << row.real << ", simulated "
                               << row.simulated << ", difference " << row.difference;
@@ -186,9 +182,8 @@ TEST(RealismComparison, HybridFramesMatchTheRealSampleFrames) {
   std::vector<RealismRow> rows = compareRealism(real_summary, hybrid, 0.25);
   for (auto& row : rows)  // reported, see above
     if (row.quantity.rfind("points per object", 0) == 0) row.informational = true;
-  const std::string table = realismMarkdownTable(rows, real_summary, hybrid, "hybrid");
-  std::printf("%s", table.c_str());
-  std::ofstream(std::string(VOTE3DEEP_BINARY_DIR) + "/realism_table_hybrid.md") << table;
+  RecordProperty("realism_table_hybrid",
+                 realismMarkdownTable(rows, real_summary, hybrid, "hybrid"));
   int compared = 0;
   for (const auto& row : rows) {
     compared += !row.informational;

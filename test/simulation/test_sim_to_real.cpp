@@ -323,7 +323,7 @@ TEST(SimToRealComparison, DefaultSimulatorStaysCloseToTheRealFrames) {
   EXPECT_EQ(real.cars, 4);
   EXPECT_GE(simulated.cars, 100);
   const SimToRealComparison c = stats.compare(simulated, real, 1);
-  std::printf("%s", simToRealMarkdownTable(c, simulated, real).c_str());
+  RecordProperty("sim_to_real_table", simToRealMarkdownTable(c, simulated, real));
   // Regression bounds, row by row (relative gaps as fractions, TV and AUC absolute).
   // The cabin row (8th) guards against the gross mismatch only: the two real sets differ by
   // 44 % from each other on it (docs/simulation.md, "Car cabins").

@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "pcl_vote3deep/engine/network.h"
+#include "pcl_vote3deep/geometry/angle.h"
 
 namespace pcl_vote3deep {
 
@@ -73,10 +74,10 @@ struct ModelMetadata {
   /// less than 0.7 for most cars (docs/detection.md, "The reported box"), so the trainer stores the
   /// labels' median size here.
   ObjectBox output_box;
-  int orientation_bins = 8;              ///< N orientations the detector runs the network at
-  float orientation_span = 3.14159265f;  ///< rad the N bins span: pi (default) or 2 pi
-  float score_threshold = 0.0f;          ///< detection threshold on the score
-  float nms_overlap = 0.1f;              ///< NMS: maximum 3D IoU of two kept detections
+  int orientation_bins = 8;       ///< N orientations the detector runs the network at
+  float orientation_span = kPiF;  ///< rad the N bins span: pi (default) or 2 pi
+  float score_threshold = 0.0f;   ///< detection threshold on the score
+  float nms_overlap = 0.1f;       ///< NMS: maximum 3D IoU of two kept detections
   std::string features = kVoxelFeatureDefinition;  ///< input feature definition
   /// Full scale of the intensities the model was trained on: they ran over [0, intensity_scale]
   /// (KITTI: reflectance in [0, 1]).  The detector maps a cloud of another scale onto it

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "pcl_vote3deep/engine/sparse_feature_grid.h"
+#include "pcl_vote3deep/features/cell_grouping.h"
 #include "pcl_vote3deep/features/point_types.h"
 
 namespace pcl_vote3deep {
@@ -158,10 +159,9 @@ class VoxelFeatureEstimation : public pcl::Filter<PointT> {
   void applyFilter(PointCloud& output) override;
 
  private:
-  /// Transforms, crops and discretises the input and groups points by cell: afterwards
-  /// sorted_pts_[cell_begin_[c] .. cell_begin_[c + 1]) are cell c's points in the grid frame,
-  /// src_index_[order_[t]] the input index of sorted_pts_[t], cell_coords_[c] the cell.  Fills
-  /// stats_ (all but occupied_cells).
+  /// Transforms and crops the input into cells_.pts (the point-type part) and groups the points
+  /// by cell (cells_.group, compiled once in the library).  Fills stats_ (all but
+  /// occupied_cells).
   void groupPoints();
   /// Mean x, y, z and intensity of cell c's points (its centroid and mean reflectance).
   void cellMean(std::size_t c, double* mean) const;
@@ -176,18 +176,8 @@ class VoxelFeatureEstimation : public pcl::Filter<PointT> {
   VoxelFeatureStats stats_;
 
   // Scratch, reused between calls (the detector runs many orientations per frame).
-  struct GridPoint {
-    float x, y, z, intensity;
-  };
-  std::vector<GridPoint> pts_;             // kept points, grid frame, input order
-  std::vector<std::uint64_t> keys_, tmp_;  // packed cells, then sort keys; sort buffer
-  std::vector<std::uint32_t> hist_;        // radix histograms
-  std::vector<std::uint32_t> src_index_;   // input index of each kept point
-  std::vector<std::uint32_t> slow_;        // kept points needing the exact cell-index path
-  std::vector<std::uint32_t> order_;       // kept points grouped by cell
-  std::vector<std::uint32_t> cell_begin_;  // size cells + 1
-  std::vector<GridPoint> sorted_pts_;      // kept points (grid frame) in order_ order
-  std::vector<CellCoord> cell_coords_;
+  using GridPoint = detail::CellGrouping::GridPoint;
+  detail::CellGrouping cells_;  // kept points and their grouping by cell
 };
 
 }  // namespace pcl_vote3deep

@@ -1,4 +1,5 @@
-// Angles: the one wrap used everywhere (labels, detections, orientation bins, ray patterns).
+// Angles: pi and the one wrap used everywhere (labels, detections, orientation bins, ray
+// patterns, the simulator).
 #pragma once
 
 #include <cmath>
@@ -7,6 +8,9 @@ namespace pcl_vote3deep {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2.0 * kPi;
+/// The float pi and 2 pi: float code multiplies by these (never a literal of its own).
+constexpr float kPiF = static_cast<float>(kPi);
+constexpr float kTwoPiF = static_cast<float>(kTwoPi);
 
 /// Wraps an angle (rad) to [-pi, pi] without loops: exact for any finite input, NaN for
 /// non-finite input (never a hang).
@@ -14,6 +18,12 @@ inline double wrapAngle(double a) { return std::remainder(a, kTwoPi); }
 inline float wrapAngle(float a) {
   return static_cast<float>(std::remainder(static_cast<double>(a), kTwoPi));
 }
+
+/// Wraps a float angle in [-pi, 3 pi) (e.g. a point between two azimuths of [-pi, pi] where the
+/// turn closes over +-pi) to [-pi, pi] by one subtraction of the float 2 pi, exact in float there
+/// (Sterbenz's lemma); float sweeps over a scan use it where wrapAngle's round trip through
+/// double would move the last bit.
+inline float wrapAngleOnce(float a) { return a > kPiF ? a - kTwoPiF : a; }
 
 /// Wraps an angle to [0, period) (e.g. period = pi for headings that are symmetric under a
 /// half turn).

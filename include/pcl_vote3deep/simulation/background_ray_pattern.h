@@ -15,6 +15,8 @@
 #include <limits>
 #include <vector>
 
+#include "pcl_vote3deep/geometry/angle.h"
+
 namespace pcl_vote3deep {
 
 /// One laser ray of a scan.
@@ -48,7 +50,7 @@ struct RayPatternParameters {
   std::vector<float> ring_elevations;
   /// Azimuth step (rad) when it cannot be measured; KITTI's 10 Hz HDL-64E scans fire about
   /// every 0.174 deg (~2070 firings per turn, measured on the sample frames' rings).
-  float default_azimuth_step = 0.174f * static_cast<float>(M_PI) / 180.0f;
+  float default_azimuth_step = 0.174f * kPiF / 180.0f;
   /// Ignore points closer than this (the recording car's own returns) (m).
   float min_range = 1.0f;
   /// No-return rays are generated only for rings whose returns cover at least this fraction

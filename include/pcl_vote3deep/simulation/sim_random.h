@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "pcl_vote3deep/geometry/angle.h"
+
 namespace pcl_vote3deep {
 
 class SimRandom {
@@ -45,7 +47,7 @@ class SimRandom {
   double normal() {
     double u1 = uniform();
     if (u1 < 1e-300) u1 = 1e-300;
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * uniform());
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(kTwoPi * uniform());
   }
   double normal(double mean, double sigma) { return mean + sigma * normal(); }
 

@@ -3,8 +3,6 @@
 // Most cases use 41 frames holding one easy car each: with n_gt >= 41 the benchmark's 41 score
 // thresholds are one per object (recall k/41 for threshold k), so the 41 interpolated
 // precisions are exactly the per-threshold precisions' running maxima.
-#include "pcl_vote3deep/evaluation/kitti_evaluator.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,6 +10,7 @@
 #include <random>
 
 #include "eval_test_utils.h"
+#include "pcl_vote3deep/evaluation/kitti_evaluator.h"
 
 using namespace pcl_vote3deep;
 using namespace pcl_vote3deep::test;

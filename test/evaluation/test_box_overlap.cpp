@@ -1,7 +1,5 @@
 // Box overlaps: image IoU by hand, rotated BEV/3D IoU against a brute-force dense-sampling
 // reference on random box pairs, and the footprint convention against KittiCalibration.
-#include "pcl_vote3deep/evaluation/box_overlap.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,6 +7,7 @@
 #include <cstdint>
 #include <random>
 
+#include "pcl_vote3deep/evaluation/box_overlap.h"
 #include "pcl_vote3deep/io/kitti_calibration.h"
 
 using namespace pcl_vote3deep;

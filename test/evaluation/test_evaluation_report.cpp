@@ -1,7 +1,5 @@
 // Reports (table, JSON, PR curve files), label folder loading, detection projection and the
 // PR plot renderer.
-#include "pcl_vote3deep/evaluation/evaluation_report.h"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -12,6 +10,7 @@
 #include "eval_test_utils.h"
 #include "pcl_vote3deep/evaluation/box_overlap.h"
 #include "pcl_vote3deep/evaluation/detection_projection.h"
+#include "pcl_vote3deep/evaluation/evaluation_report.h"
 #include "pcl_vote3deep/evaluation/label_frames.h"
 #include "pcl_vote3deep/render/pr_curve_plot.h"
 

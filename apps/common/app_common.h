@@ -1,5 +1,5 @@
-// app_common.h: the conventions every vote3deep_* app (and vote3deep_bench) follows.
-// Header-only; apps include it as "app_common.h".
+// app_common.h: the conventions every vote3deep_* app and benchmark follows.
+// Part of the apps' common library (apps/common); they include it as "app_common.h".
 //
 // * One top-level runner:
 //       int main(int argc, char** argv) {

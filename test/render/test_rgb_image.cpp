@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "io/test_util.h"
 #include "pcl_vote3deep/render/rgb_image.h"
-#include "test_util.h"
 
 using namespace pcl_vote3deep;
 
