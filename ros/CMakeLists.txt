@@ -92,7 +92,7 @@ target_compile_options(vote3deep_ros PRIVATE ${VOTE3DEEP_WARNINGS})
 target_include_directories(vote3deep_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${_gen_include}
                            PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 target_include_directories(vote3deep_ros SYSTEM PUBLIC ${_ros_includes})
-target_link_libraries(vote3deep_ros PUBLIC pcl_vote3deep ${_ros_libraries})
+target_link_libraries(vote3deep_ros PUBLIC pcl_vote3deep vote3deep_app_common ${_ros_libraries})
 
 # A catkin-style package folder in the build tree, as roslaunch and pluginlib look for it:
 # package/vote3deep_ros/ (package.xml, the plugin description, launch/) found through
