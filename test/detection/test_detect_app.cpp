@@ -15,6 +15,7 @@
 #include "detection_test_utils.h"
 #include "pcl_vote3deep/io/detection_json.h"
 #include "pcl_vote3deep/io/kitti_label.h"
+#include "pcl_vote3deep/io/point_cloud_io.h"
 
 namespace fs = std::filesystem;
 using namespace pcl_vote3deep;
@@ -235,4 +236,48 @@ TEST_F(DetectApp, ClassesDefaultToTheModelsFolder) {
   ASSERT_EQ(run(VOTE3DEEP_DETECT_APP, args, dir_ / "c.log"), 0) << slurp(dir_ / "c.log");
   EXPECT_NE(slurp(dir_ / "c.log").find("classes Car Pedestrian,"), std::string::npos)
       << slurp(dir_ / "c.log");
+}
+
+// The README's "Detect objects in your own PCD file" commands, with the bundled models: one PCD
+// file, a folder of them, and the demo's picture.  A PCD holding a KITTI scan gives the same
+// result lines as the scan's .bin.
+TEST_F(DetectApp, ReadmeQuickStartOnOwnPcdFiles) {
+  pcl::PointCloud<pcl::PointXYZI> cloud;
+  loadPointCloud((kSample / "velodyne" / "000000.bin").string(), cloud);
+  const fs::path scan = dir_ / "my_scan.pcd", scans = dir_ / "scans";
+  savePointCloud(scan.string(), cloud);
+  fs::create_directories(scans);
+  savePointCloud((scans / "a.pcd").string(), cloud);
+  loadPointCloud((kSample / "velodyne" / "000001.bin").string(), cloud);
+  savePointCloud((scans / "b.pcd").string(), cloud);
+  const auto q = [](const fs::path& p) { return "\"" + p.string() + "\""; };
+
+  ASSERT_EQ(
+      run(VOTE3DEEP_DETECT_APP, q(scan) + " --output " + q(dir_ / "results"), dir_ / "one.log"), 0)
+      << slurp(dir_ / "one.log");
+  ASSERT_EQ(run(VOTE3DEEP_DETECT_APP,
+                q(kSample / "velodyne" / "000000.bin") + " --output " + q(dir_ / "from_bin"),
+                dir_ / "bin.log"),
+            0)
+      << slurp(dir_ / "bin.log");
+  const std::string from_pcd = slurp(dir_ / "results" / "my_scan.txt");
+  EXPECT_FALSE(from_pcd.empty());
+  EXPECT_EQ(from_pcd, slurp(dir_ / "from_bin" / "000000.txt"));
+
+  ASSERT_EQ(run(VOTE3DEEP_DETECT_APP,
+                q(scans) + " --output " + q(dir_ / "results2") + " --classes Car -t 2 --stats " +
+                    q(dir_ / "stats.json"),
+                dir_ / "folder.log"),
+            0)
+      << slurp(dir_ / "folder.log");
+  EXPECT_EQ(stems(dir_ / "results2"), (std::set<std::string>{"a", "b"}));
+  for (const char* id : {"a", "b"})
+    for (const KittiObject& o :
+         readKittiLabels((dir_ / "results2" / (std::string(id) + ".txt")).string()))
+      EXPECT_EQ(o.type, "Car");
+  EXPECT_NE(slurp(dir_ / "stats.json").find("\"total_ms\""), std::string::npos);
+
+  ASSERT_EQ(run(VOTE3DEEP_DEMO_APP, q(scan) + " -o " + q(dir_ / "my_scan"), dir_ / "demo.log"), 0)
+      << slurp(dir_ / "demo.log");
+  EXPECT_GT(fs::file_size(dir_ / "my_scan_bev.png"), 1000u);
 }
