@@ -103,10 +103,12 @@ TEST(Vote3DeepEvalApp, RangeBins) {
   // bin every object found (recall 1), the bins' ground truth adding up to the whole's.
   const fs::path dir = tempDir("eval_app_range");
   const std::string labels = kSample + "/label_2";
-  ASSERT_EQ(run("--gt " + labels + " --results " + labels + " --metric bev --range-bins --json " +
+  const std::string scored = scoredLabels(dir);
+  ASSERT_EQ(run("--gt " + labels + " --results " + scored + " --metric bev --range-bins --json " +
                     (dir / "range.json").string(),
                 dir / "log.txt"),
-            0);
+            0)
+      << slurp(dir / "log.txt");
   const std::string log = slurp(dir / "log.txt");
   EXPECT_NE(log.find("by range from the sensor"), std::string::npos) << log;
   const auto j = nlohmann::json::parse(slurp(dir / "range.json"));
