@@ -21,8 +21,10 @@
 #include "model_directory.h"
 #include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
+#include "pcl_vote3deep/detection/kitti_results.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/bundled_model_directory.h"
+#include "pcl_vote3deep/io/camera_frustum_filter.h"
 #include "pcl_vote3deep/io/kitti_box.h"
 #include "pcl_vote3deep/io/kitti_label.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
@@ -97,22 +99,38 @@ int body(int argc, char** argv) {
   if (!labels_file.empty()) labels = readKittiLabels(labels_file);
 
   Vote3DeepDetector<pcl::PointXYZI> detector;
-  detector.setModels(models);
-  detector.setNumOrientations(orientations);
+  detector.setModels(models);  // configureFromModels: each model's own defaults
+  if (orientations > 0) detector.setNumOrientations(orientations);
   detector.setNumThreads(threads);
   detector.setHeadingRefinement(app::parseRefinedClasses("--refine-heading", refine_heading));
   detector.setCentreRefinement(app::parseRefinedClasses("--refine-centre", refine_centre));
-  detector.setNmsOverlap(models.front().metadata.nms_overlap);
   detector.setMaxDetectionsPerClass(app::parseInteger<int>("--top", top_text, 0, 1 << 20));
   if (!threshold_text.empty()) {
     const double t = app::parseReal("--threshold", threshold_text);
     for (const Model& m : models)
       detector.setScoreThreshold(m.metadata.class_name, static_cast<float>(t));
   }
-  if (calib) detector.setCalibration(*calib);
+  // With a calibration: the camera's view in, the detections that project into the image out.
   detector.setInputCloud(cloud);
-  std::vector<Detection> dets;
-  detector.detect(dets);
+  if (calib) {
+    CameraFrustumFilter<pcl::PointXYZI> view;
+    view.setCalibration(*calib);
+    view.setInputCloud(cloud);
+    auto in_view = std::make_shared<pcl::Indices>();
+    view.filter(*in_view);
+    detector.setIndices(in_view);
+  }
+  std::vector<Detection> all, dets;
+  detector.detect(all);
+  std::vector<KittiObject> results;
+  for (const Detection& d : all) {
+    if (!calib) {
+      dets.push_back(d);
+    } else if (const auto line = toKittiResult(d, *calib)) {
+      dets.push_back(d);
+      results.push_back(*line);
+    }
+  }
   const DetectionTiming& t = detector.getLastTiming();
 
   std::printf("%s: %zu points (%zu after cropping), %zu detections in %.1f ms (%d orientations)\n",
@@ -152,9 +170,8 @@ int body(int argc, char** argv) {
     for (const KittiObject& l : labels)
       if (l.type != "DontCare" && l.length > 0)
         drawBoxOnCameraImage(cam, l, *calib, {255, 255, 255}, 1);
-    for (const Detection& d : dets)
-      if (d.has_camera)
-        drawBoxOnCameraImage(cam, d.camera, *calib, BirdEyeView::labelColour(d.class_name), 2);
+    for (const KittiObject& r : results)
+      drawBoxOnCameraImage(cam, r, *calib, BirdEyeView::labelColour(r.type), 2);
     const std::string cam_path = prefix + "_camera.png";
     cam.savePng(cam_path);
     std::printf("wrote %s\n", cam_path.c_str());

@@ -13,6 +13,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <array>
 #include <boost/program_options.hpp>
 #include <chrono>
 #include <cmath>
@@ -23,6 +24,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -32,11 +34,12 @@
 #include "model_directory.h"
 #include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
+#include "pcl_vote3deep/detection/kitti_results.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/bundled_model_directory.h"
+#include "pcl_vote3deep/io/camera_frustum_filter.h"
 #include "pcl_vote3deep/io/file_io.h"
 #include "pcl_vote3deep/io/frame_source.h"
-#include "pcl_vote3deep/io/kitti_box.h"
 #include "pcl_vote3deep/io/kitti_label.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 
@@ -115,34 +118,46 @@ std::string fmtMs(const RunningStat& s) {
   return b;
 }
 
-int body(int argc, char** argv) {
-  std::vector<std::string> inputs, classes_list;
-  std::string output, models_dir, calib, classes = "Car,Pedestrian,Cyclist", stats_file, shard,
-                                         orientations_text = "0", threads_text = "0", nms_text,
-                                         nms_measure = "bev", threshold_text;
-  std::string crop;
-  Vote3DeepDetector<pcl::PointXYZI> detector;
-  std::string crop_help =
-      "crop volume in the sensor frame in metres, --crop=XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX (default ";
-  {
-    Eigen::Vector3f lo, hi;
-    detector.getCropBox(lo, hi);
-    for (int a = 0; a < 6; ++a) {
-      char v[32];
-      std::snprintf(v, sizeof(v), "%s%g", a ? "," : "", a < 3 ? lo[a] : hi[a - 3]);
-      crop_help += v;
-    }
-    crop_help += ")";
-  }
+/// The command line, parsed and checked.
+struct Options {
+  std::vector<std::string> inputs;
+  std::string output, models_dir, calib, stats_file;
+  std::set<std::string> classes;
+  int orientations = 0, threads = 0, shard_k = 0, shard_n = 1;
+  std::vector<std::string> refine_heading, refine_centre;
+  std::optional<std::array<double, 6>> crop;
+  std::optional<double> nms_overlap, threshold;
+  NmsOverlap nms_measure = NmsOverlap::kBev;
   bool overwrite = false;
+};
+
+/// "(default XMIN,...,ZMAX)" of the detector's crop volume, for --help.
+std::string cropHelp(const Vote3DeepDetector<pcl::PointXYZI>& detector) {
+  std::string help =
+      "crop volume in the sensor frame in metres, --crop=XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX (default ";
+  Eigen::Vector3f lo, hi;
+  detector.getCropBox(lo, hi);
+  for (int a = 0; a < 6; ++a) {
+    char v[32];
+    std::snprintf(v, sizeof(v), "%s%g", a ? "," : "", a < 3 ? lo[a] : hi[a - 3]);
+    help += v;
+  }
+  return help + ")";
+}
+
+/// Parses the command line; nullopt after --help.  Throws UsageError.
+std::optional<Options> parseOptions(int argc, char** argv, const std::string& crop_help) {
+  Options o;
+  std::string classes = "Car,Pedestrian,Cyclist", shard, orientations_text = "0",
+              threads_text = "0", nms_text, nms_measure = "bev", threshold_text, crop;
   std::string refine_heading = app::joinNames(defaultHeadingRefinementClasses());
   std::string refine_centre = app::joinNames(defaultCentreRefinementClasses());
   po::options_description opts("vote3deep_detect INPUT... --output DIR [options]");
-  opts.add_options()("help,h", "this help")("output,o", po::value(&output),
+  opts.add_options()("help,h", "this help")("output,o", po::value(&o.output),
                                             "folder for the KITTI result files (<id>.txt)")(
-      "models,m", po::value(&models_dir),
+      "models,m", po::value(&o.models_dir),
       "folder of *.v3dmodel files (default: the bundled models)")(
-      "calib,c", po::value(&calib),
+      "calib,c", po::value(&o.calib),
       "KITTI calib folder (calib/<id>.txt) or one calib file for all frames: crops to the "
       "camera's view, fills 2D boxes, drops detections outside the image")(
       "classes", po::value(&classes)->default_value(classes), "classes to detect")(
@@ -150,8 +165,8 @@ int body(int argc, char** argv) {
       "orientations N over 180 degrees (default: the models')")(
       "threads,t", po::value(&threads_text), "threads (default: all cores)")(
       "crop", po::value(&crop), crop_help.c_str())(
-      "stats", po::value(&stats_file), "JSON file: per-frame timing, cells, sparsity, memory")(
-      "overwrite", po::bool_switch(&overwrite), "redo frames whose result file exists")(
+      "stats", po::value(&o.stats_file), "JSON file: per-frame timing, cells, sparsity, memory")(
+      "overwrite", po::bool_switch(&o.overwrite), "redo frames whose result file exists")(
       "refine-heading", po::value(&refine_heading)->default_value(refine_heading),
       "classes whose headings are fitted to their points within their orientation bin, or "
       "'none' for the paper's bin headings (README: heading refinement)")(
@@ -164,38 +179,25 @@ int body(int argc, char** argv) {
       "nms", po::value(&nms_measure)->default_value(nms_measure),
       "NMS overlap measure: bev (rotated ground-plane IoU) or 3d (rotated 3D IoU)")(
       "threshold", po::value(&threshold_text),
-      "score threshold for every class (default: each model's)")("input", po::value(&inputs),
+      "score threshold for every class (default: each model's)")("input", po::value(&o.inputs),
                                                                  "clouds and folders");
   po::positional_options_description pos;
   pos.add("input", -1);
   po::variables_map vm;
-  if (!app::parseCommandLine(argc, argv, opts, pos, vm)) return app::kExitSuccess;
-  if (inputs.empty()) throw UsageError("no INPUT given");
-  if (output.empty()) throw UsageError("--output is required");
-  const int orientations = app::parseInteger<int>("--orientations", orientations_text, 0, 360);
-  const int threads = app::parseInteger<int>("--threads", threads_text, 0, 1024);
-  int shard_k = 0, shard_n = 1;
+  if (!app::parseCommandLine(argc, argv, opts, pos, vm)) return std::nullopt;
+  if (o.inputs.empty()) throw UsageError("no INPUT given");
+  if (o.output.empty()) throw UsageError("--output is required");
+  o.orientations = app::parseInteger<int>("--orientations", orientations_text, 0, 360);
+  o.threads = app::parseInteger<int>("--threads", threads_text, 0, 1024);
   if (!shard.empty()) {
     const auto slash = shard.find('/');
     if (slash == std::string::npos) throw UsageError("--shard '" + shard + "' is not K/N");
-    shard_n = app::parseInteger<int>("--shard", shard.substr(slash + 1), 1, 1 << 30);
-    shard_k = app::parseInteger<int>("--shard", shard.substr(0, slash), 0, shard_n - 1);
+    o.shard_n = app::parseInteger<int>("--shard", shard.substr(slash + 1), 1, 1 << 30);
+    o.shard_k = app::parseInteger<int>("--shard", shard.substr(0, slash), 0, o.shard_n - 1);
   }
-  std::set<std::string> wanted;
-  for (const std::string& c : app::parseNameList("--classes", classes)) wanted.insert(c);
-
-  // Models.
-  if (models_dir.empty()) models_dir = bundledModelDirectory();
-  std::vector<Model> models;
-  {
-    app::InputScope scope(models_dir);
-    models = app::loadModelDirectory(models_dir, wanted);
-  }
-  detector.setModels(models);
-  detector.setNumOrientations(orientations);
-  detector.setNumThreads(threads);
-  detector.setHeadingRefinement(app::parseRefinedClasses("--refine-heading", refine_heading));
-  detector.setCentreRefinement(app::parseRefinedClasses("--refine-centre", refine_centre));
+  for (const std::string& c : app::parseNameList("--classes", classes)) o.classes.insert(c);
+  o.refine_heading = app::parseRefinedClasses("--refine-heading", refine_heading);
+  o.refine_centre = app::parseRefinedClasses("--refine-centre", refine_centre);
   if (!crop.empty()) {
     const std::vector<double> c = app::parseRealList("--crop", crop);
     if (c.size() != 6)
@@ -203,160 +205,231 @@ int body(int argc, char** argv) {
     for (int a = 0; a < 3; ++a)
       if (!(c[a] <= c[a + 3]))
         throw UsageError("--crop '" + crop + "': a minimum exceeds its maximum");
-    detector.setCropBox(Eigen::Vector3d(c[0], c[1], c[2]).cast<float>(),
-                        Eigen::Vector3d(c[3], c[4], c[5]).cast<float>());
+    o.crop = std::array<double, 6>{c[0], c[1], c[2], c[3], c[4], c[5]};
   }
   if (nms_measure != "bev" && nms_measure != "3d")
     throw UsageError("--nms '" + nms_measure + "' is neither bev nor 3d");
-  const double nms_overlap = nms_text.empty() ? models.front().metadata.nms_overlap
-                                              : app::parseReal("--nms-overlap", nms_text, 0, 1);
-  detector.setNmsOverlap(nms_overlap, nms_measure == "bev" ? NmsOverlap::kBev : NmsOverlap::k3d);
-  if (!threshold_text.empty()) {
-    const double t = app::parseReal("--threshold", threshold_text);
-    for (const Model& m : models)
-      detector.setScoreThreshold(m.metadata.class_name, static_cast<float>(t));
-  }
+  o.nms_measure = nms_measure == "bev" ? NmsOverlap::kBev : NmsOverlap::k3d;
+  if (!nms_text.empty()) o.nms_overlap = app::parseReal("--nms-overlap", nms_text, 0, 1);
+  if (!threshold_text.empty()) o.threshold = app::parseReal("--threshold", threshold_text);
+  return o;
+}
 
-  // Calibration.
-  std::optional<KittiCalibration> one_calib;
-  std::string calib_dir;
-  if (!calib.empty()) {
+/// The detector with `models` and their defaults, overridden by the options that were given.
+void configureDetector(Vote3DeepDetector<pcl::PointXYZI>& detector,
+                       const std::vector<Model>& models, const Options& o) {
+  detector.setModels(models);  // configureFromModels: each model's own defaults
+  if (o.orientations > 0) detector.setNumOrientations(o.orientations);
+  detector.setNumThreads(o.threads);
+  detector.setHeadingRefinement(o.refine_heading);
+  detector.setCentreRefinement(o.refine_centre);
+  if (o.crop) {
+    const std::array<double, 6>& c = *o.crop;
+    detector.setCropBox(Eigen::Vector3d(c[0], c[1], c[2]).cast<float>(),
+                        Eigen::Vector3d(c[3], c[4], c[5]).cast<float>());
+  }
+  if (o.nms_overlap) detector.setNmsOverlap(*o.nms_overlap);
+  detector.setNmsMeasure(o.nms_measure);
+  if (o.threshold)
+    for (const Model& m : models)
+      detector.setScoreThreshold(m.metadata.class_name, static_cast<float>(*o.threshold));
+}
+
+/// --calib: one calibration for every frame, a folder of calib/<id>.txt, or none.
+class CalibrationSource {
+ public:
+  explicit CalibrationSource(const std::string& calib) {
+    if (calib.empty()) return;
     std::error_code ec;
     if (fs::is_directory(calib, ec))
-      calib_dir = calib;
+      dir_ = calib;
     else
-      one_calib = KittiCalibration::load(calib);
+      one_ = KittiCalibration::load(calib);
+  }
+  /// The frame's calibration (nullopt without --calib).  Throws IoError for a missing or bad
+  /// file.
+  std::optional<KittiCalibration> forFrame(const std::string& id) const {
+    if (one_ || dir_.empty()) return one_;
+    const std::string path = (fs::path(dir_) / (id + ".txt")).string();
+    std::error_code ec;
+    if (!fs::exists(path, ec)) throw IoError(path, "no calibration file for frame " + id);
+    return KittiCalibration::load(path);
   }
 
+ private:
+  std::optional<KittiCalibration> one_;
+  std::string dir_;
+};
+
+/// One frame through the pipeline: the camera's view (with a calibration), the detector, the
+/// KITTI result lines (outside the image dropped; without a calibration the sensor boxes in
+/// KITTI's axes).  Returns the lines; `view_ms` is the camera-view filter's time.
+std::vector<KittiObject> detectFrame(Vote3DeepDetector<pcl::PointXYZI>& detector,
+                                     const pcl::PointCloud<pcl::PointXYZI>::ConstPtr& cloud,
+                                     const std::optional<KittiCalibration>& calib,
+                                     std::vector<Detection>& detections, double& view_ms) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto in_view = std::make_shared<pcl::Indices>();
+  if (calib) {
+    CameraFrustumFilter<pcl::PointXYZI> view;
+    view.setCalibration(*calib);
+    view.setInputCloud(cloud);
+    view.filter(*in_view);
+  } else {
+    in_view->resize(cloud->size());
+    std::iota(in_view->begin(), in_view->end(), 0);
+  }
+  view_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  detector.setInputCloud(cloud);
+  detector.setIndices(in_view);
+  detector.detect(detections);
+  return calib ? toKittiResults(detections, *calib) : toUncalibratedKittiResults(detections);
+}
+
+/// The --stats record of one frame.
+nlohmann::json frameStats(const std::string& id, std::size_t points, std::size_t detections,
+                          double view_ms, const DetectionTiming& t) {
+  nlohmann::json fj = {{"id", id},
+                       {"points", points},
+                       {"points_after_crop", t.input_points},
+                       {"occupied_cells", t.occupied_cells},
+                       {"candidates", t.candidates},
+                       {"detections", detections},
+                       {"total_ms", t.total_ms},
+                       {"camera_view_ms", view_ms},
+                       {"crop_ms", t.crop_ms},
+                       {"features_ms", t.features_ms},
+                       {"nms_ms", t.nms_ms},
+                       {"peak_rss_mib", peakRssMiB()}};
+  for (const auto& [cls, ms] : t.class_ms) {
+    fj["class_ms"][cls] = ms;
+    nlohmann::json layers = nlohmann::json::array();
+    for (const LayerStats& ls : t.layer_stats.at(cls))
+      layers.push_back({{"cells_in", ls.cells_in},
+                        {"cells_out", ls.cells_out},
+                        {"cells_voted", ls.cells_voted},
+                        {"fraction_nonzero", ls.fraction_nonzero}});
+    fj["layers"][cls] = layers;
+  }
+  return fj;
+}
+
+/// What the batch did, for the summary and --stats.
+struct BatchTally {
+  std::size_t done = 0, skipped = 0, detections = 0;
+  RunningStat total_ms;
+  std::map<std::string, RunningStat> class_ms;
+  nlohmann::json frames = nlohmann::json::array();
+  double rss_start = 0, rss_end = 0;
+};
+
+void printSummary(const BatchTally& b, std::size_t failed) {
+  std::printf("frames: %zu detected, %zu skipped (result exists), %zu failed; %zu detections\n",
+              b.done, b.skipped, failed, b.detections);
+  if (b.done == 0) return;
+  std::printf("time per frame (ms, mean +- std):\n");
+  std::printf("  %-12s %s\n", "total", fmtMs(b.total_ms).c_str());
+  for (const auto& [cls, s] : b.class_ms)
+    std::printf("  %-12s %s  (network, summed over orientations)\n", cls.c_str(), fmtMs(s).c_str());
+  std::printf("peak resident memory: %.0f MiB at start, %.0f MiB at end\n", b.rss_start, b.rss_end);
+}
+
+void writeStats(const std::string& path, const BatchTally& b, std::size_t failed,
+                const Vote3DeepDetector<pcl::PointXYZI>& detector, int threads) {
+  nlohmann::json summary = {{"frames", b.done},
+                            {"skipped", b.skipped},
+                            {"failed", failed},
+                            {"detections", b.detections},
+                            {"orientations", detector.orientationBins().count()},
+                            {"refine_heading", detector.getHeadingRefinement()},
+                            {"refine_centre", detector.getCentreRefinement()},
+                            {"threads", threads},
+                            {"total_ms_mean", b.total_ms.mean()},
+                            {"total_ms_std", b.total_ms.stddev()},
+                            {"total_ms_median", b.total_ms.median()},
+                            {"peak_rss_mib_start", b.rss_start},
+                            {"peak_rss_mib_end", b.rss_end}};
+  for (const auto& [cls, s] : b.class_ms) {
+    summary["class_ms_mean"][cls] = s.mean();
+    summary["class_ms_std"][cls] = s.stddev();
+  }
+  writeWholeFileAtomic(path, nlohmann::json{{"frames", b.frames}, {"summary", summary}}.dump(1));
+}
+
+int body(int argc, char** argv) {
+  Vote3DeepDetector<pcl::PointXYZI> detector;
+  const std::optional<Options> parsed = parseOptions(argc, argv, cropHelp(detector));
+  if (!parsed) return app::kExitSuccess;
+  const Options& opt = *parsed;
+
+  const std::string models_dir = opt.models_dir.empty() ? bundledModelDirectory() : opt.models_dir;
+  std::vector<Model> models;
+  {
+    app::InputScope scope(models_dir);
+    models = app::loadModelDirectory(models_dir, opt.classes);
+  }
+  configureDetector(detector, models, opt);
+  const CalibrationSource calibs(opt.calib);
+
   // Frames of this shard.
-  std::vector<Frame> frames = listFrames(inputs);
+  const std::vector<Frame> frames = listFrames(opt.inputs);
   std::vector<Frame> mine;
   for (std::size_t i = 0; i < frames.size(); ++i)
-    if (static_cast<int>(i % static_cast<std::size_t>(shard_n)) == shard_k)
+    if (static_cast<int>(i % static_cast<std::size_t>(opt.shard_n)) == opt.shard_k)
       mine.push_back(frames[i]);
   std::error_code ec;
-  fs::create_directories(output, ec);
-  if (!fs::is_directory(output, ec)) throw IoError(output, "cannot create the output folder");
+  fs::create_directories(opt.output, ec);
+  if (!fs::is_directory(opt.output, ec))
+    throw IoError(opt.output, "cannot create the output folder");
 
   std::cerr << "vote3deep_detect: " << mine.size() << " frames";
-  if (shard_n > 1)
-    std::cerr << " (shard " << shard_k << "/" << shard_n << " of " << frames.size() << ")";
+  if (opt.shard_n > 1)
+    std::cerr << " (shard " << opt.shard_k << "/" << opt.shard_n << " of " << frames.size() << ")";
   std::cerr << ", classes";
   for (const Model& m : models) std::cerr << " " << m.metadata.class_name;
   std::cerr << ", " << detector.orientationBins().count() << " orientations\n";
 
-  const KittiCalibration uncalibrated = app::axisSwapCalibration();
   app::BatchFailures failures;
-  RunningStat total_ms;
-  std::map<std::string, RunningStat> class_ms;
-  nlohmann::json stats_frames = nlohmann::json::array();
-  std::size_t done = 0, skipped = 0, detections_total = 0;
-  const double rss_start = peakRssMiB();
+  BatchTally tally;
+  tally.rss_start = peakRssMiB();
   pcl::PointCloud<pcl::PointXYZI>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZI>);
   for (std::size_t i = 0; i < mine.size(); ++i) {
     const Frame& f = mine[i];
-    const std::string out_path = (fs::path(output) / (f.id + ".txt")).string();
+    const std::string out_path = (fs::path(opt.output) / (f.id + ".txt")).string();
     char line[160];
     std::snprintf(line, sizeof(line), "[%zu/%zu] %s", i + 1, mine.size(), f.id.c_str());
     app::progressLine(line);
-    if (!overwrite && fs::exists(out_path, ec)) {
-      ++skipped;
+    if (!opt.overwrite && fs::exists(out_path, ec)) {
+      ++tally.skipped;
       continue;
     }
     try {
       app::InputScope scope(f.path);
       loadPointCloud(f.path, *cloud);
-      if (one_calib) {
-        detector.setCalibration(*one_calib);
-      } else if (!calib_dir.empty()) {
-        const std::string cp = (fs::path(calib_dir) / (f.id + ".txt")).string();
-        if (!fs::exists(cp, ec)) throw IoError(cp, "no calibration file for frame " + f.id);
-        detector.setCalibration(KittiCalibration::load(cp));
-      }
-      detector.setInputCloud(cloud);
+      const std::optional<KittiCalibration> calib = calibs.forFrame(f.id);
       std::vector<Detection> dets;
-      detector.detect(dets);
-      std::vector<KittiObject> lines;
-      for (const Detection& d : dets) {
-        if (d.has_camera) {
-          lines.push_back(d.camera);
-        } else {
-          // No calibration: the sensor-frame box in KITTI's camera-style axes.
-          KittiObject o = labelFromSensorBox(d.box, d.class_name, uncalibrated);
-          o.bbox = Eigen::Vector4f(0, 0, 0, 0);
-          o.score = d.score;
-          o.has_score = true;
-          lines.push_back(o);
-        }
-      }
+      double view_ms = 0;
+      const std::vector<KittiObject> lines = detectFrame(detector, cloud, calib, dets, view_ms);
       std::string text;
       for (const KittiObject& o : lines) text += formatKittiLabelLine(o) + '\n';
       writeWholeFileAtomic(out_path, text);
       const DetectionTiming& t = detector.getLastTiming();
-      total_ms.add(t.total_ms);
-      nlohmann::json fj = {{"id", f.id},
-                           {"points", cloud->size()},
-                           {"points_after_crop", t.input_points},
-                           {"occupied_cells", t.occupied_cells},
-                           {"candidates", t.candidates},
-                           {"detections", dets.size()},
-                           {"total_ms", t.total_ms},
-                           {"crop_ms", t.crop_ms},
-                           {"features_ms", t.features_ms},
-                           {"nms_ms", t.nms_ms},
-                           {"peak_rss_mib", peakRssMiB()}};
-      for (const auto& [cls, ms] : t.class_ms) {
-        class_ms[cls].add(ms);
-        fj["class_ms"][cls] = ms;
-        nlohmann::json layers = nlohmann::json::array();
-        for (const LayerStats& ls : t.layer_stats.at(cls))
-          layers.push_back({{"cells_in", ls.cells_in},
-                            {"cells_out", ls.cells_out},
-                            {"cells_voted", ls.cells_voted},
-                            {"fraction_nonzero", ls.fraction_nonzero}});
-        fj["layers"][cls] = layers;
-      }
-      stats_frames.push_back(fj);
-      detections_total += dets.size();
-      ++done;
+      tally.total_ms.add(t.total_ms + view_ms);
+      for (const auto& [cls, ms] : t.class_ms) tally.class_ms[cls].add(ms);
+      tally.frames.push_back(frameStats(f.id, cloud->size(), lines.size(), view_ms, t));
+      tally.detections += lines.size();
+      ++tally.done;
     } catch (const std::exception& e) {
       failures.fail(f.path, e);
     }
   }
   app::endProgressLine();
-  const double rss_end = peakRssMiB();
+  tally.rss_end = peakRssMiB();
 
-  std::printf("frames: %zu detected, %zu skipped (result exists), %zu failed; %zu detections\n",
-              done, skipped, failures.count(), detections_total);
-  if (done > 0) {
-    std::printf("time per frame (ms, mean +- std):\n");
-    std::printf("  %-12s %s\n", "total", fmtMs(total_ms).c_str());
-    for (const auto& [cls, s] : class_ms)
-      std::printf("  %-12s %s  (network, summed over orientations)\n", cls.c_str(),
-                  fmtMs(s).c_str());
-    std::printf("peak resident memory: %.0f MiB at start, %.0f MiB at end\n", rss_start, rss_end);
-  }
-  if (!stats_file.empty()) {
-    nlohmann::json summary = {{"frames", done},
-                              {"skipped", skipped},
-                              {"failed", failures.count()},
-                              {"detections", detections_total},
-                              {"orientations", detector.orientationBins().count()},
-                              {"refine_heading", detector.getHeadingRefinement()},
-                              {"refine_centre", detector.getCentreRefinement()},
-                              {"threads", threads},
-                              {"total_ms_mean", total_ms.mean()},
-                              {"total_ms_std", total_ms.stddev()},
-                              {"total_ms_median", total_ms.median()},
-                              {"peak_rss_mib_start", rss_start},
-                              {"peak_rss_mib_end", rss_end}};
-    for (const auto& [cls, s] : class_ms) {
-      summary["class_ms_mean"][cls] = s.mean();
-      summary["class_ms_std"][cls] = s.stddev();
-    }
-    writeWholeFileAtomic(stats_file,
-                         nlohmann::json{{"frames", stats_frames}, {"summary", summary}}.dump(1));
-  }
+  printSummary(tally, failures.count());
+  if (!opt.stats_file.empty())
+    writeStats(opt.stats_file, tally, failures.count(), detector, opt.threads);
   return failures.finish(mine.size(), "frames");
 }
 

@@ -1,4 +1,5 @@
-# io: KITTI velodyne/label/calib files, PCD/PLY through pcl::io, data set folders.
+# io: KITTI velodyne/label/calib files and the camera view they define, PCD/PLY through
+# pcl::io, data set folders.
 vote3deep_add_module(io
   SOURCES
     point_cloud_io.cpp
@@ -9,4 +10,5 @@ vote3deep_add_module(io
     kitti_calibration.cpp
     kitti_box.cpp
     frame_source.cpp
-  PUBLIC_DEPS pcl_vote3deep_geometry Eigen3::Eigen pcl_common pcl_io)
+    camera_frustum_filter.cpp
+  PUBLIC_DEPS pcl_vote3deep_geometry Eigen3::Eigen pcl_common pcl_io pcl_filters)

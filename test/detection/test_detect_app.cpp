@@ -198,11 +198,12 @@ TEST_F(DetectApp, GoldenOutputs) {
     std::string variant, args;
   };
   const std::vector<Run> runs = {
-      {"calib", q(data / "kitti_sample" / "velodyne") + "--calib " +
-                    q(data / "kitti_sample" / "calib")},
+      {"calib",
+       q(data / "kitti_sample" / "velodyne") + "--calib " + q(data / "kitti_sample" / "calib")},
       {"calib",
        q(data / "kitti_extra" / "velodyne") + "--calib " + q(data / "kitti_extra" / "calib")},
-      {"uncalibrated", q(data / "kitti_sample" / "velodyne") + q(data / "kitti_extra" / "velodyne")},
+      {"uncalibrated",
+       q(data / "kitti_sample" / "velodyne") + q(data / "kitti_extra" / "velodyne")},
       {"options", q(data / "kitti_sample" / "velodyne") + "--calib " +
                       q(data / "kitti_sample" / "calib") +
                       "--orientations 4 --nms 3d --nms-overlap 0.2 --refine-heading none "
