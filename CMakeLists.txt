@@ -33,6 +33,7 @@ option(VOTE3DEEP_WITH_MPI "Build the MPI parts (distributed training) when OpenM
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(Vote3DeepHelpers)
+include(Vote3DeepPublicHeaders)  # before test/install, which checks the list
 
 # ---- dependencies -----------------------------------------------------------
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -79,7 +80,6 @@ if(VOTE3DEEP_BUILD_TESTS)
 endif()
 
 # ---- install & package config -------------------------------------------------
-include(Vote3DeepPublicHeaders)
 foreach(header ${VOTE3DEEP_PUBLIC_HEADERS})
   get_filename_component(header_dir ${header} DIRECTORY)
   install(FILES include/${header} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${header_dir})
