@@ -166,6 +166,8 @@ int run(int argc, char** argv) {
               << " (Car / Pedestrian / Cyclist)\n\n";
     for (KittiMetric m : result.metrics())
       std::cout << formatKittiResultTable(result, m, recall_sampled) << "\n";
+    for (KittiMetric m : result.metrics())
+      if (m != KittiMetric::kAos) std::cout << formatKittiPrecisionAtRecallTable(result, m) << "\n";
     if (bootstrap > 0)
       for (KittiMetric m : result.metrics())
         std::cout << formatKittiIntervalTable(result, m, recall_sampled) << "\n";

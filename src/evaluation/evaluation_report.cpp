@@ -59,6 +59,40 @@ std::string formatKittiResultTable(const KittiEvaluationResult& result, KittiMet
   return out.str();
 }
 
+std::string formatKittiPrecisionAtRecallTable(const KittiEvaluationResult& result,
+                                              KittiMetric metric) {
+  std::ostringstream out;
+  if (!result.hasMetric(metric)) return out.str();
+  out << kittiMetricTitle(metric) << " [" << kittiMetricKey(metric) << "], "
+      << (metric == KittiMetric::kAos ? "orientation similarity" : "precision")
+      << " in % at 50 % and 80 % recall (the best threshold reaching it; 0: never reached), "
+      << result.num_frames << " frames\n";
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), "%-11s | %-17s | %-17s | %-17s\n", "", "easy", "moderate",
+                "hard");
+  out << buf;
+  std::snprintf(buf, sizeof(buf), "%-11s | %8s %8s | %8s %8s | %8s %8s\n", "class", "R50", "R80",
+                "R50", "R80", "R50", "R80");
+  out << buf << std::string(std::string(buf).size() - 1, '-') << "\n";
+  for (KittiClass cls : kKittiClasses) {
+    std::string cells[6];
+    for (KittiDifficulty d : kKittiDifficulties) {
+      const KittiApResult& r = result.get(metric, cls, d);
+      const int k = static_cast<int>(d);
+      char v[32] = "-";
+      if (r.valid && r.n_gt > 0) std::snprintf(v, sizeof(v), "%.2f", r.precision_at_recall_50);
+      cells[2 * k] = v;
+      if (r.valid && r.n_gt > 0) std::snprintf(v, sizeof(v), "%.2f", r.precision_at_recall_80);
+      cells[2 * k + 1] = v;
+    }
+    std::snprintf(buf, sizeof(buf), "%-11s | %8s %8s | %8s %8s | %8s %8s\n",
+                  kittiClassName(cls).c_str(), cells[0].c_str(), cells[1].c_str(), cells[2].c_str(),
+                  cells[3].c_str(), cells[4].c_str(), cells[5].c_str());
+    out << buf;
+  }
+  return out.str();
+}
+
 std::string formatKittiIntervalTable(const KittiEvaluationResult& result, KittiMetric metric,
                                      bool recall_sampled) {
   std::ostringstream out;
@@ -116,6 +150,8 @@ nlohmann::json apJson(const KittiApResult& r) {
           {"AP_40", v(r.ap_40)},
           {"AP_11_recall", v(r.ap_11_recall)},
           {"AP_40_recall", v(r.ap_40_recall)},
+          {"P_at_R50", v(r.precision_at_recall_50)},
+          {"P_at_R80", v(r.precision_at_recall_80)},
           {"n_gt", r.n_gt}};
 }
 

@@ -77,14 +77,17 @@ double recallSampledAp(const std::vector<double>& recall, const std::vector<doub
     throw std::invalid_argument("recallSampledAp: points must be 11 or 40");
   double sum = 0.0;
   const int first = points == 11 ? 0 : 1, last = points == 11 ? 10 : 40;
-  for (int i = first; i <= last; ++i) {
-    const double r = static_cast<double>(i) / (last);
-    double best = 0.0;
-    for (std::size_t t = 0; t < recall.size() && t < raw.size(); ++t)
-      if (recall[t] >= r - 1e-12) best = std::max(best, raw[t]);
-    sum += best;
-  }
+  for (int i = first; i <= last; ++i)
+    sum += precisionAtRecall(recall, raw, static_cast<double>(i) / last);
   return sum / points * 100.0;
+}
+
+double precisionAtRecall(const std::vector<double>& recall, const std::vector<double>& raw,
+                         double r) {
+  double best = 0.0;
+  for (std::size_t t = 0; t < recall.size() && t < raw.size(); ++t)
+    if (recall[t] >= r - 1e-12) best = std::max(best, raw[t]);
+  return best;
 }
 
 namespace kitti_eval {
@@ -366,6 +369,8 @@ ClassCurves evaluateClass(const std::vector<FrameData>& frames,
   r.ap_40 = kittiAp40(r.precision);
   r.ap_11_recall = recallSampledAp(r.recall, r.raw_precision, 11);
   r.ap_40_recall = recallSampledAp(r.recall, r.raw_precision, 40);
+  r.precision_at_recall_50 = 100.0 * precisionAtRecall(r.recall, r.raw_precision, 0.5);
+  r.precision_at_recall_80 = 100.0 * precisionAtRecall(r.recall, r.raw_precision, 0.8);
 
   if (compute_aos) {
     KittiApResult& a = out.aos;
@@ -376,6 +381,8 @@ ClassCurves evaluateClass(const std::vector<FrameData>& frames,
     a.ap_40 = kittiAp40(a.precision);
     a.ap_11_recall = recallSampledAp(a.recall, a.raw_precision, 11);
     a.ap_40_recall = recallSampledAp(a.recall, a.raw_precision, 40);
+    a.precision_at_recall_50 = 100.0 * precisionAtRecall(a.recall, a.raw_precision, 0.5);
+    a.precision_at_recall_80 = 100.0 * precisionAtRecall(a.recall, a.raw_precision, 0.8);
   }
   return out;
 }

@@ -39,12 +39,15 @@ TEST(EvaluationReport, JsonStructureAndNulls) {
       for (const char* d : {"easy", "moderate", "hard"}) {
         const auto& e = j[m][c][d];
         ASSERT_TRUE(e.contains("AP_11") && e.contains("AP_40") && e.contains("n_gt") &&
-                    e.contains("AP_11_recall") && e.contains("AP_40_recall"));
-        EXPECT_EQ(e.size(), 5u);
+                    e.contains("AP_11_recall") && e.contains("AP_40_recall") &&
+                    e.contains("P_at_R50") && e.contains("P_at_R80"));
+        EXPECT_EQ(e.size(), 7u);
       }
     EXPECT_NEAR(j[m]["car"]["easy"]["AP_11"].get<double>(), 100.0 / 11.0, 1e-9);
     EXPECT_NEAR(j[m]["car"]["easy"]["AP_11_recall"].get<double>(), 100.0, 1e-9);
     EXPECT_EQ(j[m]["car"]["easy"]["n_gt"].get<int>(), 1);
+    EXPECT_NEAR(j[m]["car"]["easy"]["P_at_R80"].get<double>(), 100.0, 1e-9);
+    EXPECT_TRUE(j[m]["cyclist"]["easy"]["P_at_R50"].is_null());
     EXPECT_TRUE(j[m]["cyclist"]["easy"]["AP_11"].is_null());
     EXPECT_TRUE(j[m]["pedestrian"]["hard"]["AP_40"].is_null());
   }
@@ -55,6 +58,10 @@ TEST(EvaluationReport, JsonStructureAndNulls) {
   const std::string by_recall = formatKittiResultTable(r, KittiMetric::kBev, true);
   EXPECT_NE(by_recall.find("actual recall"), std::string::npos);
   EXPECT_NE(by_recall.find("100.00"), std::string::npos);
+  const std::string at_recall = formatKittiPrecisionAtRecallTable(r, KittiMetric::kBev);
+  EXPECT_NE(at_recall.find("80 % recall"), std::string::npos);
+  EXPECT_NE(at_recall.find("Car         |   100.00   100.00 |"), std::string::npos) << at_recall;
+  EXPECT_NE(at_recall.find("Cyclist     |        -        - |"), std::string::npos) << at_recall;
 }
 
 TEST(EvaluationReport, PrCurveFilesAndPlots) {

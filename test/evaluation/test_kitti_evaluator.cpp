@@ -403,6 +403,71 @@ TEST(KittiEvaluator, RecallSampledApMatchesBruteForce) {
   }
 }
 
+// Precision at 50 % and 80 % recall (KittiApResult::precision_at_recall_50 / _80) against a
+// brute-force sweep: for every detection score as threshold, count the hits and misses above it
+// (one easy car per frame, hits on it, misses far away, so the matching is unambiguous), and take
+// the best precision among the thresholds reaching the recall; 0 where none does.
+TEST(KittiEvaluator, PrecisionAtRecallMatchesBruteForce) {
+  std::mt19937 rng(11);
+  int reached80 = 0, missed80 = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = 1 + static_cast<int>(rng() % 30);
+    std::vector<FrameLabels> gt = makeFrames(n), res = makeFrames(n);
+    std::vector<std::pair<float, bool>> dets;  // score, hit
+    std::uniform_real_distribution<float> score(-1.0f, 1.0f);
+    for (int i = 0; i < n; ++i) {
+      gt[i].objects.push_back(easyCar());
+      if (rng() % 5 != 0) {
+        const float s = score(rng);
+        res[i].objects.push_back(withScore(easyCar(), s));
+        dets.push_back({s, true});
+      }
+      for (int k = static_cast<int>(rng() % 3); k > 0; --k) {
+        const float s = score(rng);
+        res[i].objects.push_back(withScore(farCar(), s));
+        dets.push_back({s, false});
+      }
+    }
+    auto reference = [&](double r) {
+      double best = 0.0;
+      for (const auto& [t, unused] : dets) {
+        int tp = 0, fp = 0;
+        for (const auto& [s, hit] : dets)
+          if (s >= t) (hit ? tp : fp) += 1;
+        if (static_cast<double>(tp) / n >= r - 1e-12)
+          best = std::max(best, 100.0 * tp / static_cast<double>(tp + fp));
+      }
+      return best;
+    };
+    for (KittiMetric m : {KittiMetric::kImage, KittiMetric::kBev, KittiMetric::k3d}) {
+      const KittiApResult r =
+          KittiEvaluator().evaluate(gt, res, m, KittiClass::kCar, KittiDifficulty::kEasy);
+      EXPECT_NEAR(r.precision_at_recall_50, reference(0.5), 1e-9) << "trial " << trial;
+      EXPECT_NEAR(r.precision_at_recall_80, reference(0.8), 1e-9) << "trial " << trial;
+    }
+    (reference(0.8) > 0.0 ? reached80 : missed80) += 1;
+  }
+  // Both branches (recall reached, never reached) are exercised.
+  EXPECT_GT(reached80, 0);
+  EXPECT_GT(missed80, 0);
+}
+
+TEST(KittiEvaluator, PrecisionAtRecallOfSmallCases) {
+  // 4 cars; scores: hit 0.9, miss 0.8, hit 0.7, hit 0.6, miss 0.5 (4th car never found).
+  std::vector<FrameLabels> gt = makeFrames(4), res = makeFrames(4);
+  for (int i = 0; i < 4; ++i) gt[i].objects.push_back(easyCar());
+  res[0].objects = {withScore(easyCar(), 0.9f), withScore(farCar(), 0.8f)};
+  res[1].objects = {withScore(easyCar(), 0.7f)};
+  res[2].objects = {withScore(easyCar(), 0.6f), withScore(farCar(), 0.5f)};
+  const KittiApResult r = KittiEvaluator().evaluate(gt, res, KittiMetric::kBev, KittiClass::kCar,
+                                                    KittiDifficulty::kEasy);
+  // Recall 1/2 at 0.7 (2 of 3 true), 3/4 at 0.6 (3 of 4): the better of the two.
+  EXPECT_NEAR(r.precision_at_recall_50, 75.0, 1e-9);
+  EXPECT_NEAR(r.precision_at_recall_80, 0.0, 1e-12);  // recall stops at 3/4
+  EXPECT_NEAR(precisionAtRecall({0.25, 0.5, 0.75}, {1.0, 0.5, 0.75}, 0.5), 0.75, 1e-12);
+  EXPECT_NEAR(precisionAtRecall({}, {}, 0.5), 0.0, 1e-12);
+}
+
 TEST(KittiEvaluator, RecallSampledApHasNoSmallSetCap) {
   std::vector<FrameLabels> gt, res;
   for (int n : {1, 7, 12}) {

@@ -1,8 +1,9 @@
 // Evaluation reports: a KittiEvaluationResult as a text table per metric, as JSON
-// {metric: {class: {difficulty: {"AP_11", "AP_40", "AP_11_recall", "AP_40_recall", "n_gt"}}}} (AP
-// in percent, null where a class has neither ground truth nor detections; with a "bootstrap"
-// object {resamples, valid, confidence, AP_11: [lower, upper], AP_11_std, ...} where evaluate()
-// computed the intervals), and as precision-recall curve files and PNG plots.
+// {metric: {class: {difficulty: {"AP_11", "AP_40", "AP_11_recall", "AP_40_recall", "P_at_R50",
+// "P_at_R80", "n_gt"}}}} (AP and precision at recall in percent, null where a class has neither
+// ground truth nor detections; with a "bootstrap" object {resamples, valid, confidence, AP_11:
+// [lower, upper], AP_11_std, ...} where evaluate() computed the intervals), and as precision-recall
+// curve files and PNG plots.
 #pragma once
 
 #include <string>
@@ -18,6 +19,12 @@ namespace pcl_vote3deep {
 /// recall_sampled prints KittiApResult::ap_11_recall / ap_40_recall instead of the benchmark's.
 std::string formatKittiResultTable(const KittiEvaluationResult& result, KittiMetric metric,
                                    bool recall_sampled = false);
+
+/// A table of one metric's precision at 50 % and 80 % recall (KittiApResult::
+/// precision_at_recall_50 / _80): rows Car / Pedestrian / Cyclist, two columns per difficulty
+/// ("-" where the class has no ground truth counted).
+std::string formatKittiPrecisionAtRecallTable(const KittiEvaluationResult& result,
+                                              KittiMetric metric);
 
 /// Where evaluate() computed bootstrap intervals (KittiEvaluator::Options::bootstrap): a table of
 /// one metric's 11-point AP with its interval, "AP [lower, upper]" per class and difficulty;

@@ -62,6 +62,13 @@ struct KittiApResult {
   /// ap_11 = ceil(n_gt / 4) / 11 (n_gt = 7: 18.2 %).  For large sets both agree.
   double ap_11_recall = 0.0;
   double ap_40_recall = 0.0;
+  /// Precision (percent) at recall 50 % and 80 %, read from the same per-threshold curve as
+  /// ap_11_recall (precisionAtRecall): the best raw precision of any threshold whose recall is
+  /// >= r, 0 where no threshold reaches r.  How many false detections rank among the true ones
+  /// at a useful operating point, which an AP averages away.  For AOS, the orientation
+  /// similarity at that recall.
+  double precision_at_recall_50 = 0.0;
+  double precision_at_recall_80 = 0.0;
   /// Score thresholds chosen by recall steps (at most 41), highest first.
   std::vector<double> thresholds;
   /// Per threshold: recall, uninterpolated precision (orientation similarity for AOS), counts.
@@ -193,5 +200,10 @@ double kittiAp40(const std::vector<double>& precision41);
 /// other point counts.
 double recallSampledAp(const std::vector<double>& recall, const std::vector<double>& raw,
                        int points);
+/// The precision at recall r (a fraction in [0, 1]) from per-threshold recall and raw precision:
+/// the best raw value of any threshold with recall >= r (up to 1e-12), 0 where none reaches r.
+/// recallSampledAp averages it over its recall points.
+double precisionAtRecall(const std::vector<double>& recall, const std::vector<double>& raw,
+                         double r);
 
 }  // namespace pcl_vote3deep
