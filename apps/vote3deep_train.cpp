@@ -84,7 +84,7 @@ int run(int argc, char** argv) {
               hnm_threshold = "-0.5", val_threshold = "-0.5", stop_after = "0",
               hnm_max_overlap = "0.25", output_percentile = "50", positive_fraction = "0",
               learning_rate = "0.001";
-  bool overwrite = false;
+  bool overwrite = false, label_box = false;
   po::options_description desc(
       "vote3deep_train: train a Vote3Deep class model on KITTI-layout data (velodyne/, label_2/,\n"
       "calib/) by the paper's procedure; the defaults are the paper's settings.  Under\n"
@@ -119,6 +119,9 @@ int run(int argc, char** argv) {
       "init", po::value(&init),
       "fine-tune: start from this model file's weights and boxes instead of He initialisation "
       "(--model and --filters default to its architecture)")(
+      "label-box", po::bool_switch(&label_box),
+      "with --init: detections report the training labels' --output-percentile box instead of "
+      "the init model's (labels drawn by another convention; the fixed box stays the model's)")(
       "learning-rate", po::value(&learning_rate)->default_value("0.001"),
       "SGD learning rate (the paper's 1e-3; lower for fine-tuning)")(
       "threads,t", po::value(&threads)->default_value("0"), "threads (0: all cores)")(
@@ -220,6 +223,8 @@ int run(int argc, char** argv) {
         filters = std::to_string(d.layers.front().out_channels);
       o.init_model = init;
     }
+    if (label_box && init.empty()) throw app::UsageError("--label-box goes with --init");
+    o.output_box_from_labels = label_box;
     o.command_line = app::commandLine(argc, argv);
     o.class_name = cls;
     o.model = static_cast<char>(std::toupper(static_cast<unsigned char>(model[0])));

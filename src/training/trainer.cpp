@@ -127,7 +127,7 @@ void Trainer::prepare(const Model* init) {
   metadata_.class_name = options_.class_name;
   metadata_.cell_size = options_.cell_size;
   metadata_.box = box;
-  if (init)
+  if (init && !options_.output_box_from_labels)
     metadata_.output_box = init->metadata.output_box;
   else if (options_.output_percentile > 0.0f)
     metadata_.output_box = percentileClassBox(all, options_.output_percentile);

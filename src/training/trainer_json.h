@@ -51,6 +51,7 @@ void describeTrainerOptions(TrainerOptions& o, Fields&& field) {
   field("output_percentile", o.output_percentile, 0.0f);  // older runs reported the class box
   field("command_line", o.command_line, std::string());
   field("init_model", o.init_model, std::string());  // older runs: He initialisation
+  field("output_box_from_labels", o.output_box_from_labels, false);  // older: the init's box
 }
 
 void to_json(nlohmann::json& j, const TrainerOptions& o);

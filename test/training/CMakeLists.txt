@@ -59,6 +59,10 @@ if(TARGET vote3deep_train)
             --data ${PROJECT_SOURCE_DIR}/data/kitti_sample
             --val-data ${PROJECT_SOURCE_DIR}/data/kitti_sample --out ${CMAKE_CURRENT_BINARY_DIR}/bad
     REGEX "pedestrian.v3dmodel detects Pedestrian, not Car")
+  vote3deep_add_app_test(NAME vote3deep_train_label_box_without_init EXPECT fail
+    COMMAND vote3deep_train --label-box --data ${PROJECT_SOURCE_DIR}/data/kitti_sample
+            --val-data ${PROJECT_SOURCE_DIR}/data/kitti_sample --out ${CMAKE_CURRENT_BINARY_DIR}/bad
+    REGEX "usage error: --label-box goes with --init")
 endif()
 
 # MPI: 2 processes give the model of 1 process (to float rounding; see RunMpiTrainingTest.cmake).

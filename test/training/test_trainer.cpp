@@ -217,6 +217,42 @@ TEST(Trainer, FineTuningStartsFromTheInitModelAndResumesFromItsCopy) {
   EXPECT_THROW(Trainer(bad, trainSet(), valSets(), b.string()), ModelFileError);
 }
 
+TEST(Trainer, FineTuningCanReportTheTrainingLabelsBox) {
+  // An init model whose reported box is not its training labels' median (as a model trained on
+  // labels of another convention): with output_box_from_labels the run reports the labels'
+  // output_percentile box, and keeps the init model's fixed box (its network's receptive field).
+  const fs::path base = test::freshTestDir("trainer_label_box_base");
+  TrainerOptions o = tinyOptions();
+  o.epochs = 1;
+  Trainer tb(o, trainSet(), valSets(), base.string());
+  const ObjectBox labels_median = tb.metadata().output_box;
+  tb.train();
+  Model m = loadModel((base / "last.v3dmodel").string());
+  m.metadata.output_box = ObjectBox{1.0f, 0.5f, 2.5f};
+  const fs::path init = base / "other_box.v3dmodel";
+  saveModel(init.string(), *m.network, m.metadata);
+
+  TrainerOptions ft = tinyOptions();
+  ft.init_model = init.string();
+  ft.epochs = 1;
+  const fs::path a = test::freshTestDir("trainer_label_box_kept");
+  EXPECT_FLOAT_EQ(Trainer(ft, trainSet(), valSets(), a.string()).metadata().output_box.length,
+                  1.0f);
+  ft.output_box_from_labels = true;
+  const fs::path b = test::freshTestDir("trainer_label_box_labels");
+  Trainer t(ft, trainSet(), valSets(), b.string());
+  EXPECT_FLOAT_EQ(t.metadata().output_box.length, labels_median.length);
+  EXPECT_FLOAT_EQ(t.metadata().output_box.width, labels_median.width);
+  EXPECT_FLOAT_EQ(t.metadata().output_box.height, labels_median.height);
+  EXPECT_EQ(t.metadata().box.length, m.metadata.box.length);
+  EXPECT_EQ(t.network().flatParameters(), m.network->flatParameters());
+  t.train();
+  // resume() reads the option back from run.json.
+  auto r = Trainer::resume(b.string(), nullptr);
+  EXPECT_TRUE(r->options().output_box_from_labels);
+  EXPECT_FLOAT_EQ(r->metadata().output_box.length, labels_median.length);
+}
+
 TEST(Trainer, ThreadCountDoesNotChangeTheModel) {
   const fs::path a = test::freshTestDir("trainer_threads1");
   const fs::path b = test::freshTestDir("trainer_threads2");

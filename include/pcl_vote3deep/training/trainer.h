@@ -73,6 +73,11 @@ struct TrainerOptions {
   /// the one `model` and `hidden_filters` build for its box.  The run folder keeps a copy
   /// (init.v3dmodel) that resume() reads.  With mining on, a round runs before the first epoch.
   std::string init_model;
+  /// Fine-tuning on labels drawn by another convention than the init model's (e.g. simulated
+  /// labels redrawn as KITTI's annotators draw them): the detections report the training
+  /// labels' output_percentile box instead of the init model's reported box.  The fixed box
+  /// (the network's receptive field) stays the init model's.  Ignored without init_model.
+  bool output_box_from_labels = false;
 };
 
 /// One epoch's figures (one CSV row).
