@@ -1,5 +1,5 @@
 // vote3deep_detect end to end: result files the evaluator scores, resume, shards, a bad file in
-// a batch, usage errors.
+// a batch, usage errors, and byte-identical results on the bundled frames (golden/).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "common/test_dirs.h"
 #include "detection_test_utils.h"
@@ -280,4 +281,41 @@ TEST_F(DetectApp, ReadmeQuickStartOnOwnPcdFiles) {
   ASSERT_EQ(run(VOTE3DEEP_DEMO_APP, q(scan) + " -o " + q(dir_ / "my_scan"), dir_ / "demo.log"), 0)
       << slurp(dir_ / "demo.log");
   EXPECT_GT(fs::file_size(dir_ / "my_scan_bev.png"), 1000u);
+}
+
+// The bundled models on the bundled frames give exactly the checked-in result files (see
+// golden/README.md for how they were made): with each frame's calibration, without one, and with
+// the options that change detection overridden.
+TEST_F(DetectApp, GoldenOutputs) {
+  const fs::path golden = VOTE3DEEP_GOLDEN_DIR;
+  const fs::path data = VOTE3DEEP_DATA_DIR;
+  const std::string models = "--models \"" + (data / "models").string() + "\" --threads 2 ";
+  auto q = [](const fs::path& p) { return "\"" + p.string() + "\" "; };
+  struct Run {
+    std::string variant, args;
+  };
+  const std::vector<Run> runs = {
+      {"calib",
+       q(data / "kitti_sample" / "velodyne") + "--calib " + q(data / "kitti_sample" / "calib")},
+      {"calib",
+       q(data / "kitti_extra" / "velodyne") + "--calib " + q(data / "kitti_extra" / "calib")},
+      {"uncalibrated",
+       q(data / "kitti_sample" / "velodyne") + q(data / "kitti_extra" / "velodyne")},
+      {"options", q(data / "kitti_sample" / "velodyne") + "--calib " +
+                      q(data / "kitti_sample" / "calib") +
+                      "--orientations 4 --nms 3d --nms-overlap 0.2 --refine-heading none "
+                      "--refine-centre Pedestrian --threshold 0.5 --classes Car,Pedestrian "}};
+  for (const Run& r : runs) {
+    const fs::path out = dir_ / r.variant;
+    ASSERT_EQ(run(VOTE3DEEP_DETECT_APP, r.args + models + "--output " + q(out), dir_ / "g.log"), 0)
+        << slurp(dir_ / "g.log");
+  }
+  for (const char* variant : {"calib", "uncalibrated", "options"}) {
+    const std::set<std::string> want = stems(golden / variant);
+    ASSERT_EQ(stems(dir_ / variant), want) << variant;
+    ASSERT_GT(want.size(), 7u);
+    for (const std::string& id : want)
+      EXPECT_EQ(slurp(dir_ / variant / (id + ".txt")), slurp(golden / variant / (id + ".txt")))
+          << variant << "/" << id << ".txt differs from the golden file";
+  }
 }
