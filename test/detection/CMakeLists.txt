@@ -10,6 +10,7 @@ if(TARGET vote3deep_detect AND TARGET vote3deep_eval AND TARGET vote3deep_demo)
     VOTE3DEEP_DETECT_APP="$<TARGET_FILE:vote3deep_detect>"
     VOTE3DEEP_EVAL_APP="$<TARGET_FILE:vote3deep_eval>"
     VOTE3DEEP_DEMO_APP="$<TARGET_FILE:vote3deep_demo>"
-    VOTE3DEEP_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+    VOTE3DEEP_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+    VOTE3DEEP_GOLDEN_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/golden_outputs.sh")
   add_dependencies(test_detect_app vote3deep_detect vote3deep_eval vote3deep_demo)
 endif()

@@ -283,33 +283,15 @@ TEST_F(DetectApp, ReadmeQuickStartOnOwnPcdFiles) {
   EXPECT_GT(fs::file_size(dir_ / "my_scan_bev.png"), 1000u);
 }
 
-// The bundled models on the bundled frames give exactly the checked-in result files (see
-// golden/README.md for how they were made): with each frame's calibration, without one, and with
-// the options that change detection overridden.
+// The bundled models on the bundled frames give exactly the checked-in result files: with each
+// frame's calibration, without one, and with the options that change detection overridden.  The
+// commands are scripts/golden_outputs.sh's, the script that regenerates golden/ (README.md there).
 TEST_F(DetectApp, GoldenOutputs) {
   const fs::path golden = VOTE3DEEP_GOLDEN_DIR;
-  const fs::path data = VOTE3DEEP_DATA_DIR;
-  const std::string models = "--models \"" + (data / "models").string() + "\" --threads 2 ";
-  auto q = [](const fs::path& p) { return "\"" + p.string() + "\" "; };
-  struct Run {
-    std::string variant, args;
-  };
-  const std::vector<Run> runs = {
-      {"calib",
-       q(data / "kitti_sample" / "velodyne") + "--calib " + q(data / "kitti_sample" / "calib")},
-      {"calib",
-       q(data / "kitti_extra" / "velodyne") + "--calib " + q(data / "kitti_extra" / "calib")},
-      {"uncalibrated",
-       q(data / "kitti_sample" / "velodyne") + q(data / "kitti_extra" / "velodyne")},
-      {"options", q(data / "kitti_sample" / "velodyne") + "--calib " +
-                      q(data / "kitti_sample" / "calib") +
-                      "--orientations 4 --nms 3d --nms-overlap 0.2 --refine-heading none "
-                      "--refine-centre Pedestrian --threshold 0.5 --classes Car,Pedestrian "}};
-  for (const Run& r : runs) {
-    const fs::path out = dir_ / r.variant;
-    ASSERT_EQ(run(VOTE3DEEP_DETECT_APP, r.args + models + "--output " + q(out), dir_ / "g.log"), 0)
-        << slurp(dir_ / "g.log");
-  }
+  auto q = [](const fs::path& p) { return "\"" + p.string() + "\""; };
+  const std::string args = "DETECT=" + q(VOTE3DEEP_DETECT_APP) + " DATA=" + q(VOTE3DEEP_DATA_DIR) +
+                           " bash " + q(VOTE3DEEP_GOLDEN_SCRIPT) + " " + q(dir_);
+  ASSERT_EQ(run("env", args, dir_ / "g.log"), 0) << slurp(dir_ / "g.log");
   for (const char* variant : {"calib", "uncalibrated", "options"}) {
     const std::set<std::string> want = stems(golden / variant);
     ASSERT_EQ(stems(dir_ / variant), want) << variant;
