@@ -88,7 +88,11 @@ if(VOTE3DEEP_BUILD_TESTS)
 endif()
 
 # ---- install & package config -------------------------------------------------
-install(DIRECTORY include/pcl_vote3deep DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+include(Vote3DeepPublicHeaders)
+foreach(header ${VOTE3DEEP_PUBLIC_HEADERS})
+  get_filename_component(header_dir ${header} DIRECTORY)
+  install(FILES include/${header} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${header_dir})
+endforeach()
 # The bundled models, found by bundledModelDirectory() next to the installed library.
 install(DIRECTORY data/models/ DESTINATION ${VOTE3DEEP_INSTALL_MODELDIR}
         FILES_MATCHING PATTERN "*.v3dmodel" PATTERN "*.md")

@@ -10,7 +10,6 @@
 
 #include "app_common.h"
 #include "pcl_vote3deep/engine/model_file.h"
-#include "pcl_vote3deep/io/kitti_calibration.h"
 
 namespace pcl_vote3deep {
 namespace app {
@@ -56,19 +55,6 @@ void applyRefinementOptions(Detector& detector, const boost::program_options::va
       "--refine-heading", heading, vm["refine-heading"].defaulted() ? nullptr : &loaded));
   detector.setCentreRefinement(parseRefinedClasses(
       "--refine-centre", centre, vm["refine-centre"].defaulted() ? nullptr : &loaded));
-}
-
-/// KITTI's axis convention without a calibration: camera x = -sensor y, y = -z, z = x (the
-/// rotation part of a typical Tr_velo_to_cam), so result lines of uncalibrated clouds are still
-/// in KITTI's camera-style frame.
-inline KittiCalibration axisSwapCalibration() {
-  KittiCalibration c;
-  c.Tr_velo_to_cam.setZero();
-  c.Tr_velo_to_cam(0, 1) = -1;
-  c.Tr_velo_to_cam(1, 2) = -1;
-  c.Tr_velo_to_cam(2, 0) = 1;
-  c.R0_rect.setIdentity();
-  return c;
 }
 
 }  // namespace app

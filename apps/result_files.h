@@ -35,7 +35,7 @@ inline std::vector<BevBox> readResultBoxes(const std::string& path,
     printWarning(path +
                  ": no calibration given: read in KITTI's axes without one (x = -y_sensor, "
                  "y = -z_sensor, z = x_sensor), as vote3deep_detect writes without --calib");
-  return bev.boxesFromLabels(labels, calib ? *calib : axisSwapCalibration());
+  return bev.boxesFromLabels(labels, calib ? *calib : KittiCalibration::axisSwap());
 }
 
 }  // namespace app

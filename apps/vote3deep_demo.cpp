@@ -25,8 +25,10 @@
 #include "model_directory.h"
 #include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
+#include "pcl_vote3deep/detection/kitti_results.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/bundled_model_directory.h"
+#include "pcl_vote3deep/io/camera_frustum_filter.h"
 #include "pcl_vote3deep/io/kitti_box.h"
 #include "pcl_vote3deep/io/kitti_label.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
@@ -115,22 +117,36 @@ int body(int argc, char** argv) {
   if (!labels_file.empty()) labels = readKittiLabels(labels_file);
 
   Vote3DeepDetector<pcl::PointXYZI> detector;
-  detector.setModels(models);
-  detector.setNumOrientations(orientations);
+  detector.setModels(models);  // configureFromModels: each model's own defaults
+  if (orientations > 0) detector.setNumOrientations(orientations);
   detector.setNumThreads(threads);
   detector.setIntensityScale(intensity_scale);
   app::applyRefinementOptions(detector, vm, refine_heading, refine_centre, models);
-  detector.setNmsOverlap(models.front().metadata.nms_overlap);
-  detector.setMaxDetectionsPerClass(app::parseInteger<int>("--top", top_text, 0, 1 << 20));
+  const int top = app::parseInteger<int>("--top", top_text, 0, 1 << 20);
   if (!threshold_text.empty()) {
     const double t = app::parseReal("--threshold", threshold_text);
     for (const Model& m : models)
       detector.setScoreThreshold(m.metadata.class_name, static_cast<float>(t));
   }
-  if (calib) detector.setCalibration(*calib);
+  // With a calibration: the camera's view in, the --top best of the detections that project
+  // into the image out; without one, the --top best of all.
   detector.setInputCloud(cloud);
   std::vector<Detection> dets;
-  detector.detect(dets);
+  std::vector<KittiObject> results;
+  if (calib) {
+    CameraFrustumFilter<pcl::PointXYZI> view;
+    view.setCalibration(*calib);
+    view.setInputCloud(cloud);
+    auto in_view = std::make_shared<pcl::Indices>();
+    view.filter(*in_view);
+    detector.setIndices(in_view);
+    std::vector<Detection> all;
+    detector.detect(all);
+    results = toKittiResults(all, *calib, kKittiImageWidth, kKittiImageHeight, top, &dets);
+  } else {
+    detector.setMaxDetectionsPerClass(top);
+    detector.detect(dets);
+  }
   const DetectionTiming& t = detector.getLastTiming();
 
   std::printf("%s: %zu points (%zu after cropping), %zu detections in %.1f ms (%d orientations)\n",
@@ -168,9 +184,8 @@ int body(int argc, char** argv) {
     for (const KittiObject& l : labels)
       if (l.type != "DontCare" && l.length > 0)
         drawBoxOnCameraImage(cam, l, *calib, BirdEyeView::labelColour(l.type), 1);
-    for (const Detection& d : dets)
-      if (d.has_camera)
-        drawBoxOnCameraImage(cam, d.camera, *calib, BirdEyeView::labelColour(d.class_name), 2);
+    for (const KittiObject& r : results)
+      drawBoxOnCameraImage(cam, r, *calib, BirdEyeView::labelColour(r.type), 2);
     std::vector<LegendEntry> key = bev.legend(boxes);
     key.pop_back();  // the sensor is not in the camera image
     drawLegend(cam, key, std::max(1, cam.width() / 600));

@@ -12,7 +12,11 @@
 // batch resumes where it stopped.  --shard K/N takes every N-th frame from offset K (frames
 // sorted by id), so GNU parallel or a Slurm array can split a folder with no coordination.
 // A frame that fails is named with the reason and skipped; the exit status is then 3.
+//
+// Each frame goes camera view (CameraFrustumFilter, with --calib) -> Vote3DeepDetector (sensor
+// frame) -> KITTI result lines (detection/kitti_results.h) or sensor-frame JSON.
 #include <algorithm>
+#include <array>
 #include <boost/program_options.hpp>
 #include <chrono>
 #include <cmath>
@@ -23,6 +27,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -33,13 +38,14 @@
 #include "model_directory.h"
 #include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
+#include "pcl_vote3deep/detection/kitti_results.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/bundled_model_directory.h"
 #include "pcl_vote3deep/geometry/median.h"
+#include "pcl_vote3deep/io/camera_frustum_filter.h"
 #include "pcl_vote3deep/io/detection_json.h"
 #include "pcl_vote3deep/io/file_io.h"
 #include "pcl_vote3deep/io/frame_source.h"
-#include "pcl_vote3deep/io/kitti_box.h"
 #include "pcl_vote3deep/io/kitti_label.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 #include "process_memory.h"
@@ -113,38 +119,56 @@ std::string fmtMs(const RunningStat& s) {
   return b;
 }
 
-int body(int argc, char** argv) {
-  std::vector<std::string> inputs, classes_list;
-  std::string output, models_dir, calib, classes, stats_file, shard,
-      orientations_text = "0", threads_text = "0", nms_text, nms_measure = "bev", threshold_text,
-      format = "kitti";
-  std::string crop, intensity_scale_text = "1", intensity_constant_text;
-  Vote3DeepDetector<pcl::PointXYZI> detector;
-  std::string crop_help =
-      "crop volume in the sensor frame in metres, --crop=XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX (default ";
-  {
-    Eigen::Vector3f lo, hi;
-    detector.getCropBox(lo, hi);
-    for (int a = 0; a < 6; ++a) {
-      char v[32];
-      std::snprintf(v, sizeof(v), "%s%g", a ? "," : "", a < 3 ? lo[a] : hi[a - 3]);
-      crop_help += v;
-    }
-    crop_help += ")";
-  }
+/// The command line, parsed and checked.  The refinement options are kept as given, because
+/// their check needs the loaded models (app::applyRefinementOptions).
+struct Options {
+  std::vector<std::string> inputs;
+  std::string output, models_dir, calib, stats_file;
+  std::set<std::string> classes;  ///< empty: every class of the models folder
+  bool json = false;              ///< --format json
+  int orientations = 0, threads = 0, shard_k = 0, shard_n = 1;
+  std::string refine_heading, refine_centre;
+  po::variables_map vm;
+  std::optional<std::array<double, 6>> crop;
+  std::optional<double> nms_overlap, threshold;
+  NmsOverlap nms_measure = NmsOverlap::kBev;
+  float intensity_scale = 1.0f;
+  std::optional<float> intensity_constant;
   bool overwrite = false;
-  std::string refine_heading = app::joinNames(defaultHeadingRefinementClasses());
-  std::string refine_centre = app::joinNames(defaultCentreRefinementClasses());
+};
+
+/// "(default XMIN,...,ZMAX)" of the detector's crop volume, for --help.
+std::string cropHelp(const Vote3DeepDetector<pcl::PointXYZI>& detector) {
+  std::string help =
+      "crop volume in the sensor frame in metres, --crop=XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX (default ";
+  Eigen::Vector3f lo, hi;
+  detector.getCropBox(lo, hi);
+  for (int a = 0; a < 6; ++a) {
+    char v[32];
+    std::snprintf(v, sizeof(v), "%s%g", a ? "," : "", a < 3 ? lo[a] : hi[a - 3]);
+    help += v;
+  }
+  return help + ")";
+}
+
+/// Parses the command line; nullopt after --help.  Throws UsageError.
+std::optional<Options> parseOptions(int argc, char** argv, const std::string& crop_help) {
+  Options o;
+  std::string classes, shard, orientations_text = "0", threads_text = "0", nms_text,
+                              nms_measure = "bev", threshold_text, format = "kitti", crop,
+                              intensity_scale_text = "1", intensity_constant_text;
+  o.refine_heading = app::joinNames(defaultHeadingRefinementClasses());
+  o.refine_centre = app::joinNames(defaultCentreRefinementClasses());
   po::options_description opts("vote3deep_detect INPUT... --output DIR [options]");
-  opts.add_options()("help,h", "this help")("output,o", po::value(&output),
+  opts.add_options()("help,h", "this help")("output,o", po::value(&o.output),
                                             "folder for the result files (<id>.txt or <id>.json)")(
       "format", po::value(&format)->default_value(format),
       "kitti: KITTI result lines (camera frame; needs --calib for KITTI's own frame, else "
       "KITTI's axes without a calibration: x = -y_sensor, y = -z_sensor, z = x_sensor, 2D box "
       "0); json: sensor-frame boxes (x forward, y left, z up), class, score")(
-      "models,m", po::value(&models_dir),
+      "models,m", po::value(&o.models_dir),
       "folder of *.v3dmodel files (default: the bundled models)")(
-      "calib,c", po::value(&calib),
+      "calib,c", po::value(&o.calib),
       "KITTI calib folder (calib/<id>.txt) or one calib file for all frames: crops to the "
       "camera's view, fills 2D boxes, drops detections outside the image")(
       "classes", po::value(&classes),
@@ -153,12 +177,12 @@ int body(int argc, char** argv) {
       "orientations N over 180 degrees (default: the models')")(
       "threads,t", po::value(&threads_text), "threads (default: all cores)")(
       "crop", po::value(&crop), crop_help.c_str())(
-      "stats", po::value(&stats_file), "JSON file: per-frame timing, cells, sparsity, memory")(
-      "overwrite", po::bool_switch(&overwrite), "redo frames whose result file exists")(
-      "refine-heading", po::value(&refine_heading)->default_value(refine_heading),
+      "stats", po::value(&o.stats_file), "JSON file: per-frame timing, cells, sparsity, memory")(
+      "overwrite", po::bool_switch(&o.overwrite), "redo frames whose result file exists")(
+      "refine-heading", po::value(&o.refine_heading)->default_value(o.refine_heading),
       "classes whose headings are fitted to their points within their orientation bin, or "
       "'none' for the paper's bin headings (README: heading refinement)")(
-      "refine-centre", po::value(&refine_centre)->default_value(refine_centre),
+      "refine-centre", po::value(&o.refine_centre)->default_value(o.refine_centre),
       "classes whose centres are moved across the line of sight onto their points, or 'none' "
       "for the paper's score-cell centres (README: centre refinement)")(
       "shard", po::value(&shard), "K/N: only every N-th frame from offset K")(
@@ -170,239 +194,324 @@ int body(int argc, char** argv) {
       "score threshold for every class (default: each model's)")(
       "intensity-scale", po::value(&intensity_scale_text)->default_value(intensity_scale_text),
       app::kIntensityScaleHelp)("intensity-constant", po::value(&intensity_constant_text),
-                                app::kIntensityConstantHelp)("input", po::value(&inputs),
+                                app::kIntensityConstantHelp)("input", po::value(&o.inputs),
                                                              "clouds and folders");
   po::positional_options_description pos;
   pos.add("input", -1);
-  po::variables_map vm;
-  if (!app::parseCommandLine(argc, argv, opts, pos, vm)) return app::kExitSuccess;
-  if (inputs.empty()) throw UsageError("no INPUT given");
-  if (output.empty()) throw UsageError("-o/--output DIR is required");
+  if (!app::parseCommandLine(argc, argv, opts, pos, o.vm)) return std::nullopt;
+  if (o.inputs.empty()) throw UsageError("no INPUT given");
+  if (o.output.empty()) throw UsageError("-o/--output DIR is required");
   if (format != "kitti" && format != "json")
     throw UsageError("--format '" + format + "' is neither kitti nor json");
-  const bool json = format == "json";
-  const int orientations = app::parseInteger<int>("--orientations", orientations_text, 0, 360);
-  const int threads = app::parseThreads("--threads", threads_text);
-  const float intensity_scale = app::parseIntensityScale("--intensity-scale", intensity_scale_text);
-  const std::optional<float> intensity_constant =
+  o.json = format == "json";
+  o.orientations = app::parseInteger<int>("--orientations", orientations_text, 0, 360);
+  o.threads = app::parseThreads("--threads", threads_text);
+  o.intensity_scale = app::parseIntensityScale("--intensity-scale", intensity_scale_text);
+  o.intensity_constant =
       app::parseIntensityConstant("--intensity-constant", intensity_constant_text);
-  int shard_k = 0, shard_n = 1;
   if (!shard.empty()) {
     const auto slash = shard.find('/');
     if (slash == std::string::npos) throw UsageError("--shard '" + shard + "' is not K/N");
-    shard_n = app::parseInteger<int>("--shard", shard.substr(slash + 1), 1, 1 << 30);
-    shard_k = app::parseInteger<int>("--shard", shard.substr(0, slash), 0, shard_n - 1);
+    o.shard_n = app::parseInteger<int>("--shard", shard.substr(slash + 1), 1, 1 << 30);
+    o.shard_k = app::parseInteger<int>("--shard", shard.substr(0, slash), 0, o.shard_n - 1);
   }
-  std::set<std::string> wanted;
   if (!classes.empty())
-    for (const std::string& c : app::parseNameList("--classes", classes)) wanted.insert(c);
-
-  // Models.
-  if (models_dir.empty()) models_dir = bundledModelDirectory();
-  std::vector<Model> models;
-  {
-    app::InputScope scope(models_dir);
-    models = app::loadModelDirectory(models_dir, wanted);
-  }
-  detector.setModels(models);
-  detector.setNumOrientations(orientations);
-  detector.setNumThreads(threads);
-  detector.setIntensityScale(intensity_scale);
-  app::applyRefinementOptions(detector, vm, refine_heading, refine_centre, models);
+    for (const std::string& c : app::parseNameList("--classes", classes)) o.classes.insert(c);
   if (!crop.empty()) {
     const std::vector<double> c = app::parseCrop("--crop", crop);
-    detector.setCropBox(Eigen::Vector3d(c[0], c[1], c[2]).cast<float>(),
-                        Eigen::Vector3d(c[3], c[4], c[5]).cast<float>());
+    o.crop = std::array<double, 6>{c[0], c[1], c[2], c[3], c[4], c[5]};
   }
   if (nms_measure != "bev" && nms_measure != "3d")
     throw UsageError("--nms '" + nms_measure + "' is neither bev nor 3d");
-  const double nms_overlap = nms_text.empty() ? models.front().metadata.nms_overlap
-                                              : app::parseReal("--nms-overlap", nms_text, 0, 1);
-  detector.setNmsOverlap(nms_overlap, nms_measure == "bev" ? NmsOverlap::kBev : NmsOverlap::k3d);
-  if (!threshold_text.empty()) {
-    const double t = app::parseReal("--threshold", threshold_text);
-    for (const Model& m : models)
-      detector.setScoreThreshold(m.metadata.class_name, static_cast<float>(t));
-  }
+  o.nms_measure = nms_measure == "bev" ? NmsOverlap::kBev : NmsOverlap::k3d;
+  if (!nms_text.empty()) o.nms_overlap = app::parseReal("--nms-overlap", nms_text, 0, 1);
+  if (!threshold_text.empty()) o.threshold = app::parseReal("--threshold", threshold_text);
+  return o;
+}
 
-  // Calibration.
-  std::optional<KittiCalibration> one_calib;
-  std::string calib_dir;
-  if (!calib.empty()) {
+/// The detector with `models` and their defaults, overridden by the options that were given.
+void configureDetector(Vote3DeepDetector<pcl::PointXYZI>& detector,
+                       const std::vector<Model>& models, const Options& o) {
+  detector.setModels(models);  // configureFromModels: each model's own defaults
+  if (o.orientations > 0) detector.setNumOrientations(o.orientations);
+  detector.setNumThreads(o.threads);
+  detector.setIntensityScale(o.intensity_scale);
+  app::applyRefinementOptions(detector, o.vm, o.refine_heading, o.refine_centre, models);
+  if (o.crop) {
+    const std::array<double, 6>& c = *o.crop;
+    detector.setCropBox(Eigen::Vector3d(c[0], c[1], c[2]).cast<float>(),
+                        Eigen::Vector3d(c[3], c[4], c[5]).cast<float>());
+  }
+  if (o.nms_overlap) detector.setNmsOverlap(*o.nms_overlap);
+  detector.setNmsMeasure(o.nms_measure);
+  if (o.threshold)
+    for (const Model& m : models)
+      detector.setScoreThreshold(m.metadata.class_name, static_cast<float>(*o.threshold));
+}
+
+/// --calib: one calibration for every frame, a folder of calib/<id>.txt, or none.
+class CalibrationSource {
+ public:
+  explicit CalibrationSource(const std::string& calib) {
+    if (calib.empty()) return;
     std::error_code ec;
     if (fs::is_directory(calib, ec))
-      calib_dir = calib;
+      dir_ = calib;
     else
-      one_calib = KittiCalibration::load(calib);
+      one_ = KittiCalibration::load(calib);
+  }
+  /// The frame's calibration (nullopt without --calib).  Throws IoError for a missing or bad
+  /// file.
+  std::optional<KittiCalibration> forFrame(const std::string& id) const {
+    if (one_ || dir_.empty()) return one_;
+    const std::string path = (fs::path(dir_) / (id + ".txt")).string();
+    std::error_code ec;
+    if (!fs::exists(path, ec)) throw IoError(path, "no calibration file for frame " + id);
+    return KittiCalibration::load(path);
   }
 
-  // Frames of this shard.
-  std::vector<UnreadableEntry> unreadable;
-  std::vector<Frame> frames = listFrames(inputs, unreadable);
+ private:
+  std::optional<KittiCalibration> one_;
+  std::string dir_;
+};
+
+/// One frame through the pipeline: the camera's view (with a calibration), the detector, the
+/// KITTI result lines (outside the image dropped; without a calibration the sensor boxes in
+/// KITTI's axes).  Returns the lines; `detections` are the sensor-frame detections behind them
+/// (with a calibration only those in the image), `view_ms` the camera-view filter's time.
+std::vector<KittiObject> detectFrame(Vote3DeepDetector<pcl::PointXYZI>& detector,
+                                     const pcl::PointCloud<pcl::PointXYZI>::ConstPtr& cloud,
+                                     const std::optional<KittiCalibration>& calib,
+                                     std::vector<Detection>& detections, double& view_ms) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto in_view = std::make_shared<pcl::Indices>();
+  if (calib) {
+    CameraFrustumFilter<pcl::PointXYZI> view;
+    view.setCalibration(*calib);
+    view.setInputCloud(cloud);
+    view.filter(*in_view);
+  } else {
+    in_view->resize(cloud->size());
+    std::iota(in_view->begin(), in_view->end(), 0);
+  }
+  view_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  detector.setInputCloud(cloud);
+  detector.setIndices(in_view);
+  if (!calib) {
+    detector.detect(detections);
+    return toUncalibratedKittiResults(detections);
+  }
+  std::vector<Detection> all;
+  detector.detect(all);
+  return toKittiResults(all, *calib, kKittiImageWidth, kKittiImageHeight, 0, &detections);
+}
+
+/// The --stats record of one frame.
+nlohmann::json frameStats(const std::string& id, const CloudLoadStats& load, std::size_t points,
+                          std::size_t detections, double view_ms, const DetectionTiming& t) {
+  nlohmann::json fj = {{"id", id},
+                       {"points", points},
+                       {"intensity_range", {load.intensity_min, load.intensity_max}},
+                       {"points_after_crop", t.input_points},
+                       {"occupied_cells", t.occupied_cells},
+                       {"candidates", t.candidates},
+                       {"detections", detections},
+                       {"total_ms", t.total_ms},
+                       {"camera_view_ms", view_ms},
+                       {"crop_ms", t.crop_ms},
+                       {"features_ms", t.features_ms},
+                       {"nms_ms", t.nms_ms},
+                       {"peak_rss_mib", app::peakRssMiB()}};
+  for (const auto& [cls, ms] : t.class_ms) {
+    fj["class_ms"][cls] = ms;
+    nlohmann::json layers = nlohmann::json::array();
+    for (const LayerStats& ls : t.layer_stats.at(cls))
+      layers.push_back({{"cells_in", ls.cells_in},
+                        {"cells_out", ls.cells_out},
+                        {"cells_voted", ls.cells_voted},
+                        {"fraction_nonzero", ls.fraction_nonzero}});
+    fj["layers"][cls] = layers;
+  }
+  return fj;
+}
+
+/// What the batch did, for the summary and --stats.
+struct BatchTally {
+  std::size_t done = 0, skipped = 0, detections = 0;
+  RunningStat total_ms;
+  std::map<std::string, RunningStat> class_ms;
+  nlohmann::json frames = nlohmann::json::array();
+  double rss_start = 0, rss_end = 0;
+};
+
+void printSummary(const BatchTally& b, std::size_t failed) {
+  std::printf("frames: %zu detected, %zu skipped (result exists), %zu failed; %zu detections\n",
+              b.done, b.skipped, failed, b.detections);
+  if (b.done == 0) return;
+  std::printf("time per frame (ms, mean +- std):\n");
+  std::printf("  %-12s %s\n", "total", fmtMs(b.total_ms).c_str());
+  for (const auto& [cls, s] : b.class_ms)
+    std::printf("  %-12s %s  (network, summed over orientations)\n", cls.c_str(), fmtMs(s).c_str());
+  std::printf("peak resident memory: %.0f MiB at start, %.0f MiB at end\n", b.rss_start, b.rss_end);
+}
+
+void writeStats(const std::string& path, const BatchTally& b, std::size_t failed,
+                const Vote3DeepDetector<pcl::PointXYZI>& detector, int threads) {
+  nlohmann::json summary = {{"frames", b.done},
+                            {"skipped", b.skipped},
+                            {"failed", failed},
+                            {"detections", b.detections},
+                            {"orientations", detector.orientationBins().count()},
+                            {"refine_heading", detector.getHeadingRefinement()},
+                            {"refine_centre", detector.getCentreRefinement()},
+                            {"threads", threads},
+                            {"total_ms_mean", b.total_ms.mean()},
+                            {"total_ms_std", b.total_ms.stddev()},
+                            {"total_ms_median", b.total_ms.median()},
+                            {"peak_rss_mib_start", b.rss_start},
+                            {"peak_rss_mib_end", b.rss_end}};
+  for (const auto& [cls, s] : b.class_ms) {
+    summary["class_ms_mean"][cls] = s.mean();
+    summary["class_ms_std"][cls] = s.stddev();
+  }
+  writeWholeFileAtomic(path, nlohmann::json{{"frames", b.frames}, {"summary", summary}}.dump(1));
+}
+
+/// The frames of shard K/N (every N-th from offset K).
+std::vector<Frame> shardFrames(const std::vector<Frame>& frames, int k, int n) {
   std::vector<Frame> mine;
   for (std::size_t i = 0; i < frames.size(); ++i)
-    if (static_cast<int>(i % static_cast<std::size_t>(shard_n)) == shard_k)
-      mine.push_back(frames[i]);
-  // No output may overwrite an input.
-  {
-    std::vector<std::string> input_paths = inputs;
-    for (const Frame& f : frames) input_paths.push_back(f.path);
-    if (!stats_file.empty()) app::refuseOutputOverInput("--stats", stats_file, input_paths);
-    if (!calib.empty()) input_paths.push_back(calib);
-    for (const Frame& f : mine)
-      app::refuseOutputOverInput("--output", (fs::path(output) / (f.id + ".txt")).string(),
-                                 input_paths);
-  }
+    if (static_cast<int>(i % static_cast<std::size_t>(n)) == k) mine.push_back(frames[i]);
+  return mine;
+}
+
+/// The frame's result file: DIR/<id>.txt, or DIR/<id>.json with --format json.
+std::string resultPath(const Options& opt, const Frame& f) {
+  return (fs::path(opt.output) / (f.id + (opt.json ? ".json" : ".txt"))).string();
+}
+
+/// No output may overwrite an input (a cloud, the calibration, a folder given).
+void refuseOutputsOverInputs(const Options& opt, const std::vector<Frame>& frames,
+                             const std::vector<Frame>& mine) {
+  std::vector<std::string> input_paths = opt.inputs;
+  for (const Frame& f : frames) input_paths.push_back(f.path);
+  if (!opt.stats_file.empty()) app::refuseOutputOverInput("--stats", opt.stats_file, input_paths);
+  if (!opt.calib.empty()) input_paths.push_back(opt.calib);
+  for (const Frame& f : mine)
+    app::refuseOutputOverInput("--output", resultPath(opt, f), input_paths);
+}
+
+/// Whether the frame's result file exists and parses (then it is skipped); a damaged one is
+/// named and redone.
+bool resultExists(const std::string& path, bool json) {
   std::error_code ec;
-  fs::create_directories(output, ec);
-  if (!fs::is_directory(output, ec)) throw IoError(output, "cannot create the output folder");
+  if (!fs::exists(path, ec)) return false;
+  try {
+    if (json)
+      readDetectionFrame(path);
+    else
+      readKittiResults(path);  // an empty file is a valid 0-detection result
+    return true;
+  } catch (const IoError& e) {
+    app::printWarning(std::string(e.what()) + ": the result does not parse, frame redone");
+    return false;
+  }
+}
+
+int body(int argc, char** argv) {
+  Vote3DeepDetector<pcl::PointXYZI> detector;
+  const std::optional<Options> parsed = parseOptions(argc, argv, cropHelp(detector));
+  if (!parsed) return app::kExitSuccess;
+  const Options& opt = *parsed;
+
+  const std::string models_dir = opt.models_dir.empty() ? bundledModelDirectory() : opt.models_dir;
+  std::vector<Model> models;
+  {
+    app::InputScope scope(models_dir);
+    models = app::loadModelDirectory(models_dir, opt.classes);
+  }
+  configureDetector(detector, models, opt);
+  const CalibrationSource calibs(opt.calib);
+
+  std::vector<UnreadableEntry> unreadable;
+  const std::vector<Frame> frames = listFrames(opt.inputs, unreadable);
+  const std::vector<Frame> mine = shardFrames(frames, opt.shard_k, opt.shard_n);
+  refuseOutputsOverInputs(opt, frames, mine);
+  std::error_code ec;
+  fs::create_directories(opt.output, ec);
+  if (!fs::is_directory(opt.output, ec))
+    throw IoError(opt.output, "cannot create the output folder");
 
   std::cerr << "vote3deep_detect: " << mine.size() << " frames";
-  if (shard_n > 1)
-    std::cerr << " (shard " << shard_k << "/" << shard_n << " of " << frames.size() << ")";
+  if (opt.shard_n > 1)
+    std::cerr << " (shard " << opt.shard_k << "/" << opt.shard_n << " of " << frames.size() << ")";
   std::cerr << ", classes";
   for (const Model& m : models) std::cerr << " " << m.metadata.class_name;
   std::cerr << ", " << detector.orientationBins().count() << " orientations\n";
-  if (!json && calib.empty())
+  if (!opt.json && opt.calib.empty())
     app::printWarning(
         "no --calib: the KITTI result lines are in KITTI's axes without a calibration "
         "(x = -y_sensor, y = -z_sensor, z = x_sensor, 2D box 0); --format json writes "
         "sensor-frame boxes");
 
-  const KittiCalibration uncalibrated = app::axisSwapCalibration();
   app::BatchFailures failures;
   for (const UnreadableEntry& u : unreadable) failures.fail(u.path, u.message);
-  RunningStat total_ms;
-  std::map<std::string, RunningStat> class_ms;
-  nlohmann::json stats_frames = nlohmann::json::array();
-  std::size_t done = 0, skipped = 0, detections_total = 0;
-  const double rss_start = app::peakRssMiB();
+  BatchTally tally;
+  tally.rss_start = app::peakRssMiB();
   pcl::PointCloud<pcl::PointXYZI>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZI>);
   for (std::size_t i = 0; i < mine.size(); ++i) {
     const Frame& f = mine[i];
-    const std::string out_path = (fs::path(output) / (f.id + (json ? ".json" : ".txt"))).string();
+    const std::string out_path = resultPath(opt, f);
     char line[160];
     std::snprintf(line, sizeof(line), "[%zu/%zu] %s", i + 1, mine.size(), f.id.c_str());
     app::progressLine(line);
-    if (!overwrite && fs::exists(out_path, ec)) {
-      try {
-        readKittiResults(out_path);  // an empty file is a valid 0-detection result
-        ++skipped;
-        continue;
-      } catch (const IoError& e) {
-        app::printWarning(std::string(e.what()) + ": the result does not parse, frame redone");
-      }
+    if (!opt.overwrite && resultExists(out_path, opt.json)) {
+      ++tally.skipped;
+      continue;
     }
     try {
       app::InputScope scope(f.path);
       const CloudLoadStats load = loadPointCloud(f.path, *cloud);
-      app::requireIntensity(f.path, load, *cloud, intensity_constant);
-      if (one_calib) {
-        detector.setCalibration(*one_calib);
-      } else if (!calib_dir.empty()) {
-        const std::string cp = (fs::path(calib_dir) / (f.id + ".txt")).string();
-        if (!fs::exists(cp, ec)) throw IoError(cp, "no calibration file for frame " + f.id);
-        detector.setCalibration(KittiCalibration::load(cp));
-      }
-      detector.setInputCloud(cloud);
+      app::requireIntensity(f.path, load, *cloud, opt.intensity_constant);
+      const std::optional<KittiCalibration> calib = calibs.forFrame(f.id);
       std::vector<Detection> dets;
-      detector.detect(dets);
-      const std::size_t remain = detector.getLastTiming().input_points;
+      double view_ms = 0;
+      const std::vector<KittiObject> lines = detectFrame(detector, cloud, calib, dets, view_ms);
+      const DetectionTiming& t = detector.getLastTiming();
+      const std::size_t remain = t.input_points;
       if (remain == 0 || 10 * remain < load.points_read)
         app::printWarning(f.path + ": " + std::to_string(load.points_read) + " points read, " +
                           std::to_string(load.points_dropped) + " dropped (not finite), " +
                           std::to_string(cloud->size() - remain) + " outside the crop volume" +
-                          (calib.empty() ? "" : " or the camera's view") + ", " +
-                          std::to_string(remain) + " remain");
-      std::vector<KittiObject> lines;
-      for (const Detection& d : dets) {
-        if (d.has_camera) {
-          lines.push_back(d.camera);
-        } else {
-          // No calibration: the sensor-frame box in KITTI's camera-style axes.
-          KittiObject o = labelFromSensorBox(d.box, d.class_name, uncalibrated);
-          o.bbox = Eigen::Vector4f(0, 0, 0, 0);
-          o.score = d.score;
-          o.has_score = true;
-          lines.push_back(o);
-        }
-      }
-      std::string text;
-      for (const KittiObject& o : lines) text += formatKittiLabelLine(o) + '\n';
-      if (json)
+                          (calib ? " or the camera's view" : "") + ", " + std::to_string(remain) +
+                          " remain");
+      if (opt.json) {
         writeDetectionFrame(out_path, DetectionFrame{f.id, dets});
-      else
+      } else {
+        std::string text;
+        for (const KittiObject& o : lines) text += formatKittiLabelLine(o) + '\n';
         writeWholeFileAtomic(out_path, text);
-      const DetectionTiming& t = detector.getLastTiming();
-      total_ms.add(t.total_ms);
-      nlohmann::json fj = {{"id", f.id},
-                           {"points", cloud->size()},
-                           {"intensity_range", {load.intensity_min, load.intensity_max}},
-                           {"points_after_crop", t.input_points},
-                           {"occupied_cells", t.occupied_cells},
-                           {"candidates", t.candidates},
-                           {"detections", dets.size()},
-                           {"total_ms", t.total_ms},
-                           {"crop_ms", t.crop_ms},
-                           {"features_ms", t.features_ms},
-                           {"nms_ms", t.nms_ms},
-                           {"peak_rss_mib", app::peakRssMiB()}};
-      for (const auto& [cls, ms] : t.class_ms) {
-        class_ms[cls].add(ms);
-        fj["class_ms"][cls] = ms;
-        nlohmann::json layers = nlohmann::json::array();
-        for (const LayerStats& ls : t.layer_stats.at(cls))
-          layers.push_back({{"cells_in", ls.cells_in},
-                            {"cells_out", ls.cells_out},
-                            {"cells_voted", ls.cells_voted},
-                            {"fraction_nonzero", ls.fraction_nonzero}});
-        fj["layers"][cls] = layers;
       }
-      stats_frames.push_back(fj);
-      detections_total += dets.size();
-      ++done;
+      tally.total_ms.add(t.total_ms + view_ms);
+      for (const auto& [cls, ms] : t.class_ms) tally.class_ms[cls].add(ms);
+      tally.frames.push_back(frameStats(f.id, load, cloud->size(), dets.size(), view_ms, t));
+      tally.detections += dets.size();
+      ++tally.done;
     } catch (const std::exception& e) {
       failures.fail(f.path, e);
     }
   }
   app::endProgressLine();
-  const double rss_end = app::peakRssMiB();
+  tally.rss_end = app::peakRssMiB();
   const std::size_t total = mine.size() + unreadable.size();
   if (total > 0 && failures.count() == total)
     throw std::runtime_error("none of the " + std::to_string(total) +
                              " frames could be read; nothing written");
 
-  std::printf("frames: %zu detected, %zu skipped (result exists), %zu failed; %zu detections\n",
-              done, skipped, failures.count(), detections_total);
-  if (done > 0) {
-    std::printf("time per frame (ms, mean +- std):\n");
-    std::printf("  %-12s %s\n", "total", fmtMs(total_ms).c_str());
-    for (const auto& [cls, s] : class_ms)
-      std::printf("  %-12s %s  (network, summed over orientations)\n", cls.c_str(),
-                  fmtMs(s).c_str());
-    std::printf("peak resident memory: %.0f MiB at start, %.0f MiB at end\n", rss_start, rss_end);
-  }
-  if (!stats_file.empty()) {
-    nlohmann::json summary = {{"frames", done},
-                              {"skipped", skipped},
-                              {"failed", failures.count()},
-                              {"detections", detections_total},
-                              {"orientations", detector.orientationBins().count()},
-                              {"refine_heading", detector.getHeadingRefinement()},
-                              {"refine_centre", detector.getCentreRefinement()},
-                              {"threads", threads},
-                              {"total_ms_mean", total_ms.mean()},
-                              {"total_ms_std", total_ms.stddev()},
-                              {"total_ms_median", total_ms.median()},
-                              {"peak_rss_mib_start", rss_start},
-                              {"peak_rss_mib_end", rss_end}};
-    for (const auto& [cls, s] : class_ms) {
-      summary["class_ms_mean"][cls] = s.mean();
-      summary["class_ms_std"][cls] = s.stddev();
-    }
-    writeWholeFileAtomic(stats_file,
-                         nlohmann::json{{"frames", stats_frames}, {"summary", summary}}.dump(1));
-  }
+  printSummary(tally, failures.count());
+  if (!opt.stats_file.empty())
+    writeStats(opt.stats_file, tally, failures.count(), detector, opt.threads);
   return failures.finish(total, "frames");
 }
 

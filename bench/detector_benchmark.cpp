@@ -1,8 +1,9 @@
 // detector_benchmark: whole-detector timing on the real frames in data/ -- per frame total and
 // per-class time, occupied cells per layer, orientations, threads, peak resident memory -- as a
-// table (and JSON).  Camera view (--calib crop, the KITTI setting) and full 360-degree frames,
-// 1 and 2 threads, several orientation counts, medians over repeated runs.  A memory mode runs
-// many frames (the sample frames repeated) and reports peak resident memory at start and end.
+// table (and JSON).  Camera view (CameraFrustumFilter indices, the KITTI setting, computed once
+// per frame outside the timing) and full 360-degree frames, 1 and 2 threads, several
+// orientation counts, medians over repeated runs.  A memory mode runs many frames (the sample
+// frames repeated) and reports peak resident memory at start and end.
 //
 //   detector_benchmark [--models DIR] [--orientations 1,2,4,8] [--threads 1,2] [--repeats 3]
 //                      [--json FILE] [--memory-frames 1000]
@@ -33,6 +34,7 @@
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/paper_models.h"
 #include "pcl_vote3deep/geometry/median.h"
+#include "pcl_vote3deep/io/camera_frustum_filter.h"
 #include "pcl_vote3deep/io/frame_source.h"
 #include "process_memory.h"
 
@@ -47,7 +49,8 @@ namespace {
 struct Frame {
   std::string name;
   pcl::PointCloud<pcl::PointXYZI>::Ptr cloud;
-  KittiCalibration calib;
+  pcl::IndicesPtr camera_view;  ///< the points the left colour camera sees (CameraFrustumFilter)
+  pcl::IndicesPtr all;          ///< every point
   bool full_scan = true;
 };
 
@@ -121,7 +124,13 @@ int run(int argc, char** argv) {
       f.name = id;
       f.cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
       src.loadCloud(id, *f.cloud);
-      f.calib = src.loadCalibration(id).value();
+      CameraFrustumFilter<pcl::PointXYZI> view;
+      view.setCalibration(src.loadCalibration(id).value());
+      view.setInputCloud(f.cloud);
+      f.camera_view = std::make_shared<pcl::Indices>();
+      view.filter(*f.camera_view);
+      f.all = std::make_shared<pcl::Indices>(f.cloud->size());
+      std::iota(f.all->begin(), f.all->end(), 0);
       f.full_scan = id != "002155" && id != "007347";  // cropped to the camera's view
       frames.push_back(f);
     }
@@ -152,11 +161,8 @@ int run(int argc, char** argv) {
         std::map<std::string, std::vector<std::vector<double>>> layer_cells, layer_voted, layer_ms;
         for (const Frame& f : frames) {
           if (!camera && !f.full_scan) continue;
-          if (camera)
-            det.setCalibration(f.calib);
-          else
-            det.clearCalibration();
           det.setInputCloud(f.cloud);
+          det.setIndices(camera ? f.camera_view : f.all);
           std::vector<double> runs, runs_feat;
           std::map<std::string, std::vector<double>> runs_cls;
           std::map<std::string, std::vector<std::vector<double>>> runs_layer_ms;
@@ -261,8 +267,8 @@ int run(int argc, char** argv) {
     double after_first = 0;
     for (int i = 0; i < memory_frames; ++i) {
       const Frame& f = frames[static_cast<std::size_t>(i) % frames.size()];
-      det.setCalibration(f.calib);
       det.setInputCloud(f.cloud);
+      det.setIndices(f.camera_view);
       det.detect(d);
       if (i == static_cast<int>(frames.size()) - 1) after_first = currentRssMiB();
     }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The golden vote3deep_detect outputs (test/detection/golden): the bundled models (data/models)
-# on the bundled frames, with each frame's calibration (calib/), without one (uncalibrated/) and
-# with the options that change detection overridden (options/).  DetectApp.GoldenOutputs runs
+# on the bundled frames, with each frame's calibration (calib/), without one (uncalibrated/),
+# with the options that change detection overridden (options/), and the sensor-frame JSON of
+# the calibrated run (json/: the detections in the camera's view).  DetectApp.GoldenOutputs runs
 # this script into a scratch folder and compares every file byte for byte with the checked-in
 # ones, so the commands live here only.  After a deliberate change of the detections (new
 # models, a detector change) regenerate the files with
@@ -18,6 +19,7 @@ DATA="${DATA:-data}"
 detect() { "$DETECT" "$@" -m "$DATA/models" -t 2 --overwrite; }
 for s in kitti_sample kitti_extra; do
   detect "$DATA/$s/velodyne" -c "$DATA/$s/calib" -o "$OUT/calib"
+  detect "$DATA/$s/velodyne" -c "$DATA/$s/calib" -o "$OUT/json" --format json
 done
 detect "$DATA/kitti_sample/velodyne" "$DATA/kitti_extra/velodyne" -o "$OUT/uncalibrated"
 detect "$DATA/kitti_sample/velodyne" -c "$DATA/kitti_sample/calib" -o "$OUT/options" \

@@ -57,8 +57,7 @@ int main(int argc, char** argv) {
     std::size_t i = 0;
     for (const auto& d : detections) {
       pcl::PointIndices::Ptr idx(new pcl::PointIndices);
-      const std::vector<int> inside = pcl_vote3deep::pointsInDetection<pcl::PointXYZI>(cropped, d);
-      idx->indices.assign(inside.begin(), inside.end());
+      idx->indices = pcl_vote3deep::pointsInDetection<pcl::PointXYZI>(cropped, d);
       Cloud object;
       extract.setIndices(idx);
       extract.filter(object);

@@ -1,10 +1,11 @@
-# detection: Vote3DeepDetector (N orientations, class networks, fixed boxes, 3D NMS), detections.
+# detection: Vote3DeepDetector (N orientations, class networks, fixed boxes, 3D NMS) in the sensor
+# frame, detections, and their KITTI result lines (kitti_results, the one user of io here).
 vote3deep_add_module(detection
   SOURCES
     centre_refinement.cpp
-    detection.cpp
     heading_refinement.cpp
     intensity_scale.cpp
+    kitti_results.cpp
     non_maximum_suppression.cpp
     score_local_maxima.cpp
     vote3deep_detector.cpp

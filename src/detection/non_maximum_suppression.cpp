@@ -22,6 +22,12 @@ bool ranksBefore(const Detection& a, const Detection& b) {
 std::vector<Detection> nonMaximumSuppression(std::vector<Detection> detections,
                                              double overlap_threshold, NmsOverlap overlap,
                                              int max_kept) {
+  return nonMaximumSuppression(std::move(detections), {}, overlap_threshold, overlap, max_kept);
+}
+
+std::vector<Detection> nonMaximumSuppression(
+    std::vector<Detection> detections, const std::map<std::string, double>& overlap_thresholds,
+    double default_threshold, NmsOverlap overlap, int max_kept) {
   // NaN scores never win: they are removed first.
   detections.erase(std::remove_if(detections.begin(), detections.end(),
                                   [](const Detection& d) { return !std::isfinite(d.score); }),
@@ -45,6 +51,9 @@ std::vector<Detection> nonMaximumSuppression(std::vector<Detection> detections,
     const Detection& d = detections[i];
     int& count = kept_count[d.class_name];
     if (max_kept > 0 && count >= max_kept) continue;
+    const auto own = overlap_thresholds.find(d.class_name);
+    const double overlap_threshold =
+        own != overlap_thresholds.end() ? own->second : default_threshold;
     auto& grid = buckets[d.class_name];
     const double r = 0.5 * std::hypot(d.box.length, d.box.width);
     const double cx = d.box.bottom_center.x(), cy = d.box.bottom_center.y();

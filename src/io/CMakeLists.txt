@@ -1,4 +1,5 @@
-# io: KITTI velodyne/label/calib files, PCD/PLY through pcl::io, data set folders.
+# io: KITTI velodyne/label/calib files and the camera view they define, PCD/PLY through
+# pcl::io, data set folders.
 vote3deep_add_module(io
   SOURCES
     point_cloud_io.cpp
@@ -11,5 +12,6 @@ vote3deep_add_module(io
     kitti_label_convention.cpp
     frame_source.cpp
     detection_json.cpp
-  PUBLIC_DEPS pcl_vote3deep_geometry Eigen3::Eigen pcl_common pcl_io
+    camera_frustum_filter.cpp
+  PUBLIC_DEPS pcl_vote3deep_geometry Eigen3::Eigen pcl_common pcl_io pcl_filters
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

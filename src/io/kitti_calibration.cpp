@@ -113,6 +113,16 @@ KittiCalibration KittiCalibration::load(const std::string& path) {
   return calib;
 }
 
+KittiCalibration KittiCalibration::axisSwap() {
+  KittiCalibration c;
+  c.Tr_velo_to_cam.setZero();
+  c.Tr_velo_to_cam(0, 1) = -1;
+  c.Tr_velo_to_cam(1, 2) = -1;
+  c.Tr_velo_to_cam(2, 0) = 1;
+  c.R0_rect.setIdentity();
+  return c;
+}
+
 void KittiCalibration::save(const std::string& path) const {
   std::ostringstream out;
   out << std::scientific << std::setprecision(12);

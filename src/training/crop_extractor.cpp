@@ -7,6 +7,7 @@
 
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
 #include "pcl_vote3deep/geometry/angle.h"
+#include "pcl_vote3deep/io/camera_frustum_filter.h"
 
 namespace pcl_vote3deep {
 
@@ -22,21 +23,25 @@ std::uint64_t mixSeed(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std:
 
 pcl::PointCloud<pcl::PointXYZI>::Ptr cameraViewCloud(const pcl::PointCloud<pcl::PointXYZI>& cloud,
                                                      const KittiCalibration& calib) {
-  const Eigen::Matrix3d R = calib.R0_rect * calib.Tr_velo_to_cam.leftCols<3>();
-  const Eigen::Vector3d t = calib.R0_rect * calib.Tr_velo_to_cam.col(3);
-  const Eigen::Matrix<double, 3, 4> P = calib.P[2];
-  auto out = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
-  out->reserve(cloud.size() / 3);
-  for (const auto& p : cloud.points) {
+  // A non-owning pointer: the filter only reads `cloud` during this call.
+  const pcl::PointCloud<pcl::PointXYZI>::ConstPtr shared(&cloud, [](const auto*) {});
+  auto near = std::make_shared<pcl::Indices>();
+  near->reserve(cloud.size() / 3);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const auto& p = cloud[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
     if (std::fabs(p.x) > 80.0f || std::fabs(p.y) > 80.0f || std::fabs(p.z) > 3.0f) continue;
-    const Eigen::Vector3d c = R * Eigen::Vector3d(p.x, p.y, p.z) + t;
-    if (c.z() < 0.1) continue;
-    const Eigen::Vector3d q = P * c.homogeneous();
-    const double u = q.x() / q.z(), v = q.y() / q.z();
-    if (!(u >= 0 && u < kKittiImageWidth && v >= 0 && v < kKittiImageHeight)) continue;
-    out->push_back(p);
+    near->push_back(static_cast<pcl::index_t>(i));
   }
+  CameraFrustumFilter<pcl::PointXYZI> view;
+  view.setCalibration(calib);
+  view.setInputCloud(shared);
+  view.setIndices(near);
+  pcl::Indices in_view;
+  view.filter(in_view);
+  auto out = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
+  out->reserve(in_view.size());
+  for (const auto i : in_view) out->push_back(cloud[i]);
   return out;
 }
 

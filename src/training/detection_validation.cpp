@@ -3,8 +3,10 @@
 #include <cctype>
 #include <stdexcept>
 
+#include "pcl_vote3deep/detection/kitti_results.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/evaluation/kitti_evaluator.h"
+#include "pcl_vote3deep/io/camera_frustum_filter.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 
 namespace pcl_vote3deep {
@@ -26,21 +28,26 @@ ValidationResult validateModel(const Model& model, const TrainingSet& set,
   const KittiClass cls = kittiClassOf(model.metadata.class_name);
   std::vector<FrameLabels> gt, results;
   Vote3DeepDetector<pcl::PointXYZI> detector;
-  detector.addModel(model);
-  detector.setOrientationSpan(model.metadata.orientation_span);
+  detector.addModel(model);  // the model's orientation bins and span
   detector.setScoreThreshold(model.metadata.class_name, options.score_threshold);
-  if (options.max_detections > 0) detector.setMaxDetectionsPerClass(options.max_detections);
   if (options.threads > 0) detector.setNumThreads(options.threads);
+  CameraFrustumFilter<pcl::PointXYZI> view;
   for (const TrainingFrame& f : set.frames()) {
     auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
     loadPointCloud(f.cloud_path, *cloud);
-    detector.setCalibration(f.calibration);
+    view.setCalibration(f.calibration);
+    view.setInputCloud(cloud);
+    auto in_view = std::make_shared<pcl::Indices>();
+    view.filter(*in_view);
     detector.setInputCloud(cloud);
+    detector.setIndices(in_view);
     std::vector<Detection> dets;
     detector.detect(dets);
     const std::string key = std::to_string(f.folder) + "/" + f.id;
     gt.push_back(FrameLabels{key, f.labels});
-    results.push_back(FrameLabels{key, toKittiResults(dets)});
+    // The limit counts the detections in the image, as the benchmark sees them.
+    results.push_back(FrameLabels{key, toKittiResults(dets, f.calibration, kKittiImageWidth,
+                                                      kKittiImageHeight, options.max_detections)});
   }
   KittiEvaluator::Options eo;
   eo.orientation = false;

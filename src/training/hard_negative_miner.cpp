@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "pcl_vote3deep/detection/kitti_results.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 
@@ -19,11 +20,16 @@ std::vector<TrainingExample> mineHardNegatives(const Model& model, const Trainin
   detector.setNumOrientations(extractor.bins().count());
   detector.setOrientationSpan(extractor.bins().span());
   detector.setScoreThreshold(model.metadata.class_name, options.score_threshold);
-  detector.setCalibration(frame.calibration);
   if (options.threads > 0) detector.setNumThreads(options.threads);
-  detector.setInputCloud(cloud);
+  detector.setInputCloud(cloud);  // already the camera's view
   std::vector<Detection> dets;
   detector.detect(dets);
+  // Only false positives the benchmark would see: boxes that project into the image.
+  dets.erase(std::remove_if(dets.begin(), dets.end(),
+                            [&](const Detection& d) {
+                              return !toKittiResult(d, frame.calibration).has_value();
+                            }),
+             dets.end());
   std::stable_sort(dets.begin(), dets.end(),
                    [](const Detection& a, const Detection& b) { return a.score > b.score; });
   std::vector<TrainingExample> out;

@@ -56,6 +56,11 @@ inline void useTemplateModel(Vote3DeepDetector<pcl::PointXYZI>& det, const Model
   det.setInputCloud(cloud);
 }
 
+/// A car-sized box (4 x 1.6 x 1.4 m) standing on z = -0.9 m at (x, y) with the given heading.
+inline OrientedBox carAt(float x, float y, float heading) {
+  return OrientedBox::fromCenter(Eigen::Vector3f(x, y, -0.9f), 4.0f, 1.6f, 1.4f, heading);
+}
+
 /// A solid lattice of points (spacing 0.1 m) filling `box`, with intensity 0.5.
 inline void addSolidBox(pcl::PointCloud<pcl::PointXYZI>& cloud, const OrientedBox& box,
                         float spacing = 0.1f) {

@@ -284,20 +284,26 @@ TEST_F(DetectApp, ReadmeQuickStartOnOwnPcdFiles) {
 }
 
 // The bundled models on the bundled frames give exactly the checked-in result files: with each
-// frame's calibration, without one, and with the options that change detection overridden.  The
-// commands are scripts/golden_outputs.sh's, the script that regenerates golden/ (README.md there).
+// frame's calibration, without one, with the options that change detection overridden, and as
+// sensor-frame JSON.  The commands are scripts/golden_outputs.sh's, the script that regenerates
+// golden/ (README.md there).
 TEST_F(DetectApp, GoldenOutputs) {
   const fs::path golden = VOTE3DEEP_GOLDEN_DIR;
   auto q = [](const fs::path& p) { return "\"" + p.string() + "\""; };
   const std::string args = "DETECT=" + q(VOTE3DEEP_DETECT_APP) + " DATA=" + q(VOTE3DEEP_DATA_DIR) +
                            " bash " + q(VOTE3DEEP_GOLDEN_SCRIPT) + " " + q(dir_);
   ASSERT_EQ(run("env", args, dir_ / "g.log"), 0) << slurp(dir_ / "g.log");
-  for (const char* variant : {"calib", "uncalibrated", "options"}) {
-    const std::set<std::string> want = stems(golden / variant);
-    ASSERT_EQ(stems(dir_ / variant), want) << variant;
+  auto files = [](const fs::path& dir) {
+    std::set<std::string> out;
+    for (const auto& e : fs::directory_iterator(dir)) out.insert(e.path().filename().string());
+    return out;
+  };
+  for (const char* variant : {"calib", "uncalibrated", "options", "json"}) {
+    const std::set<std::string> want = files(golden / variant);
+    ASSERT_EQ(files(dir_ / variant), want) << variant;
     ASSERT_GT(want.size(), 7u);
-    for (const std::string& id : want)
-      EXPECT_EQ(slurp(dir_ / variant / (id + ".txt")), slurp(golden / variant / (id + ".txt")))
-          << variant << "/" << id << ".txt differs from the golden file";
+    for (const std::string& name : want)
+      EXPECT_EQ(slurp(dir_ / variant / name), slurp(golden / variant / name))
+          << variant << "/" << name << " differs from the golden file";
   }
 }

@@ -1,5 +1,6 @@
 // Vote3DeepDetector: the orientation convention end to end (synthetic objects at known
-// headings), the grid mapping, calibration, robustness on hostile clouds, thread independence.
+// headings), the grid mapping, indices, model defaults, robustness on hostile clouds, thread
+// independence.  No KITTI type: the detector works in the sensor frame only.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -7,11 +8,11 @@
 
 #include "detection_test_utils.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
-#include "pcl_vote3deep/io/kitti_box.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 
 using namespace pcl_vote3deep;
 using pcl_vote3deep::test::addSolidBox;
+using pcl_vote3deep::test::carAt;
 using pcl_vote3deep::test::templateModel;
 
 namespace {
@@ -21,10 +22,6 @@ pcl::PointCloud<pcl::PointXYZI>::Ptr objectCloud(const std::vector<OrientedBox>&
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
   for (const OrientedBox& b : boxes) addSolidBox(*cloud, b);
   return cloud;
-}
-
-OrientedBox carAt(float x, float y, float heading) {
-  return OrientedBox::fromCenter(Eigen::Vector3f(x, y, -0.9f), 4.0f, 1.6f, 1.4f, heading);
 }
 
 std::vector<Detection> run(Vote3DeepDetector<pcl::PointXYZI>& det,
@@ -213,37 +210,88 @@ TEST(Vote3DeepDetector, SameResultForAnyThreadCount) {
   }
 }
 
-TEST(Vote3DeepDetector, CalibrationCropsToTheCameraAndFillsResultLines) {
-  const KittiCalibration calib = KittiCalibration::load(kSample + "/calib/000000.txt");
+TEST(Vote3DeepDetector, IndicesRestrictTheInputAndFindTheObjectsPoints) {
   Vote3DeepDetector<pcl::PointXYZI> det;
   det.addModel(templateModel("Car", 4.0f, 1.6f, 1.4f, 4, 500.0f));
-  det.setCalibration(calib);
   const OrientedBox front = carAt(15.0f, 1.0f, 0.0f), behind = carAt(-15.0f, 0.0f, 0.0f);
   const auto cloud = objectCloud({front, behind});
-  const auto dets = run(det, cloud);
+  EXPECT_EQ(run(det, cloud).size(), 2u);
+  // The points ahead only (as an upstream view filter would pass them on).
+  auto ahead = std::make_shared<pcl::Indices>();
+  for (std::size_t i = 0; i < cloud->size(); ++i)
+    if ((*cloud)[i].x > 0) ahead->push_back(static_cast<pcl::index_t>(i));
+  det.setInputCloud(cloud);
+  det.setIndices(ahead);
+  std::vector<Detection> dets;
+  det.detect(dets);
   ASSERT_EQ(dets.size(), 1u);
   const Detection& d = dets[0];
-  ASSERT_TRUE(d.has_camera);
   EXPECT_GT(overlap3d(d.box, front), 0.5);
-  EXPECT_TRUE(d.camera.has_score);
-  EXPECT_EQ(d.camera.type, "Car");
-  EXPECT_FLOAT_EQ(d.camera.score, d.score);
-  EXPECT_GT(d.camera.bbox[2], d.camera.bbox[0]);
-  EXPECT_GE(d.camera.bbox[0], 0.0f);
-  EXPECT_LE(d.camera.bbox[2], kKittiImageWidth - 1);
-  // The result line's box is the sensor box.
-  const OrientedBox back = sensorBoxFromLabel(d.camera, calib);
-  EXPECT_LT((back.bottom_center - d.box.bottom_center).norm(), 1e-3f);
-  EXPECT_EQ(toKittiResults(dets).size(), 1u);
-  // Without the calibration, the object behind is found too.
-  det.clearCalibration();
-  EXPECT_EQ(run(det, cloud).size(), 2u);
+  EXPECT_EQ(det.getLastTiming().input_points, ahead->size());
   // The points of the detection are the object's.
-  const std::vector<int> inside = pointsInDetection<pcl::PointXYZI>(cloud, d);
+  const pcl::Indices inside = pointsInDetection<pcl::PointXYZI>(cloud, d);
   std::size_t in_front = 0;
   for (const auto& p : cloud->points) in_front += front.contains(p.getVector3fMap());
   EXPECT_GE(inside.size(), in_front * 9 / 10);
-  for (int i : inside) EXPECT_TRUE(front.contains((*cloud)[i].getVector3fMap(), 0.5f));
+  for (const auto i : inside) EXPECT_TRUE(front.contains((*cloud)[i].getVector3fMap(), 0.5f));
+}
+
+TEST(Vote3DeepDetector, ConfigureFromModelsAppliesEveryModelDefault) {
+  Model car = templateModel("Car", 4.0f, 1.6f, 1.4f, 4, 300.0f);
+  car.metadata.nms_overlap = 0.3f;
+  Model ped = templateModel("Pedestrian", 0.6f, 0.6f, 1.6f, 2, 5.0f);
+  ped.metadata.nms_overlap = 0.05f;
+  Vote3DeepDetector<pcl::PointXYZI> det;
+  det.setModels({car, ped});
+  EXPECT_FLOAT_EQ(det.getScoreThreshold("Car"), 300.0f);
+  EXPECT_FLOAT_EQ(det.getScoreThreshold("Pedestrian"), 5.0f);
+  EXPECT_NEAR(det.getNmsOverlap("Car"), 0.3, 1e-7);
+  EXPECT_NEAR(det.getNmsOverlap("Pedestrian"), 0.05, 1e-7);
+  EXPECT_EQ(det.getNumOrientations(), 0);
+  EXPECT_EQ(det.orientationBins().count(), 4);
+  EXPECT_EQ(det.getOrientationSpan(), kPi);  // exactly pi, though the file holds a float
+  // Overrides, then back to the models' values.
+  det.setScoreThreshold("Car", 1.0f);
+  det.setNmsOverlap(0.5);
+  det.setNumOrientations(8);
+  det.setOrientationSpan(kTwoPi);
+  EXPECT_FLOAT_EQ(det.getScoreThreshold("Car"), 1.0f);
+  EXPECT_EQ(det.getNmsOverlap("Pedestrian"), 0.5);
+  det.configureFromModels();
+  EXPECT_FLOAT_EQ(det.getScoreThreshold("Car"), 300.0f);
+  EXPECT_NEAR(det.getNmsOverlap("Pedestrian"), 0.05, 1e-7);
+  EXPECT_EQ(det.getNumOrientations(), 0);
+  EXPECT_EQ(det.getOrientationSpan(), kPi);
+  // A model trained over 2 pi runs over 2 pi: its bins keep the direction.
+  Model full = templateModel("Car", 4.0f, 1.6f, 1.4f, 8, 300.0f);
+  full.metadata.orientation_span = static_cast<float>(kTwoPi);
+  Vote3DeepDetector<pcl::PointXYZI> det2;
+  det2.addModel(full);
+  EXPECT_EQ(det2.getOrientationSpan(), kTwoPi);
+  EXPECT_DOUBLE_EQ(det2.orientationBins().heading(4), kPi);
+  // Models that cannot share the bins are refused, and the detector keeps its models.
+  EXPECT_THROW(det2.addModel(ped), std::invalid_argument);
+  EXPECT_THROW(det.setModels({car, full}), std::invalid_argument);
+  EXPECT_EQ(det.getModels().size(), 2u);
+  EXPECT_EQ(det.getOrientationSpan(), kPi);
+}
+
+TEST(Vote3DeepDetector, PerClassNmsOverlap) {
+  // Two cars side by side overlap a little on the ground: a loose car NMS keeps both, a strict
+  // one only the better; the pedestrian model's own value does not change the cars'.
+  const OrientedBox a = carAt(10.0f, 3.0f, 0.0f), b = carAt(10.0f, 4.5f, 0.0f);
+  Model car = templateModel("Car", 4.0f, 1.6f, 1.4f, 1, 300.0f);
+  Model ped = templateModel("Pedestrian", 0.6f, 0.6f, 1.6f, 1, 1e6f);
+  auto count = [&](float car_overlap, float ped_overlap) {
+    car.metadata.nms_overlap = car_overlap;
+    ped.metadata.nms_overlap = ped_overlap;
+    Vote3DeepDetector<pcl::PointXYZI> det;
+    det.setModels({car, ped});
+    return run(det, objectCloud({a, b})).size();
+  };
+  const std::size_t strict = count(0.0f, 0.9f), loose = count(0.9f, 0.0f);
+  EXPECT_GE(strict, 1u);
+  EXPECT_GT(loose, strict);
 }
 
 TEST(Vote3DeepDetector, HostileCloudsGiveDefinedResults) {

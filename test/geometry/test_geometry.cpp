@@ -2,9 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "pcl_vote3deep/geometry/angle.h"
+#include "pcl_vote3deep/geometry/axis_aligned_box.h"
 #include "pcl_vote3deep/geometry/oriented_box.h"
 #include "pcl_vote3deep/geometry/rotated_rectangle.h"
 
@@ -134,4 +136,21 @@ TEST(OrientedBox, OverlapsMatchBruteForce) {
   above.bottom_center.z() += 2.0f;
   EXPECT_EQ(overlap3d(a, above), 0.0);
   EXPECT_NEAR(bevOverlap(a, above), 1.0, 1e-9);  // same footprint
+}
+
+TEST(AxisAlignedBox, FacesAreInsideAndInvalidBoundsAreNamed) {
+  const AxisAlignedBox box{Eigen::Vector3f(-1.0f, -2.0f, -3.0f), Eigen::Vector3f(1.0f, 2.0f, 3.0f)};
+  EXPECT_EQ(box.invalidAxis(), -1);
+  EXPECT_FALSE(box.excludes(1.0f, -2.0f, 3.0f));  // a corner
+  EXPECT_FALSE(box.excludes(0.0f, 0.0f, 0.0f));
+  EXPECT_TRUE(box.excludes(1.0001f, 0.0f, 0.0f));
+  EXPECT_TRUE(box.excludes(0.0f, 0.0f, -3.0001f));
+  AxisAlignedBox flat = box;
+  flat.max_pt.y() = flat.min_pt.y();  // a flat box is valid
+  EXPECT_EQ(flat.invalidAxis(), -1);
+  AxisAlignedBox bad = box;
+  bad.min_pt.z() = 4.0f;
+  EXPECT_EQ(bad.invalidAxis(), 2);
+  bad.min_pt.y() = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(bad.invalidAxis(), 1);
 }

@@ -62,3 +62,15 @@ if(V3D_DPKG_DEB AND V3D_PKG_CONFIG AND V3D_READELF AND BUILD_SHARED_LIBS)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_deb_test.cmake)
   set_tests_properties(deb_package PROPERTIES TIMEOUT 900)
 endif()
+
+# Every installed header compiles on its own against the install tree, and exactly the public
+# headers (cmake/Vote3DeepPublicHeaders.cmake) are installed.
+string(REPLACE ";" "," V3D_PUBLIC_HEADERS_CSV "${VOTE3DEEP_PUBLIC_HEADERS}")
+add_test(NAME install_headers_compile_alone
+  COMMAND ${CMAKE_COMMAND}
+    -DPREFIX=${V3D_INSTALL_PREFIX}
+    -DPROJECT_DIR=${PROJECT_BINARY_DIR}/install_test_headers
+    -DEXPECTED=${V3D_PUBLIC_HEADERS_CSV}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_header_test.cmake)
+set_tests_properties(install_headers_compile_alone PROPERTIES TIMEOUT 900
+                     FIXTURES_REQUIRED v3d_install)

@@ -3,6 +3,8 @@
 // kept.  3D rather than image-plane NMS keeps objects that are behind each other (paper, III).
 #pragma once
 
+#include <map>
+#include <string>
 #include <vector>
 
 #include "pcl_vote3deep/detection/detection.h"
@@ -23,5 +25,10 @@ std::vector<Detection> nonMaximumSuppression(std::vector<Detection> detections,
                                              double overlap_threshold,
                                              NmsOverlap overlap = NmsOverlap::k3d,
                                              int max_kept = 0);
+/// The same with a threshold per class: `overlap_thresholds[class]`, `default_threshold` for a
+/// class not in the map.
+std::vector<Detection> nonMaximumSuppression(
+    std::vector<Detection> detections, const std::map<std::string, double>& overlap_thresholds,
+    double default_threshold, NmsOverlap overlap = NmsOverlap::k3d, int max_kept = 0);
 
 }  // namespace pcl_vote3deep

@@ -1,9 +1,11 @@
 // Vote3DeepDetector: point cloud in, scored 3D boxes out (the paper's section III).
 //
+// The detector works in the sensor frame only: a cloud (and optionally indices) in, sensor-frame
+// boxes out.  A camera view is an indices filter in front of it (io/camera_frustum_filter.h,
+// feeding setIndices), KITTI result lines an adaptor behind it (detection/kitti_results.h).
+//
 // Pipeline of detect():
-//  1. the input (restricted to indices_, if set) is cropped to the crop volume and, with a
-//     calibration, to the left colour camera's view frustum (points in front of the camera that
-//     project into the image), as the KITTI benchmark expects;
+//  1. the input (restricted to indices_, if set) is cropped to the crop volume;
 //  2. for each of the N orientation bins (OrientationBins), the cloud is discretised at grid yaw
 //     -theta_k into the 6-feature sparse grid (VoxelFeatureEstimation) -- once per bin, shared by
 //     all class models of the same cell size;
@@ -13,14 +15,13 @@
 //     becomes the class's fixed-size box (the size stored in the model),
 //     centred on the cell centre with the bin's heading theta_k;
 //  5. duplicates are pruned by greedy non-maximum suppression on the 3D boxes per class (rotated
-//     ground-plane IoU by default, rotated 3D IoU on request; see setNmsOverlap);
+//     ground-plane IoU by default, rotated 3D IoU on request; see setNmsOverlap), keeping at
+//     most setMaxDetectionsPerClass per class;
 //  6. optionally (setHeadingRefinement; the apps do it for cars), each box's heading is fitted
 //     to the points of its footprint within half a bin of theta_k (detection/heading_refinement.h);
 //     optionally (setCentreRefinement; the apps do it for pedestrians and cyclists), each box's
 //     bottom is put on the local ground and its centre onto its points across the line of sight
-//     (detection/centre_refinement.h);
-//  7. with a calibration, each box gets its KITTI result line (camera-frame box, projected 2D
-//     image box, alpha); boxes that do not project into the image are dropped.
+//     (detection/centre_refinement.h).
 // Results do not depend on the number of threads (tested).
 #pragma once
 
@@ -31,7 +32,6 @@
 #include <Eigen/Core>
 #include <map>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,16 +40,16 @@
 #include "pcl_vote3deep/detection/non_maximum_suppression.h"
 #include "pcl_vote3deep/detection/orientation_bins.h"
 #include "pcl_vote3deep/engine/model_file.h"
-#include "pcl_vote3deep/io/kitti_calibration.h"
+#include "pcl_vote3deep/geometry/axis_aligned_box.h"
 
 namespace pcl_vote3deep {
 
 /// Where the time of the last detect() went, and how sparse the networks ran.
 struct DetectionTiming {
-  double crop_ms = 0;                      ///< cropping (volume, frustum)
+  double crop_ms = 0;                      ///< cropping to the crop volume
   double features_ms = 0;                  ///< discretisation + features, all orientations
   std::map<std::string, double> class_ms;  ///< network time per class, all orientations
-  double nms_ms = 0;                       ///< boxes, NMS and projection
+  double nms_ms = 0;                       ///< NMS and refinements
   double total_ms = 0;                     ///< wall time of detect()
   std::size_t input_points = 0;            ///< points after cropping
   std::size_t occupied_cells = 0;          ///< cells of the feature grid, summed over orientations
@@ -87,14 +87,28 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   using PointCloud = pcl::PointCloud<PointT>;
   using PointCloudConstPtr = typename PointCloud::ConstPtr;
 
+  /// NMS overlap of a class without a model.
+  static constexpr double kDefaultNmsOverlap = 0.1;
+
   Vote3DeepDetector();
 
-  /// Adds a class model (its metadata gives class, box, cell size, threshold, orientations).
-  /// Throws std::invalid_argument for a model without a network or with invalid metadata, or a
-  /// second model of the same class.
+  /// Adds a class model (its metadata gives class, box, cell size, threshold, orientations)
+  /// and applies the defaults of all models (configureFromModels): set overrides after the
+  /// models.  Throws std::invalid_argument for a model without a network or with invalid
+  /// metadata, a second model of the same class, or one whose orientation span differs from the
+  /// other models'.
   void addModel(const Model& model);
+  /// Replaces the models (all or none: on a throw the old ones stay) and applies their defaults.
   void setModels(const std::vector<Model>& models);
   const std::vector<Model>& getModels() const { return models_; }
+
+  /// Applies every default the model files give, replacing earlier settings: each class's score
+  /// threshold and NMS overlap (ModelMetadata::score_threshold, nms_overlap), the models' own
+  /// orientation counts (setNumOrientations(0)) and their orientation span (pi or 2 pi; a model
+  /// trained over 2 pi runs over 2 pi).  Settings the metadata does not hold (NMS measure, crop
+  /// volume, refinements, threads, the per-class limit) are left as they are.  addModel and
+  /// setModels call it.
+  void configureFromModels();
 
   /// Number of orientations N over the span (pi by default).  0 (the default) takes the
   /// largest orientation_bins of the models, and each model runs on the bins of its own
@@ -102,7 +116,8 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// 2 of 4: OrientationBins::isCoarseBin); n > 0 runs every model on all n bins.
   void setNumOrientations(int n);
   int getNumOrientations() const { return num_orientations_; }
-  /// Orientation span: pi (headings modulo a half turn, default) or 2 pi.
+  /// Orientation span: pi (headings modulo a half turn) or 2 pi.  Default: the models' (pi
+  /// without a model).
   void setOrientationSpan(double span);
   double getOrientationSpan() const { return span_; }
   /// The bins detect() uses.
@@ -110,20 +125,27 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// Whether model `mi` (index into getModels()) runs on bin k of orientationBins().
   bool runsOnBin(std::size_t mi, int k) const;
 
-  /// Score threshold for one class (overrides the model's score_threshold).
+  /// Score threshold for one class (default: its model's score_threshold).
   void setScoreThreshold(const std::string& class_name, float threshold);
   float getScoreThreshold(const std::string& class_name) const;
 
-  /// NMS: maximum overlap between two kept detections of a class (default 0.1), measured on the
-  /// boxes in 3D space: their rotated ground-plane footprints (kBev, default) or their rotated
-  /// 3D volumes (k3d).  kBev is the default because the score grid is 3D and one object scores
-  /// at several heights: 3D IoU lets those stacked duplicates through (docs/detection.md), while
-  /// footprints still keep objects behind each other apart, which is the point of NMS in 3D
-  /// rather than in the image.
-  void setNmsOverlap(double overlap, NmsOverlap measure = NmsOverlap::kBev);
-  double getNmsOverlap() const { return nms_overlap_; }
-  /// At most this many detections per class after NMS (0: no limit; default 0).
+  /// NMS: maximum overlap between two kept detections of a class, one value for every class
+  /// (default: each model's nms_overlap, 0.1 for the bundled models).  Throws
+  /// std::invalid_argument outside [0, 1].
+  void setNmsOverlap(double overlap);
+  /// The NMS overlap of one class (kDefaultNmsOverlap for a class without a model).
+  double getNmsOverlap(const std::string& class_name) const;
+  /// What NMS measures the overlap on: the boxes' rotated ground-plane footprints (kBev,
+  /// default) or their rotated 3D volumes (k3d).  kBev is the default because the score grid is
+  /// 3D and one object scores at several heights: 3D IoU lets those stacked duplicates through
+  /// (docs/detection.md), while footprints still keep objects behind each other apart, which is
+  /// the point of NMS in 3D rather than in the image.
+  void setNmsMeasure(NmsOverlap measure) { nms_measure_ = measure; }
+  NmsOverlap getNmsMeasure() const { return nms_measure_; }
+  /// At most this many detections per class after NMS, highest scores first (0: no limit;
+  /// default 0).
   void setMaxDetectionsPerClass(int n);
+  int getMaxDetectionsPerClass() const { return max_per_class_; }
 
   /// Crop volume in the sensor frame (inclusive), applied before discretisation.  Default:
   /// x, y in [-80, 80] m, z in [-3, 1] m: for a sensor 1.73 m above the road (KITTI), everything
@@ -144,13 +166,6 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// std::invalid_argument for a negative or non-finite value.
   void setIntensityScale(float full_scale);
   float getIntensityScale() const { return intensity_scale_; }
-
-  /// With a calibration, the cloud is cropped to the camera's view frustum, detections get
-  /// their KITTI result line and detections outside the image are dropped.
-  void setCalibration(const KittiCalibration& calib, int image_width = kKittiImageWidth,
-                      int image_height = kKittiImageHeight);
-  void clearCalibration() { calib_.reset(); }
-  bool hasCalibration() const { return calib_.has_value(); }
 
   /// Heading refinement (off by default; not in the paper): after NMS, each detection of the
   /// given classes gets the heading within +- half a bin width of its bin's that best fits the
@@ -202,8 +217,8 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// The input, or a copy whose kept points' intensities are mapped onto the models' scale
   /// (setIntensityScale); throws std::runtime_error if they are not on the cloud's scale.
   PointCloudConstPtr cloudOnModelScale(const pcl::Indices& kept) const;
-  /// Indices of the input points inside the crop volume and (with a calibration) the frustum.
-  std::vector<int> croppedIndices() const;
+  /// Indices of the finite input points (of indices_) inside the crop volume.
+  pcl::Indices croppedIndices() const;
   /// Heading and centre refinement of the detections (setHeadingRefinement,
   /// setCentreRefinement) on the kept points.
   void refineBoxes(std::vector<Detection>& detections, const pcl::Indices& kept,
@@ -229,16 +244,13 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
 
   std::vector<Model> models_;
   std::map<std::string, float> thresholds_;
+  std::map<std::string, double> nms_overlaps_;
   int num_orientations_ = 0;
   double span_ = kPi;
-  double nms_overlap_ = 0.1;
   NmsOverlap nms_measure_ = NmsOverlap::kBev;
   int max_per_class_ = 0;
-  Eigen::Vector3f crop_min_{-80.0f, -80.0f, -3.0f};
-  Eigen::Vector3f crop_max_{80.0f, 80.0f, 1.0f};
   float intensity_scale_ = 1.0f;
-  std::optional<KittiCalibration> calib_;
-  int image_width_ = kKittiImageWidth, image_height_ = kKittiImageHeight;
+  AxisAlignedBox crop_{Eigen::Vector3f(-80.0f, -80.0f, -3.0f), Eigen::Vector3f(80.0f, 80.0f, 1.0f)};
   int num_threads_ = 0;
   Refinement heading_{{}, 0.4f, 0.3f}, centre_{{}, 0.2f, 0.3f};
   Parallelism parallelism_ = Parallelism::kOrientations;
@@ -248,8 +260,8 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
 /// Indices of the points of `cloud` inside a detection's box (pcl::CropBox), e.g. to cut the
 /// object out of the cloud with pcl::ExtractIndices.
 template <typename PointT>
-std::vector<int> pointsInDetection(const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
-                                   const Detection& detection);
+pcl::Indices pointsInDetection(const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
+                               const Detection& detection);
 
 }  // namespace pcl_vote3deep
 

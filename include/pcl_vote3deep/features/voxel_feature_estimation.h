@@ -12,12 +12,14 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "pcl_vote3deep/engine/sparse_feature_grid.h"
 #include "pcl_vote3deep/features/cell_grouping.h"
 #include "pcl_vote3deep/features/point_types.h"
+#include "pcl_vote3deep/geometry/axis_aligned_box.h"
 
 namespace pcl_vote3deep {
 
@@ -113,8 +115,8 @@ class VoxelFeatureEstimation : public pcl::Filter<PointT> {
   using PointCloudConstPtr = typename PointCloud::ConstPtr;
 
  public:
-  using Ptr = pcl::shared_ptr<VoxelFeatureEstimation<PointT>>;
-  using ConstPtr = pcl::shared_ptr<const VoxelFeatureEstimation<PointT>>;
+  using Ptr = std::shared_ptr<VoxelFeatureEstimation<PointT>>;
+  using ConstPtr = std::shared_ptr<const VoxelFeatureEstimation<PointT>>;
 
   VoxelFeatureEstimation() { filter_name_ = "VoxelFeatureEstimation"; }
   ~VoxelFeatureEstimation() override = default;
@@ -128,8 +130,8 @@ class VoxelFeatureEstimation : public pcl::Filter<PointT> {
   /// the box's faces are kept.  Throws std::invalid_argument unless min <= max per axis.
   void setCropBox(const Eigen::Vector3f& min_pt, const Eigen::Vector3f& max_pt);
   void getCropBox(Eigen::Vector3f& min_pt, Eigen::Vector3f& max_pt) const {
-    min_pt = crop_min_;
-    max_pt = crop_max_;
+    min_pt = crop_.min_pt;
+    max_pt = crop_.max_pt;
   }
   /// Enables/disables the crop box (disabled by default; setCropBox enables it).
   void setCropEnabled(bool enabled) { crop_enabled_ = enabled; }
@@ -171,8 +173,7 @@ class VoxelFeatureEstimation : public pcl::Filter<PointT> {
   float cell_size_ = 0.2f;
   float yaw_ = 0.0f;
   bool crop_enabled_ = false;
-  Eigen::Vector3f crop_min_ = Eigen::Vector3f::Constant(-1.0f);
-  Eigen::Vector3f crop_max_ = Eigen::Vector3f::Constant(1.0f);
+  AxisAlignedBox crop_;
   VoxelFeatureStats stats_;
 
   // Scratch, reused between calls (the detector runs many orientations per frame).

@@ -27,6 +27,10 @@ class KittiCalibration {
   /// count of numbers (P0-P3 and Tr_*: 12, R0_rect: 9).  Tr_imu_to_velo is optional
   /// (identity if absent); "Tr_velo_cam"/"R_rect" spellings of the raw data are accepted.
   static KittiCalibration load(const std::string& path);
+  /// KITTI's axis convention for a cloud without a calibration: camera x = -sensor y, y = -z,
+  /// z = x (the rotation part of a typical Tr_velo_to_cam, no translation, R0_rect identity),
+  /// so that result lines of uncalibrated clouds are still in KITTI's camera-style frame.
+  static KittiCalibration axisSwap();
   /// Writes the file in KITTI's layout.
   void save(const std::string& path) const;
 

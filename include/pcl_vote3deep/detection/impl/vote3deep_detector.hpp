@@ -15,8 +15,8 @@
 #include "pcl_vote3deep/detection/intensity_scale.h"
 #include "pcl_vote3deep/detection/score_local_maxima.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
+#include "pcl_vote3deep/exports.h"
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
-#include "pcl_vote3deep/io/kitti_box.h"
 
 namespace pcl_vote3deep {
 
@@ -54,11 +54,18 @@ void Vote3DeepDetector<PointT>::addModel(const Model& model) {
     throw std::invalid_argument("Vote3DeepDetector::addModel: the " + m.class_name +
                                 " model was trained on another intensity scale than the " +
                                 models_.front().metadata.class_name + " model");
-  for (const Model& o : models_)
+  const double span = OrientationBins(1, m.orientation_span).span();  // validates
+  for (const Model& o : models_) {
     if (o.metadata.class_name == m.class_name)
       throw std::invalid_argument("Vote3DeepDetector::addModel: a " + m.class_name +
                                   " model is already set");
+    if (std::abs(OrientationBins(1, o.metadata.orientation_span).span() - span) > 1e-3)
+      throw std::invalid_argument("Vote3DeepDetector::addModel: the " + m.class_name +
+                                  " model's orientation span differs from the " +
+                                  o.metadata.class_name + " model's (all share the bins)");
+  }
   models_.push_back(model);
+  configureFromModels();
 }
 
 template <typename PointT>
@@ -69,7 +76,23 @@ void Vote3DeepDetector<PointT>::setModels(const std::vector<Model>& models) {
     for (const Model& m : models) addModel(m);
   } catch (...) {
     models_.swap(old);
+    configureFromModels();
     throw;
+  }
+}
+
+template <typename PointT>
+void Vote3DeepDetector<PointT>::configureFromModels() {
+  thresholds_.clear();
+  nms_overlaps_.clear();
+  num_orientations_ = 0;
+  span_ = kPi;
+  for (const Model& m : models_) {
+    const ModelMetadata& md = m.metadata;
+    thresholds_[md.class_name] = md.score_threshold;
+    nms_overlaps_[md.class_name] = md.nms_overlap;
+    // Exactly pi or 2 pi: the file stores the span as a float.
+    span_ = std::abs(md.orientation_span - kPi) < 1e-3 ? kPi : kTwoPi;
   }
 }
 
@@ -115,18 +138,21 @@ void Vote3DeepDetector<PointT>::setScoreThreshold(const std::string& class_name,
 template <typename PointT>
 float Vote3DeepDetector<PointT>::getScoreThreshold(const std::string& class_name) const {
   const auto it = thresholds_.find(class_name);
-  if (it != thresholds_.end()) return it->second;
-  for (const Model& m : models_)
-    if (m.metadata.class_name == class_name) return m.metadata.score_threshold;
-  return 0.0f;
+  return it != thresholds_.end() ? it->second : 0.0f;
 }
 
 template <typename PointT>
-void Vote3DeepDetector<PointT>::setNmsOverlap(double overlap, NmsOverlap measure) {
+void Vote3DeepDetector<PointT>::setNmsOverlap(double overlap) {
   if (!(overlap >= 0.0 && overlap <= 1.0))
     throw std::invalid_argument("Vote3DeepDetector::setNmsOverlap: overlap outside [0, 1]");
-  nms_overlap_ = overlap;
-  nms_measure_ = measure;
+  nms_overlaps_.clear();
+  for (const Model& m : models_) nms_overlaps_[m.metadata.class_name] = overlap;
+}
+
+template <typename PointT>
+double Vote3DeepDetector<PointT>::getNmsOverlap(const std::string& class_name) const {
+  const auto it = nms_overlaps_.find(class_name);
+  return it != nms_overlaps_.end() ? it->second : kDefaultNmsOverlap;
 }
 
 template <typename PointT>
@@ -138,28 +164,17 @@ void Vote3DeepDetector<PointT>::setMaxDetectionsPerClass(int n) {
 template <typename PointT>
 void Vote3DeepDetector<PointT>::setCropBox(const Eigen::Vector3f& min_pt,
                                            const Eigen::Vector3f& max_pt) {
-  for (int a = 0; a < 3; ++a)
-    if (!(min_pt[a] < max_pt[a]))
-      throw std::invalid_argument(
-          "Vote3DeepDetector::setCropBox: min >= max (the crop volume must be positive)");
-  crop_min_ = min_pt;
-  crop_max_ = max_pt;
+  const AxisAlignedBox box{min_pt, max_pt};
+  if (box.flatAxis() >= 0)
+    throw std::invalid_argument(
+        "Vote3DeepDetector::setCropBox: min >= max (the crop volume must be positive)");
+  crop_ = box;
 }
 
 template <typename PointT>
 void Vote3DeepDetector<PointT>::getCropBox(Eigen::Vector3f& min_pt, Eigen::Vector3f& max_pt) const {
-  min_pt = crop_min_;
-  max_pt = crop_max_;
-}
-
-template <typename PointT>
-void Vote3DeepDetector<PointT>::setCalibration(const KittiCalibration& calib, int image_width,
-                                               int image_height) {
-  if (image_width < 1 || image_height < 1)
-    throw std::invalid_argument("Vote3DeepDetector::setCalibration: empty image size");
-  calib_ = calib;
-  image_width_ = image_width;
-  image_height_ = image_height;
+  min_pt = crop_.min_pt;
+  max_pt = crop_.max_pt;
 }
 
 template <typename PointT>
@@ -288,32 +303,14 @@ typename Vote3DeepDetector<PointT>::PointCloudConstPtr Vote3DeepDetector<PointT>
 }
 
 template <typename PointT>
-std::vector<int> Vote3DeepDetector<PointT>::croppedIndices() const {
-  std::vector<int> out;
+pcl::Indices Vote3DeepDetector<PointT>::croppedIndices() const {
+  pcl::Indices out;
   out.reserve(indices_->size());
   const PointCloud& cloud = *input_;
-  Eigen::Matrix3d R;
-  Eigen::Vector3d t;
-  Eigen::Matrix<double, 3, 4> P;
-  if (calib_) {
-    R = calib_->R0_rect * calib_->Tr_velo_to_cam.leftCols<3>();
-    t = calib_->R0_rect * calib_->Tr_velo_to_cam.col(3);
-    P = calib_->P[2];
-  }
-  for (const int i : *indices_) {
+  for (const auto i : *indices_) {
     const PointT& p = cloud[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
-    if (p.x < crop_min_.x() || p.x > crop_max_.x() || p.y < crop_min_.y() || p.y > crop_max_.y() ||
-        p.z < crop_min_.z() || p.z > crop_max_.z())
-      continue;
-    if (calib_) {
-      // In front of the camera and projecting into the image.
-      const Eigen::Vector3d c = R * Eigen::Vector3d(p.x, p.y, p.z) + t;
-      if (c.z() < 0.1) continue;
-      const Eigen::Vector3d q = P * c.homogeneous();
-      const double u = q.x() / q.z(), v = q.y() / q.z();
-      if (!(u >= 0 && u < image_width_ && v >= 0 && v < image_height_)) continue;
-    }
+    if (crop_.excludes(p.x, p.y, p.z)) continue;
     out.push_back(i);
   }
   return out;
@@ -330,11 +327,7 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
   if (!initCompute()) throw std::runtime_error("Vote3DeepDetector::detect: invalid indices");
 
   auto t0 = std::chrono::steady_clock::now();
-  const auto kept = std::make_shared<pcl::Indices>();
-  {
-    const std::vector<int> idx = croppedIndices();
-    kept->assign(idx.begin(), idx.end());
-  }
+  const auto kept = std::make_shared<pcl::Indices>(croppedIndices());
   timing_.crop_ms = detail::msSince(t0);
   timing_.input_points = kept->size();
   for (const Model& m : models_) {
@@ -467,36 +460,17 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
     candidates.insert(candidates.end(), r.candidates.begin(), r.candidates.end());
   }
   timing_.candidates = candidates.size();
-  detections = nonMaximumSuppression(std::move(candidates), nms_overlap_, nms_measure_,
-                                     calib_ ? 0 : max_per_class_);
+  detections = nonMaximumSuppression(std::move(candidates), nms_overlaps_, kDefaultNmsOverlap,
+                                     nms_measure_, max_per_class_);
   if (!heading_.classes.empty() || !centre_.classes.empty()) refineBoxes(detections, *kept, bins);
-  if (calib_) {
-    std::vector<Detection> in_image;
-    in_image.reserve(detections.size());
-    std::map<std::string, int> per_class;
-    for (Detection& d : detections) {
-      KittiObject o = labelFromSensorBox(d.box, d.class_name, *calib_);
-      const auto b = calib_->projectBoxToImage(o, image_width_, image_height_);
-      if (!b) continue;
-      if (max_per_class_ > 0 && per_class[d.class_name] >= max_per_class_) continue;
-      ++per_class[d.class_name];
-      o.bbox = b->cast<float>();
-      o.score = d.score;
-      o.has_score = true;
-      d.camera = o;
-      d.has_camera = true;
-      in_image.push_back(std::move(d));
-    }
-    detections.swap(in_image);
-  }
   timing_.nms_ms = detail::msSince(t0);
   deinitCompute();
   timing_.total_ms = detail::msSince(t_start);
 }
 
 template <typename PointT>
-std::vector<int> pointsInDetection(const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
-                                   const Detection& detection) {
+pcl::Indices pointsInDetection(const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
+                               const Detection& detection) {
   if (!cloud) return {};
   const OrientedBox& b = detection.box;
   pcl::CropBox<PointT> crop;
@@ -508,7 +482,13 @@ std::vector<int> pointsInDetection(const typename pcl::PointCloud<PointT>::Const
   crop.setRotation(Eigen::Vector3f(0.0f, 0.0f, b.yaw));
   pcl::Indices idx;
   crop.filter(idx);
-  return std::vector<int>(idx.begin(), idx.end());
+  return idx;
 }
 
 }  // namespace pcl_vote3deep
+
+#define PCL_INSTANTIATE_Vote3DeepDetector(T) \
+  template class PCL_VOTE3DEEP_EXPORTS pcl_vote3deep::Vote3DeepDetector<T>;
+#define PCL_INSTANTIATE_pointsInDetection(T)                                       \
+  template PCL_VOTE3DEEP_EXPORTS pcl::Indices pcl_vote3deep::pointsInDetection<T>( \
+      const typename pcl::PointCloud<T>::ConstPtr&, const pcl_vote3deep::Detection&);

@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "pcl_vote3deep/exports.h"
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
 
 namespace pcl_vote3deep {
@@ -30,14 +31,13 @@ void VoxelFeatureEstimation<PointT>::setCellSize(float size) {
 template <typename PointT>
 void VoxelFeatureEstimation<PointT>::setCropBox(const Eigen::Vector3f& min_pt,
                                                 const Eigen::Vector3f& max_pt) {
-  for (int a = 0; a < 3; ++a)
-    if (!(min_pt[a] <= max_pt[a]))
-      throw std::invalid_argument("[pcl_vote3deep::" + getClassName() +
-                                  "::setCropBox] min must be <= max on every axis (axis " +
-                                  std::to_string(a) + ": " + std::to_string(min_pt[a]) + " > " +
-                                  std::to_string(max_pt[a]) + ")");
-  crop_min_ = min_pt;
-  crop_max_ = max_pt;
+  const AxisAlignedBox box{min_pt, max_pt};
+  if (const int a = box.invalidAxis(); a >= 0)
+    throw std::invalid_argument("[pcl_vote3deep::" + getClassName() +
+                                "::setCropBox] min must be <= max on every axis (axis " +
+                                std::to_string(a) + ": " + std::to_string(min_pt[a]) + " > " +
+                                std::to_string(max_pt[a]) + ")");
+  crop_ = box;
   crop_enabled_ = true;
 }
 
@@ -74,8 +74,7 @@ void VoxelFeatureEstimation<PointT>::groupPoints() {
       ++stats_.nonfinite_points;
       continue;
     }
-    if (crop && (p.x < crop_min_[0] || p.y < crop_min_[1] || p.z < crop_min_[2] ||
-                 p.x > crop_max_[0] || p.y > crop_max_[1] || p.z > crop_max_[2])) {
+    if (crop && crop_.excludes(p.x, p.y, p.z)) {
       ++stats_.cropped_points;
       continue;
     }
@@ -262,5 +261,5 @@ void VoxelFeatureEstimation<PointT>::applyFilter(PointCloud& output) {
 
 }  // namespace pcl_vote3deep
 
-#define PCL_VOTE3DEEP_INSTANTIATE_VoxelFeatureEstimation(T) \
-  template class pcl_vote3deep::VoxelFeatureEstimation<T>;
+#define PCL_INSTANTIATE_VoxelFeatureEstimation(T) \
+  template class PCL_VOTE3DEEP_EXPORTS pcl_vote3deep::VoxelFeatureEstimation<T>;
