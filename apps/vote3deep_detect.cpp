@@ -181,10 +181,10 @@ std::optional<Options> parseOptions(int argc, char** argv, const std::string& cr
       "overwrite", po::bool_switch(&o.overwrite), "redo frames whose result file exists")(
       "refine-heading", po::value(&o.refine_heading)->default_value(o.refine_heading),
       "classes whose headings are fitted to their points within their orientation bin, or "
-      "'none' for the paper's bin headings (README: heading refinement)")(
+      "'none' for the paper's bin headings (docs/detection.md: heading refinement)")(
       "refine-centre", po::value(&o.refine_centre)->default_value(o.refine_centre),
       "classes whose centres are moved across the line of sight onto their points, or 'none' "
-      "for the paper's score-cell centres (README: centre refinement)")(
+      "for the paper's score-cell centres (docs/detection.md: centre refinement)")(
       "shard", po::value(&shard), "K/N: only every N-th frame from offset K")(
       "nms-overlap", po::value(&nms_text),
       "NMS: maximum overlap of kept boxes (default: the models')")(
