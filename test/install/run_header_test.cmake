@@ -31,8 +31,9 @@ target_link_libraries(headers PRIVATE pcl_vote3deep::pcl_vote3deep)
 ")
 foreach(step configure build)
   if(step STREQUAL configure)
+    # Unoptimised: the point is that each header compiles, and the headers instantiate little.
     set(cmd ${CMAKE_COMMAND} -S ${PROJECT_DIR} -B ${PROJECT_DIR}/build -DCMAKE_PREFIX_PATH=${PREFIX}
-            -DCMAKE_BUILD_TYPE=Release)
+            -DCMAKE_BUILD_TYPE=None "-DCMAKE_CXX_FLAGS=-O0")
   else()
     set(cmd ${CMAKE_COMMAND} --build ${PROJECT_DIR}/build -j2)
   endif()
