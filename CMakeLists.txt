@@ -34,6 +34,7 @@ option(VOTE3DEEP_WITH_ROS "Build the ROS 1 node (ros/) when ROS 1 is found" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(Vote3DeepHelpers)
+include(Vote3DeepPublicHeaders)  # before test/install, which checks the list
 
 # ---- dependencies -----------------------------------------------------------
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -88,7 +89,6 @@ if(VOTE3DEEP_BUILD_TESTS)
 endif()
 
 # ---- install & package config -------------------------------------------------
-include(Vote3DeepPublicHeaders)
 foreach(header ${VOTE3DEEP_PUBLIC_HEADERS})
   get_filename_component(header_dir ${header} DIRECTORY)
   install(FILES include/${header} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${header_dir})
