@@ -1,17 +1,20 @@
-// header_examples CLOUD
+// header_examples CLOUD CALIB
 //
 // The \code examples of the installed headers, each copied as written into a function of one
 // cloud and run.  The test snippets_match_examples checks that every \code block under include/
 // is text of this file (or of another example), so a header's example cannot stop compiling
 // unnoticed.
+#include <pcl_vote3deep/detection/kitti_results.h>
 #include <pcl_vote3deep/detection/vote3deep_detector.h>
 #include <pcl_vote3deep/engine/bundled_model_directory.h>
 #include <pcl_vote3deep/engine/model_file.h>
 #include <pcl_vote3deep/features/voxel_feature_estimation.h>
+#include <pcl_vote3deep/io/camera_frustum_filter.h>
 #include <pcl_vote3deep/io/point_cloud_io.h>
 
 #include <cmath>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -36,6 +39,28 @@ void detectorExample(const Cloud::Ptr& cloud) {
             << detector.orientationBins().count() << " orientations\n";
 }
 
+// pcl_vote3deep/io/camera_frustum_filter.h
+void cameraFrustumFilterExample(const Cloud::Ptr& cloud, const std::string& calib_file) {
+  const pcl_vote3deep::KittiCalibration calib = pcl_vote3deep::KittiCalibration::load(calib_file);
+  pcl_vote3deep::Vote3DeepDetector<pcl::PointXYZI> detector;
+  detector.addModel(
+      pcl_vote3deep::loadModel(pcl_vote3deep::bundledModelDirectory() + "/car.v3dmodel"));
+  pcl_vote3deep::CameraFrustumFilter<pcl::PointXYZI> view;
+  view.setCalibration(calib);
+  view.setInputCloud(cloud);
+  auto in_view = std::make_shared<pcl::Indices>();
+  view.filter(*in_view);
+  detector.setInputCloud(cloud);
+  detector.setIndices(in_view);
+  std::vector<pcl_vote3deep::Detection> detections;
+  detector.detect(detections);
+  const std::vector<pcl_vote3deep::KittiObject> lines =
+      pcl_vote3deep::toKittiResults(detections, calib);  // boxes outside the image dropped
+  std::cout << "CameraFrustumFilter: " << in_view->size() << " of " << cloud->size()
+            << " points in view, " << lines.size() << " of " << detections.size()
+            << " detections in the image\n";
+}
+
 // pcl_vote3deep/features/voxel_feature_estimation.h
 void voxelFeatureEstimationExample(const Cloud::Ptr& cloud) {
   pcl_vote3deep::VoxelFeatureEstimation<pcl::PointXYZI> vfe;
@@ -51,8 +76,8 @@ void voxelFeatureEstimationExample(const Cloud::Ptr& cloud) {
 }
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::cerr << "usage: header_examples CLOUD\n";
+  if (argc != 3) {
+    std::cerr << "usage: header_examples CLOUD CALIB\n";
     return 2;
   }
   try {
@@ -60,6 +85,7 @@ int main(int argc, char** argv) {
     pcl_vote3deep::loadPointCloud(argv[1], *cloud);
     bundledModelDirectoryExample();
     detectorExample(cloud);
+    cameraFrustumFilterExample(cloud, argv[2]);
     voxelFeatureEstimationExample(cloud);
   } catch (const std::exception& e) {
     std::cerr << "header_examples: error: " << e.what() << "\n";

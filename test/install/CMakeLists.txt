@@ -35,9 +35,9 @@ add_test(NAME install_tree_header_examples
     -DPREFIX=${V3D_INSTALL_PREFIX}
     -DCONSUMER_SRC=${PROJECT_SOURCE_DIR}/examples/header_examples
     -DCONSUMER_BUILD=${PROJECT_BINARY_DIR}/example_header_examples
-    -DRUN_ARGS=${PROJECT_SOURCE_DIR}/data/kitti_sample/velodyne/000000.bin
+    "-DRUN_ARGS=${PROJECT_SOURCE_DIR}/data/kitti_sample/velodyne/000000.bin;${PROJECT_SOURCE_DIR}/data/kitti_sample/calib/000000.txt"
     -DEXE=header_examples
-    "-DEXPECT_REGEX=bundledModelDirectory: ${V3D_INSTALL_PREFIX}/share/pcl_vote3deep/models: Car\nVote3DeepDetector: [0-9]+ detections at 2 orientations\nVoxelFeatureEstimation: [1-9]"
+    "-DEXPECT_REGEX=bundledModelDirectory: ${V3D_INSTALL_PREFIX}/share/pcl_vote3deep/models: Car\nVote3DeepDetector: [0-9]+ detections at 2 orientations\nCameraFrustumFilter: [1-9][0-9]* of [1-9][0-9]* points in view, [0-9]+ of [0-9]+ detections in the image\nVoxelFeatureEstimation: [1-9]"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer_test.cmake)
 set_tests_properties(install_tree_header_examples PROPERTIES TIMEOUT 600
                      FIXTURES_REQUIRED v3d_install)

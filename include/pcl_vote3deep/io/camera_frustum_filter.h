@@ -23,8 +23,21 @@ namespace pcl_vote3deep {
  * order.  setNegative(true) keeps the complement (non-finite points stay removed), and
  * removed indices are available with extract_removed_indices, as in every pcl::FilterIndices.
  *
- * Use: filter the cloud into a pcl::Indices and pass it to Vote3DeepDetector::setIndices; the
- * composition camera view -> detector -> toKittiResults is in docs/detection.md.
+ * Use: filter the cloud into a pcl::Indices and pass it to Vote3DeepDetector::setIndices, then
+ * turn the detections into KITTI result lines (detection/kitti_results.h; docs/detection.md):
+ * \code
+ * pcl_vote3deep::CameraFrustumFilter<pcl::PointXYZI> view;
+ * view.setCalibration(calib);
+ * view.setInputCloud(cloud);
+ * auto in_view = std::make_shared<pcl::Indices>();
+ * view.filter(*in_view);
+ * detector.setInputCloud(cloud);
+ * detector.setIndices(in_view);
+ * std::vector<pcl_vote3deep::Detection> detections;
+ * detector.detect(detections);
+ * const std::vector<pcl_vote3deep::KittiObject> lines =
+ *     pcl_vote3deep::toKittiResults(detections, calib);  // boxes outside the image dropped
+ * \endcode
  * Setters reject invalid values with std::invalid_argument.  Without a calibration the filter
  * uses KittiCalibration's default (identity transforms, unit camera).
  */
