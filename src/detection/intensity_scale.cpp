@@ -1,18 +1,11 @@
 #include "pcl_vote3deep/detection/intensity_scale.h"
 
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
-namespace pcl_vote3deep {
+#include "pcl_vote3deep/geometry/number_text.h"
 
-namespace {
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof(b), "%g", v);
-  return b;
-}
-}  // namespace
+namespace pcl_vote3deep {
 
 bool onIntensityScale(const std::vector<float>& intensities, float full_scale) {
   const double lo = -kIntensityTolerance * full_scale, hi = (1 + kIntensityTolerance) * full_scale;
@@ -32,7 +25,7 @@ std::string intensityRangeText(const std::vector<float>& intensities) {
     hi = any ? std::max(hi, v) : v;
     any = true;
   }
-  return any ? "[" + num(lo) + ", " + num(hi) + "]" : "[]";
+  return any ? "[" + numberText(lo) + ", " + numberText(hi) + "]" : "[]";
 }
 
 float autoIntensityScale(const std::vector<float>& intensities) {
@@ -52,13 +45,13 @@ float intensityFactor(const std::vector<float>& intensities, float cloud_scale, 
     std::string fix;
     for (const float s : kKnownIntensityScales)
       if (onIntensityScale(intensities, s)) {
-        fix = num(s);
+        fix = numberText(s);
         break;
       }
     throw std::runtime_error(
         "intensity range seen " + intensityRangeText(intensities) + " is not on " +
-        (scale == model_scale ? "the models' scale" : "the scale given") + " [0, " + num(scale) +
-        "]" + (scale == 1.0f ? " (KITTI reflectance)" : "") +
+        (scale == model_scale ? "the models' scale" : "the scale given") + " [0, " +
+        numberText(scale) + "]" + (scale == 1.0f ? " (KITTI reflectance)" : "") +
         "; give the cloud's full scale: --intensity-scale " + (fix.empty() ? "S" : fix) +
         " (or auto; library: setIntensityScale(" + (fix.empty() ? "S" : fix) + "))");
   }

@@ -3,7 +3,6 @@
 #include <zlib.h>
 
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pcl_vote3deep/engine/byte_stream.h"
+#include "pcl_vote3deep/geometry/number_text.h"
 
 namespace pcl_vote3deep {
 
@@ -21,12 +21,6 @@ constexpr std::uint32_t kMaxHeader = 16u << 20;
 
 using json = nlohmann::json;
 
-std::string num(float v) {
-  char b[32];
-  std::snprintf(b, sizeof(b), "%g", static_cast<double>(v));
-  return b;
-}
-
 void checkMetadata(const ModelMetadata& m, const std::string& who) {
   auto bad = [&](const std::string& what) { throw std::invalid_argument(who + what); };
   const ModelBounds& k = kModelBounds;
@@ -34,8 +28,8 @@ void checkMetadata(const ModelMetadata& m, const std::string& who) {
   if (!(m.cell_size > 0.0f) || !std::isfinite(m.cell_size))
     bad("metadata cell_size must be positive");
   if (!(m.cell_size >= k.min_cell_size && m.cell_size <= k.max_cell_size))
-    bad("metadata cell_size " + num(m.cell_size) + " m is outside [" + num(k.min_cell_size) + ", " +
-        num(k.max_cell_size) + "] m");
+    bad("metadata cell_size " + numberText(m.cell_size) + " m is outside [" +
+        numberText(k.min_cell_size) + ", " + numberText(k.max_cell_size) + "] m");
   if (!(m.box.length > 0.0f) || !(m.box.width > 0.0f) || !(m.box.height > 0.0f) ||
       !std::isfinite(m.box.length) || !std::isfinite(m.box.width) || !std::isfinite(m.box.height))
     bad("metadata box dimensions must be positive (got " + std::to_string(m.box.length) + " x " +
@@ -44,11 +38,11 @@ void checkMetadata(const ModelMetadata& m, const std::string& who) {
         "training labels)");
   if (m.box.length > k.max_box_size || m.box.width > k.max_box_size ||
       m.box.height > k.max_box_size)
-    bad("metadata box " + num(m.box.length) + " x " + num(m.box.width) + " x " + num(m.box.height) +
-        " m has a side over " + num(k.max_box_size) + " m");
+    bad("metadata box " + numberText(m.box.length) + " x " + numberText(m.box.width) + " x " +
+        numberText(m.box.height) + " m has a side over " + numberText(k.max_box_size) + " m");
   const ObjectBox& o = m.output_box;
   if (o.length > k.max_box_size || o.width > k.max_box_size || o.height > k.max_box_size)
-    bad("metadata output_box has a side over " + num(k.max_box_size) + " m");
+    bad("metadata output_box has a side over " + numberText(k.max_box_size) + " m");
   const bool unset = o.length == 0.0f && o.width == 0.0f && o.height == 0.0f;
   if (!unset && !(o.length > 0.0f && o.width > 0.0f && o.height > 0.0f && std::isfinite(o.length) &&
                   std::isfinite(o.width) && std::isfinite(o.height)))
@@ -64,19 +58,19 @@ void checkMetadata(const ModelMetadata& m, const std::string& who) {
         std::string(kVoxelFeatureDefinition) + "\")");
   if (!std::isfinite(m.score_threshold)) bad("metadata score_threshold must be finite");
   if (std::abs(m.score_threshold) > k.max_abs_score_threshold)
-    bad("metadata score_threshold " + num(m.score_threshold) + " is outside [-" +
-        num(k.max_abs_score_threshold) + ", " + num(k.max_abs_score_threshold) + "]");
+    bad("metadata score_threshold " + numberText(m.score_threshold) + " is outside [-" +
+        numberText(k.max_abs_score_threshold) + ", " + numberText(k.max_abs_score_threshold) + "]");
   if (!(m.intensity_scale >= k.min_intensity_scale && m.intensity_scale <= k.max_intensity_scale))
-    bad("metadata intensity_scale " + num(m.intensity_scale) + " is outside [" +
-        num(k.min_intensity_scale) + ", " + num(k.max_intensity_scale) + "]");
+    bad("metadata intensity_scale " + numberText(m.intensity_scale) + " is outside [" +
+        numberText(k.min_intensity_scale) + ", " + numberText(k.max_intensity_scale) + "]");
 }
 
 /// Why parameter value v (index i) is refused, or "" if it is fine.
 std::string parameterProblem(float v, std::size_t i) {
   if (!std::isfinite(v)) return "parameter " + std::to_string(i) + " is not finite";
   if (std::abs(v) > kModelBounds.max_abs_parameter)
-    return "parameter " + std::to_string(i) + " has magnitude " + num(std::abs(v)) +
-           ", more than " + num(kModelBounds.max_abs_parameter);
+    return "parameter " + std::to_string(i) + " has magnitude " + numberText(std::abs(v)) +
+           ", more than " + numberText(kModelBounds.max_abs_parameter);
   return "";
 }
 

@@ -4,26 +4,21 @@
 #include <strings.h>
 
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
+
+#include "pcl_vote3deep/geometry/number_text.h"
 
 namespace pcl_vote3deep {
 
 namespace {
-
-std::string metres(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%g", v);
-  return buf;
-}
 
 bool isDontCare(const KittiObject& o) { return strcasecmp(o.type.c_str(), "DontCare") == 0; }
 
 }  // namespace
 
 std::string KittiRangeBin::key() const {
-  if (std::isinf(max_m)) return metres(min_m) + "+";
-  return metres(min_m) + "-" + metres(max_m);
+  if (std::isinf(max_m)) return numberText(min_m) + "+";
+  return numberText(min_m) + "-" + numberText(max_m);
 }
 
 std::vector<KittiRangeBin> kittiDefaultRangeBins() {
