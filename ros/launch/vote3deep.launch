@@ -13,7 +13,7 @@
   <arg name="threads" default="0" doc="detector threads (0: all cores)"/>
   <arg name="crop_box" default="" doc="[xmin, ymin, zmin, xmax, ymax, zmax] (empty: the default)"/>
   <arg name="intensity_field" default="" doc="intensity field (empty: intensity, reflectance, ...)"/>
-  <arg name="intensity_scale" default="1" doc="intensities are divided by it; 255 for 8-bit; auto"/>
+  <arg name="intensity_scale" default="1" doc="the clouds' full intensity scale (library rule); 255 for 8-bit; auto"/>
   <arg name="nodelet_manager" default="" doc="empty: a node; else the manager to load into"/>
   <arg name="start_manager" default="false" doc="start nodelet_manager here"/>
   <arg name="output" default="screen"/>

@@ -8,7 +8,9 @@
 #include "model_directory.h"
 #include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
+#include "pcl_vote3deep/detection/intensity_scale.h"
 #include "pcl_vote3deep/engine/bundled_model_directory.h"
+#include "pcl_vote3deep/geometry/number_text.h"
 #include "vote3deep_ros/detection_messages.h"
 
 namespace vote3deep_ros {
@@ -36,20 +38,17 @@ double numberParam(const ros::NodeHandle& nh, const std::string& name, double fa
   throw std::invalid_argument("~" + name + " is not a number");
 }
 
-/// ~intensity_scale: a positive number, or 0 / "auto" for the automatic scale.
-double intensityScaleParam(const ros::NodeHandle& nh) {
+/// ~intensity_scale: a positive number, or 0 / "auto" (kAutoIntensityScale); the detector's
+/// setter checks the number.
+float intensityScaleParam(const ros::NodeHandle& nh) {
   XmlRpc::XmlRpcValue v;
-  if (!nh.getParam("intensity_scale", v)) return 1.0;
+  if (!nh.getParam("intensity_scale", v)) return 1.0f;
   if (v.getType() == XmlRpc::XmlRpcValue::TypeString) {
-    if (static_cast<std::string>(v) == "auto") return 0.0;
+    if (static_cast<std::string>(v) == "auto") return pcl_vote3deep::kAutoIntensityScale;
     throw std::invalid_argument("~intensity_scale '" + static_cast<std::string>(v) +
                                 "' is neither a number nor auto");
   }
-  const double s = numberParam(nh, "intensity_scale", 1.0);
-  if (!(s >= 0.0 && s <= 1e9))
-    throw std::invalid_argument("~intensity_scale " + std::to_string(s) +
-                                " is not in [0, 1e9] (0: auto)");
-  return s;
+  return static_cast<float>(numberParam(nh, "intensity_scale", 1.0));
 }
 
 double milliseconds(std::chrono::steady_clock::duration d) {
@@ -66,8 +65,7 @@ DetectorNode::DetectorNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
   if (!classes.empty())
     for (const std::string& c : app::parseNameList("~classes", classes)) wanted.insert(c);
   const std::vector<pcl_vote3deep::Model> models = app::loadModelDirectory(models_dir, wanted);
-  detector_.setModels(models);
-  detector_.setNmsOverlap(models.front().metadata.nms_overlap);
+  detector_.setModels(models);  // configureFromModels: thresholds, NMS overlaps, orientations
   detector_.setHeadingRefinement(app::parseRefinedClasses(
       "~refine_heading",
       textParam(private_nh, "refine_heading",
@@ -95,8 +93,13 @@ DetectorNode::DetectorNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
     detector_.setCropBox(Eigen::Vector3d(c[0], c[1], c[2]).cast<float>(),
                          Eigen::Vector3d(c[3], c[4], c[5]).cast<float>());
   }
-  intensity_.field = textParam(private_nh, "intensity_field", "");
-  intensity_.scale = intensityScaleParam(private_nh);
+  intensity_field_ = textParam(private_nh, "intensity_field", "");
+  intensity_scale_ = intensityScaleParam(private_nh);
+  try {
+    detector_.setIntensityScale(intensity_scale_);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("~intensity_scale: " + std::string(e.what()));
+  }
   const double queue = numberParam(private_nh, "queue_size", 1);
   if (!(queue >= 1 && queue <= 1000))
     throw std::invalid_argument("~queue_size is not in [1, 1000]");
@@ -105,8 +108,9 @@ DetectorNode::DetectorNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
   for (const pcl_vote3deep::Model& m : models) names += " " + m.metadata.class_name;
   ROS_INFO_STREAM("vote3deep: models from "
                   << models_dir << ":" << names << "; intensity scale "
-                  << (intensity_.scale > 0 ? std::to_string(intensity_.scale)
-                                           : std::string("auto")));
+                  << (intensity_scale_ == pcl_vote3deep::kAutoIntensityScale
+                          ? std::string("auto")
+                          : pcl_vote3deep::numberText(intensity_scale_)));
   detections_publisher_ = nh.advertise<DetectionArray>("detections", 1);
   markers_publisher_ = nh.advertise<visualization_msgs::MarkerArray>("detections/markers", 1);
   subscriber_ = nh.subscribe("points", static_cast<std::uint32_t>(queue), &DetectorNode::onCloud,
@@ -116,17 +120,20 @@ DetectorNode::DetectorNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
 void DetectorNode::onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
   const auto start = std::chrono::steady_clock::now();
   DetectorCloud input;
+  std::vector<pcl_vote3deep::Detection> detections;
+  auto converted = start;
   try {
-    input = toDetectorCloud(*msg, intensity_);
+    input = toDetectorCloud(*msg, intensity_field_);
+    converted = std::chrono::steady_clock::now();
+    detector_.setIntensityScale(cloudIntensityScale(intensity_scale_, input));
+    detector_.setInputCloud(input.cloud);
+    detector_.detect(detections);  // throws for intensities off the cloud's scale
   } catch (const std::exception& e) {
     ROS_ERROR_STREAM_THROTTLE(10, "vote3deep: cloud in frame '"
-                                      << msg->header.frame_id << "' not detected on: " << e.what());
+                                      << msg->header.frame_id << "' not detected on: " << e.what()
+                                      << " (node parameter: ~intensity_scale)");
     return;
   }
-  const auto converted = std::chrono::steady_clock::now();
-  std::vector<pcl_vote3deep::Detection> detections;
-  detector_.setInputCloud(input.cloud);
-  detector_.detect(detections);
   const auto detected = std::chrono::steady_clock::now();
   detections_publisher_.publish(toDetectionArray(msg->header, detections));
   markers_publisher_.publish(toMarkerArray(msg->header, detections));

@@ -7,8 +7,10 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
+
+#include "pcl_vote3deep/detection/intensity_scale.h"
+#include "pcl_vote3deep/io/point_cloud_io.h"
 
 namespace vote3deep_ros {
 
@@ -89,35 +91,10 @@ std::string fieldNames(const sensor_msgs::PointCloud2& msg) {
   return out.empty() ? "none" : out;
 }
 
-std::string formatNumber(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
-/// The automatic scale (IntensityOptions::scale == 0) for a field of this datatype and range.
-double automaticScale(std::uint8_t datatype, float raw_max) {
-  if (datatype == PointField::UINT8) return 255.0;
-  if (datatype == PointField::UINT16) return 65535.0;
-  if (raw_max <= kMaxModelIntensity) return 1.0;
-  if (raw_max <= 255.0f) return 255.0;
-  if (raw_max <= 65535.0f) return 65535.0;
-  return 0.0;  // no known scale: refused by the caller
-}
-
 }  // namespace
 
-const std::vector<std::string>& intensityFieldNames() {
-  static const std::vector<std::string> names = {"intensity", "reflectance", "reflectivity", "i",
-                                                 "scalar_Intensity"};
-  return names;
-}
-
 DetectorCloud toDetectorCloud(const sensor_msgs::PointCloud2& msg,
-                              const IntensityOptions& options) {
-  if (!(options.scale >= 0.0) || !std::isfinite(options.scale))
-    throw std::invalid_argument("intensity scale " + formatNumber(options.scale) +
-                                " is not a positive number (or 0 for automatic)");
+                              const std::string& intensity_field) {
   if (msg.is_bigendian) throw std::invalid_argument("big-endian PointCloud2 data is not supported");
   const PointField* fx = findField(msg, "x");
   const PointField* fy = findField(msg, "y");
@@ -126,14 +103,20 @@ DetectorCloud toDetectorCloud(const sensor_msgs::PointCloud2& msg,
     throw std::invalid_argument(
         "PointCloud2 without x, y and z fields (fields: " + fieldNames(msg) + ")");
   const PointField* fi = nullptr;
-  if (!options.field.empty()) {
-    fi = findField(msg, options.field);
+  if (!intensity_field.empty()) {
+    fi = findField(msg, intensity_field);
     if (!fi)
-      throw std::invalid_argument("PointCloud2 has no intensity field '" + options.field +
+      throw std::invalid_argument("PointCloud2 has no intensity field '" + intensity_field +
                                   "' (fields: " + fieldNames(msg) + ")");
   } else {
-    for (const std::string& name : intensityFieldNames())
-      if ((fi = findField(msg, name))) break;
+    int best = -1;
+    for (const PointField& f : msg.fields) {
+      const int rank = pcl_vote3deep::intensityFieldRank(f.name);
+      if (rank >= 0 && (best < 0 || rank < best)) {
+        best = rank;
+        fi = findField(msg, f.name);
+      }
+    }
     if (!fi)
       throw std::invalid_argument(
           "PointCloud2 has no intensity field (fields: " + fieldNames(msg) +
@@ -176,25 +159,16 @@ DetectorCloud toDetectorCloud(const sensor_msgs::PointCloud2& msg,
   if (hi < lo) lo = hi = 0.0f;  // no finite point
   out.raw_min = lo;
   out.raw_max = hi;
-  out.scale = options.scale > 0.0 ? options.scale : automaticScale(fi->datatype, hi);
-  const std::string range = "[" + formatNumber(lo) + ", " + formatNumber(hi) + "]";
-  if (out.scale <= 0.0)
-    throw std::invalid_argument("intensity field '" + fi->name + "' ranges over " + range +
-                                ", no known scale (8 or 16 bit): set intensity_scale");
-  if (static_cast<float>(hi / out.scale) > kMaxModelIntensity)
-    throw std::invalid_argument(
-        "intensity field '" + fi->name + "' ranges over " + range + ", divided by " +
-        formatNumber(out.scale) + " still above the models' scale [0, " +
-        formatNumber(kMaxModelIntensity) + "] (KITTI reflectance): set intensity_scale to " +
-        (hi <= 255.0f     ? "255"
-         : hi <= 65535.0f ? "65535"
-                          : "the sensor's maximum") +
-        " or 0 (automatic)");
-  if (out.scale != 1.0) {
-    const float inv = static_cast<float>(out.scale);
-    for (pcl::PointXYZI& q : cloud.points) q.intensity /= inv;
-  }
+  out.type_full_scale = fi->datatype == PointField::UINT8    ? 255.0f
+                        : fi->datatype == PointField::UINT16 ? 65535.0f
+                                                             : 0.0f;
   return out;
+}
+
+float cloudIntensityScale(float scale, const DetectorCloud& cloud) {
+  return scale == pcl_vote3deep::kAutoIntensityScale && cloud.type_full_scale > 0.0f
+             ? cloud.type_full_scale
+             : scale;
 }
 
 }  // namespace vote3deep_ros

@@ -1,5 +1,6 @@
 // toDetectorCloud: any field layout and datatype, organised clouds, the intensity field's
-// names, and the intensity scale: 0-255 clouds refused unless scaled, the automatic scale.
+// names (the library's), intensities as sent; the intensity scale is the library's rule: 0-255
+// clouds refused by the detector unless their scale is given, the field type's automatic scale.
 #include <gtest/gtest.h>
 #include <sensor_msgs/PointField.h>
 
@@ -8,13 +9,16 @@
 #include <string>
 #include <vector>
 
+#include "pcl_vote3deep/detection/intensity_scale.h"
+#include "pcl_vote3deep/detection/vote3deep_detector.h"
+#include "pcl_vote3deep/engine/model_file.h"
 #include "point_field.h"
 #include "vote3deep_ros/point_cloud2_conversion.h"
 
 namespace {
 
 using sensor_msgs::PointField;
-using vote3deep_ros::IntensityOptions;
+using vote3deep_ros::cloudIntensityScale;
 using vote3deep_ros::toDetectorCloud;
 
 /// A cloud of `values` points, each field (name, datatype) packed in order with `pad` bytes
@@ -88,7 +92,7 @@ sensor_msgs::PointCloud2 makeCloud(const Layout& layout, const std::vector<doubl
         if (f.name == "y") v = -static_cast<double>(i);
         if (f.name == "z") v = 0.5 * static_cast<double>(i);
         if (f.name == "intensity" || f.name == "reflectance" || f.name == "scalar_Intensity" ||
-            f.name == "signal")
+            f.name == "signal" || f.name == "reflectivity")
           v = intensity[i];
         write(p + f.offset, f.datatype, v);
       }
@@ -96,9 +100,9 @@ sensor_msgs::PointCloud2 makeCloud(const Layout& layout, const std::vector<doubl
   return msg;
 }
 
-std::string errorOf(const sensor_msgs::PointCloud2& msg, const IntensityOptions& o) {
+std::string errorOf(const sensor_msgs::PointCloud2& msg, const std::string& field = "") {
   try {
-    toDetectorCloud(msg, o);
+    toDetectorCloud(msg, field);
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
@@ -113,10 +117,10 @@ TEST(PointCloud2Conversion, ReadsAnyLayoutAndDatatype) {
                        {"y", PointField::INT16},
                        {"x", PointField::INT32}},
                       2};
-  const auto out = toDetectorCloud(makeCloud(layout, {0.0, 0.25, 1.0, 0.5}), IntensityOptions());
+  const auto out = toDetectorCloud(makeCloud(layout, {0.0, 0.25, 1.0, 0.5}));
   ASSERT_EQ(out.cloud->size(), 4u);
   EXPECT_EQ(out.intensity_field, "intensity");
-  EXPECT_EQ(out.scale, 1.0);
+  EXPECT_EQ(out.type_full_scale, 0.0f);  // a float field implies no scale
   EXPECT_FLOAT_EQ(out.raw_max, 1.0f);
   for (std::size_t i = 0; i < 4; ++i) {
     EXPECT_EQ((*out.cloud)[i].x, static_cast<float>(i));
@@ -131,46 +135,62 @@ TEST(PointCloud2Conversion, KeepsOrganisedCloudsAndPaddedRows) {
                        {"y", PointField::FLOAT32},
                        {"z", PointField::FLOAT32},
                        {"intensity", PointField::FLOAT32}}};
-  const auto out =
-      toDetectorCloud(makeCloud(layout, {0.1, 0.2, 0.3, 0.4, 0.5, 0.6}, 2), IntensityOptions());
+  const auto out = toDetectorCloud(makeCloud(layout, {0.1, 0.2, 0.3, 0.4, 0.5, 0.6}, 2));
   EXPECT_EQ(out.cloud->width, 3u);
   EXPECT_EQ(out.cloud->height, 2u);
   EXPECT_EQ((*out.cloud)[4].x, 4.0f);
   EXPECT_FLOAT_EQ((*out.cloud)[5].intensity, 0.6f);
 }
 
-TEST(PointCloud2Conversion, RefusesEightBitIntensityUnlessScaled) {
+TEST(PointCloud2Conversion, EightBitIntensityIsRefusedByTheLibraryUnlessItsScaleIsGiven) {
   const Layout layout{{{"x", PointField::FLOAT32},
                        {"y", PointField::FLOAT32},
                        {"z", PointField::FLOAT32},
                        {"intensity", PointField::FLOAT32}}};
-  const auto msg = makeCloud(layout, {0, 12, 255, 100});
-  const std::string e = errorOf(msg, IntensityOptions());
-  EXPECT_NE(e.find("[0, 255]"), std::string::npos) << e;
-  EXPECT_NE(e.find("intensity_scale to 255"), std::string::npos) << e;
-  IntensityOptions scaled;
-  scaled.scale = 255;
-  const auto out = toDetectorCloud(msg, scaled);
-  EXPECT_FLOAT_EQ((*out.cloud)[2].intensity, 1.0f);
-  EXPECT_FLOAT_EQ((*out.cloud)[3].intensity, 100.0f / 255.0f);
+  const auto out = toDetectorCloud(makeCloud(layout, {0, 12, 255, 100}));
+  EXPECT_EQ((*out.cloud)[2].intensity, 255.0f);  // as sent: the detector maps the scale
+  EXPECT_FLOAT_EQ(out.raw_max, 255.0f);
+  pcl_vote3deep::Vote3DeepDetector<pcl::PointXYZI> detector;
+  detector.addModel(
+      pcl_vote3deep::loadModel(std::string(VOTE3DEEP_DATA_DIR) + "/models/car.v3dmodel"));
+  detector.setInputCloud(out.cloud);
+  std::vector<pcl_vote3deep::Detection> dets;
+  detector.setIntensityScale(cloudIntensityScale(1.0f, out));  // the node's default
+  try {
+    detector.detect(dets);
+    ADD_FAILURE() << "a 0-255 cloud was detected on at scale 1";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("[0, 255]"), std::string::npos) << m;                // the range seen
+    EXPECT_NE(m.find("setIntensityScale(255)"), std::string::npos) << m;  // and the fix
+  }
+  detector.setIntensityScale(cloudIntensityScale(255.0f, out));
+  EXPECT_NO_THROW(detector.detect(dets));
+  detector.setIntensityScale(cloudIntensityScale(pcl_vote3deep::kAutoIntensityScale, out));
+  EXPECT_NO_THROW(detector.detect(dets));  // recognised from the range
 }
 
-TEST(PointCloud2Conversion, AutomaticScaleFromTypeAndRange) {
-  IntensityOptions automatic;
-  automatic.scale = 0;
+TEST(PointCloud2Conversion, AutomaticScaleFromTheFieldType) {
+  const float automatic = pcl_vote3deep::kAutoIntensityScale;
   const Layout u8{{{"x", PointField::FLOAT32},
                    {"y", PointField::FLOAT32},
                    {"z", PointField::FLOAT32},
                    {"intensity", PointField::UINT8}}};
-  EXPECT_EQ(toDetectorCloud(makeCloud(u8, {0, 1, 0}), automatic).scale, 255.0);  // dark 8-bit
+  const auto dark = toDetectorCloud(makeCloud(u8, {0, 1, 0}));  // a dark 8-bit cloud
+  EXPECT_EQ(dark.type_full_scale, 255.0f);
+  EXPECT_EQ(cloudIntensityScale(automatic, dark), 255.0f);
+  EXPECT_EQ(cloudIntensityScale(1.0f, dark), 1.0f);  // a given scale stands
+  const Layout u16{{{"x", PointField::FLOAT32},
+                    {"y", PointField::FLOAT32},
+                    {"z", PointField::FLOAT32},
+                    {"intensity", PointField::UINT16}}};
+  EXPECT_EQ(cloudIntensityScale(automatic, toDetectorCloud(makeCloud(u16, {3, 4000}))), 65535.0f);
   const Layout f32{{{"x", PointField::FLOAT32},
                     {"y", PointField::FLOAT32},
                     {"z", PointField::FLOAT32},
                     {"intensity", PointField::FLOAT32}}};
-  EXPECT_EQ(toDetectorCloud(makeCloud(f32, {0.1, 0.9}), automatic).scale, 1.0);
-  EXPECT_EQ(toDetectorCloud(makeCloud(f32, {3, 200}), automatic).scale, 255.0);
-  EXPECT_EQ(toDetectorCloud(makeCloud(f32, {3, 4000}), automatic).scale, 65535.0);
-  EXPECT_NE(errorOf(makeCloud(f32, {3, 1e6}), automatic).find("no known scale"), std::string::npos);
+  // No type scale: the library recognises 1, 255 or 65535 from the range.
+  EXPECT_EQ(cloudIntensityScale(automatic, toDetectorCloud(makeCloud(f32, {3, 200}))), automatic);
 }
 
 TEST(PointCloud2Conversion, FindsIntensityUnderOtherNamesOrTheGivenOne) {
@@ -178,50 +198,48 @@ TEST(PointCloud2Conversion, FindsIntensityUnderOtherNamesOrTheGivenOne) {
                       {"y", PointField::FLOAT32},
                       {"z", PointField::FLOAT32},
                       {"reflectance", PointField::FLOAT32}}};
-  EXPECT_EQ(toDetectorCloud(makeCloud(kitti, {0.5}), IntensityOptions()).intensity_field,
-            "reflectance");
+  EXPECT_EQ(toDetectorCloud(makeCloud(kitti, {0.5})).intensity_field, "reflectance");
   const Layout cc{{{"x", PointField::FLOAT32},
                    {"y", PointField::FLOAT32},
                    {"z", PointField::FLOAT32},
                    {"scalar_Intensity", PointField::FLOAT32}}};
-  EXPECT_EQ(toDetectorCloud(makeCloud(cc, {0.5}), IntensityOptions()).intensity_field,
-            "scalar_Intensity");
+  EXPECT_EQ(toDetectorCloud(makeCloud(cc, {0.5})).intensity_field, "scalar_Intensity");
   const Layout signal{{{"x", PointField::FLOAT32},
                        {"y", PointField::FLOAT32},
                        {"z", PointField::FLOAT32},
                        {"signal", PointField::UINT16}}};
-  EXPECT_NE(errorOf(makeCloud(signal, {9}), IntensityOptions()).find("no intensity field"),
+  EXPECT_NE(errorOf(makeCloud(signal, {9})).find("no intensity field"), std::string::npos);
+  EXPECT_EQ(toDetectorCloud(makeCloud(signal, {9}), "signal").type_full_scale, 65535.0f);
+  EXPECT_NE(errorOf(makeCloud(signal, {9}), "missing").find("no intensity field 'missing'"),
             std::string::npos);
-  IntensityOptions named;
-  named.field = "signal";
-  named.scale = 0;
-  EXPECT_EQ(toDetectorCloud(makeCloud(signal, {9}), named).scale, 65535.0);
-  named.field = "missing";
-  EXPECT_NE(errorOf(makeCloud(signal, {9}), named).find("no intensity field 'missing'"),
-            std::string::npos);
+  // Ouster's reflectivity is a calibrated return strength, not intensity (the library's rule,
+  // pcl_vote3deep::intensityFieldRank): only named, it is read.
+  const Layout ouster{{{"x", PointField::FLOAT32},
+                       {"y", PointField::FLOAT32},
+                       {"z", PointField::FLOAT32},
+                       {"reflectivity", PointField::UINT16}}};
+  EXPECT_NE(errorOf(makeCloud(ouster, {9})).find("no intensity field"), std::string::npos);
+  EXPECT_EQ(toDetectorCloud(makeCloud(ouster, {9}), "reflectivity").intensity_field,
+            "reflectivity");
 }
 
 TEST(PointCloud2Conversion, RefusesBrokenClouds) {
   const Layout xy{
       {{"x", PointField::FLOAT32}, {"y", PointField::FLOAT32}, {"intensity", PointField::FLOAT32}}};
-  EXPECT_NE(errorOf(makeCloud(xy, {0.5}), IntensityOptions()).find("without x, y and z"),
-            std::string::npos);
+  EXPECT_NE(errorOf(makeCloud(xy, {0.5})).find("without x, y and z"), std::string::npos);
   const Layout full{{{"x", PointField::FLOAT32},
                      {"y", PointField::FLOAT32},
                      {"z", PointField::FLOAT32},
                      {"intensity", PointField::FLOAT32}}};
   sensor_msgs::PointCloud2 shortData = makeCloud(full, {0.5, 0.5});
   shortData.data.resize(shortData.data.size() - 8);
-  EXPECT_NE(errorOf(shortData, IntensityOptions()).find("does not hold"), std::string::npos);
+  EXPECT_NE(errorOf(shortData).find("does not hold"), std::string::npos);
   sensor_msgs::PointCloud2 outside = makeCloud(full, {0.5});
   outside.fields[3].offset = outside.point_step - 2;
-  EXPECT_NE(errorOf(outside, IntensityOptions()).find("does not fit"), std::string::npos);
+  EXPECT_NE(errorOf(outside).find("does not fit"), std::string::npos);
   sensor_msgs::PointCloud2 big = makeCloud(full, {0.5});
   big.is_bigendian = true;
-  EXPECT_NE(errorOf(big, IntensityOptions()).find("big-endian"), std::string::npos);
-  IntensityOptions negative;
-  negative.scale = -1;
-  EXPECT_NE(errorOf(makeCloud(full, {0.5}), negative).find("not a positive"), std::string::npos);
+  EXPECT_NE(errorOf(big).find("big-endian"), std::string::npos);
 }
 
 TEST(PointCloud2Conversion, EmptyAndNonFiniteCloudsConvert) {
@@ -229,11 +247,11 @@ TEST(PointCloud2Conversion, EmptyAndNonFiniteCloudsConvert) {
                      {"y", PointField::FLOAT32},
                      {"z", PointField::FLOAT32},
                      {"intensity", PointField::FLOAT32}}};
-  EXPECT_EQ(toDetectorCloud(makeCloud(full, {}), IntensityOptions()).cloud->size(), 0u);
+  EXPECT_EQ(toDetectorCloud(makeCloud(full, {})).cloud->size(), 0u);
   sensor_msgs::PointCloud2 msg = makeCloud(full, {0.5, 300});
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  std::memcpy(msg.data.data() + msg.point_step, &nan, 4);     // point 1: x NaN
-  const auto out = toDetectorCloud(msg, IntensityOptions());  // 300 is on a non-finite point
+  std::memcpy(msg.data.data() + msg.point_step, &nan, 4);  // point 1: x NaN
+  const auto out = toDetectorCloud(msg);                   // 300 is on a non-finite point
   EXPECT_FLOAT_EQ(out.raw_max, 0.5f);
 }
 

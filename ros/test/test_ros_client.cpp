@@ -31,13 +31,13 @@ pcl::PointCloud<pcl::PointXYZI>::Ptr frame() {
   return cloud;
 }
 
-/// The library on the same cloud, set up as vote3deep_detect does by default (no calibration).
+/// The library on the same cloud, set up as vote3deep_detect does by default (no calibration):
+/// the models' own defaults (configureFromModels) and the apps' refinements.
 std::vector<pcl_vote3deep::Detection> libraryDetections(
     const pcl::PointCloud<pcl::PointXYZI>::Ptr& cloud) {
   pcl_vote3deep::Vote3DeepDetector<pcl::PointXYZI> detector;
   for (const char* name : {"car", "cyclist", "pedestrian"})
     detector.addModel(pcl_vote3deep::loadModel(kData + "/models/" + name + ".v3dmodel"));
-  detector.setNmsOverlap(detector.getModels().front().metadata.nms_overlap);
   detector.setHeadingRefinement(pcl_vote3deep::defaultHeadingRefinementClasses());
   detector.setCentreRefinement(pcl_vote3deep::defaultCentreRefinementClasses());
   detector.setInputCloud(cloud);

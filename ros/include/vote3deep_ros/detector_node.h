@@ -1,5 +1,6 @@
 // DetectorNode: the ROS side of vote3deep_ros_node and the Vote3DeepNodelet -- reads the
-// parameters, configures a Vote3DeepDetector from the models folder, subscribes to `points`
+// parameters, configures a Vote3DeepDetector from the models folder (every default a model file
+// gives, through the detector's configureFromModels), subscribes to `points`
 // (sensor_msgs/PointCloud2) and publishes `detections` (vote3deep_ros/DetectionArray) and
 // `detections/markers` (visualization_msgs/MarkerArray) with each input's header.  Each
 // cloud's latency goes to the log (ROS_INFO).  The camera-view restriction is off: the node
@@ -12,11 +13,14 @@
 //   threads          detector threads (default 0: all cores)
 //   crop_box         [xmin, ymin, zmin, xmax, ymax, zmax] in the input frame, metres
 //                    (default: the detector's, for a sensor 1.73 m above the road)
-//   intensity_field  the PointCloud2 field read as intensity (default: the first of
-//                    intensity, reflectance, reflectivity, i, scalar_Intensity)
-//   intensity_scale  what intensities are divided by to reach the models' [0, 1] (default 1;
-//                    255 for 8-bit drivers; 0 or "auto": from the field's type or range).
-//                    Clouds still above 1 after it are refused with an error, not detected on.
+//   intensity_field  the PointCloud2 field read as intensity (default: the best of the
+//                    library's spellings, pcl_vote3deep::intensityFieldRank: intensity,
+//                    scalar_intensity, reflectance, remission, i)
+//   intensity_scale  the clouds' full intensity scale (default 1, KITTI reflectance; 255 for
+//                    8-bit drivers; 0 or "auto": 255 for a UINT8 field, 65535 for UINT16, else
+//                    recognised from the range).  The library's rule applies
+//                    (Vote3DeepDetector::setIntensityScale): a cloud off that scale is refused
+//                    with an error naming the range seen, not detected on.
 //   refine_heading, refine_centre  as vote3deep_detect's options (default: Car; Pedestrian,
 //                    Cyclist), "none" for the paper's boxes
 //   queue_size       subscriber queue (default 1: a slow detector drops stale clouds)
@@ -40,12 +44,14 @@ class DetectorNode {
   DetectorNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
 
   /// Detects on one cloud and publishes the results; a cloud that cannot be converted (no
-  /// intensity, intensity off the models' scale, ...) is logged as an error and not published.
+  /// intensity field, broken data) or that the detector refuses (intensity off the cloud's
+  /// scale) is logged as an error and nothing is published for it.
   void onCloud(const sensor_msgs::PointCloud2ConstPtr& msg);
 
  private:
   pcl_vote3deep::Vote3DeepDetector<pcl::PointXYZI> detector_;
-  IntensityOptions intensity_;
+  std::string intensity_field_;
+  float intensity_scale_ = 1.0f;  ///< ~intensity_scale (kAutoIntensityScale for auto)
   ros::Subscriber subscriber_;
   ros::Publisher detections_publisher_, markers_publisher_;
 };

@@ -1,9 +1,10 @@
 // PointCloud2 conversion: a sensor_msgs/PointCloud2 of any field layout (x, y, z and an
 // intensity field, each of any numeric type, in any order, with any padding or further fields)
-// into the pcl::PointCloud<pcl::PointXYZI> the detector takes, its intensity brought onto the
-// models' scale (KITTI reflectance, [0, 1]).  A cloud whose intensity is not on that scale is
-// refused rather than detected on: 0-255 intensity (what most drivers publish) multiplies the
-// detections many times over.
+// into the pcl::PointCloud<pcl::PointXYZI> the detector takes, intensities as sent.  Whether
+// they are on the models' scale is the library's rule, not the node's: the detector maps them
+// from the cloud's full scale (Vote3DeepDetector::setIntensityScale, detection/intensity_scale.h)
+// and refuses a cloud off that scale; cloudIntensityScale only adds what a PointCloud2 tells
+// that a file does not, the field's datatype.
 #pragma once
 
 #include <pcl/point_cloud.h>
@@ -11,39 +12,32 @@
 #include <sensor_msgs/PointCloud2.h>
 
 #include <string>
-#include <vector>
 
 namespace vote3deep_ros {
 
-/// The models' intensity scale: KITTI reflectance, in [0, 1].
-constexpr float kMaxModelIntensity = 1.0f;
-
-/// How a cloud's intensity is read.
-struct IntensityOptions {
-  /// The intensity field; empty: the first of intensityFieldNames() the cloud has.
-  std::string field;
-  /// Intensities are divided by it.  0 means automatic: 1 for a cloud already on the models'
-  /// scale, 255 for an 8-bit field or values up to 255, 65535 for a 16-bit field or values up
-  /// to 65535.
-  double scale = 1.0;
-};
-
-/// The intensity field names tried, in order, when IntensityOptions::field is empty.
-const std::vector<std::string>& intensityFieldNames();
-
 /// A converted cloud and what was read.
 struct DetectorCloud {
-  pcl::PointCloud<pcl::PointXYZI>::Ptr cloud;
-  std::string intensity_field;           ///< the field read as intensity
-  double scale = 1.0;                    ///< what the intensities were divided by
-  float raw_min = 0.0f, raw_max = 0.0f;  ///< the field's range over the finite points (as sent)
+  pcl::PointCloud<pcl::PointXYZI>::Ptr cloud;  ///< intensities as sent
+  std::string intensity_field;                 ///< the field read as intensity
+  /// The full scale the field's datatype implies: 255 for UINT8, 65535 for UINT16, 0 (none)
+  /// for any other type.
+  float type_full_scale = 0.0f;
+  float raw_min = 0.0f, raw_max = 0.0f;  ///< the field's range over the finite points
 };
 
-/// Converts msg (x, y, z and intensity; organised clouds keep their width and height).  Throws
-/// std::invalid_argument naming the problem: a missing x, y, z or intensity field, a field
-/// outside the point, big-endian data, a data size that does not match width, height and
-/// row_step, a non-positive scale, or an intensity that still exceeds kMaxModelIntensity after
-/// scaling (the message gives the range seen and the scale to set).
-DetectorCloud toDetectorCloud(const sensor_msgs::PointCloud2& msg, const IntensityOptions& options);
+/// Converts msg (x, y, z and intensity; organised clouds keep their width and height).  The
+/// intensity field is `intensity_field`, or when that is empty the best-ranked name of the
+/// library's intensity spellings (pcl_vote3deep::intensityFieldRank, as the PCD and PLY readers
+/// choose it).  Throws std::invalid_argument naming the problem: a missing x, y, z or
+/// intensity field, a field outside the point, big-endian data, a data size that does not
+/// match width, height and row_step.
+DetectorCloud toDetectorCloud(const sensor_msgs::PointCloud2& msg,
+                              const std::string& intensity_field = "");
+
+/// The full scale to give Vote3DeepDetector::setIntensityScale for this cloud: `scale` (the
+/// node's ~intensity_scale), except that kAutoIntensityScale becomes the field type's full
+/// scale where the type implies one (an 8-bit field is 0-255 even when a dark cloud stays
+/// below 1).
+float cloudIntensityScale(float scale, const DetectorCloud& cloud);
 
 }  // namespace vote3deep_ros
