@@ -41,7 +41,7 @@
 #include "pcl_vote3deep/detection/kitti_results.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/bundled_model_directory.h"
-#include "pcl_vote3deep/geometry/median.h"
+#include "pcl_vote3deep/geometry/order_statistics.h"
 #include "pcl_vote3deep/io/camera_frustum_filter.h"
 #include "pcl_vote3deep/io/detection_json.h"
 #include "pcl_vote3deep/io/file_io.h"

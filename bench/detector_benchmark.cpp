@@ -33,7 +33,7 @@
 #include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/paper_models.h"
-#include "pcl_vote3deep/geometry/median.h"
+#include "pcl_vote3deep/geometry/order_statistics.h"
 #include "pcl_vote3deep/io/camera_frustum_filter.h"
 #include "pcl_vote3deep/io/frame_source.h"
 #include "process_memory.h"

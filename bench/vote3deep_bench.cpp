@@ -38,7 +38,7 @@
 #include "pcl_vote3deep/engine/sparse_feature_grid.h"
 #include "pcl_vote3deep/engine/sparse_voting_convolution.h"
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
-#include "pcl_vote3deep/geometry/median.h"
+#include "pcl_vote3deep/geometry/order_statistics.h"
 #include "pcl_vote3deep/io/file_io.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 #include "peak_flops.h"

@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "pcl_vote3deep/geometry/order_statistics.h"
+
 namespace pcl_vote3deep {
 namespace kitti_eval {
 
@@ -19,15 +21,9 @@ KittiApInterval percentileInterval(std::vector<double> v, double confidence) {
   KittiApInterval out;
   if (v.empty()) return out;
   std::sort(v.begin(), v.end());
-  auto quantile = [&v](double q) {
-    const double pos = q * static_cast<double>(v.size() - 1);
-    const std::size_t i = static_cast<std::size_t>(std::floor(pos));
-    const std::size_t j = std::min(i + 1, v.size() - 1);
-    return v[i] + (pos - static_cast<double>(i)) * (v[j] - v[i]);
-  };
   const double tail = 0.5 * (1.0 - confidence);
-  out.lower = quantile(tail);
-  out.upper = quantile(1.0 - tail);
+  out.lower = interpolatedQuantile(v, tail);
+  out.upper = interpolatedQuantile(v, 1.0 - tail);
   double mean = 0.0;
   for (double x : v) mean += x;
   mean /= static_cast<double>(v.size());

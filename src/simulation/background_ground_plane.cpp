@@ -11,7 +11,7 @@
 #include <cmath>
 
 #include "pcl_vote3deep/geometry/angle.h"
-#include "pcl_vote3deep/geometry/median.h"
+#include "pcl_vote3deep/geometry/order_statistics.h"
 
 namespace pcl_vote3deep {
 

@@ -9,7 +9,7 @@
 #include <map>
 
 #include "pcl_vote3deep/geometry/angle.h"
-#include "pcl_vote3deep/geometry/median.h"
+#include "pcl_vote3deep/geometry/order_statistics.h"
 
 namespace pcl_vote3deep {
 

@@ -11,7 +11,7 @@
 
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
 #include "pcl_vote3deep/geometry/angle.h"
-#include "pcl_vote3deep/geometry/median.h"
+#include "pcl_vote3deep/geometry/order_statistics.h"
 #include "pcl_vote3deep/simulation/logistic_regression.h"
 #include "pcl_vote3deep/simulation/realism_statistics.h"
 #include "pcl_vote3deep/simulation/sim_random.h"

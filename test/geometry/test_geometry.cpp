@@ -7,6 +7,7 @@
 
 #include "pcl_vote3deep/geometry/angle.h"
 #include "pcl_vote3deep/geometry/axis_aligned_box.h"
+#include "pcl_vote3deep/geometry/order_statistics.h"
 #include "pcl_vote3deep/geometry/oriented_box.h"
 #include "pcl_vote3deep/geometry/rotated_rectangle.h"
 
@@ -146,11 +147,32 @@ TEST(AxisAlignedBox, FacesAreInsideAndInvalidBoundsAreNamed) {
   EXPECT_TRUE(box.excludes(1.0001f, 0.0f, 0.0f));
   EXPECT_TRUE(box.excludes(0.0f, 0.0f, -3.0001f));
   AxisAlignedBox flat = box;
-  flat.max_pt.y() = flat.min_pt.y();  // a flat box is valid
+  flat.max_pt.y() = flat.min_pt.y();  // a flat box is valid, but has no volume
   EXPECT_EQ(flat.invalidAxis(), -1);
+  EXPECT_EQ(flat.flatAxis(), 1);
+  EXPECT_EQ(box.flatAxis(), -1);
   AxisAlignedBox bad = box;
   bad.min_pt.z() = 4.0f;
   EXPECT_EQ(bad.invalidAxis(), 2);
   bad.min_pt.y() = std::numeric_limits<float>::quiet_NaN();
   EXPECT_EQ(bad.invalidAxis(), 1);
+}
+
+TEST(OrderStatistics, MedianPercentileAndQuantileDefinitions) {
+  const std::vector<double> v = {5, 1, 4, 2, 3, 6};  // sorted: 1 2 3 4 5 6
+  EXPECT_EQ(median(v), 3.5);                         // mean of the two middle values
+  EXPECT_EQ(medianElement(v), 4.0);                  // the upper middle sample
+  // Nearest rank: rank ceil(p / 100 * 6) of the sorted sample, always a sample.
+  EXPECT_EQ(nearestRankPercentile(v, 50.0), 3.0);
+  EXPECT_EQ(nearestRankPercentile(v, 95.0), 6.0);
+  EXPECT_EQ(nearestRankPercentile(v, 100.0 / 6.0), 1.0);  // exactly rank 1 despite rounding
+  EXPECT_EQ(nearestRankPercentile(v, 1.0), 1.0);
+  EXPECT_EQ(nearestRankPercentile(v, 100.0), 6.0);
+  // Interpolated: position q (n - 1) between the order statistics.
+  const std::vector<double> sorted = {1, 2, 3, 4, 5, 6};
+  EXPECT_EQ(interpolatedQuantile(sorted, 0.0), 1.0);
+  EXPECT_EQ(interpolatedQuantile(sorted, 1.0), 6.0);
+  EXPECT_DOUBLE_EQ(interpolatedQuantile(sorted, 0.5), 3.5);
+  EXPECT_DOUBLE_EQ(interpolatedQuantile(sorted, 0.1), 1.5);
+  EXPECT_EQ(interpolatedQuantile({7.0}, 0.3), 7.0);
 }

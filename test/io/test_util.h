@@ -1,36 +1,17 @@
-// Helpers for the io tests: temporary directories and file writing.
+// Helpers for the io tests: file writing, the sample folder, IoError checks; scratch folders
+// (TempDir) come from common/test_dirs.h.
 #pragma once
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <string>
 
+#include "common/test_dirs.h"
 #include "pcl_vote3deep/io/io_error.h"
 
 namespace pcl_vote3deep::test {
-
-/// A fresh temporary directory, removed when the object goes away.
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    path_ = std::filesystem::temp_directory_path() /
-            ("v3d_test_" + std::to_string(rd()) + "_" + std::to_string(rd()));
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
 
 inline void writeText(const std::string& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary | std::ios::trunc);

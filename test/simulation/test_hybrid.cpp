@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "pcl_vote3deep/geometry/order_statistics.h"
 #include "pcl_vote3deep/io/frame_source.h"
 #include "pcl_vote3deep/io/kitti_box.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
@@ -400,11 +401,7 @@ TEST(HybridFrame, SimulatedCarInPlaceOfARealCarGetsAsManyPoints) {
               sim_total / real_total);
   EXPECT_NEAR(sim_total / real_total, 1.0, 0.25);
   ASSERT_EQ(real_near.size(), 4u);
-  auto median4 = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return 0.5 * (v[1] + v[2]);
-  };
-  const double real_median = median4(real_near), sim_median = median4(sim_near);
+  const double real_median = median(real_near), sim_median = median(sim_near);
   std::printf("[hybrid] the 4 cars at 5-20 m: median real %.0f, simulated in their place %.0f\n",
               real_median, sim_median);
   // At the real cars' own poses the simulated cars do not return fewer points.
