@@ -1,9 +1,12 @@
-// Shared by the app tests: run a command line and check its exit status and output.
+// Shared by the app tests: run a command line and check its exit status and output, or run an
+// app with its output to a log file.
 #pragma once
 
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 
 namespace pcl_vote3deep {
@@ -25,6 +28,15 @@ inline AppRun run(const std::string& cmd) {
   const int status = pclose(p);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return r;
+}
+
+/// Runs `app` (quoted) with `args`, stdout and stderr to `log`; the exit status, -1 if it did
+/// not exit.
+inline int runToLog(const std::string& app, const std::string& args,
+                    const std::filesystem::path& log) {
+  const std::string cmd = "\"" + app + "\" " + args + " > \"" + log.string() + "\" 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
 inline bool contains(const std::string& s, const std::string& needle) {

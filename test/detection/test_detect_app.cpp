@@ -12,7 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "common/app_run.h"
 #include "common/test_dirs.h"
+#include "common/test_files.h"
 #include "detection_test_utils.h"
 #include "pcl_vote3deep/io/detection_json.h"
 #include "pcl_vote3deep/io/kitti_label.h"
@@ -22,19 +24,11 @@ namespace fs = std::filesystem;
 using namespace pcl_vote3deep;
 
 namespace {
+
+using pcl_vote3deep::test::runToLog;
+using pcl_vote3deep::test::slurp;
 const fs::path kSample = fs::path(VOTE3DEEP_DATA_DIR) / "kitti_sample";
 
-int run(const std::string& app, const std::string& args, const fs::path& log) {
-  const std::string cmd = "\"" + app + "\" " + args + " > \"" + log.string() + "\" 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 std::set<std::string> stems(const fs::path& dir) {
   std::set<std::string> out;
   for (const auto& e : fs::directory_iterator(dir))
@@ -68,7 +62,8 @@ TEST_F(DetectApp, WritesResultsTheEvaluatorScoresAndResumes) {
                            (kSample / "calib").string() + "\" " + models_ + " --output \"" +
                            out.string() + "\" --stats \"" + (dir_ / "stats.json").string() +
                            "\" --threads 2";
-  ASSERT_EQ(run(VOTE3DEEP_DETECT_APP, args, dir_ / "detect.log"), 0) << slurp(dir_ / "detect.log");
+  ASSERT_EQ(runToLog(VOTE3DEEP_DETECT_APP, args, dir_ / "detect.log"), 0)
+      << slurp(dir_ / "detect.log");
   EXPECT_EQ(stems(out).size(), 8u);
   std::size_t lines = 0;
   for (const std::string& id : stems(out)) {
@@ -92,15 +87,15 @@ TEST_F(DetectApp, WritesResultsTheEvaluatorScoresAndResumes) {
   EXPECT_EQ(stats.at("summary").at("refine_centre"),
             nlohmann::json::array({"Pedestrian", "Cyclist"}));
   // The evaluator scores the results.
-  ASSERT_EQ(run(VOTE3DEEP_EVAL_APP,
-                "\"" + out.string() + "\" --labels \"" + (kSample / "label_2").string() +
-                    "\" --metric all",
-                dir_ / "eval.log"),
+  ASSERT_EQ(runToLog(VOTE3DEEP_EVAL_APP,
+                     "\"" + out.string() + "\" --labels \"" + (kSample / "label_2").string() +
+                         "\" --metric all",
+                     dir_ / "eval.log"),
             0)
       << slurp(dir_ / "eval.log");
   EXPECT_NE(slurp(dir_ / "eval.log").find("Car"), std::string::npos);
   // A second run skips every finished frame.
-  ASSERT_EQ(run(VOTE3DEEP_DETECT_APP, args, dir_ / "again.log"), 0);
+  ASSERT_EQ(runToLog(VOTE3DEEP_DETECT_APP, args, dir_ / "again.log"), 0);
   EXPECT_NE(slurp(dir_ / "again.log").find("0 detected, 8 skipped"), std::string::npos)
       << slurp(dir_ / "again.log");
 }
@@ -109,10 +104,10 @@ TEST_F(DetectApp, ShardsSplitTheFramesWithoutOverlap) {
   std::set<std::string> all;
   for (int k = 0; k < 3; ++k) {
     const fs::path out = dir_ / ("shard" + std::to_string(k));
-    ASSERT_EQ(run(VOTE3DEEP_DETECT_APP,
-                  "\"" + (kSample / "velodyne").string() + "\" " + models_ + " --output \"" +
-                      out.string() + "\" --shard " + std::to_string(k) + "/3",
-                  dir_ / "shard.log"),
+    ASSERT_EQ(runToLog(VOTE3DEEP_DETECT_APP,
+                       "\"" + (kSample / "velodyne").string() + "\" " + models_ + " --output \"" +
+                           out.string() + "\" --shard " + std::to_string(k) + "/3",
+                       dir_ / "shard.log"),
               0)
         << slurp(dir_ / "shard.log");
     for (const std::string& s : stems(out)) EXPECT_TRUE(all.insert(s).second) << s;
@@ -127,9 +122,10 @@ TEST_F(DetectApp, BadFileIsNamedSkippedAndCounted) {
   fs::copy_file(kSample / "velodyne" / "000001.bin", in / "000002.bin");
   std::ofstream(in / "000001.bin") << "not a point cloud";  // 17 bytes: not a multiple of 16
   const fs::path out = dir_ / "mixed_out";
-  const int rc = run(VOTE3DEEP_DETECT_APP,
-                     "\"" + in.string() + "\" " + models_ + " --output \"" + out.string() + "\"",
-                     dir_ / "mixed.log");
+  const int rc =
+      runToLog(VOTE3DEEP_DETECT_APP,
+               "\"" + in.string() + "\" " + models_ + " --output \"" + out.string() + "\"",
+               dir_ / "mixed.log");
   const std::string log = slurp(dir_ / "mixed.log");
   EXPECT_EQ(rc, 3) << log;
   EXPECT_NE(log.find("000001.bin"), std::string::npos) << log;
@@ -141,27 +137,29 @@ TEST_F(DetectApp, BadFileIsNamedSkippedAndCounted) {
 
 TEST_F(DetectApp, UsageAndInputErrors) {
   const std::string in = "\"" + (kSample / "velodyne").string() + "\" ";
-  EXPECT_EQ(run(VOTE3DEEP_DETECT_APP, in + models_, dir_ / "u1.log"), 2);  // no --output
-  EXPECT_EQ(run(VOTE3DEEP_DETECT_APP, in + models_ + " --output x --shard 3/2", dir_ / "u2.log"),
+  EXPECT_EQ(runToLog(VOTE3DEEP_DETECT_APP, in + models_, dir_ / "u1.log"), 2);  // no --output
+  EXPECT_EQ(
+      runToLog(VOTE3DEEP_DETECT_APP, in + models_ + " --output x --shard 3/2", dir_ / "u2.log"), 2);
+  EXPECT_EQ(runToLog(VOTE3DEEP_DETECT_APP, in + models_ + " --output x --orientations abc",
+                     dir_ / "u3.log"),
             2);
   EXPECT_EQ(
-      run(VOTE3DEEP_DETECT_APP, in + models_ + " --output x --orientations abc", dir_ / "u3.log"),
+      runToLog(VOTE3DEEP_DETECT_APP,
+               in + "--models \"" + (dir_ / "models").string() + "\" --classes Cyclist --output x",
+               dir_ / "u4.log"),
       2);
-  EXPECT_EQ(run(VOTE3DEEP_DETECT_APP,
-                in + "--models \"" + (dir_ / "models").string() + "\" --classes Cyclist --output x",
-                dir_ / "u4.log"),
-            2);
   EXPECT_NE(slurp(dir_ / "u4.log").find("Cyclist"), std::string::npos);
-  EXPECT_EQ(run(VOTE3DEEP_DETECT_APP, in + models_ + " --output x --refine-heading Car,,Cyclist",
-                dir_ / "u6.log"),
+  EXPECT_EQ(runToLog(VOTE3DEEP_DETECT_APP,
+                     in + models_ + " --output x --refine-heading Car,,Cyclist", dir_ / "u6.log"),
             2);
   EXPECT_NE(slurp(dir_ / "u6.log").find("--refine-heading"), std::string::npos);
-  EXPECT_EQ(run(VOTE3DEEP_DETECT_APP, in + models_ + " --output x --refine-centre ,Pedestrian",
-                dir_ / "u7.log"),
+  EXPECT_EQ(runToLog(VOTE3DEEP_DETECT_APP, in + models_ + " --output x --refine-centre ,Pedestrian",
+                     dir_ / "u7.log"),
             2);
   EXPECT_NE(slurp(dir_ / "u7.log").find("--refine-centre"), std::string::npos);
-  EXPECT_EQ(
-      run(VOTE3DEEP_DETECT_APP, "/nonexistent.bin " + models_ + " --output x", dir_ / "u5.log"), 1);
+  EXPECT_EQ(runToLog(VOTE3DEEP_DETECT_APP, "/nonexistent.bin " + models_ + " --output x",
+                     dir_ / "u5.log"),
+            1);
   EXPECT_NE(slurp(dir_ / "u5.log").find("/nonexistent.bin"), std::string::npos);
 }
 
@@ -169,21 +167,22 @@ TEST_F(DetectApp, CropVolumeOption) {
   const fs::path frame = kSample / "velodyne" / "000000.bin";
   const std::string in = "\"" + frame.string() + "\" " + models_ + " --output ";
   // The default crop finds the template models' objects on a real scan ...
-  ASSERT_EQ(run(VOTE3DEEP_DETECT_APP, in + "\"" + (dir_ / "all").string() + "\"", dir_ / "all.log"),
-            0)
+  ASSERT_EQ(
+      runToLog(VOTE3DEEP_DETECT_APP, in + "\"" + (dir_ / "all").string() + "\"", dir_ / "all.log"),
+      0)
       << slurp(dir_ / "all.log");
   EXPECT_FALSE(slurp(dir_ / "all" / "000000.txt").empty());
   // ... a crop below the ground keeps no point, so no detection.
-  ASSERT_EQ(run(VOTE3DEEP_DETECT_APP,
-                in + "\"" + (dir_ / "none").string() + "\" --crop=-80,-80,-20,80,80,-10",
-                dir_ / "none.log"),
+  ASSERT_EQ(runToLog(VOTE3DEEP_DETECT_APP,
+                     in + "\"" + (dir_ / "none").string() + "\" --crop=-80,-80,-20,80,80,-10",
+                     dir_ / "none.log"),
             0)
       << slurp(dir_ / "none.log");
   EXPECT_TRUE(fs::exists(dir_ / "none" / "000000.txt"));
   EXPECT_TRUE(slurp(dir_ / "none" / "000000.txt").empty());
   // Malformed crops are usage errors naming the option.
   for (const char* bad : {"--crop=1,2,3", "--crop=-1,-1,-1,1,1,x", "--crop=0,0,1,1,1,0"}) {
-    EXPECT_EQ(run(VOTE3DEEP_DETECT_APP, in + "x " + bad, dir_ / "bad.log"), 2) << bad;
+    EXPECT_EQ(runToLog(VOTE3DEEP_DETECT_APP, in + "x " + bad, dir_ / "bad.log"), 2) << bad;
     EXPECT_NE(slurp(dir_ / "bad.log").find("--crop"), std::string::npos) << bad;
   }
 }
@@ -191,15 +190,15 @@ TEST_F(DetectApp, CropVolumeOption) {
 TEST_F(DetectApp, FormatJsonWritesSensorFrameBoxesTheKittiLinesNameInTheirAxes) {
   const std::string in = "\"" + (kSample / "velodyne").string() + "\" " + models_ + " -t 2 ";
   const fs::path kitti = dir_ / "kitti", json = dir_ / "json";
-  ASSERT_EQ(run(VOTE3DEEP_DETECT_APP, in + "-o \"" + kitti.string() + "\"", dir_ / "k.log"), 0)
+  ASSERT_EQ(runToLog(VOTE3DEEP_DETECT_APP, in + "-o \"" + kitti.string() + "\"", dir_ / "k.log"), 0)
       << slurp(dir_ / "k.log");
   // Without --calib the KITTI lines say which axes they are in.
   EXPECT_NE(slurp(dir_ / "k.log").find("no --calib: the KITTI result lines are in KITTI's axes"),
             std::string::npos)
       << slurp(dir_ / "k.log");
-  ASSERT_EQ(
-      run(VOTE3DEEP_DETECT_APP, in + "--format json -o \"" + json.string() + "\"", dir_ / "j.log"),
-      0)
+  ASSERT_EQ(runToLog(VOTE3DEEP_DETECT_APP, in + "--format json -o \"" + json.string() + "\"",
+                     dir_ / "j.log"),
+            0)
       << slurp(dir_ / "j.log");
   EXPECT_EQ(slurp(dir_ / "j.log").find("no --calib"), std::string::npos);
   std::size_t total = 0;
@@ -225,7 +224,7 @@ TEST_F(DetectApp, FormatJsonWritesSensorFrameBoxesTheKittiLinesNameInTheirAxes) 
   }
   EXPECT_EQ(stems(kitti).size(), 8u);
   EXPECT_GT(total, 0u);
-  EXPECT_EQ(run(VOTE3DEEP_DETECT_APP, in + "--format xml -o x", dir_ / "f.log"), 2);
+  EXPECT_EQ(runToLog(VOTE3DEEP_DETECT_APP, in + "--format xml -o x", dir_ / "f.log"), 2);
   EXPECT_NE(slurp(dir_ / "f.log").find("--format 'xml'"), std::string::npos);
 }
 
@@ -234,7 +233,7 @@ TEST_F(DetectApp, ClassesDefaultToTheModelsFolder) {
   const std::string args = "\"" + (kSample / "velodyne" / "000000.bin").string() +
                            "\" --models \"" + (dir_ / "models").string() + "\" -o \"" +
                            (dir_ / "out").string() + "\"";
-  ASSERT_EQ(run(VOTE3DEEP_DETECT_APP, args, dir_ / "c.log"), 0) << slurp(dir_ / "c.log");
+  ASSERT_EQ(runToLog(VOTE3DEEP_DETECT_APP, args, dir_ / "c.log"), 0) << slurp(dir_ / "c.log");
   EXPECT_NE(slurp(dir_ / "c.log").find("classes Car Pedestrian,"), std::string::npos)
       << slurp(dir_ / "c.log");
 }
@@ -253,22 +252,23 @@ TEST_F(DetectApp, ReadmeQuickStartOnOwnPcdFiles) {
   savePointCloud((scans / "b.pcd").string(), cloud);
   const auto q = [](const fs::path& p) { return "\"" + p.string() + "\""; };
 
-  ASSERT_EQ(
-      run(VOTE3DEEP_DETECT_APP, q(scan) + " --output " + q(dir_ / "results"), dir_ / "one.log"), 0)
+  ASSERT_EQ(runToLog(VOTE3DEEP_DETECT_APP, q(scan) + " --output " + q(dir_ / "results"),
+                     dir_ / "one.log"),
+            0)
       << slurp(dir_ / "one.log");
-  ASSERT_EQ(run(VOTE3DEEP_DETECT_APP,
-                q(kSample / "velodyne" / "000000.bin") + " --output " + q(dir_ / "from_bin"),
-                dir_ / "bin.log"),
+  ASSERT_EQ(runToLog(VOTE3DEEP_DETECT_APP,
+                     q(kSample / "velodyne" / "000000.bin") + " --output " + q(dir_ / "from_bin"),
+                     dir_ / "bin.log"),
             0)
       << slurp(dir_ / "bin.log");
   const std::string from_pcd = slurp(dir_ / "results" / "my_scan.txt");
   EXPECT_FALSE(from_pcd.empty());
   EXPECT_EQ(from_pcd, slurp(dir_ / "from_bin" / "000000.txt"));
 
-  ASSERT_EQ(run(VOTE3DEEP_DETECT_APP,
-                q(scans) + " --output " + q(dir_ / "results2") + " --classes Car -t 2 --stats " +
-                    q(dir_ / "stats.json"),
-                dir_ / "folder.log"),
+  ASSERT_EQ(runToLog(VOTE3DEEP_DETECT_APP,
+                     q(scans) + " --output " + q(dir_ / "results2") +
+                         " --classes Car -t 2 --stats " + q(dir_ / "stats.json"),
+                     dir_ / "folder.log"),
             0)
       << slurp(dir_ / "folder.log");
   EXPECT_EQ(stems(dir_ / "results2"), (std::set<std::string>{"a", "b"}));
@@ -278,7 +278,8 @@ TEST_F(DetectApp, ReadmeQuickStartOnOwnPcdFiles) {
       EXPECT_EQ(o.type, "Car");
   EXPECT_NE(slurp(dir_ / "stats.json").find("\"total_ms\""), std::string::npos);
 
-  ASSERT_EQ(run(VOTE3DEEP_DEMO_APP, q(scan) + " -o " + q(dir_ / "my_scan"), dir_ / "demo.log"), 0)
+  ASSERT_EQ(runToLog(VOTE3DEEP_DEMO_APP, q(scan) + " -o " + q(dir_ / "my_scan"), dir_ / "demo.log"),
+            0)
       << slurp(dir_ / "demo.log");
   EXPECT_GT(fs::file_size(dir_ / "my_scan_bev.png"), 1000u);
 }
@@ -292,7 +293,7 @@ TEST_F(DetectApp, GoldenOutputs) {
   auto q = [](const fs::path& p) { return "\"" + p.string() + "\""; };
   const std::string args = "DETECT=" + q(VOTE3DEEP_DETECT_APP) + " DATA=" + q(VOTE3DEEP_DATA_DIR) +
                            " bash " + q(VOTE3DEEP_GOLDEN_SCRIPT) + " " + q(dir_);
-  ASSERT_EQ(run("env", args, dir_ / "g.log"), 0) << slurp(dir_ / "g.log");
+  ASSERT_EQ(runToLog("env", args, dir_ / "g.log"), 0) << slurp(dir_ / "g.log");
   auto files = [](const fs::path& dir) {
     std::set<std::string> out;
     for (const auto& e : fs::directory_iterator(dir)) out.insert(e.path().filename().string());

@@ -8,29 +8,20 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "common/app_run.h"
 #include "common/test_dirs.h"
+#include "common/test_files.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
+using pcl_vote3deep::test::runToLog;
+using pcl_vote3deep::test::slurp;
+
 const std::string kSample = std::string(VOTE3DEEP_DATA_DIR) + "/kitti_sample";
 
 fs::path tempDir(const std::string& name) { return pcl_vote3deep::test::freshTestDir(name); }
-
-int run(const std::string& args, const fs::path& log) {
-  const std::string cmd =
-      std::string("\"") + VOTE3DEEP_EVAL_APP + "\" " + args + " > \"" + log.string() + "\" 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 /// The sample's labels as results: each line with a score of 1 (results need 16 fields).
 std::string scoredLabels(const fs::path& dir) {
@@ -51,9 +42,10 @@ TEST(Vote3DeepEvalApp, SampleAgainstItself) {
   const fs::path dir = tempDir("eval_app_self");
   const std::string labels = kSample + "/label_2";
   const std::string scored = scoredLabels(dir);
-  const int rc = run("--gt " + labels + " --results " + scored + " --json " +
-                         (dir / "eval.json").string() + " --plots " + (dir / "plots").string(),
-                     dir / "log.txt");
+  const int rc = runToLog(VOTE3DEEP_EVAL_APP,
+                          "--gt " + labels + " --results " + scored + " --json " +
+                              (dir / "eval.json").string() + " --plots " + (dir / "plots").string(),
+                          dir / "log.txt");
   const std::string log = slurp(dir / "log.txt");
   ASSERT_EQ(rc, 0) << log;
   EXPECT_NE(log.find("Bird's eye view"), std::string::npos) << log;
@@ -80,18 +72,20 @@ TEST(Vote3DeepEvalApp, SampleAgainstItself) {
 
   // --split: only the listed frames (000003 holds one easy car).
   std::ofstream(dir / "split.txt") << "000003\n";
-  ASSERT_EQ(run("--gt " + labels + " --results " + scored + " --split " +
-                    (dir / "split.txt").string() + " --json " + (dir / "split.json").string(),
-                dir / "log_split.txt"),
+  ASSERT_EQ(runToLog(VOTE3DEEP_EVAL_APP,
+                     "--gt " + labels + " --results " + scored + " --split " +
+                         (dir / "split.txt").string() + " --json " + (dir / "split.json").string(),
+                     dir / "log_split.txt"),
             0);
   const auto js = nlohmann::json::parse(slurp(dir / "split.json"));
   EXPECT_EQ(js["image"]["car"]["easy"]["n_gt"].get<int>(), 1);
   EXPECT_TRUE(js["image"]["pedestrian"]["easy"]["AP_11"].is_null());
 
   // --metric bev: only that metric in the JSON.
-  ASSERT_EQ(run("--gt " + labels + " --results " + scored + " --metric bev --json " +
-                    (dir / "bev.json").string(),
-                dir / "log2.txt"),
+  ASSERT_EQ(runToLog(VOTE3DEEP_EVAL_APP,
+                     "--gt " + labels + " --results " + scored + " --metric bev --json " +
+                         (dir / "bev.json").string(),
+                     dir / "log2.txt"),
             0);
   const auto jb = nlohmann::json::parse(slurp(dir / "bev.json"));
   EXPECT_EQ(jb.size(), 1u);
@@ -104,9 +98,10 @@ TEST(Vote3DeepEvalApp, RangeBins) {
   const fs::path dir = tempDir("eval_app_range");
   const std::string labels = kSample + "/label_2";
   const std::string scored = scoredLabels(dir);
-  ASSERT_EQ(run("--gt " + labels + " --results " + scored + " --metric bev --range-bins --json " +
-                    (dir / "range.json").string(),
-                dir / "log.txt"),
+  ASSERT_EQ(runToLog(VOTE3DEEP_EVAL_APP,
+                     "--gt " + labels + " --results " + scored +
+                         " --metric bev --range-bins --json " + (dir / "range.json").string(),
+                     dir / "log.txt"),
             0)
       << slurp(dir / "log.txt");
   const std::string log = slurp(dir / "log.txt");
@@ -141,11 +136,12 @@ TEST(Vote3DeepEvalApp, BootstrapIntervals) {
     if (k++ % 2 == 0) fs::copy_file(e.path(), dir / "results" / e.path().filename());
   const std::string args = "--gt " + labels + " --results " + (dir / "results").string() +
                            " --metric image --bootstrap 200 --confidence 0.8 --json ";
-  ASSERT_EQ(run(args + (dir / "a.json").string(), dir / "log.txt"), 0) << slurp(dir / "log.txt");
+  ASSERT_EQ(runToLog(VOTE3DEEP_EVAL_APP, args + (dir / "a.json").string(), dir / "log.txt"), 0)
+      << slurp(dir / "log.txt");
   EXPECT_NE(slurp(dir / "log.txt").find("80 % bootstrap interval over frames (200 resamples of 8"),
             std::string::npos)
       << slurp(dir / "log.txt");
-  ASSERT_EQ(run(args + (dir / "b.json").string(), dir / "log_b.txt"), 0);
+  ASSERT_EQ(runToLog(VOTE3DEEP_EVAL_APP, args + (dir / "b.json").string(), dir / "log_b.txt"), 0);
   const auto j = nlohmann::json::parse(slurp(dir / "a.json"));
   EXPECT_EQ(j, nlohmann::json::parse(slurp(dir / "b.json")));
   const auto& car = j.at("image").at("car").at("moderate");
@@ -162,9 +158,11 @@ TEST(Vote3DeepEvalApp, BootstrapIntervals) {
   // --compare: the labels themselves against the half-found results lead in every resample
   // that holds a car the half lacks, never trail.
   ASSERT_EQ(
-      run("--gt " + labels + " --results " + scored + " --compare " + (dir / "results").string() +
-              " --metric bev --bootstrap 100 --compare-json " + (dir / "cmp.json").string(),
-          dir / "log_cmp.txt"),
+      runToLog(VOTE3DEEP_EVAL_APP,
+               "--gt " + labels + " --results " + scored + " --compare " +
+                   (dir / "results").string() + " --metric bev --bootstrap 100 --compare-json " +
+                   (dir / "cmp.json").string(),
+               dir / "log_cmp.txt"),
       0)
       << slurp(dir / "log_cmp.txt");
   const std::string cmp = slurp(dir / "log_cmp.txt");
@@ -179,14 +177,19 @@ TEST(Vote3DeepEvalApp, BootstrapIntervals) {
   EXPECT_EQ(cm.at("share_b_better").get<double>(), 0.0);
   EXPECT_LE(cm.at("difference").at("AP_11")[0].get<double>(),
             cm.at("difference").at("AP_11")[1].get<double>());
-  EXPECT_EQ(run("--gt x --results y --compare-json z.json", dir / "log_cmp3.txt"), 2);
-  EXPECT_NE(
-      run("--gt " + labels + " --results " + scored + " --compare " + (dir / "nowhere").string(),
-          dir / "log_cmp2.txt"),
-      0);
+  EXPECT_EQ(runToLog(VOTE3DEEP_EVAL_APP, "--gt x --results y --compare-json z.json",
+                     dir / "log_cmp3.txt"),
+            2);
+  EXPECT_NE(runToLog(VOTE3DEEP_EVAL_APP,
+                     "--gt " + labels + " --results " + scored + " --compare " +
+                         (dir / "nowhere").string(),
+                     dir / "log_cmp2.txt"),
+            0);
   // Bad settings are usage errors.
-  EXPECT_EQ(run("--gt x --results y --bootstrap -3", dir / "log2.txt"), 2);
-  EXPECT_EQ(run("--gt x --results y --bootstrap 10 --confidence 1", dir / "log3.txt"), 2);
+  EXPECT_EQ(runToLog(VOTE3DEEP_EVAL_APP, "--gt x --results y --bootstrap -3", dir / "log2.txt"), 2);
+  EXPECT_EQ(runToLog(VOTE3DEEP_EVAL_APP, "--gt x --results y --bootstrap 10 --confidence 1",
+                     dir / "log3.txt"),
+            2);
 }
 
 TEST(Vote3DeepEvalApp, ProjectedResults) {
@@ -194,9 +197,10 @@ TEST(Vote3DeepEvalApp, ProjectedResults) {
   const std::string labels = kSample + "/label_2";
   const std::string scored = scoredLabels(dir);
   const int rc =
-      run("--gt " + labels + " --results " + scored + " --calib " + kSample +
-              "/calib --project-3d --metric image --json " + (dir / "eval.json").string(),
-          dir / "log.txt");
+      runToLog(VOTE3DEEP_EVAL_APP,
+               "--gt " + labels + " --results " + scored + " --calib " + kSample +
+                   "/calib --project-3d --metric image --json " + (dir / "eval.json").string(),
+               dir / "log.txt");
   const std::string log = slurp(dir / "log.txt");
   ASSERT_EQ(rc, 0) << log;
   EXPECT_NE(log.find("discarded"), std::string::npos);
@@ -211,15 +215,18 @@ TEST(Vote3DeepEvalApp, BadResultLineFails) {
   std::ofstream(dir / "results" / "000003.txt")
       << "Car 0.00 0 1.55 614.24 181.78 727.31 284.77 1.57 1.73 4.15 1.00 1.75 13.22 1.62 0.9\n"
       << "Car 0.00 0 1.55 614.24 181.78 727.31 284.77 1.57 1.73 4.15 1.00 1.75 13.22 x 0.9\n";
-  const int rc =
-      run("--gt " + kSample + "/label_2 --results " + (dir / "results").string(), dir / "log.txt");
+  const int rc = runToLog(VOTE3DEEP_EVAL_APP,
+                          "--gt " + kSample + "/label_2 --results " + (dir / "results").string(),
+                          dir / "log.txt");
   const std::string log = slurp(dir / "log.txt");
   EXPECT_NE(rc, 0) << log;
   EXPECT_NE(log.find("000003.txt:2"), std::string::npos) << log;
   // A missing ground-truth folder is an error too.
-  EXPECT_NE(run("--gt " + (dir / "nowhere").string() + " --results " + (dir / "results").string(),
-                dir / "log2.txt"),
-            0);
+  EXPECT_NE(
+      runToLog(VOTE3DEEP_EVAL_APP,
+               "--gt " + (dir / "nowhere").string() + " --results " + (dir / "results").string(),
+               dir / "log2.txt"),
+      0);
   // Usage errors.
-  EXPECT_EQ(run("--gt x --results y --metric foo", dir / "log3.txt"), 2);
+  EXPECT_EQ(runToLog(VOTE3DEEP_EVAL_APP, "--gt x --results y --metric foo", dir / "log3.txt"), 2);
 }

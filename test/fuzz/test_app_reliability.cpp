@@ -16,26 +16,20 @@
 
 #include "common/app_run.h"
 #include "common/test_dirs.h"
+#include "common/test_files.h"
 
 namespace fs = std::filesystem;
 
 namespace {
+
+using pcl_vote3deep::test::slurp;
+using pcl_vote3deep::test::writeText;
 
 const std::string kSample = std::string(VOTE3DEEP_DATA_DIR) + "/kitti_sample";
 
 using pcl_vote3deep::test::AppRun;
 using pcl_vote3deep::test::contains;
 using pcl_vote3deep::test::run;
-
-void writeBytes(const fs::path& path, const std::string& b) {
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  f << b;
-}
-
-std::string readBytes(const fs::path& path) {
-  std::ifstream f(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-}
 
 const std::string kFeatures = VOTE3DEEP_FEATURES_APP;
 const std::string kBev = VOTE3DEEP_BEV_APP;
@@ -47,10 +41,10 @@ const std::string kSimulate = VOTE3DEEP_SIMULATE_APP;
 TEST(AppReliability, FeaturesOnHostilePcdAndFullDisk) {
   const fs::path dir = pcl_vote3deep::test::freshTestDir("app_rel_features");
   const fs::path co = dir / "co.pcd";
-  writeBytes(co,
-             "VERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 "
-             "4611686018427387904\nWIDTH 4\nHEIGHT 1\nPOINTS 4\nDATA binary\n" +
-                 std::string(64, '\0'));
+  writeText(co,
+            "VERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 "
+            "4611686018427387904\nWIDTH 4\nHEIGHT 1\nPOINTS 4\nDATA binary\n" +
+                std::string(64, '\0'));
   const AppRun a = run(kFeatures + " " + co.string() + " " + (dir / "o.pcd").string());
   EXPECT_RUN(a, 1, "vote3deep_features: error: ", "co.pcd", "COUNT");  // was: exit 139
   // An empty result written to a full disk (/dev/full): was exit 0 and a 0-byte file.
@@ -72,7 +66,7 @@ TEST(AppReliability, FeaturesOnHostilePcdAndFullDisk) {
 
 TEST(AppReliability, BevSkipsABadInputAndNamesIt) {
   const fs::path dir = pcl_vote3deep::test::freshTestDir("app_rel_bev");
-  writeBytes(dir / "truncated.bin", "0123456789");
+  writeText(dir / "truncated.bin", "0123456789");
   // A file name holding ':' is a file, not DIR:ID.
   fs::create_directories(dir / "scans");
   fs::copy_file(kSample + "/velodyne/000002.bin", dir / "scans" / "run:7.bin");
@@ -115,13 +109,13 @@ TEST(AppReliability, EvaluatorCountsResultFilesAndRefusesNone) {
       run(kEval + " --gt " + gt + " --results " + (dir / "one").string() + " --metric bev");
   EXPECT_RUN(b, 0, "result files: 1 of 8");
   // An empty split file is blamed, not the ground-truth folder.
-  writeBytes(dir / "split.txt", "\n\n");
+  writeText(dir / "split.txt", "\n\n");
   const AppRun c = run(kEval + " --gt " + gt + " --results " + (dir / "one").string() +
                        " --split " + (dir / "split.txt").string());
   EXPECT_RUN(c, 1, "split.txt", "lists no frame ids");
   // A junk PNG in --image-dir is an error, not a silent 1242x375.
   fs::create_directories(dir / "images");
-  writeBytes(dir / "images" / "000000.png", "not a png at all");
+  writeText(dir / "images" / "000000.png", "not a png at all");
   const AppRun d =
       run(kEval + " --gt " + gt + " --results " + (dir / "one").string() + " --calib " + kSample +
           "/calib --project-3d --image-dir " + (dir / "images").string());
@@ -147,7 +141,7 @@ TEST(AppReliability, SimulateOptionsAndConfigErrorsNameTheirSource) {
   const AppRun f = run("timeout 10 " + kSimulate + " --out " + out + " --frames 2000000000");
   EXPECT_RUN(f, 2, "--frames '2000000000'", "out of range");
   EXPECT_RUN(run(kSimulate + " --out " + out + " --frames 1 --threads 0"), 2, "--threads");
-  writeBytes(dir / "big.json", "{\"train_fraction\": 1e400}");
+  writeText(dir / "big.json", "{\"train_fraction\": 1e400}");
   EXPECT_RUN(
       run(kSimulate + " --out " + out + " --frames 1 --config " + (dir / "big.json").string()), 1,
       "big.json");
@@ -159,37 +153,37 @@ TEST(AppReliability, SimulateResumeChecksSettingsAndWholeFrames) {
   const std::string out = (dir / "d").string();
   const std::string base = kSimulate + " --out " + out + " --frames 2 --threads 2";
   EXPECT_RUN(run(base + " --seed 7"), 0, "wrote 2 frames");
-  const std::string frame1 = readBytes(dir / "d" / "velodyne" / "000001.bin");
+  const std::string frame1 = slurp(dir / "d" / "velodyne" / "000001.bin");
   // Another seed over it: refused (was: old frames kept, seeds mixed), then --overwrite.
   const AppRun a = run(base + " --seed 8");
   EXPECT_RUN(a, 1, "vote3deep_dataset.json", "other settings", "/seed", "--overwrite");
-  EXPECT_EQ(readBytes(dir / "d" / "velodyne" / "000001.bin"), frame1);
+  EXPECT_EQ(slurp(dir / "d" / "velodyne" / "000001.bin"), frame1);
   EXPECT_RUN(run(base + " --seed 8 --overwrite"), 0, "wrote 2 frames (0 already complete");
-  EXPECT_NE(readBytes(dir / "d" / "velodyne" / "000001.bin"), frame1);
+  EXPECT_NE(slurp(dir / "d" / "velodyne" / "000001.bin"), frame1);
   EXPECT_RUN(run(base + " --seed 7 --overwrite"), 0, "wrote 2 frames");
-  EXPECT_EQ(readBytes(dir / "d" / "velodyne" / "000001.bin"), frame1);
+  EXPECT_EQ(slurp(dir / "d" / "velodyne" / "000001.bin"), frame1);
   // A folder written by another simulator revision (same settings, other frames): refused.
   {
     const fs::path manifest = dir / "d" / "vote3deep_dataset.json";
-    const std::string m = readBytes(manifest);
+    const std::string m = slurp(manifest);
     const std::string key = "\"simulator_revision\":";
     const std::size_t at = m.find(key);
     ASSERT_NE(at, std::string::npos) << m.substr(0, 200);
     std::string older = m;
     const std::size_t v = older.find_first_of("0123456789", at + key.size());
     older.replace(v, older.find_first_not_of("0123456789", v) - v, "1");
-    writeBytes(manifest, older);
+    writeText(manifest, older);
     EXPECT_RUN(run(base + " --seed 7"), 1, "other settings", "/simulator_revision", "--overwrite");
-    writeBytes(manifest, m);
+    writeText(manifest, m);
   }
   // A truncated .bin (100 bytes, and one cut at a multiple of 16) is redone, not trusted.
   fs::resize_file(dir / "d" / "velodyne" / "000001.bin", 100);
   EXPECT_RUN(run(base + " --seed 7"), 0, "wrote 1 frames (1 already complete, skipped; 1 damaged");
-  EXPECT_EQ(readBytes(dir / "d" / "velodyne" / "000001.bin"), frame1);
+  EXPECT_EQ(slurp(dir / "d" / "velodyne" / "000001.bin"), frame1);
   fs::resize_file(dir / "d" / "velodyne" / "000001.bin", 16 * 1000);
   EXPECT_RUN(run(base + " --seed 7"), 0, "1 damaged, redone");
-  EXPECT_EQ(readBytes(dir / "d" / "velodyne" / "000001.bin"), frame1);
-  writeBytes(dir / "d" / "label_2" / "000000.txt", "Car 0 0\n");
+  EXPECT_EQ(slurp(dir / "d" / "velodyne" / "000001.bin"), frame1);
+  writeText(dir / "d" / "label_2" / "000000.txt", "Car 0 0\n");
   EXPECT_RUN(run(base + " --seed 7"), 0, "1 damaged, redone");
   // --out over a copy of real KITTI: refused (was: the real frames counted as finished).
   const fs::path real = dir / "real";
@@ -209,7 +203,7 @@ TEST(AppReliability, HybridBatchSkipsBadAndEmptyBackgrounds) {
   const fs::path bg = dir / "bg";
   fs::create_directories(bg);
   fs::copy_file(kSample + "/velodyne/000000.bin", bg / "a.bin");
-  writeBytes(bg / "b.bin", std::string(100, 'x'));  // truncated
+  writeText(bg / "b.bin", std::string(100, 'x'));  // truncated
   std::string nan_scan;
   const float nan = std::nanf("");
   for (int i = 0; i < 50; ++i)
@@ -217,7 +211,7 @@ TEST(AppReliability, HybridBatchSkipsBadAndEmptyBackgrounds) {
         .append(reinterpret_cast<const char*>(&nan), 4)
         .append(reinterpret_cast<const char*>(&nan), 4)
         .append(reinterpret_cast<const char*>(&nan), 4);
-  writeBytes(bg / "c.bin", nan_scan);  // all NaN
+  writeText(bg / "c.bin", nan_scan);  // all NaN
   const std::string out = (dir / "out").string();
   const AppRun a = run(kSimulate + " --out " + out + " --frames 3 --background " + bg.string());
   EXPECT_RUN(a, 3, "b.bin", "multiple of 16", "c.bin", "no finite points", "(skipped)",
@@ -227,8 +221,8 @@ TEST(AppReliability, HybridBatchSkipsBadAndEmptyBackgrounds) {
       << a.out;
   EXPECT_TRUE(fs::exists(dir / "out" / "velodyne" / "000000.bin"));
   EXPECT_FALSE(fs::exists(dir / "out" / "velodyne" / "000001.bin"));
-  const std::string train = readBytes(dir / "out" / "ImageSets" / "train.txt") +
-                            readBytes(dir / "out" / "ImageSets" / "val.txt");
+  const std::string train =
+      slurp(dir / "out" / "ImageSets" / "train.txt") + slurp(dir / "out" / "ImageSets" / "val.txt");
   EXPECT_EQ(train, "000000\n");  // failed frames are not listed
 }
 

@@ -17,6 +17,7 @@
 
 #include "common/app_run.h"
 #include "common/test_dirs.h"
+#include "common/test_files.h"
 #include "pcl_vote3deep/io/kitti_label.h"
 #include "pcl_vote3deep/io/pcd_file.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
@@ -26,6 +27,9 @@ using namespace pcl_vote3deep;
 
 namespace {
 
+using pcl_vote3deep::test::slurp;
+using pcl_vote3deep::test::writeText;
+
 const std::string kSample = std::string(VOTE3DEEP_DATA_DIR) + "/kitti_sample";
 const std::string kDetect = VOTE3DEEP_DETECT_APP;
 const std::string kEval = VOTE3DEEP_EVAL_APP;
@@ -34,16 +38,6 @@ const std::string kTrain = VOTE3DEEP_TRAIN_APP;
 using pcl_vote3deep::test::AppRun;
 using pcl_vote3deep::test::contains;
 using pcl_vote3deep::test::run;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-}
-
-void writeText(const fs::path& p, const std::string& text) {
-  std::ofstream f(p, std::ios::binary | std::ios::trunc);
-  f << text;
-}
 
 fs::path scratch() {
   return test::freshTestDir(std::string("careless_apps_") +

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common/test_dirs.h"
+#include "common/test_files.h"
 #include "detection/detection_test_utils.h"
 #include "io/test_util.h"
 #include "pcl_vote3deep/detection/intensity_scale.h"
@@ -31,15 +32,12 @@ using namespace pcl_vote3deep;
 
 namespace {
 
+using pcl_vote3deep::test::slurp;
+
 const std::string kSample = std::string(VOTE3DEEP_DATA_DIR) + "/kitti_sample";
 const std::string kBom = "\xEF\xBB\xBF";
 const std::string kCarLine =
     "Car 0.00 0 -1.57 599.41 156.40 629.75 189.25 1.73 1.82 4.43 1.00 1.65 20.00 -1.59";
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-}
 
 fs::path scratch() {
   return test::freshTestDir(std::string("careless_") +

@@ -30,6 +30,7 @@
 
 #include "child_process.h"
 #include "common/test_dirs.h"
+#include "common/test_files.h"
 #include "pcl_vote3deep/detection/intensity_scale.h"
 #include "pcl_vote3deep/engine/model_file.h"
 #include "pcl_vote3deep/evaluation/label_frames.h"
@@ -42,16 +43,10 @@ using namespace pcl_vote3deep;
 
 namespace {
 
-const std::string kSample = std::string(VOTE3DEEP_DATA_DIR) + "/kitti_sample";
+using pcl_vote3deep::test::slurp;
+using pcl_vote3deep::test::writeText;
 
-std::string readBytes(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-}
-void writeBytes(const std::string& path, const std::string& b) {
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  f << b;
-}
+const std::string kSample = std::string(VOTE3DEEP_DATA_DIR) + "/kitti_sample";
 
 std::size_t envOr(const char* name, std::size_t fallback) {
   const char* v = std::getenv(name);
@@ -104,11 +99,11 @@ std::vector<Reader> makeReaders(const fs::path& dir) {
   pcl::PCDWriter w;
   const std::string tmp = (dir / "sample.pcd").string();
   w.writeASCII(tmp, cloud);
-  pcd.samples.push_back(readBytes(tmp));
+  pcd.samples.push_back(slurp(tmp));
   w.writeBinary(tmp, cloud);
-  pcd.samples.push_back(readBytes(tmp));
+  pcd.samples.push_back(slurp(tmp));
   w.writeBinaryCompressed(tmp, cloud);
-  pcd.samples.push_back(readBytes(tmp));
+  pcd.samples.push_back(slurp(tmp));
   pcl::PCLPointCloud2 blob;
   pcl::toPCLPointCloud2(cloud, blob);
   {
@@ -134,9 +129,9 @@ std::vector<Reader> makeReaders(const fs::path& dir) {
       std::memcpy(&d.data[i * 32 + 24], &in, 2);
     }
     w.writeBinary(tmp, d);
-    pcd.samples.push_back(readBytes(tmp));
+    pcd.samples.push_back(slurp(tmp));
     w.writeASCII(tmp, d);
-    pcd.samples.push_back(readBytes(tmp));
+    pcd.samples.push_back(slurp(tmp));
   }
   {
     // A ROS Velodyne driver's layout: x y z intensity ring time, intensity 0-255 as U1.
@@ -154,19 +149,19 @@ std::vector<Reader> makeReaders(const fs::path& dir) {
   pcl::PLYWriter pw;
   const std::string tmp_ply = (dir / "sample.ply").string();
   pw.write(tmp_ply, cloud, false);
-  ply.samples.push_back(readBytes(tmp_ply));
+  ply.samples.push_back(slurp(tmp_ply));
   pw.write(tmp_ply, cloud, true);
-  ply.samples.push_back(readBytes(tmp_ply));
+  ply.samples.push_back(slurp(tmp_ply));
   readers.push_back(ply);
   Reader bin{"bin", ".bin", cloudReader, {}, false};
-  bin.samples.push_back(readBytes(kSample + "/velodyne/000000.bin").substr(0, 16 * 60));
+  bin.samples.push_back(slurp(kSample + "/velodyne/000000.bin").substr(0, 16 * 60));
   readers.push_back(bin);
   Reader label{"label", ".txt", [](const std::string& p) { readKittiLabels(p); }, {}, true};
-  label.samples.push_back(readBytes(kSample + "/label_2/000000.txt"));
-  label.samples.push_back(readBytes(kSample + "/label_2/000001.txt"));
+  label.samples.push_back(slurp(kSample + "/label_2/000000.txt"));
+  label.samples.push_back(slurp(kSample + "/label_2/000001.txt"));
   readers.push_back(label);
   Reader calib{"calib", ".txt", [](const std::string& p) { KittiCalibration::load(p); }, {}, true};
-  calib.samples.push_back(readBytes(kSample + "/calib/000000.txt"));
+  calib.samples.push_back(slurp(kSample + "/calib/000000.txt"));
   readers.push_back(calib);
   Reader ids{"idlist", ".txt", [](const std::string& p) { readIdList(p); }, {}, true};
   ids.samples.push_back("000000\n000001\r\n\n  000007  \n");
@@ -349,14 +344,14 @@ TEST(ReaderFuzz, EveryReaderReturnsOrNamesTheFileOnMutatedInput) {
     // The unmutated samples load.
     for (std::size_t k = 0; k < r.samples.size(); ++k) {
       const std::string path = (dir / ("ok_" + r.name + std::to_string(k) + r.extension)).string();
-      writeBytes(path, r.samples[k]);
+      writeText(path, r.samples[k]);
       EXPECT_NO_THROW(r.read(path)) << r.name << " sample " << k;
     }
     std::vector<std::string> paths, contents;
     for (std::size_t i = 0; i < iterations; ++i) {
       contents.push_back(mutate(r.samples[i % r.samples.size()], r, rng));
       paths.push_back((dir / ("m_" + r.name + "_" + std::to_string(i) + r.extension)).string());
-      writeBytes(paths.back(), contents.back());
+      writeText(paths.back(), contents.back());
     }
     // One mutant in a child: returned / refused properly, or a failure description.
     const auto check = [&](std::size_t i) -> std::string {
@@ -414,7 +409,7 @@ TEST(ReaderFuzz, EveryReaderReturnsOrNamesTheFileOnMutatedInput) {
         }
         const std::string keep =
             (dir / ("FAILED_" + r.name + "_" + std::to_string(i) + r.extension)).string();
-        writeBytes(keep, contents[i]);
+        writeText(keep, contents[i]);
         ADD_FAILURE() << r.name << " mutant " << i << " (seed " << seed << ", kept as " << keep
                       << "): " << failure;
       }

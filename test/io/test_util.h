@@ -1,22 +1,17 @@
-// Helpers for the io tests: file writing, the sample folder, IoError checks; scratch folders
-// (TempDir) come from common/test_dirs.h.
+// Helpers for the io tests: the sample folder and IoError checks; scratch folders (TempDir) and
+// file writing (writeText) come from common/.
 #pragma once
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "common/test_dirs.h"
+#include "common/test_files.h"
 #include "pcl_vote3deep/io/io_error.h"
 
 namespace pcl_vote3deep::test {
-
-inline void writeText(const std::string& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  f << text;
-}
 
 inline std::string sampleDir() { return std::string(VOTE3DEEP_DATA_DIR) + "/kitti_sample"; }
 
