@@ -109,9 +109,8 @@ void dataCentre(const SparseFeatureGrid& in, std::int32_t& cx, std::int32_t& cy)
     xs.push_back(c.x);
     ys.push_back(c.y);
   }
-  std::nth_element(xs.begin(), xs.begin() + xs.size() / 2, xs.end());
-  std::nth_element(ys.begin(), ys.begin() + ys.size() / 2, ys.end());
-  const std::int32_t mx = xs[xs.size() / 2], my = ys[ys.size() / 2];
+  const std::int32_t mx = medianElementInPlace(xs.begin(), xs.end()),
+                     my = medianElementInPlace(ys.begin(), ys.end());
   // Snap to the occupied column nearest the medians: every box holding it has voted cells.
   std::int64_t best = -1;
   for (const auto& c : in.coords()) {
