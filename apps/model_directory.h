@@ -42,19 +42,21 @@ inline std::vector<Model> loadModelDirectory(const std::string& dir,
   return out;
 }
 
-/// Applies --refine-heading and --refine-centre (texts `heading`, `centre`) to the detector.
-/// A value the user gave (not the default) must name classes of the loaded models, as
-/// --classes must: "car" or "Truck" is a usage error, not a silent "none".
+/// Applies --refine-heading, --refine-centre and --refine-box (texts `heading`, `centre`, `box`)
+/// to the detector.  A value the user gave (not the default) must name classes of the loaded
+/// models, as --classes must: "car" or "Truck" is a usage error, not a silent "none".
 template <typename Detector>
 void applyRefinementOptions(Detector& detector, const boost::program_options::variables_map& vm,
                             const std::string& heading, const std::string& centre,
-                            const std::vector<Model>& models) {
+                            const std::string& box, const std::vector<Model>& models) {
   std::set<std::string> loaded;
   for (const Model& m : models) loaded.insert(m.metadata.class_name);
   detector.setHeadingRefinement(parseRefinedClasses(
       "--refine-heading", heading, vm["refine-heading"].defaulted() ? nullptr : &loaded));
   detector.setCentreRefinement(parseRefinedClasses(
       "--refine-centre", centre, vm["refine-centre"].defaulted() ? nullptr : &loaded));
+  detector.setBoxFit(
+      parseRefinedClasses("--refine-box", box, vm["refine-box"].defaulted() ? nullptr : &loaded));
 }
 
 }  // namespace app

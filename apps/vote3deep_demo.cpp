@@ -23,6 +23,7 @@
 #include "app_common.h"
 #include "intensity_options.h"
 #include "model_directory.h"
+#include "pcl_vote3deep/detection/box_fit.h"
 #include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/kitti_results.h"
@@ -56,7 +57,8 @@ int body(int argc, char** argv) {
       orientations_text = "0", threads_text = "0", threshold_text, top_text = "0",
       intensity_scale_text = "1", intensity_constant_text,
       refine_heading = app::joinNames(defaultHeadingRefinementClasses()),
-      refine_centre = app::joinNames(defaultCentreRefinementClasses());
+      refine_centre = app::joinNames(defaultCentreRefinementClasses()),
+      refine_box = app::joinNames(defaultBoxFitClasses());
   po::options_description opts("vote3deep_demo FRAME [options]");
   opts.add_options()("help,h", "this help")(
       "calib,c", po::value(&calib_file), "KITTI calib file (default: the frame's in a KITTI tree)")(
@@ -74,8 +76,10 @@ int body(int argc, char** argv) {
       "refinement)")("refine-centre", po::value(&refine_centre)->default_value(refine_centre),
                      "classes whose centres are moved onto their points across the line of "
                      "sight, or 'none' (README: centre refinement)")(
-      "threshold", po::value(&threshold_text),
-      "score threshold for every class (default: the models')")(
+      "refine-box", po::value(&refine_box)->default_value(refine_box),
+      "classes whose boxes are fitted to the faces the sensor sees, or 'none' "
+      "(docs/detection.md: box fit)")("threshold", po::value(&threshold_text),
+                                      "score threshold for every class (default: the models')")(
       "top", po::value(&top_text), "at most this many detections per class (default: all)")(
       "intensity-scale", po::value(&intensity_scale_text)->default_value(intensity_scale_text),
       app::kIntensityScaleHelp)("intensity-constant", po::value(&intensity_constant_text),
@@ -121,7 +125,7 @@ int body(int argc, char** argv) {
   if (orientations > 0) detector.setNumOrientations(orientations);
   detector.setNumThreads(threads);
   detector.setIntensityScale(intensity_scale);
-  app::applyRefinementOptions(detector, vm, refine_heading, refine_centre, models);
+  app::applyRefinementOptions(detector, vm, refine_heading, refine_centre, refine_box, models);
   const int top = app::parseInteger<int>("--top", top_text, 0, 1 << 20);
   if (!threshold_text.empty()) {
     const double t = app::parseReal("--threshold", threshold_text);

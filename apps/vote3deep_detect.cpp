@@ -36,6 +36,7 @@
 #include "app_common.h"
 #include "intensity_options.h"
 #include "model_directory.h"
+#include "pcl_vote3deep/detection/box_fit.h"
 #include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/kitti_results.h"
@@ -127,7 +128,7 @@ struct Options {
   std::set<std::string> classes;  ///< empty: every class of the models folder
   bool json = false;              ///< --format json
   int orientations = 0, threads = 0, shard_k = 0, shard_n = 1;
-  std::string refine_heading, refine_centre;
+  std::string refine_heading, refine_centre, refine_box;
   po::variables_map vm;
   std::optional<std::array<double, 6>> crop;
   std::optional<double> nms_overlap, threshold;
@@ -159,6 +160,7 @@ std::optional<Options> parseOptions(int argc, char** argv, const std::string& cr
                               intensity_scale_text = "1", intensity_constant_text;
   o.refine_heading = app::joinNames(defaultHeadingRefinementClasses());
   o.refine_centre = app::joinNames(defaultCentreRefinementClasses());
+  o.refine_box = app::joinNames(defaultBoxFitClasses());
   po::options_description opts("vote3deep_detect INPUT... --output DIR [options]");
   opts.add_options()("help,h", "this help")("output,o", po::value(&o.output),
                                             "folder for the result files (<id>.txt or <id>.json)")(
@@ -185,6 +187,9 @@ std::optional<Options> parseOptions(int argc, char** argv, const std::string& cr
       "refine-centre", po::value(&o.refine_centre)->default_value(o.refine_centre),
       "classes whose centres are moved across the line of sight onto their points, or 'none' "
       "for the paper's score-cell centres (docs/detection.md: centre refinement)")(
+      "refine-box", po::value(&o.refine_box)->default_value(o.refine_box),
+      "classes whose boxes (heading, size, centre) are fitted to the faces of them the sensor "
+      "sees, with KITTI's label sizes as the prior, or 'none' (docs/detection.md: box fit)")(
       "shard", po::value(&shard), "K/N: only every N-th frame from offset K")(
       "nms-overlap", po::value(&nms_text),
       "NMS: maximum overlap of kept boxes (default: the models')")(
@@ -236,7 +241,8 @@ void configureDetector(Vote3DeepDetector<pcl::PointXYZI>& detector,
   if (o.orientations > 0) detector.setNumOrientations(o.orientations);
   detector.setNumThreads(o.threads);
   detector.setIntensityScale(o.intensity_scale);
-  app::applyRefinementOptions(detector, o.vm, o.refine_heading, o.refine_centre, models);
+  app::applyRefinementOptions(detector, o.vm, o.refine_heading, o.refine_centre, o.refine_box,
+                              models);
   if (o.crop) {
     const std::array<double, 6>& c = *o.crop;
     detector.setCropBox(Eigen::Vector3d(c[0], c[1], c[2]).cast<float>(),
@@ -365,6 +371,7 @@ void writeStats(const std::string& path, const BatchTally& b, std::size_t failed
                             {"orientations", detector.orientationBins().count()},
                             {"refine_heading", detector.getHeadingRefinement()},
                             {"refine_centre", detector.getCentreRefinement()},
+                            {"refine_box", detector.getBoxFit()},
                             {"threads", threads},
                             {"total_ms_mean", b.total_ms.mean()},
                             {"total_ms_std", b.total_ms.stddev()},

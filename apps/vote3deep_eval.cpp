@@ -31,7 +31,8 @@ namespace {
 int run(int argc, char** argv) {
   std::string gt_dir, results_dir, calib_dir, split, metric = "all", json_path, plots_dir,
                                                      image_dir, compare_dir, compare_json;
-  bool loose = false, project = false, recall_sampled = false, range_bins = false;
+  bool loose = false, project = false, recall_sampled = false, range_bins = false,
+       score_separation = false;
   int bootstrap = 0;
   double confidence = 0.9;
   std::uint64_t seed = 1;
@@ -55,6 +56,10 @@ int run(int argc, char** argv) {
       "also evaluate by range from the sensor, 0-20, 20-40 and 40+ m (ground truth and "
       "detections each by their own box centre's ground-plane distance, as the Waymo metrics "
       "break down by range): tables, and a \"range\" key in --json")(
+      "score-separation", po::bool_switch(&score_separation),
+      "also compare the scores of true and false detections (moderate, every detection "
+      "taken): counts, quantiles, AUC of true against false; a table per metric and a "
+      "\"score_separation\" key in --json")(
       "recall-sampled", po::bool_switch(&recall_sampled),
       "print AP sampled at actual recall levels instead of the benchmark's threshold-index "
       "sampling, which caps AP for classes with under 40 ground-truth objects")(
@@ -160,6 +165,9 @@ int run(int argc, char** argv) {
     const KittiEvaluationResult result = evaluator.evaluate(gt, results);
     std::vector<KittiRangeEvaluation> ranges;
     if (range_bins) ranges = evaluateByRange(evaluator, gt, results, kittiDefaultRangeBins());
+    std::vector<KittiScoreSeparationEntry> separations;
+    if (score_separation)
+      separations = kittiScoreSeparations(evaluator, gt, results, result.metrics());
 
     std::cout << "KITTI object evaluation: " << ids.size() << " frames, minimum overlap "
               << (loose ? "0.5 / 0.25 / 0.25" : "0.7 / 0.5 / 0.5")
@@ -173,6 +181,7 @@ int run(int argc, char** argv) {
         std::cout << formatKittiIntervalTable(result, m, recall_sampled) << "\n";
     for (KittiMetric m : result.metrics())
       if (!ranges.empty()) std::cout << formatKittiRangeTable(ranges, m, recall_sampled) << "\n";
+    if (!separations.empty()) std::cout << formatScoreSeparationTable(separations) << "\n";
     if (!recall_sampled)
       for (KittiClass cls : kKittiClasses) {
         const KittiMetric m = result.metrics().front();
@@ -206,7 +215,7 @@ int run(int argc, char** argv) {
       }
     }
     if (!json_path.empty()) {
-      writeKittiResultJson(result, json_path, ranges);
+      writeKittiResultJson(result, json_path, ranges, separations);
       std::cout << "wrote " << json_path << "\n";
     }
     if (!plots_dir.empty()) {

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "app_common.h"
+#include "pcl_vote3deep/detection/box_fit.h"
 #include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
@@ -154,6 +155,7 @@ int run(int argc, char** argv) {
         det.setNumThreads(t);
         det.setHeadingRefinement(defaultHeadingRefinementClasses());  // as vote3deep_detect
         det.setCentreRefinement(defaultCentreRefinementClasses());
+        det.setBoxFit(defaultBoxFitClasses());
         if (engine_parallel)
           det.setParallelism(Vote3DeepDetector<pcl::PointXYZI>::Parallelism::kEngine);
         std::vector<double> total, feat, cells;
@@ -262,6 +264,7 @@ int run(int argc, char** argv) {
     det.setNumThreads(threads.back());
     det.setHeadingRefinement(defaultHeadingRefinementClasses());
     det.setCentreRefinement(defaultCentreRefinementClasses());
+    det.setBoxFit(defaultBoxFitClasses());
     std::vector<Detection> d;
     const double start = currentRssMiB();
     double after_first = 0;

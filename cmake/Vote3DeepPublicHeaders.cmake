@@ -7,6 +7,7 @@
 # src/engine/voting_kernels.h.  test/install checks that each one
 # compiles on its own from the install tree, which also proves the list closed under #include.
 set(VOTE3DEEP_PUBLIC_HEADERS
+  pcl_vote3deep/detection/box_fit.h
   pcl_vote3deep/detection/centre_refinement.h
   pcl_vote3deep/detection/detection.h
   pcl_vote3deep/detection/heading_refinement.h
@@ -33,6 +34,7 @@ set(VOTE3DEEP_PUBLIC_HEADERS
   pcl_vote3deep/evaluation/kitti_evaluator.h
   pcl_vote3deep/evaluation/label_frames.h
   pcl_vote3deep/evaluation/range_bins.h
+  pcl_vote3deep/evaluation/score_separation.h
   pcl_vote3deep/exports.h
   pcl_vote3deep/features/cell_grouping.h
   pcl_vote3deep/features/impl/voxel_feature_estimation.hpp
@@ -52,6 +54,7 @@ set(VOTE3DEEP_PUBLIC_HEADERS
   pcl_vote3deep/io/kitti_box.h
   pcl_vote3deep/io/kitti_calibration.h
   pcl_vote3deep/io/kitti_label.h
+  pcl_vote3deep/io/kitti_label_convention.h
   pcl_vote3deep/io/pcd_file.h
   pcl_vote3deep/io/point_cloud_io.h
   pcl_vote3deep/point_type_lists.h

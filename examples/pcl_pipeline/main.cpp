@@ -43,10 +43,12 @@ int main(int argc, char** argv) {
     for (const auto& e : std::filesystem::directory_iterator(argv[2]))
       if (e.path().extension() == ".v3dmodel")
         detector.addModel(pcl_vote3deep::loadModel(e.path().string()));
-    // Car headings fitted to their points, pedestrians and cyclists put on the ground and onto
-    // their points across the line of sight, as vote3deep_detect does (not in the paper).
+    // Car headings and boxes fitted to their points, pedestrians and cyclists put on the ground
+    // and onto their points across the line of sight, as vote3deep_detect does (not in the
+    // paper).
     detector.setHeadingRefinement(pcl_vote3deep::defaultHeadingRefinementClasses());
     detector.setCentreRefinement(pcl_vote3deep::defaultCentreRefinementClasses());
+    detector.setBoxFit(pcl_vote3deep::defaultBoxFitClasses());  // cars boxed on their points
     detector.setInputCloud(cropped);
     std::vector<pcl_vote3deep::Detection> detections;
     detector.detect(detections);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "model_directory.h"
+#include "pcl_vote3deep/detection/box_fit.h"
 #include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/intensity_scale.h"
@@ -74,6 +75,9 @@ DetectorNode::DetectorNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
       "~refine_centre",
       textParam(private_nh, "refine_centre",
                 app::joinNames(pcl_vote3deep::defaultCentreRefinementClasses()))));
+  detector_.setBoxFit(app::parseRefinedClasses(
+      "~refine_box",
+      textParam(private_nh, "refine_box", app::joinNames(pcl_vote3deep::defaultBoxFitClasses()))));
   const double threads = numberParam(private_nh, "threads", 0);
   if (!(threads >= 0 && threads <= 1024 && threads == static_cast<int>(threads)))
     throw std::invalid_argument("~threads is not an integer in [0, 1024]");

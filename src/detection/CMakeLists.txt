@@ -2,6 +2,7 @@
 # frame, detections, and their KITTI result lines (kitti_results, the one user of io here).
 vote3deep_add_module(detection
   SOURCES
+    box_fit.cpp
     centre_refinement.cpp
     heading_refinement.cpp
     intensity_scale.cpp

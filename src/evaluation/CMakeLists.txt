@@ -1,7 +1,9 @@
 # evaluation: the KITTI object benchmark's AP (image, bird's-eye view, 3D) and AOS, reports.
 vote3deep_add_module(evaluation
   SOURCES
+    area_under_roc_curve.cpp
     box_overlap.cpp
+    score_separation.cpp
     kitti_benchmark.cpp
     kitti_evaluator.cpp
     kitti_bootstrap.cpp

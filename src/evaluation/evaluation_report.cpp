@@ -279,9 +279,63 @@ std::string formatKittiRangeTable(const std::vector<KittiRangeEvaluation>& range
   return out.str();
 }
 
+std::string formatScoreSeparationTable(const std::vector<KittiScoreSeparationEntry>& entries) {
+  std::ostringstream out;
+  char buf[256];
+  auto num = [](double x) {
+    char v[32] = "-";
+    if (std::isfinite(x)) std::snprintf(v, sizeof(v), "%.2f", x);
+    return std::string(v);
+  };
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    const KittiScoreSeparationEntry& e = entries[k];
+    if (k == 0 || entries[k - 1].metric != e.metric) {
+      if (k > 0) out << "\n";
+      out << kittiMetricTitle(e.metric) << " [" << kittiMetricKey(e.metric) << "], "
+          << kittiDifficultyKey(e.difficulty)
+          << ": scores of true and false detections (every detection taken), quantiles 10 / 50 "
+             "/ 90 %, AUC of true against false\n";
+      std::snprintf(buf, sizeof(buf), "%-11s | %6s %6s | %-22s | %-22s | %6s\n", "class", "true",
+                    "false", "true 10/50/90 %", "false 10/50/90 %", "AUC");
+      out << buf << std::string(std::string(buf).size() - 1, '-') << "\n";
+    }
+    const ScoreSeparation& s = e.separation;
+    const std::string t =
+        num(s.true_quantiles[0]) + " " + num(s.true_quantiles[2]) + " " + num(s.true_quantiles[4]);
+    const std::string f = num(s.false_quantiles[0]) + " " + num(s.false_quantiles[2]) + " " +
+                          num(s.false_quantiles[4]);
+    std::snprintf(buf, sizeof(buf), "%-11s | %6zu %6zu | %-22s | %-22s | %6s\n",
+                  kittiClassName(e.cls).c_str(), s.n_true, s.n_false, t.c_str(), f.c_str(),
+                  num(s.auc).c_str());
+    out << buf;
+  }
+  return out.str();
+}
+
 std::string kittiResultToJson(const KittiEvaluationResult& result, int indent,
-                              const std::vector<KittiRangeEvaluation>& ranges) {
+                              const std::vector<KittiRangeEvaluation>& ranges,
+                              const std::vector<KittiScoreSeparationEntry>& separations) {
   nlohmann::json root = metricsJson(result, false);
+  if (!separations.empty()) {
+    auto v = [](double x) {
+      return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+    };
+    nlohmann::json js = nlohmann::json::object();
+    for (const KittiScoreSeparationEntry& e : separations) {
+      const ScoreSeparation& s = e.separation;
+      nlohmann::json tq = nlohmann::json::array(), fq = nlohmann::json::array(),
+                     q = nlohmann::json::array();
+      for (std::size_t i = 0; i < kScoreQuantiles.size(); ++i) {
+        tq.push_back(v(s.true_quantiles[i]));
+        fq.push_back(v(s.false_quantiles[i]));
+        q.push_back(kScoreQuantiles[i]);
+      }
+      js[kittiMetricKey(e.metric)][kittiClassKey(e.cls)][kittiDifficultyKey(e.difficulty)] = {
+          {"n_true", s.n_true},   {"n_false", s.n_false},  {"quantiles", q},
+          {"true_quantiles", tq}, {"false_quantiles", fq}, {"auc", v(s.auc)}};
+    }
+    root["score_separation"] = js;
+  }
   if (!ranges.empty()) {
     nlohmann::json jr = nlohmann::json::object();
     for (const KittiRangeEvaluation& range : ranges) {
@@ -297,8 +351,10 @@ std::string kittiResultToJson(const KittiEvaluationResult& result, int indent,
 }
 
 void writeKittiResultJson(const KittiEvaluationResult& result, const std::string& path,
-                          const std::vector<KittiRangeEvaluation>& ranges) {
-  writeWholeFile(path, kittiResultToJson(result, 2, ranges) + "\n");  // checked after close
+                          const std::vector<KittiRangeEvaluation>& ranges,
+                          const std::vector<KittiScoreSeparationEntry>& separations) {
+  // checked after close
+  writeWholeFile(path, kittiResultToJson(result, 2, ranges, separations) + "\n");
 }
 
 std::vector<std::string> saveKittiPrCurves(const KittiEvaluationResult& result,

@@ -225,10 +225,12 @@ struct FrameStats {
 // threshold pass).
 constexpr double kNoDetection = -10000000.0;
 
+// With `labels` (counting pass only): per detection 1 true, 0 false, -1 neither.
 FrameStats frameStatistics(const FrameData& f, const FrameOverlaps& ov, const CleanedFrame& c,
-                           double min_overlap, bool compute_fp, bool compute_aos,
-                           double threshold) {
+                           double min_overlap, bool compute_fp, bool compute_aos, double threshold,
+                           std::vector<signed char>* labels = nullptr) {
   FrameStats s;
+  if (labels) labels->assign(f.det.size(), -1);
   const std::size_t nd = f.det.size();
   std::vector<char> assigned(nd, 0);
   std::vector<char> below(nd, 0);
@@ -272,6 +274,7 @@ FrameStats frameStatistics(const FrameData& f, const FrameOverlaps& ov, const Cl
     } else {
       ++s.tp;
       s.tp_scores.push_back(f.det[det_idx].score);
+      if (labels) (*labels)[det_idx] = 1;
       if (compute_aos) delta.push_back(f.gt[i].alpha - f.det[det_idx].alpha);
       assigned[det_idx] = 1;
     }
@@ -279,7 +282,10 @@ FrameStats frameStatistics(const FrameData& f, const FrameOverlaps& ov, const Cl
 
   if (compute_fp) {
     for (std::size_t j = 0; j < nd; ++j)
-      if (!assigned[j] && c.ignored_det[j] == 0 && !below[j]) ++s.fp;
+      if (!assigned[j] && c.ignored_det[j] == 0 && !below[j]) {
+        ++s.fp;
+        if (labels) (*labels)[j] = 0;
+      }
     // Unmatched counted detections mostly inside a DontCare region are not false positives.
     int in_dontcare = 0;
     for (std::size_t k = 0; k < ov.n_dc; ++k)
@@ -288,6 +294,7 @@ FrameStats frameStatistics(const FrameData& f, const FrameOverlaps& ov, const Cl
         if (ov.dc(j, k) > min_overlap) {
           assigned[j] = 1;
           ++in_dontcare;
+          if (labels) (*labels)[j] = -1;
         }
       }
     s.fp -= in_dontcare;
@@ -482,10 +489,36 @@ KittiApResult evaluatePrepared(const PreparedFrames& p, const std::vector<std::s
   return aos ? std::move(c.aos) : std::move(c.ap);
 }
 
+KittiScoreSamples scoreSamplesPrepared(const PreparedFrames& p, KittiClass cls,
+                                       KittiDifficulty difficulty, double min_overlap) {
+  KittiScoreSamples out;
+  std::vector<signed char> labels;
+  for (std::size_t f = 0; f < p.frames.size(); ++f) {
+    const FrameData& frame = p.frames[f];
+    const CleanedFrame cleaned = cleanFrame(frame, cls, difficulty, out.n_gt);
+    frameStatistics(frame, p.overlaps[f], cleaned, min_overlap, true, false, kNoDetection, &labels);
+    for (std::size_t j = 0; j < labels.size(); ++j) {
+      if (labels[j] == 1) out.true_scores.push_back(frame.det[j].score);
+      if (labels[j] == 0) out.false_scores.push_back(frame.det[j].score);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 }  // namespace kitti_eval
 
 using namespace kitti_eval;
+
+KittiScoreSamples KittiEvaluator::scoreSamples(const std::vector<FrameLabels>& ground_truth,
+                                               const std::vector<FrameLabels>& results,
+                                               KittiMetric metric, KittiClass cls,
+                                               KittiDifficulty difficulty) const {
+  if (metric == KittiMetric::kAos)
+    throw std::invalid_argument("KittiEvaluator::scoreSamples: AOS has no matching of its own");
+  const PreparedFrames p = prepareFrames(ground_truth, results, metric);
+  return scoreSamplesPrepared(p, cls, difficulty, kittiMinOverlap(cls, options_.loose_overlap));
+}
 
 KittiEvaluationResult KittiEvaluator::evaluate(const std::vector<FrameLabels>& ground_truth,
                                                const std::vector<FrameLabels>& results) const {

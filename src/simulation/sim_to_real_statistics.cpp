@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "pcl_vote3deep/evaluation/area_under_roc_curve.h"
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
 #include "pcl_vote3deep/geometry/angle.h"
 #include "pcl_vote3deep/geometry/order_statistics.h"

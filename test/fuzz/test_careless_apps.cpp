@@ -183,6 +183,7 @@ TEST(CarelessApps, UnknownClassInAClassListIsAUsageError) {
   const std::string in = kSample + "/velodyne/000000.bin -o " + (dir / "o").string();
   EXPECT_RUN(run(detect(in + " --refine-heading car")), 2, "--refine-heading 'car'");
   EXPECT_RUN(run(detect(in + " --refine-centre Car,Truck")), 2, "--refine-centre 'Truck'");
+  EXPECT_RUN(run(detect(in + " --refine-box car")), 2, "--refine-box 'car'");
   EXPECT_FALSE(fs::exists(dir / "o" / "000000.txt"));
 }
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "pcl_vote3deep/evaluation/area_under_roc_curve.h"
 #include "pcl_vote3deep/geometry/angle.h"
 #include "pcl_vote3deep/simulation/logistic_regression.h"
 #include "pcl_vote3deep/simulation/sim_random.h"

@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "pcl_vote3deep/detection/box_fit.h"
 #include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/detection.h"
 #include "pcl_vote3deep/detection/non_maximum_suppression.h"
@@ -193,6 +194,20 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
                            float clearance = 0.3f);
   const std::vector<std::string>& getCentreRefinement() const { return centre_.classes; }
 
+  /// Box fit (off by default; not in the paper): after NMS, each detection of the given classes
+  /// (with a KITTI label convention: Car, Pedestrian, Cyclist) has its bottom put on the local
+  /// ground (as the centre refinement does) and its heading, size and centre fitted to the
+  /// points of its footprint (fitBox, detection/box_fit.h: the heading within +- half a bin as
+  /// setHeadingRefinement, then the sides the sensor sees onto their points with the class's
+  /// KITTI label convention as the size prior): the points within `margin` m of the footprint,
+  /// from `clearance` m above the ground up to the box's top plus `margin`.  It replaces the
+  /// heading refinement for its classes (it starts with the same heading search).  Meant for
+  /// cars; docs/detection.md (box fit) has what it changes.  An empty list switches it off.
+  /// Throws std::invalid_argument for a margin or clearance outside [0, 10] m.
+  void setBoxFit(const std::vector<std::string>& classes, float margin = 0.4f,
+                 float clearance = 0.3f);
+  const std::vector<std::string>& getBoxFit() const { return box_fit_.classes; }
+
   /// Threads (0: OpenMP's default).
   void setNumThreads(int n);
   int getNumThreads() const { return num_threads_; }
@@ -219,14 +234,17 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   PointCloudConstPtr cloudOnModelScale(const pcl::Indices& kept) const;
   /// Indices of the finite input points (of indices_) inside the crop volume.
   pcl::Indices croppedIndices() const;
-  /// Heading and centre refinement of the detections (setHeadingRefinement,
-  /// setCentreRefinement) on the kept points.
+  /// Box fit, heading and centre refinement of the detections (setBoxFit,
+  /// setHeadingRefinement, setCentreRefinement) on the kept points.
   void refineBoxes(std::vector<Detection>& detections, const pcl::Indices& kept,
                    const OrientationBins& bins) const;
   /// The ground-plane points (x, y) of `kept` within `margin` of `box`'s footprint and from
   /// `clearance` above its bottom up to its top.
   void footprintPoints(const OrientedBox& box, float margin, float clearance,
                        const pcl::Indices& kept, std::vector<Eigen::Vector2f>& out) const;
+  /// The same points in 3D, up to `top_margin` above the box's top.
+  void footprintPoints(const OrientedBox& box, float margin, float clearance, float top_margin,
+                       const pcl::Indices& kept, std::vector<Eigen::Vector3f>& out) const;
   /// One refinement's classes and footprint window (margin beyond the box, clearance above its
   /// bottom).
   struct Refinement {
@@ -252,7 +270,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   float intensity_scale_ = 1.0f;
   AxisAlignedBox crop_{Eigen::Vector3f(-80.0f, -80.0f, -3.0f), Eigen::Vector3f(80.0f, 80.0f, 1.0f)};
   int num_threads_ = 0;
-  Refinement heading_{{}, 0.4f, 0.3f}, centre_{{}, 0.2f, 0.3f};
+  Refinement heading_{{}, 0.4f, 0.3f}, centre_{{}, 0.2f, 0.3f}, box_fit_{{}, 0.4f, 0.3f};
   Parallelism parallelism_ = Parallelism::kOrientations;
   DetectionTiming timing_;
 };

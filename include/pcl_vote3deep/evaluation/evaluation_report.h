@@ -11,6 +11,7 @@
 
 #include "pcl_vote3deep/evaluation/kitti_evaluator.h"
 #include "pcl_vote3deep/evaluation/range_bins.h"
+#include "pcl_vote3deep/evaluation/score_separation.h"
 
 namespace pcl_vote3deep {
 
@@ -52,16 +53,26 @@ std::string kittiComparisonToJson(const std::vector<KittiComparisonEntry>& entri
 std::string formatKittiRangeTable(const std::vector<KittiRangeEvaluation>& ranges,
                                   KittiMetric metric, bool recall_sampled = false);
 
+/// The separations as text: per metric a title line, then a row per class with the counts of
+/// true and false detections, the 10 / 50 / 90 % score quantiles of each and the AUC ("-" where
+/// undefined).
+std::string formatScoreSeparationTable(const std::vector<KittiScoreSeparationEntry>& entries);
+
 /// The JSON text of every computed metric (keys image, bev, 3d, aos; car, pedestrian, cyclist;
 /// easy, moderate, hard).  With ranges, a key "range" holds per bin (its key, e.g. "0-20")
 /// {"range_m": [min, max or null], metric: {class: {difficulty: {AP_11, AP_40, AP_11_recall,
 /// AP_40_recall, n_gt, recall_max}}}}, recall_max the highest recall of any threshold (null
 /// without ground truth).
+/// With separations, a key "score_separation" holds {metric: {class: {difficulty: {n_true,
+/// n_false, true_quantiles, false_quantiles (at quantiles), quantiles: [0.1, ...], auc}}}}
+/// (null for undefined values).
 std::string kittiResultToJson(const KittiEvaluationResult& result, int indent = 2,
-                              const std::vector<KittiRangeEvaluation>& ranges = {});
+                              const std::vector<KittiRangeEvaluation>& ranges = {},
+                              const std::vector<KittiScoreSeparationEntry>& separations = {});
 /// Writes kittiResultToJson to a file; throws IoError if it cannot be written.
 void writeKittiResultJson(const KittiEvaluationResult& result, const std::string& path,
-                          const std::vector<KittiRangeEvaluation>& ranges = {});
+                          const std::vector<KittiRangeEvaluation>& ranges = {},
+                          const std::vector<KittiScoreSeparationEntry>& separations = {});
 
 /// For every computed metric and class, writes <dir>/<metric>_<class>.png -- the curves of the
 /// three difficulties drawn as KITTI draws them, the 41 interpolated precisions (orientation

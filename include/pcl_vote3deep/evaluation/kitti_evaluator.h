@@ -120,6 +120,17 @@ class KittiEvaluationResult {
   std::array<std::array<std::array<KittiApResult, 3>, 3>, 4> results_;
 };
 
+/// The scores of one class's true and false detections when every detection is taken (the
+/// benchmark's lowest threshold): true = matched to counted ground truth by the benchmark's
+/// counting pass (the best overlap; of equal overlaps the first in the file), false = counted and
+/// matched to nothing (neither ignored, nor matched to ignored ground truth, nor in a DontCare
+/// region), by the benchmark's matching at the metric's minimum overlap.
+struct KittiScoreSamples {
+  std::vector<double> true_scores;
+  std::vector<double> false_scores;
+  int n_gt = 0;  ///< ground truth counted
+};
+
 class KittiEvaluator {
  public:
   using Ptr = std::shared_ptr<KittiEvaluator>;
@@ -151,6 +162,12 @@ class KittiEvaluator {
   KittiApResult evaluate(const std::vector<FrameLabels>& ground_truth,
                          const std::vector<FrameLabels>& results, KittiMetric metric,
                          KittiClass cls, KittiDifficulty difficulty) const;
+
+  /// The true and false detections' scores of one metric (not kAos), class and difficulty
+  /// (KittiScoreSamples).  Throws std::invalid_argument for misaligned frames or kAos.
+  KittiScoreSamples scoreSamples(const std::vector<FrameLabels>& ground_truth,
+                                 const std::vector<FrameLabels>& results, KittiMetric metric,
+                                 KittiClass cls, KittiDifficulty difficulty) const;
 
   /// Percentile-bootstrap interval of one metric, class and difficulty over the frames: each
   /// resample evaluates ground_truth.size() frames drawn with replacement (overlaps computed

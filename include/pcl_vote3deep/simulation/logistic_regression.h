@@ -1,6 +1,6 @@
 // LogisticRegression: a small L2-regularised logistic-regression classifier (Newton / IRLS on
-// standardised columns) and the area under its ROC curve -- the realism tooling's test of
-// whether simulated cells can be told from real ones (SimToRealStatistics).
+// standardised columns) -- the realism tooling's test of whether simulated cells can be told from
+// real ones (SimToRealStatistics; its AUC is evaluation/area_under_roc_curve.h).
 #pragma once
 
 #include <Eigen/Core>
@@ -38,10 +38,5 @@ class LogisticRegression {
   Eigen::VectorXd w_;             ///< standardised weights
   double b_ = 0;                  ///< standardised intercept
 };
-
-/// Area under the ROC curve of scores for binary labels (1 = positive): the probability that a
-/// random positive scores above a random negative, ties counted half (Mann-Whitney U / n1 n0).
-/// Throws std::invalid_argument on mismatched sizes or when either class is absent.
-double areaUnderRocCurve(const std::vector<double>& scores, const std::vector<int>& labels);
 
 }  // namespace pcl_vote3deep

@@ -198,6 +198,12 @@ void Vote3DeepDetector<PointT>::setHeadingRefinement(const std::vector<std::stri
 }
 
 template <typename PointT>
+void Vote3DeepDetector<PointT>::setBoxFit(const std::vector<std::string>& classes, float margin,
+                                          float clearance) {
+  box_fit_ = makeRefinement("setBoxFit", classes, margin, clearance);
+}
+
+template <typename PointT>
 void Vote3DeepDetector<PointT>::setCentreRefinement(const std::vector<std::string>& classes,
                                                     float margin, float clearance) {
   centre_ = makeRefinement("setCentreRefinement", classes, margin, clearance);
@@ -207,17 +213,29 @@ template <typename PointT>
 void Vote3DeepDetector<PointT>::footprintPoints(const OrientedBox& b, float margin, float clearance,
                                                 const pcl::Indices& kept,
                                                 std::vector<Eigen::Vector2f>& out) const {
+  std::vector<Eigen::Vector3f> points;
+  footprintPoints(b, margin, clearance, 0.0f, kept, points);
+  out.clear();
+  out.reserve(points.size());
+  for (const Eigen::Vector3f& p : points) out.emplace_back(p.x(), p.y());
+}
+
+template <typename PointT>
+void Vote3DeepDetector<PointT>::footprintPoints(const OrientedBox& b, float margin, float clearance,
+                                                float top_margin, const pcl::Indices& kept,
+                                                std::vector<Eigen::Vector3f>& out) const {
   const PointCloud& cloud = *input_;
   const float c = std::cos(b.yaw), s = std::sin(b.yaw);
   const float hx = 0.5f * b.length + margin, hy = 0.5f * b.width + margin;
-  const float z0 = b.bottom_center.z() + clearance, z1 = b.bottom_center.z() + b.height;
+  const float z0 = b.bottom_center.z() + clearance,
+              z1 = b.bottom_center.z() + b.height + top_margin;
   out.clear();
   for (const auto i : kept) {
     const PointT& p = cloud[i];
     if (p.z < z0 || p.z > z1) continue;
     const float dx = p.x - b.bottom_center.x(), dy = p.y - b.bottom_center.y();
     const float u = c * dx + s * dy, v = -s * dx + c * dy;
-    if (std::abs(u) <= hx && std::abs(v) <= hy) out.emplace_back(p.x, p.y);
+    if (std::abs(u) <= hx && std::abs(v) <= hy) out.emplace_back(p.x, p.y, p.z);
   }
 }
 
@@ -247,10 +265,23 @@ void Vote3DeepDetector<PointT>::refineBoxes(std::vector<Detection>& detections,
   const Eigen::Vector2f sensor = input_->sensor_origin_.template head<2>();
   const GroundRing ring;
   std::vector<Eigen::Vector2f> pts;
+  std::vector<Eigen::Vector3f> pts3;
   std::vector<float> heights;
+  BoxFitOptions fit;
+  fit.heading = search;
   for (Detection& d : detections) {
     OrientedBox& b = d.box;
-    if (heading_.applies(d.class_name)) {
+    const std::optional<KittiLabelConvention> prior =
+        box_fit_.applies(d.class_name) && sensor.allFinite() ? kittiLabelConvention(d.class_name)
+                                                             : std::nullopt;
+    if (prior) {
+      // The ground first: the window's clearance is above it, so the road stays out.
+      ringHeights(b, ring, kept, heights);
+      const std::optional<float> ground = groundHeight(heights, ring.min_points);
+      if (ground) b.bottom_center.z() = *ground;
+      footprintPoints(b, box_fit_.margin, box_fit_.clearance, box_fit_.margin, kept, pts3);
+      b = fitBox(pts3, b, sensor, ground, *prior, fit);
+    } else if (heading_.applies(d.class_name)) {
       footprintPoints(b, heading_.margin, heading_.clearance, kept, pts);
       // Relative to the box centre (the closeness criterion is translation-invariant, the
       // floats' precision is not).  Not wrapped: the heading stays within half a bin of the
@@ -462,7 +493,8 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
   timing_.candidates = candidates.size();
   detections = nonMaximumSuppression(std::move(candidates), nms_overlaps_, kDefaultNmsOverlap,
                                      nms_measure_, max_per_class_);
-  if (!heading_.classes.empty() || !centre_.classes.empty()) refineBoxes(detections, *kept, bins);
+  if (!heading_.classes.empty() || !centre_.classes.empty() || !box_fit_.classes.empty())
+    refineBoxes(detections, *kept, bins);
   timing_.nms_ms = detail::msSince(t0);
   deinitCompute();
   timing_.total_ms = detail::msSince(t_start);

@@ -1,0 +1,77 @@
+// BoxFit: a car's box -- size, centre and heading -- fitted to the faces of it the sensor sees.
+//
+// The paper reports every detection as the class's one fixed box at its score cell, so a found
+// car's box is off by a cell along the ray and its size is the class's whatever the car's.  This
+// step (not in the paper; off in the library by default) extends the heading refinement
+// (detection/heading_refinement.h): after the heading is fitted to the points by the L-shape
+// closeness criterion, the rectangle's four sides and the box's top are fitted to the points
+// with KITTI's label convention (io/kitti_label_convention.h) as the prior on the size.  In the
+// box frame of the fitted heading, the objective (boxFitCost) of a box is
+//   sum over points  w_out * (its distance outside the box, L1 over the axes)
+//                  + w_vis * (its distance to the nearest side the sensor sees)
+//   + w_prior * N * sum over length, width, height ((size - mean) / sd)^2
+// with each size kept within mean +- max_sds * sd, and the height measured from the bottom
+// (the local ground where the caller found one).  On each axis of the box frame the sensor sees
+// the side facing it when it lies beyond the points' extent on that axis (and neither side when
+// it lies within it: it looks at the other axis' side head-on), and where the points near that
+// extreme spread along it as a face's do (0.6 m; an occluder's cut leaves a column); the
+// visibility is fixed by the points, so moving a box cannot make a side visible.  An axis with
+// no seen side keeps the detection's centre as far as covering the points allows.  The visible
+// sides (one or two, the L) are drawn onto their points, the points keep the box from cutting them
+// off, and a side nobody sees stays where the prior puts it: the box covers the visible points with
+// its unseen sides extended away from the sensor, at the prior size unless the points reach
+// further.  Free space is not used: the points can lengthen a box beyond the prior, never shorten
+// it below.  docs/detection.md ("Box fit") has what it changes.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pcl_vote3deep/detection/heading_refinement.h"
+#include "pcl_vote3deep/geometry/oriented_box.h"
+#include "pcl_vote3deep/io/kitti_label_convention.h"
+
+namespace pcl_vote3deep {
+
+/// Weights and limits of the box fit (the objective in the file comment).
+struct BoxFitOptions {
+  float outside_weight = 1.0f;  ///< w_out: per point and metre outside the box, > 0
+  /// w_vis: per point and metre from the nearest visible side, >= 0.  Well below w_out, so a
+  /// side sits at the outer edge of its points (w_vis / (w_out + w_vis) of them outside, ~5 %):
+  /// a real car's end is not flat (bumper, sloping window) and its label encloses the bumper.
+  float visible_weight = 0.05f;
+  float prior_weight = 0.005f;  ///< w_prior: per point, times the squared size deviations, > 0
+  float max_sds = 2.0f;         ///< each size within mean +- max_sds standard deviations, > 0
+  int min_points = 8;           ///< fewer finite points: the prior box (fitBox)
+  HeadingSearch heading;        ///< the heading search (refineHeading) before the sides are fitted
+};
+
+/// The objective of `box` for the finite `points` (sensor frame) seen from `sensor` (ground-plane
+/// x, y), as in the file comment; +infinity for a size outside the prior's limits.  Points below
+/// the box's bottom count only in the ground plane.  Throws std::invalid_argument for invalid
+/// options or a prior with a non-positive mean or spread.
+double boxFitCost(const std::vector<Eigen::Vector3f>& points, const OrientedBox& box,
+                  const Eigen::Vector2f& sensor, const KittiLabelConvention& prior,
+                  const BoxFitOptions& options = BoxFitOptions());
+
+/// The box fitted to `points` (sensor frame; those of the detection's footprint above its
+/// bottom) from the detection's `box`: heading by refineHeading within options.heading around
+/// box.yaw (not wrapped), then the sides and the top minimising boxFitCost at that heading
+/// (coordinate descent from the points' extents, each side and the top on a coarse-to-fine
+/// 1D search), the bottom at `ground` where given, else the box's.  With fewer than
+/// options.min_points finite points (or a non-finite sensor) the prior box: the prior's mean
+/// size, at the box's centre, heading and bottom (on `ground` where given).  Never throws for
+/// degenerate points (collinear, coincident, none); throws std::invalid_argument like
+/// boxFitCost and for a non-finite box.
+OrientedBox fitBox(const std::vector<Eigen::Vector3f>& points, const OrientedBox& box,
+                   const Eigen::Vector2f& sensor, std::optional<float> ground,
+                   const KittiLabelConvention& prior,
+                   const BoxFitOptions& options = BoxFitOptions());
+
+/// The classes the apps (vote3deep_detect, vote3deep_demo, detector_benchmark) fit boxes for
+/// unless told otherwise (docs/detection.md, "Box fit").
+inline std::vector<std::string> defaultBoxFitClasses() { return {"Car"}; }
+
+}  // namespace pcl_vote3deep
