@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets each model's detection score threshold -- what vote3deep_detect writes by default -- to the
-# score of its best F1 (moderate, image-plane 2D) on a validation set minus MARGIN (default 2):
+# score of its best F1 (moderate, image-plane 2D) on a validation set minus MARGIN (default 2),
+# not below FLOOR (default -1, where the report's AP runs cut):
 # the default output then scores the AP of every detection (the benchmark takes every detection)
 # at a fifth of the lines (docs/detection.md, "The default score threshold"); MARGIN=0 gives the
 # best-F1 threshold itself, a user's short list (the trainer writes threshold 0).
@@ -13,6 +14,7 @@ VAL="${1:?usage: calibrate_thresholds.sh VAL_DIR [MODEL_DIR]}"
 MODELS="${2:-data/models}"
 BIN="${BIN:-build/apps}"
 MARGIN="${MARGIN:-2}"
+FLOOR="${FLOOR:--1}"
 WORK="$(mktemp -d)"
 trap 'rm -rf "$WORK"' EXIT
 for model in "$MODELS"/*.v3dmodel; do
@@ -23,7 +25,7 @@ for model in "$MODELS"/*.v3dmodel; do
   "$BIN"/vote3deep_eval "$WORK/$cls/det" --labels "$VAL/label_2" --metric image \
     --plots "$WORK/$cls/plots" > /dev/null
   lower="$(echo "$cls" | tr '[:upper:]' '[:lower:]')"
-  read -r t f1 t_f1 < <(python3 - "$WORK/$cls/plots/image_$lower.csv" "$MARGIN" <<'PY'
+  read -r t f1 t_f1 < <(python3 - "$WORK/$cls/plots/image_$lower.csv" "$MARGIN" "$FLOOR" <<'PY'
 import csv, sys
 best = None
 for row in csv.DictReader(open(sys.argv[1])):
@@ -33,10 +35,11 @@ for row in csv.DictReader(open(sys.argv[1])):
     f1 = 2 * p * r / (p + r) if p + r > 0 else 0.0
     if best is None or f1 > best[1]:
         best = (float(row["score_threshold"]), f1)
-print("%.4f %.3f %.4f" % (best[0] - float(sys.argv[2]), best[1], best[0]) if best else "nan 0 nan")
+print("%.4f %.3f %.4f" % (max(best[0] - float(sys.argv[2]), float(sys.argv[3])), best[1], best[0])
+      if best else "nan 0 nan")
 PY
 )
   if [ "$t" = nan ]; then echo "$model: no true positives on $VAL, threshold kept"; continue; fi
   "$BIN"/vote3deep_model "$model" --set-threshold "$t" -o "$model" \
-    --note "best moderate 2D F1 ($f1 at $t_f1) on $(basename "$VAL") minus $MARGIN (scripts/calibrate_thresholds.sh)"
+    --note "best moderate 2D F1 ($f1 at $t_f1) on $(basename "$VAL") minus $MARGIN, not below $FLOOR (scripts/calibrate_thresholds.sh)"
 done
