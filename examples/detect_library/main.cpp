@@ -30,9 +30,8 @@ int main(int argc, char** argv) {
       detector.addModel(pcl_vote3deep::loadModel(models + "/" + name + ".v3dmodel"));
     detector.setHeadingRefinement(pcl_vote3deep::defaultHeadingRefinementClasses());
     detector.setCentreRefinement(pcl_vote3deep::defaultCentreRefinementClasses());
-    detector.setBoxFit(pcl_vote3deep::defaultBoxFitClasses());  // cars boxed on their points
-    detector.setInputCloud(cloud);                              // setIndices() is honoured
-    std::vector<pcl_vote3deep::Detection> detections;           // class, score, sensor-frame box
+    detector.setInputCloud(cloud);                     // setIndices() is honoured
+    std::vector<pcl_vote3deep::Detection> detections;  // class, score, sensor-frame box
     detector.detect(detections);
 
     std::cout << "models " << models << "\n";

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "pcl_vote3deep/detection/box_fit.h"
 #include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
@@ -40,6 +41,7 @@ std::vector<pcl_vote3deep::Detection> libraryDetections(
     detector.addModel(pcl_vote3deep::loadModel(kData + "/models/" + name + ".v3dmodel"));
   detector.setHeadingRefinement(pcl_vote3deep::defaultHeadingRefinementClasses());
   detector.setCentreRefinement(pcl_vote3deep::defaultCentreRefinementClasses());
+  detector.setBoxFit(pcl_vote3deep::defaultBoxFitClasses());
   detector.setInputCloud(cloud);
   std::vector<pcl_vote3deep::Detection> out;
   detector.detect(out);
