@@ -7,7 +7,7 @@
 // INPUT: .bin / .pcd / .ply files and folders of them (a KITTI folder's velodyne/ is read too).
 // Frames are identified by file stem; results go to DIR/<id>.txt (--format kitti: KITTI's 16
 // fields with score, camera frame; without --calib in KITTI's axes without a calibration) or
-// DIR/<id>.json (--format json: sensor-frame boxes, io/detection_json.h), written
+// DIR/<id>.json (--format json: sensor-frame boxes, detection/detection_json.h), written
 // atomically.  Frames whose result file exists are skipped unless --overwrite, so an interrupted
 // batch resumes where it stopped.  --shard K/N takes every N-th frame from offset K (frames
 // sorted by id), so GNU parallel or a Slurm array can split a folder with no coordination.
@@ -38,13 +38,13 @@
 #include "model_directory.h"
 #include "pcl_vote3deep/detection/box_fit.h"
 #include "pcl_vote3deep/detection/centre_refinement.h"
+#include "pcl_vote3deep/detection/detection_json.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/kitti_results.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/bundled_model_directory.h"
 #include "pcl_vote3deep/geometry/order_statistics.h"
 #include "pcl_vote3deep/io/camera_frustum_filter.h"
-#include "pcl_vote3deep/io/detection_json.h"
 #include "pcl_vote3deep/io/file_io.h"
 #include "pcl_vote3deep/io/frame_source.h"
 #include "pcl_vote3deep/io/kitti_label.h"

@@ -46,7 +46,7 @@ set(VOTE3DEEP_PUBLIC_HEADERS
   pcl_vote3deep/geometry/overlap_criterion.h
   pcl_vote3deep/geometry/rotated_rectangle.h
   pcl_vote3deep/io/camera_frustum_filter.h
-  pcl_vote3deep/io/detection_json.h
+  pcl_vote3deep/detection/detection_json.h
   pcl_vote3deep/io/file_io.h
   pcl_vote3deep/io/frame_source.h
   pcl_vote3deep/io/impl/camera_frustum_filter.hpp

@@ -1,9 +1,11 @@
 # detection: Vote3DeepDetector (N orientations, class networks, fixed boxes, 3D NMS) in the sensor
-# frame, detections, and their KITTI result lines (kitti_results, the one user of io here).
+# frame, detections, their KITTI result lines (kitti_results, the one user of io here) and their
+# JSON files (detection_json).
 vote3deep_add_module(detection
   SOURCES
     box_fit.cpp
     centre_refinement.cpp
+    detection_json.cpp
     heading_refinement.cpp
     intensity_scale.cpp
     kitti_results.cpp
@@ -11,7 +13,8 @@ vote3deep_add_module(detection
     score_local_maxima.cpp
     vote3deep_detector.cpp
   PUBLIC_DEPS pcl_vote3deep_features pcl_vote3deep_io pcl_vote3deep_geometry pcl_filters
-              OpenMP::OpenMP_CXX)
+              OpenMP::OpenMP_CXX
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(pcl_vote3deep_detection PRIVATE -fno-semantic-interposition)
 endif()

@@ -11,7 +11,5 @@ vote3deep_add_module(io
     kitti_box.cpp
     kitti_label_convention.cpp
     frame_source.cpp
-    detection_json.cpp
     camera_frustum_filter.cpp
-  PUBLIC_DEPS pcl_vote3deep_geometry Eigen3::Eigen pcl_common pcl_io pcl_filters
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  PUBLIC_DEPS pcl_vote3deep_geometry Eigen3::Eigen pcl_common pcl_io pcl_filters)

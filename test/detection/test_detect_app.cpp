@@ -16,7 +16,7 @@
 #include "common/test_dirs.h"
 #include "common/test_files.h"
 #include "detection_test_utils.h"
-#include "pcl_vote3deep/io/detection_json.h"
+#include "pcl_vote3deep/detection/detection_json.h"
 #include "pcl_vote3deep/io/kitti_label.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 

@@ -1,5 +1,5 @@
 // Detections as JSON: the one description of Detection / OrientedBox, used both ways.
-#include "pcl_vote3deep/io/detection_json.h"
+#include "pcl_vote3deep/detection/detection_json.h"
 
 #include <charconv>
 #include <nlohmann/json.hpp>

@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "common/test_dirs.h"
-#include "pcl_vote3deep/io/detection_json.h"
+#include "pcl_vote3deep/detection/detection_json.h"
 
 using namespace pcl_vote3deep;
 
