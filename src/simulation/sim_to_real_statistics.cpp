@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
@@ -262,7 +263,9 @@ SimToRealComparison SimToRealStatistics::compare(const SimToRealSummary& sim,
     row.kind = "relative";
     row.simulated = s;
     row.real = r;
-    row.value = r != 0 ? (s - r) / std::abs(r) : (s == 0 ? 0.0 : 1e9);
+    // A gap relative to a second side of 0 is undefined: infinite, so it is never within target.
+    row.value = r != 0 ? (s - r) / std::abs(r)
+                       : (s == 0 ? 0.0 : std::copysign(std::numeric_limits<double>::infinity(), s));
     row.target = target;
     c.rows.push_back(row);
   };
@@ -325,6 +328,15 @@ std::string simToRealMarkdownTable(const SimToRealComparison& c, const SimToReal
   for (const auto& r : c.rows) {
     if (r.kind == "relative") {
       const bool big = std::abs(r.real) >= 100 || std::abs(r.simulated) >= 100;
+      if (std::isinf(r.value)) {
+        std::snprintf(buf, sizeof buf,
+                      big ? "| %s | %.0f | %.0f | undefined (second is 0) | ±%.0f %% | %s |\n"
+                          : "| %s | %.4f | %.4f | undefined (second is 0) | ±%.0f %% | %s |\n",
+                      r.quantity.c_str(), r.simulated, r.real, 100.0 * r.target,
+                      r.within() ? "yes" : "**no**");
+        out << buf;
+        continue;
+      }
       std::snprintf(buf, sizeof buf,
                     big ? "| %s | %.0f | %.0f | %+.1f %% | ±%.0f %% | %s |\n"
                         : "| %s | %.4f | %.4f | %+.1f %% | ±%.0f %% | %s |\n",

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "pcl_vote3deep/evaluation/area_under_roc_curve.h"
 #include "pcl_vote3deep/geometry/angle.h"
@@ -237,6 +238,26 @@ TEST(SimToRealStatistics, TurnedCarsAreCountedFromEveryCarLabel) {
   EXPECT_DOUBLE_EQ(s.cars_turned_fraction, 0.5);
   EXPECT_NEAR(axisOffset(-0.5 * kPi - 44 * deg), 44 * deg, 1e-12);
   EXPECT_NEAR(axisOffset(3 * kPi + 10 * deg), 10 * deg, 1e-12);
+}
+
+// A relative gap against a second side of 0 is undefined: never within target, and the table says
+// so instead of printing a number (the JSON writes it as null).
+TEST(SimToRealComparison, GapAgainstZeroIsUndefined) {
+  SimToRealComparison c;
+  SimToRealRow row;
+  row.quantity = "cars turned";
+  row.kind = "relative";
+  row.simulated = 0.28;
+  row.real = 0.0;
+  row.value = std::numeric_limits<double>::infinity();
+  row.target = 0.30;
+  c.rows.push_back(row);
+  EXPECT_FALSE(c.rows[0].within());
+  const std::string table = simToRealMarkdownTable(c, SimToRealSummary{}, SimToRealSummary{});
+  EXPECT_NE(
+      table.find("| cars turned | 0.2800 | 0.0000 | undefined (second is 0) | ±30 % | **no** |"),
+      std::string::npos)
+      << table;
 }
 
 // Far cars' cabin share: per car at 30-60 m with enough returns, those above 60 % of the box

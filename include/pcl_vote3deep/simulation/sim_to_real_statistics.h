@@ -110,7 +110,8 @@ struct SimToRealRow {
   std::string quantity;
   std::string kind;  ///< "relative", "tv" or "auc"
   double simulated = 0, real = 0;
-  double value = 0;  ///< relative gap (signed), TV distance or AUC
+  double value = 0;  ///< relative gap (signed; ±infinity where the second side is 0 and the first
+                     ///< not), TV distance or AUC
   double target = 0;
   bool within() const;
 };
