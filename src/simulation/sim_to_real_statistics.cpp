@@ -328,19 +328,15 @@ std::string simToRealMarkdownTable(const SimToRealComparison& c, const SimToReal
   for (const auto& r : c.rows) {
     if (r.kind == "relative") {
       const bool big = std::abs(r.real) >= 100 || std::abs(r.simulated) >= 100;
-      if (std::isinf(r.value)) {
-        std::snprintf(buf, sizeof buf,
-                      big ? "| %s | %.0f | %.0f | undefined (second is 0) | ±%.0f %% | %s |\n"
-                          : "| %s | %.4f | %.4f | undefined (second is 0) | ±%.0f %% | %s |\n",
-                      r.quantity.c_str(), r.simulated, r.real, 100.0 * r.target,
-                      r.within() ? "yes" : "**no**");
-        out << buf;
-        continue;
-      }
+      char gap[32];
+      if (std::isinf(r.value))
+        std::snprintf(gap, sizeof gap, "undefined (second is 0)");
+      else
+        std::snprintf(gap, sizeof gap, "%+.1f %%", 100.0 * r.value);
       std::snprintf(buf, sizeof buf,
-                    big ? "| %s | %.0f | %.0f | %+.1f %% | ±%.0f %% | %s |\n"
-                        : "| %s | %.4f | %.4f | %+.1f %% | ±%.0f %% | %s |\n",
-                    r.quantity.c_str(), r.simulated, r.real, 100.0 * r.value, 100.0 * r.target,
+                    big ? "| %s | %.0f | %.0f | %s | ±%.0f %% | %s |\n"
+                        : "| %s | %.4f | %.4f | %s | ±%.0f %% | %s |\n",
+                    r.quantity.c_str(), r.simulated, r.real, gap, 100.0 * r.target,
                     r.within() ? "yes" : "**no**");
     } else {
       std::snprintf(buf, sizeof buf, "| %s | | | %.3f | ≤ %.2f | %s |\n", r.quantity.c_str(),
