@@ -1,5 +1,6 @@
-// model_directory.h: loading a folder of model files (the apps' --models).
-// Header-only, for the apps (vote3deep_detect, vote3deep_demo).
+// model_directory.h: loading a folder of model files (the apps' --models) and the refinement
+// options that override the models' refinements.  Header-only, for the apps (vote3deep_detect,
+// vote3deep_demo) and the ROS node.
 #pragma once
 
 #include <algorithm>
@@ -9,14 +10,17 @@
 #include <vector>
 
 #include "app_common.h"
+#include "pcl_vote3deep/detection/default_refinement.h"
 #include "pcl_vote3deep/engine/model_file.h"
 
 namespace pcl_vote3deep {
 namespace app {
 
 /// Loads every *.v3dmodel in dir whose class is in `classes` (all if empty), sorted by file
-/// name.  Throws IoError if dir is not a folder, ModelFileError for a bad model, and
-/// UsageError if a wanted class has no model or two models share a class.
+/// name; a model whose file names no refinement gets its class's default (refinementOrDefault:
+/// what the apps gave every model before files carried one).  Throws IoError if dir is not a
+/// folder, ModelFileError for a bad model, and UsageError if a wanted class has no model or two
+/// models share a class.
 inline std::vector<Model> loadModelDirectory(const std::string& dir,
                                              const std::set<std::string>& classes) {
   namespace fs = std::filesystem;
@@ -31,6 +35,7 @@ inline std::vector<Model> loadModelDirectory(const std::string& dir,
   for (const std::string& f : files) {
     Model m = loadModel(f);
     if (!classes.empty() && !classes.count(m.metadata.class_name)) continue;
+    m.metadata.refinement = refinementOrDefault(m.metadata);
     if (!found.insert(m.metadata.class_name).second)
       throw UsageError(dir + ": two models for class " + m.metadata.class_name +
                        " (keep one per class)");
@@ -42,21 +47,46 @@ inline std::vector<Model> loadModelDirectory(const std::string& dir,
   return out;
 }
 
-/// Applies --refine-heading, --refine-centre and --refine-box (texts `heading`, `centre`, `box`)
-/// to the detector.  A value the user gave (not the default) must name classes of the loaded
+/// The refinement options' texts, as given.
+struct RefinementOptions {
+  std::string heading, centre, box;
+};
+
+/// Adds --refine-heading, --refine-centre and --refine-box to `opts`, parsed into `r`.  Without
+/// them each class gets the refinement its model file asks for (the bundled models: the box fit
+/// for cars, the centre refinement for pedestrians and cyclists).
+inline void addRefinementOptions(boost::program_options::options_description& opts,
+                                 RefinementOptions& r) {
+  namespace po = boost::program_options;
+  opts.add_options()(
+      "refine-heading", po::value(&r.heading),
+      "classes whose headings are fitted to their points within their orientation bin, or "
+      "'none' for the paper's bin headings (default: the models'; docs/detection.md: heading "
+      "refinement)")(
+      "refine-centre", po::value(&r.centre),
+      "classes whose centres are moved across the line of sight onto their points, or 'none' "
+      "for the paper's score-cell centres (default: the models'; docs/detection.md: centre "
+      "refinement)")(
+      "refine-box", po::value(&r.box),
+      "classes whose boxes (heading, size, centre) are fitted to the faces of them the sensor "
+      "sees, with their model's size prior (KITTI's label sizes for Car, Pedestrian and Cyclist "
+      "models without one), or 'none' (default: the models'; docs/detection.md: box fit)");
+}
+
+/// Applies the refinement options the user gave to the detector (the others keep the models'
+/// refinements, set by configureFromModels).  A value given must name classes of the loaded
 /// models, as --classes must: "car" or "Truck" is a usage error, not a silent "none".
 template <typename Detector>
 void applyRefinementOptions(Detector& detector, const boost::program_options::variables_map& vm,
-                            const std::string& heading, const std::string& centre,
-                            const std::string& box, const std::vector<Model>& models) {
+                            const RefinementOptions& r, const std::vector<Model>& models) {
   std::set<std::string> loaded;
   for (const Model& m : models) loaded.insert(m.metadata.class_name);
-  detector.setHeadingRefinement(parseRefinedClasses(
-      "--refine-heading", heading, vm["refine-heading"].defaulted() ? nullptr : &loaded));
-  detector.setCentreRefinement(parseRefinedClasses(
-      "--refine-centre", centre, vm["refine-centre"].defaulted() ? nullptr : &loaded));
-  detector.setBoxFit(
-      parseRefinedClasses("--refine-box", box, vm["refine-box"].defaulted() ? nullptr : &loaded));
+  if (vm.count("refine-heading"))
+    detector.setHeadingRefinement(parseRefinedClasses("--refine-heading", r.heading, &loaded));
+  if (vm.count("refine-centre"))
+    detector.setCentreRefinement(parseRefinedClasses("--refine-centre", r.centre, &loaded));
+  if (vm.count("refine-box"))
+    detector.setBoxFit(parseRefinedClasses("--refine-box", r.box, &loaded));
 }
 
 }  // namespace app

@@ -23,9 +23,6 @@
 #include "app_common.h"
 #include "intensity_options.h"
 #include "model_directory.h"
-#include "pcl_vote3deep/detection/box_fit.h"
-#include "pcl_vote3deep/detection/centre_refinement.h"
-#include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/kitti_results.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/bundled_model_directory.h"
@@ -55,10 +52,8 @@ std::string sibling(const fs::path& frame, const std::string& folder, const std:
 int body(int argc, char** argv) {
   std::string frame, calib_file, image_file, labels_file, models_dir, prefix, classes,
       orientations_text = "0", threads_text = "0", threshold_text, top_text = "0",
-      intensity_scale_text = "1", intensity_constant_text,
-      refine_heading = app::joinNames(defaultHeadingRefinementClasses()),
-      refine_centre = app::joinNames(defaultCentreRefinementClasses()),
-      refine_box = app::joinNames(defaultBoxFitClasses());
+      intensity_scale_text = "1", intensity_constant_text;
+  app::RefinementOptions refine;
   po::options_description opts("vote3deep_demo FRAME [options]");
   opts.add_options()("help,h", "this help")(
       "calib,c", po::value(&calib_file), "KITTI calib file (default: the frame's in a KITTI tree)")(
@@ -71,20 +66,14 @@ int body(int argc, char** argv) {
       "output prefix: writes PREFIX_bev.png, PREFIX_camera.png (default: the frame id)")(
       "orientations", po::value(&orientations_text), "orientations (default: the models')")(
       "threads,t", po::value(&threads_text), "threads (default: all cores)")(
-      "refine-heading", po::value(&refine_heading)->default_value(refine_heading),
-      "classes whose headings are fitted to their points, or 'none' (README: heading "
-      "refinement)")("refine-centre", po::value(&refine_centre)->default_value(refine_centre),
-                     "classes whose centres are moved onto their points across the line of "
-                     "sight, or 'none' (README: centre refinement)")(
-      "refine-box", po::value(&refine_box)->default_value(refine_box),
-      "classes whose boxes are fitted to the faces the sensor sees, or 'none' "
-      "(docs/detection.md: box fit)")("threshold", po::value(&threshold_text),
-                                      "score threshold for every class (default: the models')")(
+      "threshold", po::value(&threshold_text),
+      "score threshold for every class (default: the models')")(
       "top", po::value(&top_text), "at most this many detections per class (default: all)")(
       "intensity-scale", po::value(&intensity_scale_text)->default_value(intensity_scale_text),
       app::kIntensityScaleHelp)("intensity-constant", po::value(&intensity_constant_text),
                                 app::kIntensityConstantHelp)("frame", po::value(&frame),
                                                              "the point cloud");
+  app::addRefinementOptions(opts, refine);
   po::positional_options_description pos;
   pos.add("frame", 1);
   po::variables_map vm;
@@ -125,7 +114,7 @@ int body(int argc, char** argv) {
   if (orientations > 0) detector.setNumOrientations(orientations);
   detector.setNumThreads(threads);
   detector.setIntensityScale(intensity_scale);
-  app::applyRefinementOptions(detector, vm, refine_heading, refine_centre, refine_box, models);
+  app::applyRefinementOptions(detector, vm, refine, models);
   const int top = app::parseInteger<int>("--top", top_text, 0, 1 << 20);
   if (!threshold_text.empty()) {
     const double t = app::parseReal("--threshold", threshold_text);

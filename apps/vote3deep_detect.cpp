@@ -36,10 +36,7 @@
 #include "app_common.h"
 #include "intensity_options.h"
 #include "model_directory.h"
-#include "pcl_vote3deep/detection/box_fit.h"
-#include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/detection_json.h"
-#include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/kitti_results.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/bundled_model_directory.h"
@@ -128,7 +125,7 @@ struct Options {
   std::set<std::string> classes;  ///< empty: every class of the models folder
   bool json = false;              ///< --format json
   int orientations = 0, threads = 0, shard_k = 0, shard_n = 1;
-  std::string refine_heading, refine_centre, refine_box;
+  app::RefinementOptions refine;
   po::variables_map vm;
   std::optional<std::array<double, 6>> crop;
   std::optional<double> nms_overlap, threshold;
@@ -158,9 +155,6 @@ std::optional<Options> parseOptions(int argc, char** argv, const std::string& cr
   std::string classes, shard, orientations_text = "0", threads_text = "0", nms_text,
                               nms_measure = "bev", threshold_text, format = "kitti", crop,
                               intensity_scale_text = "1", intensity_constant_text;
-  o.refine_heading = app::joinNames(defaultHeadingRefinementClasses());
-  o.refine_centre = app::joinNames(defaultCentreRefinementClasses());
-  o.refine_box = app::joinNames(defaultBoxFitClasses());
   po::options_description opts("vote3deep_detect INPUT... --output DIR [options]");
   opts.add_options()("help,h", "this help")("output,o", po::value(&o.output),
                                             "folder for the result files (<id>.txt or <id>.json)")(
@@ -181,15 +175,6 @@ std::optional<Options> parseOptions(int argc, char** argv, const std::string& cr
       "crop", po::value(&crop), crop_help.c_str())(
       "stats", po::value(&o.stats_file), "JSON file: per-frame timing, cells, sparsity, memory")(
       "overwrite", po::bool_switch(&o.overwrite), "redo frames whose result file exists")(
-      "refine-heading", po::value(&o.refine_heading)->default_value(o.refine_heading),
-      "classes whose headings are fitted to their points within their orientation bin, or "
-      "'none' for the paper's bin headings (docs/detection.md: heading refinement)")(
-      "refine-centre", po::value(&o.refine_centre)->default_value(o.refine_centre),
-      "classes whose centres are moved across the line of sight onto their points, or 'none' "
-      "for the paper's score-cell centres (docs/detection.md: centre refinement)")(
-      "refine-box", po::value(&o.refine_box)->default_value(o.refine_box),
-      "classes whose boxes (heading, size, centre) are fitted to the faces of them the sensor "
-      "sees, with KITTI's label sizes as the prior, or 'none' (docs/detection.md: box fit)")(
       "shard", po::value(&shard), "K/N: only every N-th frame from offset K")(
       "nms-overlap", po::value(&nms_text),
       "NMS: maximum overlap of kept boxes (default: the models')")(
@@ -201,6 +186,7 @@ std::optional<Options> parseOptions(int argc, char** argv, const std::string& cr
       app::kIntensityScaleHelp)("intensity-constant", po::value(&intensity_constant_text),
                                 app::kIntensityConstantHelp)("input", po::value(&o.inputs),
                                                              "clouds and folders");
+  app::addRefinementOptions(opts, o.refine);
   po::positional_options_description pos;
   pos.add("input", -1);
   if (!app::parseCommandLine(argc, argv, opts, pos, o.vm)) return std::nullopt;
@@ -241,8 +227,7 @@ void configureDetector(Vote3DeepDetector<pcl::PointXYZI>& detector,
   if (o.orientations > 0) detector.setNumOrientations(o.orientations);
   detector.setNumThreads(o.threads);
   detector.setIntensityScale(o.intensity_scale);
-  app::applyRefinementOptions(detector, o.vm, o.refine_heading, o.refine_centre, o.refine_box,
-                              models);
+  app::applyRefinementOptions(detector, o.vm, o.refine, models);
   if (o.crop) {
     const std::array<double, 6>& c = *o.crop;
     detector.setCropBox(Eigen::Vector3d(c[0], c[1], c[2]).cast<float>(),

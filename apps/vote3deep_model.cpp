@@ -4,14 +4,20 @@
 // validation set (scripts/calibrate_thresholds.sh), the number of orientation bins the detector
 // runs the network at (e.g. fewer than it was trained for, for speed, when heading refinement
 // recovers the accuracy), the box its detections report (e.g. KITTI's label convention for the
-// class, io/kitti_label_convention.h).  Each change is recorded in the copy's provenance.
+// class, io/kitti_label_convention.h), the refinement after NMS its detections get and the box
+// fit's size prior (ModelMetadata::refinement; a class of one's own, a Van or a Truck, or a car
+// model for another LiDAR gets the box fit with its own prior).  Each change is recorded in the
+// copy's provenance.
+#include <algorithm>
 #include <boost/program_options.hpp>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "app_common.h"
+#include "pcl_vote3deep/detection/default_refinement.h"
 #include "pcl_vote3deep/engine/model_file.h"
 #include "pcl_vote3deep/geometry/angle.h"
 #include "pcl_vote3deep/io/kitti_label_convention.h"
@@ -20,6 +26,50 @@ namespace po = boost::program_options;
 using namespace pcl_vote3deep;
 
 namespace {
+
+/// "box_fit, size prior 3.88/0.41 x 1.63/0.13 x 1.53/0.13 m (mean/sd, l x w x h)", "centre".
+std::string refinementText(const ModelRefinement& r) {
+  std::string text = boxRefinementName(r.method);
+  if (r.method != BoxRefinement::kBoxFit) return text;
+  const BoxSizePrior& p = r.size_prior;
+  char prior[160];
+  std::snprintf(prior, sizeof(prior),
+                ", size prior %.2f/%.2f x %.2f/%.2f x %.2f/%.2f m (mean/sd, l x w x h)",
+                p.length.mean, p.length.sd, p.width.mean, p.width.sd, p.height.mean, p.height.sd);
+  return text + prior;
+}
+
+/// The model's refinement as the file gives it, or what the apps give a file without one.
+std::string fileRefinementText(const ModelMetadata& md) {
+  if (md.refinement) return refinementText(*md.refinement);
+  return "not in the file (the apps give its class " +
+         refinementText(defaultRefinement(md.class_name)) + ")";
+}
+
+/// --set-size-prior's text: six positive sizes (mean and sd of length, width, height) or
+/// 'kitti', KITTI's label convention of `class_name`.
+BoxSizePrior parseSizePrior(const std::string& text, const std::string& class_name) {
+  if (text == "kitti") {
+    const auto k = kittiLabelConvention(class_name);
+    if (!k)
+      throw app::UsageError(
+          "--set-size-prior kitti: KITTI's label convention covers Car, Pedestrian and "
+          "Cyclist, not '" +
+          class_name + "'");
+    return *k;
+  }
+  const std::vector<double> v = app::parseRealList("--set-size-prior", text);
+  const bool positive = v.size() == 6 && std::all_of(v.begin(), v.end(), [](double x) {
+                          return x > 0.0 && x <= kModelBounds.max_box_size;
+                        });
+  if (!positive)
+    throw app::UsageError(
+        "--set-size-prior takes six positive sizes in m (LENGTH_MEAN,LENGTH_SD,WIDTH_MEAN,"
+        "WIDTH_SD,HEIGHT_MEAN,HEIGHT_SD) or 'kitti', not '" +
+        text + "'");
+  auto f = [&](std::size_t i) { return static_cast<float>(v[i]); };
+  return BoxSizePrior{{f(0), f(1)}, {f(2), f(3)}, {f(4), f(5)}};
+}
 
 void print(const std::string& path, const Model& m) {
   const ModelMetadata& md = m.metadata;
@@ -32,6 +82,7 @@ void print(const std::string& path, const Model& m) {
               md.detectionBox().width, md.detectionBox().height);
   std::printf("  score threshold %.4g, NMS overlap %.2f, features %s\n", md.score_threshold,
               md.nms_overlap, md.features.c_str());
+  std::printf("  refinement after NMS: %s\n", fileRefinementText(md).c_str());
   std::printf("  %zu layers, receptive field %dx%dx%d cells, %zu parameters\n",
               m.network->numLayers(), rf.x, rf.y, rf.z, m.network->parameterCount());
   for (std::size_t i = 0; i < m.network->numLayers(); ++i) {
@@ -43,12 +94,13 @@ void print(const std::string& path, const Model& m) {
 }
 
 int run(int argc, char** argv) {
-  std::string file, out, threshold, bins_text, box_text, note;
+  std::string file, out, threshold, bins_text, box_text, refinement_text, prior_text, note;
   po::options_description desc(
       "vote3deep_model: show a model file, or write a copy with another score threshold,\n"
-      "orientation count or reported box\n"
+      "orientation count, reported box or refinement\n"
       "usage: vote3deep_model FILE [--set-threshold T] [--set-bins N] [--set-box L,W,H|kitti] "
-      "-o FILE2 [--note TEXT]]\n"
+      "[--set-refinement none|heading|centre|box_fit [--set-size-prior "
+      "LM,LSD,WM,WSD,HM,HSD|kitti]] -o FILE2 [--note TEXT]]\n"
       "Options");
   desc.add_options()("help,h", "show this help")("input", po::value(&file),
                                                  "FILE (positional): the model file (.v3dmodel)")(
@@ -59,6 +111,13 @@ int run(int argc, char** argv) {
       "the box (length,width,height in m) the copy's detections report, or 'kitti': the mean "
       "KITTI label of the model's class (Car 3.88 x 1.63 x 1.53, Pedestrian 0.84 x 0.66 x "
       "1.76, Cyclist 1.76 x 0.60 x 1.74)")(
+      "set-refinement", po::value(&refinement_text),
+      "the refinement after NMS the copy's detections get: none, heading, centre or box_fit "
+      "(docs/detection.md: refinements in the model file)")(
+      "set-size-prior", po::value(&prior_text),
+      "the box fit's size prior: mean and sd of length, width and height in m "
+      "(LM,LSD,WM,WSD,HM,HSD), or 'kitti': KITTI's label convention of the model's class "
+      "(default with --set-refinement box_fit: the model's prior, else 'kitti')")(
       "output,o", po::value(&out), "where to write the copy (may be FILE itself)")(
       "note", po::value(&note), "why, recorded in the copy's provenance");
   po::positional_options_description pos;
@@ -69,10 +128,12 @@ int run(int argc, char** argv) {
           {{"--file", "", "FILE as an argument"}, {"--out", "--output", "-o/--output"}}))
     return app::kExitSuccess;
   if (file.empty()) throw app::UsageError("no model FILE given");
-  const bool edit_any = !threshold.empty() || !bins_text.empty() || !box_text.empty();
+  const bool edit_any = !threshold.empty() || !bins_text.empty() || !box_text.empty() ||
+                        !refinement_text.empty() || !prior_text.empty();
   if (edit_any != !out.empty())
     throw app::UsageError(
-        "-o/--output goes with --set-threshold, --set-bins or --set-box, and they with it");
+        "-o/--output goes with --set-threshold, --set-bins, --set-box, --set-refinement or "
+        "--set-size-prior, and they with it");
   Model m;
   {
     app::InputScope scope(file);
@@ -119,6 +180,31 @@ int run(int argc, char** argv) {
                   was.length, was.width, was.height, b.length, b.width, b.height);
     edits.push_back(text + why);
     m.metadata.output_box = b;
+  }
+  if (!refinement_text.empty() || !prior_text.empty()) {
+    const std::optional<ModelRefinement>& was = m.metadata.refinement;
+    ModelRefinement r = was.value_or(ModelRefinement());
+    if (!refinement_text.empty()) {
+      try {
+        r.method = parseBoxRefinement(refinement_text, "--set-refinement");
+      } catch (const std::invalid_argument& e) {
+        throw app::UsageError(e.what());
+      }
+    }
+    if (r.method != BoxRefinement::kBoxFit) {
+      if (!prior_text.empty())
+        throw app::UsageError(
+            "--set-size-prior is the box fit's: it goes with --set-refinement "
+            "box_fit (or a model whose refinement is box_fit)");
+      r.size_prior = BoxSizePrior();
+    } else if (!prior_text.empty() || !was || was->method != BoxRefinement::kBoxFit) {
+      r.size_prior =
+          parseSizePrior(prior_text.empty() ? "kitti" : prior_text, m.metadata.class_name);
+    }
+    edits.push_back("refinement " +
+                    (was ? refinementText(*was) : std::string("(none in the file)")) + " -> " +
+                    refinementText(r) + why);
+    m.metadata.refinement = r;
   }
   // Provenance is the trainer's JSON object; the edits are appended to its "edits" list
   // (free-text provenance gets them as lines).

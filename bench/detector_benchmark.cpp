@@ -29,9 +29,7 @@
 #include <vector>
 
 #include "app_common.h"
-#include "pcl_vote3deep/detection/box_fit.h"
-#include "pcl_vote3deep/detection/centre_refinement.h"
-#include "pcl_vote3deep/detection/heading_refinement.h"
+#include "pcl_vote3deep/detection/default_refinement.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/paper_models.h"
 #include "pcl_vote3deep/geometry/order_statistics.h"
@@ -113,7 +111,8 @@ int run(int argc, char** argv) {
   if (models.empty()) {
     models = untrainedPaperModels();
     model_note = "untrained He-initialised Car B / Pedestrian D / Cyclist D, 8 filters";
-  }
+  }  // The refinements as vote3deep_detect gives them: the models', or their class's default.
+  for (Model& m : models) m.metadata.refinement = refinementOrDefault(m.metadata);
 
   std::vector<Frame> frames;
   for (const char* set : {"kitti_sample", "kitti_extra"}) {
@@ -153,9 +152,6 @@ int run(int argc, char** argv) {
         det.setModels(models);
         det.setNumOrientations(n);
         det.setNumThreads(t);
-        det.setHeadingRefinement(defaultHeadingRefinementClasses());  // as vote3deep_detect
-        det.setCentreRefinement(defaultCentreRefinementClasses());
-        det.setBoxFit(defaultBoxFitClasses());
         if (engine_parallel)
           det.setParallelism(Vote3DeepDetector<pcl::PointXYZI>::Parallelism::kEngine);
         std::vector<double> total, feat, cells;
@@ -262,9 +258,6 @@ int run(int argc, char** argv) {
     Vote3DeepDetector<pcl::PointXYZI> det;
     det.setModels(models);
     det.setNumThreads(threads.back());
-    det.setHeadingRefinement(defaultHeadingRefinementClasses());
-    det.setCentreRefinement(defaultCentreRefinementClasses());
-    det.setBoxFit(defaultBoxFitClasses());
     std::vector<Detection> d;
     const double start = currentRssMiB();
     double after_first = 0;

@@ -9,6 +9,7 @@
 set(VOTE3DEEP_PUBLIC_HEADERS
   pcl_vote3deep/detection/box_fit.h
   pcl_vote3deep/detection/centre_refinement.h
+  pcl_vote3deep/detection/default_refinement.h
   pcl_vote3deep/detection/detection.h
   pcl_vote3deep/detection/heading_refinement.h
   pcl_vote3deep/detection/intensity_scale.h
@@ -42,6 +43,7 @@ set(VOTE3DEEP_PUBLIC_HEADERS
   pcl_vote3deep/features/voxel_feature_estimation.h
   pcl_vote3deep/geometry/angle.h
   pcl_vote3deep/geometry/axis_aligned_box.h
+  pcl_vote3deep/geometry/box_size_prior.h
   pcl_vote3deep/geometry/oriented_box.h
   pcl_vote3deep/geometry/overlap_criterion.h
   pcl_vote3deep/geometry/rotated_rectangle.h

@@ -4,8 +4,6 @@
 // found by the library (bundledModelDirectory()), run on one cloud (.bin/.pcd/.ply) with the
 // models' own settings, as vote3deep_detect does; prints one line per detection.  The test
 // snippets_match_examples checks that the README's snippet is this program's text.
-#include <pcl_vote3deep/detection/centre_refinement.h>
-#include <pcl_vote3deep/detection/heading_refinement.h>
 #include <pcl_vote3deep/detection/vote3deep_detector.h>
 #include <pcl_vote3deep/engine/bundled_model_directory.h>
 #include <pcl_vote3deep/engine/model_file.h>
@@ -28,8 +26,6 @@ int main(int argc, char** argv) {
     pcl_vote3deep::Vote3DeepDetector<pcl::PointXYZI> detector;
     for (const char* name : {"car", "pedestrian", "cyclist"})
       detector.addModel(pcl_vote3deep::loadModel(models + "/" + name + ".v3dmodel"));
-    detector.setHeadingRefinement(pcl_vote3deep::defaultHeadingRefinementClasses());
-    detector.setCentreRefinement(pcl_vote3deep::defaultCentreRefinementClasses());
     detector.setInputCloud(cloud);                     // setIndices() is honoured
     std::vector<pcl_vote3deep::Detection> detections;  // class, score, sensor-frame box
     detector.detect(detections);

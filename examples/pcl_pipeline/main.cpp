@@ -8,8 +8,6 @@
 #include <pcl/filters/extract_indices.h>
 #include <pcl/filters/passthrough.h>
 #include <pcl/io/pcd_io.h>
-#include <pcl_vote3deep/detection/centre_refinement.h>
-#include <pcl_vote3deep/detection/heading_refinement.h>
 #include <pcl_vote3deep/detection/vote3deep_detector.h>
 #include <pcl_vote3deep/engine/model_file.h>
 #include <pcl_vote3deep/io/point_cloud_io.h>
@@ -43,12 +41,9 @@ int main(int argc, char** argv) {
     for (const auto& e : std::filesystem::directory_iterator(argv[2]))
       if (e.path().extension() == ".v3dmodel")
         detector.addModel(pcl_vote3deep::loadModel(e.path().string()));
-    // Car headings and boxes fitted to their points, pedestrians and cyclists put on the ground
-    // and onto their points across the line of sight, as vote3deep_detect does (not in the
-    // paper).
-    detector.setHeadingRefinement(pcl_vote3deep::defaultHeadingRefinementClasses());
-    detector.setCentreRefinement(pcl_vote3deep::defaultCentreRefinementClasses());
-    detector.setBoxFit(pcl_vote3deep::defaultBoxFitClasses());  // cars boxed on their points
+    // Each model brings its refinement after NMS (not in the paper; addModel applies it): the
+    // bundled car's boxes fitted to their points, pedestrians and cyclists put on the ground and
+    // onto their points across the line of sight, as vote3deep_detect does.
     detector.setInputCloud(cropped);
     std::vector<pcl_vote3deep::Detection> detections;
     detector.detect(detections);

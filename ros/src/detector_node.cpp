@@ -6,9 +6,6 @@
 #include <vector>
 
 #include "model_directory.h"
-#include "pcl_vote3deep/detection/box_fit.h"
-#include "pcl_vote3deep/detection/centre_refinement.h"
-#include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/intensity_scale.h"
 #include "pcl_vote3deep/engine/bundled_model_directory.h"
 #include "pcl_vote3deep/geometry/number_text.h"
@@ -67,17 +64,16 @@ DetectorNode::DetectorNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
     for (const std::string& c : app::parseNameList("~classes", classes)) wanted.insert(c);
   const std::vector<pcl_vote3deep::Model> models = app::loadModelDirectory(models_dir, wanted);
   detector_.setModels(models);  // configureFromModels: thresholds, NMS overlaps, orientations
-  detector_.setHeadingRefinement(app::parseRefinedClasses(
-      "~refine_heading",
-      textParam(private_nh, "refine_heading",
-                app::joinNames(pcl_vote3deep::defaultHeadingRefinementClasses()))));
-  detector_.setCentreRefinement(app::parseRefinedClasses(
-      "~refine_centre",
-      textParam(private_nh, "refine_centre",
-                app::joinNames(pcl_vote3deep::defaultCentreRefinementClasses()))));
-  detector_.setBoxFit(app::parseRefinedClasses(
-      "~refine_box",
-      textParam(private_nh, "refine_box", app::joinNames(pcl_vote3deep::defaultBoxFitClasses()))));
+  // The refinements default to the models' (configureFromModels); a parameter set overrides.
+  if (private_nh.hasParam("refine_heading"))
+    detector_.setHeadingRefinement(
+        app::parseRefinedClasses("~refine_heading", textParam(private_nh, "refine_heading", "")));
+  if (private_nh.hasParam("refine_centre"))
+    detector_.setCentreRefinement(
+        app::parseRefinedClasses("~refine_centre", textParam(private_nh, "refine_centre", "")));
+  if (private_nh.hasParam("refine_box"))
+    detector_.setBoxFit(
+        app::parseRefinedClasses("~refine_box", textParam(private_nh, "refine_box", "")));
   const double threads = numberParam(private_nh, "threads", 0);
   if (!(threads >= 0 && threads <= 1024 && threads == static_cast<int>(threads)))
     throw std::invalid_argument("~threads is not an integer in [0, 1024]");

@@ -14,9 +14,6 @@
 #include <string>
 #include <vector>
 
-#include "pcl_vote3deep/detection/box_fit.h"
-#include "pcl_vote3deep/detection/centre_refinement.h"
-#include "pcl_vote3deep/detection/heading_refinement.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/model_file.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
@@ -33,15 +30,12 @@ pcl::PointCloud<pcl::PointXYZI>::Ptr frame() {
 }
 
 /// The library on the same cloud, set up as vote3deep_detect does by default (no calibration):
-/// the models' own defaults (configureFromModels) and the apps' refinements.
+/// the models' own defaults (configureFromModels), their refinements included.
 std::vector<pcl_vote3deep::Detection> libraryDetections(
     const pcl::PointCloud<pcl::PointXYZI>::Ptr& cloud) {
   pcl_vote3deep::Vote3DeepDetector<pcl::PointXYZI> detector;
   for (const char* name : {"car", "cyclist", "pedestrian"})
     detector.addModel(pcl_vote3deep::loadModel(kData + "/models/" + name + ".v3dmodel"));
-  detector.setHeadingRefinement(pcl_vote3deep::defaultHeadingRefinementClasses());
-  detector.setCentreRefinement(pcl_vote3deep::defaultCentreRefinementClasses());
-  detector.setBoxFit(pcl_vote3deep::defaultBoxFitClasses());
   detector.setInputCloud(cloud);
   std::vector<pcl_vote3deep::Detection> out;
   detector.detect(out);

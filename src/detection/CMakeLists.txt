@@ -5,6 +5,7 @@ vote3deep_add_module(detection
   SOURCES
     box_fit.cpp
     centre_refinement.cpp
+    default_refinement.cpp
     detection_json.cpp
     heading_refinement.cpp
     intensity_scale.cpp

@@ -18,15 +18,15 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kFaceBand = 0.15;
 constexpr double kMinFaceSpan = 0.6;
 
-void checkInputs(const KittiLabelConvention& prior, const BoxFitOptions& o) {
+void checkInputs(const BoxSizePrior& prior, const BoxFitOptions& o) {
   if (!(o.outside_weight > 0.0f) || !(o.visible_weight >= 0.0f) || !(o.prior_weight > 0.0f) ||
       !(o.max_sds > 0.0f) || !std::isfinite(o.outside_weight) || !std::isfinite(o.visible_weight) ||
       !std::isfinite(o.prior_weight) || !std::isfinite(o.max_sds))
     throw std::invalid_argument(
         "BoxFit: weights must be finite, outside and prior > 0, visible >= 0, max_sds > 0");
-  for (const KittiLabelDimension* d : {&prior.length, &prior.width, &prior.height})
-    if (!(d->mean > 0.0f) || !(d->sd > 0.0f) || !std::isfinite(d->mean) || !std::isfinite(d->sd))
-      throw std::invalid_argument("BoxFit: the prior's means and spreads must be finite and > 0");
+  if (const char* dim = prior.invalidDimension())
+    throw std::invalid_argument(std::string("BoxFit: the prior's ") + dim +
+                                " mean and spread must be finite and > 0");
 }
 
 /// The points in a box frame: a along the heading, b across it, z above the bottom.
@@ -91,9 +91,9 @@ struct Limits {
   double mean[3], sd[3], lo[3], hi[3];
 };
 
-Limits limitsOf(const KittiLabelConvention& prior, const BoxFitOptions& o) {
+Limits limitsOf(const BoxSizePrior& prior, const BoxFitOptions& o) {
   Limits l{};
-  const KittiLabelDimension* d[3] = {&prior.length, &prior.width, &prior.height};
+  const SizeDistribution* d[3] = {&prior.length, &prior.width, &prior.height};
   for (int i = 0; i < 3; ++i) {
     l.mean[i] = d[i]->mean;
     l.sd[i] = d[i]->sd;
@@ -185,7 +185,7 @@ void startInterval(double lo, double hi, int seen, int dim, const Limits& l, dou
 }
 
 OrientedBox priorBox(const OrientedBox& box, std::optional<float> ground,
-                     const KittiLabelConvention& prior) {
+                     const BoxSizePrior& prior) {
   OrientedBox out = box;
   out.length = prior.length.mean;
   out.width = prior.width.mean;
@@ -199,7 +199,7 @@ constexpr std::size_t kMaxFitPoints = 1024;
 }  // namespace
 
 double boxFitCost(const std::vector<Eigen::Vector3f>& points, const OrientedBox& box,
-                  const Eigen::Vector2f& sensor, const KittiLabelConvention& prior,
+                  const Eigen::Vector2f& sensor, const BoxSizePrior& prior,
                   const BoxFitOptions& options) {
   checkInputs(prior, options);
   const Eigen::Vector2d origin = box.bottom_center.head<2>().cast<double>();
@@ -213,7 +213,7 @@ double boxFitCost(const std::vector<Eigen::Vector3f>& points, const OrientedBox&
 
 OrientedBox fitBox(const std::vector<Eigen::Vector3f>& points, const OrientedBox& box,
                    const Eigen::Vector2f& sensor, std::optional<float> ground,
-                   const KittiLabelConvention& prior, const BoxFitOptions& options) {
+                   const BoxSizePrior& prior, const BoxFitOptions& options) {
   checkInputs(prior, options);
   if (!box.bottom_center.allFinite() || !std::isfinite(box.yaw))
     throw std::invalid_argument("fitBox: the box's centre and heading must be finite");

@@ -21,6 +21,28 @@ constexpr std::uint32_t kMaxHeader = 16u << 20;
 
 using json = nlohmann::json;
 
+constexpr BoxRefinement kRefinements[] = {BoxRefinement::kNone, BoxRefinement::kHeading,
+                                          BoxRefinement::kCentre, BoxRefinement::kBoxFit};
+
+void checkRefinement(const ModelRefinement& r, const std::string& who) {
+  const BoxSizePrior& p = r.size_prior;
+  const std::string field = who + "metadata refinement.size_prior";
+  if (r.method != BoxRefinement::kBoxFit) {
+    for (const SizeDistribution* d : {&p.length, &p.width, &p.height})
+      if (d->mean != 0.0f || d->sd != 0.0f)
+        throw std::invalid_argument(field + " is only for the method box_fit, not " +
+                                    boxRefinementName(r.method));
+    return;
+  }
+  if (const char* dim = p.invalidDimension())
+    throw std::invalid_argument(field + "." + dim +
+                                ": mean and sd must be finite and > 0 (box_fit's size prior)");
+  for (const SizeDistribution* d : {&p.length, &p.width, &p.height})
+    if (d->mean > kModelBounds.max_box_size || d->sd > kModelBounds.max_box_size)
+      throw std::invalid_argument(field + " has a mean or sd over " +
+                                  numberText(kModelBounds.max_box_size) + " m");
+}
+
 void checkMetadata(const ModelMetadata& m, const std::string& who) {
   auto bad = [&](const std::string& what) { throw std::invalid_argument(who + what); };
   const ModelBounds& k = kModelBounds;
@@ -63,6 +85,7 @@ void checkMetadata(const ModelMetadata& m, const std::string& who) {
   if (!(m.intensity_scale >= k.min_intensity_scale && m.intensity_scale <= k.max_intensity_scale))
     bad("metadata intensity_scale " + numberText(m.intensity_scale) + " is outside [" +
         numberText(k.min_intensity_scale) + ", " + numberText(k.max_intensity_scale) + "]");
+  if (m.refinement) checkRefinement(*m.refinement, who);
 }
 
 /// Why parameter value v (index i) is refused, or "" if it is fine.
@@ -105,7 +128,62 @@ bool getBool(const json& j, const char* key, const std::string& path) {
   return v.get<bool>();
 }
 
+json sizeJson(const SizeDistribution& d) { return {{"mean", d.mean}, {"sd", d.sd}}; }
+
+SizeDistribution sizeFromJson(const json& j, const char* key, const std::string& path) {
+  const json& d = member(j, key, path);
+  const std::string p = path + "." + key;
+  return SizeDistribution{getFloat(d, "mean", p), getFloat(d, "sd", p)};
+}
+
+json refinementJson(const ModelRefinement& r) {
+  json out = {{"method", boxRefinementName(r.method)}};
+  if (r.method == BoxRefinement::kBoxFit)
+    out["size_prior"] = {{"length", sizeJson(r.size_prior.length)},
+                         {"width", sizeJson(r.size_prior.width)},
+                         {"height", sizeJson(r.size_prior.height)}};
+  return out;
+}
+
+ModelRefinement refinementFromJson(const json& j) {
+  const std::string path = "metadata.refinement";
+  ModelRefinement r;
+  r.method = parseBoxRefinement(getString(j, "method", path), path + ".method");
+  if (j.contains("size_prior")) {
+    const json& p = member(j, "size_prior", path);
+    const std::string pp = path + ".size_prior";
+    r.size_prior = BoxSizePrior{sizeFromJson(p, "length", pp), sizeFromJson(p, "width", pp),
+                                sizeFromJson(p, "height", pp)};
+  } else if (r.method == BoxRefinement::kBoxFit) {
+    throw std::invalid_argument("missing " + path + ".size_prior (the method box_fit needs it)");
+  }
+  return r;
+}
+
 }  // namespace
+
+const char* boxRefinementName(BoxRefinement method) {
+  switch (method) {
+    case BoxRefinement::kNone:
+      return "none";
+    case BoxRefinement::kHeading:
+      return "heading";
+    case BoxRefinement::kCentre:
+      return "centre";
+    case BoxRefinement::kBoxFit:
+      return "box_fit";
+  }
+  return "none";
+}
+
+BoxRefinement parseBoxRefinement(const std::string& name, const std::string& field) {
+  std::string names;
+  for (BoxRefinement r : kRefinements) {
+    if (name == boxRefinementName(r)) return r;
+    names += std::string(names.empty() ? "" : ", ") + boxRefinementName(r);
+  }
+  throw std::invalid_argument(field + " \"" + name + "\" is not a refinement (" + names + ")");
+}
 
 std::uint32_t crc32(const std::uint8_t* data, std::size_t n, std::uint32_t crc) {
   return static_cast<std::uint32_t>(::crc32_z(crc, data, n));  // zlib's CRC-32
@@ -146,6 +224,7 @@ std::vector<std::uint8_t> serializeModel(const Network& net, const ModelMetadata
       {"features", m.features},
       {"intensity_scale", m.intensity_scale},
       {"provenance", m.provenance}};
+  if (m.refinement) meta["refinement"] = refinementJson(*m.refinement);
   if (m.output_box.length > 0.0f)
     meta["output_box"] = {{"length", m.output_box.length},
                           {"width", m.output_box.width},
@@ -263,6 +342,8 @@ Model parseModel(const std::vector<std::uint8_t>& b, const std::string& source) 
       m.output_box.width = getFloat(ob, "width", "metadata.output_box");
       m.output_box.height = getFloat(ob, "height", "metadata.output_box");
     }
+    if (meta.contains("refinement"))
+      m.refinement = refinementFromJson(member(meta, "refinement", "metadata"));
     checkMetadata(m, "");
     const json& pc = member(header, "parameter_count", "header");
     if (!pc.is_number_unsigned())

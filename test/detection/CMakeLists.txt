@@ -1,6 +1,6 @@
 # Detector tests: orientation convention, grid mapping, NMS, robustness, thread independence.
 vote3deep_add_gtest(test_detection
-  SOURCES test_box_fit.cpp test_centre_refinement.cpp test_detector.cpp test_heading_refinement.cpp test_nms.cpp
+  SOURCES test_box_fit.cpp test_centre_refinement.cpp test_default_refinement.cpp test_detector.cpp test_heading_refinement.cpp test_nms.cpp
           test_kitti_results.cpp test_detection_json.cpp
   LIBS pcl_vote3deep_detection nlohmann_json::nlohmann_json)
 if(TARGET vote3deep_detect AND TARGET vote3deep_eval AND TARGET vote3deep_demo)

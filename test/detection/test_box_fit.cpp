@@ -11,6 +11,7 @@
 #include "pcl_vote3deep/detection/box_fit.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/geometry/angle.h"
+#include "pcl_vote3deep/io/kitti_label_convention.h"
 
 using namespace pcl_vote3deep;
 
@@ -292,12 +293,12 @@ TEST(BoxFit, RejectsInvalidOptionsAndPriors) {
   EXPECT_TRUE(std::isinf(boxFitCost(pts, huge, sensor, kCar, BoxFitOptions())));
 }
 
-TEST(Vote3DeepDetector, BoxFitFitsListedClassesOnly) {
-  const OrientedBox truth =
-      OrientedBox::fromCenter(Eigen::Vector3f(12.0f, -3.0f, -0.9f), 4.3f, 1.75f, 1.5f, 0.65f);
-  // The faces a sensor at the origin sees (the cloud's sensor_origin_).
+namespace {
+/// The faces of `truth` a sensor at the origin (the cloud's sensor_origin_) sees, 5 cm apart,
+/// as a cloud of intensity 0.5.
+pcl::PointCloud<pcl::PointXYZI>::Ptr faceCloud(const OrientedBox& truth, unsigned seed) {
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
-  std::mt19937 rng(1);
+  std::mt19937 rng(seed);
   for (const Eigen::Vector3f& q : visibleFaces(truth, Eigen::Vector2f::Zero(), 0.05f, 0.0f, rng)) {
     pcl::PointXYZI p;
     p.x = q.x();
@@ -306,6 +307,14 @@ TEST(Vote3DeepDetector, BoxFitFitsListedClassesOnly) {
     p.intensity = 0.5f;
     cloud->push_back(p);
   }
+  return cloud;
+}
+}  // namespace
+
+TEST(Vote3DeepDetector, BoxFitFitsListedClassesOnly) {
+  const OrientedBox truth =
+      OrientedBox::fromCenter(Eigen::Vector3f(12.0f, -3.0f, -0.9f), 4.3f, 1.75f, 1.5f, 0.65f);
+  const auto cloud = faceCloud(truth, 1);
   Vote3DeepDetector<pcl::PointXYZI> det;
   test::useTemplateModel(det, test::templateModel("Car", 4.0f, 1.6f, 1.4f, 4, 60.0f), cloud);
   std::vector<Detection> plain, fitted, other;
@@ -329,4 +338,86 @@ TEST(Vote3DeepDetector, BoxFitFitsListedClassesOnly) {
   EXPECT_FLOAT_EQ(other.front().box.bottom_center.x(), plain.front().box.bottom_center.x());
   EXPECT_THROW(det.setBoxFit({"Car"}, -1.0f), std::invalid_argument);
   EXPECT_THROW(det.setBoxFit({"Car"}, 0.2f, NAN), std::invalid_argument);
+}
+
+// A model of one's own class whose file asks for the box fit (a "Van" with its own size prior):
+// configureFromModels runs the fit for it with that prior; explicit setters after it win.
+TEST(Vote3DeepDetector, ConfigureFromModelsAppliesTheModelsRefinement) {
+  const OrientedBox truth =
+      OrientedBox::fromCenter(Eigen::Vector3f(12.0f, -3.0f, -0.9f), 5.6f, 2.0f, 1.9f, 0.65f);
+  const auto cloud = faceCloud(truth, 2);
+  // The van's prior: length 5.7 +- 0.2 m, width 1.95 +- 0.1 m (max_sds 2), unlike its fixed
+  // box (5.2 x 2.2 x 2.1 m: the template plus 0.4 m) and unlike KITTI's car.
+  const BoxSizePrior van_prior{{5.7f, 0.1f}, {1.95f, 0.05f}, {1.9f, 0.1f}};
+  Model van = test::templateModel("Van", 4.8f, 1.8f, 1.7f, 4, 60.0f);
+  Vote3DeepDetector<pcl::PointXYZI> plain_det;
+  test::useTemplateModel(plain_det, van, cloud);  // no refinement in the metadata: none
+  EXPECT_TRUE(plain_det.getBoxFit().empty());
+  EXPECT_TRUE(plain_det.getHeadingRefinement().empty());
+  std::vector<Detection> plain;
+  plain_det.detect(plain);
+  ASSERT_FALSE(plain.empty());
+  EXPECT_FLOAT_EQ(plain.front().box.length, van.metadata.box.length);
+
+  van.metadata.refinement = ModelRefinement{BoxRefinement::kBoxFit, van_prior};
+  Vote3DeepDetector<pcl::PointXYZI> det;
+  test::useTemplateModel(det, van, cloud);
+  EXPECT_EQ(det.getBoxFit(), std::vector<std::string>{"Van"});
+  EXPECT_EQ(det.getHeadingRefinement(), std::vector<std::string>{"Van"});  // the fit's start
+  EXPECT_TRUE(det.getCentreRefinement().empty());
+  std::vector<Detection> fitted;
+  det.detect(fitted);
+  ASSERT_EQ(fitted.size(), plain.size());
+  EXPECT_FLOAT_EQ(fitted.front().score, plain.front().score);
+  // The size within the prior's range (mean +- 2 sd), the box on the points.
+  EXPECT_GE(fitted.front().box.length, 5.5f - 1e-3f);
+  EXPECT_LE(fitted.front().box.length, 5.9f + 1e-3f);
+  EXPECT_GE(fitted.front().box.width, 1.85f - 1e-3f);
+  EXPECT_LE(fitted.front().box.width, 2.05f + 1e-3f);
+  EXPECT_GT(bevOverlap(fitted.front().box, truth), bevOverlap(plain.front().box, truth));
+  EXPECT_GT(bevOverlap(fitted.front().box, truth), 0.8);
+
+  // An explicit setter after configureFromModels wins: no box fit (the heading refinement the
+  // model's box fit starts with stays), then the box fit again, with the model's prior.
+  det.setBoxFit({});
+  std::vector<Detection> heading_only;
+  det.detect(heading_only);
+  ASSERT_EQ(heading_only.size(), plain.size());
+  EXPECT_FLOAT_EQ(heading_only.front().box.length, van.metadata.box.length);
+  EXPECT_FLOAT_EQ(heading_only.front().box.width, van.metadata.box.width);
+  det.setHeadingRefinement({});
+  std::vector<Detection> none;
+  det.detect(none);
+  ASSERT_EQ(none.size(), plain.size());
+  EXPECT_FLOAT_EQ(none.front().box.yaw, plain.front().box.yaw);
+  EXPECT_FLOAT_EQ(none.front().box.bottom_center.x(), plain.front().box.bottom_center.x());
+  det.setBoxFit({"Van"});
+  std::vector<Detection> again;
+  det.detect(again);
+  ASSERT_EQ(again.size(), fitted.size());
+  EXPECT_FLOAT_EQ(again.front().box.length, fitted.front().box.length);
+  EXPECT_FLOAT_EQ(again.front().box.width, fitted.front().box.width);
+  // configureFromModels puts the models' refinements back.
+  det.configureFromModels();
+  EXPECT_EQ(det.getHeadingRefinement(), std::vector<std::string>{"Van"});
+
+  // A model asking for the centre refinement, or for none.
+  van.metadata.refinement = ModelRefinement{BoxRefinement::kCentre, BoxSizePrior()};
+  det.setModels({van});
+  EXPECT_EQ(det.getCentreRefinement(), std::vector<std::string>{"Van"});
+  EXPECT_TRUE(det.getBoxFit().empty());
+  EXPECT_TRUE(det.getHeadingRefinement().empty());
+  van.metadata.refinement = ModelRefinement{BoxRefinement::kHeading, BoxSizePrior()};
+  det.setModels({van});
+  EXPECT_EQ(det.getHeadingRefinement(), std::vector<std::string>{"Van"});
+  EXPECT_TRUE(det.getCentreRefinement().empty());
+  // An explicit box fit of a class with no prior (its model has none, no KITTI convention) is
+  // left as it is.
+  det.setHeadingRefinement({});
+  det.setBoxFit({"Van"});
+  std::vector<Detection> no_prior;
+  det.detect(no_prior);
+  ASSERT_EQ(no_prior.size(), plain.size());
+  EXPECT_FLOAT_EQ(no_prior.front().box.length, plain.front().box.length);
+  EXPECT_FLOAT_EQ(no_prior.front().box.yaw, plain.front().box.yaw);
 }

@@ -80,12 +80,13 @@ TEST_F(DetectApp, WritesResultsTheEvaluatorScoresAndResumes) {
   const std::string log = slurp(dir_ / "detect.log");
   EXPECT_NE(log.find("time per frame"), std::string::npos) << log;
   EXPECT_NE(slurp(dir_ / "stats.json").find("\"total_ms\""), std::string::npos);
-  // The summary records which classes had their headings fitted (the default: cars) and their
-  // centres moved onto their points (pedestrians, cyclists).
+  // The summary records which classes had their boxes fitted and their headings refined (the
+  // default for a car model whose file names no refinement: the box fit, which starts with the
+  // heading search) and their centres moved onto their points (pedestrians).
   const auto stats = nlohmann::json::parse(slurp(dir_ / "stats.json"));
+  EXPECT_EQ(stats.at("summary").at("refine_box"), nlohmann::json::array({"Car"}));
   EXPECT_EQ(stats.at("summary").at("refine_heading"), nlohmann::json::array({"Car"}));
-  EXPECT_EQ(stats.at("summary").at("refine_centre"),
-            nlohmann::json::array({"Pedestrian", "Cyclist"}));
+  EXPECT_EQ(stats.at("summary").at("refine_centre"), nlohmann::json::array({"Pedestrian"}));
   // The evaluator scores the results.
   ASSERT_EQ(runToLog(VOTE3DEEP_EVAL_APP,
                      "\"" + out.string() + "\" --labels \"" + (kSample / "label_2").string() +
@@ -226,6 +227,41 @@ TEST_F(DetectApp, FormatJsonWritesSensorFrameBoxesTheKittiLinesNameInTheirAxes) 
   EXPECT_GT(total, 0u);
   EXPECT_EQ(runToLog(VOTE3DEEP_DETECT_APP, in + "--format xml -o x", dir_ / "f.log"), 2);
   EXPECT_NE(slurp(dir_ / "f.log").find("--format 'xml'"), std::string::npos);
+}
+
+// The refinement a model file names is what the app does by default, with the file's size
+// prior; --refine-box none still turns the box fit off.
+TEST_F(DetectApp, RefinementsComeFromTheModelFilesAndOptionsOverrideThem) {
+  // A car model whose file asks for the box fit with a prior of long cars (6 +- 0.1 m).
+  Model car = test::templateModel("Car", 4.0f, 1.6f, 1.4f, 4, 60.0f);
+  car.metadata.refinement = ModelRefinement{
+      BoxRefinement::kBoxFit, BoxSizePrior{{6.0f, 0.1f}, {1.63f, 0.13f}, {1.53f, 0.13f}}};
+  fs::create_directories(dir_ / "long");
+  saveModel((dir_ / "long" / "car.v3dmodel").string(), *car.network, car.metadata);
+  const std::string in = "\"" + (kSample / "velodyne").string() + "\" --models \"" +
+                         (dir_ / "long").string() + "\" -t 2 --format json ";
+  auto lengths = [&](const std::string& options, const std::string& name) {
+    const fs::path out = dir_ / name;
+    EXPECT_EQ(runToLog(VOTE3DEEP_DETECT_APP, in + options + " -o \"" + out.string() + "\"",
+                       dir_ / (name + ".log")),
+              0)
+        << slurp(dir_ / (name + ".log"));
+    std::vector<float> all;
+    for (const auto& e : fs::directory_iterator(out))
+      for (const Detection& d : readDetectionFrame(e.path().string()).detections)
+        all.push_back(d.box.length);
+    return all;
+  };
+  const std::vector<float> fitted = lengths("", "fitted");
+  ASSERT_FALSE(fitted.empty());
+  for (float l : fitted) {  // within the file's prior: mean +- 2 sd
+    EXPECT_GE(l, 5.8f - 1e-3f);
+    EXPECT_LE(l, 6.2f + 1e-3f);
+  }
+  const std::vector<float> off = lengths("--refine-box none", "off");
+  ASSERT_EQ(off.size(), fitted.size());
+  for (float l : off) EXPECT_FLOAT_EQ(l, car.metadata.box.length);  // the fixed box
+  EXPECT_EQ(lengths("--refine-box Car", "on"), fitted);
 }
 
 TEST_F(DetectApp, ClassesDefaultToTheModelsFolder) {

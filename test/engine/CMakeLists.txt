@@ -5,17 +5,19 @@ vote3deep_add_gtest(test_engine
   LIBS pcl_vote3deep_engine nlohmann_json::nlohmann_json)
 
 # The vote3deep_model app: shows a bundled model, writes copies with another threshold,
-# orientation count or reported box (which the app then shows), refuses a bad count or box, and
-# names a file that is not a model.
+# orientation count, reported box, refinement or box-fit size prior (which the app then shows),
+# refuses a bad count, box, refinement or prior, and names a file that is not a model.
 if(TARGET vote3deep_model)
   vote3deep_add_app_test(NAME vote3deep_model_show EXPECT pass
     COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel
-    REGEX "class Car.*reported box")
+    REGEX "class Car.*reported box.*refinement after NMS: box_fit, size prior 3.88/0.41 x 1.63/0.13 x 1.53/0.13 m")
   # Each edit: write a copy with it, then show the copy (the new value and the recorded edit).
   foreach(edit "threshold|--set-threshold|1.25|score threshold 1.25.*edits"
                "bins|--set-bins|3|3 orientation bins.*orientation_bins [0-9]+ -> 3: test"
                "kittibox|--set-box|kitti|reported box 3.88 x 1.63 x 1.53 m.*-> 3.88 x 1.63 x 1.53: test"
-               "box|--set-box|4,1.7,1.5|reported box 4.00 x 1.70 x 1.50 m")
+               "box|--set-box|4,1.7,1.5|reported box 4.00 x 1.70 x 1.50 m"
+               "refinement|--set-refinement|centre|refinement after NMS: centre.*refinement box_fit, size prior 3.88/0.41 x 1.63/0.13 x 1.53/0.13 m .* -> centre: test"
+               "prior|--set-size-prior|5,0.2,2,0.1,1.8,0.1|refinement after NMS: box_fit, size prior 5.00/0.20 x 2.00/0.10 x 1.80/0.10 m")
     string(REPLACE "|" ";" edit "${edit}")
     list(GET edit 0 what)
     list(GET edit 1 option)
@@ -39,6 +41,18 @@ if(TARGET vote3deep_model)
     COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel --set-box 4,1.7
             -o ${CMAKE_CURRENT_BINARY_DIR}/car_badbox.v3dmodel
     REGEX "--set-box takes three")
+  vote3deep_add_app_test(NAME vote3deep_model_bad_refinement EXPECT fail
+    COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel --set-refinement fit
+            -o ${CMAKE_CURRENT_BINARY_DIR}/car_badrefinement.v3dmodel
+    REGEX "--set-refinement \"fit\" is not a refinement")
+  vote3deep_add_app_test(NAME vote3deep_model_bad_size_prior EXPECT fail
+    COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel --set-size-prior
+            4,0.4,1.6,0,1.5,0.1 -o ${CMAKE_CURRENT_BINARY_DIR}/car_badprior.v3dmodel
+    REGEX "--set-size-prior takes six positive sizes")
+  vote3deep_add_app_test(NAME vote3deep_model_size_prior_without_box_fit EXPECT fail
+    COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/pedestrian.v3dmodel
+            --set-size-prior kitti -o ${CMAKE_CURRENT_BINARY_DIR}/ped_badprior.v3dmodel
+    REGEX "--set-size-prior is the box fit's")
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/not_a_model.v3dmodel "V3DMODEL but not really")
   vote3deep_add_app_test(NAME vote3deep_model_bad_file EXPECT fail
     COMMAND vote3deep_model ${CMAKE_CURRENT_BINARY_DIR}/not_a_model.v3dmodel

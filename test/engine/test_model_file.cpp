@@ -108,6 +108,123 @@ TEST(ModelFile, OutputBoxRoundTripsAndDefaultsToTheFixedBox) {
   EXPECT_FLOAT_EQ(back.metadata.box.height, m.box.height);
 }
 
+TEST(ModelFile, RefinementRoundTripsAndIsAbsentInOlderFiles) {
+  // A file written without the key (as every file before it) loads with no refinement.
+  const auto older = editHeader(serializeModel(smallNet(), meta()),
+                                [](nlohmann::json& j) { j["metadata"].erase("refinement"); });
+  EXPECT_FALSE(parseModel(older, "older.v3dmodel").metadata.refinement.has_value());
+  EXPECT_FALSE(parseModel(serializeModel(smallNet(), meta()), "unset.v3dmodel")
+                   .metadata.refinement.has_value());
+  ModelMetadata m = meta();
+  m.class_name = "Van";
+  m.refinement = ModelRefinement{BoxRefinement::kBoxFit,
+                                 BoxSizePrior{{4.9f, 0.35f}, {1.95f, 0.1f}, {2.05f, 0.2f}}};
+  const auto bytes = serializeModel(smallNet(), m);
+  const Model back = parseModel(bytes, "van.v3dmodel");
+  ASSERT_TRUE(back.metadata.refinement.has_value());
+  EXPECT_EQ(back.metadata.refinement->method, BoxRefinement::kBoxFit);
+  const BoxSizePrior& p = back.metadata.refinement->size_prior;
+  EXPECT_FLOAT_EQ(p.length.mean, 4.9f);
+  EXPECT_FLOAT_EQ(p.length.sd, 0.35f);
+  EXPECT_FLOAT_EQ(p.width.mean, 1.95f);
+  EXPECT_FLOAT_EQ(p.width.sd, 0.1f);
+  EXPECT_FLOAT_EQ(p.height.mean, 2.05f);
+  EXPECT_FLOAT_EQ(p.height.sd, 0.2f);
+  // Written as the format comment says.
+  editHeader(bytes, [](nlohmann::json& j) {
+    const nlohmann::json& r = j.at("metadata").at("refinement");
+    EXPECT_EQ(r.at("method"), "box_fit");
+    EXPECT_FLOAT_EQ(r.at("size_prior").at("width").at("sd").get<float>(), 0.1f);
+  });
+  for (BoxRefinement method :
+       {BoxRefinement::kNone, BoxRefinement::kHeading, BoxRefinement::kCentre}) {
+    m.refinement = ModelRefinement{method, BoxSizePrior()};
+    const Model other = parseModel(serializeModel(smallNet(), m), "other.v3dmodel");
+    ASSERT_TRUE(other.metadata.refinement.has_value());
+    EXPECT_EQ(other.metadata.refinement->method, method);
+    EXPECT_EQ(other.metadata.refinement->size_prior.length.mean, 0.0f);
+    EXPECT_EQ(parseBoxRefinement(boxRefinementName(method), "x"), method);
+  }
+}
+
+TEST(ModelFile, InvalidRefinementsAreRefusedNamingTheField) {
+  ModelMetadata m = meta();
+  const BoxSizePrior good{{4.9f, 0.35f}, {1.95f, 0.1f}, {2.05f, 0.2f}};
+  // Writing: a box fit needs a positive prior, the other methods none.
+  auto writeError = [&](const ModelRefinement& r) {
+    m.refinement = r;
+    try {
+      serializeModel(smallNet(), m);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  BoxSizePrior zero_width = good;
+  zero_width.width.mean = 0.0f;
+  BoxSizePrior negative_sd = good;
+  negative_sd.height.sd = -0.1f;
+  BoxSizePrior nan_length = good;
+  nan_length.length.mean = NAN;
+  EXPECT_NE(writeError({BoxRefinement::kBoxFit, zero_width}).find("size_prior.width"),
+            std::string::npos);
+  EXPECT_NE(writeError({BoxRefinement::kBoxFit, negative_sd}).find("size_prior.height"),
+            std::string::npos);
+  EXPECT_NE(writeError({BoxRefinement::kBoxFit, nan_length}).find("size_prior.length"),
+            std::string::npos);
+  EXPECT_NE(writeError({BoxRefinement::kBoxFit, BoxSizePrior()}).find("size_prior"),
+            std::string::npos);
+  EXPECT_NE(writeError({BoxRefinement::kCentre, good}).find("only for the method box_fit"),
+            std::string::npos);
+  EXPECT_EQ(writeError({BoxRefinement::kBoxFit, good}), "");
+  EXPECT_THROW(parseBoxRefinement("Box_Fit", "--set-refinement"), std::invalid_argument);
+  try {
+    parseBoxRefinement("fit", "--set-refinement");
+    ADD_FAILURE() << "'fit' accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--set-refinement \"fit\""), std::string::npos);
+  }
+  // Reading: the same rules, and the schema.
+  const auto b = serializeModel(smallNet(), m);
+  EXPECT_EQ(errorOf(b), "");
+  struct Case {
+    std::function<void(nlohmann::json&)> edit;
+    std::string expect;
+  };
+  const std::vector<Case> cases = {
+      {[](nlohmann::json& j) { j["metadata"]["refinement"]["method"] = "boxfit"; },
+       "metadata.refinement.method \"boxfit\" is not a refinement"},
+      {[](nlohmann::json& j) { j["metadata"]["refinement"]["method"] = 3; },
+       "metadata.refinement.method must be a string"},
+      {[](nlohmann::json& j) { j["metadata"]["refinement"].erase("method"); },
+       "missing metadata.refinement.method"},
+      {[](nlohmann::json& j) { j["metadata"]["refinement"] = "box_fit"; },
+       "metadata.refinement must be an object"},
+      {[](nlohmann::json& j) { j["metadata"]["refinement"].erase("size_prior"); },
+       "missing metadata.refinement.size_prior"},
+      {[](nlohmann::json& j) { j["metadata"]["refinement"]["size_prior"].erase("height"); },
+       "missing metadata.refinement.size_prior.height"},
+      {[](nlohmann::json& j) { j["metadata"]["refinement"]["size_prior"]["length"]["sd"] = 0; },
+       "size_prior.length"},
+      {[](nlohmann::json& j) { j["metadata"]["refinement"]["size_prior"]["width"]["mean"] = -1.5; },
+       "size_prior.width"},
+      {[](nlohmann::json& j) {
+         j["metadata"]["refinement"]["size_prior"]["height"]["mean"] = "tall";
+       },
+       "metadata.refinement.size_prior.height.mean must be a number"},
+      {[](nlohmann::json& j) {
+         j["metadata"]["refinement"]["size_prior"]["height"]["mean"] = 1000;
+       },
+       "size_prior has a mean or sd over"},
+      {[](nlohmann::json& j) { j["metadata"]["refinement"]["method"] = "centre"; },
+       "only for the method box_fit"},
+  };
+  for (const auto& c : cases) {
+    const std::string e = errorOf(editHeader(b, c.edit));
+    EXPECT_NE(e.find(c.expect), std::string::npos) << "expected '" << c.expect << "' in: " << e;
+  }
+}
+
 TEST(ModelFile, TruncatedAnywhereIsRejected) {
   const auto b = serializeModel(smallNet(), meta());
   for (std::size_t n = 0; n < b.size(); ++n) {

@@ -2,10 +2,11 @@
 //
 // The paper reports every detection as the class's one fixed box at its score cell, so a found
 // car's box is off by a cell along the ray and its size is the class's whatever the car's.  This
-// step (not in the paper; off in the library by default) extends the heading refinement
-// (detection/heading_refinement.h): after the heading is fitted to the points by the L-shape
-// closeness criterion, the rectangle's four sides and the box's top are fitted to the points
-// with KITTI's label convention (io/kitti_label_convention.h) as the prior on the size.  In the
+// step (not in the paper; run for the classes whose model file asks for it) extends the heading
+// refinement (detection/heading_refinement.h): after the heading is fitted to the points by the
+// L-shape closeness criterion, the rectangle's four sides and the box's top are fitted to the
+// points with a size prior (BoxSizePrior: the model's, ModelMetadata::refinement; KITTI's label
+// convention, io/kitti_label_convention.h, for the bundled car model).  In the
 // box frame of the fitted heading, the objective (boxFitCost) of a box is
 //   sum over points  w_out * (its distance outside the box, L1 over the axes)
 //                  + w_vis * (its distance to the nearest side the sensor sees)
@@ -30,8 +31,8 @@
 #include <vector>
 
 #include "pcl_vote3deep/detection/heading_refinement.h"
+#include "pcl_vote3deep/geometry/box_size_prior.h"
 #include "pcl_vote3deep/geometry/oriented_box.h"
-#include "pcl_vote3deep/io/kitti_label_convention.h"
 
 namespace pcl_vote3deep {
 
@@ -53,7 +54,7 @@ struct BoxFitOptions {
 /// the box's bottom count only in the ground plane.  Throws std::invalid_argument for invalid
 /// options or a prior with a non-positive mean or spread.
 double boxFitCost(const std::vector<Eigen::Vector3f>& points, const OrientedBox& box,
-                  const Eigen::Vector2f& sensor, const KittiLabelConvention& prior,
+                  const Eigen::Vector2f& sensor, const BoxSizePrior& prior,
                   const BoxFitOptions& options = BoxFitOptions());
 
 /// The box fitted to `points` (sensor frame; those of the detection's footprint above its
@@ -67,11 +68,11 @@ double boxFitCost(const std::vector<Eigen::Vector3f>& points, const OrientedBox&
 /// boxFitCost and for a non-finite box.
 OrientedBox fitBox(const std::vector<Eigen::Vector3f>& points, const OrientedBox& box,
                    const Eigen::Vector2f& sensor, std::optional<float> ground,
-                   const KittiLabelConvention& prior,
-                   const BoxFitOptions& options = BoxFitOptions());
+                   const BoxSizePrior& prior, const BoxFitOptions& options = BoxFitOptions());
 
-/// The classes the apps (vote3deep_detect, vote3deep_demo, detector_benchmark) fit boxes for
-/// unless told otherwise (docs/detection.md, "Box fit").
+/// The classes whose boxes are fitted when their model file names no refinement (files written
+/// before models carried it: modelRefinement, detection/model_refinement.h), with KITTI's label
+/// convention of the class as the prior (docs/detection.md, "Box fit").
 inline std::vector<std::string> defaultBoxFitClasses() { return {"Car"}; }
 
 }  // namespace pcl_vote3deep

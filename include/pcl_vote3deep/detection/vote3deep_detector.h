@@ -17,11 +17,13 @@
 //  5. duplicates are pruned by greedy non-maximum suppression on the 3D boxes per class (rotated
 //     ground-plane IoU by default, rotated 3D IoU on request; see setNmsOverlap), keeping at
 //     most setMaxDetectionsPerClass per class;
-//  6. optionally (setHeadingRefinement; the apps do it for cars), each box's heading is fitted
-//     to the points of its footprint within half a bin of theta_k (detection/heading_refinement.h);
-//     optionally (setCentreRefinement; the apps do it for pedestrians and cyclists), each box's
-//     bottom is put on the local ground and its centre onto its points across the line of sight
-//     (detection/centre_refinement.h).
+//  6. the refinement each model file asks for (ModelMetadata::refinement; the bundled car model
+//     the box fit, pedestrian and cyclist the centre refinement; set* below override it): the
+//     box fitted to the faces the sensor sees (setBoxFit, detection/box_fit.h), or the heading
+//     fitted to the points of its footprint within half a bin of theta_k (setHeadingRefinement,
+//     detection/heading_refinement.h), and/or the bottom put on the local ground and the centre
+//     onto its points across the line of sight (setCentreRefinement,
+//     detection/centre_refinement.h).
 // Results do not depend on the number of threads (tested).
 #pragma once
 
@@ -42,6 +44,7 @@
 #include "pcl_vote3deep/detection/orientation_bins.h"
 #include "pcl_vote3deep/engine/model_file.h"
 #include "pcl_vote3deep/geometry/axis_aligned_box.h"
+#include "pcl_vote3deep/geometry/box_size_prior.h"
 
 namespace pcl_vote3deep {
 
@@ -105,10 +108,16 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
 
   /// Applies every default the model files give, replacing earlier settings: each class's score
   /// threshold and NMS overlap (ModelMetadata::score_threshold, nms_overlap), the models' own
-  /// orientation counts (setNumOrientations(0)) and their orientation span (pi or 2 pi; a model
-  /// trained over 2 pi runs over 2 pi).  Settings the metadata does not hold (NMS measure, crop
-  /// volume, refinements, threads, the per-class limit) are left as they are.  addModel and
-  /// setModels call it.
+  /// orientation counts (setNumOrientations(0)), their orientation span (pi or 2 pi; a model
+  /// trained over 2 pi runs over 2 pi) and each class's refinement after NMS
+  /// (ModelMetadata::refinement): the classes of the heading refinement, the centre refinement
+  /// and the box fit become those whose models ask for it, a box fit with the model's size prior
+  /// (a box_fit class is in the heading refinement's list too: the box fit replaces it, and
+  /// setBoxFit without the class leaves it).  A model without a refinement gets none (the apps
+  /// give such files their class's default first: defaultRefinement,
+  /// detection/default_refinement.h).  Settings the metadata does not hold (NMS measure, crop
+  /// volume, the refinements' margins and clearances, threads, the per-class limit) are left as
+  /// they are.  addModel and setModels call it; set* calls after it override.
   void configureFromModels();
 
   /// Number of orientations N over the span (pi by default).  0 (the default) takes the
@@ -168,20 +177,21 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   void setIntensityScale(float full_scale);
   float getIntensityScale() const { return intensity_scale_; }
 
-  /// Heading refinement (off by default; not in the paper): after NMS, each detection of the
-  /// given classes gets the heading within +- half a bin width of its bin's that best fits the
-  /// points of its footprint (refineHeading, detection/heading_refinement.h): the points within
-  /// `margin` m of the box's footprint, from `clearance` m above its bottom up to its top.  The
-  /// heading is not wrapped: it stays on its bin's side of a half turn.  Meant for box-shaped
-  /// classes (cars); docs/detection.md (heading refinement) has what it changes per class.  An
-  /// empty list switches it off.  Throws std::invalid_argument for a margin or
-  /// clearance outside [0, 10] m.
+  /// Heading refinement (not in the paper; default: the classes whose model asks for it or for
+  /// the box fit, configureFromModels): after NMS, each detection of the given classes gets the
+  /// heading within +- half a bin width of its bin's that best fits the points of its footprint
+  /// (refineHeading, detection/heading_refinement.h): the points within `margin` m of the box's
+  /// footprint, from `clearance` m above its bottom up to its top.  The heading is not wrapped: it
+  /// stays on its bin's side of a half turn.  Meant for box-shaped classes (cars);
+  /// docs/detection.md (heading refinement) has what it changes per class.  An empty list switches
+  /// it off.  Throws std::invalid_argument for a margin or clearance outside [0, 10] m.
   void setHeadingRefinement(const std::vector<std::string>& classes, float margin = 0.4f,
                             float clearance = 0.3f);
   const std::vector<std::string>& getHeadingRefinement() const { return heading_.classes; }
 
-  /// Centre refinement (off by default; not in the paper): after NMS (and after the heading
-  /// refinement), each detection of the given classes has its bottom moved to the local ground
+  /// Centre refinement (not in the paper; default: the classes whose model asks for it,
+  /// configureFromModels): after NMS (and after the heading refinement), each detection of the
+  /// given classes has its bottom moved to the local ground
   /// (groundHeight of the points in a GroundRing around its footprint) and its centre moved
   /// across the sensor's line of sight onto the mean of the points of its footprint
   /// (refineCentreAcrossRay, detection/centre_refinement.h): the points within `margin` m of the
@@ -194,16 +204,17 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
                            float clearance = 0.3f);
   const std::vector<std::string>& getCentreRefinement() const { return centre_.classes; }
 
-  /// Box fit (off by default; not in the paper): after NMS, each detection of the given classes
-  /// (with a KITTI label convention: Car, Pedestrian, Cyclist) has its bottom put on the local
-  /// ground (as the centre refinement does) and its heading, size and centre fitted to the
-  /// points of its footprint (fitBox, detection/box_fit.h: the heading within +- half a bin as
-  /// setHeadingRefinement, then the sides the sensor sees onto their points with the class's
-  /// KITTI label convention as the size prior): the points within `margin` m of the footprint,
-  /// from `clearance` m above the ground up to the box's top plus `margin`.  It replaces the
-  /// heading refinement for its classes (it starts with the same heading search).  Meant for
-  /// cars; docs/detection.md (box fit) has what it changes.  An empty list switches it off.
-  /// Throws std::invalid_argument for a margin or clearance outside [0, 10] m.
+  /// Box fit (not in the paper; default: the classes whose model asks for it,
+  /// configureFromModels): after NMS, each detection of the given classes with a size prior
+  /// (their model's box_fit prior, else KITTI's label convention of Car, Pedestrian or Cyclist;
+  /// other classes are left as they are) has its bottom put on the local ground (as the centre
+  /// refinement does) and its heading, size and centre fitted to the points of its footprint
+  /// (fitBox, detection/box_fit.h: the heading within +- half a bin as setHeadingRefinement,
+  /// then the sides the sensor sees onto their points with that size prior): the points within
+  /// `margin` m of the footprint, from `clearance` m above the ground up to the box's top plus
+  /// `margin`.  It replaces the heading refinement for its classes (it starts with the same heading
+  /// search).  Meant for cars; docs/detection.md (box fit) has what it changes.  An empty list
+  /// switches it off. Throws std::invalid_argument for a margin or clearance outside [0, 10] m.
   void setBoxFit(const std::vector<std::string>& classes, float margin = 0.4f,
                  float clearance = 0.3f);
   const std::vector<std::string>& getBoxFit() const { return box_fit_.classes; }
@@ -263,6 +274,8 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   std::vector<Model> models_;
   std::map<std::string, float> thresholds_;
   std::map<std::string, double> nms_overlaps_;
+  /// Per class, the box fit's size prior (configureFromModels).
+  std::map<std::string, BoxSizePrior> box_fit_priors_;
   int num_orientations_ = 0;
   double span_ = kPi;
   NmsOverlap nms_measure_ = NmsOverlap::kBev;

@@ -18,6 +18,9 @@
 //                     "orientation_span": 3.14159, "nms_overlap": 0.1,   (optional)
 //                     "features": "vote3deep-6",                         (optional)
 //                     "intensity_scale": 1.0,                            (optional)
+//                     "refinement": { "method": "box_fit",               (optional)
+//                                     "size_prior": { "length": { "mean": 3.88, "sd": 0.41 },
+//                                                     "width": {...}, "height": {...} } },
 //                     "provenance": "<free text, e.g. a JSON string of the training run>" },
 //       "parameter_count": P }
 //   then       uint64    P again (must match the header and the architecture)
@@ -32,12 +35,14 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "pcl_vote3deep/engine/network.h"
 #include "pcl_vote3deep/geometry/angle.h"
+#include "pcl_vote3deep/geometry/box_size_prior.h"
 
 namespace pcl_vote3deep {
 
@@ -60,9 +65,29 @@ constexpr ModelBounds kModelBounds{};
 /// models were trained on, and the default of files without the key.
 constexpr float kKittiIntensityScale = 1.0f;
 
+/// What a model's detections get after NMS (Vote3DeepDetector::configureFromModels; not in the
+/// paper): nothing (the paper's box), the heading fitted to their points (kHeading,
+/// detection/heading_refinement.h), the centre moved onto them across the line of sight
+/// (kCentre, detection/centre_refinement.h), or the whole box fitted to the faces the sensor sees
+/// with a size prior (kBoxFit, detection/box_fit.h; it starts with the heading search).
+enum class BoxRefinement { kNone, kHeading, kCentre, kBoxFit };
+
+/// The method's name in model files and on command lines: "none", "heading", "centre", "box_fit".
+const char* boxRefinementName(BoxRefinement method);
+/// The method named `name` (as boxRefinementName spells it); throws std::invalid_argument naming
+/// `field` and the name otherwise.
+BoxRefinement parseBoxRefinement(const std::string& name, const std::string& field);
+
+/// The refinement a model asks for: the method and, for kBoxFit only, the fit's size prior (every
+/// mean and spread finite and > 0; all zero for the other methods).
+struct ModelRefinement {
+  BoxRefinement method = BoxRefinement::kNone;
+  BoxSizePrior size_prior;
+};
+
 /// Everything about a model that is not a weight.  The keys orientation_span, nms_overlap,
-/// features and intensity_scale are optional on read (files written before them load with the
-/// defaults).
+/// features, intensity_scale, output_box and refinement are optional on read (files written
+/// before them load with the defaults).
 struct ModelMetadata {
   std::string class_name = "Car";
   float cell_size = 0.2f;  ///< metres
@@ -83,6 +108,10 @@ struct ModelMetadata {
   /// (KITTI: reflectance in [0, 1]).  The detector maps a cloud of another scale onto it
   /// (Vote3DeepDetector::setIntensityScale) and refuses one clearly off it.
   float intensity_scale = kKittiIntensityScale;
+  /// The refinement after NMS its detections get.  nullopt (the default, and files written
+  /// before the key): the detector chooses by class name as the apps did before model files
+  /// carried it (modelRefinement, detection/model_refinement.h).
+  std::optional<ModelRefinement> refinement;
   std::string provenance;  ///< free text / JSON describing the training run
 
   /// output_box if set, else box.
@@ -111,7 +140,8 @@ constexpr std::uint32_t kModelFormatVersion = 1;
 
 /// Serialises net + metadata in the format above.  Throws std::invalid_argument if the
 /// metadata is invalid (non-positive cell size or box, orientation_bins < 1, non-finite values,
-/// values outside kModelBounds) or a parameter is non-finite, too large or a bias positive.
+/// values outside kModelBounds, a box fit without a positive size prior or another refinement
+/// with one) or a parameter is non-finite, too large or a bias positive.
 std::vector<std::uint8_t> serializeModel(const Network& net, const ModelMetadata& metadata);
 /// Parses and validates bytes; `source` names the file in error messages.
 Model parseModel(const std::vector<std::uint8_t>& bytes, const std::string& source);

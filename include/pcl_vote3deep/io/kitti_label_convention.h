@@ -3,26 +3,24 @@
 // are boxed around arms and stride (a walking pedestrian's label is 0.84 m long on average
 // while the body is about 0.3 m deep), cyclists around bicycle and rider.  The simulator draws
 // its labels by it (simulation/label_annotation.h) and a trainer may report it as the class's
-// box, so that detections are boxed as the benchmark's ground truth is.
+// box, so that detections are boxed as the benchmark's ground truth is.  It is a BoxSizePrior
+// (geometry/box_size_prior.h), the box fit's prior for these classes.
 #pragma once
 
 #include <optional>
 #include <string>
 
+#include "pcl_vote3deep/geometry/box_size_prior.h"
+
 namespace pcl_vote3deep {
 
 /// One dimension of a class's labels (metres): mean and standard deviation.
-struct KittiLabelDimension {
-  float mean = 0.0f;
-  float sd = 0.0f;
-};
+using KittiLabelDimension = SizeDistribution;
 
 /// A class's label sizes.  Means: the public KITTI object training set (Car 3.88 x 1.63 x 1.53,
 /// Pedestrian 0.84 x 0.66 x 1.76, Cyclist 1.76 x 0.60 x 1.74 m, l x w x h); spreads: the real
 /// labels of the frames in data/ (46 cars, 20 pedestrians, 7 cyclists).
-struct KittiLabelConvention {
-  KittiLabelDimension length, width, height;
-};
+using KittiLabelConvention = BoxSizePrior;
 
 /// The convention of "Car", "Pedestrian" or "Cyclist" (case-insensitive); nullopt for other
 /// types.

@@ -21,8 +21,9 @@
 //                    recognised from the range).  The library's rule applies
 //                    (Vote3DeepDetector::setIntensityScale): a cloud off that scale is refused
 //                    with an error naming the range seen, not detected on.
-//   refine_heading, refine_centre, refine_box  as vote3deep_detect's options (default: Car;
-//                    Pedestrian, Cyclist; Car), "none" for the paper's boxes
+//   refine_heading, refine_centre, refine_box  as vote3deep_detect's options (default: the
+//                    models' refinements; the bundled ones: the box fit for Car, the centre
+//                    refinement for Pedestrian and Cyclist), "none" for the paper's boxes
 //   queue_size       subscriber queue (default 1: a slow detector drops stale clouds)
 #pragma once
 

@@ -17,6 +17,7 @@
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/exports.h"
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
+#include "pcl_vote3deep/io/kitti_label_convention.h"
 
 namespace pcl_vote3deep {
 
@@ -87,12 +88,38 @@ void Vote3DeepDetector<PointT>::configureFromModels() {
   nms_overlaps_.clear();
   num_orientations_ = 0;
   span_ = kPi;
+  heading_.classes.clear();
+  centre_.classes.clear();
+  box_fit_.classes.clear();
+  box_fit_priors_.clear();
   for (const Model& m : models_) {
     const ModelMetadata& md = m.metadata;
     thresholds_[md.class_name] = md.score_threshold;
     nms_overlaps_[md.class_name] = md.nms_overlap;
     // Exactly pi or 2 pi: the file stores the span as a float.
     span_ = std::abs(md.orientation_span - kPi) < 1e-3 ? kPi : kTwoPi;
+    const ModelRefinement r = md.refinement.value_or(ModelRefinement());
+    switch (r.method) {
+      case BoxRefinement::kNone:
+        break;
+      case BoxRefinement::kHeading:
+        heading_.classes.push_back(md.class_name);
+        break;
+      case BoxRefinement::kCentre:
+        centre_.classes.push_back(md.class_name);
+        break;
+      case BoxRefinement::kBoxFit:
+        // The box fit replaces the heading refinement it starts with; with the box fit switched
+        // off (setBoxFit) the class keeps the heading refinement.
+        box_fit_.classes.push_back(md.class_name);
+        heading_.classes.push_back(md.class_name);
+        break;
+    }
+    // The prior an explicit setBoxFit uses: the model's, else KITTI's convention of the class.
+    if (r.method == BoxRefinement::kBoxFit)
+      box_fit_priors_[md.class_name] = r.size_prior;
+    else if (const auto kitti = kittiLabelConvention(md.class_name))
+      box_fit_priors_[md.class_name] = *kitti;
   }
 }
 
@@ -271,16 +298,14 @@ void Vote3DeepDetector<PointT>::refineBoxes(std::vector<Detection>& detections,
   fit.heading = search;
   for (Detection& d : detections) {
     OrientedBox& b = d.box;
-    const std::optional<KittiLabelConvention> prior =
-        box_fit_.applies(d.class_name) && sensor.allFinite() ? kittiLabelConvention(d.class_name)
-                                                             : std::nullopt;
-    if (prior) {
+    const auto prior = box_fit_priors_.find(d.class_name);
+    if (box_fit_.applies(d.class_name) && sensor.allFinite() && prior != box_fit_priors_.end()) {
       // The ground first: the window's clearance is above it, so the road stays out.
       ringHeights(b, ring, kept, heights);
       const std::optional<float> ground = groundHeight(heights, ring.min_points);
       if (ground) b.bottom_center.z() = *ground;
       footprintPoints(b, box_fit_.margin, box_fit_.clearance, box_fit_.margin, kept, pts3);
-      b = fitBox(pts3, b, sensor, ground, *prior, fit);
+      b = fitBox(pts3, b, sensor, ground, prior->second, fit);
     } else if (heading_.applies(d.class_name)) {
       footprintPoints(b, heading_.margin, heading_.clearance, kept, pts);
       // Relative to the box centre (the closeness criterion is translation-invariant, the
