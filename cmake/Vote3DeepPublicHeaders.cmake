@@ -59,6 +59,7 @@ set(VOTE3DEEP_PUBLIC_HEADERS
   pcl_vote3deep/io/kitti_label_convention.h
   pcl_vote3deep/io/pcd_file.h
   pcl_vote3deep/io/point_cloud_io.h
+  pcl_vote3deep/io/scalar_field.h
   pcl_vote3deep/point_type_lists.h
   pcl_vote3deep/simulation/dataset_runner.h
   pcl_vote3deep/simulation/frame_simulator.h

@@ -5,12 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "pcl_vote3deep/detection/intensity_scale.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
+#include "pcl_vote3deep/io/scalar_field.h"
 
 namespace vote3deep_ros {
 
@@ -18,71 +19,34 @@ namespace {
 
 using sensor_msgs::PointField;
 
-/// Bytes of one element of a PointField datatype; 0 for an unknown one.
-std::size_t datatypeSize(std::uint8_t datatype) {
-  switch (datatype) {
-    case PointField::INT8:
-    case PointField::UINT8:
-      return 1;
-    case PointField::INT16:
-    case PointField::UINT16:
-      return 2;
-    case PointField::INT32:
-    case PointField::UINT32:
-    case PointField::FLOAT32:
-      return 4;
-    case PointField::FLOAT64:
-      return 8;
-    default:
-      return 0;
+/// A field of the message to read: where it lies in a point and its scalar type.
+struct FieldReader {
+  const PointField* field = nullptr;
+  pcl_vote3deep::ScalarType type = pcl_vote3deep::ScalarType::kFloat32;
+  explicit operator bool() const { return field != nullptr; }
+  /// The field's value in the point at p, its bytes in `order`.
+  double read(const std::uint8_t* p, pcl_vote3deep::ByteOrder order) const {
+    return pcl_vote3deep::readScalar(p + field->offset, type, order);
   }
-}
+};
 
-template <typename T>
-double readAs(const std::uint8_t* p) {
-  T v;
-  std::memcpy(&v, p, sizeof(T));
-  return static_cast<double>(v);
-}
-
-/// One field of a point, whatever its datatype (checked by findField).
-double readField(const std::uint8_t* p, std::uint8_t datatype) {
-  switch (datatype) {
-    case PointField::INT8:
-      return readAs<std::int8_t>(p);
-    case PointField::UINT8:
-      return readAs<std::uint8_t>(p);
-    case PointField::INT16:
-      return readAs<std::int16_t>(p);
-    case PointField::UINT16:
-      return readAs<std::uint16_t>(p);
-    case PointField::INT32:
-      return readAs<std::int32_t>(p);
-    case PointField::UINT32:
-      return readAs<std::uint32_t>(p);
-    case PointField::FLOAT32:
-      return readAs<float>(p);
-    default:
-      return readAs<double>(p);
-  }
-}
-
-/// The field called name, or nullptr; throws if it does not fit in a point or has an unknown
+/// The field called name, or none; throws if it does not fit in a point or has an unknown
 /// datatype.
-const PointField* findField(const sensor_msgs::PointCloud2& msg, const std::string& name) {
+FieldReader findField(const sensor_msgs::PointCloud2& msg, const std::string& name) {
   for (const PointField& f : msg.fields) {
     if (f.name != name) continue;
-    const std::size_t size = datatypeSize(f.datatype);
-    if (size == 0)
+    const std::optional<pcl_vote3deep::ScalarType> type =
+        pcl_vote3deep::pointFieldScalarType(f.datatype);
+    if (!type)
       throw std::invalid_argument("PointCloud2 field '" + name + "' has unknown datatype " +
                                   std::to_string(f.datatype));
-    if (f.count < 1 || f.offset + size > msg.point_step)
+    if (f.count < 1 || f.offset + pcl_vote3deep::scalarSize(*type) > msg.point_step)
       throw std::invalid_argument("PointCloud2 field '" + name + "' (offset " +
                                   std::to_string(f.offset) + ") does not fit in point_step " +
                                   std::to_string(msg.point_step));
-    return &f;
+    return FieldReader{&f, *type};
   }
-  return nullptr;
+  return FieldReader();
 }
 
 std::string fieldNames(const sensor_msgs::PointCloud2& msg) {
@@ -95,14 +59,15 @@ std::string fieldNames(const sensor_msgs::PointCloud2& msg) {
 
 DetectorCloud toDetectorCloud(const sensor_msgs::PointCloud2& msg,
                               const std::string& intensity_field) {
-  if (msg.is_bigendian) throw std::invalid_argument("big-endian PointCloud2 data is not supported");
-  const PointField* fx = findField(msg, "x");
-  const PointField* fy = findField(msg, "y");
-  const PointField* fz = findField(msg, "z");
+  const pcl_vote3deep::ByteOrder order = msg.is_bigendian ? pcl_vote3deep::ByteOrder::kBigEndian
+                                                          : pcl_vote3deep::ByteOrder::kLittleEndian;
+  const FieldReader fx = findField(msg, "x");
+  const FieldReader fy = findField(msg, "y");
+  const FieldReader fz = findField(msg, "z");
   if (!fx || !fy || !fz)
     throw std::invalid_argument(
         "PointCloud2 without x, y and z fields (fields: " + fieldNames(msg) + ")");
-  const PointField* fi = nullptr;
+  FieldReader fi;
   if (!intensity_field.empty()) {
     fi = findField(msg, intensity_field);
     if (!fi)
@@ -132,7 +97,7 @@ DetectorCloud toDetectorCloud(const sensor_msgs::PointCloud2& msg,
         std::to_string(msg.row_step) + ", point_step " + std::to_string(msg.point_step));
 
   DetectorCloud out;
-  out.intensity_field = fi->name;
+  out.intensity_field = fi.field->name;
   out.cloud.reset(new pcl::PointCloud<pcl::PointXYZI>);
   pcl::PointCloud<pcl::PointXYZI>& cloud = *out.cloud;
   cloud.resize(n);
@@ -145,10 +110,10 @@ DetectorCloud toDetectorCloud(const sensor_msgs::PointCloud2& msg,
     for (std::uint32_t c = 0; c < msg.width; ++c) {
       const std::uint8_t* p = row + static_cast<std::size_t>(c) * msg.point_step;
       pcl::PointXYZI& q = cloud[static_cast<std::size_t>(r) * msg.width + c];
-      q.x = static_cast<float>(readField(p + fx->offset, fx->datatype));
-      q.y = static_cast<float>(readField(p + fy->offset, fy->datatype));
-      q.z = static_cast<float>(readField(p + fz->offset, fz->datatype));
-      q.intensity = static_cast<float>(readField(p + fi->offset, fi->datatype));
+      q.x = static_cast<float>(fx.read(p, order));
+      q.y = static_cast<float>(fy.read(p, order));
+      q.z = static_cast<float>(fz.read(p, order));
+      q.intensity = static_cast<float>(fi.read(p, order));
       if (std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z) &&
           std::isfinite(q.intensity)) {
         lo = std::min(lo, q.intensity);
@@ -159,9 +124,9 @@ DetectorCloud toDetectorCloud(const sensor_msgs::PointCloud2& msg,
   if (hi < lo) lo = hi = 0.0f;  // no finite point
   out.raw_min = lo;
   out.raw_max = hi;
-  out.type_full_scale = fi->datatype == PointField::UINT8    ? 255.0f
-                        : fi->datatype == PointField::UINT16 ? 65535.0f
-                                                             : 0.0f;
+  out.type_full_scale = fi.type == pcl_vote3deep::ScalarType::kUInt8    ? 255.0f
+                        : fi.type == pcl_vote3deep::ScalarType::kUInt16 ? 65535.0f
+                                                                        : 0.0f;
   return out;
 }
 

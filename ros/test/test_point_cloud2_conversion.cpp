@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sensor_msgs/PointField.h>
 
+#include <algorithm>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -69,9 +70,11 @@ void write(std::uint8_t* p, std::uint8_t type, double v) {
   }
 }
 
+/// The cloud; with `big_endian` each field's bytes in big-endian order (is_bigendian set).
 sensor_msgs::PointCloud2 makeCloud(const Layout& layout, const std::vector<double>& intensity,
-                                   std::uint32_t height = 1) {
+                                   std::uint32_t height = 1, bool big_endian = false) {
   sensor_msgs::PointCloud2 msg;
+  msg.is_bigendian = big_endian;
   std::uint32_t offset = 0;
   for (const auto& [name, type] : layout.fields) {
     vote3deep_ros_test::addPointField(msg, name, offset, type);
@@ -94,7 +97,8 @@ sensor_msgs::PointCloud2 makeCloud(const Layout& layout, const std::vector<doubl
         if (f.name == "intensity" || f.name == "reflectance" || f.name == "scalar_Intensity" ||
             f.name == "signal" || f.name == "reflectivity")
           v = intensity[i];
-        write(p + f.offset, f.datatype, v);
+        write(p + f.offset, f.datatype, v);  // this little-endian host's order
+        if (big_endian) std::reverse(p + f.offset, p + f.offset + sizeOf(f.datatype));
       }
     }
   return msg;
@@ -237,9 +241,50 @@ TEST(PointCloud2Conversion, RefusesBrokenClouds) {
   sensor_msgs::PointCloud2 outside = makeCloud(full, {0.5});
   outside.fields[3].offset = outside.point_step - 2;
   EXPECT_NE(errorOf(outside).find("does not fit"), std::string::npos);
-  sensor_msgs::PointCloud2 big = makeCloud(full, {0.5});
-  big.is_bigendian = true;
-  EXPECT_NE(errorOf(big).find("big-endian"), std::string::npos);
+  sensor_msgs::PointCloud2 unknown = makeCloud(full, {0.5});
+  unknown.fields[1].datatype = 12;
+  EXPECT_NE(errorOf(unknown).find("'y' has unknown datatype 12"), std::string::npos);
+}
+
+// Big-endian data (is_bigendian) reads as the library's readers read it: the same cloud as
+// its little-endian copy, for every datatype.
+TEST(PointCloud2Conversion, BigEndianCloudsConvertAsTheirLittleEndianCopies) {
+  const std::uint16_t one = 1;
+  unsigned char first = 0;
+  std::memcpy(&first, &one, 1);
+  ASSERT_EQ(first, 1) << "the test's encoder assumes a little-endian host";
+  const std::uint8_t types[] = {PointField::INT8,    PointField::UINT8,  PointField::INT16,
+                                PointField::UINT16,  PointField::INT32,  PointField::UINT32,
+                                PointField::FLOAT32, PointField::FLOAT64};
+  for (const std::uint8_t xyz : types)
+    for (const std::uint8_t intensity : types) {
+      const Layout layout{{{"x", xyz},
+                           {"time", PointField::FLOAT32},
+                           {"y", PointField::FLOAT64},
+                           {"z", xyz},
+                           {"intensity", intensity}},
+                          1};
+      const std::vector<double> values = {0.0, 1.0, 2.0, 100.0, 7.0, 3.0};
+      const auto little = toDetectorCloud(makeCloud(layout, values, 2, false));
+      const auto big = toDetectorCloud(makeCloud(layout, values, 2, true));
+      ASSERT_EQ(big.cloud->size(), values.size());
+      EXPECT_EQ(big.cloud->width, 3u);
+      EXPECT_EQ(big.type_full_scale, little.type_full_scale);
+      EXPECT_EQ(big.raw_max, little.raw_max);
+      for (std::size_t i = 0; i < values.size(); ++i) {
+        const pcl::PointXYZI& b = (*big.cloud)[i];
+        const pcl::PointXYZI& l = (*little.cloud)[i];
+        EXPECT_EQ(b.x, l.x);
+        EXPECT_EQ(b.y, l.y);
+        EXPECT_EQ(b.z, l.z);
+        EXPECT_EQ(b.intensity, l.intensity);
+        // The values written, so neither copy is misread the same way (signed fields hold x =
+        // i and -i for y; unsigned ones are written as i).
+        EXPECT_EQ(b.x, static_cast<float>(i));
+        EXPECT_EQ(b.y, -static_cast<float>(i));
+        EXPECT_EQ(b.intensity, static_cast<float>(values[i]));
+      }
+    }
 }
 
 TEST(PointCloud2Conversion, EmptyAndNonFiniteCloudsConvert) {

@@ -1,6 +1,6 @@
-// Private to the io module: scalar field types shared by the PCD and PLY readers, the limits
-// every reader enforces, and the conversion of x, y, z, intensity of any numeric type to
-// pcl::PointXYZI.
+// Private to the io module: the limits every reader enforces, and the conversion of x, y, z,
+// intensity of any numeric type to pcl::PointXYZI (the scalar types and their reading:
+// pcl_vote3deep/io/scalar_field.h, shared with the ROS node).
 #pragma once
 
 #include <pcl/point_cloud.h>
@@ -9,11 +9,11 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <string>
 #include <vector>
 
 #include "pcl_vote3deep/io/point_cloud_io.h"
+#include "pcl_vote3deep/io/scalar_field.h"
 
 namespace pcl_vote3deep {
 namespace io_detail {
@@ -43,99 +43,6 @@ int bestIntensityField(const Names& names) {
 constexpr std::size_t kMaxHeaderBytes = std::size_t(1) << 20;
 /// Largest cloud file read into memory.
 constexpr std::uint64_t kMaxCloudFileBytes = std::uint64_t(16) << 30;
-
-enum class ScalarType {
-  kInt8,
-  kUInt8,
-  kInt16,
-  kUInt16,
-  kInt32,
-  kUInt32,
-  kInt64,
-  kUInt64,
-  kFloat32,
-  kFloat64
-};
-
-inline std::size_t scalarSize(ScalarType t) {
-  switch (t) {
-    case ScalarType::kInt8:
-    case ScalarType::kUInt8:
-      return 1;
-    case ScalarType::kInt16:
-    case ScalarType::kUInt16:
-      return 2;
-    case ScalarType::kInt32:
-    case ScalarType::kUInt32:
-    case ScalarType::kFloat32:
-      return 4;
-    default:
-      return 8;
-  }
-}
-
-inline bool isIntegerType(ScalarType t) {
-  return t != ScalarType::kFloat32 && t != ScalarType::kFloat64;
-}
-
-/// Reads one scalar at p (unaligned), byte-swapped if swap, as double.
-inline double readScalar(const unsigned char* p, ScalarType t, bool swap) {
-  unsigned char b[8];
-  const std::size_t n = scalarSize(t);
-  for (std::size_t i = 0; i < n; ++i) b[i] = swap ? p[n - 1 - i] : p[i];
-  switch (t) {
-    case ScalarType::kInt8: {
-      std::int8_t v;
-      std::memcpy(&v, b, 1);
-      return v;
-    }
-    case ScalarType::kUInt8: {
-      std::uint8_t v;
-      std::memcpy(&v, b, 1);
-      return v;
-    }
-    case ScalarType::kInt16: {
-      std::int16_t v;
-      std::memcpy(&v, b, 2);
-      return v;
-    }
-    case ScalarType::kUInt16: {
-      std::uint16_t v;
-      std::memcpy(&v, b, 2);
-      return v;
-    }
-    case ScalarType::kInt32: {
-      std::int32_t v;
-      std::memcpy(&v, b, 4);
-      return v;
-    }
-    case ScalarType::kUInt32: {
-      std::uint32_t v;
-      std::memcpy(&v, b, 4);
-      return v;
-    }
-    case ScalarType::kInt64: {
-      std::int64_t v;
-      std::memcpy(&v, b, 8);
-      return static_cast<double>(v);
-    }
-    case ScalarType::kUInt64: {
-      std::uint64_t v;
-      std::memcpy(&v, b, 8);
-      return static_cast<double>(v);
-    }
-    case ScalarType::kFloat32: {
-      float v;
-      std::memcpy(&v, b, 4);
-      return v;
-    }
-    default: {
-      double v;
-      std::memcpy(&v, b, 8);
-      return v;
-    }
-  }
-}
 
 /// Parses a whole ascii token as a number ("nan", "inf" accepted: such points are dropped
 /// later).  Returns false for anything else.

@@ -262,8 +262,10 @@ void convertBinary(const unsigned char* data, const PcdHeader& h, const XyziFiel
     const unsigned char* base =
         data + (field_major ? f.offset * h.points : f.offset);  // offset * points <= data size
     const std::size_t stride = static_cast<std::size_t>(field_major ? f.size : h.point_size);
+    // Little-endian: PCL writes its memory as it is, and every host writing PCD files is.
     for (std::size_t i = 0; i < n; ++i) {
-      const float v = static_cast<float>(readScalar(base + i * stride, f.type, false));
+      const float v =
+          static_cast<float>(readScalar(base + i * stride, f.type, ByteOrder::kLittleEndian));
       pcl::PointXYZI& p = cloud.points[i];
       (k == 0 ? p.x : k == 1 ? p.y : k == 2 ? p.z : p.intensity) = v;
     }

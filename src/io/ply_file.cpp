@@ -154,7 +154,8 @@ CloudLoadStats readPlyFile(const std::string& path, pcl::PointCloud<pcl::PointXY
     throw IoError(path, "cloud has no x, y, z fields");
 
   // ---- body ----
-  const bool swap = format == PlyFormat::kBinaryBig;
+  const ByteOrder order =
+      format == PlyFormat::kBinaryBig ? ByteOrder::kBigEndian : ByteOrder::kLittleEndian;
   cloud.clear();
   const unsigned char* data = reinterpret_cast<const unsigned char*>(bytes.data());
   try {
@@ -231,7 +232,7 @@ CloudLoadStats readPlyFile(const std::string& path, pcl::PointCloud<pcl::PointXY
             if (bytes.size() - std::min(pos, bytes.size()) < s)
               throw IoError(
                   path, "PLY element " + e.name + " is truncated at item " + std::to_string(item));
-            const double value = readScalar(data + pos, p.is_list ? p.count_type : p.type, swap);
+            const double value = readScalar(data + pos, p.is_list ? p.count_type : p.type, order);
             pos += s;
             if (p.is_list) {
               if (!(value >= 0))

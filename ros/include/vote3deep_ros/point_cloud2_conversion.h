@@ -25,12 +25,14 @@ struct DetectorCloud {
   float raw_min = 0.0f, raw_max = 0.0f;  ///< the field's range over the finite points
 };
 
-/// Converts msg (x, y, z and intensity; organised clouds keep their width and height).  The
-/// intensity field is `intensity_field`, or when that is empty the best-ranked name of the
-/// library's intensity spellings (pcl_vote3deep::intensityFieldRank, as the PCD and PLY readers
-/// choose it).  Throws std::invalid_argument naming the problem: a missing x, y, z or
-/// intensity field, a field outside the point, big-endian data, a data size that does not
-/// match width, height and row_step.
+/// Converts msg (x, y, z and intensity of any datatype, little- or big-endian as msg says;
+/// organised clouds keep their width and height), each field read by the library's scalar
+/// reader (pcl_vote3deep/io/scalar_field.h, the PCD and PLY readers' too).  The intensity field
+/// is `intensity_field`, or when that is empty the best-ranked name of the library's intensity
+/// spellings (pcl_vote3deep::intensityFieldRank, as the PCD and PLY readers choose it).  Throws
+/// std::invalid_argument naming the problem: a missing x, y, z or intensity field, a field
+/// outside the point or of an unknown datatype, a data size that does not match width, height
+/// and row_step.
 DetectorCloud toDetectorCloud(const sensor_msgs::PointCloud2& msg,
                               const std::string& intensity_field = "");
 
