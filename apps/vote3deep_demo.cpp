@@ -175,7 +175,7 @@ int body(int argc, char** argv) {
   if (calib && !image_file.empty()) {
     RgbImage cam = RgbImage::loadPng(image_file);
     for (const KittiObject& l : labels)
-      if (l.type != "DontCare" && l.length > 0)
+      if (!l.isDontCare() && l.length > 0)
         drawBoxOnCameraImage(cam, l, *calib, BirdEyeView::labelColour(l.type), 1);
     for (const KittiObject& r : results)
       drawBoxOnCameraImage(cam, r, *calib, BirdEyeView::labelColour(r.type), 2);

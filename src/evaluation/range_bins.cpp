@@ -1,20 +1,12 @@
 // Range bins of the KITTI evaluation (see range_bins.h).
 #include "pcl_vote3deep/evaluation/range_bins.h"
 
-#include <strings.h>
-
 #include <cmath>
 #include <stdexcept>
 
 #include "pcl_vote3deep/geometry/number_text.h"
 
 namespace pcl_vote3deep {
-
-namespace {
-
-bool isDontCare(const KittiObject& o) { return strcasecmp(o.type.c_str(), "DontCare") == 0; }
-
-}  // namespace
 
 std::string KittiRangeBin::key() const {
   if (std::isinf(max_m)) return numberText(min_m) + "+";
@@ -38,7 +30,7 @@ std::vector<FrameLabels> selectRangeBin(const std::vector<FrameLabels>& frames,
   for (std::size_t f = 0; f < frames.size(); ++f) {
     out[f].id = frames[f].id;
     for (const KittiObject& o : frames[f].objects)
-      if (isDontCare(o) || bin.contains(kittiObjectRange(o))) out[f].objects.push_back(o);
+      if (o.isDontCare() || bin.contains(kittiObjectRange(o))) out[f].objects.push_back(o);
   }
   return out;
 }

@@ -1,5 +1,7 @@
 #include "pcl_vote3deep/io/kitti_label.h"
 
+#include <strings.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -40,6 +42,8 @@ float parseFloat(const std::string& tok, int field, const std::string& file, int
 
 }  // namespace
 
+bool KittiObject::isDontCare() const { return strcasecmp(type.c_str(), "DontCare") == 0; }
+
 KittiObject parseKittiLabelLine(const std::string& text, const std::string& file, int line) {
   std::istringstream in(text);
   std::vector<std::string> tok;
@@ -73,7 +77,7 @@ KittiObject parseKittiLabelLine(const std::string& text, const std::string& file
   o.length = v[10];
   // KITTI marks DontCare regions (which have no 3D box) with dimensions -1.
   for (int i = 8; i <= 10; ++i) {
-    const bool dont_care_marker = o.type == "DontCare" && v[i] == -1.0f;
+    const bool dont_care_marker = o.isDontCare() && v[i] == -1.0f;
     if (v[i] < 0 && !dont_care_marker)
       throw IoError(file,
                     std::string("field ") + std::to_string(i + 1) + " (" + kFieldNames[i] +

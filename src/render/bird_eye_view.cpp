@@ -95,7 +95,7 @@ std::vector<BevBox> BirdEyeView::boxesFromLabels(const std::vector<KittiObject>&
                                                  const KittiCalibration& calib) const {
   std::vector<BevBox> out;
   for (const auto& label : labels) {
-    const bool dont_care = label.type == "DontCare";
+    const bool dont_care = label.isDontCare();
     if (dont_care && !options_.draw_dont_care) continue;
     if (label.length <= 0 || label.width <= 0 || std::abs(label.location.z()) > 500) continue;
     out.push_back(BevBox{sensorBoxFromLabel(label, calib), label.type, !label.has_score});

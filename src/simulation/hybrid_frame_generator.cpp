@@ -250,8 +250,7 @@ HybridFrame HybridFrameGenerator::generate(const pcl::PointCloud<pcl::PointXYZI>
     std::vector<std::vector<int>> label_points;
     std::vector<int> point_label(background.size(), -1);
     for (const auto& label : real_labels) {
-      if (label.type == "DontCare" || label.length <= 0 || std::abs(label.location.z()) > 500)
-        continue;
+      if (label.isDontCare() || label.length <= 0 || std::abs(label.location.z()) > 500) continue;
       const OrientedBox box = sensorBoxFromLabel(label, calib);
       free_space.reserve(box);
       const int id = static_cast<int>(label_points.size());

@@ -132,7 +132,7 @@ std::vector<KittiObject> KittiLabeler::label(const Scene& scene, const RayCaster
   }
   // KITTI lists real objects before DontCare regions.
   std::stable_partition(out.begin(), out.end(),
-                        [](const KittiObject& k) { return k.type != "DontCare"; });
+                        [](const KittiObject& k) { return !k.isDontCare(); });
   return out;
 }
 

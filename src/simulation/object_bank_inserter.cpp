@@ -1,8 +1,6 @@
 // Real objects of an object bank inserted into scans (see object_bank_inserter.h).
 #include "pcl_vote3deep/simulation/object_bank_inserter.h"
 
-#include <strings.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -64,14 +62,12 @@ RangeImage imageOf(const pcl::PointCloud<pcl::PointXYZI>& points,
   return image;
 }
 
-bool isDontCare(const KittiObject& o) { return strcasecmp(o.type.c_str(), "DontCare") == 0; }
-
 /// The labels' sensor-frame boxes (labels with a 3D box).
 std::vector<OrientedBox> labelledBoxes(const std::vector<KittiObject>& labels,
                                        const KittiCalibration& calib) {
   std::vector<OrientedBox> out;
   for (const KittiObject& l : labels)
-    if (!isDontCare(l) && l.length > 0.0f && std::abs(l.location.z()) < 500.0f)
+    if (!l.isDontCare() && l.length > 0.0f && std::abs(l.location.z()) < 500.0f)
       out.push_back(sensorBoxFromLabel(l, calib));
   return out;
 }
@@ -170,7 +166,7 @@ BankInsertion ObjectBankInserter::insert(const pcl::PointCloud<pcl::PointXYZI>& 
     out.labels.push_back(*label);
   }
   std::stable_partition(out.labels.begin(), out.labels.end(),
-                        [](const KittiObject& l) { return !isDontCare(l); });
+                        [](const KittiObject& l) { return !l.isDontCare(); });
   return out;
 }
 

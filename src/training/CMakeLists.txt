@@ -14,6 +14,7 @@ vote3deep_add_module(training
     class_box.cpp
     training_set.cpp
     crop_extractor.cpp
+    dont_care_regions.cpp
     hard_negative_miner.cpp
     detection_validation.cpp
     training_curves.cpp

@@ -8,6 +8,7 @@
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
 #include "pcl_vote3deep/geometry/angle.h"
 #include "pcl_vote3deep/io/camera_frustum_filter.h"
+#include "pcl_vote3deep/training/dont_care_regions.h"
 
 namespace pcl_vote3deep {
 
@@ -118,8 +119,9 @@ std::vector<TrainingExample> CropExtractor::randomNegatives(
         OrientedBox::fromCenter(c, box_.length, box_.width, box_.height, heading);
     const auto overlaps = [&box](const OrientedBox& o) { return bevOverlap(box, o) > 0.0; };
     if (std::any_of(frame.objects.begin(), frame.objects.end(), overlaps) ||
-        std::any_of(frame.neutral.begin(), frame.neutral.end(), overlaps))
-      continue;
+        std::any_of(frame.neutral.begin(), frame.neutral.end(), overlaps) ||
+        inDontCareRegion(box, frame.calibration, frame.dont_care))
+      continue;  // on an object, a neutral one, or where the annotators labelled nothing
     out.push_back(cut(cloud, c, heading, -1, ExampleSource::kRandomNegative, frame_index));
   }
   return out;

@@ -5,6 +5,7 @@
 #include "pcl_vote3deep/detection/kitti_results.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
+#include "pcl_vote3deep/training/dont_care_regions.h"
 
 namespace pcl_vote3deep {
 
@@ -40,8 +41,9 @@ std::vector<TrainingExample> mineHardNegatives(const Model& model, const Trainin
     };
     if (std::any_of(frame.objects.begin(), frame.objects.end(), reaches(options.max_overlap)) ||
         std::any_of(frame.neutral.begin(), frame.neutral.end(),
-                    reaches(options.neutral_max_overlap)))
-      continue;  // on a real object, or a neutral one: not a false positive
+                    reaches(options.neutral_max_overlap)) ||
+        inDontCareRegion(d.box, frame.calibration, frame.dont_care))
+      continue;  // on a real object, a neutral one, or in a DontCare region: not a false positive
     TrainingExample e = extractor.cut(
         *cloud, d.box.center(), static_cast<float>(extractor.bins().heading(d.orientation_bin)), -1,
         ExampleSource::kMinedNegative, frame_index);

@@ -10,6 +10,7 @@
 #include "pcl_vote3deep/io/frame_source.h"
 #include "pcl_vote3deep/io/io_error.h"
 #include "pcl_vote3deep/io/kitti_box.h"
+#include "pcl_vote3deep/training/dont_care_regions.h"
 
 namespace pcl_vote3deep {
 
@@ -92,6 +93,7 @@ TrainingSet TrainingSet::load(const std::vector<DataFolder>& folders, const std:
           f.neutral.push_back(box);
         }
       }
+      f.dont_care = dontCareRegions(f.labels);
       set.frames_.push_back(std::move(f));
     }
   }

@@ -127,8 +127,9 @@ TEST(SimulatorRevision, FingerprintOfTheDefaultScenes) {
   }
   std::printf("revision %d: objects %ld, labelled %ld, triangles %ld, position %ld\n",
               kSimulatorRevision, objects, labelled, triangles, position);
-  // Revision 5 changed the labels only (label_annotation.h): the scenes are revision 4's.
-  ASSERT_EQ(kSimulatorRevision, 5) << "update the fingerprint below with the revision";
+  // Revisions 5 and 6 changed the labels only (label_annotation.h, the labelling thresholds):
+  // the scenes are revision 4's.
+  ASSERT_EQ(kSimulatorRevision, 6) << "update the fingerprint below with the revision";
   EXPECT_EQ(objects, 1621);
   EXPECT_EQ(labelled, 145);
   EXPECT_EQ(triangles, 491848);

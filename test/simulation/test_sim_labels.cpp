@@ -150,12 +150,31 @@ TEST(KittiLabeler, ObjectBehindCameraIsNotLabelled) {
   EXPECT_GT(r.scan.object_points[1], 100);  // the sensor sees it all the same
 }
 
-TEST(KittiLabeler, DistantCarIsDontCare) {
-  const Labelled r = run(sceneWith({car(70.0f, 0.0f, 0.3f)}));
-  ASSERT_EQ(r.labels.size(), 1u);
-  EXPECT_EQ(r.labels[0].type, "DontCare");
-  EXPECT_LT(r.labels[0].bboxHeight(), 25.0f);
-  EXPECT_EQ(r.labels[0].location.x(), -1000.0f);
+TEST(KittiLabeler, FarCarIsLabelledAsKittisAnnotatorsDo) {
+  // At 70 m a car's 2D box is under the benchmark's 25 px, and KITTI's annotators still label
+  // it a car (a third of the real cars in data/): so does the simulator.
+  const Labelled far = run(sceneWith({car(70.0f, 0.0f, 0.3f)}));
+  ASSERT_EQ(far.labels.size(), 1u);
+  EXPECT_EQ(far.labels[0].type, "Car");
+  EXPECT_LT(far.labels[0].bboxHeight(), 25.0f);
+  EXPECT_GE(far.labels[0].bboxHeight(), LabelingParameters().min_bbox_height);
+  EXPECT_NEAR(far.labels[0].location.z(), 70.0f, 1.0f);
+  // Beyond max_label_depth (80 m) only a DontCare region is written.
+  const Labelled beyond = run(sceneWith({car(90.0f, 0.0f, 0.3f)}));
+  ASSERT_EQ(beyond.labels.size(), 1u);
+  EXPECT_TRUE(beyond.labels[0].isDontCare());
+  EXPECT_EQ(beyond.labels[0].location.x(), -1000.0f);
+  // The old rule (25 px, 5 returns) made the 70 m car DontCare.
+  LabelingParameters old;
+  old.min_bbox_height = 25.0f;
+  old.min_points = 5;
+  const SceneObject o = car(70.0f, 0.0f, 0.3f);
+  const auto l = KittiLabeler(defaultKittiCalibration(), old).labelObject(o, 1.0f, 20);
+  ASSERT_TRUE(l.has_value());
+  EXPECT_TRUE(l->isDontCare());
+  const auto two = KittiLabeler(defaultKittiCalibration()).labelObject(o, 1.0f, 2);
+  ASSERT_TRUE(two.has_value());
+  EXPECT_EQ(two->type, "Car");  // two returns are enough, as in KITTI's far labels
 }
 
 TEST(KittiLabeler, AnglesAndClasses) {

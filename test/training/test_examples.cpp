@@ -1,5 +1,6 @@
 // Class boxes and training crops: the crop's grid is the full frame's grid (same yaw) restricted
-// to the receptive field of the centre cell, so a crop scores exactly like the detector's cell.
+// to the receptive field of the centre cell, so a crop scores exactly like the detector's cell;
+// random negatives avoid DontCare regions.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -7,8 +8,10 @@
 
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
 #include "pcl_vote3deep/io/frame_source.h"
+#include "pcl_vote3deep/io/kitti_box.h"
 #include "pcl_vote3deep/training/class_box.h"
 #include "pcl_vote3deep/training/crop_extractor.h"
+#include "pcl_vote3deep/training/dont_care_regions.h"
 
 using namespace pcl_vote3deep;
 
@@ -100,4 +103,66 @@ TEST(CropExtractor, PositivesAugmentWithinACellAndABin) {
     distinct.insert({static_cast<int>(g.yaw() * 1e4f), c.x});
   }
   EXPECT_GT(distinct.size(), 30u);  // fresh augmentation per seed
+}
+
+// DontCare regions: no negative is taken where KITTI's annotators labelled nothing.
+TEST(DontCareRegions, BoxesMostlyInsideARegionAreInIt) {
+  const KittiCalibration calib =
+      KittiCalibration::load(std::string(VOTE3DEEP_DATA_DIR) + "/kitti_sample/calib/000000.txt");
+  KittiObject dc;
+  dc.type = "dontcare";  // KITTI writes "DontCare"; the type is compared case-insensitively
+  KittiObject car;
+  car.type = "Car";
+  EXPECT_TRUE(dc.isDontCare());
+  EXPECT_FALSE(car.isDontCare());
+  dc.bbox = Eigen::Vector4f(100, 150, 300, 200);
+  EXPECT_EQ(dontCareRegions({car, dc, car}).size(), 1u);
+
+  const OrientedBox box =
+      OrientedBox::fromCenter(Eigen::Vector3f(30, 0, -0.9f), 3.9f, 1.6f, 1.5f, 0.3f);
+  const auto p = calib.projectBoxToImage(labelFromSensorBox(box, "Car", calib));
+  ASSERT_TRUE(p.has_value());
+  const ImageBox image{(*p)[0], (*p)[1], (*p)[2], (*p)[3]};
+  const double w = image.right - image.left;
+  EXPECT_FALSE(inDontCareRegion(box, calib, {}));
+  // A region holding the whole box, then regions holding 60 % and 40 % of its width.
+  EXPECT_TRUE(inDontCareRegion(
+      box, calib, {ImageBox{image.left - 5, image.top - 5, image.right + 5, image.bottom + 5}}));
+  const auto part = [&](double share) {
+    return ImageBox{image.left - 5, 0, image.left + share * w, 375};
+  };
+  EXPECT_TRUE(inDontCareRegion(box, calib, {part(0.6)}));
+  EXPECT_FALSE(inDontCareRegion(box, calib, {part(0.4)}));
+  EXPECT_TRUE(inDontCareRegion(box, calib, {part(0.4)}, 0.3));
+  EXPECT_FALSE(inDontCareRegion(box, calib, {ImageBox{0, 0, 50, 50}}));
+  // Behind the camera a box projects nowhere: in no region.
+  const OrientedBox behind =
+      OrientedBox::fromCenter(Eigen::Vector3f(-30, 0, -0.9f), 3.9f, 1.6f, 1.5f, 0.3f);
+  EXPECT_FALSE(inDontCareRegion(behind, calib, {ImageBox{0, 0, 1242, 375}}));
+}
+
+TEST(DontCareRegions, RandomNegativesAvoidThem) {
+  const std::string dir = std::string(VOTE3DEEP_DATA_DIR) + "/kitti_sample";
+  FrameSource src(dir);
+  const std::string id = src.ids().front();
+  pcl::PointCloud<pcl::PointXYZI>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZI>);
+  src.loadCloud(id, *cloud);
+  TrainingFrame frame;
+  frame.calibration = KittiCalibration::load(dir + "/calib/" + id + ".txt");
+  const auto view = cameraViewCloud(*cloud, frame.calibration);
+  const ObjectBox car{3.9f, 1.6f, 1.5f};
+  const CropExtractor ex(0.2f, KernelSize{25, 11, 11}, OrientationBins(2), car);
+  const auto boxOf = [&](const TrainingExample& e) {
+    return OrientedBox::fromCenter(e.centre, car.length, car.width, car.height, e.heading);
+  };
+  ASSERT_EQ(ex.randomNegatives(*view, frame, 0, 40, 7).size(), 40u);
+  // The left half of the image is a DontCare region: every negative lies mostly outside it.
+  frame.dont_care = {ImageBox{0, 0, 621, 375}};
+  const auto neg = ex.randomNegatives(*view, frame, 0, 40, 7);
+  EXPECT_EQ(neg.size(), 40u);
+  for (const TrainingExample& e : neg)
+    EXPECT_FALSE(inDontCareRegion(boxOf(e), frame.calibration, frame.dont_care));
+  // The whole image: no negative at all.
+  frame.dont_care = {ImageBox{0, 0, 1242, 375}};
+  EXPECT_TRUE(ex.randomNegatives(*view, frame, 0, 40, 7).empty());
 }

@@ -25,6 +25,9 @@ struct KittiObject {
   bool has_score = false;             ///< true for 16-field result lines
 
   float bboxHeight() const { return bbox[3] - bbox[1]; }
+  /// A DontCare region (type compared case-insensitively): an image area the annotators left
+  /// unlabelled, with no 3D box.
+  bool isDontCare() const;
 };
 
 /// Parses one label line; file/line are used for the error message.  Throws IoError on a wrong

@@ -28,10 +28,12 @@ struct LabelingParameters {
   float occlusion0_min_visible = 0.8f;
   float occlusion1_min_visible = 0.4f;
   /// Objects with a 2D box shorter than this (px) or fewer LiDAR returns than min_points are
-  /// written as DontCare regions (KITTI: objects too far away / too small to annotate; its
-  /// benchmark ignores boxes < 25 px).
-  float min_bbox_height = 25.0f;
-  int min_points = 5;
+  /// written as DontCare regions (KITTI: objects too far away / too small to annotate).  KITTI's
+  /// annotators label far cars whose 2D boxes are well under the benchmark's 25 px (a third of
+  /// the real cars in data/, down to 14 px, out to 75 m, some with 2 returns); the benchmark
+  /// ignores them at every difficulty, but a trainer sees them as cars, so they are labelled.
+  float min_bbox_height = 10.0f;
+  int min_points = 1;
   /// Objects with no return and no visible surface sample are not labelled at all.
   /// Objects farther than this (m, camera depth) are written as DontCare regions (KITTI: ~80 m).
   float max_label_depth = 80.0f;

@@ -23,6 +23,9 @@ namespace pcl_vote3deep {
 /// 5: labels drawn as KITTI's annotators draw them (label_annotation.h): pedestrians boxed
 ///    around arms and stride, cyclists' width around bicycle and rider; scenes and returns are
 ///    those of revision 4.
-constexpr int kSimulatorRevision = 5;
+/// 6: far and faint objects labelled as KITTI's annotators label them: a 2D box down to 10 px
+///    and a single return make a label (were 25 px and 5 returns, DontCare below), so cars out
+///    to 80 m are labelled cars, as in the real labels; scenes and returns are revision 5's.
+constexpr int kSimulatorRevision = 6;
 
 }  // namespace pcl_vote3deep

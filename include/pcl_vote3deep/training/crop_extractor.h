@@ -63,7 +63,7 @@ class CropExtractor {
   /// count random negatives of a frame: centres at random points of the cloud (inside the
   /// left camera's image when the frame has a calibration, as the detector sees it), a random
   /// bin, the class box there overlapping none of the frame's objects or neutral boxes
-  /// (bird's-eye view).
+  /// (bird's-eye view) and not inside a DontCare region (dont_care_regions.h).
   /// Deterministic in seed.
   std::vector<TrainingExample> randomNegatives(const pcl::PointCloud<pcl::PointXYZI>& cloud,
                                                const TrainingFrame& frame, int frame_index,

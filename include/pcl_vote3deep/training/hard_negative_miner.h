@@ -20,6 +20,7 @@ struct HardNegativeOptions {
   double max_overlap = 0.25;
   /// ... and its IoU with every neutral-type box (Van for Car, Person_sitting for Pedestrian)
   /// is below this: a detection on a van is neither right nor wrong for the evaluation.
+  /// Detections mostly inside a DontCare region (dont_care_regions.h) are not false either.
   double neutral_max_overlap = 0.25;
   int threads = 0;  ///< detector threads (0: OpenMP default)
 };

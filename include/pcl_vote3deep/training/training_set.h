@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "pcl_vote3deep/evaluation/box_overlap.h"
 #include "pcl_vote3deep/geometry/oriented_box.h"
 #include "pcl_vote3deep/io/kitti_calibration.h"
 #include "pcl_vote3deep/io/kitti_label.h"
@@ -42,6 +43,8 @@ struct TrainingFrame {
   /// Sensor-frame boxes of the class's neutral type (Van for Car, Person_sitting for
   /// Pedestrian): with `objects`, the boxes no random negative may overlap.
   std::vector<OrientedBox> neutral;
+  /// The DontCare regions of the labels (dont_care_regions.h): no negative is taken inside one.
+  std::vector<ImageBox> dont_care;
 };
 
 class TrainingSet {
