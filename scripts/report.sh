@@ -84,9 +84,9 @@ for n in $ORIENTATIONS; do
   done
 done
 # The paper's boxes: every detection at its bin's heading and its score cell's centre (no heading
-# or centre refinement).
+# or centre refinement, no box fit).
 for set in sim_val real_val; do
-  evaluate "${set}_paperboxes" "$OUT/$set" 0 --refine-heading none --refine-centre none
+  evaluate "${set}_paperboxes" "$OUT/$set" 0 --refine-heading none --refine-centre none --refine-box none
   row "${set}_paperboxes" "$set" 0 "own, paper's boxes (no refinement)"
 done
 cp "$OUT"/eval_sim_val_n0.txt "$OUT"/accuracy_sim_val.txt 2>/dev/null || true

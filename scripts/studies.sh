@@ -64,12 +64,13 @@ train() {  # train NAME CLASS MODEL FILTERS L1 [DATA_SPEC]: one resumable run in
 }
 
 # The studies reproduce the paper's experiments: boxes at their bin's heading and their score
-# cell's centre (--refine-heading none --refine-centre none), as the paper reports them.
+# cell's centre (--refine-heading none --refine-centre none --refine-box none), as the paper
+# reports them.
 evaluate() {  # evaluate NAME CLASS SET: moderate AP of run NAME's best model on DATA/SET
   local name=$1 cls=$2 set=$3 run="$OUT/runs/$1"
   [ -f "$run/eval_$set.json" ] && return
   "$BIN"/vote3deep_detect "$DATA/$set/velodyne" --calib "$DATA/$set/calib" --models "$run/model" \
-    --classes "$cls" --threads "$THREADS" --refine-heading none --refine-centre none \
+    --classes "$cls" --threads "$THREADS" --refine-heading none --refine-centre none --refine-box none \
     --output "$run/det_$set" --overwrite > /dev/null
   "$BIN"/vote3deep_eval "$run/det_$set" --labels "$DATA/$set/label_2" --metric all \
     --json "$run/eval_$set.json.partial" > /dev/null
@@ -92,7 +93,7 @@ case "$STUDY" in
           echo "== time $name on $TIMING_FRAMES frames"
           "$BIN"/vote3deep_detect "$OUT/timing_frames/velodyne" --calib "$OUT/timing_frames/calib" \
             --models "$run/model" --classes "$cls" --threads 2 --refine-heading none \
-            --refine-centre none --output "$run/det_timing" --overwrite --stats "$run/timing.json.partial" > /dev/null
+            --refine-centre none --refine-box none --output "$run/det_timing" --overwrite --stats "$run/timing.json.partial" > /dev/null
           mv "$run/timing.json.partial" "$run/timing.json"
         fi
       done
