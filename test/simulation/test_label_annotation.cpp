@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -13,6 +14,7 @@
 #include "pcl_vote3deep/io/kitti_label.h"
 #include "pcl_vote3deep/io/kitti_label_convention.h"
 #include "pcl_vote3deep/simulation/default_calibration.h"
+#include "pcl_vote3deep/simulation/frame_simulator.h"
 #include "pcl_vote3deep/simulation/kitti_labeler.h"
 #include "pcl_vote3deep/simulation/label_annotation.h"
 #include "pcl_vote3deep/simulation/object_factory.h"
@@ -124,4 +126,43 @@ TEST(LabelAnnotation, ConventionOfTheEvaluatedClassesOnly) {
   EXPECT_NEAR(kittiLabelConvention("Cyclist")->width.mean, 0.60f, 1e-6);
   EXPECT_FALSE(kittiLabelConvention("Van"));
   EXPECT_FALSE(kittiLabelConvention("DontCare"));
+}
+
+// KITTI's annotators label far cars well under the benchmark's 25 px (a third of the real cars in
+// data/, out to 75 m); so does the simulator (revision 6), as often as the real labels within a
+// loose margin (46 real cars: the real shares themselves are uncertain by ~7 points).  Revision
+// 5's rule (DontCare under 25 px) gave 0 % under 25 px and 8 % beyond 40 m.
+TEST(LabelAnnotation, FarCarsAreLabelledAsOftenAsInTheRealLabels) {
+  const auto shares = [](const std::vector<KittiObject>& labels) {
+    int n = 0, small = 0, far = 0;
+    for (const KittiObject& o : labels) {
+      if (o.type != "Car") continue;
+      ++n;
+      small += o.bboxHeight() < 25.0f;
+      far += o.location.z() > 40.0f;
+    }
+    return std::array<double, 3>{static_cast<double>(n), static_cast<double>(small) / n,
+                                 static_cast<double>(far) / n};
+  };
+  std::vector<KittiObject> real;
+  for (const auto& set : fs::directory_iterator(VOTE3DEEP_DATA_DIR)) {
+    const fs::path labels = set.path() / "label_2";
+    if (set.path().filename().string().rfind("kitti_", 0) != 0 || !fs::is_directory(labels))
+      continue;
+    for (const auto& f : fs::directory_iterator(labels))
+      for (const KittiObject& o : readKittiLabels(f.path().string())) real.push_back(o);
+  }
+  const FrameSimulator sim(SimulationConfig(), defaultKittiCalibration());
+  std::vector<KittiObject> simulated;
+  for (int f = 0; f < 24; ++f)
+    for (const KittiObject& o : sim.simulate(5, f).labels) simulated.push_back(o);
+  const auto r = shares(real), s = shares(simulated);
+  std::printf(
+      "labelled cars: real %g (%.1f %% under 25 px, %.1f %% beyond 40 m), simulated %g "
+      "(%.1f %%, %.1f %%)\n",
+      r[0], 100 * r[1], 100 * r[2], s[0], 100 * s[1], 100 * s[2]);
+  ASSERT_GE(r[0], 40);
+  ASSERT_GE(s[0], 100);
+  EXPECT_NEAR(s[1], r[1], 0.15);
+  EXPECT_NEAR(s[2], r[2], 0.15);
 }
