@@ -26,9 +26,10 @@ struct RealismParameters {
   float object_max_range = 20.0f;
   int object_max_occlusion = 0;        ///< KITTI occlusion level 0 only (fully visible objects)
   float object_max_truncation = 0.3f;  ///< mostly inside the image
-  /// Objects with fewer returns are not counted: the simulator's labeller writes them as
-  /// DontCare (LabelingParameters::min_points), and in the camera-cropped sample frames a
-  /// labelled car can lose all its points to the crop.
+  /// Objects with fewer returns are not counted: too few to describe the object (the
+  /// simulator labels objects down to LabelingParameters::min_points, as KITTI's annotators
+  /// do), and in the camera-cropped sample frames a labelled car can lose all its points to the
+  /// crop.
   int object_min_points = 5;
   float box_margin = 0.1f;  ///< box grown by this in length and width (m)
   /// Points closer than this to the box bottom are ground, not object (m).

@@ -45,7 +45,7 @@ struct SimToRealParameters {
   float car_max_range = 20.0f;
   int car_max_occlusion = 1;
   float car_max_truncation = 0.3f;
-  /// Fewer returns: not counted (the simulator labels such objects DontCare).
+  /// Fewer returns: not counted (too few to say what the car looks like).
   int car_min_points = 5;
   /// Far cars' cabins: for each Car box in this range window (same occlusion, truncation and
   /// minimum-point rules), the share of its returns above cabin_fraction of the box's height --
