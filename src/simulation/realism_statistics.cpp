@@ -4,7 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
+#include <stdexcept>
+
+#include "pcl_vote3deep/geometry/number_text.h"
+#include "pcl_vote3deep/geometry/order_statistics.h"
 
 namespace pcl_vote3deep {
 
@@ -61,6 +66,14 @@ FrameStatistics RealismStatistics::compute(const pcl::PointCloud<pcl::PointXYZI>
     st.mean_reflectance = sum / static_cast<double>(st.points);
   }
 
+  st.objects = objectCounts(cloud, labels, calib);
+  return st;
+}
+
+std::vector<ObjectPointCount> RealismStatistics::objectCounts(
+    const pcl::PointCloud<pcl::PointXYZI>& cloud, const std::vector<KittiObject>& labels,
+    const KittiCalibration& calib) const {
+  std::vector<ObjectPointCount> out;
   for (const auto& label : labels) {
     if (label.type != params_.object_type) continue;
     if (label.occlusion > params_.object_max_occlusion) continue;
@@ -74,9 +87,57 @@ FrameStatistics RealismStatistics::compute(const pcl::PointCloud<pcl::PointXYZI>
     oc.occlusion = label.occlusion;
     oc.points = pointsInBox(cloud, label, calib);
     if (oc.points < params_.object_min_points) continue;
-    st.objects.push_back(oc);
+    out.push_back(oc);
   }
-  return st;
+  return out;
+}
+
+std::vector<ObjectRangeRow> objectsByRange(const std::vector<ObjectPointCount>& objects,
+                                           const std::vector<float>& edges) {
+  if (edges.empty()) throw std::invalid_argument("objectsByRange: no range edge");
+  for (std::size_t i = 1; i < edges.size(); ++i)
+    if (!(edges[i] > edges[i - 1]))
+      throw std::invalid_argument("objectsByRange: range edges must ascend");
+  std::vector<ObjectRangeRow> rows;
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    ObjectRangeRow r;
+    r.min_m = edges[i];
+    r.max_m = i + 1 < edges.size() ? edges[i + 1] : std::numeric_limits<float>::infinity();
+    std::vector<int> points;
+    int occluded = 0;
+    for (const ObjectPointCount& o : objects) {
+      if (o.range < r.min_m || o.range >= r.max_m) continue;
+      points.push_back(o.points);
+      occluded += o.occlusion > 0;
+    }
+    r.objects = static_cast<int>(points.size());
+    if (!points.empty()) {
+      r.median_points = median(points);
+      r.q1_points = nearestRankPercentile(points, 25.0);
+      r.q3_points = nearestRankPercentile(points, 75.0);
+      r.occluded_share = static_cast<double>(occluded) / r.objects;
+    }
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+std::string objectsByRangeMarkdownTable(const std::vector<ObjectRangeRow>& rows) {
+  std::ostringstream out;
+  out << "| range | objects | returns, median [quartiles] | occluded |\n|---|---:|---|---:|\n";
+  for (const ObjectRangeRow& r : rows) {
+    out << "| " << numberText(r.min_m) << (std::isinf(r.max_m) ? "+" : "-" + numberText(r.max_m))
+        << " m | " << r.objects << " | ";
+    if (r.objects == 0) {
+      out << "- | - |\n";
+      continue;
+    }
+    char cell[96];
+    std::snprintf(cell, sizeof(cell), "%g [%d, %d] | %.0f %% |\n", r.median_points, r.q1_points,
+                  r.q3_points, 100.0 * r.occluded_share);
+    out << cell;
+  }
+  return out.str();
 }
 
 RealismSummary RealismStatistics::summarize(const std::vector<FrameStatistics>& frames) const {

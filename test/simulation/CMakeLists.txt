@@ -35,4 +35,12 @@ if(TARGET vote3deep_realism)
   vote3deep_add_app_test(NAME vote3deep_realism_one_folder EXPECT 2
     COMMAND vote3deep_realism ${PROJECT_SOURCE_DIR}/data/kitti_sample
     REGEX "usage error: two folders needed")
+  vote3deep_add_app_test(NAME vote3deep_realism_objects_by_range EXPECT pass
+    COMMAND vote3deep_realism ${PROJECT_SOURCE_DIR}/data/kitti_extra
+            ${PROJECT_SOURCE_DIR}/data/kitti_extra2 --objects-by-range Car --range-edges 0,20,40
+    REGEX "Car labels of .*kitti_extra2 by range:.*[|] 40[+] m [|]")
+  vote3deep_add_app_test(NAME vote3deep_realism_bad_range_edges EXPECT 2
+    COMMAND vote3deep_realism ${PROJECT_SOURCE_DIR}/data/kitti_extra
+            ${PROJECT_SOURCE_DIR}/data/kitti_extra2 --objects-by-range Car --range-edges 20,10
+    REGEX "usage error: --range-edges: edges must ascend")
 endif()

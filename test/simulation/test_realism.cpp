@@ -5,6 +5,12 @@
 // scripts/realism_tables.sh writes them to Markdown files (docs/simulation.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+
 #include "pcl_vote3deep/io/frame_source.h"
 #include "pcl_vote3deep/simulation/default_calibration.h"
 #include "pcl_vote3deep/simulation/frame_simulator.h"
@@ -125,6 +131,59 @@ RealismSummary realSummary(const RealismStatistics& stats) {
 }
 
 }  // namespace
+
+// Objects by range against a straightforward reference: each bin's objects counted, their
+// returns sorted, the median the middle (or the mean of the two middle) values, the quartiles the
+// nearest-rank elements ceil(n / 4) and ceil(3 n / 4).
+TEST(RealismStatistics, ObjectsByRangeMatchAReferenceCount) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> range(0.0f, 90.0f);
+  std::uniform_int_distribution<int> points(0, 3000), occlusion(0, 3);
+  std::vector<ObjectPointCount> objects(300);
+  for (ObjectPointCount& o : objects) {
+    o.type = "Car";
+    o.range = range(rng);
+    o.points = points(rng);
+    o.occlusion = occlusion(rng);
+  }
+  objects[0].range = 20.0f;  // on an edge: the upper bin's
+  const std::vector<float> edges{0, 20, 40, 60};
+  const auto rows = objectsByRange(objects, edges);
+  ASSERT_EQ(rows.size(), 4u);
+  int total = 0;
+  for (std::size_t b = 0; b < rows.size(); ++b) {
+    const float lo = edges[b], hi = b + 1 < edges.size() ? edges[b + 1] : 1e9f;
+    std::vector<int> in;
+    int occluded = 0;
+    for (const ObjectPointCount& o : objects)
+      if (o.range >= lo && o.range < hi) {
+        in.push_back(o.points);
+        occluded += o.occlusion > 0;
+      }
+    std::sort(in.begin(), in.end());
+    const std::size_t n = in.size();
+    ASSERT_GT(n, 4u);
+    EXPECT_EQ(rows[b].objects, static_cast<int>(n));
+    EXPECT_EQ(rows[b].min_m, lo);
+    const double med = n % 2 ? in[n / 2] : 0.5 * (in[n / 2 - 1] + in[n / 2]);
+    EXPECT_DOUBLE_EQ(rows[b].median_points, med);
+    EXPECT_EQ(rows[b].q1_points, in[(n + 3) / 4 - 1]);
+    EXPECT_EQ(rows[b].q3_points, in[(3 * n + 3) / 4 - 1]);
+    EXPECT_DOUBLE_EQ(rows[b].occluded_share, static_cast<double>(occluded) / n);
+    total += rows[b].objects;
+  }
+  EXPECT_EQ(total, 300);
+  EXPECT_TRUE(std::isinf(rows.back().max_m));
+  const std::string table = objectsByRangeMarkdownTable(rows);
+  EXPECT_NE(table.find("| 20-40 m | " + std::to_string(rows[1].objects) + " | "),
+            std::string::npos);
+  EXPECT_NE(table.find("| 60+ m | "), std::string::npos);
+  // An empty bin, and bad edges.
+  EXPECT_NE(objectsByRangeMarkdownTable(objectsByRange({}, {0, 10})).find("| 0-10 m | 0 | - | - |"),
+            std::string::npos);
+  EXPECT_THROW(objectsByRange(objects, {}), std::invalid_argument);
+  EXPECT_THROW(objectsByRange(objects, {20, 10}), std::invalid_argument);
+}
 
 TEST(RealismComparison, SimulatedFramesMatchTheRealSampleFrames) {
   RealismStatistics stats;

@@ -95,6 +95,11 @@ class RealismStatistics {
   FrameStatistics compute(const pcl::PointCloud<pcl::PointXYZI>& cloud,
                           const std::vector<KittiObject>& labels,
                           const KittiCalibration& calib) const;
+  /// The object counts of compute(): each label of object_type within the parameters' range,
+  /// occlusion and truncation limits with at least object_min_points returns (pointsInBox).
+  std::vector<ObjectPointCount> objectCounts(const pcl::PointCloud<pcl::PointXYZI>& cloud,
+                                             const std::vector<KittiObject>& labels,
+                                             const KittiCalibration& calib) const;
   /// Points of the cloud inside a label's 3D box (grown by the margin, above the bottom
   /// clearance).  With heights, also each counted point's height above the box's bottom as a
   /// fraction of the box's height (appended; up to 1 + margin / height).
@@ -107,6 +112,25 @@ class RealismStatistics {
  private:
   RealismParameters params_;
 };
+
+/// Labelled objects of one range bin [min_m, max_m): how many, their returns (median and
+/// nearest-rank quartiles) and the share of them KITTI calls occluded (occlusion > 0).
+struct ObjectRangeRow {
+  float min_m = 0, max_m = 0;  ///< max_m infinite for the last bin
+  int objects = 0;
+  double median_points = 0;
+  int q1_points = 0, q3_points = 0;
+  double occluded_share = 0;
+};
+
+/// The rows of consecutive bins between `edges` (ascending, the last bin open: edges 0, 20, 40
+/// give 0-20, 20-40, 40+).  Throws std::invalid_argument for fewer than one edge or edges not
+/// ascending.
+std::vector<ObjectRangeRow> objectsByRange(const std::vector<ObjectPointCount>& objects,
+                                           const std::vector<float>& edges);
+
+/// A markdown table of the rows (range | objects | returns, median [quartiles] | occluded).
+std::string objectsByRangeMarkdownTable(const std::vector<ObjectRangeRow>& rows);
 
 /// Total-variation distance 0.5 * sum |a_i - b_i| of two normalised histograms (0..1).
 double histogramDistance(const std::vector<double>& a, const std::vector<double>& b);
