@@ -50,11 +50,11 @@ if(VOTE3DEEP_WITH_MPI)
 endif()
 
 # ---- libraries (one per module, like PCL's pcl_common, pcl_io, ...) ----------
-# Data flows one way: io -> features -> engine -> detection -> evaluation; simulation and
-# render sit beside the flow and use io (simulation also features).  Each module owns its
-# subdirectory.
+# Data flows one way (docs/architecture.md, "Module order"; the test module_order checks the
+# links against it): geometry -> engine -> io -> features -> detection -> kitti -> render ->
+# evaluation -> simulation -> training.  Each module owns its subdirectory.
 # Order matters: a module may only link the ones before it.
-foreach(module geometry engine io features render evaluation simulation detection training)
+foreach(module geometry engine io features detection kitti render evaluation simulation training)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt
      AND NOT module IN_LIST VOTE3DEEP_SKIP_MODULES)
     add_subdirectory(src/${module})

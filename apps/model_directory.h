@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "app_common.h"
-#include "pcl_vote3deep/detection/default_refinement.h"
 #include "pcl_vote3deep/engine/model_file.h"
+#include "pcl_vote3deep/kitti/default_refinement.h"
 
 namespace pcl_vote3deep {
 namespace app {
@@ -85,8 +85,10 @@ void applyRefinementOptions(Detector& detector, const boost::program_options::va
     detector.setHeadingRefinement(parseRefinedClasses("--refine-heading", r.heading, &loaded));
   if (vm.count("refine-centre"))
     detector.setCentreRefinement(parseRefinedClasses("--refine-centre", r.centre, &loaded));
-  if (vm.count("refine-box"))
+  if (vm.count("refine-box")) {
     detector.setBoxFit(parseRefinedClasses("--refine-box", r.box, &loaded));
+    supplyDefaultBoxFitPriors(detector);  // KITTI's sizes for models without a prior
+  }
 }
 
 }  // namespace app

@@ -10,8 +10,8 @@
 #include "app_common.h"
 #include "model_directory.h"
 #include "pcl_vote3deep/detection/detection_json.h"
-#include "pcl_vote3deep/io/kitti_box.h"
-#include "pcl_vote3deep/io/kitti_label.h"
+#include "pcl_vote3deep/kitti/kitti_box.h"
+#include "pcl_vote3deep/kitti/kitti_label.h"
 #include "pcl_vote3deep/render/bird_eye_view.h"
 
 namespace pcl_vote3deep {

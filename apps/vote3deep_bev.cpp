@@ -21,8 +21,8 @@
 #include <vector>
 
 #include "app_common.h"
-#include "pcl_vote3deep/io/frame_source.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
+#include "pcl_vote3deep/kitti/frame_source.h"
 #include "pcl_vote3deep/render/bird_eye_view.h"
 #include "result_files.h"
 

@@ -14,7 +14,7 @@
 // A frame that fails is named with the reason and skipped; the exit status is then 3.
 //
 // Each frame goes camera view (CameraFrustumFilter, with --calib) -> Vote3DeepDetector (sensor
-// frame) -> KITTI result lines (detection/kitti_results.h) or sensor-frame JSON.
+// frame) -> KITTI result lines (kitti/kitti_results.h) or sensor-frame JSON.
 #include <algorithm>
 #include <array>
 #include <boost/program_options.hpp>
@@ -37,15 +37,15 @@
 #include "intensity_options.h"
 #include "model_directory.h"
 #include "pcl_vote3deep/detection/detection_json.h"
-#include "pcl_vote3deep/detection/kitti_results.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/bundled_model_directory.h"
 #include "pcl_vote3deep/geometry/order_statistics.h"
-#include "pcl_vote3deep/io/camera_frustum_filter.h"
 #include "pcl_vote3deep/io/file_io.h"
-#include "pcl_vote3deep/io/frame_source.h"
-#include "pcl_vote3deep/io/kitti_label.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
+#include "pcl_vote3deep/kitti/camera_frustum_filter.h"
+#include "pcl_vote3deep/kitti/frame_source.h"
+#include "pcl_vote3deep/kitti/kitti_label.h"
+#include "pcl_vote3deep/kitti/kitti_results.h"
 #include "process_memory.h"
 
 namespace po = boost::program_options;

@@ -4,7 +4,7 @@
 // validation set (scripts/calibrate_thresholds.sh), the number of orientation bins the detector
 // runs the network at (e.g. fewer than it was trained for, for speed, when heading refinement
 // recovers the accuracy), the box its detections report (e.g. KITTI's label convention for the
-// class, io/kitti_label_convention.h), the refinement after NMS its detections get and the box
+// class, kitti/kitti_label_convention.h), the refinement after NMS its detections get and the box
 // fit's size prior (ModelMetadata::refinement; a class of one's own, a Van or a Truck, or a car
 // model for another LiDAR gets the box fit with its own prior).  Each change is recorded in the
 // copy's provenance.
@@ -17,10 +17,10 @@
 #include <vector>
 
 #include "app_common.h"
-#include "pcl_vote3deep/detection/default_refinement.h"
 #include "pcl_vote3deep/engine/model_file.h"
 #include "pcl_vote3deep/geometry/angle.h"
-#include "pcl_vote3deep/io/kitti_label_convention.h"
+#include "pcl_vote3deep/kitti/default_refinement.h"
+#include "pcl_vote3deep/kitti/kitti_label_convention.h"
 
 namespace po = boost::program_options;
 using namespace pcl_vote3deep;

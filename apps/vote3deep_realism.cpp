@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "app_common.h"
-#include "pcl_vote3deep/io/frame_source.h"
+#include "pcl_vote3deep/kitti/frame_source.h"
 #include "pcl_vote3deep/simulation/realism_statistics.h"
 #include "pcl_vote3deep/simulation/sim_to_real_statistics.h"
 

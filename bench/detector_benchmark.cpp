@@ -29,12 +29,12 @@
 #include <vector>
 
 #include "app_common.h"
-#include "pcl_vote3deep/detection/default_refinement.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/paper_models.h"
 #include "pcl_vote3deep/geometry/order_statistics.h"
-#include "pcl_vote3deep/io/camera_frustum_filter.h"
-#include "pcl_vote3deep/io/frame_source.h"
+#include "pcl_vote3deep/kitti/camera_frustum_filter.h"
+#include "pcl_vote3deep/kitti/default_refinement.h"
+#include "pcl_vote3deep/kitti/frame_source.h"
 #include "process_memory.h"
 
 namespace fs = std::filesystem;

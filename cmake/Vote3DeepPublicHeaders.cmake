@@ -9,12 +9,12 @@
 set(VOTE3DEEP_PUBLIC_HEADERS
   pcl_vote3deep/detection/box_fit.h
   pcl_vote3deep/detection/centre_refinement.h
-  pcl_vote3deep/detection/default_refinement.h
+  pcl_vote3deep/kitti/default_refinement.h
   pcl_vote3deep/detection/detection.h
   pcl_vote3deep/detection/heading_refinement.h
   pcl_vote3deep/detection/intensity_scale.h
   pcl_vote3deep/detection/impl/vote3deep_detector.hpp
-  pcl_vote3deep/detection/kitti_results.h
+  pcl_vote3deep/kitti/kitti_results.h
   pcl_vote3deep/detection/non_maximum_suppression.h
   pcl_vote3deep/detection/orientation_bins.h
   pcl_vote3deep/detection/score_local_maxima.h
@@ -31,7 +31,7 @@ set(VOTE3DEEP_PUBLIC_HEADERS
   pcl_vote3deep/evaluation/box_overlap.h
   pcl_vote3deep/evaluation/detection_projection.h
   pcl_vote3deep/evaluation/evaluation_report.h
-  pcl_vote3deep/evaluation/kitti_benchmark.h
+  pcl_vote3deep/kitti/kitti_benchmark.h
   pcl_vote3deep/evaluation/kitti_evaluator.h
   pcl_vote3deep/evaluation/label_frames.h
   pcl_vote3deep/evaluation/range_bins.h
@@ -47,16 +47,16 @@ set(VOTE3DEEP_PUBLIC_HEADERS
   pcl_vote3deep/geometry/oriented_box.h
   pcl_vote3deep/geometry/overlap_criterion.h
   pcl_vote3deep/geometry/rotated_rectangle.h
-  pcl_vote3deep/io/camera_frustum_filter.h
+  pcl_vote3deep/kitti/camera_frustum_filter.h
   pcl_vote3deep/detection/detection_json.h
   pcl_vote3deep/io/file_io.h
-  pcl_vote3deep/io/frame_source.h
-  pcl_vote3deep/io/impl/camera_frustum_filter.hpp
+  pcl_vote3deep/kitti/frame_source.h
+  pcl_vote3deep/kitti/impl/camera_frustum_filter.hpp
   pcl_vote3deep/io/io_error.h
-  pcl_vote3deep/io/kitti_box.h
-  pcl_vote3deep/io/kitti_calibration.h
-  pcl_vote3deep/io/kitti_label.h
-  pcl_vote3deep/io/kitti_label_convention.h
+  pcl_vote3deep/kitti/kitti_box.h
+  pcl_vote3deep/kitti/kitti_calibration.h
+  pcl_vote3deep/kitti/kitti_label.h
+  pcl_vote3deep/kitti/kitti_label_convention.h
   pcl_vote3deep/io/pcd_file.h
   pcl_vote3deep/io/point_cloud_io.h
   pcl_vote3deep/io/scalar_field.h

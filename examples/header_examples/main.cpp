@@ -4,13 +4,13 @@
 // cloud and run.  The test snippets_match_examples checks that every \code block under include/
 // is text of this file (or of another example), so a header's example cannot stop compiling
 // unnoticed.
-#include <pcl_vote3deep/detection/kitti_results.h>
 #include <pcl_vote3deep/detection/vote3deep_detector.h>
 #include <pcl_vote3deep/engine/bundled_model_directory.h>
 #include <pcl_vote3deep/engine/model_file.h>
 #include <pcl_vote3deep/features/voxel_feature_estimation.h>
-#include <pcl_vote3deep/io/camera_frustum_filter.h>
 #include <pcl_vote3deep/io/point_cloud_io.h>
+#include <pcl_vote3deep/kitti/camera_frustum_filter.h>
+#include <pcl_vote3deep/kitti/kitti_results.h>
 
 #include <cmath>
 #include <iostream>
@@ -39,7 +39,7 @@ void detectorExample(const Cloud::Ptr& cloud) {
             << detector.orientationBins().count() << " orientations\n";
 }
 
-// pcl_vote3deep/io/camera_frustum_filter.h
+// pcl_vote3deep/kitti/camera_frustum_filter.h
 void cameraFrustumFilterExample(const Cloud::Ptr& cloud, const std::string& calib_file) {
   const pcl_vote3deep::KittiCalibration calib = pcl_vote3deep::KittiCalibration::load(calib_file);
   pcl_vote3deep::Vote3DeepDetector<pcl::PointXYZI> detector;

@@ -71,9 +71,11 @@ DetectorNode::DetectorNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
   if (private_nh.hasParam("refine_centre"))
     detector_.setCentreRefinement(
         app::parseRefinedClasses("~refine_centre", textParam(private_nh, "refine_centre", "")));
-  if (private_nh.hasParam("refine_box"))
+  if (private_nh.hasParam("refine_box")) {
     detector_.setBoxFit(
         app::parseRefinedClasses("~refine_box", textParam(private_nh, "refine_box", "")));
+    pcl_vote3deep::supplyDefaultBoxFitPriors(detector_);  // KITTI's sizes, models without one
+  }
   const double threads = numberParam(private_nh, "threads", 0);
   if (!(threads >= 0 && threads <= 1024 && threads == static_cast<int>(threads)))
     throw std::invalid_argument("~threads is not an integer in [0, 1024]");

@@ -1,15 +1,12 @@
 # detection: Vote3DeepDetector (N orientations, class networks, fixed boxes, 3D NMS) in the sensor
-# frame, detections, their KITTI result lines (kitti_results, the one user of io here) and their
-# JSON files (detection_json).
+# frame, detections and their JSON files (detection_json).  Their KITTI result lines: kitti/.
 vote3deep_add_module(detection
   SOURCES
     box_fit.cpp
     centre_refinement.cpp
-    default_refinement.cpp
     detection_json.cpp
     heading_refinement.cpp
     intensity_scale.cpp
-    kitti_results.cpp
     non_maximum_suppression.cpp
     score_local_maxima.cpp
     vote3deep_detector.cpp

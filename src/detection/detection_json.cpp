@@ -20,7 +20,8 @@ namespace pcl_vote3deep {
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OrientedBox, bottom_center, length, width, height, yaw)
 
-// The sensor-frame part of a Detection (the KITTI camera-frame line is not in the file).
+// The sensor-frame part of a Detection (the camera-frame line of kitti/kitti_results.h is not in
+// the file).
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Detection, class_name, score, box, orientation_bin)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(DetectionFrame, frame, detections)
 

@@ -4,12 +4,11 @@ vote3deep_add_module(evaluation
     area_under_roc_curve.cpp
     box_overlap.cpp
     score_separation.cpp
-    kitti_benchmark.cpp
     kitti_evaluator.cpp
     kitti_bootstrap.cpp
     label_frames.cpp
     range_bins.cpp
     detection_projection.cpp
     evaluation_report.cpp
-  PUBLIC_DEPS pcl_vote3deep_io pcl_vote3deep_render
+  PUBLIC_DEPS pcl_vote3deep_kitti pcl_vote3deep_render
   PRIVATE_DEPS nlohmann_json::nlohmann_json Boost::boost OpenMP::OpenMP_CXX)

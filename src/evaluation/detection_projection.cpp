@@ -4,7 +4,7 @@
 #include <cmath>
 #include <fstream>
 
-#include "pcl_vote3deep/io/kitti_box.h"
+#include "pcl_vote3deep/kitti/kitti_box.h"
 
 namespace pcl_vote3deep {
 

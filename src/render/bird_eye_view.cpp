@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "pcl_vote3deep/geometry/angle.h"
-#include "pcl_vote3deep/io/kitti_box.h"
+#include "pcl_vote3deep/kitti/kitti_box.h"
 
 namespace pcl_vote3deep {
 

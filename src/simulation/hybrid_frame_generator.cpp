@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "pcl_vote3deep/geometry/angle.h"
-#include "pcl_vote3deep/io/kitti_box.h"
+#include "pcl_vote3deep/kitti/kitti_box.h"
 #include "pcl_vote3deep/simulation/frame_simulator.h"
 #include "pcl_vote3deep/simulation/kitti_labeler.h"
 #include "pcl_vote3deep/simulation/label_annotation.h"

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "pcl_vote3deep/io/kitti_box.h"
+#include "pcl_vote3deep/kitti/kitti_box.h"
 #include "pcl_vote3deep/simulation/label_annotation.h"
 #include "pcl_vote3deep/simulation/sim_random.h"
 

@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-#include "pcl_vote3deep/io/kitti_label_convention.h"
+#include "pcl_vote3deep/kitti/kitti_label_convention.h"
 
 namespace pcl_vote3deep {
 

@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "pcl_vote3deep/evaluation/kitti_benchmark.h"
 #include "pcl_vote3deep/geometry/angle.h"
-#include "pcl_vote3deep/io/kitti_box.h"
+#include "pcl_vote3deep/kitti/kitti_benchmark.h"
+#include "pcl_vote3deep/kitti/kitti_box.h"
 
 namespace pcl_vote3deep {
 

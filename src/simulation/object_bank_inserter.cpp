@@ -8,7 +8,7 @@
 #include <unordered_map>
 
 #include "pcl_vote3deep/geometry/angle.h"
-#include "pcl_vote3deep/io/kitti_box.h"
+#include "pcl_vote3deep/kitti/kitti_box.h"
 #include "pcl_vote3deep/simulation/sim_random.h"
 
 namespace pcl_vote3deep {

@@ -26,7 +26,7 @@ vote3deep_add_module(training
     mpi_communicator.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/source_version.cpp
   PUBLIC_DEPS pcl_vote3deep_engine pcl_vote3deep_detection pcl_vote3deep_evaluation
-              pcl_vote3deep_render pcl_vote3deep_io OpenMP::OpenMP_CXX
+              pcl_vote3deep_render pcl_vote3deep_kitti pcl_vote3deep_io OpenMP::OpenMP_CXX
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 add_dependencies(pcl_vote3deep_training pcl_vote3deep_source_version)
 if(VOTE3DEEP_WITH_MPI AND MPI_CXX_FOUND)

@@ -7,7 +7,7 @@
 
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
 #include "pcl_vote3deep/geometry/angle.h"
-#include "pcl_vote3deep/io/camera_frustum_filter.h"
+#include "pcl_vote3deep/kitti/camera_frustum_filter.h"
 #include "pcl_vote3deep/training/dont_care_regions.h"
 
 namespace pcl_vote3deep {

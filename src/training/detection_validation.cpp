@@ -3,11 +3,11 @@
 #include <cctype>
 #include <stdexcept>
 
-#include "pcl_vote3deep/detection/kitti_results.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/evaluation/kitti_evaluator.h"
-#include "pcl_vote3deep/io/camera_frustum_filter.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
+#include "pcl_vote3deep/kitti/camera_frustum_filter.h"
+#include "pcl_vote3deep/kitti/kitti_results.h"
 
 namespace pcl_vote3deep {
 

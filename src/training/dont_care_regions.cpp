@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-#include "pcl_vote3deep/io/kitti_box.h"
+#include "pcl_vote3deep/kitti/kitti_box.h"
 
 namespace pcl_vote3deep {
 

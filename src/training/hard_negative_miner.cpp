@@ -2,9 +2,9 @@
 
 #include <algorithm>
 
-#include "pcl_vote3deep/detection/kitti_results.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
+#include "pcl_vote3deep/kitti/kitti_results.h"
 #include "pcl_vote3deep/training/dont_care_regions.h"
 
 namespace pcl_vote3deep {

@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <set>
 
-#include "pcl_vote3deep/evaluation/kitti_benchmark.h"
-#include "pcl_vote3deep/io/frame_source.h"
 #include "pcl_vote3deep/io/io_error.h"
-#include "pcl_vote3deep/io/kitti_box.h"
+#include "pcl_vote3deep/kitti/frame_source.h"
+#include "pcl_vote3deep/kitti/kitti_benchmark.h"
+#include "pcl_vote3deep/kitti/kitti_box.h"
 #include "pcl_vote3deep/training/dont_care_regions.h"
 
 namespace pcl_vote3deep {

@@ -1,12 +1,12 @@
 # Detector tests: orientation convention, grid mapping, NMS, robustness, thread independence.
 vote3deep_add_gtest(test_detection
-  SOURCES test_box_fit.cpp test_centre_refinement.cpp test_default_refinement.cpp test_detector.cpp test_heading_refinement.cpp test_nms.cpp
-          test_kitti_results.cpp test_detection_json.cpp
-  LIBS pcl_vote3deep_detection nlohmann_json::nlohmann_json)
+  SOURCES test_box_fit.cpp test_centre_refinement.cpp test_detector.cpp test_heading_refinement.cpp test_nms.cpp
+          test_detection_json.cpp
+  LIBS pcl_vote3deep_detection pcl_vote3deep_kitti nlohmann_json::nlohmann_json)
 if(TARGET vote3deep_detect AND TARGET vote3deep_eval AND TARGET vote3deep_demo)
   vote3deep_add_gtest(test_detect_app
     SOURCES test_detect_app.cpp
-    LIBS pcl_vote3deep_detection nlohmann_json::nlohmann_json)
+    LIBS pcl_vote3deep_kitti nlohmann_json::nlohmann_json)
   target_compile_definitions(test_detect_app PRIVATE
     VOTE3DEEP_DETECT_APP="$<TARGET_FILE:vote3deep_detect>"
     VOTE3DEEP_EVAL_APP="$<TARGET_FILE:vote3deep_eval>"

@@ -11,7 +11,7 @@
 #include "pcl_vote3deep/detection/box_fit.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/geometry/angle.h"
-#include "pcl_vote3deep/io/kitti_label_convention.h"
+#include "pcl_vote3deep/kitti/kitti_label_convention.h"
 
 using namespace pcl_vote3deep;
 
@@ -322,6 +322,16 @@ TEST(Vote3DeepDetector, BoxFitFitsListedClassesOnly) {
   ASSERT_FALSE(plain.empty());
   det.setBoxFit({"Car"});
   EXPECT_EQ(det.getBoxFit(), std::vector<std::string>{"Car"});
+  // The model carries no prior and the detector knows no data set's: unfitted until one is given.
+  std::vector<Detection> no_prior;
+  det.detect(no_prior);
+  ASSERT_EQ(no_prior.size(), plain.size());
+  EXPECT_FLOAT_EQ(no_prior.front().box.length, plain.front().box.length);
+  EXPECT_EQ(det.getBoxFitPrior("Car"), nullptr);
+  det.setBoxFitPrior("Car", kCar);
+  ASSERT_NE(det.getBoxFitPrior("Car"), nullptr);
+  EXPECT_FLOAT_EQ(det.getBoxFitPrior("Car")->length.mean, kCar.length.mean);
+  EXPECT_THROW(det.setBoxFitPrior("Car", BoxSizePrior()), std::invalid_argument);
   det.detect(fitted);
   ASSERT_EQ(fitted.size(), plain.size());
   EXPECT_FLOAT_EQ(fitted.front().score, plain.front().score);

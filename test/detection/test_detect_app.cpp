@@ -17,8 +17,8 @@
 #include "common/test_files.h"
 #include "detection_test_utils.h"
 #include "pcl_vote3deep/detection/detection_json.h"
-#include "pcl_vote3deep/io/kitti_label.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
+#include "pcl_vote3deep/kitti/kitti_label.h"
 
 namespace fs = std::filesystem;
 using namespace pcl_vote3deep;

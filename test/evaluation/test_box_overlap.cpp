@@ -8,7 +8,7 @@
 #include <random>
 
 #include "pcl_vote3deep/evaluation/box_overlap.h"
-#include "pcl_vote3deep/io/kitti_calibration.h"
+#include "pcl_vote3deep/kitti/kitti_calibration.h"
 
 using namespace pcl_vote3deep;
 

@@ -13,7 +13,7 @@ vote3deep_add_gtest(test_careless_input
        nlohmann_json::nlohmann_json)
 vote3deep_add_gtest(test_reliability
   SOURCES test_reliability.cpp
-  LIBS pcl_vote3deep_io pcl_vote3deep_evaluation pcl_vote3deep_render pcl_io)
+  LIBS pcl_vote3deep_io pcl_vote3deep_kitti pcl_vote3deep_evaluation pcl_vote3deep_render pcl_io)
 if(TARGET vote3deep_features AND TARGET vote3deep_bev AND TARGET vote3deep_eval
    AND TARGET vote3deep_simulate)
   vote3deep_add_gtest(test_app_reliability SOURCES test_app_reliability.cpp)
@@ -31,7 +31,7 @@ if(TARGET vote3deep_features AND TARGET vote3deep_bev AND TARGET vote3deep_eval
   endif()
 endif()
 if(TARGET vote3deep_detect AND TARGET vote3deep_eval AND TARGET vote3deep_train)
-  vote3deep_add_gtest(test_careless_apps SOURCES test_careless_apps.cpp LIBS pcl_vote3deep_io)
+  vote3deep_add_gtest(test_careless_apps SOURCES test_careless_apps.cpp LIBS pcl_vote3deep_kitti)
   target_compile_definitions(test_careless_apps PRIVATE
     VOTE3DEEP_DETECT_APP="$<TARGET_FILE:vote3deep_detect>"
     VOTE3DEEP_EVAL_APP="$<TARGET_FILE:vote3deep_eval>"

@@ -18,9 +18,9 @@
 #include "common/app_run.h"
 #include "common/test_dirs.h"
 #include "common/test_files.h"
-#include "pcl_vote3deep/io/kitti_label.h"
 #include "pcl_vote3deep/io/pcd_file.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
+#include "pcl_vote3deep/kitti/kitti_label.h"
 
 namespace fs = std::filesystem;
 using namespace pcl_vote3deep;

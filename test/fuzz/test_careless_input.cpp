@@ -22,10 +22,10 @@
 #include "pcl_vote3deep/engine/model_file.h"
 #include "pcl_vote3deep/evaluation/label_frames.h"
 #include "pcl_vote3deep/io/file_io.h"
-#include "pcl_vote3deep/io/frame_source.h"
-#include "pcl_vote3deep/io/kitti_calibration.h"
-#include "pcl_vote3deep/io/kitti_label.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
+#include "pcl_vote3deep/kitti/frame_source.h"
+#include "pcl_vote3deep/kitti/kitti_calibration.h"
+#include "pcl_vote3deep/kitti/kitti_label.h"
 
 namespace fs = std::filesystem;
 using namespace pcl_vote3deep;

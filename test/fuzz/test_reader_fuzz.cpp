@@ -34,9 +34,9 @@
 #include "pcl_vote3deep/detection/intensity_scale.h"
 #include "pcl_vote3deep/engine/model_file.h"
 #include "pcl_vote3deep/evaluation/label_frames.h"
-#include "pcl_vote3deep/io/kitti_calibration.h"
-#include "pcl_vote3deep/io/kitti_label.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
+#include "pcl_vote3deep/kitti/kitti_calibration.h"
+#include "pcl_vote3deep/kitti/kitti_label.h"
 
 namespace fs = std::filesystem;
 using namespace pcl_vote3deep;
@@ -89,7 +89,7 @@ std::vector<Reader> makeReaders(const fs::path& dir) {
       throw std::logic_error("a cloud without intensity has intensities");
     // What the detector does with it (as the apps report it, naming the file).
     try {
-      intensityFactor(v, kAutoIntensityScale, kKittiIntensityScale);
+      intensityFactor(v, kAutoIntensityScale, kReflectanceIntensityScale);
     } catch (const std::runtime_error& e) {
       throw IoError(p, e.what());
     }

@@ -19,10 +19,10 @@
 #include "io/test_util.h"
 #include "pcl_vote3deep/evaluation/evaluation_report.h"
 #include "pcl_vote3deep/io/file_io.h"
-#include "pcl_vote3deep/io/kitti_calibration.h"
-#include "pcl_vote3deep/io/kitti_label.h"
 #include "pcl_vote3deep/io/pcd_file.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
+#include "pcl_vote3deep/kitti/kitti_calibration.h"
+#include "pcl_vote3deep/kitti/kitti_label.h"
 #include "pcl_vote3deep/render/rgb_image.h"
 
 namespace fs = std::filesystem;

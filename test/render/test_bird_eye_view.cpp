@@ -3,7 +3,7 @@
 
 #include <cstdio>
 
-#include "pcl_vote3deep/io/frame_source.h"
+#include "pcl_vote3deep/kitti/frame_source.h"
 #include "pcl_vote3deep/render/bird_eye_view.h"
 
 using namespace pcl_vote3deep;

@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "pcl_vote3deep/geometry/order_statistics.h"
-#include "pcl_vote3deep/io/frame_source.h"
-#include "pcl_vote3deep/io/kitti_box.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
+#include "pcl_vote3deep/kitti/frame_source.h"
+#include "pcl_vote3deep/kitti/kitti_box.h"
 #include "pcl_vote3deep/simulation/background_free_space.h"
 #include "pcl_vote3deep/simulation/default_calibration.h"
 #include "pcl_vote3deep/simulation/hybrid_dataset.h"

@@ -1,7 +1,7 @@
 // The simulator's labels against KITTI's: per class the mean label length, width and height of
 // simulated objects (as KittiLabeler labels them in view, annotated the annotators' way) lie
 // within 10 % of the real labels in data/ and of the public KITTI means
-// (io/kitti_label_convention.h); the annotated box holds the object and keeps its centre.
+// (kitti/kitti_label_convention.h); the annotated box holds the object and keeps its centre.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -11,8 +11,8 @@
 #include <map>
 #include <string>
 
-#include "pcl_vote3deep/io/kitti_label.h"
-#include "pcl_vote3deep/io/kitti_label_convention.h"
+#include "pcl_vote3deep/kitti/kitti_label.h"
+#include "pcl_vote3deep/kitti/kitti_label_convention.h"
 #include "pcl_vote3deep/simulation/default_calibration.h"
 #include "pcl_vote3deep/simulation/frame_simulator.h"
 #include "pcl_vote3deep/simulation/kitti_labeler.h"

@@ -10,7 +10,7 @@
 #include <limits>
 
 #include "pcl_vote3deep/geometry/angle.h"
-#include "pcl_vote3deep/io/kitti_box.h"
+#include "pcl_vote3deep/kitti/kitti_box.h"
 #include "pcl_vote3deep/simulation/background_free_space.h"
 #include "pcl_vote3deep/simulation/default_calibration.h"
 #include "pcl_vote3deep/simulation/kitti_labeler.h"

@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "pcl_vote3deep/io/frame_source.h"
+#include "pcl_vote3deep/kitti/frame_source.h"
 #include "pcl_vote3deep/simulation/default_calibration.h"
 #include "pcl_vote3deep/simulation/frame_simulator.h"
 #include "pcl_vote3deep/simulation/hybrid_frame_generator.h"

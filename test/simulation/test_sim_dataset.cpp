@@ -8,7 +8,7 @@
 #include <fstream>
 
 #include "common/test_dirs.h"
-#include "pcl_vote3deep/io/frame_source.h"
+#include "pcl_vote3deep/kitti/frame_source.h"
 #include "pcl_vote3deep/simulation/dataset_runner.h"
 #include "pcl_vote3deep/simulation/default_calibration.h"
 #include "pcl_vote3deep/simulation/frame_simulator.h"

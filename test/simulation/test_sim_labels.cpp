@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "pcl_vote3deep/geometry/angle.h"
-#include "pcl_vote3deep/io/kitti_box.h"
-#include "pcl_vote3deep/io/kitti_calibration.h"
+#include "pcl_vote3deep/kitti/kitti_box.h"
+#include "pcl_vote3deep/kitti/kitti_calibration.h"
 #include "pcl_vote3deep/simulation/default_calibration.h"
 #include "pcl_vote3deep/simulation/kitti_labeler.h"
 #include "pcl_vote3deep/simulation/lidar_simulator.h"

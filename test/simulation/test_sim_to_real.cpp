@@ -312,7 +312,7 @@ TEST(SimToRealStatistics, FarCarCabinShare) {
 // simulator back towards the defaults before the sim-to-real work (that table's "simulated
 // before" column) fails.
 
-#include "pcl_vote3deep/io/frame_source.h"
+#include "pcl_vote3deep/kitti/frame_source.h"
 #include "pcl_vote3deep/simulation/default_calibration.h"
 #include "pcl_vote3deep/simulation/frame_simulator.h"
 

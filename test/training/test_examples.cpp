@@ -7,8 +7,8 @@
 #include <random>
 
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
-#include "pcl_vote3deep/io/frame_source.h"
-#include "pcl_vote3deep/io/kitti_box.h"
+#include "pcl_vote3deep/kitti/frame_source.h"
+#include "pcl_vote3deep/kitti/kitti_box.h"
 #include "pcl_vote3deep/training/class_box.h"
 #include "pcl_vote3deep/training/crop_extractor.h"
 #include "pcl_vote3deep/training/dont_care_regions.h"

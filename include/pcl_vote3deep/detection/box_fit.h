@@ -6,7 +6,7 @@
 // refinement (detection/heading_refinement.h): after the heading is fitted to the points by the
 // L-shape closeness criterion, the rectangle's four sides and the box's top are fitted to the
 // points with a size prior (BoxSizePrior: the model's, ModelMetadata::refinement; KITTI's label
-// convention, io/kitti_label_convention.h, for the bundled car model).  In the
+// convention, kitti/kitti_label_convention.h, for the bundled car model).  In the
 // box frame of the fitted heading, the objective (boxFitCost) of a box is
 //   sum over points  w_out * (its distance outside the box, L1 over the axes)
 //                  + w_vis * (its distance to the nearest side the sensor sees)
@@ -69,10 +69,5 @@ double boxFitCost(const std::vector<Eigen::Vector3f>& points, const OrientedBox&
 OrientedBox fitBox(const std::vector<Eigen::Vector3f>& points, const OrientedBox& box,
                    const Eigen::Vector2f& sensor, std::optional<float> ground,
                    const BoxSizePrior& prior, const BoxFitOptions& options = BoxFitOptions());
-
-/// The classes whose boxes are fitted when their model file names no refinement (files written
-/// before models carried it: modelRefinement, detection/model_refinement.h), with KITTI's label
-/// convention of the class as the prior (docs/detection.md, "Box fit").
-inline std::vector<std::string> defaultBoxFitClasses() { return {"Car"}; }
 
 }  // namespace pcl_vote3deep

@@ -46,10 +46,4 @@ struct GroundRing {
 /// than `min_points` finite heights.  Non-finite heights are skipped.
 std::optional<float> groundHeight(std::vector<float> heights, int min_points = 5);
 
-/// The classes the apps (vote3deep_detect, vote3deep_demo, detector_benchmark) refine unless told
-/// otherwise: the small, round classes where it helps (docs/detection.md).
-inline std::vector<std::string> defaultCentreRefinementClasses() {
-  return {"Pedestrian", "Cyclist"};
-}
-
 }  // namespace pcl_vote3deep

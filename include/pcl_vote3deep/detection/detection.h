@@ -1,6 +1,6 @@
 // Detection: one scored object the detector found -- class, score, the sensor-frame box and the
 // orientation bin it came from.  KITTI result lines are made from it by
-// detection/kitti_results.h.
+// kitti/kitti_results.h.
 #pragma once
 
 #include <string>

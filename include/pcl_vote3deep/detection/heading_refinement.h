@@ -33,11 +33,6 @@ struct HeadingSearch {
 double refineHeading(const std::vector<Eigen::Vector2f>& points, double heading,
                      const HeadingSearch& search);
 
-/// The classes the apps (vote3deep_detect, vote3deep_demo, detector_benchmark) refine unless told
-/// otherwise: cars, where it helps; cyclists lose by it (docs/detection.md).  The library's
-/// detector refines nothing by default (the paper's bin headings).
-inline std::vector<std::string> defaultHeadingRefinementClasses() { return {"Car"}; }
-
 /// The closeness score of one heading (the criterion refineHeading maximises).
 double headingCloseness(const std::vector<Eigen::Vector2f>& points, double heading,
                         double min_distance);

@@ -1,9 +1,9 @@
 // Intensity scales: which range a cloud's intensities run over, and mapping them onto the range
-// the models were trained on (ModelMetadata::intensity_scale; KITTI reflectance in [0, 1]).
-// Velodyne and Ouster drivers and most PCD writers give 0-255 or 0-65535; fed unchanged to
-// models trained on [0, 1], they turn the mean-reflectance feature into nonsense and the
-// detections into hundreds of false positives, so a cloud clearly off the models' scale is
-// refused rather than detected on.
+// the models were trained on (ModelMetadata::intensity_scale; the bundled models': reflectance in
+// [0, 1], the velodyne files of kitti/). Velodyne and Ouster drivers and most PCD writers give
+// 0-255 or 0-65535; fed unchanged to models trained on [0, 1], they turn the mean-reflectance
+// feature into nonsense and the detections into hundreds of false positives, so a cloud clearly off
+// the models' scale is refused rather than detected on.
 #pragma once
 
 #include <string>
@@ -20,7 +20,8 @@ constexpr float kAutoIntensityScale = 0.0f;
 constexpr double kIntensityOutlierFraction = 0.01;
 constexpr double kIntensityTolerance = 0.01;
 
-/// The full scales autoIntensityScale recognises: KITTI's reflectance, 8-bit and 16-bit.
+/// The full scales autoIntensityScale recognises: reflectance in [0, 1] (kitti/),
+/// 8-bit and 16-bit.
 constexpr float kKnownIntensityScales[] = {1.0f, 255.0f, 65535.0f};
 
 /// The smallest of kKnownIntensityScales the intensities lie on.  Throws std::runtime_error

@@ -1,8 +1,8 @@
 // Vote3DeepDetector: point cloud in, scored 3D boxes out (the paper's section III).
 //
 // The detector works in the sensor frame only: a cloud (and optionally indices) in, sensor-frame
-// boxes out.  A camera view is an indices filter in front of it (io/camera_frustum_filter.h,
-// feeding setIndices), KITTI result lines an adaptor behind it (detection/kitti_results.h).
+// boxes out.  A camera view is an indices filter in front of it (kitti/camera_frustum_filter.h,
+// feeding setIndices), KITTI result lines an adaptor behind it (kitti/kitti_results.h).
 //
 // Pipeline of detect():
 //  1. the input (restricted to indices_, if set) is cropped to the crop volume;
@@ -115,7 +115,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// (a box_fit class is in the heading refinement's list too: the box fit replaces it, and
   /// setBoxFit without the class leaves it).  A model without a refinement gets none (the apps
   /// give such files their class's default first: defaultRefinement,
-  /// detection/default_refinement.h).  Settings the metadata does not hold (NMS measure, crop
+  /// kitti/default_refinement.h).  Settings the metadata does not hold (NMS measure, crop
   /// volume, the refinements' margins and clearances, threads, the per-class limit) are left as
   /// they are.  addModel and setModels call it; set* calls after it override.
   void configureFromModels();
@@ -158,7 +158,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   int getMaxDetectionsPerClass() const { return max_per_class_; }
 
   /// Crop volume in the sensor frame (inclusive), applied before discretisation.  Default:
-  /// x, y in [-80, 80] m, z in [-3, 1] m: for a sensor 1.73 m above the road (KITTI), everything
+  /// x, y in [-80, 80] m, z in [-3, 1] m: for a sensor 1.73 m above the road (kitti/), everything
   /// up to 2.7 m above it, the z range of VoxelNet and SECOND.  Points above z = 1 m reach no
   /// receptive field of an object centred below z = -0.1 m (the bundled models' fields are 2.2 m
   /// tall); dropping them removes ~10 % of the occupied cells at unchanged AP
@@ -169,7 +169,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   void getCropBox(Eigen::Vector3f& min_pt, Eigen::Vector3f& max_pt) const;
 
   /// Full scale of the input clouds' intensities: they run over [0, full_scale] (default 1,
-  /// KITTI's reflectance; 255 or 65535 for most other LiDAR drivers), or kAutoIntensityScale to
+  /// reflectance (kitti/); 255 or 65535 for most other LiDAR drivers), or kAutoIntensityScale to
   /// recognise 1, 255 or 65535 per cloud (intensity_scale.h).  detect() maps them onto the
   /// models' scale (ModelMetadata::intensity_scale) and throws std::runtime_error naming the
   /// range seen if more than 1% of the points are off this scale.  Throws
@@ -196,7 +196,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// across the sensor's line of sight onto the mean of the points of its footprint
   /// (refineCentreAcrossRay, detection/centre_refinement.h): the points within `margin` m of the
   /// footprint, from `clearance` m above its bottom up to its top.  The sensor is the input
-  /// cloud's `sensor_origin_` (the origin for KITTI scans).  Meant for small, round classes
+  /// cloud's `sensor_origin_` (the origin for kitti/'s scans).  Meant for small, round classes
   /// (pedestrians, cyclists); docs/detection.md (centre refinement) has what it changes per
   /// class.  An empty list switches it off.  Throws std::invalid_argument for a margin
   /// or clearance outside [0, 10] m.
@@ -206,7 +206,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
 
   /// Box fit (not in the paper; default: the classes whose model asks for it,
   /// configureFromModels): after NMS, each detection of the given classes with a size prior
-  /// (their model's box_fit prior, else KITTI's label convention of Car, Pedestrian or Cyclist;
+  /// (their model's box_fit prior, or setBoxFitPrior's: the apps give KITTI's label sizes;
   /// other classes are left as they are) has its bottom put on the local ground (as the centre
   /// refinement does) and its heading, size and centre fitted to the points of its footprint
   /// (fitBox, detection/box_fit.h: the heading within +- half a bin as setHeadingRefinement,
@@ -218,6 +218,15 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   void setBoxFit(const std::vector<std::string>& classes, float margin = 0.4f,
                  float clearance = 0.3f);
   const std::vector<std::string>& getBoxFit() const { return box_fit_.classes; }
+  /// The box fit's size prior of `class_name`, replacing its model's until the next
+  /// configureFromModels (which gives each class whose model asks for the box fit that model's
+  /// prior, and the others none).  The detector knows no data set's sizes: the apps give models
+  /// without a prior KITTI's label convention (supplyDefaultBoxFitPriors,
+  /// kitti/default_refinement.h).  Throws std::invalid_argument for a mean or sd that is not
+  /// finite and > 0.
+  void setBoxFitPrior(const std::string& class_name, const BoxSizePrior& prior);
+  /// The box fit's size prior of `class_name`, or nullptr where it has none.
+  const BoxSizePrior* getBoxFitPrior(const std::string& class_name) const;
 
   /// Threads (0: OpenMP's default).
   void setNumThreads(int n);
@@ -274,7 +283,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   std::vector<Model> models_;
   std::map<std::string, float> thresholds_;
   std::map<std::string, double> nms_overlaps_;
-  /// Per class, the box fit's size prior (configureFromModels).
+  /// Per class, the box fit's size prior (configureFromModels, setBoxFitPrior).
   std::map<std::string, BoxSizePrior> box_fit_priors_;
   int num_orientations_ = 0;
   double span_ = kPi;

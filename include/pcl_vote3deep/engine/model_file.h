@@ -61,9 +61,9 @@ struct ModelBounds {
 };
 constexpr ModelBounds kModelBounds{};
 
-/// The intensity scale of KITTI's velodyne files (reflectance in [0, 1]): what the bundled
-/// models were trained on, and the default of files without the key.
-constexpr float kKittiIntensityScale = 1.0f;
+/// Reflectance in [0, 1] (the velodyne files of kitti/): the intensity scale the bundled models
+/// were trained on, and the default of files without the key.
+constexpr float kReflectanceIntensityScale = 1.0f;
 
 /// What a model's detections get after NMS (Vote3DeepDetector::configureFromModels; not in the
 /// paper): nothing (the paper's box), the heading fitted to their points (kHeading,
@@ -92,12 +92,12 @@ struct ModelMetadata {
   std::string class_name = "Car";
   float cell_size = 0.2f;  ///< metres
   ObjectBox box;           ///< fixed box l x w x h in metres (no default: 0 x 0 x 0 is refused)
-  /// The box each detection reports (its size in the KITTI result, NMS and the image box), if
-  /// it differs from `box`; 0 x 0 x 0 (default, and absent in older files) = `box`.  The fixed
-  /// 95th-percentile box sets the receptive field and the training crops (paper section III),
-  /// but reported at that size a perfectly placed car box overlaps its label's image box by
-  /// less than 0.7 for most cars (docs/detection.md, "The reported box"), so the trainer stores the
-  /// labels' median size here.
+  /// The box each detection reports (its size in the result lines of kitti/kitti_results.h, NMS and
+  /// the image box), if it differs from `box`; 0 x 0 x 0 (default, and absent in older files) =
+  /// `box`.  The fixed 95th-percentile box sets the receptive field and the training crops (paper
+  /// section III), but reported at that size a perfectly placed car box overlaps its label's image
+  /// box by less than 0.7 for most cars (docs/detection.md, "The reported box"), so the trainer
+  /// stores the labels' median size here.
   ObjectBox output_box;
   int orientation_bins = 8;       ///< N orientations the detector runs the network at
   float orientation_span = kPiF;  ///< rad the N bins span: pi (default) or 2 pi
@@ -105,9 +105,9 @@ struct ModelMetadata {
   float nms_overlap = 0.1f;       ///< NMS: maximum 3D IoU of two kept detections
   std::string features = kVoxelFeatureDefinition;  ///< input feature definition
   /// Full scale of the intensities the model was trained on: they ran over [0, intensity_scale]
-  /// (KITTI: reflectance in [0, 1]).  The detector maps a cloud of another scale onto it
-  /// (Vote3DeepDetector::setIntensityScale) and refuses one clearly off it.
-  float intensity_scale = kKittiIntensityScale;
+  /// (1: reflectance in [0, 1], kReflectanceIntensityScale).  The detector maps a cloud of another
+  /// scale onto it (Vote3DeepDetector::setIntensityScale) and refuses one clearly off it.
+  float intensity_scale = kReflectanceIntensityScale;
   /// The refinement after NMS its detections get.  nullopt (the default, and files written
   /// before the key): the detector chooses by class name as the apps did before model files
   /// carried it (modelRefinement, detection/model_refinement.h).

@@ -14,7 +14,7 @@ struct ObjectBox {
   float length = 0.0f, width = 0.0f, height = 0.0f;
 };
 
-/// Default fixed boxes, KITTI-typical sizes near the 95th percentile of the training labels:
+/// Default fixed boxes, sizes near the 95th percentile of the training labels (kitti/):
 /// Car 4.5 x 1.9 x 1.7, Pedestrian 1.0 x 0.9 x 1.9, Cyclist 1.9 x 0.9 x 1.9 (l x w x h, m).
 /// Placeholders: the trainer (training/example_extractor.h, classBoxFromLabels) replaces them
 /// with the 95th percentile of its own ground truth (paper section III).  Case-insensitive;

@@ -8,7 +8,7 @@
 
 #include "pcl_vote3deep/geometry/overlap_criterion.h"
 #include "pcl_vote3deep/geometry/rotated_rectangle.h"
-#include "pcl_vote3deep/io/kitti_label.h"
+#include "pcl_vote3deep/kitti/kitti_label.h"
 
 namespace pcl_vote3deep {
 

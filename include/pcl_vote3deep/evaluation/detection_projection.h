@@ -10,8 +10,8 @@
 #include <utility>
 #include <vector>
 
-#include "pcl_vote3deep/io/kitti_calibration.h"
-#include "pcl_vote3deep/io/kitti_label.h"
+#include "pcl_vote3deep/kitti/kitti_calibration.h"
+#include "pcl_vote3deep/kitti/kitti_label.h"
 
 namespace pcl_vote3deep {
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "pcl_vote3deep/evaluation/kitti_benchmark.h"
-#include "pcl_vote3deep/io/kitti_label.h"
+#include "pcl_vote3deep/kitti/kitti_benchmark.h"
+#include "pcl_vote3deep/kitti/kitti_label.h"
 
 namespace pcl_vote3deep {
 

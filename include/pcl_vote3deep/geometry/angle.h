@@ -36,7 +36,8 @@ inline double wrapAnglePositive(double a, double period = kTwoPi) {
 
 /// Angle (rad) from a heading to the nearest of the four axis directions, in [0, pi / 4]: how
 /// far a car is turned from the sensor's (and a straight road's) axes, in any frame whose axes
-/// are those turned by multiples of a quarter turn (KITTI's velodyne and rectified camera frames).
+/// are those turned by multiples of a quarter turn (the velodyne and rectified
+/// camera frames of kitti/kitti_calibration.h).
 inline double axisOffset(double a) { return std::abs(std::remainder(a, 0.5 * kPi)); }
 
 }  // namespace pcl_vote3deep

@@ -1,5 +1,5 @@
 // BoxSizePrior: what a class's boxes measure, as a distribution -- the mean and spread of their
-// length, width and height.  KITTI's label convention is one (io/kitti_label_convention.h); a
+// length, width and height.  KITTI's label convention is one (kitti/kitti_label_convention.h); a
 // model file carries the one its box fit uses (engine/model_file.h, detection/box_fit.h).
 #pragma once
 

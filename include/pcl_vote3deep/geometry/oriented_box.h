@@ -1,6 +1,6 @@
 // OrientedBox: the project's one 3D box -- an upright box in the sensor (velodyne) frame, x
 // forward, y left, z up, standing on its bottom face and turned by a yaw about z.  Detections,
-// training crops, NMS, simulated objects and (through io/kitti_box.h) KITTI labels all use it.
+// training crops, NMS, simulated objects and (through kitti/kitti_box.h) KITTI labels all use it.
 #pragma once
 
 #include <Eigen/Core>
@@ -25,7 +25,7 @@ struct OrientedBox {
   bool contains(const Eigen::Vector3f& p, float margin = 0.0f) const;
   /// The 8 corners (columns): 0-3 the bottom face, 4-7 the top face, counter-clockwise seen
   /// from above, starting at (+length/2, +width/2) in the box frame (the order of
-  /// KittiCalibration::boxCornersRect).
+  /// KittiCalibration::boxCornersRect, kitti/kitti_calibration.h).
   Eigen::Matrix<float, 3, 8> corners() const;
   /// The ground footprint (x, y plane).
   RotatedRectangle footprint() const;

@@ -9,7 +9,7 @@ namespace pcl_vote3deep {
 /// What an overlap is normalised by.
 enum class OverlapCriterion {
   kUnion,  ///< intersection / union (IoU)
-  kFirst,  ///< intersection / size of the first box (KITTI's DontCare test)
+  kFirst,  ///< intersection / size of the first box (the DontCare test of kitti/kitti_benchmark.h)
 };
 
 /// intersection / (size_a + size_b - intersection) or intersection / size_a; 0 when the

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "pcl_vote3deep/geometry/oriented_box.h"
-#include "pcl_vote3deep/io/kitti_calibration.h"
-#include "pcl_vote3deep/io/kitti_label.h"
+#include "pcl_vote3deep/kitti/kitti_calibration.h"
+#include "pcl_vote3deep/kitti/kitti_label.h"
 #include "pcl_vote3deep/render/image_legend.h"
 #include "pcl_vote3deep/render/rgb_image.h"
 

@@ -3,8 +3,8 @@
 // draw only their visible part.
 #pragma once
 
-#include "pcl_vote3deep/io/kitti_calibration.h"
-#include "pcl_vote3deep/io/kitti_label.h"
+#include "pcl_vote3deep/kitti/kitti_calibration.h"
+#include "pcl_vote3deep/kitti/kitti_label.h"
 #include "pcl_vote3deep/render/rgb_image.h"
 
 namespace pcl_vote3deep {

@@ -2,7 +2,7 @@
 // calib/000000.txt) compiled into the library, so simulated data sets need no external file.
 #pragma once
 
-#include "pcl_vote3deep/io/kitti_calibration.h"
+#include "pcl_vote3deep/kitti/kitti_calibration.h"
 
 namespace pcl_vote3deep {
 

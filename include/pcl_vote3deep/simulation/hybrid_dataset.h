@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <string>
 
-#include "pcl_vote3deep/io/frame_source.h"
+#include "pcl_vote3deep/kitti/frame_source.h"
 #include "pcl_vote3deep/simulation/dataset_runner.h"
 #include "pcl_vote3deep/simulation/hybrid_frame_generator.h"
 

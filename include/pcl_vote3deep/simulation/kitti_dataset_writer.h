@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "pcl_vote3deep/io/kitti_calibration.h"
-#include "pcl_vote3deep/io/kitti_label.h"
+#include "pcl_vote3deep/kitti/kitti_calibration.h"
+#include "pcl_vote3deep/kitti/kitti_label.h"
 
 namespace pcl_vote3deep {
 

@@ -9,8 +9,8 @@
 #include <optional>
 #include <vector>
 
-#include "pcl_vote3deep/io/kitti_calibration.h"
-#include "pcl_vote3deep/io/kitti_label.h"
+#include "pcl_vote3deep/kitti/kitti_calibration.h"
+#include "pcl_vote3deep/kitti/kitti_label.h"
 #include "pcl_vote3deep/simulation/lidar_simulator.h"
 #include "pcl_vote3deep/simulation/ray_caster.h"
 #include "pcl_vote3deep/simulation/scene.h"

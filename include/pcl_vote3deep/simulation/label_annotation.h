@@ -1,7 +1,7 @@
 // Label annotation: the box KITTI's annotators would have drawn around a simulated object,
 // given the tight box of its mesh (SceneObject::labelBox).  Cars, vans, trucks, sitting people
 // and misc objects are boxed tight to the body, as KITTI boxes them.  A pedestrian's length and
-// width and a cyclist's width are drawn the annotators' way (io/kitti_label_convention.h):
+// width and a cyclist's width are drawn the annotators' way (kitti/kitti_label_convention.h):
 // around arms and stride, never smaller than the body itself, so that the simulator's labels
 // have the real labels' sizes (a tight box makes a walking person 0.3-0.7 m long where KITTI's
 // labels average 0.84 m).  The centre, bottom and heading stay those of the tight box.

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "pcl_vote3deep/geometry/oriented_box.h"
-#include "pcl_vote3deep/io/frame_source.h"
-#include "pcl_vote3deep/io/kitti_label.h"
+#include "pcl_vote3deep/kitti/frame_source.h"
+#include "pcl_vote3deep/kitti/kitti_label.h"
 
 namespace pcl_vote3deep {
 

@@ -21,8 +21,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "pcl_vote3deep/io/kitti_calibration.h"
-#include "pcl_vote3deep/io/kitti_label.h"
+#include "pcl_vote3deep/kitti/kitti_calibration.h"
+#include "pcl_vote3deep/kitti/kitti_label.h"
 #include "pcl_vote3deep/simulation/background_free_space.h"
 #include "pcl_vote3deep/simulation/background_ground_plane.h"
 #include "pcl_vote3deep/simulation/kitti_labeler.h"

@@ -1,6 +1,6 @@
 // Reads a KITTI frame and its labels through the installed library and prints a summary.
 #include <pcl_vote3deep/engine/sparse_feature_grid.h>
-#include <pcl_vote3deep/io/frame_source.h>
+#include <pcl_vote3deep/kitti/frame_source.h>
 
 #include <iostream>
 

@@ -17,7 +17,6 @@
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/exports.h"
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
-#include "pcl_vote3deep/io/kitti_label_convention.h"
 
 namespace pcl_vote3deep {
 
@@ -115,11 +114,8 @@ void Vote3DeepDetector<PointT>::configureFromModels() {
         heading_.classes.push_back(md.class_name);
         break;
     }
-    // The prior an explicit setBoxFit uses: the model's, else KITTI's convention of the class.
-    if (r.method == BoxRefinement::kBoxFit)
-      box_fit_priors_[md.class_name] = r.size_prior;
-    else if (const auto kitti = kittiLabelConvention(md.class_name))
-      box_fit_priors_[md.class_name] = *kitti;
+    // The prior an explicit setBoxFit uses: the model's (others: setBoxFitPrior).
+    if (r.method == BoxRefinement::kBoxFit) box_fit_priors_[md.class_name] = r.size_prior;
   }
 }
 
@@ -228,6 +224,21 @@ template <typename PointT>
 void Vote3DeepDetector<PointT>::setBoxFit(const std::vector<std::string>& classes, float margin,
                                           float clearance) {
   box_fit_ = makeRefinement("setBoxFit", classes, margin, clearance);
+}
+
+template <typename PointT>
+void Vote3DeepDetector<PointT>::setBoxFitPrior(const std::string& class_name,
+                                               const BoxSizePrior& prior) {
+  if (const char* dim = prior.invalidDimension())
+    throw std::invalid_argument("Vote3DeepDetector::setBoxFitPrior: " + class_name + "'s " + dim +
+                                ": mean and sd must be finite and > 0");
+  box_fit_priors_[class_name] = prior;
+}
+
+template <typename PointT>
+const BoxSizePrior* Vote3DeepDetector<PointT>::getBoxFitPrior(const std::string& class_name) const {
+  const auto it = box_fit_priors_.find(class_name);
+  return it == box_fit_priors_.end() ? nullptr : &it->second;
 }
 
 template <typename PointT>

@@ -1,5 +1,5 @@
 // Label boxes <-> sensor-frame boxes (see kitti_box.h).
-#include "pcl_vote3deep/io/kitti_box.h"
+#include "pcl_vote3deep/kitti/kitti_box.h"
 
 #include <cmath>
 

@@ -8,10 +8,10 @@
 #include <limits>
 #include <memory>
 
-#include "pcl_vote3deep/io/camera_frustum_filter.h"
-#include "pcl_vote3deep/io/kitti_calibration.h"
+#include "io/test_util.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
-#include "test_util.h"
+#include "pcl_vote3deep/kitti/camera_frustum_filter.h"
+#include "pcl_vote3deep/kitti/kitti_calibration.h"
 
 using namespace pcl_vote3deep;
 

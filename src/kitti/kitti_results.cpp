@@ -1,10 +1,10 @@
 // Detections -> KITTI result lines (see kitti_results.h).
-#include "pcl_vote3deep/detection/kitti_results.h"
+#include "pcl_vote3deep/kitti/kitti_results.h"
 
 #include <map>
 #include <string>
 
-#include "pcl_vote3deep/io/kitti_box.h"
+#include "pcl_vote3deep/kitti/kitti_box.h"
 
 namespace pcl_vote3deep {
 

@@ -1,4 +1,4 @@
-#include "pcl_vote3deep/io/frame_source.h"
+#include "pcl_vote3deep/kitti/frame_source.h"
 
 #include <algorithm>
 #include <cctype>

@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "pcl_vote3deep/exports.h"
-#include "pcl_vote3deep/io/camera_frustum_filter.h"
+#include "pcl_vote3deep/kitti/camera_frustum_filter.h"
 
 namespace pcl_vote3deep {
 

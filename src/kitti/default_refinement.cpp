@@ -1,5 +1,5 @@
 // The apps' refinement of a model file without one (see default_refinement.h).
-#include "pcl_vote3deep/detection/default_refinement.h"
+#include "pcl_vote3deep/kitti/default_refinement.h"
 
 #include <algorithm>
 #include <vector>
@@ -7,7 +7,7 @@
 #include "pcl_vote3deep/detection/box_fit.h"
 #include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
-#include "pcl_vote3deep/io/kitti_label_convention.h"
+#include "pcl_vote3deep/kitti/kitti_label_convention.h"
 
 namespace pcl_vote3deep {
 

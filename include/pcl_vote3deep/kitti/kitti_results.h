@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "pcl_vote3deep/detection/detection.h"
-#include "pcl_vote3deep/io/kitti_calibration.h"
-#include "pcl_vote3deep/io/kitti_label.h"
+#include "pcl_vote3deep/kitti/kitti_calibration.h"
+#include "pcl_vote3deep/kitti/kitti_label.h"
 
 namespace pcl_vote3deep {
 
@@ -28,8 +28,7 @@ std::optional<KittiObject> toKittiResult(const Detection& detection, const Kitti
 std::vector<KittiObject> toKittiResults(const std::vector<Detection>& detections,
                                         const KittiCalibration& calib,
                                         int image_width = kKittiImageWidth,
-                                        int image_height = kKittiImageHeight,
-                                        int max_per_class = 0,
+                                        int image_height = kKittiImageHeight, int max_per_class = 0,
                                         std::vector<Detection>* in_image = nullptr);
 
 /// Result lines for a cloud without a calibration: every detection's sensor-frame box in KITTI's

@@ -1,5 +1,5 @@
 // Names and constants of the KITTI object benchmark (see kitti_benchmark.h).
-#include "pcl_vote3deep/evaluation/kitti_benchmark.h"
+#include "pcl_vote3deep/kitti/kitti_benchmark.h"
 
 namespace pcl_vote3deep {
 

@@ -2,8 +2,8 @@
 
 #include <filesystem>
 
-#include "pcl_vote3deep/io/frame_source.h"
-#include "test_util.h"
+#include "io/test_util.h"
+#include "pcl_vote3deep/kitti/frame_source.h"
 
 using namespace pcl_vote3deep;
 using pcl_vote3deep::test::TempDir;

@@ -2,7 +2,7 @@
 // pcl::FrustumCulling, but through a KITTI calibration file's projection instead of a pose and
 // field of view).  Its output indices feed Vote3DeepDetector::setIndices, so the detector stays
 // in the sensor frame and knows nothing of cameras.  It lives in io because a KITTI calibration
-// (io/kitti_calibration.h) is what defines the view.
+// (kitti/kitti_calibration.h) is what defines the view.
 #pragma once
 
 #include <pcl/filters/filter_indices.h>
@@ -12,7 +12,7 @@
 #include <memory>
 #include <string>
 
-#include "pcl_vote3deep/io/kitti_calibration.h"
+#include "pcl_vote3deep/kitti/kitti_calibration.h"
 
 namespace pcl_vote3deep {
 
@@ -24,7 +24,7 @@ namespace pcl_vote3deep {
  * removed indices are available with extract_removed_indices, as in every pcl::FilterIndices.
  *
  * Use: filter the cloud into a pcl::Indices and pass it to Vote3DeepDetector::setIndices, then
- * turn the detections into KITTI result lines (detection/kitti_results.h; docs/detection.md):
+ * turn the detections into KITTI result lines (kitti/kitti_results.h; docs/detection.md):
  * \code
  * pcl_vote3deep::CameraFrustumFilter<pcl::PointXYZI> view;
  * view.setCalibration(calib);
@@ -90,5 +90,5 @@ class CameraFrustumFilter : public pcl::FilterIndices<PointT> {
 }  // namespace pcl_vote3deep
 
 #ifdef PCL_NO_PRECOMPILE
-#include "pcl_vote3deep/io/impl/camera_frustum_filter.hpp"
+#include "pcl_vote3deep/kitti/impl/camera_frustum_filter.hpp"
 #endif

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <filesystem>
 
-#include "pcl_vote3deep/io/kitti_label.h"
-#include "test_util.h"
+#include "io/test_util.h"
+#include "pcl_vote3deep/kitti/kitti_label.h"
 
 using namespace pcl_vote3deep;
 using pcl_vote3deep::test::TempDir;

@@ -1,4 +1,4 @@
-#include "pcl_vote3deep/io/kitti_calibration.h"
+#include "pcl_vote3deep/kitti/kitti_calibration.h"
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>

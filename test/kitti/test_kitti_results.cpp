@@ -4,11 +4,11 @@
 
 #include <cmath>
 
-#include "detection_test_utils.h"
-#include "pcl_vote3deep/detection/kitti_results.h"
+#include "detection/detection_test_utils.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
-#include "pcl_vote3deep/io/camera_frustum_filter.h"
-#include "pcl_vote3deep/io/kitti_box.h"
+#include "pcl_vote3deep/kitti/camera_frustum_filter.h"
+#include "pcl_vote3deep/kitti/kitti_box.h"
+#include "pcl_vote3deep/kitti/kitti_results.h"
 
 using namespace pcl_vote3deep;
 using pcl_vote3deep::test::addSolidBox;

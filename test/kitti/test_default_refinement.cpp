@@ -4,8 +4,9 @@
 
 #include <string>
 
-#include "pcl_vote3deep/detection/default_refinement.h"
-#include "pcl_vote3deep/io/kitti_label_convention.h"
+#include "pcl_vote3deep/detection/vote3deep_detector.h"
+#include "pcl_vote3deep/kitti/default_refinement.h"
+#include "pcl_vote3deep/kitti/kitti_label_convention.h"
 
 using namespace pcl_vote3deep;
 
@@ -56,4 +57,31 @@ TEST(DefaultRefinement, BundledModelsCarryTheirClassDefault) {
     EXPECT_EQ(m.metadata.refinement->method, want.method) << name;
     expectSamePrior(m.metadata.refinement->size_prior, want.size_prior);
   }
+}
+
+// An explicit box fit of a class whose model carries no prior: the detector leaves it unfitted,
+// the apps supply KITTI's label convention (supplyDefaultBoxFitPriors); a model's own prior
+// stays, and a class without a KITTI convention gets none.
+TEST(DefaultRefinement, SuppliesKittiPriorsWhereTheModelHasNone) {
+  std::vector<Model> models;
+  for (const char* name : {"car", "pedestrian"})
+    models.push_back(loadModel(std::string(VOTE3DEEP_DATA_DIR) + "/models/" + name + ".v3dmodel"));
+  Model van = models[1];
+  van.metadata.class_name = "Van";
+  models.push_back(van);
+  Vote3DeepDetector<pcl::PointXYZI> det;
+  det.setModels(models);
+  ASSERT_NE(det.getBoxFitPrior("Car"), nullptr);
+  const BoxSizePrior car_prior = *det.getBoxFitPrior("Car");
+  expectSamePrior(car_prior, models[0].metadata.refinement->size_prior);
+  det.setBoxFit({"Car", "Pedestrian", "Van"});
+  EXPECT_EQ(det.getBoxFitPrior("Pedestrian"), nullptr);
+  supplyDefaultBoxFitPriors(det);
+  ASSERT_NE(det.getBoxFitPrior("Pedestrian"), nullptr);
+  expectSamePrior(*det.getBoxFitPrior("Pedestrian"), *kittiLabelConvention("Pedestrian"));
+  expectSamePrior(*det.getBoxFitPrior("Car"), car_prior);
+  EXPECT_EQ(det.getBoxFitPrior("Van"), nullptr);
+  // configureFromModels takes the files' priors again.
+  det.configureFromModels();
+  EXPECT_EQ(det.getBoxFitPrior("Pedestrian"), nullptr);
 }

@@ -1,4 +1,4 @@
-#include "pcl_vote3deep/io/kitti_label.h"
+#include "pcl_vote3deep/kitti/kitti_label.h"
 
 #include <strings.h>
 

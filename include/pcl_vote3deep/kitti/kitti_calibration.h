@@ -9,7 +9,7 @@
 #include <string>
 
 #include "pcl_vote3deep/io/io_error.h"
-#include "pcl_vote3deep/io/kitti_label.h"
+#include "pcl_vote3deep/kitti/kitti_label.h"
 
 namespace pcl_vote3deep {
 

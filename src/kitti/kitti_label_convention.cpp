@@ -1,5 +1,5 @@
 // KITTI's per-class label sizes (see kitti_label_convention.h).
-#include "pcl_vote3deep/io/kitti_label_convention.h"
+#include "pcl_vote3deep/kitti/kitti_label_convention.h"
 
 #include <strings.h>
 
