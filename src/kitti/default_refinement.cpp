@@ -17,6 +17,10 @@ bool listed(const std::vector<std::string>& classes, const std::string& name) {
 }
 }  // namespace
 
+std::vector<std::string> defaultBoxFitClasses() { return {"Car"}; }
+std::vector<std::string> defaultHeadingRefinementClasses() { return {"Car"}; }
+std::vector<std::string> defaultCentreRefinementClasses() { return {"Pedestrian", "Cyclist"}; }
+
 ModelRefinement defaultRefinement(const std::string& class_name) {
   ModelRefinement r;
   const std::optional<KittiLabelConvention> prior = kittiLabelConvention(class_name);

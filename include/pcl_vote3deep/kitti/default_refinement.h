@@ -17,20 +17,11 @@
 
 namespace pcl_vote3deep {
 
-/// The classes whose boxes are fitted when their model file names no refinement, with KITTI's
-/// label convention of the class as the prior (docs/detection.md, "Box fit").
-inline std::vector<std::string> defaultBoxFitClasses() { return {"Car"}; }
-
-/// The classes whose headings are refined when their model file names no refinement: cars,
-/// where it helps; cyclists lose by it (docs/detection.md).  The library's detector refines
-/// nothing by default (the paper's bin headings).
-inline std::vector<std::string> defaultHeadingRefinementClasses() { return {"Car"}; }
-
-/// The classes whose centres are refined when their model file names no refinement: the small,
-/// round classes where it helps (docs/detection.md).
-inline std::vector<std::string> defaultCentreRefinementClasses() {
-  return {"Pedestrian", "Cyclist"};
-}
+/// The classes refined so where a model file names no refinement (docs/detection.md): the box
+/// fit Car, the heading Car (cyclists lose by it), the centre Pedestrian and Cyclist.
+std::vector<std::string> defaultBoxFitClasses();
+std::vector<std::string> defaultHeadingRefinementClasses();
+std::vector<std::string> defaultCentreRefinementClasses();
 
 /// The refinement of `class_name` (case-sensitive, as the label files spell classes): a class of
 /// defaultBoxFitClasses() the box fit with its KITTI label convention (kittiLabelConvention) as
@@ -41,10 +32,8 @@ ModelRefinement defaultRefinement(const std::string& class_name);
 /// `metadata`'s refinement, or defaultRefinement of its class where the file names none.
 ModelRefinement refinementOrDefault(const ModelMetadata& metadata);
 
-/// Gives each class of `detector`'s box fit (getBoxFit) that has no size prior (its model asks
-/// for another refinement or none) its KITTI label convention, where the class has one (Car,
-/// Pedestrian, Cyclist): the prior an explicit box fit (--refine-box, ~refine_box) of such a
-/// model gets in the apps.  The detector itself takes priors from the model files only.
+/// Gives each box-fit class of `detector` without a size prior its KITTI label convention, if
+/// any: the apps' prior for --refine-box of a model without one (the detector has none).
 template <typename Detector>
 void supplyDefaultBoxFitPriors(Detector& detector) {
   for (const std::string& c : detector.getBoxFit())
