@@ -21,8 +21,8 @@
 
 #include "app_common.h"
 #include "pcl_vote3deep/kitti/frame_source.h"
-#include "pcl_vote3deep/simulation/realism_statistics.h"
-#include "pcl_vote3deep/simulation/sim_to_real_statistics.h"
+#include "pcl_vote3deep/realism/realism_statistics.h"
+#include "pcl_vote3deep/realism/sim_to_real_statistics.h"
 
 namespace po = boost::program_options;
 using namespace pcl_vote3deep;

@@ -5,7 +5,7 @@ endif()
 file(GLOB VOTE3DEEP_SIMULATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 vote3deep_add_gtest(test_simulation
   SOURCES ${VOTE3DEEP_SIMULATION_TESTS}
-  LIBS pcl_vote3deep_simulation pcl_vote3deep_evaluation pcl_vote3deep_io)
+  LIBS pcl_vote3deep_simulation pcl_vote3deep_realism pcl_vote3deep_evaluation pcl_vote3deep_io)
 
 # The app reports a bad --config clearly and exits non-zero.
 if(TARGET vote3deep_simulate)

@@ -17,6 +17,7 @@
 #include "pcl_vote3deep/io/point_cloud_io.h"
 #include "pcl_vote3deep/kitti/frame_source.h"
 #include "pcl_vote3deep/kitti/kitti_box.h"
+#include "pcl_vote3deep/realism/realism_statistics.h"
 #include "pcl_vote3deep/simulation/background_free_space.h"
 #include "pcl_vote3deep/simulation/default_calibration.h"
 #include "pcl_vote3deep/simulation/hybrid_dataset.h"
@@ -24,7 +25,6 @@
 #include "pcl_vote3deep/simulation/lidar_simulator.h"
 #include "pcl_vote3deep/simulation/object_factory.h"
 #include "pcl_vote3deep/simulation/ray_caster.h"
-#include "pcl_vote3deep/simulation/realism_statistics.h"
 #include "pcl_vote3deep/simulation/sim_random.h"
 
 using namespace pcl_vote3deep;

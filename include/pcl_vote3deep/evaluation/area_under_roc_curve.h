@@ -1,6 +1,6 @@
 // The area under a ROC curve: how well a score separates two kinds of samples -- true from false
 // detections (evaluation/score_separation.h), simulated from real cells (the realism
-// classifier, simulation/sim_to_real_statistics.h).
+// classifier, realism/sim_to_real_statistics.h).
 #pragma once
 
 #include <vector>

@@ -1,6 +1,6 @@
 // SimToRealStatistics: frame, car and cell statistics of simulated vs real frames (see the
 // header).
-#include "pcl_vote3deep/simulation/sim_to_real_statistics.h"
+#include "pcl_vote3deep/realism/sim_to_real_statistics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,8 +14,8 @@
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
 #include "pcl_vote3deep/geometry/angle.h"
 #include "pcl_vote3deep/geometry/order_statistics.h"
-#include "pcl_vote3deep/simulation/logistic_regression.h"
-#include "pcl_vote3deep/simulation/realism_statistics.h"
+#include "pcl_vote3deep/realism/logistic_regression.h"
+#include "pcl_vote3deep/realism/realism_statistics.h"
 #include "pcl_vote3deep/simulation/sim_random.h"
 
 namespace pcl_vote3deep {

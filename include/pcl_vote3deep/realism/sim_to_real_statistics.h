@@ -20,6 +20,7 @@
 
 #include "pcl_vote3deep/kitti/kitti_calibration.h"
 #include "pcl_vote3deep/kitti/kitti_label.h"
+#include "pcl_vote3deep/realism/frame_set_statistics.h"
 #include "pcl_vote3deep/simulation/background_ground_plane.h"
 
 namespace pcl_vote3deep {
@@ -121,23 +122,21 @@ struct SimToRealComparison {
   int classifier_train_cells = 0, classifier_test_cells = 0;
 };
 
-class SimToRealStatistics {
+class SimToRealStatistics
+    : public FrameSetStatistics<SimToRealParameters, SimToRealFrame, SimToRealSummary> {
  public:
-  SimToRealStatistics() = default;
-  explicit SimToRealStatistics(const SimToRealParameters& p) : params_(p) {}
-  void setParameters(const SimToRealParameters& p) { params_ = p; }
-  const SimToRealParameters& getParameters() const { return params_; }
+  using FrameSetStatistics::FrameSetStatistics;
 
   /// Statistics of one frame (velodyne frame, reflectance in intensity); labels and calib for
   /// the car counts (an empty label list counts none).
   SimToRealFrame compute(const pcl::PointCloud<pcl::PointXYZI>& cloud,
                          const std::vector<KittiObject>& labels,
-                         const KittiCalibration& calib) const;
+                         const KittiCalibration& calib) const override;
   /// True if the cloud covers the full 360 degrees (see full_scan_min_coverage).
   bool isFullScan(const pcl::PointCloud<pcl::PointXYZI>& cloud) const;
 
   /// Pooled summary: frame statistics over full scans, cars over all frames.
-  SimToRealSummary summarize(const std::vector<SimToRealFrame>& frames) const;
+  SimToRealSummary summarize(const std::vector<SimToRealFrame>& frames) const override;
 
   /// Side-by-side rows (sim against real); seed fixes the classifier's cell draw and split.
   /// Throws std::invalid_argument if either side has no full scan or no cells.
@@ -150,9 +149,6 @@ class SimToRealStatistics {
   /// numbers of cells used.
   double classifierAuc(const std::vector<CellSample>& a, const std::vector<CellSample>& b,
                        std::uint64_t seed, int* train = nullptr, int* test = nullptr) const;
-
- private:
-  SimToRealParameters params_;
 };
 
 /// Markdown table of a comparison (names head the two value columns).

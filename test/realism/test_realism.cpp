@@ -12,10 +12,11 @@
 #include <string>
 
 #include "pcl_vote3deep/kitti/frame_source.h"
+#include "pcl_vote3deep/realism/realism_statistics.h"
+#include "pcl_vote3deep/realism/sim_to_real_statistics.h"
 #include "pcl_vote3deep/simulation/default_calibration.h"
 #include "pcl_vote3deep/simulation/frame_simulator.h"
 #include "pcl_vote3deep/simulation/hybrid_frame_generator.h"
-#include "pcl_vote3deep/simulation/realism_statistics.h"
 #include "pcl_vote3deep/simulation/sim_random.h"
 
 using namespace pcl_vote3deep;
@@ -250,4 +251,47 @@ TEST(RealismComparison, HybridFramesMatchTheRealSampleFrames) {
                               << row.simulated << ", difference " << row.difference;
   }
   EXPECT_EQ(compared, 4);
+}
+
+// The twin statistics share one interface (FrameSetStatistics): one walk over a folder, written
+// once against it, gives either class's summary, the same as calling the class itself.
+template <typename P, typename F, typename S>
+S summarizeFolder(const FrameSetStatistics<P, F, S>& stats, const std::string& dir) {
+  const FrameSource src(dir);
+  std::vector<F> frames;
+  for (const std::string& id : src.ids()) {
+    pcl::PointCloud<pcl::PointXYZI> cloud;
+    src.loadCloud(id, cloud);
+    frames.push_back(stats.compute(cloud, src.loadLabels(id).value_or(std::vector<KittiObject>{}),
+                                   src.loadCalibration(id).value_or(KittiCalibration())));
+  }
+  return stats.summarize(frames);
+}
+
+TEST(FrameSetStatistics, OneWalkSummarizesEitherTwin) {
+  const std::string dir = std::string(VOTE3DEEP_DATA_DIR) + "/kitti_sample";
+  const FrameSource src(dir);
+  RealismParameters rp;
+  rp.object_min_points = 1;
+  const RealismStatistics realism(rp);
+  EXPECT_EQ(realism.getParameters().object_min_points, 1);
+  const SimToRealStatistics sim_to_real;
+  const RealismSummary r = summarizeFolder(realism, dir);
+  const SimToRealSummary s = summarizeFolder(sim_to_real, dir);
+  EXPECT_EQ(r.frames, static_cast<int>(src.ids().size()));
+  EXPECT_EQ(s.frames, static_cast<int>(src.ids().size()));
+  EXPECT_GT(r.points_per_frame, 1000.0);
+  // The same figures as the class's own calls on the first frame.
+  pcl::PointCloud<pcl::PointXYZI> cloud;
+  src.loadCloud(src.ids()[0], cloud);
+  const auto labels = src.loadLabels(src.ids()[0]).value_or(std::vector<KittiObject>{});
+  const auto calib = src.loadCalibration(src.ids()[0]).value_or(KittiCalibration());
+  const FrameStatistics direct = realism.compute(cloud, labels, calib);
+  const FrameStatistics& generic =
+      static_cast<const FrameSetStatistics<RealismParameters, FrameStatistics, RealismSummary>&>(
+          realism)
+          .compute(cloud, labels, calib);
+  EXPECT_EQ(direct.points, generic.points);
+  EXPECT_EQ(direct.ground_points, generic.ground_points);
+  EXPECT_EQ(direct.objects.size(), generic.objects.size());
 }

@@ -1,5 +1,5 @@
 // LogisticRegression: Newton / IRLS on standardised columns (see the header).
-#include "pcl_vote3deep/simulation/logistic_regression.h"
+#include "pcl_vote3deep/realism/logistic_regression.h"
 
 #include <Eigen/Cholesky>
 #include <algorithm>

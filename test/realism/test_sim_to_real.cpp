@@ -7,9 +7,9 @@
 
 #include "pcl_vote3deep/evaluation/area_under_roc_curve.h"
 #include "pcl_vote3deep/geometry/angle.h"
-#include "pcl_vote3deep/simulation/logistic_regression.h"
+#include "pcl_vote3deep/realism/logistic_regression.h"
+#include "pcl_vote3deep/realism/sim_to_real_statistics.h"
 #include "pcl_vote3deep/simulation/sim_random.h"
-#include "pcl_vote3deep/simulation/sim_to_real_statistics.h"
 
 using namespace pcl_vote3deep;
 

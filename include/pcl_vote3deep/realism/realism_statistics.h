@@ -14,6 +14,7 @@
 
 #include "pcl_vote3deep/kitti/kitti_calibration.h"
 #include "pcl_vote3deep/kitti/kitti_label.h"
+#include "pcl_vote3deep/realism/frame_set_statistics.h"
 #include "pcl_vote3deep/simulation/background_ground_plane.h"
 
 namespace pcl_vote3deep {
@@ -83,18 +84,16 @@ struct RealismRow {
   bool within() const { return informational || difference <= tolerance; }
 };
 
-class RealismStatistics {
+class RealismStatistics
+    : public FrameSetStatistics<RealismParameters, FrameStatistics, RealismSummary> {
  public:
-  RealismStatistics() = default;
-  explicit RealismStatistics(const RealismParameters& p) : params_(p) {}
-  void setParameters(const RealismParameters& p) { params_ = p; }
-  const RealismParameters& getParameters() const { return params_; }
+  using FrameSetStatistics::FrameSetStatistics;
 
   /// Statistics of one frame (velodyne cloud, reflectance in intensity); labels and calib are
   /// needed for the object counts (pass an empty label list otherwise).
   FrameStatistics compute(const pcl::PointCloud<pcl::PointXYZI>& cloud,
                           const std::vector<KittiObject>& labels,
-                          const KittiCalibration& calib) const;
+                          const KittiCalibration& calib) const override;
   /// The object counts of compute(): each label of object_type within the parameters' range,
   /// occlusion and truncation limits with at least object_min_points returns (pointsInBox).
   std::vector<ObjectPointCount> objectCounts(const pcl::PointCloud<pcl::PointXYZI>& cloud,
@@ -107,10 +106,7 @@ class RealismStatistics {
                   const KittiCalibration& calib, std::vector<float>* heights = nullptr) const;
 
   /// Pooled summary of a set of frames.
-  RealismSummary summarize(const std::vector<FrameStatistics>& frames) const;
-
- private:
-  RealismParameters params_;
+  RealismSummary summarize(const std::vector<FrameStatistics>& frames) const override;
 };
 
 /// Labelled objects of one range bin [min_m, max_m): how many, their returns (median and

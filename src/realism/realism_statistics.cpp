@@ -1,5 +1,5 @@
 // RealismStatistics: real-vs-simulated frame statistics (see the header).
-#include "pcl_vote3deep/simulation/realism_statistics.h"
+#include "pcl_vote3deep/realism/realism_statistics.h"
 
 #include <algorithm>
 #include <cmath>
