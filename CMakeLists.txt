@@ -51,10 +51,10 @@ endif()
 
 # ---- libraries (one per module, like PCL's pcl_common, pcl_io, ...) ----------
 # Data flows one way (docs/architecture.md, "Module order"; the test module_order checks the
-# links against it): geometry -> engine -> io -> features -> detection -> kitti -> render ->
+# links against it): common -> geometry -> engine -> io -> features -> detection -> kitti -> render ->
 # evaluation -> simulation -> realism -> training.  Each module owns its subdirectory.
 # Order matters: a module may only link the ones before it.
-foreach(module geometry engine io features detection kitti render evaluation simulation realism training)
+foreach(module common geometry engine io features detection kitti render evaluation simulation realism training)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt
      AND NOT module IN_LIST VOTE3DEEP_SKIP_MODULES)
     add_subdirectory(src/${module})

@@ -11,7 +11,7 @@
 #include <stdexcept>
 
 #include "dense_reference_conv.h"
-#include "pcl_vote3deep/geometry/order_statistics.h"
+#include "pcl_vote3deep/common/order_statistics.h"
 #ifdef VOTE3DEEP_BENCH_HAVE_TORCH
 #include "torch_baseline.h"
 #endif

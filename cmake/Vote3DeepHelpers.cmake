@@ -4,10 +4,23 @@ set(VOTE3DEEP_WARNINGS -Wall -Wextra)
 set(VOTE3DEEP_MODULE_TARGETS "" CACHE INTERNAL "module libraries")
 
 # vote3deep_add_module(NAME SOURCES... [DEPS targets...])
-# Creates library pcl_vote3deep_NAME, exported as pcl_vote3deep::NAME.
+# Creates library pcl_vote3deep_NAME, exported as pcl_vote3deep::NAME; without SOURCES a
+# header-only (INTERFACE) library whose PUBLIC_DEPS are its interface.
 function(vote3deep_add_module name)
   cmake_parse_arguments(M "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   set(tgt pcl_vote3deep_${name})
+  if(NOT M_SOURCES)
+    add_library(${tgt} INTERFACE)
+    add_library(pcl_vote3deep::${name} ALIAS ${tgt})
+    set_target_properties(${tgt} PROPERTIES EXPORT_NAME ${name})
+    target_include_directories(${tgt} INTERFACE
+      $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    target_link_libraries(${tgt} INTERFACE ${M_PUBLIC_DEPS})
+    install(TARGETS ${tgt} EXPORT pcl_vote3deepTargets)
+    set(VOTE3DEEP_MODULE_TARGETS ${VOTE3DEEP_MODULE_TARGETS} ${tgt} CACHE INTERNAL "module libraries")
+    return()
+  endif()
   add_library(${tgt} ${M_SOURCES})
   add_library(pcl_vote3deep::${name} ALIAS ${tgt})
   # Versioned SONAME: libpcl_vote3deep_NAME.so.MAJOR.MINOR (0.x releases break the ABI at

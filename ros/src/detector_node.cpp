@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "model_directory.h"
+#include "pcl_vote3deep/common/number_text.h"
 #include "pcl_vote3deep/detection/intensity_scale.h"
 #include "pcl_vote3deep/engine/bundled_model_directory.h"
-#include "pcl_vote3deep/geometry/number_text.h"
 #include "vote3deep_ros/detection_messages.h"
 
 namespace vote3deep_ros {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "pcl_vote3deep/geometry/order_statistics.h"
+#include "pcl_vote3deep/common/order_statistics.h"
 
 namespace pcl_vote3deep {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "pcl_vote3deep/geometry/number_text.h"
+#include "pcl_vote3deep/common/number_text.h"
 
 namespace pcl_vote3deep {
 

@@ -7,7 +7,6 @@ set(VOTE3DEEP_ENGINE_SOURCES
   network.cpp
   model_description.cpp
   paper_models.cpp
-  hinge_loss.cpp
   model_file.cpp
   bundled_model_directory.cpp)
 # The AVX-512 voting kernel lives in its own translation unit (raw pointers, no Eigen), compiled
@@ -22,7 +21,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64" AND
 endif()
 vote3deep_add_module(engine
   SOURCES ${VOTE3DEEP_ENGINE_SOURCES}
-  PUBLIC_DEPS pcl_vote3deep_geometry Eigen3::Eigen OpenMP::OpenMP_CXX
+  PUBLIC_DEPS pcl_vote3deep_geometry pcl_vote3deep_common Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE_DEPS nlohmann_json::nlohmann_json ZLIB::ZLIB)
 # bundledModelDirectory(): the installed models relative to the installed library (and to the
 # apps, for a static build), so a relocated install tree finds its own; in the build tree the

@@ -9,8 +9,8 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
+#include "pcl_vote3deep/common/number_text.h"
 #include "pcl_vote3deep/engine/byte_stream.h"
-#include "pcl_vote3deep/geometry/number_text.h"
 
 namespace pcl_vote3deep {
 

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "pcl_vote3deep/geometry/order_statistics.h"
+#include "pcl_vote3deep/common/order_statistics.h"
 
 namespace pcl_vote3deep {
 namespace kitti_eval {

@@ -3,8 +3,8 @@
 
 #include <limits>
 
+#include "pcl_vote3deep/common/order_statistics.h"
 #include "pcl_vote3deep/evaluation/area_under_roc_curve.h"
-#include "pcl_vote3deep/geometry/order_statistics.h"
 
 namespace pcl_vote3deep {
 

@@ -8,8 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "pcl_vote3deep/geometry/number_text.h"
-#include "pcl_vote3deep/geometry/order_statistics.h"
+#include "pcl_vote3deep/common/number_text.h"
+#include "pcl_vote3deep/common/order_statistics.h"
 
 namespace pcl_vote3deep {
 

@@ -10,10 +10,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "pcl_vote3deep/common/order_statistics.h"
 #include "pcl_vote3deep/evaluation/area_under_roc_curve.h"
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
 #include "pcl_vote3deep/geometry/angle.h"
-#include "pcl_vote3deep/geometry/order_statistics.h"
 #include "pcl_vote3deep/realism/logistic_regression.h"
 #include "pcl_vote3deep/realism/realism_statistics.h"
 #include "pcl_vote3deep/simulation/sim_random.h"

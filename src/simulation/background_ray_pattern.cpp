@@ -8,8 +8,8 @@
 #include <cmath>
 #include <map>
 
+#include "pcl_vote3deep/common/order_statistics.h"
 #include "pcl_vote3deep/geometry/angle.h"
-#include "pcl_vote3deep/geometry/order_statistics.h"
 
 namespace pcl_vote3deep {
 

@@ -11,6 +11,7 @@ add_custom_target(pcl_vote3deep_source_version
 vote3deep_add_module(training
   SOURCES
     sgd_optimizer.cpp
+    hinge_loss.cpp
     class_box.cpp
     training_set.cpp
     crop_extractor.cpp

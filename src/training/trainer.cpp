@@ -14,10 +14,10 @@
 #include <sstream>
 
 #include "example_encoding.h"
-#include "pcl_vote3deep/engine/hinge_loss.h"
 #include "pcl_vote3deep/io/file_io.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 #include "pcl_vote3deep/training/class_box.h"
+#include "pcl_vote3deep/training/hinge_loss.h"
 #include "pcl_vote3deep/training/source_version.h"
 #include "run_folder.h"
 #include "trainer_json.h"

@@ -7,7 +7,7 @@
 #include <limits>
 #include <random>
 
-#include "detection_test_utils.h"
+#include "common/detection_test_support.h"
 #include "pcl_vote3deep/detection/box_fit.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/geometry/angle.h"

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <random>
 
-#include "detection_test_utils.h"
+#include "common/detection_test_support.h"
 #include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/geometry/angle.h"

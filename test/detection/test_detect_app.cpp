@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "common/app_run.h"
-#include "common/test_dirs.h"
-#include "common/test_files.h"
-#include "detection_test_utils.h"
+#include "common/app_run_test_support.h"
+#include "common/detection_test_support.h"
+#include "common/dirs_test_support.h"
+#include "common/files_test_support.h"
 #include "pcl_vote3deep/detection/detection_json.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 #include "pcl_vote3deep/kitti/kitti_label.h"
@@ -43,7 +43,7 @@ class DetectApp : public ::testing::Test {
     dir_ = test::freshTestDir(std::string("detect_app_") +
                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_ / "models");
-    // Two hand-built template models (see detection_test_utils.h): scores are counts of
+    // Two hand-built template models (see common/detection_test_support.h): scores are counts of
     // occupied cells, so real scans give some detections above these thresholds.
     const Model car = test::templateModel("Car", 4.0f, 1.6f, 1.4f, 4, 60.0f);
     saveModel((dir_ / "models" / "car.v3dmodel").string(), *car.network, car.metadata);

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "common/test_dirs.h"
+#include "common/dirs_test_support.h"
 #include "pcl_vote3deep/detection/detection_json.h"
 
 using namespace pcl_vote3deep;

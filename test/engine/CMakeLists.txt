@@ -2,7 +2,7 @@
 vote3deep_add_gtest(test_engine
   SOURCES test_sparse_voting_convolution.cpp test_gradients.cpp test_network.cpp
           test_model_file.cpp test_bundled_model_directory.cpp
-  LIBS pcl_vote3deep_engine nlohmann_json::nlohmann_json)
+  LIBS pcl_vote3deep_engine pcl_vote3deep_training nlohmann_json::nlohmann_json)
 
 # The vote3deep_model app: shows a bundled model, writes copies with another threshold,
 # orientation count, reported box, refinement or box-fit size prior (which the app then shows),

@@ -2,9 +2,9 @@
 // Network::backward with the hinge loss.
 #include <gtest/gtest.h>
 
-#include "engine_test_utils.h"
-#include "pcl_vote3deep/engine/hinge_loss.h"
+#include "common/engine_test_support.h"
 #include "pcl_vote3deep/engine/network.h"
+#include "pcl_vote3deep/training/hinge_loss.h"
 
 using namespace pcl_vote3deep;
 using v3dtest::randomGrid;

@@ -6,7 +6,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
-#include "engine_test_utils.h"
+#include "common/engine_test_support.h"
 #include "pcl_vote3deep/engine/model_file.h"
 
 using namespace pcl_vote3deep;

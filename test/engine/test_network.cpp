@@ -1,7 +1,7 @@
 // Network: Table I models, receptive fields, He init, forward paths, parameter access.
 #include <gtest/gtest.h>
 
-#include "engine_test_utils.h"
+#include "common/engine_test_support.h"
 #include "pcl_vote3deep/engine/network.h"
 
 using namespace pcl_vote3deep;

@@ -5,7 +5,7 @@
 
 #include <limits>
 
-#include "engine_test_utils.h"
+#include "common/engine_test_support.h"
 #include "pcl_vote3deep/engine/score_threshold.h"
 
 using namespace pcl_vote3deep;

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "common/test_dirs.h"
-#include "eval_test_utils.h"
+#include "common/dirs_test_support.h"
+#include "common/evaluation_test_support.h"
 #include "pcl_vote3deep/evaluation/box_overlap.h"
 #include "pcl_vote3deep/evaluation/detection_projection.h"
 #include "pcl_vote3deep/evaluation/evaluation_report.h"

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <random>
 
-#include "eval_test_utils.h"
+#include "common/evaluation_test_support.h"
 #include "pcl_vote3deep/evaluation/kitti_evaluator.h"
 
 using namespace pcl_vote3deep;

@@ -1,16 +1,15 @@
 // Range bins (range_bins.h) against a brute-force reference: on random small frames the AP of
 // each bin, evaluated by KittiEvaluator on the bin's objects, equals a direct count over score
 // thresholds of that bin's ground truth and detections; and the Waymo convention at a bin edge.
-#include "pcl_vote3deep/evaluation/range_bins.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <random>
 
-#include "eval_test_utils.h"
+#include "common/evaluation_test_support.h"
 #include "pcl_vote3deep/evaluation/evaluation_report.h"
+#include "pcl_vote3deep/evaluation/range_bins.h"
 
 using namespace pcl_vote3deep;
 using namespace pcl_vote3deep::test;

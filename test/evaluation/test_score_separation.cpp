@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
-#include "eval_test_utils.h"
+#include "common/evaluation_test_support.h"
 #include "pcl_vote3deep/evaluation/evaluation_report.h"
 #include "pcl_vote3deep/evaluation/score_separation.h"
 

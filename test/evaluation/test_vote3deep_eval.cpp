@@ -8,9 +8,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "common/app_run.h"
-#include "common/test_dirs.h"
-#include "common/test_files.h"
+#include "common/app_run_test_support.h"
+#include "common/dirs_test_support.h"
+#include "common/files_test_support.h"
 
 namespace fs = std::filesystem;
 

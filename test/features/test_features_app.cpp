@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "common/reference_features_test_support.h"
 #include "pcl_vote3deep/features/point_types.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
-#include "reference_features.h"
 
 namespace {
 

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "common/reference_features_test_support.h"
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
-#include "reference_features.h"
 
 namespace {
 

@@ -9,8 +9,8 @@
 #include <set>
 #include <tuple>
 
+#include "common/reference_features_test_support.h"
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
-#include "reference_features.h"
 
 namespace {
 

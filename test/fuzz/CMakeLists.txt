@@ -7,8 +7,8 @@ vote3deep_add_gtest(test_reader_fuzz
   SOURCES test_reader_fuzz.cpp
   LIBS pcl_vote3deep_io pcl_vote3deep_engine pcl_vote3deep_evaluation pcl_vote3deep_detection
        pcl_io)
-vote3deep_add_gtest(test_careless_input
-  SOURCES test_careless_input.cpp
+vote3deep_add_gtest(test_fuzz_careless_input
+  SOURCES test_fuzz_careless_input.cpp
   LIBS pcl_vote3deep_io pcl_vote3deep_engine pcl_vote3deep_evaluation pcl_vote3deep_detection
        nlohmann_json::nlohmann_json)
 vote3deep_add_gtest(test_reliability
@@ -31,10 +31,10 @@ if(TARGET vote3deep_features AND TARGET vote3deep_bev AND TARGET vote3deep_eval
   endif()
 endif()
 if(TARGET vote3deep_detect AND TARGET vote3deep_eval AND TARGET vote3deep_train)
-  vote3deep_add_gtest(test_careless_apps SOURCES test_careless_apps.cpp LIBS pcl_vote3deep_kitti)
-  target_compile_definitions(test_careless_apps PRIVATE
+  vote3deep_add_gtest(test_fuzz_careless_apps SOURCES test_fuzz_careless_apps.cpp LIBS pcl_vote3deep_kitti)
+  target_compile_definitions(test_fuzz_careless_apps PRIVATE
     VOTE3DEEP_DETECT_APP="$<TARGET_FILE:vote3deep_detect>"
     VOTE3DEEP_EVAL_APP="$<TARGET_FILE:vote3deep_eval>"
     VOTE3DEEP_TRAIN_APP="$<TARGET_FILE:vote3deep_train>")
-  add_dependencies(test_careless_apps vote3deep_detect vote3deep_eval vote3deep_train)
+  add_dependencies(test_fuzz_careless_apps vote3deep_detect vote3deep_eval vote3deep_train)
 endif()

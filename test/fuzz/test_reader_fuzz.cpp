@@ -28,9 +28,9 @@
 #include <string>
 #include <vector>
 
-#include "child_process.h"
-#include "common/test_dirs.h"
-#include "common/test_files.h"
+#include "common/child_process_test_support.h"
+#include "common/dirs_test_support.h"
+#include "common/files_test_support.h"
 #include "pcl_vote3deep/detection/intensity_scale.h"
 #include "pcl_vote3deep/engine/model_file.h"
 #include "pcl_vote3deep/evaluation/label_frames.h"

@@ -14,9 +14,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "child_process.h"
-#include "common/test_dirs.h"
-#include "io/test_util.h"
+#include "common/child_process_test_support.h"
+#include "common/dirs_test_support.h"
+#include "common/io_test_support.h"
 #include "pcl_vote3deep/evaluation/evaluation_report.h"
 #include "pcl_vote3deep/io/file_io.h"
 #include "pcl_vote3deep/io/pcd_file.h"

@@ -5,9 +5,9 @@
 #include <limits>
 #include <random>
 
+#include "pcl_vote3deep/common/order_statistics.h"
 #include "pcl_vote3deep/geometry/angle.h"
 #include "pcl_vote3deep/geometry/axis_aligned_box.h"
-#include "pcl_vote3deep/geometry/order_statistics.h"
 #include "pcl_vote3deep/geometry/oriented_box.h"
 #include "pcl_vote3deep/geometry/rotated_rectangle.h"
 

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "common/io_test_support.h"
 #include "pcl_vote3deep/io/file_io.h"
-#include "test_util.h"
 
 using namespace pcl_vote3deep;
 using pcl_vote3deep::test::TempDir;

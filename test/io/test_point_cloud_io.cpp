@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "common/io_test_support.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
-#include "test_util.h"
 
 using namespace pcl_vote3deep;
 using pcl_vote3deep::test::TempDir;

@@ -8,7 +8,7 @@
 #include <limits>
 #include <memory>
 
-#include "io/test_util.h"
+#include "common/io_test_support.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 #include "pcl_vote3deep/kitti/camera_frustum_filter.h"
 #include "pcl_vote3deep/kitti/kitti_calibration.h"

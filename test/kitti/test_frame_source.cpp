@@ -2,7 +2,7 @@
 
 #include <filesystem>
 
-#include "io/test_util.h"
+#include "common/io_test_support.h"
 #include "pcl_vote3deep/kitti/frame_source.h"
 
 using namespace pcl_vote3deep;

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "io/test_util.h"
+#include "common/io_test_support.h"
 #include "pcl_vote3deep/kitti/kitti_label.h"
 
 using namespace pcl_vote3deep;

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "detection/detection_test_utils.h"
+#include "common/detection_test_support.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/kitti/camera_frustum_filter.h"
 #include "pcl_vote3deep/kitti/kitti_box.h"

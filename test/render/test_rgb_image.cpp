@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "io/test_util.h"
+#include "common/io_test_support.h"
 #include "pcl_vote3deep/render/rgb_image.h"
 
 using namespace pcl_vote3deep;

@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "pcl_vote3deep/geometry/order_statistics.h"
+#include "pcl_vote3deep/common/order_statistics.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 #include "pcl_vote3deep/kitti/frame_source.h"
 #include "pcl_vote3deep/kitti/kitti_box.h"

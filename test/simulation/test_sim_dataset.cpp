@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "common/test_dirs.h"
+#include "common/dirs_test_support.h"
 #include "pcl_vote3deep/kitti/frame_source.h"
 #include "pcl_vote3deep/simulation/dataset_runner.h"
 #include "pcl_vote3deep/simulation/default_calibration.h"

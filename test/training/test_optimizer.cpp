@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "pcl_vote3deep/engine/hinge_loss.h"
+#include "pcl_vote3deep/training/hinge_loss.h"
 #include "pcl_vote3deep/training/sgd_optimizer.h"
 
 using namespace pcl_vote3deep;

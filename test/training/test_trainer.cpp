@@ -9,7 +9,7 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
-#include "common/test_dirs.h"
+#include "common/dirs_test_support.h"
 #include "pcl_vote3deep/training/source_version.h"
 #include "pcl_vote3deep/training/trainer.h"
 

@@ -18,7 +18,7 @@ constexpr std::array<double, 5> kScoreQuantiles{{0.1, 0.25, 0.5, 0.75, 0.9}};
 
 struct ScoreSeparation {
   std::size_t n_true = 0, n_false = 0;
-  /// Nearest-rank quantiles (kScoreQuantiles; nearestRankPercentile, geometry/order_statistics.h)
+  /// Nearest-rank quantiles (kScoreQuantiles; nearestRankPercentile, common/order_statistics.h)
   /// of the true and the false detections' scores; NaN where there are none.
   std::array<double, 5> true_quantiles{}, false_quantiles{};
   /// The probability that a random true detection scores above a random false one (ties half;

@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <string>
 
-#include "common/test_dirs.h"
-#include "common/test_files.h"
+#include "common/dirs_test_support.h"
+#include "common/files_test_support.h"
 #include "pcl_vote3deep/io/io_error.h"
 
 namespace pcl_vote3deep::test {

@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "common/test_dirs.h"
-#include "common/test_files.h"
-#include "detection/detection_test_utils.h"
-#include "io/test_util.h"
+#include "common/detection_test_support.h"
+#include "common/dirs_test_support.h"
+#include "common/files_test_support.h"
+#include "common/io_test_support.h"
 #include "pcl_vote3deep/detection/intensity_scale.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/model_file.h"
@@ -98,7 +98,7 @@ std::vector<std::uint8_t> craftedModel(const std::function<void(nlohmann::json&)
 
 // Row 5: a UTF-8 byte-order mark before the first line (Windows editors) silently dropped the
 // first object (its type read as "\xEF\xBB\xBFCar").
-TEST(CarelessInput, ByteOrderMarkIsSkipped) {
+TEST(FuzzCarelessInput, ByteOrderMarkIsSkipped) {
   const fs::path dir = scratch();
   test::writeText((dir / "l.txt").string(), kBom + kCarLine + "\n" + kCarLine + " 0.9\n");
   const std::vector<KittiObject> objs = readKittiLabels((dir / "l.txt").string());
@@ -114,7 +114,7 @@ TEST(CarelessInput, ByteOrderMarkIsSkipped) {
 }
 
 // Row 6: a split listing an id twice counted that frame twice.
-TEST(CarelessInput, SplitListingAnIdTwiceIsRefused) {
+TEST(FuzzCarelessInput, SplitListingAnIdTwiceIsRefused) {
   const fs::path dir = scratch();
   test::writeText((dir / "split.txt").string(), "000000\n000001\n000000\n");
   const std::string e = errorOf<IoError>([&] { readIdList((dir / "split.txt").string()); });
@@ -125,7 +125,7 @@ TEST(CarelessInput, SplitListingAnIdTwiceIsRefused) {
 }
 
 // Row 7: a 2D box with right < left (or bottom < top) was accepted.
-TEST(CarelessInput, InvertedImageBoxIsRefused) {
+TEST(FuzzCarelessInput, InvertedImageBoxIsRefused) {
   const std::string inverted =
       "Car 0.00 0 -1.57 629.75 156.40 599.41 189.25 1.73 1.82 4.43 1.00 1.65 20.00 -1.59 0.9";
   const std::string e = errorOf<IoError>([&] { parseKittiLabelLine(inverted, "r.txt", 4); });
@@ -140,7 +140,7 @@ TEST(CarelessInput, InvertedImageBoxIsRefused) {
 }
 
 // Row 4: 15-field lines (no score; or the label folder itself) were scored as results.
-TEST(CarelessInput, ResultsNeedSixteenFields) {
+TEST(FuzzCarelessInput, ResultsNeedSixteenFields) {
   const fs::path dir = scratch();
   test::writeText((dir / "000001.txt").string(), kCarLine + " 0.5\n" + kCarLine + "\n");
   const std::string e = errorOf<IoError>([&] {
@@ -161,7 +161,7 @@ TEST(CarelessInput, ResultsNeedSixteenFields) {
 
 // Row 2: clouds without an intensity field loaded as intensity 0 with no word; CloudCompare's
 // "scalar_Intensity" and other spellings were not read.
-TEST(CarelessInput, IntensityFieldSpellingsAndMissingIntensity) {
+TEST(FuzzCarelessInput, IntensityFieldSpellingsAndMissingIntensity) {
   const fs::path dir = scratch();
   auto pcd = [&](const std::string& name, const std::string& fields, const std::string& size,
                  const std::string& type, const std::string& row) {
@@ -209,7 +209,7 @@ TEST(CarelessInput, IntensityFieldSpellingsAndMissingIntensity) {
 }
 
 // Row 1 (readers): the load reports the intensity range, so a 0-255 cloud is visible as one.
-TEST(CarelessInput, ReaderReportsTheIntensityRange) {
+TEST(FuzzCarelessInput, ReaderReportsTheIntensityRange) {
   const fs::path dir = scratch();
   pcl::PointCloud<pcl::PointXYZI> c;
   const CloudLoadStats kitti = loadPointCloud(kSample + "/velodyne/000000.bin", c);
@@ -224,7 +224,7 @@ TEST(CarelessInput, ReaderReportsTheIntensityRange) {
 }
 
 // Row 1 (detector): a 0-255 cloud turned 13 detections into 1,690 with no word.
-TEST(CarelessInput, DetectorRefusesIntensityOffTheModelsScale) {
+TEST(FuzzCarelessInput, DetectorRefusesIntensityOffTheModelsScale) {
   Model m = test::templateModel("Car", 4.0f, 1.6f, 1.4f, 4, 10.0f);
   // The template scores occupancy only: give the mean-intensity channel a weight, so the scale
   // changes the scores.
@@ -260,7 +260,7 @@ TEST(CarelessInput, DetectorRefusesIntensityOffTheModelsScale) {
 
 // Row 1 (model files): the scale a model was trained on is recorded; files without it (the
 // bundled ones) load as KITTI's [0, 1].
-TEST(CarelessInput, ModelFileRecordsTheIntensityScale) {
+TEST(FuzzCarelessInput, ModelFileRecordsTheIntensityScale) {
   for (const char* f : {"car", "pedestrian", "cyclist"})
     EXPECT_EQ(loadModel(std::string(VOTE3DEEP_DATA_DIR) + "/models/" + f + ".v3dmodel")
                   .metadata.intensity_scale,
@@ -275,7 +275,7 @@ TEST(CarelessInput, ModelFileRecordsTheIntensityScale) {
 
 // Row 10: crafted models with a valid checksum loaded: a weight of 3e38, a cell size of 1e6
 // or 1e-6, a 1e9 m box.
-TEST(CarelessInput, ModelValuesOutOfBoundsAreRefused) {
+TEST(FuzzCarelessInput, ModelValuesOutOfBoundsAreRefused) {
   EXPECT_NO_THROW(parseModel(craftedModel([](nlohmann::json&) {}), "ok"));
   const struct {
     std::function<void(nlohmann::json&)> edit;
@@ -298,7 +298,7 @@ TEST(CarelessInput, ModelValuesOutOfBoundsAreRefused) {
 
 // Row 16: one flipped byte in the JSON header gave the JSON library's message; a folder named
 // x.v3dmodel gave basic_filebuf's.
-TEST(CarelessInput, DamagedModelHeaderIsAChecksumMismatch) {
+TEST(FuzzCarelessInput, DamagedModelHeaderIsAChecksumMismatch) {
   const fs::path dir = scratch();
   std::vector<std::uint8_t> b = craftedModel([](nlohmann::json&) {});
   b[17] ^= 0x20;  // inside the JSON header: '"' becomes '\002' or similar
@@ -311,7 +311,7 @@ TEST(CarelessInput, DamagedModelHeaderIsAChecksumMismatch) {
 
 // Rows 14, 15: a symbolic-link loop in a folder aborted the whole listing with a raw
 // filesystem error; a dangling *.bin link was ignored silently.
-TEST(CarelessInput, LinkLoopsAndDanglingLinksInAFolderAreNamed) {
+TEST(FuzzCarelessInput, LinkLoopsAndDanglingLinksInAFolderAreNamed) {
   const fs::path dir = scratch();
   fs::copy_file(kSample + "/velodyne/000000.bin", dir / "a.bin");
   fs::create_symlink("loop2.bin", dir / "loop1.bin");
@@ -336,7 +336,7 @@ TEST(CarelessInput, LinkLoopsAndDanglingLinksInAFolderAreNamed) {
 }
 
 // Row 18: a crop volume of zero (or negative) size was accepted and gave no detections.
-TEST(CarelessInput, ZeroCropVolumeIsRefused) {
+TEST(FuzzCarelessInput, ZeroCropVolumeIsRefused) {
   Vote3DeepDetector<pcl::PointXYZI> det;
   EXPECT_THROW(det.setCropBox(Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()),
                std::invalid_argument);
@@ -347,7 +347,7 @@ TEST(CarelessInput, ZeroCropVolumeIsRefused) {
 
 // The readers' point cap is what this machine can hold: a cloud that cannot fit in memory is
 // refused from its header, before anything is allocated.
-TEST(CarelessInput, PointCapIsWhatTheMachineHolds) {
+TEST(FuzzCarelessInput, PointCapIsWhatTheMachineHolds) {
   const double memory =
       static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
   EXPECT_LE(static_cast<double>(maxCloudPoints()) * kCloudBytesPerPoint, memory);

@@ -1,8 +1,8 @@
 // A number as messages and option help write it: printf's "%g" (at most six significant digits,
 // no trailing zeros; "0.1", "255", "1e+06").  One spelling for every module's messages (model
-// bounds, intensity ranges, range bins) and the ROS node's; geometry is its home because it is
-// the module below all the others (engine, io, detection, evaluation all depend on it).  Not
-// installed: no public header needs it.
+// bounds, intensity ranges, range bins) and the ROS node's; common is its home because it is
+// the module below all the others (every module depends on it).  Not installed: no public
+// header needs it.
 #pragma once
 
 #include <cstdio>

@@ -1,4 +1,4 @@
-#include "pcl_vote3deep/engine/hinge_loss.h"
+#include "pcl_vote3deep/training/hinge_loss.h"
 
 #include <stdexcept>
 #include <string>

@@ -4,7 +4,8 @@
 # and vote3deep_detect's two output formats read back by vote3deep_bev.  (A REGEX sees stdout
 # followed by stderr.)
 set(data ${PROJECT_SOURCE_DIR}/data)
-set(out ${CMAKE_CURRENT_BINARY_DIR})
+set(out ${CMAKE_CURRENT_BINARY_DIR}/apps)
+file(MAKE_DIRECTORY ${out})
 set(frame ${data}/kitti_sample/velodyne/000000.bin)
 
 foreach(app vote3deep_bev vote3deep_demo vote3deep_detect vote3deep_eval vote3deep_features

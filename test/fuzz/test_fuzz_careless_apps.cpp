@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "common/app_run.h"
-#include "common/test_dirs.h"
-#include "common/test_files.h"
+#include "common/app_run_test_support.h"
+#include "common/dirs_test_support.h"
+#include "common/files_test_support.h"
 #include "pcl_vote3deep/io/pcd_file.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 #include "pcl_vote3deep/kitti/kitti_label.h"
@@ -64,7 +64,7 @@ std::string detect(const std::string& args) { return kDetect + " --classes Car "
 }  // namespace
 
 // Row 1: 0-255 intensity turned 13 detections on frame 000000 into 1,690, exit 0.
-TEST(CarelessApps, IntensityOffTheModelsScaleIsRefusedAndMappedOnRequest) {
+TEST(FuzzCarelessApps, IntensityOffTheModelsScaleIsRefusedAndMappedOnRequest) {
   const fs::path dir = scratch();
   fs::create_directories(dir / "x255");
   pcl::PointCloud<pcl::PointXYZI> c;
@@ -107,7 +107,7 @@ TEST(CarelessApps, IntensityOffTheModelsScaleIsRefusedAndMappedOnRequest) {
 }
 
 // Row 2: a cloud without intensity was read as intensity 0 (28 detections instead of 13).
-TEST(CarelessApps, CloudWithoutIntensityNeedsAnExplicitConstant) {
+TEST(FuzzCarelessApps, CloudWithoutIntensityNeedsAnExplicitConstant) {
   const fs::path dir = scratch();
   const pcl::PointCloud<pcl::PointXYZI> c = someKittiPoints(3000);
   pcl::PointCloud<pcl::PointXYZ> xyz;
@@ -122,7 +122,7 @@ TEST(CarelessApps, CloudWithoutIntensityNeedsAnExplicitConstant) {
 }
 
 // Row 3: an empty cloud, or one in millimetres or 500 m away, gave 0 detections and no word.
-TEST(CarelessApps, FrameWithNothingUsableIsReported) {
+TEST(FuzzCarelessApps, FrameWithNothingUsableIsReported) {
   const fs::path dir = scratch();
   fs::create_directories(dir / "in");
   writeText(dir / "in" / "empty.bin", "");
@@ -144,7 +144,7 @@ TEST(CarelessApps, FrameWithNothingUsableIsReported) {
 
 // Rows 4, 5, 6, 7: the evaluator on a label folder as results (15 fields), a byte-order mark, a
 // split listing an id twice, an inverted 2D box.
-TEST(CarelessApps, EvaluatorRefusesResultsWithoutScoresDuplicatesAndInvertedBoxes) {
+TEST(FuzzCarelessApps, EvaluatorRefusesResultsWithoutScoresDuplicatesAndInvertedBoxes) {
   const fs::path dir = scratch();
   const std::string gt = kSample + "/label_2";
   EXPECT_RUN(run(kEval + " --gt " + gt + " --results " + gt), 1, "000000.txt:1", "16 fields");
@@ -178,7 +178,7 @@ TEST(CarelessApps, EvaluatorRefusesResultsWithoutScoresDuplicatesAndInvertedBoxe
 }
 
 // Row 8: --refine-heading car (mis-cased) or Truck silently meant none.
-TEST(CarelessApps, UnknownClassInAClassListIsAUsageError) {
+TEST(FuzzCarelessApps, UnknownClassInAClassListIsAUsageError) {
   const fs::path dir = scratch();
   const std::string in = kSample + "/velodyne/000000.bin -o " + (dir / "o").string();
   EXPECT_RUN(run(detect(in + " --refine-heading car")), 2, "--refine-heading 'car'");
@@ -189,7 +189,7 @@ TEST(CarelessApps, UnknownClassInAClassListIsAUsageError) {
 
 // Rows 9, 13, 16: training options ignored on --resume; --out over a run; --out naming a file;
 // a --train list with an unknown id.
-TEST(CarelessApps, TrainingRefusesIgnoredOptionsAndOverwrites) {
+TEST(FuzzCarelessApps, TrainingRefusesIgnoredOptionsAndOverwrites) {
   const fs::path dir = scratch();
   EXPECT_RUN(run(kTrain + " --resume " + (dir / "run").string() + " --class Pedestrian"), 2,
              "--class");
@@ -218,7 +218,7 @@ TEST(CarelessApps, TrainingRefusesIgnoredOptionsAndOverwrites) {
 }
 
 // Row 11: a result cut mid-line (or holding "Car 0 0 0") counted as done and was never redone.
-TEST(CarelessApps, DamagedResultIsRedone) {
+TEST(FuzzCarelessApps, DamagedResultIsRedone) {
   const fs::path dir = scratch();
   fs::create_directories(dir / "in");
   savePointCloud((dir / "in" / "a.bin").string(), someKittiPoints(3000));
@@ -232,7 +232,7 @@ TEST(CarelessApps, DamagedResultIsRedone) {
 }
 
 // Row 12: --stats naming an input cloud overwrote it with JSON.
-TEST(CarelessApps, OutputThatIsAnInputIsRefused) {
+TEST(FuzzCarelessApps, OutputThatIsAnInputIsRefused) {
   const fs::path dir = scratch();
   savePointCloud((dir / "a.bin").string(), someKittiPoints(3000));
   const std::string before = slurp(dir / "a.bin");
@@ -245,7 +245,7 @@ TEST(CarelessApps, OutputThatIsAnInputIsRefused) {
 // Rows 14, 15, 17: a link loop in a folder aborted the batch with a raw filesystem error, a
 // dangling link was ignored, a loop given directly was "no such file", and a batch where
 // every input is bad exited 3 with an empty output folder.
-TEST(CarelessApps, LinkLoopsAndAllBadBatches) {
+TEST(FuzzCarelessApps, LinkLoopsAndAllBadBatches) {
   const fs::path dir = scratch();
   fs::create_directories(dir / "in");
   savePointCloud((dir / "in" / "a.bin").string(), someKittiPoints(3000));
@@ -265,7 +265,7 @@ TEST(CarelessApps, LinkLoopsAndAllBadBatches) {
 
 // Rows 16, 18: raw library messages (a folder named x.v3dmodel, a flipped byte in a model
 // header), --threads beyond the machine, a zero crop volume.
-TEST(CarelessApps, ModelDamageThreadsAndCropAreOneLineErrors) {
+TEST(FuzzCarelessApps, ModelDamageThreadsAndCropAreOneLineErrors) {
   const fs::path dir = scratch();
   const std::string in = kSample + "/velodyne/000000.bin -o " + (dir / "o").string();
   fs::create_directories(dir / "m1" / "x.v3dmodel");
