@@ -28,7 +28,7 @@ namespace po = boost::program_options;
 namespace {
 
 int run(int argc, char** argv) {
-  float cell = 0.2f;
+  float cell = pcl_vote3deep::kDefaultCellSize;
   float yaw = 0.0f;
   std::string crop_text, output;
   std::vector<std::string> inputs;
@@ -39,7 +39,8 @@ int run(int argc, char** argv) {
       "usage: vote3deep_features INPUT -o OUTPUT.pcd [options]\noptions");
   opts.add_options()("help,h", "this help")("output,o", po::value(&output),
                                             "feature cloud to write (.pcd)")(
-      "cell", po::value<float>(&cell)->default_value(0.2f, "0.2"), "cell size in metres")(
+      "cell", po::value<float>(&cell)->default_value(pcl_vote3deep::kDefaultCellSize, "0.2"),
+      "cell size in metres")(
       "crop", po::value(&crop_text),
       "crop volume in the sensor frame in metres, --crop=XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX "
       "(applied before --yaw; default: none)")(

@@ -29,9 +29,9 @@
 #include <vector>
 
 #include "app_common.h"
+#include "pcl_vote3deep/common/order_statistics.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/paper_models.h"
-#include "pcl_vote3deep/geometry/order_statistics.h"
 #include "pcl_vote3deep/kitti/camera_frustum_filter.h"
 #include "pcl_vote3deep/kitti/default_refinement.h"
 #include "pcl_vote3deep/kitti/frame_source.h"
@@ -63,7 +63,7 @@ std::vector<Model> untrainedPaperModels() {
     m.metadata.box = defaultClassBox(cls);
     m.metadata.orientation_bins = 4;
     m.metadata.score_threshold = 0.0f;
-    m.network = std::make_shared<Network>(paperModel(letter, m.metadata.box, 0.2f, 8));
+    m.network = std::make_shared<Network>(paperModel(letter, m.metadata.box, kDefaultCellSize, 8));
     m.network->initializeHe(seed++);
     m.network->clampBiases();
     out.push_back(m);

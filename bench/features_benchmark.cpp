@@ -23,7 +23,7 @@
 namespace {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZI>;
-float g_cell = 0.2f;
+float g_cell = pcl_vote3deep::kDefaultCellSize;
 
 void benchVoxelGrid(benchmark::State& state, Cloud::ConstPtr cloud) {
   pcl::VoxelGrid<pcl::PointXYZI> vg;

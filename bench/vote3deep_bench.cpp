@@ -34,11 +34,11 @@
 
 #include "app_common.h"
 #include "layer_baselines.h"
+#include "pcl_vote3deep/common/order_statistics.h"
 #include "pcl_vote3deep/engine/network.h"
 #include "pcl_vote3deep/engine/sparse_feature_grid.h"
 #include "pcl_vote3deep/engine/sparse_voting_convolution.h"
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
-#include "pcl_vote3deep/geometry/order_statistics.h"
 #include "pcl_vote3deep/io/file_io.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 #include "peak_flops.h"
@@ -58,7 +58,7 @@ struct Options {
   int repeats = 5;
   bool quick = false;
   std::string json;
-  float cell_size = 0.2f;
+  float cell_size = kDefaultCellSize;
   unsigned seed = 42;
   double keep_quantile = 0.75;
   bool baselines = true;         ///< false: engine only (for profiling)

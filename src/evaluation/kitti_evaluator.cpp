@@ -311,6 +311,27 @@ FrameStats frameStatistics(const FrameData& f, const FrameOverlaps& ov, const Cl
   return s;
 }
 
+/// The figures of one curve from its recall and raw precision at each threshold (r.recall,
+/// r.raw_precision; for AOS the orientation similarity in place of precision): the interpolated
+/// curve (each sample the best value at its own or any lower threshold), AP_11, AP_40, the
+/// recall-sampled APs and the precision at 50 % and 80 % recall.  The one home of the AP
+/// computation, for AP and AOS alike.
+void apFromCurve(KittiApResult& r) {
+  const std::size_t nt = r.raw_precision.size();
+  r.precision.assign(kKittiRecallSamples, 0.0);
+  double best = 0.0;
+  for (std::size_t t = nt; t-- > 0;) {
+    best = std::max(best, r.raw_precision[t]);
+    r.precision[t] = best;
+  }
+  r.ap_11 = kittiAp11(r.precision);
+  r.ap_40 = kittiAp40(r.precision);
+  r.ap_11_recall = recallSampledAp(r.recall, r.raw_precision, 11);
+  r.ap_40_recall = recallSampledAp(r.recall, r.raw_precision, 40);
+  r.precision_at_recall_50 = 100.0 * precisionAtRecall(r.recall, r.raw_precision, 0.5);
+  r.precision_at_recall_80 = 100.0 * precisionAtRecall(r.recall, r.raw_precision, 0.8);
+}
+
 /// Curves of one class and difficulty over the frames order lists (indices into frames and
 /// overlaps; a frame listed twice counts twice, as a bootstrap resample draws it).
 ClassCurves evaluateClass(const std::vector<FrameData>& frames,
@@ -361,35 +382,12 @@ ClassCurves evaluateClass(const std::vector<FrameData>& frames,
     r.raw_precision[t] = tp[t] + fp[t] > 0 ? tp[t] / static_cast<double>(tp[t] + fp[t]) : 0.0;
     raw_aos[t] = tp[t] + fp[t] > 0 ? similarity[t] / static_cast<double>(tp[t] + fp[t]) : 0.0;
   }
-  // Interpolation: each sample takes the best value at its own or any lower threshold.
-  auto interpolate = [nt](const std::vector<double>& raw) {
-    std::vector<double> p(kKittiRecallSamples, 0.0);
-    double best = 0.0;
-    for (std::size_t t = nt; t-- > 0;) {
-      best = std::max(best, raw[t]);
-      p[t] = best;
-    }
-    return p;
-  };
-  r.precision = interpolate(r.raw_precision);
-  r.ap_11 = kittiAp11(r.precision);
-  r.ap_40 = kittiAp40(r.precision);
-  r.ap_11_recall = recallSampledAp(r.recall, r.raw_precision, 11);
-  r.ap_40_recall = recallSampledAp(r.recall, r.raw_precision, 40);
-  r.precision_at_recall_50 = 100.0 * precisionAtRecall(r.recall, r.raw_precision, 0.5);
-  r.precision_at_recall_80 = 100.0 * precisionAtRecall(r.recall, r.raw_precision, 0.8);
-
+  apFromCurve(r);
   if (compute_aos) {
     KittiApResult& a = out.aos;
-    a = r;
+    a = r;  // AOS: the same counts and recall, orientation similarity in place of precision
     a.raw_precision = raw_aos;
-    a.precision = interpolate(raw_aos);
-    a.ap_11 = kittiAp11(a.precision);
-    a.ap_40 = kittiAp40(a.precision);
-    a.ap_11_recall = recallSampledAp(a.recall, a.raw_precision, 11);
-    a.ap_40_recall = recallSampledAp(a.recall, a.raw_precision, 40);
-    a.precision_at_recall_50 = 100.0 * precisionAtRecall(a.recall, a.raw_precision, 0.5);
-    a.precision_at_recall_80 = 100.0 * precisionAtRecall(a.recall, a.raw_precision, 0.8);
+    apFromCurve(a);
   }
   return out;
 }

@@ -70,6 +70,18 @@ inline void nextLine(const std::string& bytes, std::size_t& pos, std::string& li
   pos = end + 1;
 }
 
+/// Appends the point of the values read for x, y, z and intensity (in that order; intensity 0
+/// where the cloud has none): the one assembly of a PointXYZI from a reader's values (the PCD
+/// ascii and the PLY readers; the binary PCD reader writes fields in place).
+inline void appendXyzi(const double (&v)[4], pcl::PointCloud<pcl::PointXYZI>& cloud) {
+  pcl::PointXYZI p;
+  p.x = static_cast<float>(v[0]);
+  p.y = static_cast<float>(v[1]);
+  p.z = static_cast<float>(v[2]);
+  p.intensity = static_cast<float>(v[3]);
+  cloud.points.push_back(p);
+}
+
 /// Splits a text line into white-space separated tokens.
 void splitTokens(const std::string& line, std::vector<std::string>& tokens);
 

@@ -239,12 +239,7 @@ void readAscii(const std::string& path, const std::string& bytes, const PcdHeade
       for (int k = 0; k < 4; ++k)
         if (xf.index[k] >= 0 && column[k] == t) v[k] = value;
     }
-    pcl::PointXYZI p;
-    p.x = static_cast<float>(v[0]);
-    p.y = static_cast<float>(v[1]);
-    p.z = static_cast<float>(v[2]);
-    p.intensity = static_cast<float>(v[3]);
-    cloud.points.push_back(p);
+    appendXyzi(v, cloud);
   }
   if (cloud.points.size() != h.points)
     throw IoError(path, "PCD ascii data is truncated: " + std::to_string(cloud.points.size()) +

@@ -48,16 +48,22 @@ bool plyType(const std::string& t, ScalarType& out) {
   return false;
 }
 
-}  // namespace
+/// What the header declares, and where the body starts.
+struct PlyHeader {
+  PlyFormat format = PlyFormat::kAscii;
+  std::vector<PlyElement> elements;
+  std::size_t body = 0;  ///< offset of the first byte after end_header
+  int lines = 0;         ///< header lines (the body's line numbers continue from here)
+};
 
-CloudLoadStats readPlyFile(const std::string& path, pcl::PointCloud<pcl::PointXYZI>& cloud) {
-  const std::string bytes = readWholeFile(path, kMaxCloudFileBytes);
-  // ---- header ----
+/// Reads the header (magic, format, elements and their properties, end_header).
+PlyHeader readPlyHeader(const std::string& path, const std::string& bytes) {
   std::size_t pos = 0;
   int lineno = 0;
   bool have_format = false, ended = false;
-  PlyFormat format = PlyFormat::kAscii;
-  std::vector<PlyElement> elements;
+  PlyHeader h;
+  PlyFormat& format = h.format;
+  std::vector<PlyElement>& elements = h.elements;
   std::vector<std::string> tok;
   std::string line;
   while (!ended) {
@@ -125,19 +131,33 @@ CloudLoadStats readPlyFile(const std::string& path, pcl::PointCloud<pcl::PointXY
     }
   }
   if (!have_format) throw IoError(path, "PLY header has no format line");
+  h.body = pos;
+  h.lines = lineno;
+  return h;
+}
+
+/// The vertex element's x, y, z and intensity properties (index[k] = -1 where absent).
+struct PlyVertexFields {
   const PlyElement* vertex = nullptr;
+  int index[4] = {-1, -1, -1, -1};  // x, y, z, intensity
+  std::string intensity_name;       // "" if the cloud has none
+};
+
+PlyVertexFields plyVertexFields(const std::string& path, const std::vector<PlyElement>& elements) {
+  PlyVertexFields f;
+  const PlyElement*& vertex = f.vertex;
   for (const auto& e : elements)
     if (e.name == "vertex") vertex = &e;
   if (!vertex) throw IoError(path, "PLY file has no vertex element");
   if (vertex->count > kMaxCloudPoints)
     throw IoError(path, "PLY vertex count " + std::to_string(vertex->count) + " is more than the " +
                             std::to_string(kMaxCloudPoints) + " points this reader accepts");
-  int index[4] = {-1, -1, -1, -1};
+  int* index = f.index;
   std::vector<std::string> names;
   for (const PlyProperty& p : vertex->properties) names.push_back(p.is_list ? "" : p.name);
   const int intensity = bestIntensityField(names);
-  const std::string intensity_name =
-      intensity >= 0 ? names[static_cast<std::size_t>(intensity)] : std::string();
+  if (intensity >= 0) f.intensity_name = names[static_cast<std::size_t>(intensity)];
+  const std::string& intensity_name = f.intensity_name;
   for (std::size_t i = 0; i < vertex->properties.size(); ++i) {
     const PlyProperty& p = vertex->properties[i];
     const int k = p.name == "x"                                ? 0
@@ -153,13 +173,106 @@ CloudLoadStats readPlyFile(const std::string& path, pcl::PointCloud<pcl::PointXY
   if (index[0] < 0 || index[1] < 0 || index[2] < 0)
     throw IoError(path, "cloud has no x, y, z fields");
 
+  return f;
+}
+
+/// Reads one ascii item of element e (one line) at bytes[pos], the vertex's values into v (tok
+/// and line: the caller's scratch).
+void readPlyAsciiItem(const std::string& path, const std::string& bytes, const PlyElement& e,
+                      std::uint64_t item, const int (&index)[4], bool is_vertex, std::size_t& pos,
+                      int& lineno, std::vector<std::string>& tok, std::string& line,
+                      double (&v)[4]) {
+  // One item per line.
+  while (true) {
+    if (pos >= bytes.size())
+      throw IoError(path, "PLY element " + e.name + " is truncated: " + std::to_string(item) +
+                              " of " + std::to_string(e.count) + " items");
+    nextLine(bytes, pos, line);
+    ++lineno;
+    splitTokens(line, tok);
+    if (!tok.empty()) break;
+  }
+  std::size_t t = 0;
+  for (std::size_t k = 0; k < e.properties.size(); ++k) {
+    const PlyProperty& p = e.properties[k];
+    double value = 0;
+    if (t >= tok.size() || !parseAsciiNumber(tok[t], value))
+      throw IoError(path,
+                    "PLY " + e.name + " property '" + p.name + "': " +
+                        (t >= tok.size() ? std::string("missing value")
+                                         : "'" + tok[t].substr(0, 40) + "' is not a number"),
+                    lineno);
+    ++t;
+    if (p.is_list) {
+      if (!(value >= 0) || value != static_cast<double>(static_cast<std::uint64_t>(value)) ||
+          value > static_cast<double>(tok.size()))
+        throw IoError(path, "PLY " + e.name + " list '" + p.name + "' has a bad length", lineno);
+      for (std::uint64_t j = 0; j < static_cast<std::uint64_t>(value); ++j, ++t) {
+        double dummy = 0;
+        if (t >= tok.size() || !parseAsciiNumber(tok[t], dummy))
+          throw IoError(path, "PLY " + e.name + " list '" + p.name + "' is short or not numeric",
+                        lineno);
+      }
+    } else if (is_vertex) {
+      for (int c = 0; c < 4; ++c)
+        if (index[c] == static_cast<int>(k)) v[c] = value;
+    }
+  }
+  if (t != tok.size())
+    throw IoError(path,
+                  "PLY " + e.name + " item has " + std::to_string(tok.size()) +
+                      " values, expected " + std::to_string(t),
+                  lineno);
+}
+
+/// Reads one binary item of element e at bytes[pos] in the given byte order, the vertex's
+/// values into v.
+void readPlyBinaryItem(const std::string& path, const std::string& bytes, const PlyElement& e,
+                       std::uint64_t item, const int (&index)[4], bool is_vertex, ByteOrder order,
+                       std::size_t& pos, double (&v)[4]) {
+  const unsigned char* data = reinterpret_cast<const unsigned char*>(bytes.data());
+  for (std::size_t k = 0; k < e.properties.size(); ++k) {
+    const PlyProperty& p = e.properties[k];
+    const std::size_t s = scalarSize(p.is_list ? p.count_type : p.type);
+    if (bytes.size() - std::min(pos, bytes.size()) < s)
+      throw IoError(path,
+                    "PLY element " + e.name + " is truncated at item " + std::to_string(item));
+    const double value = readScalar(data + pos, p.is_list ? p.count_type : p.type, order);
+    pos += s;
+    if (p.is_list) {
+      if (!(value >= 0))
+        throw IoError(path, "PLY " + e.name + " list '" + p.name + "' has a negative length");
+      std::uint64_t skip = 0;
+      if (!mulChecked(static_cast<std::uint64_t>(value), scalarSize(p.type), skip) ||
+          skip > bytes.size() - pos)
+        throw IoError(path, "PLY element " + e.name + " is truncated (list '" + p.name + "')");
+      pos += static_cast<std::size_t>(skip);
+    } else if (is_vertex) {
+      for (int c = 0; c < 4; ++c)
+        if (index[c] == static_cast<int>(k)) v[c] = value;
+    }
+  }
+}
+
+}  // namespace
+
+CloudLoadStats readPlyFile(const std::string& path, pcl::PointCloud<pcl::PointXYZI>& cloud) {
+  const std::string bytes = readWholeFile(path, kMaxCloudFileBytes);
+  const PlyHeader h = readPlyHeader(path, bytes);
+  const PlyFormat format = h.format;
+  const PlyVertexFields fields = plyVertexFields(path, h.elements);
+  const PlyElement* vertex = fields.vertex;
+  std::size_t pos = h.body;
+  int lineno = h.lines;
+  std::vector<std::string> tok;  // scratch of the ascii items
+  std::string line;
+
   // ---- body ----
   const ByteOrder order =
       format == PlyFormat::kBinaryBig ? ByteOrder::kBigEndian : ByteOrder::kLittleEndian;
   cloud.clear();
-  const unsigned char* data = reinterpret_cast<const unsigned char*>(bytes.data());
   try {
-    for (const PlyElement& e : elements) {
+    for (const PlyElement& e : h.elements) {
       const bool is_vertex = &e == vertex;
       if (e.count > 0 && e.properties.empty())
         throw IoError(path, "PLY element " + e.name + " has items but no properties");
@@ -178,93 +291,19 @@ CloudLoadStats readPlyFile(const std::string& path, pcl::PointCloud<pcl::PointXY
       }
       for (std::uint64_t item = 0; item < e.count; ++item) {
         double v[4] = {0, 0, 0, 0};
-        if (format == PlyFormat::kAscii) {
-          // One item per line.
-          while (true) {
-            if (pos >= bytes.size())
-              throw IoError(path, "PLY element " + e.name +
-                                      " is truncated: " + std::to_string(item) + " of " +
-                                      std::to_string(e.count) + " items");
-            nextLine(bytes, pos, line);
-            ++lineno;
-            splitTokens(line, tok);
-            if (!tok.empty()) break;
-          }
-          std::size_t t = 0;
-          for (std::size_t k = 0; k < e.properties.size(); ++k) {
-            const PlyProperty& p = e.properties[k];
-            double value = 0;
-            if (t >= tok.size() || !parseAsciiNumber(tok[t], value))
-              throw IoError(
-                  path,
-                  "PLY " + e.name + " property '" + p.name + "': " +
-                      (t >= tok.size() ? std::string("missing value")
-                                       : "'" + tok[t].substr(0, 40) + "' is not a number"),
-                  lineno);
-            ++t;
-            if (p.is_list) {
-              if (!(value >= 0) ||
-                  value != static_cast<double>(static_cast<std::uint64_t>(value)) ||
-                  value > static_cast<double>(tok.size()))
-                throw IoError(path, "PLY " + e.name + " list '" + p.name + "' has a bad length",
-                              lineno);
-              for (std::uint64_t j = 0; j < static_cast<std::uint64_t>(value); ++j, ++t) {
-                double dummy = 0;
-                if (t >= tok.size() || !parseAsciiNumber(tok[t], dummy))
-                  throw IoError(path,
-                                "PLY " + e.name + " list '" + p.name + "' is short or not numeric",
-                                lineno);
-              }
-            } else if (is_vertex) {
-              for (int c = 0; c < 4; ++c)
-                if (index[c] == static_cast<int>(k)) v[c] = value;
-            }
-          }
-          if (t != tok.size())
-            throw IoError(path,
-                          "PLY " + e.name + " item has " + std::to_string(tok.size()) +
-                              " values, expected " + std::to_string(t),
-                          lineno);
-        } else {
-          for (std::size_t k = 0; k < e.properties.size(); ++k) {
-            const PlyProperty& p = e.properties[k];
-            const std::size_t s = scalarSize(p.is_list ? p.count_type : p.type);
-            if (bytes.size() - std::min(pos, bytes.size()) < s)
-              throw IoError(
-                  path, "PLY element " + e.name + " is truncated at item " + std::to_string(item));
-            const double value = readScalar(data + pos, p.is_list ? p.count_type : p.type, order);
-            pos += s;
-            if (p.is_list) {
-              if (!(value >= 0))
-                throw IoError(path,
-                              "PLY " + e.name + " list '" + p.name + "' has a negative length");
-              std::uint64_t skip = 0;
-              if (!mulChecked(static_cast<std::uint64_t>(value), scalarSize(p.type), skip) ||
-                  skip > bytes.size() - pos)
-                throw IoError(path,
-                              "PLY element " + e.name + " is truncated (list '" + p.name + "')");
-              pos += static_cast<std::size_t>(skip);
-            } else if (is_vertex) {
-              for (int c = 0; c < 4; ++c)
-                if (index[c] == static_cast<int>(k)) v[c] = value;
-            }
-          }
-        }
-        if (is_vertex) {
-          pcl::PointXYZI pt;
-          pt.x = static_cast<float>(v[0]);
-          pt.y = static_cast<float>(v[1]);
-          pt.z = static_cast<float>(v[2]);
-          pt.intensity = static_cast<float>(v[3]);
-          cloud.points.push_back(pt);
-        }
+        if (format == PlyFormat::kAscii)
+          readPlyAsciiItem(path, bytes, e, item, fields.index, is_vertex, pos, lineno, tok, line,
+                           v);
+        else
+          readPlyBinaryItem(path, bytes, e, item, fields.index, is_vertex, order, pos, v);
+        if (is_vertex) appendXyzi(v, cloud);
       }
       if (is_vertex) break;  // later elements (faces, ...) are not needed
     }
   } catch (const std::bad_alloc&) {
     throw IoError(path, "out of memory for " + std::to_string(vertex->count) + " points");
   }
-  return finishCloud(cloud, vertex->count, intensity_name);
+  return finishCloud(cloud, vertex->count, fields.intensity_name);
 }
 
 }  // namespace io_detail

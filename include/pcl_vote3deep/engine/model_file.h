@@ -90,8 +90,8 @@ struct ModelRefinement {
 /// before them load with the defaults).
 struct ModelMetadata {
   std::string class_name = "Car";
-  float cell_size = 0.2f;  ///< metres
-  ObjectBox box;           ///< fixed box l x w x h in metres (no default: 0 x 0 x 0 is refused)
+  float cell_size = kDefaultCellSize;  ///< metres
+  ObjectBox box;  ///< fixed box l x w x h in metres (no default: 0 x 0 x 0 is refused)
   /// The box each detection reports (its size in the result lines of kitti/kitti_results.h, NMS and
   /// the image box), if it differs from `box`; 0 x 0 x 0 (default, and absent in older files) =
   /// `box`.  The fixed 95th-percentile box sets the receptive field and the training crops (paper

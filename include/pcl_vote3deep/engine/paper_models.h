@@ -25,7 +25,7 @@ ObjectBox defaultClassBox(const std::string& class_name);
 /// >= size / cell_size + margin_cells, i.e. the box plus at least margin_cells of context (one
 /// cell by default, covering the discretisation offset), rounded up to odd so the detection cell
 /// is the centre.  Car at 0.2 m: 22.5+1 -> 25, 9.5+1 -> 11, 8.5+1 -> 11.
-KernelSize receptiveFieldForBox(const ObjectBox& box, float cell_size = 0.2f,
+KernelSize receptiveFieldForBox(const ObjectBox& box, float cell_size = kDefaultCellSize,
                                 float margin_cells = 1.0f);
 
 /// The paper's Table I models: A: RF; B: 3^3, RF; C: 5^3, RF; D: 3^3, 3^3, RF; E: 5^3, 3^3, RF.
@@ -35,7 +35,7 @@ KernelSize receptiveFieldForBox(const ObjectBox& box, float cell_size = 0.2f,
 ModelDescription paperModel(char model, const KernelSize& total_rf, int hidden_filters = 8,
                             int input_channels = 6);
 /// paperModel() with the receptive field from receptiveFieldForBox(box, cell_size).
-ModelDescription paperModel(char model, const ObjectBox& box, float cell_size = 0.2f,
+ModelDescription paperModel(char model, const ObjectBox& box, float cell_size = kDefaultCellSize,
                             int hidden_filters = 8, int input_channels = 6);
 
 }  // namespace pcl_vote3deep

@@ -45,8 +45,12 @@ constexpr std::int32_t kMaxCellCoord = (1 << 20) - 1;
 /// rotated about z by yaw, q = R_z(yaw) p, and falls into cell floor(q / cell_size) (the rule of
 /// VoxelFeatureEstimation; a test checks both agree on real frames); a cell's centre maps back
 /// through R_z(-yaw).  Features, score cells, training crops and boxes all go through it.
+/// The paper's cell size, 0.2 m (section V): the default of the grid, the feature filter, model
+/// files, the trainer, the realism figures and the apps -- the one home of the number.
+constexpr float kDefaultCellSize = 0.2f;
+
 struct GridFrame {
-  float cell_size = 0.2f;
+  float cell_size = kDefaultCellSize;
   float yaw = 0.0f;  ///< rad, the rotation applied to the cloud before discretisation
 
   /// Sensor frame -> grid frame (R_z(yaw) p) and back.
@@ -68,7 +72,7 @@ class SparseFeatureGrid {
   using FeatureMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
   SparseFeatureGrid() = default;
-  explicit SparseFeatureGrid(int channels, float cell_size = 0.2f)
+  explicit SparseFeatureGrid(int channels, float cell_size = kDefaultCellSize)
       : channels_(channels), cell_size_(cell_size) {
     if (channels < 0) throw std::invalid_argument("SparseFeatureGrid: negative channel count");
   }
@@ -151,7 +155,7 @@ class SparseFeatureGrid {
 
  private:
   int channels_ = 0;
-  float cell_size_ = 0.2f;
+  float cell_size_ = kDefaultCellSize;
   float yaw_ = 0.0f;
   std::vector<CellCoord> coords_;
   void buildIndex() const;

@@ -170,7 +170,7 @@ class VoxelFeatureEstimation : public pcl::Filter<PointT> {
   /// Computes the 6 features of cell c into f; centroid into cen.
   void cellFeatures(std::size_t c, float* f, double* cen) const;
 
-  float cell_size_ = 0.2f;
+  float cell_size_ = kDefaultCellSize;
   float yaw_ = 0.0f;
   bool crop_enabled_ = false;
   AxisAlignedBox crop_;

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "pcl_vote3deep/engine/sparse_feature_grid.h"
 #include "pcl_vote3deep/kitti/kitti_calibration.h"
 #include "pcl_vote3deep/kitti/kitti_label.h"
 #include "pcl_vote3deep/realism/frame_set_statistics.h"
@@ -26,7 +27,7 @@
 namespace pcl_vote3deep {
 
 struct SimToRealParameters {
-  float cell_size = 0.2f;  ///< feature grid cell (m), the detector's
+  float cell_size = kDefaultCellSize;  ///< feature grid cell (m), the detector's
   /// Ground estimator; a point within ground.ground_band (0.20 m) of the RANSAC plane or of the
   /// local ground height (1 m-cell medians of the inliers) is a ground return.
   GroundPlaneParameters ground;

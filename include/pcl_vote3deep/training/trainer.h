@@ -59,7 +59,7 @@ struct TrainerOptions {
   int val_every = 5;  ///< epochs between validations (the last epoch always validates)
   ValidationOptions validation;
   int orientations = 4;  ///< bins over the span (4 over pi = 8 over 2 pi)
-  float cell_size = 0.2f;
+  float cell_size = kDefaultCellSize;
   int min_points = 5;        ///< points inside a label's box for it to become a positive
   float percentile = 95.0f;  ///< of the training labels' dimensions -> the class box
   /// ... -> the box detections report (ModelMetadata::output_box); 0: the class box itself.
