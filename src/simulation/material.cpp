@@ -2,12 +2,11 @@
 // 0.3-0.4, foliage 0.3-0.5, car paint 0.2-0.6 depending on colour; Velodyne's HDL-64E manual
 // quotes 10% pavement and 80% cars/foliage as its range specification targets), then scaled so
 // that the simulated reflectance histogram matches data/kitti_sample (see hdl64e_sensor.h).
-// Glass (revision 4): windows are transparent and specular at 905 nm; what returns is a weak
-// diffuse echo (film, dirt, the tint layer), so most pulses return at a few metres and almost
-// none beyond ~30 m: return probability 0.6 at an effective albedo of 0.02 (50 % detection range
-// 17 m).  Revision 3's 0.2 at albedo 0.1 (38 m) kept far cabins bright: of the returns of cars
-// at 30-60 m, the share above 60 % of the box height averages 0.166 on the real frames in data/,
-// 0.224 on revision 3's sim_train and 0.169 on revision 4's (SimToRealStatistics).
+// Glass: windows are transparent and specular at 905 nm; what returns is a weak diffuse echo
+// (film, dirt, the tint layer), so most pulses return at a few metres and almost none beyond
+// ~30 m: return probability 0.6 at an effective albedo of 0.02 (50 % detection range 17 m), the
+// value that gives far cars' cabins the real frames' share of returns (docs/results.md,
+// "Measurements behind constants").
 #include "pcl_vote3deep/simulation/material.h"
 
 #include <array>

@@ -161,8 +161,8 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// x, y in [-80, 80] m, z in [-3, 1] m: for a sensor 1.73 m above the road (kitti/), everything
   /// up to 2.7 m above it, the z range of VoxelNet and SECOND.  Points above z = 1 m reach no
   /// receptive field of an object centred below z = -0.1 m (the bundled models' fields are 2.2 m
-  /// tall); dropping them removes ~10 % of the occupied cells at unchanged AP
-  /// (docs/detection.md: height crop).  Set it for other mounting heights.  Throws
+  /// tall), so dropping them costs no detection and saves cells (what it saves:
+  /// docs/detection.md, height crop).  Set it for other mounting heights.  Throws
   /// std::invalid_argument unless min < max on every axis (a zero or negative volume would
   /// silently detect nothing).
   void setCropBox(const Eigen::Vector3f& min_pt, const Eigen::Vector3f& max_pt);
@@ -206,7 +206,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
 
   /// Box fit (not in the paper; default: the classes whose model asks for it,
   /// configureFromModels): after NMS, each detection of the given classes with a size prior
-  /// (their model's box_fit prior, or setBoxFitPrior's: the apps give KITTI's label sizes;
+  /// (their model's box_fit prior, or setBoxFitPrior's: the apps give kitti/'s label sizes;
   /// other classes are left as they are) has its bottom put on the local ground (as the centre
   /// refinement does) and its heading, size and centre fitted to the points of its footprint
   /// (fitBox, detection/box_fit.h: the heading within +- half a bin as setHeadingRefinement,

@@ -19,8 +19,8 @@ namespace pcl_vote3deep {
 constexpr float kMaxAbsIntensity = 1e18f;
 
 /// Peak memory per point of reading and detecting on a cloud: the file's bytes, the cloud, the
-/// cropped copy, the feature grids and scores (vote3deep_detect on 10 M points, measured
-/// 169 bytes a point; docs/reliability.md, "Point cap"), with a margin.
+/// cropped copy, the feature grids and scores, with a margin (the measurement:
+/// docs/reliability.md, "Point cap").
 constexpr std::uint64_t kCloudBytesPerPoint = 176;
 
 /// The most points a reader accepts: what this machine's memory holds at kCloudBytesPerPoint
