@@ -14,7 +14,9 @@
 // points, boxes, classes) is kept in an object bank, and each frame gets some of them inserted
 // (ObjectBankInserter: same range, new azimuth in the camera's view, mirrored at random, free
 // space only, occlusion both ways), on top of its simulated or hybrid content; with --bank-only
-// (needs --background) the real scans get the real objects alone.
+// (needs --background) the real scans get the real objects alone.  A SemanticKITTI folder
+// (velodyne/ and labels/) is taken too: its instances become objects with boxes fitted to their
+// points (simulation/semantic_kitti_objects.h), from the scans of --bank-scans ID,ID,... .
 //
 // Output: DIR/velodyne/%06d.bin, DIR/label_2/%06d.txt, DIR/calib/%06d.txt,
 // DIR/ImageSets/{train,val}.txt and DIR/vote3deep_dataset.json (the settings: seed, config,
@@ -37,6 +39,7 @@
 #include "pcl_vote3deep/simulation/kitti_dataset_writer.h"
 #include "pcl_vote3deep/simulation/object_bank.h"
 #include "pcl_vote3deep/simulation/object_bank_inserter.h"
+#include "pcl_vote3deep/simulation/semantic_kitti_objects.h"
 #include "pcl_vote3deep/simulation/simulation_config.h"
 #include "pcl_vote3deep/simulation/simulator_revision.h"
 
@@ -61,7 +64,8 @@ nlohmann::json matrixJson(const double* data, int n) { return std::vector<double
 std::string settingsJson(std::uint64_t seed, const SimulationConfig& config,
                          const KittiCalibration& calib, const std::string& background,
                          std::size_t num_backgrounds, const std::string& bank_dir,
-                         std::size_t bank_objects, bool bank_only) {
+                         std::size_t bank_objects, bool bank_only,
+                         const std::vector<std::string>& bank_scans) {
   nlohmann::json j;
   j["generator"] = bank_only ? "bank" : background.empty() ? "simulated" : "hybrid";
   j["simulator_revision"] = kSimulatorRevision;
@@ -83,13 +87,14 @@ std::string settingsJson(std::uint64_t seed, const SimulationConfig& config,
     j["object_bank"] = {
         {"folder", std::filesystem::absolute(bank_dir, ec).lexically_normal().string()},
         {"objects", bank_objects}};
+    if (!bank_scans.empty()) j["object_bank"]["scans"] = bank_scans;
   }
   return j.dump();
 }
 
 int run(int argc, char** argv) {
   std::string out, config_path, calib_path, frames_text, seed_text = "0", threads_text = "1",
-                                                         background, bank_dir;
+                                                         background, bank_dir, bank_scans_text;
   po::options_description desc(
       "vote3deep_simulate: simulated HDL-64E frames in KITTI's layout\nOptions");
   desc.add_options()("help,h", "show this help")("output,o", po::value(&out),
@@ -108,6 +113,9 @@ int run(int argc, char** argv) {
       "folder of real labelled frames (KITTI layout): insert their Car, Pedestrian and Cyclist "
       "objects (points and boxes) into every frame, turned to new azimuths at the same range "
       "and mirrored at random")(
+      "bank-scans", po::value(&bank_scans_text),
+      "with a SemanticKITTI --object-bank folder (velodyne/ and labels/): the scans to take "
+      "objects from, comma-separated ids (default: every labelled scan)")(
       "bank-only",
       "with --background and --object-bank: insert only the real objects, no "
       "simulated ones")("overwrite",
@@ -139,9 +147,19 @@ int run(int argc, char** argv) {
   if (bank_only && (background.empty() || bank_dir.empty()))
     throw app::UsageError("--bank-only needs --background and --object-bank");
   ObjectBank bank;
+  std::vector<std::string> bank_scans;
   if (!bank_dir.empty()) {
     const app::InputScope scope(bank_dir);
-    bank.addFrames(FrameSource(bank_dir));
+    if (std::filesystem::is_directory(std::filesystem::path(bank_dir) / "labels")) {
+      std::stringstream list(bank_scans_text);
+      for (std::string id; std::getline(list, id, ',');)
+        if (!id.empty()) bank_scans.push_back(id);
+      addSemanticKittiScans(bank, bank_dir, bank_scans, calib);
+    } else if (!bank_scans_text.empty()) {
+      throw app::UsageError("--bank-scans needs a SemanticKITTI --object-bank folder (labels/)");
+    } else {
+      bank.addFrames(FrameSource(bank_dir));
+    }
     if (bank.empty())
       throw IoError(bank_dir,
                     "holds no labelled Car, Pedestrian or Cyclist with LiDAR points "
@@ -166,7 +184,7 @@ int run(int argc, char** argv) {
                               hybrid       ? hybrid->numBackgrounds()
                               : real_scans ? real_scans->ids().size()
                                            : 0,
-                              bank_dir, bank.size(), bank_only);
+                              bank_dir, bank.size(), bank_only, bank_scans);
   run.overwrite = vm.count("overwrite") > 0;
 
   FrameProducer producer;

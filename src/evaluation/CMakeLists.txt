@@ -9,6 +9,8 @@ vote3deep_add_module(evaluation
     kitti_bootstrap.cpp
     label_frames.cpp
     range_bins.cpp
+    proportion_interval.cpp
+    bev_recall_precision.cpp
     detection_projection.cpp
     evaluation_report.cpp
   PUBLIC_DEPS pcl_vote3deep_io pcl_vote3deep_render

@@ -12,4 +12,5 @@ vote3deep_add_module(io
     kitti_label_convention.cpp
     frame_source.cpp
     camera_frustum_filter.cpp
+    semantic_kitti_labels.cpp
   PUBLIC_DEPS pcl_vote3deep_geometry Eigen3::Eigen pcl_common pcl_io pcl_filters)

@@ -7,5 +7,5 @@ endif()
 file(GLOB VOTE3DEEP_SIMULATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 vote3deep_add_module(simulation
   SOURCES ${VOTE3DEEP_SIMULATION_SOURCES}
-  PUBLIC_DEPS pcl_vote3deep_io pcl_vote3deep_features ${PCL_LIBRARIES} Eigen3::Eigen OpenMP::OpenMP_CXX
+  PUBLIC_DEPS pcl_vote3deep_io pcl_vote3deep_features pcl_vote3deep_detection ${PCL_LIBRARIES} Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE_DEPS pcl_vote3deep_evaluation embree nlohmann_json::nlohmann_json)

@@ -58,6 +58,15 @@ int ObjectBank::addFrame(const pcl::PointCloud<pcl::PointXYZI>& cloud,
   return kept;
 }
 
+bool ObjectBank::addObject(BankObject object) {
+  const bool wanted = std::any_of(
+      params_.types.begin(), params_.types.end(),
+      [&object](const std::string& t) { return strcasecmp(t.c_str(), object.type.c_str()) == 0; });
+  if (!wanted || static_cast<int>(object.points.size()) < params_.min_points) return false;
+  objects_.push_back(std::move(object));
+  return true;
+}
+
 int ObjectBank::addFrames(const FrameSource& source) {
   int kept = 0;
   for (const std::string& id : source.ids()) {

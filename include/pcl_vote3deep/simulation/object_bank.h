@@ -52,6 +52,10 @@ class ObjectBank {
   int addFrame(const pcl::PointCloud<pcl::PointXYZI>& cloud, const std::vector<KittiObject>& labels,
                const KittiCalibration& calib, const std::string& id);
 
+  /// Adds one object made elsewhere (e.g. a SemanticKITTI instance, bankObjectOf) if its type is
+  /// kept and it has at least min_points points.  Returns whether it was kept.
+  bool addObject(BankObject object);
+
   /// Adds every labelled frame of a folder (FrameSource; frames without labels or calibration
   /// are skipped).  Throws IoError for an unreadable cloud, label or calibration file.
   int addFrames(const FrameSource& source);
