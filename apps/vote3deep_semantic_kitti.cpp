@@ -2,16 +2,17 @@
 // objects with boxes fitted to their instances (simulation/semantic_kitti_objects.h), and the
 // scans as a real 360° judging set.
 //
-//   vote3deep_semantic_kitti DIR [--scans ID,ID] [--objects]
+//   vote3deep_semantic_kitti DIR [--scans ID,ID] [--objects] [--list]
 //   vote3deep_semantic_kitti DIR --scans ID,ID --judge RESULTS [--classes Car,Pedestrian]
 //                            [--threshold T] [--min-points N] [--range-edges 20,40]
 //
 // DIR holds velodyne/ID.bin and labels/ID.label.  --objects (the default) prints the objects by
 // class and range: count, returns (median), occlusion levels, KITTI difficulty, how many lie in
-// the camera's view.  --judge RESULTS scores the detections of RESULTS/ID.json (vote3deep_detect
-// DIR/velodyne/ID.bin ... --format json -o RESULTS: the whole 360° scan, no --calib) against the
-// fitted boxes: per class, recall and precision by range at BEV IoU 0.7 (Car) / 0.5, with 90 %
-// Wilson intervals (evaluation/bev_recall_precision.h).  A truth counts when it has at least
+// the camera's view; --list every object.  --judge RESULTS scores the detections of RESULTS/ID.json
+// (vote3deep_detect DIR/velodyne/ID.bin ... --format json -o RESULTS: the whole 360° scan, no
+// --calib) against the fitted boxes: per class, recall and precision by range at BEV IoU 0.7 (Car)
+// / 0.5, with 90 % Wilson intervals (evaluation/bev_recall_precision.h).  A truth counts when it
+// has at least
 // --min-points returns and lies within KITTI's hard difficulty; the others are ignored, as is a
 // car detection on a van.  Detections scored below --threshold are left out (default: every
 // detection in the files); --min-overlap sets the BEV IoU of a match for every class.
@@ -27,6 +28,7 @@
 #include "app_common.h"
 #include "pcl_vote3deep/detection/detection_json.h"
 #include "pcl_vote3deep/evaluation/bev_recall_precision.h"
+#include "pcl_vote3deep/geometry/angle.h"
 #include "pcl_vote3deep/geometry/order_statistics.h"
 #include "pcl_vote3deep/io/semantic_kitti_labels.h"
 #include "pcl_vote3deep/simulation/default_calibration.h"
@@ -91,6 +93,38 @@ void printObjects(const std::vector<Scan>& scans, const std::vector<KittiRangeBi
     }
 }
 
+/// One line per object; with detections (`results` not empty) the best BEV IoU of a detection of
+/// its class and that detection's score.
+void printList(const std::vector<Scan>& scans, const std::string& results) {
+  std::printf(
+      "| scan | class | instance | range (m) | returns | box x, y (m) | l x w x h (m) | yaw (deg) "
+      "| "
+      "visible | occlusion | difficulty |%s\n",
+      results.empty() ? "" : " best IoU (score) |");
+  for (const Scan& s : scans) {
+    std::vector<Detection> detections;
+    if (!results.empty())
+      detections = readDetectionFrame((std::filesystem::path(results) / (s.id + ".json")).string())
+                       .detections;
+    for (const auto& o : s.objects) {
+      std::printf(
+          "| %s | %s | %d | %.1f | %zu | %.2f, %.2f | %.2f x %.2f x %.2f | %.0f | %.2f | %d | %d |",
+          s.id.c_str(), o.type.c_str(), o.instance, o.range(), o.indices.size(),
+          o.box.bottom_center.x(), o.box.bottom_center.y(), o.box.length, o.box.width, o.box.height,
+          o.box.yaw * 180.0 / kPi, o.visible_fraction, o.occlusion, o.difficulty);
+      if (!results.empty()) {
+        double best = 0.0;
+        float score = 0.0f;
+        for (const Detection& d : detections)
+          if (d.class_name == o.type && bevOverlap(d.box, o.box) > best)
+            best = bevOverlap(d.box, o.box), score = d.score;
+        std::printf(" %.2f (%.2f) |", best, score);
+      }
+      std::printf("\n");
+    }
+  }
+}
+
 std::string percent(const ProportionInterval& p, int n) {
   if (n == 0) return "–";
   char buf[64];
@@ -147,6 +181,7 @@ int run(int argc, char** argv) {
       "dir", po::value(&dir), "SemanticKITTI folder (velodyne/ID.bin, labels/ID.label)")(
       "scans", po::value(&scans_text), "comma-separated scan ids (default: every labelled scan)")(
       "objects", "print the objects by class and range (the default without --judge)")(
+      "list", "print every object (with --judge: the best BEV IoU of a detection of its class)")(
       "judge", po::value(&judge),
       "folder of detections files ID.json (vote3deep_detect --format json) of the scans: "
       "recall and precision by range")(
@@ -188,9 +223,13 @@ int run(int argc, char** argv) {
     scans.push_back({id, semanticKittiObjects(cloud, labels, calib)});
   }
   std::printf("%zu scans: %s\n\n", ids.size(), app::joinNames(ids).c_str());
-  if (judge.empty() || vm.count("objects")) printObjects(scans, bins);
+  if ((judge.empty() && !vm.count("list")) || vm.count("objects")) printObjects(scans, bins);
+  if (vm.count("list")) {
+    std::printf("\n");
+    printList(scans, judge);
+  }
   if (!judge.empty()) {
-    if (vm.count("objects")) std::printf("\n");
+    std::printf("\n");
     printJudging(scans, judge, classes, threshold, min_points, bins, min_overlap);
   }
   return app::kExitSuccess;
