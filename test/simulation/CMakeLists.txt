@@ -18,6 +18,10 @@ if(TARGET vote3deep_simulate)
     COMMAND vote3deep_simulate --out ${CMAKE_CURRENT_BINARY_DIR}/bad_background_out --frames 1
             --background ${CMAKE_CURRENT_BINARY_DIR}/no_such_folder
     REGEX "no_such_folder")
+  vote3deep_add_app_test(NAME vote3deep_simulate_bank_scans_need_semantic_kitti EXPECT 2
+    COMMAND vote3deep_simulate --out ${CMAKE_CURRENT_BINARY_DIR}/bank_scans_out --frames 1
+            --object-bank ${PROJECT_SOURCE_DIR}/data/kitti_sample --bank-scans a_000000
+    REGEX "usage error: --bank-scans needs a SemanticKITTI --object-bank folder")
 endif()
 
 # vote3deep_realism: the real-vs-real comparison prints the whole table; bad folders and a missing
@@ -43,4 +47,13 @@ if(TARGET vote3deep_realism)
     COMMAND vote3deep_realism ${PROJECT_SOURCE_DIR}/data/kitti_extra
             ${PROJECT_SOURCE_DIR}/data/kitti_extra2 --objects-by-range Car --range-edges 20,10
     REGEX "usage error: --range-edges: edges must ascend")
+endif()
+
+if(TARGET vote3deep_semantic_kitti)
+  vote3deep_add_app_test(NAME vote3deep_semantic_kitti_not_a_folder EXPECT fail
+    COMMAND vote3deep_semantic_kitti ${PROJECT_SOURCE_DIR}/data/kitti_sample
+    REGEX "vote3deep_semantic_kitti: error: .*kitti_sample: is no SemanticKITTI folder \\(needs velodyne/ and labels/\\)")
+  vote3deep_add_app_test(NAME vote3deep_semantic_kitti_bad_edges EXPECT 2
+    COMMAND vote3deep_semantic_kitti ${PROJECT_SOURCE_DIR}/data/kitti_sample --range-edges 40,20
+    REGEX "usage error: --range-edges must rise")
 endif()
