@@ -19,6 +19,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
   clang-format ccache
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib  # python/
+  lintian  # the Debian packages' check (test deb_package)
 )
 # Debian's ROS 1 (roscpp 1.15): the optional ROS node in ros/, built and tested whenever these
 # are installed (docs/ros.md).
