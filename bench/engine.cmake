@@ -17,7 +17,7 @@ target_compile_definitions(vote3deep_bench PRIVATE
 target_link_libraries(vote3deep_bench PRIVATE pcl_vote3deep vote3deep_app_common
   nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 set_target_properties(vote3deep_bench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-install(TARGETS vote3deep_bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS vote3deep_bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT tools)
 
 # ---- optional baseline: libtorch (Debian libtorch-dev) --------------------------------------
 # torch's headers and ABI flags stay in torch_baseline.cpp, a separate static library.
@@ -72,7 +72,7 @@ if(VOTE3DEEP_BENCH_WITH_OPEN3D)
     target_compile_definitions(vote3deep_bench PRIVATE VOTE3DEEP_BENCH_HAVE_OPEN3D=1
       VOTE3DEEP_BENCH_OPEN3D_HEADER="${VOTE3DEEP_OPEN3D_INCLUDE_DIR}/open3d/ml/impl/sparse_conv/SparseConv.h")
     target_link_libraries(vote3deep_bench PRIVATE vote3deep_bench_open3d)
-    install(TARGETS vote3deep_bench_open3d LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+    install(TARGETS vote3deep_bench_open3d LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT tools)
     message(STATUS "vote3deep_bench: Open3D SparseConv baseline enabled (${VOTE3DEEP_OPEN3D_INCLUDE_DIR})")
   endif()
 else()

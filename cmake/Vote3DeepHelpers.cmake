@@ -2,11 +2,19 @@
 
 set(VOTE3DEEP_WARNINGS -Wall -Wextra)
 set(VOTE3DEEP_MODULE_TARGETS "" CACHE INTERNAL "module libraries")
+set(VOTE3DEEP_PRIVATE_MODULE_TARGETS "" CACHE INTERNAL "module libraries private to the apps")
+# Private libraries' install folder (a subfolder of the library folder, as Debian keeps a
+# package's private libraries): the apps find them by their RUNPATH, consumers never see them.
+set(VOTE3DEEP_INSTALL_PRIVATE_LIBDIR ${CMAKE_INSTALL_LIBDIR}/pcl_vote3deep)
 
-# vote3deep_add_module(NAME SOURCES... [DEPS targets...])
-# Creates library pcl_vote3deep_NAME, exported as pcl_vote3deep::NAME.
+# vote3deep_add_module(NAME [PRIVATE] SOURCES... [PUBLIC_DEPS targets...] [PRIVATE_DEPS ...])
+# Creates library pcl_vote3deep_NAME, exported as pcl_vote3deep::NAME (package component
+# runtime; its development link in dev).  PRIVATE: a library only the apps use (training):
+# installed with the apps (component tools) into VOTE3DEEP_INSTALL_PRIVATE_LIBDIR, not
+# exported, not in the umbrella target or pkg-config, its headers not installed
+# (docs/architecture.md: public API).
 function(vote3deep_add_module name)
-  cmake_parse_arguments(M "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(M "PRIVATE" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   set(tgt pcl_vote3deep_${name})
   add_library(${tgt} ${M_SOURCES})
   add_library(pcl_vote3deep::${name} ALIAS ${tgt})
@@ -19,20 +27,38 @@ function(vote3deep_add_module name)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_options(${tgt} PRIVATE ${VOTE3DEEP_WARNINGS})
   target_link_libraries(${tgt} PUBLIC ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS})
+  if(M_PRIVATE)
+    if(BUILD_SHARED_LIBS)
+      # No development link, no SONAME package: a private library of the tools package.
+      set_target_properties(${tgt} PROPERTIES INSTALL_RPATH "$ORIGIN/..")
+      install(TARGETS ${tgt} LIBRARY DESTINATION ${VOTE3DEEP_INSTALL_PRIVATE_LIBDIR}
+              COMPONENT tools NAMELINK_SKIP)
+    endif()
+    set(VOTE3DEEP_PRIVATE_MODULE_TARGETS ${VOTE3DEEP_PRIVATE_MODULE_TARGETS} ${tgt}
+        CACHE INTERNAL "module libraries private to the apps")
+    return()
+  endif()
+  # The installed library finds the modules it links beside itself (a RUNPATH serves only its
+  # own object's dependencies, so each library needs its own).
+  set_target_properties(${tgt} PROPERTIES INSTALL_RPATH "$ORIGIN")
   install(TARGETS ${tgt} EXPORT pcl_vote3deepTargets
-          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT runtime NAMELINK_COMPONENT dev
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
   set(VOTE3DEEP_MODULE_TARGETS ${VOTE3DEEP_MODULE_TARGETS} ${tgt} CACHE INTERNAL "module libraries")
 endfunction()
 
-# vote3deep_add_app(NAME SOURCES... [LIBS targets...]) -- an installed command-line app.
+# vote3deep_add_app(NAME SOURCES... [LIBS targets...] [COMPONENT c]) -- an installed
+# command-line app (package component tools unless given).
 function(vote3deep_add_app name)
-  cmake_parse_arguments(A "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(A "" "COMPONENT" "SOURCES;LIBS" ${ARGN})
+  if(NOT A_COMPONENT)
+    set(A_COMPONENT tools)
+  endif()
   add_executable(${name} ${A_SOURCES})
   target_compile_options(${name} PRIVATE ${VOTE3DEEP_WARNINGS})
   target_link_libraries(${name} PRIVATE ${A_LIBS} Boost::program_options)
-  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT ${A_COMPONENT})
 endfunction()
 
 # vote3deep_add_gtest(NAME SOURCES... [LIBS targets...]) -- a GoogleTest executable whose

@@ -108,7 +108,7 @@ endforeach()
 
 # The node, and vote3deep_ros_play (cloud files published as PointCloud2).
 foreach(app vote3deep_ros_node vote3deep_ros_play)
-  vote3deep_add_app(${app} SOURCES src/${app}.cpp LIBS vote3deep_ros)
+  vote3deep_add_app(${app} SOURCES src/${app}.cpp LIBS vote3deep_ros COMPONENT ros)
   target_include_directories(${app} PRIVATE ${PROJECT_SOURCE_DIR}/apps)
   set_target_properties(${app} PROPERTIES
     RUNTIME_OUTPUT_DIRECTORY ${VOTE3DEEP_ROS_PACKAGE_PREFIX}/lib/vote3deep_ros)
@@ -122,18 +122,22 @@ target_include_directories(vote3deep_ros_nodelet SYSTEM PRIVATE ${VOTE3DEEP_ROS_
 target_link_libraries(vote3deep_ros_nodelet PRIVATE vote3deep_ros ${VOTE3DEEP_ROS_NODELET_LIBRARY}
                       ${VOTE3DEEP_ROS_CLASS_LOADER_LIBRARY})
 set_target_properties(vote3deep_ros_nodelet PROPERTIES
-  LIBRARY_OUTPUT_DIRECTORY ${VOTE3DEEP_ROS_PACKAGE_PREFIX}/lib)
+  LIBRARY_OUTPUT_DIRECTORY ${VOTE3DEEP_ROS_PACKAGE_PREFIX}/lib
+  INSTALL_RPATH "$ORIGIN")  # installed beside the pcl_vote3deep libraries
 
-install(TARGETS vote3deep_ros_nodelet LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(FILES package.xml nodelet_plugins.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/vote3deep_ros)
-install(DIRECTORY launch msg DESTINATION ${CMAKE_INSTALL_DATADIR}/vote3deep_ros)
-install(FILES ${_gen_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vote3deep_ros)
+install(TARGETS vote3deep_ros_nodelet LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT ros)
+install(FILES package.xml nodelet_plugins.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/vote3deep_ros
+        COMPONENT ros)
+install(DIRECTORY launch msg DESTINATION ${CMAKE_INSTALL_DATADIR}/vote3deep_ros COMPONENT ros)
+install(FILES ${_gen_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vote3deep_ros COMPONENT ros)
+file(RELATIVE_PATH _libexec_to_bin ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/vote3deep_ros
+     ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR})
 install(CODE "
   set(_dir \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/vote3deep_ros\")
   file(MAKE_DIRECTORY \"\${_dir}\")
   foreach(app vote3deep_ros_node vote3deep_ros_play)
-    file(CREATE_LINK ../../${CMAKE_INSTALL_BINDIR}/\${app} \"\${_dir}/\${app}\" SYMBOLIC)
-  endforeach()")
+    file(CREATE_LINK ${_libexec_to_bin}/\${app} \"\${_dir}/\${app}\" SYMBOLIC)
+  endforeach()" COMPONENT ros)
 
 if(VOTE3DEEP_BUILD_TESTS)
   add_subdirectory(test)

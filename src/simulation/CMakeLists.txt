@@ -5,7 +5,7 @@ if(NOT TARGET embree)
   return()
 endif()
 file(GLOB VOTE3DEEP_SIMULATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-vote3deep_add_module(simulation
+vote3deep_add_module(simulation PRIVATE  # for the apps only: docs/architecture.md
   SOURCES ${VOTE3DEEP_SIMULATION_SOURCES}
   PUBLIC_DEPS pcl_vote3deep_io pcl_vote3deep_features ${PCL_LIBRARIES} Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE_DEPS pcl_vote3deep_evaluation embree nlohmann_json::nlohmann_json)

@@ -8,7 +8,7 @@ add_custom_target(pcl_vote3deep_source_version
   BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/source_version.cpp
   COMMENT "source version for model provenance (git describe)"
   VERBATIM)
-vote3deep_add_module(training
+vote3deep_add_module(training PRIVATE  # for the apps only: docs/architecture.md
   SOURCES
     sgd_optimizer.cpp
     class_box.cpp

@@ -28,6 +28,18 @@ add_test(NAME example_pcl_pipeline
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer_test.cmake)
 set_tests_properties(example_pcl_pipeline PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED v3d_install)
 
+# The README's library snippet (examples/detect_library) against the install tree.
+add_test(NAME example_detect_library
+  COMMAND ${CMAKE_COMMAND}
+    -DPREFIX=${V3D_INSTALL_PREFIX}
+    -DCONSUMER_SRC=${PROJECT_SOURCE_DIR}/examples/detect_library
+    -DCONSUMER_BUILD=${PROJECT_BINARY_DIR}/example_detect_library
+    -DRUN_ARGS=${PROJECT_SOURCE_DIR}/data/kitti_sample/velodyne/000000.bin
+    -DEXE=detect_library
+    "-DEXPECT_REGEX=^models ${V3D_INSTALL_PREFIX}/share/pcl_vote3deep/models\n(Pedestrian|Car|Cyclist) -?[0-9.e-]+ at .* yaw .*\n[1-9][0-9]* detections\n$"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer_test.cmake)
+set_tests_properties(example_detect_library PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED v3d_install)
+
 # The header's \code examples, as examples/header_examples runs them, against the install tree
 # (a project(x CXX) consumer: the package config enables C for PCL's VTK itself).
 add_test(NAME install_tree_header_examples
@@ -59,8 +71,11 @@ if(V3D_DPKG_DEB AND V3D_PKG_CONFIG AND V3D_READELF AND BUILD_SHARED_LIBS)
       -DCLOUD=${PROJECT_SOURCE_DIR}/data/kitti_sample/velodyne/000000.bin
       -DVERSION=${PROJECT_VERSION}
       -DSOVERSION=${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+      -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+      "-DPYTHON=$<$<TARGET_EXISTS:vote3deep_python>:${VOTE3DEEP_PYTHON_EXECUTABLE}>"
+      -DPYTHONDIR=${VOTE3DEEP_INSTALL_PYTHONDIR}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_deb_test.cmake)
-  set_tests_properties(deb_package PROPERTIES TIMEOUT 900)
+  set_tests_properties(deb_package PROPERTIES TIMEOUT 1200)
 endif()
 
 # Every installed header compiles on its own against the install tree, and exactly the public

@@ -1,8 +1,9 @@
 # Script run by ctest (snippets_match_examples): every code example users read must be the text
 # of a program under examples/, which other tests build and run against an installed tree --
 #  * each \code ... \endcode block of a header under include/, and
-#  * each ```cpp block of README.md or docs/*.md preceded by a line
-#    <!-- tested: examples/NAME/main.cpp -->, which must be text of that file.
+#  * each ```cpp or ```python block of README.md or docs/*.md preceded by a line
+#    <!-- tested: FILE --> (examples/NAME/main.cpp, python/examples/NAME.py), which must be text
+#    of that file.
 # Text is compared with runs of white space (and a comment's leading '*') collapsed to one space.
 # SOURCE_DIR: the repository.
 cmake_minimum_required(VERSION 3.16)
@@ -59,7 +60,7 @@ foreach(d IN LISTS docs)
   file(READ ${d} text)
   file(RELATIVE_PATH rel ${SOURCE_DIR} ${d})
   while(TRUE)
-    string(REGEX MATCH "<!-- tested: ([^ ]+) -->[ \t\r]*\n```cpp\n" marker "${text}")
+    string(REGEX MATCH "<!-- tested: ([^ ]+) -->[ \t\r]*\n```(cpp|python)\n" marker "${text}")
     if(NOT marker)
       break()
     endif()
