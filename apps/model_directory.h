@@ -16,20 +16,36 @@
 namespace pcl_vote3deep {
 namespace app {
 
-/// Loads every *.v3dmodel in dir whose class is in `classes` (all if empty), sorted by file
-/// name; a model whose file names no refinement gets its class's default (refinementOrDefault:
-/// what the apps gave every model before files carried one).  Throws IoError if dir is not a
-/// folder, ModelFileError for a bad model, and UsageError if a wanted class has no model or two
-/// models share a class.
-inline std::vector<Model> loadModelDirectory(const std::string& dir,
+/// The best model of a vote3deep_train run folder (one holding best.v3dmodel, beside
+/// last.v3dmodel and the checkpoint): DIR/best.v3dmodel; `path` itself for anything else.
+inline std::string bestModelOfRunFolder(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path best = fs::path(path) / "best.v3dmodel";
+  if (fs::is_directory(path, ec) && fs::is_regular_file(best, ec)) return best.string();
+  return path;
+}
+
+/// The models a --models/-m path names: a model file; a vote3deep_train run folder (its best
+/// model, bestModelOfRunFolder); or every *.v3dmodel in a folder whose class is in `classes`
+/// (all if empty), sorted by file name.  A model whose file names no refinement gets its class's
+/// default (refinementOrDefault: what the apps gave every model before files carried one).
+/// Throws IoError if the path is neither a file nor a folder, ModelFileError for a bad model,
+/// and UsageError if a wanted class has no model or two models share a class.
+inline std::vector<Model> loadModelDirectory(const std::string& path,
                                              const std::set<std::string>& classes) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw IoError(dir, "model folder not found");
+  const std::string dir = bestModelOfRunFolder(path);
   std::vector<std::string> files;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.path().extension() == ".v3dmodel") files.push_back(e.path().string());
-  std::sort(files.begin(), files.end());
+  if (fs::is_regular_file(dir, ec)) {
+    files.push_back(dir);
+  } else {
+    if (!fs::is_directory(dir, ec)) throw IoError(dir, "neither a model file nor a model folder");
+    for (const auto& e : fs::directory_iterator(dir, ec))
+      if (e.path().extension() == ".v3dmodel") files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+  }
   std::vector<Model> out;
   std::set<std::string> found;
   for (const std::string& f : files) {

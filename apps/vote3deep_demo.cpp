@@ -59,7 +59,9 @@ int body(int argc, char** argv) {
       "calib,c", po::value(&calib_file), "KITTI calib file (default: the frame's in a KITTI tree)")(
       "image", po::value(&image_file), "camera image PNG (default: the frame's image_2)")(
       "labels", po::value(&labels_file), "ground-truth label file (default: the frame's label_2)")(
-      "models,m", po::value(&models_dir), "folder of *.v3dmodel files (default: bundled)")(
+      "models,m", po::value(&models_dir),
+      "folder of *.v3dmodel files, one model file, or a vote3deep_train run folder (its best "
+      "model) (default: bundled)")(
       "classes", po::value(&classes),
       "classes to detect, e.g. Car,Pedestrian (default: every class the models folder holds)")(
       "output,o", po::value(&prefix),

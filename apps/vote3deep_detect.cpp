@@ -163,7 +163,8 @@ std::optional<Options> parseOptions(int argc, char** argv, const std::string& cr
       "KITTI's axes without a calibration: x = -y_sensor, y = -z_sensor, z = x_sensor, 2D box "
       "0); json: sensor-frame boxes (x forward, y left, z up), class, score")(
       "models,m", po::value(&o.models_dir),
-      "folder of *.v3dmodel files (default: the bundled models)")(
+      "folder of *.v3dmodel files (one per class), one model file, or a vote3deep_train run "
+      "folder (its best model) (default: the bundled models)")(
       "calib,c", po::value(&o.calib),
       "KITTI calib folder (calib/<id>.txt) or one calib file for all frames: crops to the "
       "camera's view, fills 2D boxes, drops detections outside the image")(

@@ -1,13 +1,14 @@
-// vote3deep_model: shows a model file (class, boxes, orientations, threshold, architecture,
-// provenance) and writes a copy with another detection score threshold or orientation count, the
-// model settings a user tunes after training: the threshold e.g. to the best-F1 score on a
-// validation set (scripts/calibrate_thresholds.sh), the number of orientation bins the detector
-// runs the network at (e.g. fewer than it was trained for, for speed, when heading refinement
-// recovers the accuracy), the box its detections report (e.g. KITTI's label convention for the
-// class, io/kitti_label_convention.h), the refinement after NMS its detections get and the box
-// fit's size prior (ModelMetadata::refinement; a class of one's own, a Van or a Truck, or a car
-// model for another LiDAR gets the box fit with its own prior).  Each change is recorded in the
-// copy's provenance.
+// vote3deep_model: shows a model file (class, boxes, orientations, threshold, architecture, a
+// line about its provenance; --provenance: the whole history as an indented tree) and writes a copy
+// with another detection score threshold or orientation count, the model settings a user tunes
+// after training: the threshold e.g. to the best-F1 score on a validation set
+// (scripts/calibrate_thresholds.sh), the number of orientation bins the detector runs the network
+// at (e.g. fewer than it was trained for, for speed, when heading refinement recovers the
+// accuracy), the box its detections report (e.g. KITTI's label convention for the class,
+// io/kitti_label_convention.h), the refinement after NMS its detections get and the box fit's size
+// prior (ModelMetadata::refinement; a class of one's own, a Van or a Truck, or a car model for
+// another LiDAR gets the box fit with its own prior).  Each change is recorded in the copy's
+// provenance.
 #include <algorithm>
 #include <boost/program_options.hpp>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "app_common.h"
+#include "model_directory.h"
 #include "pcl_vote3deep/detection/default_refinement.h"
 #include "pcl_vote3deep/engine/model_file.h"
 #include "pcl_vote3deep/geometry/angle.h"
@@ -71,6 +73,61 @@ BoxSizePrior parseSizePrior(const std::string& text, const std::string& class_na
   return BoxSizePrior{{f(0), f(1)}, {f(2), f(3)}, {f(4), f(5)}};
 }
 
+/// A provenance value that is itself JSON text (an earlier model's provenance, nested by
+/// fine-tuning), parsed; other values as they are.
+nlohmann::json unnest(const nlohmann::json& v) {
+  if (v.is_string()) {
+    const std::string& s = v.get_ref<const std::string&>();
+    if (!s.empty() && (s.front() == '{' || s.front() == '[')) {
+      nlohmann::json parsed = nlohmann::json::parse(s, nullptr, false);
+      if (!parsed.is_discarded()) return parsed;
+    }
+  }
+  return v;
+}
+
+/// A scalar as text: strings without quotes, floats in the shortest "%g"-style spelling.
+std::string scalarText(const nlohmann::json& v) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number_float()) {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%.7g", v.get<double>());
+    return buf;
+  }
+  return v.dump();
+}
+
+/// One line about a provenance (the trainer's JSON): trainer and source version, training
+/// frames and positives, best epoch, how many models it was fine-tuned from, and the number of
+/// edits with the last one.  Free text: its first line.
+std::string provenanceSummary(const std::string& provenance) {
+  const nlohmann::json p = nlohmann::json::parse(provenance, nullptr, false);
+  if (!p.is_object()) {
+    const std::string first = provenance.substr(0, provenance.find('\n'));
+    if (first.empty()) return "(none)";
+    return first.size() < provenance.size() ? first + " ... (--provenance for all)" : first;
+  }
+  auto field = [&p](const char* key) {
+    return p.contains(key) ? scalarText(unnest(p[key])) : std::string("?");
+  };
+  std::string text = field("trainer") + " (source " + field("source_version") + "), " +
+                     field("training_frames") + " training frames, " + field("positives") +
+                     " positives, best epoch " + field("best_epoch") + " of " +
+                     field("epochs_done");
+  int ancestors = 0;
+  for (nlohmann::json q = p; q.is_object() && q.contains("init_model_provenance");
+       q = unnest(q["init_model_provenance"]))
+    ++ancestors;
+  if (ancestors > 0)
+    text += ", fine-tuned from a model of " + std::to_string(ancestors) +
+            (ancestors == 1 ? " training run" : " training runs");
+  const nlohmann::json edits = p.value("edits", nlohmann::json::array());
+  if (edits.is_array() && !edits.empty())
+    text +=
+        "\n  edits: " + std::to_string(edits.size()) + ", the last: " + scalarText(edits.back());
+  return text + "\n  (vote3deep_model FILE --provenance: the whole history)";
+}
+
 void print(const std::string& path, const Model& m) {
   const ModelMetadata& md = m.metadata;
   const KernelSize rf = m.network->receptiveField();
@@ -90,21 +147,56 @@ void print(const std::string& path, const Model& m) {
     std::printf("    layer %zu: %dx%dx%d, %d -> %d maps%s\n", i + 1, l.kernel().x, l.kernel().y,
                 l.kernel().z, l.inChannels(), l.outChannels(), l.relu() ? ", ReLU" : "");
   }
-  std::printf("  provenance: %s\n", md.provenance.c_str());
+  std::printf("  provenance: %s\n", provenanceSummary(md.provenance).c_str());
+}
+
+/// One line per value of `v` at `indent`: "key: value", or "key:" above its members indented
+/// two more; list items as "- ".  Nested provenance texts are unnested first.
+void printTree(const nlohmann::json& raw, int indent) {
+  const nlohmann::json v = unnest(raw);
+  const std::string pad(static_cast<std::size_t>(indent), ' ');
+  if (v.is_object()) {
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      const nlohmann::json child = unnest(it.value());
+      if (child.is_structured() && !child.empty()) {
+        std::printf("%s%s:\n", pad.c_str(), it.key().c_str());
+        printTree(child, indent + 2);
+      } else {
+        std::printf("%s%s: %s\n", pad.c_str(), it.key().c_str(),
+                    child.is_structured() ? child.dump().c_str() : scalarText(child).c_str());
+      }
+    }
+  } else if (v.is_array()) {
+    for (const nlohmann::json& raw_item : v) {
+      const nlohmann::json item = unnest(raw_item);
+      if (item.is_structured() && !item.empty()) {
+        std::printf("%s-\n", pad.c_str());
+        printTree(item, indent + 2);
+      } else {
+        std::printf("%s- %s\n", pad.c_str(),
+                    item.is_structured() ? item.dump().c_str() : scalarText(item).c_str());
+      }
+    }
+  } else {
+    std::printf("%s%s\n", pad.c_str(), scalarText(v).c_str());
+  }
 }
 
 int run(int argc, char** argv) {
   std::string file, out, threshold, bins_text, box_text, refinement_text, prior_text, note;
+  bool show_provenance = false;
   po::options_description desc(
       "vote3deep_model: show a model file, or write a copy with another score threshold,\n"
       "orientation count, reported box or refinement\n"
       "usage: vote3deep_model FILE [--set-threshold T] [--set-bins N] [--set-box L,W,H|kitti] "
       "[--set-refinement none|heading|centre|box_fit [--set-size-prior "
       "LM,LSD,WM,WSD,HM,HSD|kitti]] -o FILE2 [--note TEXT]]\n"
+      "       vote3deep_model FILE --provenance\n"
       "Options");
-  desc.add_options()("help,h", "show this help")("input", po::value(&file),
-                                                 "FILE (positional): the model file (.v3dmodel)")(
-      "set-threshold", po::value(&threshold), "detection score threshold of the copy")(
+  desc.add_options()("help,h", "show this help")(
+      "input", po::value(&file),
+      "FILE (positional): the model file (.v3dmodel), or a vote3deep_train run folder (its best "
+      "model)")("set-threshold", po::value(&threshold), "detection score threshold of the copy")(
       "set-bins", po::value(&bins_text),
       "orientation bins (over the model's span) the detector runs the copy at")(
       "set-box", po::value(&box_text),
@@ -119,7 +211,10 @@ int run(int argc, char** argv) {
       "(LM,LSD,WM,WSD,HM,HSD), or 'kitti': KITTI's label convention of the model's class "
       "(default with --set-refinement box_fit: the model's prior, else 'kitti')")(
       "output,o", po::value(&out), "where to write the copy (may be FILE itself)")(
-      "note", po::value(&note), "why, recorded in the copy's provenance");
+      "note", po::value(&note), "why, recorded in the copy's provenance")(
+      "provenance", po::bool_switch(&show_provenance),
+      "print the model's whole history (training runs, options, edits, the models it was "
+      "fine-tuned from) as an indented tree");
   po::positional_options_description pos;
   pos.add("input", 1);
   po::variables_map vm;
@@ -134,10 +229,21 @@ int run(int argc, char** argv) {
     throw app::UsageError(
         "-o/--output goes with --set-threshold, --set-bins, --set-box, --set-refinement or "
         "--set-size-prior, and they with it");
+  file = app::bestModelOfRunFolder(file);  // a vote3deep_train run folder: its best model
   Model m;
   {
     app::InputScope scope(file);
     m = loadModel(file);
+  }
+  if (show_provenance) {
+    if (edit_any) throw app::UsageError("--provenance only shows: it takes no --set-* or -o");
+    std::printf("%s: provenance\n", file.c_str());
+    const nlohmann::json p = nlohmann::json::parse(m.metadata.provenance, nullptr, false);
+    if (p.is_discarded())
+      std::printf("  %s\n", m.metadata.provenance.c_str());
+    else
+      printTree(p, 2);
+    return app::kExitSuccess;
   }
   if (!edit_any) {
     print(file, m);

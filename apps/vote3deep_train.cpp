@@ -6,7 +6,10 @@
 //
 // (--data DIRS and --out RUN_DIR are the old spellings: accepted for one release, with a
 // deprecation warning.)
+#include <algorithm>
 #include <boost/program_options.hpp>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -14,6 +17,7 @@
 #include <sstream>
 
 #include "app_common.h"
+#include "model_directory.h"
 #include "pcl_vote3deep/evaluation/label_frames.h"
 #include "pcl_vote3deep/training/mpi_communicator.h"
 #include "pcl_vote3deep/training/trainer.h"
@@ -33,8 +37,58 @@ std::string sparsityText(const std::vector<double>& s) {
   return o.str();
 }
 
+/// "42 s", "3 min 05 s", "1 h 02 min": a duration for an ETA.
+std::string durationText(double seconds) {
+  char b[48];
+  const long s = std::lround(std::max(0.0, seconds));
+  if (s < 60)
+    std::snprintf(b, sizeof(b), "%ld s", s);
+  else if (s < 3600)
+    std::snprintf(b, sizeof(b), "%ld min %02ld s", s / 60, s % 60);
+  else
+    std::snprintf(b, sizeof(b), "%ld h %02ld min", s / 3600, (s / 60) % 60);
+  return b;
+}
+
+/// Estimated times left: of the current phase (training batches, mined frames) from its rate so
+/// far, and of the run from the mean epoch time of this session.
+class ProgressClock {
+ public:
+  /// "ETA 12 s" for `done` of `total` steps of the phase `phase` of `epoch` ("" before a step).
+  std::string phaseEta(const char* phase, int epoch, std::size_t done, std::size_t total) {
+    const auto now = std::chrono::steady_clock::now();
+    if (phase != phase_ || epoch != epoch_ || done < done_) {
+      phase_ = phase;
+      epoch_ = epoch;
+      start_ = now;
+      start_done_ = done;
+    }
+    done_ = done;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    if (done <= start_done_ || total <= done || elapsed <= 0.0) return "";
+    return "  ETA " + durationText(elapsed * static_cast<double>(total - done) /
+                                   static_cast<double>(done - start_done_));
+  }
+  /// "  run ETA 3 min 05 s" after an epoch of `seconds`, `left` epochs to go.
+  std::string runEta(double seconds, int left) {
+    epoch_seconds_ += seconds;
+    ++epochs_timed_;
+    if (left <= 0) return "";
+    return "  run ETA " + durationText(epoch_seconds_ / epochs_timed_ * left);
+  }
+
+ private:
+  std::string phase_;
+  int epoch_ = -1;
+  std::size_t done_ = 0, start_done_ = 0;
+  std::chrono::steady_clock::time_point start_;
+  double epoch_seconds_ = 0.0;
+  int epochs_timed_ = 0;
+};
+
 void printProgress(const TrainingProgress& p, bool is_root) {
   if (!is_root) return;
+  static ProgressClock clock;
   char buf[512];
   if (std::string(p.phase) == "train") {
     const int width = 24;
@@ -42,12 +96,14 @@ void printProgress(const TrainingProgress& p, bool is_root) {
     std::string bar(static_cast<std::size_t>(fill), '#');
     bar.resize(width, '.');
     std::snprintf(buf, sizeof(buf),
-                  "epoch %d/%d [%s] loss %.4f (hinge %.4f, L1 %.4f)  %.0f examples/s", p.epoch,
-                  p.epochs, bar.c_str(), p.loss, p.hinge, p.l1, p.examples_per_s);
+                  "epoch %d/%d [%s] loss %.4f (hinge %.4f, L1 %.4f)  %.0f examples/s%s", p.epoch,
+                  p.epochs, bar.c_str(), p.loss, p.hinge, p.l1, p.examples_per_s,
+                  clock.phaseEta(p.phase, p.epoch, p.batch, p.batches).c_str());
     app::progressLine(buf);
   } else if (std::string(p.phase) == "mining") {
-    std::snprintf(buf, sizeof(buf), "epoch %d/%d hard negative mining, frame %zu/%zu", p.epoch,
-                  p.epochs, p.batch, p.batches);
+    std::snprintf(buf, sizeof(buf), "epoch %d/%d hard negative mining, frame %zu/%zu%s", p.epoch,
+                  p.epochs, p.batch, p.batches,
+                  clock.phaseEta(p.phase, p.epoch, p.batch, p.batches).c_str());
     app::progressLine(buf);
   } else if (std::string(p.phase) == "validation") {
     std::snprintf(buf, sizeof(buf), "epoch %d/%d validation ...", p.epoch, p.epochs);
@@ -72,6 +128,7 @@ void printProgress(const TrainingProgress& p, bool is_root) {
       o << line;
     }
     if (r.mined_added) o << "  +" << r.mined_added << " hard negatives";
+    o << clock.runEta(r.seconds, p.epochs - r.epoch);
     std::cout << o.str() << std::endl;
   }
 }
@@ -117,8 +174,8 @@ int run(int argc, char** argv) {
       "continue the run in this folder exactly where it stopped (with --epochs: extend a "
       "finished or shorter run to that many epochs)")(
       "init", po::value(&init),
-      "fine-tune: start from this model file's weights and boxes instead of He initialisation "
-      "(--model and --filters default to its architecture)")(
+      "fine-tune: start from this model file's (or run folder's best model's) weights and "
+      "boxes instead of He initialisation (--model and --filters default to its architecture)")(
       "label-box", po::bool_switch(&label_box),
       "with --init: detections report the training labels' --output-percentile box instead of "
       "the init model's (labels drawn by another convention; the fixed box stays the model's)")(
@@ -216,6 +273,7 @@ int run(int argc, char** argv) {
         {"Car", "Van", "Truck", "Pedestrian", "Person_sitting", "Cyclist", "Tram", "Misc"});
     TrainerOptions o;
     if (!init.empty()) {  // --model and --filters default to the init model's architecture
+      init = app::bestModelOfRunFolder(init);  // a run folder: its best model
       const Model m = loadModel(init);
       const ModelDescription& d = m.network->description();
       if (vm["model"].defaulted() && d.name.size() == 1) model = d.name;

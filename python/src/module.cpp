@@ -14,14 +14,12 @@
 #include <array>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "model_directory.h"
-#include "pcl_vote3deep/detection/default_refinement.h"
 #include "pcl_vote3deep/detection/detection_json.h"
 #include "pcl_vote3deep/detection/intensity_scale.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
@@ -222,6 +220,8 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "pcl_vote3deep's C++ library (use the pcl_vote3deep package, not this module)";
   py::register_exception<IoError>(m, "IoError", PyExc_OSError);
   py::register_exception<ModelFileError>(m, "ModelFileError", PyExc_OSError);
+  // A bad models argument (two models of a class, a class without a model): ValueError.
+  py::register_exception<app::UsageError>(m, "UsageError", PyExc_ValueError);
   m.attr("AUTO_INTENSITY_SCALE") = kAutoIntensityScale;
   m.def("bundled_model_directory", &bundledModelDirectory);
   m.def("load_cloud", &loadCloud, py::arg("path"));

@@ -119,6 +119,20 @@ def test_options_reach_the_detector():
     assert set(low["class_name"]) == {"Car"}
 
 
+def test_models_from_a_file_a_folder_or_a_run_folder(scratch):
+    car = os.path.join(v3d.bundled_model_directory(), "car.v3dmodel")
+    run = os.path.join(scratch, "run_folder")
+    os.makedirs(run)
+    for name in ("best.v3dmodel", "last.v3dmodel"):  # two models of a class: the best is taken
+        shutil.copy(car, os.path.join(run, name))
+    assert v3d.Detector(models=run).classes == ["Car"]
+    assert v3d.Detector(models=[car, os.path.join(v3d.bundled_model_directory(),
+                                                   "cyclist.v3dmodel")]).classes == ["Car", "Cyclist"]
+    os.remove(os.path.join(run, "best.v3dmodel"))
+    with pytest.raises(ValueError, match="two models for class Car|Car"):
+        v3d.Detector(models=[run, car])
+
+
 def test_intensity_scale_reaches_the_detector(detector):
     # Scaled by 256 (exact in float), a cloud on scale 256 maps back to the same intensities.
     points = v3d.load_cloud(FRAMES[0])

@@ -16,6 +16,15 @@ namespace pcl_vote3deep {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+/// Whether an AP means anything: the class has ground truth counted at this difficulty (an AP
+/// of detections without any is 0 by the benchmark's arithmetic, not a measurement) and the
+/// result is valid (KittiApResult::valid).  Tables print "n/a", JSON null, otherwise.
+bool apDefined(const KittiApResult& r) { return r.valid && r.n_gt > 0; }
+
+}  // namespace
+
 std::string formatKittiResultTable(const KittiEvaluationResult& result, KittiMetric metric,
                                    bool recall_sampled) {
   std::ostringstream out;
@@ -39,8 +48,8 @@ std::string formatKittiResultTable(const KittiEvaluationResult& result, KittiMet
       const int k = static_cast<int>(d);
       n_gt[k] = r.n_gt;
       for (int interp = 0; interp < 2; ++interp) {
-        if (!r.valid) {
-          cells[interp][k] = "-";
+        if (!apDefined(r)) {
+          cells[interp][k] = "n/a";
         } else {
           char v[32];
           const double ap = recall_sampled ? (interp == 0 ? r.ap_11_recall : r.ap_40_recall)
@@ -145,7 +154,7 @@ nlohmann::json bootstrapJson(const KittiApBootstrap& b) {
 }
 
 nlohmann::json apJson(const KittiApResult& r) {
-  auto v = [&r](double x) { return r.valid ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  auto v = [&r](double x) { return apDefined(r) ? nlohmann::json(x) : nlohmann::json(nullptr); };
   return {{"AP_11", v(r.ap_11)},
           {"AP_40", v(r.ap_40)},
           {"AP_11_recall", v(r.ap_11_recall)},

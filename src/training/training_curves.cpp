@@ -20,15 +20,38 @@ std::string tick(double v) {
 }
 }  // namespace
 
+std::vector<double> axisTicks(double lo, double hi, bool integers) {
+  std::vector<double> ticks;
+  if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi)) return {lo};
+  if (!integers) {
+    for (int i = 0; i <= 5; ++i) ticks.push_back(lo + (hi - lo) * i / 5.0);
+    return ticks;
+  }
+  // A step of 1, 2 or 5 times a power of ten leaving at most 7 intervals: epochs 1..8 tick
+  // every epoch, 1..20 every 5, 0..100 every 20.
+  const double span = hi - lo;
+  double step = 1.0;
+  for (double p = 1.0; span / step > 7.0; p *= 10.0)
+    for (double m : {1.0, 2.0, 5.0}) {
+      step = m * p;
+      if (span / step <= 7.0) break;
+    }
+  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9; v += step) ticks.push_back(v);
+  return ticks;
+}
+
 RgbImage drawCurves(const std::vector<CurveSeries>& series, const std::string& title,
                     const std::string& x_label, const std::string& y_label, int width, int height) {
   RgbImage img(width, height);
-  const int left = 60, right = 20, top = 30, bottom = 70;
+  // The title on its own line above the y axis' label (8 and 28 px down), the plot below both.
+  const int left = 60, right = 20, top = 46, bottom = 70;
   const int pw = width - left - right, ph = height - top - bottom;
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = 0.0, y1 = -x0;
+  bool integer_x = true;  // epochs: ticks on whole numbers only
   for (const CurveSeries& s : series)
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
       if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      integer_x = integer_x && s.x[i] == std::floor(s.x[i]);
       x0 = std::min(x0, s.x[i]);
       x1 = std::max(x1, s.x[i]);
       y0 = std::min(y0, s.y[i]);
@@ -45,19 +68,21 @@ RgbImage drawCurves(const std::vector<CurveSeries>& series, const std::string& t
   auto py = [&](double y) { return top + ph - (y - y0) / (y1 - y0) * ph; };
   const Rgb grid{225, 225, 225}, axis{0, 0, 0};
   for (int i = 0; i <= 5; ++i) {
-    const double yv = y0 + (y1 - y0) * i / 5.0, xv = x0 + (x1 - x0) * i / 5.0;
+    const double yv = y0 + (y1 - y0) * i / 5.0;
     img.drawLine(left, py(yv), left + pw, py(yv), grid);
-    img.drawLine(px(xv), top, px(xv), top + ph, grid);
     img.drawText(4, static_cast<int>(py(yv)) - 3, tick(yv), axis);
+  }
+  for (double xv : axisTicks(x0, x1, integer_x)) {
+    img.drawLine(px(xv), top, px(xv), top + ph, grid);
     const std::string xt = tick(xv);
     img.drawText(static_cast<int>(px(xv)) - 3 * static_cast<int>(xt.size()), top + ph + 6, xt,
                  axis);
   }
   img.drawLine(left, top, left, top + ph, axis);
   img.drawLine(left, top + ph, left + pw, top + ph, axis);
-  img.drawText(left, 10, title, axis, 1);
+  img.drawText(left, 8, title, axis, 1);
   img.drawText(left + pw / 2 - 3 * static_cast<int>(x_label.size()), top + ph + 20, x_label, axis);
-  img.drawText(4, top - 14, y_label, axis);
+  img.drawText(4, top - 18, y_label, axis);
   int lx = left;
   for (const CurveSeries& s : series) {
     bool have = false;

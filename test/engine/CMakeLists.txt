@@ -4,13 +4,46 @@ vote3deep_add_gtest(test_engine
           test_model_file.cpp test_bundled_model_directory.cpp
   LIBS pcl_vote3deep_engine nlohmann_json::nlohmann_json)
 
-# The vote3deep_model app: shows a bundled model, writes copies with another threshold,
+# The vote3deep_model app: shows a bundled model (a short summary; --provenance: the history as a
+# tree -- the summary's expectation changed on purpose when the provenance JSON gave way to one
+# line), writes copies with another threshold,
 # orientation count, reported box, refinement or box-fit size prior (which the app then shows),
 # refuses a bad count, box, refinement or prior, and names a file that is not a model.
 if(TARGET vote3deep_model)
   vote3deep_add_app_test(NAME vote3deep_model_show EXPECT pass
     COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel
-    REGEX "class Car.*reported box.*refinement after NMS: box_fit, size prior 3.88/0.41 x 1.63/0.13 x 1.53/0.13 m")
+    REGEX "class Car.*reported box.*refinement after NMS: box_fit, size prior 3.88/0.41 x 1.63/0.13 x 1.53/0.13 m.*provenance: vote3deep_train \\(source [^)]+\\), 340 training frames, 2046 positives, best epoch 15 of 15, fine-tuned from a model of 2 training runs\n  edits: [0-9]+, the last: "
+    NOT_REGEX "[{}]")
+  # --provenance: the history as an indented tree, nested provenance texts unnested (no JSON
+  # escapes), the models fine-tuned from indented below the run that used them.
+  vote3deep_add_app_test(NAME vote3deep_model_provenance EXPECT pass
+    COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel --provenance
+    REGEX "provenance\n  best_epoch: 15\n.*\n  init_model_provenance:\n    best_epoch: 5\n.*\n    init_model_provenance:\n      best_epoch: 55\n.*\n  options:\n    batch_size: 16\n    cell_size: 0.2\n"
+    NOT_REGEX "\\\\\"|[{]")
+  # -m / FILE take a model file or a vote3deep_train run folder (its best model, beside last and
+  # another model of the same class).
+  set(_run ${CMAKE_CURRENT_BINARY_DIR}/run_folder)
+  file(MAKE_DIRECTORY ${_run})
+  configure_file(${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel ${_run}/best.v3dmodel COPYONLY)
+  configure_file(${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel ${_run}/last.v3dmodel COPYONLY)
+  vote3deep_add_app_test(NAME vote3deep_model_run_folder EXPECT pass
+    COMMAND vote3deep_model ${_run}
+    REGEX "run_folder/best.v3dmodel\n  class Car")
+  if(TARGET vote3deep_detect)
+    foreach(m "file|${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel" "run_folder|${_run}")
+      string(REPLACE "|" ";" m "${m}")
+      list(GET m 0 what)
+      list(GET m 1 path)
+      vote3deep_add_app_test(NAME vote3deep_detect_models_${what} EXPECT pass
+        COMMAND vote3deep_detect ${PROJECT_SOURCE_DIR}/data/kitti_sample/velodyne/000001.bin
+                -m ${path} --overwrite -o ${CMAKE_CURRENT_BINARY_DIR}/detect_models_${what}
+        REGEX "frames: 1 detected.*classes Car, ")
+    endforeach()
+  endif()
+  vote3deep_add_app_test(NAME vote3deep_model_provenance_with_edit EXPECT fail
+    COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel --provenance
+            --set-bins 3 -o ${CMAKE_CURRENT_BINARY_DIR}/car_pe.v3dmodel
+    REGEX "--provenance only shows")
   # Each edit: write a copy with it, then show the copy (the new value and the recorded edit).
   foreach(edit "threshold|--set-threshold|1.25|score threshold 1.25.*edits"
                "bins|--set-bins|3|3 orientation bins.*orientation_bins [0-9]+ -> 3: test"

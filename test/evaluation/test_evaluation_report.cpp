@@ -64,6 +64,32 @@ TEST(EvaluationReport, JsonStructureAndNulls) {
   EXPECT_NE(at_recall.find("Cyclist     |        -        - |"), std::string::npos) << at_recall;
 }
 
+// A class with detections but no ground truth has no AP: n/a in the table, null in the JSON
+// (the benchmark's arithmetic gives 0, which reads as a measured failure).
+TEST(EvaluationReport, NoGroundTruthIsNotApplicable) {
+  std::vector<FrameLabels> gt = makeFrames(1), res = makeFrames(1);
+  gt[0].objects.push_back(easyCar());
+  res[0].objects.push_back(withScore(easyCar(), 0.8f));
+  KittiObject ped = withScore(easyCar(700.0f, 5.0f), 0.5f);
+  ped.type = "Pedestrian";
+  res[0].objects.push_back(ped);
+  const auto r = KittiEvaluator().evaluate(gt, res);
+  const KittiApResult& p =
+      r.get(KittiMetric::kBev, KittiClass::kPedestrian, KittiDifficulty::kModerate);
+  ASSERT_TRUE(p.valid);  // the evaluator counts the detection ...
+  ASSERT_EQ(p.n_gt, 0);  // ... against no ground truth
+  const auto j = nlohmann::json::parse(kittiResultToJson(r));
+  EXPECT_TRUE(j["bev"]["pedestrian"]["moderate"]["AP_11"].is_null());
+  EXPECT_TRUE(j["bev"]["pedestrian"]["moderate"]["AP_40_recall"].is_null());
+  EXPECT_FALSE(j["bev"]["car"]["easy"]["AP_11"].is_null());
+  const std::string table = formatKittiResultTable(r, KittiMetric::kBev);
+  const std::size_t row = table.find("Pedestrian");
+  ASSERT_NE(row, std::string::npos);
+  const std::string ped_row = table.substr(row, table.find('\n', row) - row);
+  EXPECT_NE(ped_row.find("n/a"), std::string::npos) << ped_row;
+  EXPECT_EQ(ped_row.find("0.00"), std::string::npos) << ped_row;
+}
+
 TEST(EvaluationReport, PrCurveFilesAndPlots) {
   std::vector<FrameLabels> gt = makeFrames(5), res = makeFrames(5);
   for (int i = 0; i < 5; ++i) {

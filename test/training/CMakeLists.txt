@@ -4,7 +4,8 @@ if(NOT TARGET pcl_vote3deep_training)
   return()
 endif()
 set(TRAINING_SIM_DIR ${CMAKE_BINARY_DIR}/test_tmp/training_sim)
-add_executable(test_training test_optimizer.cpp test_examples.cpp test_trainer.cpp)
+add_executable(test_training test_optimizer.cpp test_examples.cpp test_trainer.cpp
+                             test_training_curves.cpp)
 target_compile_options(test_training PRIVATE ${VOTE3DEEP_WARNINGS})
 target_compile_definitions(test_training PRIVATE
   VOTE3DEEP_DATA_DIR="${PROJECT_SOURCE_DIR}/data"

@@ -16,6 +16,11 @@ struct CurveSeries {
   Rgb color{0, 0, 0};
 };
 
+/// Tick positions of an axis from lo to hi: six evenly spaced values, or with `integers` whole
+/// numbers only (a step of 1, 2 or 5 times a power of ten, at most 7 intervals), as drawCurves uses
+/// for x values that are all whole (epochs).
+std::vector<double> axisTicks(double lo, double hi, bool integers);
+
 /// A line chart: axes fitted to the data (y from min(0, min y) to max y), grid, tick labels,
 /// a title and a legend.  Throws std::runtime_error if the PNG cannot be written.
 RgbImage drawCurves(const std::vector<CurveSeries>& series, const std::string& title,
