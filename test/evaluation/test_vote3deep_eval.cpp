@@ -50,6 +50,7 @@ TEST(Vote3DeepEvalApp, SampleAgainstItself) {
   ASSERT_EQ(rc, 0) << log;
   EXPECT_NE(log.find("Bird's eye view"), std::string::npos) << log;
   EXPECT_NE(log.find("27.27"), std::string::npos) << log;  // Car hard, 11-point: 12 objects
+  EXPECT_NE(log.find("n/a"), std::string::npos) << log;    // the sample counts no cyclist
 
   const auto j = nlohmann::json::parse(slurp(dir / "eval.json"));
   ASSERT_EQ(j.size(), 4u);
@@ -57,9 +58,12 @@ TEST(Vote3DeepEvalApp, SampleAgainstItself) {
     for (const char* c : {"car", "pedestrian", "cyclist"})
       for (const char* d : {"easy", "moderate", "hard"}) {
         const auto& e = j.at(m).at(c).at(d);
-        EXPECT_TRUE(e.at("AP_11").is_number());
-        EXPECT_TRUE(e.at("AP_40").is_number());
         EXPECT_TRUE(e.at("n_gt").is_number_integer());
+        // An AP where the class has counted ground truth, null (n/a) where it has none.
+        const bool has_gt = e.at("n_gt").get<int>() > 0;
+        EXPECT_EQ(e.at("AP_11").is_number(), has_gt) << m << " " << c << " " << d;
+        EXPECT_EQ(e.at("AP_40").is_number(), has_gt) << m << " " << c << " " << d;
+        EXPECT_EQ(e.at("AP_11").is_null(), !has_gt) << m << " " << c << " " << d;
       }
   EXPECT_NEAR(j["3d"]["car"]["moderate"]["AP_11"].get<double>(), 200.0 / 11.0, 1e-9);
   EXPECT_EQ(j["image"]["car"]["hard"]["n_gt"].get<int>(), 12);
