@@ -6,7 +6,7 @@
 if(NOT TARGET pcl_vote3deep_simulation)
   return()
 endif()
-vote3deep_add_module(realism
+vote3deep_add_module(realism PRIVATE  # for the apps only: docs/architecture.md
   SOURCES
     realism_statistics.cpp
     sim_to_real_statistics.cpp

@@ -1,10 +1,10 @@
 # The module order of docs/architecture.md, checked against what the targets really link: each
-# module library's LINK_LIBRARIES (public and private) written at generate time, read by
+# module library's LINK_LIBRARIES (public and private; the private libraries too) written at generate time, read by
 # check_module_order.cmake.  module_order_rejects_backward_arrow feeds the same script an arrow
 # against the order (geometry linking evaluation) and a module missing from it, and passes only
 # on the failure naming both.
 set(links "")
-foreach(tgt IN LISTS VOTE3DEEP_MODULE_TARGETS)
+foreach(tgt IN LISTS VOTE3DEEP_MODULE_TARGETS VOTE3DEEP_PRIVATE_MODULE_TARGETS)
   get_target_property(type ${tgt} TYPE)
   if(type STREQUAL "INTERFACE_LIBRARY")
     set(prop INTERFACE_LINK_LIBRARIES)
