@@ -6,7 +6,19 @@
 // frames repeated) and reports peak resident memory at start and end.
 //
 //   detector_benchmark [--models DIR] [--orientations 1,2,4,8] [--threads 1,2] [--repeats 3]
-//                      [--json FILE] [--memory-frames 1000]
+//                      [--json FILE] [--memory-frames 1000] [--scans DIR ...] [--max-scans N]
+//                      [--table3 FILE] [--score-bound] [--ab-score-bound]
+//
+// --scans adds the 360-degree scans of a folder (FrameSource: KITTI layout or plain; frames
+// without a calibration have no camera view and time in the 360 rows only), e.g. the fifty raw
+// scans of ../shared/data/kitti_raw_unlabelled.  Every row breaks a frame down into crop,
+// features, each class's network, NMS + refinement (medians over frames), and per layer the
+// occupied input cells, voted cells, cells computed (the score layer skips the columns its exact
+// bound rules out: SparseVotingConvolution::setScoreBound), output cells and the non-zero
+// fraction after ReLU; --table3 writes those per-layer figures as the markdown tables of the
+// paper's Table III (docs/results.md).  --score-bound turns the exact score bound on;
+// --ab-score-bound times it against the plain layer in the same process (the detections are
+// checked identical).
 //
 // Orientation count 0 is the models' own: N = the largest of their counts, each model on the
 // bins of its own count (Vote3DeepDetector::runsOnBin); its rows say "own".
@@ -51,7 +63,20 @@ struct Frame {
   pcl::IndicesPtr camera_view;  ///< the points the left colour camera sees (CameraFrustumFilter)
   pcl::IndicesPtr all;          ///< every point
   bool full_scan = true;
+  std::string set;  ///< the folder's name
 };
+
+/// Per layer and frame: the medians (over runs) of one model's layer figures per orientation.
+struct LayerSeries {
+  std::vector<double> cells_in, voted, scored, out, nonzero, ms;
+};
+
+/// value with `digits` decimals (markdown cells).
+std::string fixed(double value, int digits) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", digits, value);
+  return b;
+}
 
 std::vector<Model> untrainedPaperModels() {
   std::vector<Model> out;
@@ -86,7 +111,17 @@ int run(int argc, char** argv) {
       "memory-frames", po::value(&memory_frames_text)->default_value("0"),
       "then run this many frames and report resident memory (0: skip)")(
       "engine-parallel", "threads inside each layer instead of over the orientations")(
-      "camera-only", "skip the 360-degree rows (quick A/B runs)");
+      "camera-only", "skip the 360-degree rows (quick A/B runs)")(
+      "scans", po::value<std::vector<std::string>>()->composing(),
+      "also time the 360-degree scans of this folder (repeatable)")(
+      "max-scans", po::value<std::string>()->default_value("0"),
+      "at most this many frames of each --scans folder (0: all)")(
+      "table3", po::value<std::string>(),
+      "write the per-layer figures (the paper's Table III) as markdown to FILE")(
+      "score-bound", "skip the score-layer columns an exact bound rules out (off by default)")(
+      "ab-score-bound",
+      "then time each frame with the score bound off and on, alternating in this process, and "
+      "print the ratios (score layer and whole frame; last thread and orientation count)");
   po::variables_map vm;
   if (!app::parseCommandLine(argc, argv, opts, {}, vm)) return app::kExitSuccess;
   const std::vector<int> orientations =
@@ -97,6 +132,12 @@ int run(int argc, char** argv) {
       app::parseInteger<int>("--memory-frames", memory_frames_text, 0, 100000000);
   const bool engine_parallel = vm.count("engine-parallel") > 0;
   const bool camera_only = vm.count("camera-only") > 0;
+  const std::vector<std::string> scan_dirs =
+      vm.count("scans") ? vm["scans"].as<std::vector<std::string>>() : std::vector<std::string>();
+  const int max_scans =
+      app::parseInteger<int>("--max-scans", vm["max-scans"].as<std::string>(), 0, 100000000);
+  const std::string table3_path = vm.count("table3") ? vm["table3"].as<std::string>() : "";
+  if (vm.count("score-bound")) SparseVotingConvolution::setScoreBound(true);
 
   std::vector<Model> models;
   std::string model_note = "bundled models (" + models_dir + ")";
@@ -115,33 +156,48 @@ int run(int argc, char** argv) {
   for (Model& m : models) m.metadata.refinement = refinementOrDefault(m.metadata);
 
   std::vector<Frame> frames;
-  for (const char* set : {"kitti_sample", "kitti_extra"}) {
-    const std::string dir = std::string(VOTE3DEEP_DATA_DIR) + "/" + set;
+  std::vector<std::pair<std::string, int>> folders;  // folder, frame limit (0: all)
+  for (const char* set : {"kitti_sample", "kitti_extra"})
+    folders.emplace_back(std::string(VOTE3DEEP_DATA_DIR) + "/" + set, 0);
+  for (const std::string& d : scan_dirs) {
+    if (!fs::is_directory(d, ec)) throw std::runtime_error("--scans " + d + ": not a folder");
+    folders.emplace_back(d, max_scans);
+  }
+  for (const auto& [dir, limit] : folders) {
     if (!fs::is_directory(dir, ec)) continue;
     FrameSource src(dir);
+    int taken = 0;
     for (const std::string& id : src.ids()) {
+      if (limit > 0 && taken >= limit) break;
+      ++taken;
       Frame f;
       f.name = id;
+      f.set = fs::path(dir).filename().string();
       f.cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
       src.loadCloud(id, *f.cloud);
-      CameraFrustumFilter<pcl::PointXYZI> view;
-      view.setCalibration(src.loadCalibration(id).value());
-      view.setInputCloud(f.cloud);
-      f.camera_view = std::make_shared<pcl::Indices>();
-      view.filter(*f.camera_view);
+      if (const auto calib = src.loadCalibration(id)) {
+        CameraFrustumFilter<pcl::PointXYZI> view;
+        view.setCalibration(*calib);
+        view.setInputCloud(f.cloud);
+        f.camera_view = std::make_shared<pcl::Indices>();
+        view.filter(*f.camera_view);
+      }
       f.all = std::make_shared<pcl::Indices>(f.cloud->size());
       std::iota(f.all->begin(), f.all->end(), 0);
       f.full_scan = id != "002155" && id != "007347";  // cropped to the camera's view
       frames.push_back(f);
     }
   }
+  std::size_t n_camera = 0, n_full = 0;
+  for (const Frame& f : frames) n_camera += f.camera_view != nullptr, n_full += f.full_scan;
   std::printf(
-      "detector_benchmark: %zu real frames, %s; median of %d runs per frame, then the "
-      "median over frames\n",
-      frames.size(), model_note.c_str(), repeats);
+      "detector_benchmark: %zu real frames (%zu with a camera view, %zu full 360-degree scans), "
+      "%s; score bound %s; median of %d runs per frame, then the median over frames\n",
+      frames.size(), n_camera, n_full, model_note.c_str(),
+      SparseVotingConvolution::scoreBound() ? "on" : "off", repeats);
   std::printf("%-7s %4s %3s | %9s |", "view", "N", "thr", "total ms");
   for (const Model& m : models) std::printf(" %10s ms", m.metadata.class_name.c_str());
-  std::printf(" | %8s %9s | %8s\n", "feat ms", "cells", "RSS MiB");
+  std::printf(" | %8s %7s %9s | %8s\n", "feat ms", "NMS ms", "cells", "RSS MiB");
 
   nlohmann::json out = nlohmann::json::array();
   for (const bool camera : {true, false}) {
@@ -154,14 +210,14 @@ int run(int argc, char** argv) {
         det.setNumThreads(t);
         if (engine_parallel)
           det.setParallelism(Vote3DeepDetector<pcl::PointXYZI>::Parallelism::kEngine);
-        std::vector<double> total, feat, cells;
+        std::vector<double> total, feat, cells, nms;
         std::map<std::string, std::vector<double>> cls_ms;
-        std::map<std::string, std::vector<std::vector<double>>> layer_cells, layer_voted, layer_ms;
+        std::map<std::string, std::vector<LayerSeries>> layers;
         for (const Frame& f : frames) {
-          if (!camera && !f.full_scan) continue;
+          if (camera ? !f.camera_view : !f.full_scan) continue;
           det.setInputCloud(f.cloud);
           det.setIndices(camera ? f.camera_view : f.all);
-          std::vector<double> runs, runs_feat;
+          std::vector<double> runs, runs_feat, runs_nms;
           std::map<std::string, std::vector<double>> runs_cls;
           std::map<std::string, std::vector<std::vector<double>>> runs_layer_ms;
           std::vector<Detection> d;
@@ -171,6 +227,7 @@ int run(int argc, char** argv) {
             const DetectionTiming& tm = det.getLastTiming();
             runs.push_back(tm.total_ms);
             runs_feat.push_back(tm.features_ms);
+            runs_nms.push_back(tm.nms_ms);
             for (const auto& [c, ms] : tm.class_ms) runs_cls[c].push_back(ms);
             for (const auto& [c, st] : tm.layer_stats) {
               auto& v = runs_layer_ms[c];
@@ -181,6 +238,7 @@ int run(int argc, char** argv) {
           const DetectionTiming& tm = det.getLastTiming();
           total.push_back(median(runs));
           feat.push_back(median(runs_feat));
+          nms.push_back(median(runs_nms));
           const int n_bins = det.orientationBins().count();
           cells.push_back(static_cast<double>(tm.occupied_cells) / n_bins);
           for (auto& [c, v] : runs_cls) cls_ms[c].push_back(median(v));
@@ -190,15 +248,17 @@ int run(int argc, char** argv) {
             if (it == tm.layer_stats.end()) continue;
             int runs_on = 0;  // the bins this model ran on (its own count, or all)
             for (int k = 0; k < n_bins; ++k) runs_on += det.runsOnBin(mi, k);
-            auto &lc = layer_cells[c], &lv = layer_voted[c], &lm = layer_ms[c];
-            lc.resize(it->second.size());
-            lv.resize(it->second.size());
-            lm.resize(it->second.size());
+            std::vector<LayerSeries>& ls = layers[c];
+            ls.resize(it->second.size());
             for (std::size_t l = 0; l < it->second.size(); ++l) {
               const double per = 1.0 / std::max(1, runs_on);
-              lc[l].push_back(static_cast<double>(it->second[l].cells_out) * per);
-              lv[l].push_back(static_cast<double>(it->second[l].cells_voted) * per);
-              lm[l].push_back(median(runs_layer_ms[c][l]) * per);
+              const LayerStats& st = it->second[l];
+              ls[l].cells_in.push_back(static_cast<double>(st.cells_in) * per);
+              ls[l].out.push_back(static_cast<double>(st.cells_out) * per);
+              ls[l].voted.push_back(static_cast<double>(st.cells_voted) * per);
+              ls[l].scored.push_back(static_cast<double>(st.cells_scored) * per);
+              ls[l].nonzero.push_back(st.fraction_nonzero);  // already averaged over the bins
+              ls[l].ms.push_back(median(runs_layer_ms[c][l]) * per);
             }
           }
         }
@@ -212,22 +272,27 @@ int run(int argc, char** argv) {
                               {"frames", total.size()},
                               {"total_ms_median", median(total)},
                               {"features_ms_median", median(feat)},
+                              {"nms_refinement_ms_median", median(nms)},
                               {"input_cells_per_orientation_median", median(cells)},
                               {"peak_rss_mib", rss}};
         for (const Model& m : models) {
           const std::string& c = m.metadata.class_name;
           std::printf(" %13.1f", median(cls_ms[c]));
           row["class_ms_median"][c] = median(cls_ms[c]);
-          const auto medians = [](const std::vector<std::vector<double>>& layers) {
+          const auto medians = [&](std::vector<double> LayerSeries::*field) {
             std::vector<double> m;
-            for (const auto& v : layers) m.push_back(median(v));
+            for (const LayerSeries& l : layers[c]) m.push_back(median(l.*field));
             return m;
           };
-          row["layer_cells_out_median"][c] = medians(layer_cells[c]);
-          row["layer_cells_voted_median"][c] = medians(layer_voted[c]);
-          row["layer_ms_median"][c] = medians(layer_ms[c]);
+          row["layer_cells_in_median"][c] = medians(&LayerSeries::cells_in);
+          row["layer_cells_out_median"][c] = medians(&LayerSeries::out);
+          row["layer_cells_voted_median"][c] = medians(&LayerSeries::voted);
+          row["layer_cells_scored_median"][c] = medians(&LayerSeries::scored);
+          row["layer_nonzero_median"][c] = medians(&LayerSeries::nonzero);
+          row["layer_ms_median"][c] = medians(&LayerSeries::ms);
         }
-        std::printf(" | %8.1f %9.0f | %8.0f\n", median(feat), median(cells), rss);
+        std::printf(" | %8.1f %7.1f %9.0f | %8.0f\n", median(feat), median(nms), median(cells),
+                    rss);
         out.push_back(row);
       }
     }
@@ -236,8 +301,8 @@ int run(int argc, char** argv) {
       "class ms: network time summed over the orientations (thread time); cells: "
       "occupied input cells per orientation\n");
   std::printf(
-      "per layer and orientation it ran on (camera view, N = %s, %d thread(s)): voted cells -> "
-      "output cells (the score layer keeps none), thread ms\n",
+      "per layer and orientation it ran on (camera view, N = %s, %d thread(s)): voted cells "
+      "(computed) -> output cells (the score layer's: above threshold), thread ms\n",
       orientations.back() == 0 ? "own" : std::to_string(orientations.back()).c_str(),
       threads.back());
   for (const Model& m : models) {
@@ -247,11 +312,109 @@ int run(int argc, char** argv) {
       if (row["view"] == "camera" && row["orientations_requested"] == orientations.back() &&
           row["threads"] == threads.back())
         for (std::size_t l = 0; l < row["layer_ms_median"][c].size(); ++l)
-          std::printf("  L%zu %.0f -> %.0f, %.1f ms", l + 1,
+          std::printf("  L%zu %.0f (%.0f) -> %.0f, %.1f ms", l + 1,
                       row["layer_cells_voted_median"][c][l].get<double>(),
+                      row["layer_cells_scored_median"][c][l].get<double>(),
                       row["layer_cells_out_median"][c][l].get<double>(),
                       row["layer_ms_median"][c][l].get<double>());
     std::printf("\n");
+  }
+
+  if (vm.count("ab-score-bound")) {
+    std::printf(
+        "score bound A/B (same process, alternating, min of %d runs per frame and setting; "
+        "%d thread(s)): median over frames of on / off\n",
+        repeats, threads.back());
+    for (const bool camera : {true, false}) {
+      if (!camera && camera_only) continue;
+      Vote3DeepDetector<pcl::PointXYZI> det;
+      det.setModels(models);
+      det.setNumOrientations(orientations.back());
+      det.setNumThreads(threads.back());
+      std::vector<double> total_ratio;
+      std::map<std::string, std::vector<double>> layer_ratio, layer_on;
+      for (const Frame& f : frames) {
+        if (camera ? !f.camera_view : !f.full_scan) continue;
+        det.setInputCloud(f.cloud);
+        det.setIndices(camera ? f.camera_view : f.all);
+        std::vector<Detection> d[2];
+        double best_total[2] = {1e300, 1e300};
+        std::map<std::string, double> best_layer[2];
+        for (int r = 0; r <= repeats; ++r)
+          for (const int on : {0, 1}) {
+            SparseVotingConvolution::setScoreBound(on == 1);
+            det.detect(d[on]);
+            if (r == 0) continue;  // warm-up
+            const DetectionTiming& tm = det.getLastTiming();
+            best_total[on] = std::min(best_total[on], tm.total_ms);
+            for (const auto& [c, st] : tm.layer_stats) {
+              const double ms = st.empty() ? 0.0 : 1e3 * st.back().seconds;
+              auto it = best_layer[on].find(c);
+              if (it == best_layer[on].end() || ms < it->second) best_layer[on][c] = ms;
+            }
+          }
+        if (d[0].size() != d[1].size())
+          throw std::runtime_error("score bound changed the detections of frame " + f.name);
+        for (std::size_t i = 0; i < d[0].size(); ++i)
+          if (d[0][i].score != d[1][i].score || d[0][i].class_name != d[1][i].class_name)
+            throw std::runtime_error("score bound changed the detections of frame " + f.name);
+        total_ratio.push_back(best_total[1] / best_total[0]);
+        for (const auto& [c, ms] : best_layer[1]) {
+          layer_ratio[c].push_back(ms / std::max(1e-9, best_layer[0][c]));
+          layer_on[c].push_back(ms);
+        }
+      }
+      SparseVotingConvolution::setScoreBound(vm.count("score-bound") > 0);
+      if (total_ratio.empty()) continue;
+      std::printf("  %-7s %zu frames, detections identical; whole frame %.3f;",
+                  camera ? "camera" : "360", total_ratio.size(), median(total_ratio));
+      for (const auto& [c, v] : layer_ratio)
+        std::printf("  %s score layer %.3f (%.1f ms on)", c.c_str(), median(v),
+                    median(layer_on[c]));
+      std::printf("\n");
+    }
+  }
+
+  if (!table3_path.empty()) {
+    std::ofstream md(table3_path);
+    md << "Per class, layer and orientation (median over frames), " << threads.back()
+       << " thread(s), orientations "
+       << (orientations.back() == 0 ? std::string("the models' own")
+                                    : std::to_string(orientations.back()))
+       << "; score bound " << (SparseVotingConvolution::scoreBound() ? "on" : "off")
+       << ". Cells in: occupied input cells; voted: output cells whose receptive field holds "
+          "one; computed: the voted cells of the columns the score layer's exact bound "
+          "leaves; out: output cells after ReLU (the score layer's: above the threshold); "
+          "non-zero: (cell, map) entries of the output that are non-zero.\n";
+    for (const auto& row : out) {
+      if (row["orientations_requested"] != orientations.back() || row["threads"] != threads.back())
+        continue;
+      md << "\n**" << (row["view"] == "camera" ? "Camera view" : "360-degree scans") << "** ("
+         << row["frames"].get<std::size_t>() << " frames, " << row["orientations"].get<int>()
+         << " bins; total " << fixed(row["total_ms_median"].get<double>(), 1) << " ms, features "
+         << fixed(row["features_ms_median"].get<double>(), 1) << " ms, NMS + refinement "
+         << fixed(row["nms_refinement_ms_median"].get<double>(), 1) << " ms)\n\n";
+      md << "| class | layer | kernel | ms | cells in | voted | computed | out | non-zero |\n"
+            "|---|---:|---|---:|---:|---:|---:|---:|---:|\n";
+      for (const Model& m : models) {
+        const std::string& c = m.metadata.class_name;
+        for (std::size_t l = 0; l < m.network->numLayers(); ++l) {
+          const SparseVotingConvolution& L = m.network->layer(l);
+          const auto v = [&](const char* key) { return row[key][c][l].get<double>(); };
+          md << "| " << c << " | " << l + 1 << " | " << L.kernel().x << "×" << L.kernel().y << "×"
+             << L.kernel().z << ", " << L.inChannels() << "→" << L.outChannels()
+             << (L.relu() ? " ReLU" : "") << " | " << fixed(v("layer_ms_median"), 2) << " | "
+             << fixed(v("layer_cells_in_median"), 0) << " | "
+             << fixed(v("layer_cells_voted_median"), 0) << " | "
+             << fixed(v("layer_cells_scored_median"), 0) << " | "
+             << fixed(v("layer_cells_out_median"), 0) << " | "
+             << (L.relu() ? fixed(100.0 * v("layer_nonzero_median"), 1) + " %" : std::string("–"))
+             << " |\n";
+        }
+      }
+    }
+    md.close();
+    if (!md) throw std::runtime_error(table3_path + ": cannot write");
   }
 
   if (memory_frames > 0) {

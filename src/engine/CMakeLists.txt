@@ -3,6 +3,7 @@
 set(VOTE3DEEP_ENGINE_SOURCES
   sparse_feature_grid.cpp
   sparse_voting_convolution.cpp
+  score_bound.cpp
   voting_kernels_generic.cpp
   network.cpp
   model_description.cpp

@@ -23,16 +23,39 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
 
+#include "score_bound.h"
 #include "voting_kernels.h"
 
 namespace pcl_vote3deep {
 
 namespace {
+
+std::atomic<int> g_score_bound{-1};  // -1: not yet read from the environment
+
+bool scoreBoundEnabled() {
+  int v = g_score_bound.load(std::memory_order_relaxed);
+  if (v < 0) {
+    const char* e = std::getenv("VOTE3DEEP_SCORE_BOUND");
+    v = (e && *e && std::string(e) != "0") ? 1 : 0;
+    g_score_bound.store(v, std::memory_order_relaxed);
+  }
+  return v == 1;
+}
+
+/// dx blocks of ScoreBound: more blocks bound tighter and cost more per tile.
+int scoreBoundBlocks(int kx) {
+  static const int blocks = [] {
+    const char* e = std::getenv("VOTE3DEEP_SCORE_BOUND_BLOCKS");
+    return e && *e ? std::max(1, std::atoi(e)) : 2;
+  }();
+  return std::min(kx, blocks);
+}
 
 inline int floorDiv(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 inline std::uint64_t packColumn(int x, int y) { return packCellCoord(CellCoord{x, y, 0}); }
@@ -194,10 +217,11 @@ struct TileResult {
   std::vector<std::int32_t> kept;  // cache: local output index of each voted cell, or -1
   std::vector<ScoredCell> scores;
   std::size_t voted = 0;
+  std::size_t scored = 0;  // voted cells of the columns voted into (ScoreBound)
   std::uint64_t nnz = 0;
   void clear() {  // features keep their size (TileResult is reused; see run())
     coords.clear(), pre.clear(), kept.clear(), scores.clear();
-    voted = 0, nnz = 0;
+    voted = 0, scored = 0, nnz = 0;
   }
 };
 
@@ -328,9 +352,9 @@ void forEachVoted(const Geometry& g, const TileScratch& s, Fn&& fn) {
   for (int tx = 0; tx < g.T; ++tx)
     for (int ty = 0; ty < g.T; ++ty) {
       const std::size_t c = static_cast<std::size_t>(tx) * g.T + ty;
-      if (s.slot[c] < 0) continue;
-      const std::uint64_t* m = &s.omask[c * W];
       float* col = s.columns[c];
+      if (s.slot[c] < 0 || !col) continue;  // unvoted, or pruned by ScoreBound
+      const std::uint64_t* m = &s.omask[c * W];
       for (int k = 0; k < W; ++k) {
         std::uint64_t bits = m[k];
         while (bits) {
@@ -449,6 +473,10 @@ SparseVotingConvolution::SparseVotingConvolution(int in_channels, int out_channe
 
 const char* SparseVotingConvolution::kernelName() { return detail::voteKernelName(); }
 void SparseVotingConvolution::forceGenericKernel(bool force) { detail::forceGenericKernel(force); }
+void SparseVotingConvolution::setScoreBound(bool enabled) {
+  g_score_bound.store(enabled ? 1 : 0, std::memory_order_relaxed);
+}
+bool SparseVotingConvolution::scoreBound() { return scoreBoundEnabled(); }
 
 void SparseVotingConvolution::clampBiases() {
   for (float& b : biases_) b = std::min(b, 0.0f);
@@ -516,6 +544,24 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
 
   // Tiny inputs (training crops) run on the calling thread: a parallel region costs more than
   // the work, and trainers parallelise over the examples of a batch instead.
+  // Scores only, when enabled: the columns that cannot exceed the threshold are not voted
+  // (ScoreBound; with a ReLU every cell scores >= 0, so a negative threshold keeps them all).
+  std::unique_ptr<detail::ScoreBound> bound;
+  if (scores && scoreBoundEnabled() && (!relu || threshold >= 0.0f) && ntiles > 0) {
+    bound = std::make_unique<detail::ScoreBound>(weights_.data(), biases_[channel], kernel_.x,
+                                                 kernel_.y, kernel_.z, in_channels_, cout, channel,
+                                                 scoreBoundBlocks(kernel_.x));
+    std::vector<float> max_abs(in_channels_, 0.0f);
+    if (nz_lists) {
+      for (std::size_t e = 0; e < si.nonzero; ++e)
+        max_abs[si.nz_c[e]] = std::max(max_abs[si.nz_c[e]], std::fabs(si.nz_v[e]));
+    } else {
+      for (std::size_t i = 0; i < si.f.size(); ++i)
+        max_abs[i % in_channels_] = std::max(max_abs[i % in_channels_], std::fabs(si.f[i]));
+    }
+    bound->setScale(max_abs.data());
+  }
+
   const bool parallel = ntiles >= 4 && si.coords.size() *
                                                static_cast<std::size_t>(kernel_.volume()) *
                                                in_channels_ * out_channels_ >=
@@ -530,12 +576,27 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
     for (int t = 0; t < ntiles; ++t) {
       res[t].clear();
       if (!buildTile(si, g, tl.tiles[t].first, tl.tiles[t].second, s)) continue;
-      vote(makeJob(si, g, s, wp.data(), wz.empty() ? nullptr : wz.data()));
+      detail::TileJob job = makeJob(si, g, s, wp.data(), wz.empty() ? nullptr : wz.data());
       TileResult& r = res[t];
+      if (bound) {
+        thread_local detail::ScoreBound::Scratch bs;
+        const std::size_t live = bound->pruneTile(job, s.columns.data(), s.omask.data(), s.words,
+                                                  s.zt, threshold, nz_lists, bs);
+        r.scored = live;
+        if (live == 0) {
+          r.voted = s.nvoted;
+          continue;
+        }
+        job.pruned = live < s.nvoted;
+      } else {
+        r.scored = s.nvoted;
+      }
+      vote(job);
       const int x0 = tl.tiles[t].first * g.T, y0 = tl.tiles[t].second * g.T;
       const int zbase = s.zlo_in - g.K;
       std::int32_t local = 0;
       if (scores) {
+        r.voted = s.nvoted;  // pruned columns included
         r.scores.reserve(s.nvoted / 4 + 16);
       } else {
         // Grown, never cleared: every value up to coords.size() * cout is written below.
@@ -548,7 +609,6 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
         r.kept.reserve(s.nvoted);
       }
       forEachVoted(g, s, [&](int tx, int ty, int zi, const float* v) {
-        ++r.voted;
         const CellCoord c{x0 + tx, y0 + ty, zbase + zi};
         if (want_cache)
           for (int o = 0; o < cout; ++o) r.pre.push_back(v[o] + bias[o]);
@@ -558,6 +618,7 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
           if (h > threshold) r.scores.push_back(ScoredCell{c, h});
           return;
         }
+        ++r.voted;
         int nz = 0;
         if (relu) {
           for (int o = 0; o < cout; ++o) {
@@ -635,6 +696,11 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
   if (stats) {
     stats->cells_in = si.coords.size();
     stats->cells_voted = n_voted;
+    stats->cells_scored = n_voted;
+    if (scores) {
+      stats->cells_scored = 0;
+      for (int t = 0; t < ntiles; ++t) stats->cells_scored += res[t].scored;
+    }
     stats->cells_out = out ? n_out : off_sc[ntiles];
     stats->multiply_adds = static_cast<std::uint64_t>(si.coords.size()) * kernel_.volume() *
                            in_channels_ * out_channels_;

@@ -76,8 +76,10 @@ struct TileJob {
   /// lanes (tap = dx * ky + dy), R = narrowRegisters(lanes, kz * cout).
   const float* wz = nullptr;
   float* const* columns = nullptr;  ///< tile_x * tile_y output column pointers
-  float* grad_wp = nullptr;         ///< backward only: same layout as wp
-  float* grad_in = nullptr;         ///< backward only: per sorted input cell, cin each
+  /// Some voted columns are null (pruned by ScoreBound): their taps are skipped.
+  bool pruned = false;
+  float* grad_wp = nullptr;  ///< backward only: same layout as wp
+  float* grad_in = nullptr;  ///< backward only: per sorted input cell, cin each
 };
 
 /// The AVX-512 kernel for short votes (vote_lanes = kz * Cout of at most 13, padded to lanes =

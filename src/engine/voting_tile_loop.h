@@ -24,8 +24,24 @@ inline void traverseTileColumns(const TileJob& j, Inner&& inner) {
         const std::int32_t col = j.row_col[k];
         const int dy0 = std::max(0, wy - j.tile_y + 1);
         const int dy1 = std::min(j.ky - 1, wy);
-        const std::int32_t r0 = j.col_start[col];
-        inner(r0, r0 + j.col_count[col], wp_dx, dy0, dy1, out_row + wy);
+        const std::int32_t r0 = j.col_start[col], r1 = r0 + j.col_count[col];
+        float* const* col_row = out_row + wy;
+        if (!j.pruned) {
+          inner(r0, r1, wp_dx, dy0, dy1, col_row);
+          continue;
+        }
+        // Pruned columns (null) take no votes: the runs of live taps are voted as usual, which
+        // leaves every live column's arithmetic unchanged.
+        for (int a = dy0; a <= dy1;) {
+          if (!col_row[-a]) {
+            ++a;
+            continue;
+          }
+          int b = a;
+          while (b + 1 <= dy1 && col_row[-(b + 1)]) ++b;
+          inner(r0, r1, wp_dx, a, b, col_row);
+          a = b + 1;
+        }
       }
     }
   }

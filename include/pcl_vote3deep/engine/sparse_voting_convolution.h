@@ -28,9 +28,12 @@ struct KernelSize {
 
 /// Per-layer sparsity and work counters, filled by every forward pass.
 struct LayerStats {
-  std::size_t cells_in = 0;         ///< occupied input cells (non-zero feature vectors)
-  std::size_t cells_out = 0;        ///< occupied output cells after ReLU pruning
-  std::size_t cells_voted = 0;      ///< output cells that received votes (before ReLU pruning)
+  std::size_t cells_in = 0;     ///< occupied input cells (non-zero feature vectors)
+  std::size_t cells_out = 0;    ///< occupied output cells after ReLU pruning
+  std::size_t cells_voted = 0;  ///< output cells that received votes (before ReLU pruning)
+  /// Voted cells actually computed: cells_voted, less those of the output columns that
+  /// forwardScores() skipped because an exact bound keeps them at or below the threshold.
+  std::size_t cells_scored = 0;
   std::uint64_t multiply_adds = 0;  ///< multiply-adds needed: cells_in * volume * Cin * Cout
   /// Multiply-adds with non-zero input features only (nonzero features * volume * Cout): what
   /// a channel-skipping kernel needs (the AVX-512 kernel skips zero channels for short votes,
@@ -95,7 +98,8 @@ class SparseVotingConvolution {
   /// Forward pass fused with thresholding: returns the voted output cells whose feature in
   /// `channel` (after bias and the optional ReLU) exceeds threshold, without building the output
   /// grid (the final score layer's output is millions of cells on a full frame).  Sorted like
-  /// forward()'s rows.
+  /// forward()'s rows.  Output columns that an exact upper bound keeps at or below the threshold
+  /// are not computed (see setScoreBound(); stats->cells_scored counts the cells computed).
   std::vector<ScoredCell> forwardScores(const SparseFeatureGrid& in, float threshold,
                                         int channel = 0, LayerStats* stats = nullptr) const;
 
@@ -135,6 +139,13 @@ class SparseVotingConvolution {
   static const char* kernelName();
   /// Forces the portable kernel (tests compare both; benchmarks report both).
   static void forceGenericKernel(bool force);
+  /// forwardScores() skips the output columns whose cells provably cannot exceed the threshold
+  /// (an upper bound from the kernel's per-block maxima, float rounding included: the returned
+  /// scores are bitwise those without it).  Off by default: on the bundled models the bound
+  /// costs more than the voting it saves (docs/results.md, "Score bound"); on with the
+  /// environment variable VOTE3DEEP_SCORE_BOUND=1 or setScoreBound(true).
+  static void setScoreBound(bool enabled);
+  static bool scoreBound();
 
  private:
   struct Impl;

@@ -507,6 +507,7 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
         acc[l].cells_in += s[l].cells_in;
         acc[l].cells_out += s[l].cells_out;
         acc[l].cells_voted += s[l].cells_voted;
+        acc[l].cells_scored += s[l].cells_scored;
         acc[l].multiply_adds += s[l].multiply_adds;
         acc[l].multiply_adds_nonzero += s[l].multiply_adds_nonzero;
         acc[l].fraction_nonzero += s[l].fraction_nonzero / std::max(1, model_passes[mi]);
