@@ -223,9 +223,10 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   void setNumThreads(int n);
   int getNumThreads() const { return num_threads_; }
 
-  /// Where the threads go.  kOrientations (default): the orientation passes run in parallel,
-  /// each (features + every class network) single-threaded; with a single pass the engine's
-  /// inner parallelism is used instead.  kEngine: passes one after another, each network layer
+  /// Where the threads go.  kOrientations (default): the orientation passes' features, then
+  /// their (orientation, class) networks, run in parallel, each single-threaded, the largest
+  /// networks first (docs/detection.md, "Threads"); with a single network the engine's inner
+  /// parallelism is used instead.  kEngine: passes one after another, each network layer
   /// parallel inside the engine.  detector_benchmark --engine-parallel compares the two.
   enum class Parallelism { kOrientations, kEngine };
   void setParallelism(Parallelism p) { parallelism_ = p; }

@@ -413,75 +413,122 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
       cell_sizes.push_back(m.metadata.cell_size);
 
   struct PassResult {
-    std::vector<Detection> candidates;
+    std::vector<std::vector<Detection>> candidates;  // per model
     double features_ms = 0;
     std::vector<double> class_ms;
     std::vector<std::vector<LayerStats>> stats;  // per model
     std::vector<char> ran;                       // per model: its network ran in this pass
     std::size_t cells = 0;
+    SparseFeatureGrid grid;  // the pass's features, freed once its networks ran
   };
   std::vector<PassResult> passes(static_cast<std::size_t>(n_bins) * cell_sizes.size());
   const int threads = num_threads_ > 0 ? num_threads_ : omp_get_max_threads();
   const int n_passes = static_cast<int>(passes.size());
-  // Orientations on the threads (each network pass single-threaded); a single pass uses the
+  // The networks to run: (pass, model).  Passes go in groups of one per thread: their features
+  // side by side, then their networks, the most multiply-adds per cell first, so that the long
+  // ones start first and the short ones fill in (a model on fewer bins than the others, e.g. the
+  // cyclist at 1 of 2, does not set the wall time of the pass it runs in); a group's grids are
+  // freed before the next (memory as one pass per thread).
+  std::vector<std::vector<std::size_t>> pass_models(passes.size());
+  std::size_t n_tasks_total = 0;
+  for (int p = 0; p < n_passes; ++p) {
+    PassResult& r = passes[static_cast<std::size_t>(p)];
+    r.candidates.resize(models_.size());
+    r.class_ms.assign(models_.size(), 0.0);
+    r.stats.resize(models_.size());
+    r.ran.assign(models_.size(), 0);
+    for (std::size_t mi = 0; mi < models_.size(); ++mi)
+      if (models_[mi].metadata.cell_size == cell_sizes[static_cast<std::size_t>(p / n_bins)] &&
+          runsOnBin(mi, p % n_bins))
+        pass_models[static_cast<std::size_t>(p)].push_back(mi);
+    n_tasks_total += pass_models[static_cast<std::size_t>(p)].size();
+  }
+  std::vector<double> work(models_.size(), 0.0);
+  for (std::size_t mi = 0; mi < models_.size(); ++mi) {
+    const Network& net = *models_[mi].network;
+    for (std::size_t l = 0; l < net.numLayers(); ++l)
+      work[mi] += static_cast<double>(net.layer(l).kernel().volume()) * net.layer(l).inChannels() *
+                  net.layer(l).outChannels();
+  }
+  // Passes and networks on the threads (each single-threaded); a single network uses the
   // engine's inner parallelism instead.
-  const bool outer = threads > 1 && n_passes > 1 && parallelism_ == Parallelism::kOrientations;
+  const bool outer = threads > 1 && (n_passes > 1 || n_tasks_total > 1) &&
+                     parallelism_ == Parallelism::kOrientations;
   const int saved_threads = omp_get_max_threads();
   if (!outer) omp_set_num_threads(threads);
+  const int group = outer ? threads : 1;
 
   std::exception_ptr failure;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (outer)
-  for (int p = 0; p < n_passes; ++p) {
-    try {
-      const int k = p % n_bins;
-      const float cell_size = cell_sizes[static_cast<std::size_t>(p / n_bins)];
-      PassResult& r = passes[static_cast<std::size_t>(p)];
-      auto tf = std::chrono::steady_clock::now();
-      VoxelFeatureEstimation<PointT> vfe;
-      vfe.setInputCloud(features_input);
-      vfe.setIndices(kept);
-      vfe.setCellSize(cell_size);
-      vfe.setYaw(static_cast<float>(bins.gridYaw(k)));
-      SparseFeatureGrid grid;
-      vfe.computeFeatureGrid(grid);
-      r.features_ms = detail::msSince(tf);
-      r.cells = grid.size();
-      r.class_ms.assign(models_.size(), 0.0);
-      r.stats.resize(models_.size());
-      r.ran.assign(models_.size(), 0);
-      const float heading = static_cast<float>(bins.heading(k));
-      for (std::size_t mi = 0; mi < models_.size(); ++mi) {
-        const Model& m = models_[mi];
-        if (m.metadata.cell_size != cell_size || !runsOnBin(mi, k)) continue;
-        r.ran[mi] = 1;
-        auto tc = std::chrono::steady_clock::now();
-        std::vector<ScoredCell> cells;
-        if (!grid.empty())
-          cells = m.network->forwardScores(grid, getScoreThreshold(m.metadata.class_name),
-                                           &r.stats[mi]);
-        cells = scoreLocalMaxima(cells);
-        if (cells.size() > detail::kMaxCandidatesPerPass) {
-          std::nth_element(
-              cells.begin(), cells.begin() + detail::kMaxCandidatesPerPass, cells.end(),
-              [](const ScoredCell& a, const ScoredCell& b) { return a.score > b.score; });
-          cells.resize(detail::kMaxCandidatesPerPass);
-        }
-        const ObjectBox& fb = m.metadata.detectionBox();
-        for (const ScoredCell& c : cells) {
-          Detection d;
-          d.class_name = m.metadata.class_name;
-          d.score = c.score;
-          d.orientation_bin = k;
-          d.box = OrientedBox::fromCenter(grid.cellCenter(c.cell), fb.length, fb.width, fb.height,
-                                          heading);
-          r.candidates.push_back(std::move(d));
-        }
-        r.class_ms[mi] = detail::msSince(tc);
-      }
-    } catch (...) {
+  for (int p0 = 0; p0 < n_passes; p0 += group) {
+    const int p1 = std::min(n_passes, p0 + group);
+    std::vector<std::pair<int, std::size_t>> tasks;
+    for (int p = p0; p < p1; ++p)
+      for (const std::size_t mi : pass_models[static_cast<std::size_t>(p)])
+        tasks.emplace_back(p, mi);
+    std::stable_sort(tasks.begin(), tasks.end(),
+                     [&](const auto& a, const auto& b) { return work[a.second] > work[b.second]; });
+    const int n_tasks = static_cast<int>(tasks.size());
+#pragma omp parallel num_threads(threads) if (outer)
+    {
+#pragma omp for schedule(dynamic, 1)
+      for (int p = p0; p < p1; ++p) {
+        try {
+          PassResult& r = passes[static_cast<std::size_t>(p)];
+          auto tf = std::chrono::steady_clock::now();
+          VoxelFeatureEstimation<PointT> vfe;
+          vfe.setInputCloud(features_input);
+          vfe.setIndices(kept);
+          vfe.setCellSize(cell_sizes[static_cast<std::size_t>(p / n_bins)]);
+          vfe.setYaw(static_cast<float>(bins.gridYaw(p % n_bins)));
+          vfe.computeFeatureGrid(r.grid);
+          r.features_ms = detail::msSince(tf);
+          r.cells = r.grid.size();
+        } catch (...) {
 #pragma omp critical(vote3deep_detector_failure)
-      if (!failure) failure = std::current_exception();
+          if (!failure) failure = std::current_exception();
+        }
+      }
+#pragma omp for schedule(dynamic, 1)
+      for (int t = 0; t < n_tasks; ++t) {
+        try {
+          const int p = tasks[static_cast<std::size_t>(t)].first;
+          const std::size_t mi = tasks[static_cast<std::size_t>(t)].second;
+          const int k = p % n_bins;
+          PassResult& r = passes[static_cast<std::size_t>(p)];
+          const SparseFeatureGrid& grid = r.grid;
+          const Model& m = models_[mi];
+          r.ran[mi] = 1;
+          auto tc = std::chrono::steady_clock::now();
+          std::vector<ScoredCell> cells;
+          if (!grid.empty())
+            cells = m.network->forwardScores(grid, getScoreThreshold(m.metadata.class_name),
+                                             &r.stats[mi]);
+          cells = scoreLocalMaxima(cells);
+          if (cells.size() > detail::kMaxCandidatesPerPass) {
+            std::nth_element(
+                cells.begin(), cells.begin() + detail::kMaxCandidatesPerPass, cells.end(),
+                [](const ScoredCell& a, const ScoredCell& b) { return a.score > b.score; });
+            cells.resize(detail::kMaxCandidatesPerPass);
+          }
+          const ObjectBox& fb = m.metadata.detectionBox();
+          const float heading = static_cast<float>(bins.heading(k));
+          for (const ScoredCell& c : cells) {
+            Detection d;
+            d.class_name = m.metadata.class_name;
+            d.score = c.score;
+            d.orientation_bin = k;
+            d.box = OrientedBox::fromCenter(grid.cellCenter(c.cell), fb.length, fb.width, fb.height,
+                                            heading);
+            r.candidates[mi].push_back(std::move(d));
+          }
+          r.class_ms[mi] = detail::msSince(tc);
+        } catch (...) {
+#pragma omp critical(vote3deep_detector_failure)
+          if (!failure) failure = std::current_exception();
+        }
+      }
     }
+    for (int p = p0; p < p1; ++p) passes[static_cast<std::size_t>(p)].grid = SparseFeatureGrid();
   }
   if (!outer) omp_set_num_threads(saved_threads);
   if (failure) {
@@ -514,7 +561,8 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
         acc[l].seconds += s[l].seconds;
       }
     }
-    candidates.insert(candidates.end(), r.candidates.begin(), r.candidates.end());
+    for (const std::vector<Detection>& c : r.candidates)  // pass, then model order
+      candidates.insert(candidates.end(), c.begin(), c.end());
   }
   timing_.candidates = candidates.size();
   detections = nonMaximumSuppression(std::move(candidates), nms_overlaps_, kDefaultNmsOverlap,
