@@ -1,6 +1,6 @@
 // model_directory.h: loading a folder of model files (the apps' --models) and the refinement
-// options that override the models' refinements.  Header-only, for the apps (vote3deep_detect,
-// vote3deep_demo) and the ROS node.
+// options that override the models' refinements (applied by detector_options.h).  Header-only, for
+// the apps (vote3deep_detect, vote3deep_demo) and the ROS node.
 #pragma once
 
 #include <algorithm>
@@ -20,9 +20,10 @@ namespace app {
 /// name; a model whose file names no refinement gets its class's default (refinementOrDefault:
 /// what the apps gave every model before files carried one).  Throws IoError if dir is not a
 /// folder, ModelFileError for a bad model, and UsageError if a wanted class has no model or two
-/// models share a class.
+/// models share a class; `classes_option` is how the front end spells the class list.
 inline std::vector<Model> loadModelDirectory(const std::string& dir,
-                                             const std::set<std::string>& classes) {
+                                             const std::set<std::string>& classes,
+                                             const std::string& classes_option = "--classes") {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw IoError(dir, "model folder not found");
@@ -42,7 +43,8 @@ inline std::vector<Model> loadModelDirectory(const std::string& dir,
     out.push_back(std::move(m));
   }
   for (const std::string& c : classes)
-    if (!found.count(c)) throw UsageError(dir + ": no model for class '" + c + "' (--classes)");
+    if (!found.count(c))
+      throw UsageError(dir + ": no model for class '" + c + "' (" + classes_option + ")");
   if (out.empty()) throw IoError(dir, "no *.v3dmodel files");
   return out;
 }
@@ -71,22 +73,6 @@ inline void addRefinementOptions(boost::program_options::options_description& op
       "classes whose boxes (heading, size, centre) are fitted to the faces of them the sensor "
       "sees, with their model's size prior (KITTI's label sizes for Car, Pedestrian and Cyclist "
       "models without one), or 'none' (default: the models'; docs/detection.md: box fit)");
-}
-
-/// Applies the refinement options the user gave to the detector (the others keep the models'
-/// refinements, set by configureFromModels).  A value given must name classes of the loaded
-/// models, as --classes must: "car" or "Truck" is a usage error, not a silent "none".
-template <typename Detector>
-void applyRefinementOptions(Detector& detector, const boost::program_options::variables_map& vm,
-                            const RefinementOptions& r, const std::vector<Model>& models) {
-  std::set<std::string> loaded;
-  for (const Model& m : models) loaded.insert(m.metadata.class_name);
-  if (vm.count("refine-heading"))
-    detector.setHeadingRefinement(parseRefinedClasses("--refine-heading", r.heading, &loaded));
-  if (vm.count("refine-centre"))
-    detector.setCentreRefinement(parseRefinedClasses("--refine-centre", r.centre, &loaded));
-  if (vm.count("refine-box"))
-    detector.setBoxFit(parseRefinedClasses("--refine-box", r.box, &loaded));
 }
 
 }  // namespace app

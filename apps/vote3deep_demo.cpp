@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "app_common.h"
+#include "detector_options.h"
 #include "intensity_options.h"
 #include "model_directory.h"
 #include "pcl_vote3deep/detection/kitti_results.h"
@@ -89,38 +90,30 @@ int body(int argc, char** argv) {
   if (image_file.empty()) image_file = sibling(frame, "image_2", ".png");
   if (labels_file.empty()) labels_file = sibling(frame, "label_2", ".txt");
   if (prefix.empty()) prefix = fs::path(frame).stem().string();
-  if (models_dir.empty()) models_dir = bundledModelDirectory();
 
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
   {
     app::InputScope scope(frame);
     app::requireIntensity(frame, loadPointCloud(frame, *cloud), *cloud, intensity_constant);
   }
-  std::vector<Model> models;
-  {
-    app::InputScope scope(models_dir);
-    std::set<std::string> wanted;
-    if (!classes.empty())
-      for (const std::string& c : app::parseNameList("--classes", classes)) wanted.insert(c);
-    models = app::loadModelDirectory(models_dir, wanted);
-  }
+  app::DetectorOptions options;
+  options.models_dir = models_dir;
+  if (!classes.empty())
+    for (const std::string& c : app::parseNameList("--classes", classes)) options.classes.insert(c);
+  options.orientations = orientations;
+  options.threads = threads;
+  options.intensity_scale = intensity_scale;
+  app::setRefinementOptions(options, vm, refine);
+  if (!threshold_text.empty()) options.threshold = app::parseReal("--threshold", threshold_text);
+  const std::vector<Model> models = app::loadDetectorModels(options);
   std::optional<KittiCalibration> calib;
   if (!calib_file.empty()) calib = KittiCalibration::load(calib_file);
   std::vector<KittiObject> labels;
   if (!labels_file.empty()) labels = readKittiLabels(labels_file);
 
   Vote3DeepDetector<pcl::PointXYZI> detector;
-  detector.setModels(models);  // configureFromModels: each model's own defaults
-  if (orientations > 0) detector.setNumOrientations(orientations);
-  detector.setNumThreads(threads);
-  detector.setIntensityScale(intensity_scale);
-  app::applyRefinementOptions(detector, vm, refine, models);
+  app::configureDetector(detector, models, options);
   const int top = app::parseInteger<int>("--top", top_text, 0, 1 << 20);
-  if (!threshold_text.empty()) {
-    const double t = app::parseReal("--threshold", threshold_text);
-    for (const Model& m : models)
-      detector.setScoreThreshold(m.metadata.class_name, static_cast<float>(t));
-  }
   // With a calibration: the camera's view in, the --top best of the detections that project
   // into the image out; without one, the --top best of all.
   detector.setInputCloud(cloud);

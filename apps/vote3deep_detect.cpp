@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "app_common.h"
+#include "detector_options.h"
 #include "intensity_options.h"
 #include "model_directory.h"
 #include "pcl_vote3deep/detection/detection_json.h"
@@ -47,6 +48,7 @@
 #include "pcl_vote3deep/io/kitti_label.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 #include "process_memory.h"
+#include "usable_points_warning.h"
 
 namespace po = boost::program_options;
 namespace fs = std::filesystem;
@@ -117,20 +119,14 @@ std::string fmtMs(const RunningStat& s) {
   return b;
 }
 
-/// The command line, parsed and checked.  The refinement options are kept as given, because
-/// their check needs the loaded models (app::applyRefinementOptions).
+/// The command line, parsed and checked.  The detector's options (detector_options.h) keep the
+/// refinement lists as given, because their check needs the loaded models.
 struct Options {
   std::vector<std::string> inputs;
-  std::string output, models_dir, calib, stats_file;
-  std::set<std::string> classes;  ///< empty: every class of the models folder
-  bool json = false;              ///< --format json
-  int orientations = 0, threads = 0, shard_k = 0, shard_n = 1;
-  app::RefinementOptions refine;
-  po::variables_map vm;
-  std::optional<std::array<double, 6>> crop;
-  std::optional<double> nms_overlap, threshold;
-  NmsOverlap nms_measure = NmsOverlap::kBev;
-  float intensity_scale = 1.0f;
+  std::string output, calib, stats_file;
+  bool json = false;  ///< --format json
+  int shard_k = 0, shard_n = 1;
+  app::DetectorOptions det;
   std::optional<float> intensity_constant;
   bool overwrite = false;
 };
@@ -162,7 +158,7 @@ std::optional<Options> parseOptions(int argc, char** argv, const std::string& cr
       "kitti: KITTI result lines (camera frame; needs --calib for KITTI's own frame, else "
       "KITTI's axes without a calibration: x = -y_sensor, y = -z_sensor, z = x_sensor, 2D box "
       "0); json: sensor-frame boxes (x forward, y left, z up), class, score")(
-      "models,m", po::value(&o.models_dir),
+      "models,m", po::value(&o.det.models_dir),
       "folder of *.v3dmodel files (default: the bundled models)")(
       "calib,c", po::value(&o.calib),
       "KITTI calib folder (calib/<id>.txt) or one calib file for all frames: crops to the "
@@ -186,18 +182,21 @@ std::optional<Options> parseOptions(int argc, char** argv, const std::string& cr
       app::kIntensityScaleHelp)("intensity-constant", po::value(&intensity_constant_text),
                                 app::kIntensityConstantHelp)("input", po::value(&o.inputs),
                                                              "clouds and folders");
-  app::addRefinementOptions(opts, o.refine);
+  app::RefinementOptions refine;
+  app::addRefinementOptions(opts, refine);
   po::positional_options_description pos;
   pos.add("input", -1);
-  if (!app::parseCommandLine(argc, argv, opts, pos, o.vm)) return std::nullopt;
+  po::variables_map vm;
+  if (!app::parseCommandLine(argc, argv, opts, pos, vm)) return std::nullopt;
+  app::setRefinementOptions(o.det, vm, refine);
   if (o.inputs.empty()) throw UsageError("no INPUT given");
   if (o.output.empty()) throw UsageError("-o/--output DIR is required");
   if (format != "kitti" && format != "json")
     throw UsageError("--format '" + format + "' is neither kitti nor json");
   o.json = format == "json";
-  o.orientations = app::parseInteger<int>("--orientations", orientations_text, 0, 360);
-  o.threads = app::parseThreads("--threads", threads_text);
-  o.intensity_scale = app::parseIntensityScale("--intensity-scale", intensity_scale_text);
+  o.det.orientations = app::parseInteger<int>("--orientations", orientations_text, 0, 360);
+  o.det.threads = app::parseThreads("--threads", threads_text);
+  o.det.intensity_scale = app::parseIntensityScale("--intensity-scale", intensity_scale_text);
   o.intensity_constant =
       app::parseIntensityConstant("--intensity-constant", intensity_constant_text);
   if (!shard.empty()) {
@@ -207,37 +206,17 @@ std::optional<Options> parseOptions(int argc, char** argv, const std::string& cr
     o.shard_k = app::parseInteger<int>("--shard", shard.substr(0, slash), 0, o.shard_n - 1);
   }
   if (!classes.empty())
-    for (const std::string& c : app::parseNameList("--classes", classes)) o.classes.insert(c);
+    for (const std::string& c : app::parseNameList("--classes", classes)) o.det.classes.insert(c);
   if (!crop.empty()) {
     const std::vector<double> c = app::parseCrop("--crop", crop);
-    o.crop = std::array<double, 6>{c[0], c[1], c[2], c[3], c[4], c[5]};
+    o.det.crop = std::array<double, 6>{c[0], c[1], c[2], c[3], c[4], c[5]};
   }
   if (nms_measure != "bev" && nms_measure != "3d")
     throw UsageError("--nms '" + nms_measure + "' is neither bev nor 3d");
-  o.nms_measure = nms_measure == "bev" ? NmsOverlap::kBev : NmsOverlap::k3d;
-  if (!nms_text.empty()) o.nms_overlap = app::parseReal("--nms-overlap", nms_text, 0, 1);
-  if (!threshold_text.empty()) o.threshold = app::parseReal("--threshold", threshold_text);
+  o.det.nms_measure = nms_measure == "bev" ? NmsOverlap::kBev : NmsOverlap::k3d;
+  if (!nms_text.empty()) o.det.nms_overlap = app::parseReal("--nms-overlap", nms_text, 0, 1);
+  if (!threshold_text.empty()) o.det.threshold = app::parseReal("--threshold", threshold_text);
   return o;
-}
-
-/// The detector with `models` and their defaults, overridden by the options that were given.
-void configureDetector(Vote3DeepDetector<pcl::PointXYZI>& detector,
-                       const std::vector<Model>& models, const Options& o) {
-  detector.setModels(models);  // configureFromModels: each model's own defaults
-  if (o.orientations > 0) detector.setNumOrientations(o.orientations);
-  detector.setNumThreads(o.threads);
-  detector.setIntensityScale(o.intensity_scale);
-  app::applyRefinementOptions(detector, o.vm, o.refine, models);
-  if (o.crop) {
-    const std::array<double, 6>& c = *o.crop;
-    detector.setCropBox(Eigen::Vector3d(c[0], c[1], c[2]).cast<float>(),
-                        Eigen::Vector3d(c[3], c[4], c[5]).cast<float>());
-  }
-  if (o.nms_overlap) detector.setNmsOverlap(*o.nms_overlap);
-  detector.setNmsMeasure(o.nms_measure);
-  if (o.threshold)
-    for (const Model& m : models)
-      detector.setScoreThreshold(m.metadata.class_name, static_cast<float>(*o.threshold));
 }
 
 /// --calib: one calibration for every frame, a folder of calib/<id>.txt, or none.
@@ -417,13 +396,8 @@ int body(int argc, char** argv) {
   if (!parsed) return app::kExitSuccess;
   const Options& opt = *parsed;
 
-  const std::string models_dir = opt.models_dir.empty() ? bundledModelDirectory() : opt.models_dir;
-  std::vector<Model> models;
-  {
-    app::InputScope scope(models_dir);
-    models = app::loadModelDirectory(models_dir, opt.classes);
-  }
-  configureDetector(detector, models, opt);
+  const std::vector<Model> models = app::loadDetectorModels(opt.det);
+  app::configureDetector(detector, models, opt.det);
   const CalibrationSource calibs(opt.calib);
 
   std::vector<UnreadableEntry> unreadable;
@@ -472,12 +446,10 @@ int body(int argc, char** argv) {
       const std::vector<KittiObject> lines = detectFrame(detector, cloud, calib, dets, view_ms);
       const DetectionTiming& t = detector.getLastTiming();
       const std::size_t remain = t.input_points;
-      if (remain == 0 || 10 * remain < load.points_read)
-        app::printWarning(f.path + ": " + std::to_string(load.points_read) + " points read, " +
-                          std::to_string(load.points_dropped) + " dropped (not finite), " +
-                          std::to_string(cloud->size() - remain) + " outside the crop volume" +
-                          (calib ? " or the camera's view" : "") + ", " + std::to_string(remain) +
-                          " remain");
+      if (const std::optional<std::string> w =
+              app::usablePointsWarning(load.points_read, load.points_dropped,
+                                       cloud->size() - remain, remain, calib.has_value()))
+        app::printWarning(f.path + ": " + *w);
       if (opt.json) {
         writeDetectionFrame(out_path, DetectionFrame{f.id, dets});
       } else {
@@ -503,7 +475,7 @@ int body(int argc, char** argv) {
 
   printSummary(tally, failures.count());
   if (!opt.stats_file.empty())
-    writeStats(opt.stats_file, tally, failures.count(), detector, opt.threads);
+    writeStats(opt.stats_file, tally, failures.count(), detector, opt.det.threads);
   return failures.finish(total, "frames");
 }
 

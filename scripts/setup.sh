@@ -28,6 +28,10 @@ if [ "${WITHOUT_ROS:-0}" != 1 ]; then
     libgeometry-msgs-dev libpcl-conversions-dev libnodeletlib-dev libnodeletlib-tools
     python3-genmsg python3-gencpp ros-std-msgs ros-geometry-msgs
     python3-rosmaster python3-roslaunch rosout
+    libdiagnostic-updater-dev libdiagnostic-msgs-dev libdynamic-reconfigure-config-init-mutex-dev
+    python3-dynamic-reconfigure libtf2-ros-dev
+    python3-rosbag python3-rostopic rviz
+    xvfb imagemagick
   )
 fi
 if [ "${WITH_BASELINES:-0}" = 1 ]; then
@@ -57,4 +61,7 @@ cmake --build build -j"${JOBS}"
 
 if [ "${SKIP_DEMO:-0}" != 1 ]; then
   bash scripts/run_demo.sh
+fi
+if [ -f build/ros/setup.bash ]; then
+  echo "== ROS 1 node built: 'source build/ros/setup.bash' puts it on ROS's package path (README)"
 fi

@@ -14,6 +14,7 @@
   <arg name="crop_box" default="" doc="[xmin, ymin, zmin, xmax, ymax, zmax] (empty: the default)"/>
   <arg name="intensity_field" default="" doc="intensity field (empty: intensity, reflectance, ...)"/>
   <arg name="intensity_scale" default="1" doc="the clouds' full intensity scale (library rule); 255 for 8-bit; auto"/>
+  <arg name="target_frame" default="" doc="publish the boxes in this frame (tf2); empty: the input's"/>
   <arg name="nodelet_manager" default="" doc="empty: a node; else the manager to load into"/>
   <arg name="start_manager" default="false" doc="start nodelet_manager here"/>
   <arg name="output" default="screen"/>
@@ -35,5 +36,6 @@
     <rosparam if="$(eval crop_box != '')" param="crop_box" subst_value="true">$(arg crop_box)</rosparam>
     <param if="$(eval intensity_field != '')" name="intensity_field" value="$(arg intensity_field)"/>
     <param name="intensity_scale" value="$(arg intensity_scale)"/>
+    <param if="$(eval target_frame != '')" name="target_frame" value="$(arg target_frame)"/>
   </node>
 </launch>

@@ -30,23 +30,38 @@ struct FieldReader {
   }
 };
 
-/// The field called name, or none; throws if it does not fit in a point or has an unknown
-/// datatype.
+/// The field called name, or none; throws if it does not fit in a point or has a datatype
+/// sensor_msgs/PointField does not define (1-8; PCL's own PCLPointField adds 64-bit integers as
+/// 9 and 10, which a PointCloud2 cannot carry).
 FieldReader findField(const sensor_msgs::PointCloud2& msg, const std::string& name) {
   for (const PointField& f : msg.fields) {
     if (f.name != name) continue;
     const std::optional<pcl_vote3deep::ScalarType> type =
-        pcl_vote3deep::pointFieldScalarType(f.datatype);
+        f.datatype >= PointField::INT8 && f.datatype <= PointField::FLOAT64
+            ? pcl_vote3deep::pointFieldScalarType(f.datatype)
+            : std::nullopt;
     if (!type)
-      throw std::invalid_argument("PointCloud2 field '" + name + "' has unknown datatype " +
-                                  std::to_string(f.datatype));
-    if (f.count < 1 || f.offset + pcl_vote3deep::scalarSize(*type) > msg.point_step)
-      throw std::invalid_argument("PointCloud2 field '" + name + "' (offset " +
-                                  std::to_string(f.offset) + ") does not fit in point_step " +
-                                  std::to_string(msg.point_step));
+      throw PointCloud2Error("datatype", "PointCloud2 field '" + name + "' has unknown datatype " +
+                                             std::to_string(f.datatype) +
+                                             " (sensor_msgs/PointField: 1-8)");
+    if (f.count < 1 || std::size_t(f.offset) + pcl_vote3deep::scalarSize(*type) > msg.point_step)
+      throw PointCloud2Error(
+          "field offset", "PointCloud2 field '" + name + "' (offset " + std::to_string(f.offset) +
+                              ") does not fit in point_step " + std::to_string(msg.point_step));
     return FieldReader{&f, *type};
   }
   return FieldReader();
+}
+
+/// Throws if two fields share a name: which one a reader takes would be a guess.
+void refuseRepeatedNames(const sensor_msgs::PointCloud2& msg) {
+  for (std::size_t i = 0; i < msg.fields.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (msg.fields[i].name == msg.fields[j].name)
+        throw PointCloud2Error("duplicate field",
+                               "PointCloud2 has two fields named '" + msg.fields[i].name +
+                                   "' (offsets " + std::to_string(msg.fields[j].offset) + " and " +
+                                   std::to_string(msg.fields[i].offset) + ")");
 }
 
 std::string fieldNames(const sensor_msgs::PointCloud2& msg) {
@@ -61,18 +76,20 @@ DetectorCloud toDetectorCloud(const sensor_msgs::PointCloud2& msg,
                               const std::string& intensity_field) {
   const pcl_vote3deep::ByteOrder order = msg.is_bigendian ? pcl_vote3deep::ByteOrder::kBigEndian
                                                           : pcl_vote3deep::ByteOrder::kLittleEndian;
+  refuseRepeatedNames(msg);
   const FieldReader fx = findField(msg, "x");
   const FieldReader fy = findField(msg, "y");
   const FieldReader fz = findField(msg, "z");
   if (!fx || !fy || !fz)
-    throw std::invalid_argument(
-        "PointCloud2 without x, y and z fields (fields: " + fieldNames(msg) + ")");
+    throw PointCloud2Error(
+        "fields", "PointCloud2 without x, y and z fields (fields: " + fieldNames(msg) + ")");
   FieldReader fi;
   if (!intensity_field.empty()) {
     fi = findField(msg, intensity_field);
     if (!fi)
-      throw std::invalid_argument("PointCloud2 has no intensity field '" + intensity_field +
-                                  "' (fields: " + fieldNames(msg) + ")");
+      throw PointCloud2Error("intensity field", "PointCloud2 has no intensity field '" +
+                                                    intensity_field +
+                                                    "' (fields: " + fieldNames(msg) + ")");
   } else {
     int best = -1;
     for (const PointField& f : msg.fields) {
@@ -83,18 +100,20 @@ DetectorCloud toDetectorCloud(const sensor_msgs::PointCloud2& msg,
       }
     }
     if (!fi)
-      throw std::invalid_argument(
+      throw PointCloud2Error(
+          "intensity field",
           "PointCloud2 has no intensity field (fields: " + fieldNames(msg) +
-          "); the models need intensity: name the field with the intensity_field parameter");
+              "); the models need intensity: name the field with the intensity_field parameter");
   }
   const std::size_t n = static_cast<std::size_t>(msg.width) * msg.height;
   if (n > 0 && (msg.point_step == 0 ||
                 static_cast<std::size_t>(msg.row_step) < msg.width * std::size_t(msg.point_step) ||
                 msg.data.size() < static_cast<std::size_t>(msg.row_step) * msg.height))
-    throw std::invalid_argument(
-        "PointCloud2 data (" + std::to_string(msg.data.size()) + " bytes) does not hold " +
-        std::to_string(msg.width) + " x " + std::to_string(msg.height) + " points of row_step " +
-        std::to_string(msg.row_step) + ", point_step " + std::to_string(msg.point_step));
+    throw PointCloud2Error("data size", "PointCloud2 data (" + std::to_string(msg.data.size()) +
+                                            " bytes) does not hold " + std::to_string(msg.width) +
+                                            " x " + std::to_string(msg.height) +
+                                            " points of row_step " + std::to_string(msg.row_step) +
+                                            ", point_step " + std::to_string(msg.point_step));
 
   DetectorCloud out;
   out.intensity_field = fi.field->name;
@@ -118,6 +137,8 @@ DetectorCloud toDetectorCloud(const sensor_msgs::PointCloud2& msg,
           std::isfinite(q.intensity)) {
         lo = std::min(lo, q.intensity);
         hi = std::max(hi, q.intensity);
+      } else {
+        ++out.non_finite;
       }
     }
   }

@@ -14,6 +14,10 @@ int main(int argc, char** argv) {
     ros::NodeHandle nh, private_nh("~");
     vote3deep_ros::DetectorNode node(nh, private_nh);
     ros::spin();
+  } catch (const pcl_vote3deep::app::UsageError& e) {
+    // A bad parameter, as the apps' usage errors: exit 2.
+    std::fprintf(stderr, "vote3deep_ros_node: error: %s\n", e.what());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "vote3deep_ros_node: error: %s\n", e.what());
     return 1;

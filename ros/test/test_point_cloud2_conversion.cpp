@@ -5,7 +5,9 @@
 #include <sensor_msgs/PointField.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -107,8 +109,8 @@ sensor_msgs::PointCloud2 makeCloud(const Layout& layout, const std::vector<doubl
 std::string errorOf(const sensor_msgs::PointCloud2& msg, const std::string& field = "") {
   try {
     toDetectorCloud(msg, field);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
+  } catch (const vote3deep_ros::PointCloud2Error& e) {
+    return e.kind() + ": " + e.what();
   }
   return "";
 }
@@ -298,6 +300,165 @@ TEST(PointCloud2Conversion, EmptyAndNonFiniteCloudsConvert) {
   std::memcpy(msg.data.data() + msg.point_step, &nan, 4);  // point 1: x NaN
   const auto out = toDetectorCloud(msg);                   // 300 is on a non-finite point
   EXPECT_FLOAT_EQ(out.raw_max, 0.5f);
+}
+
+// Issue 37 row 5: two fields of one name were read silently (the first one); refused, as the
+// PCD reader refuses repeated names.
+TEST(PointCloud2Conversion, RefusesRepeatedFieldNames) {
+  for (const char* twice : {"x", "intensity", "ring"}) {
+    SCOPED_TRACE(twice);
+    const Layout layout{{{"x", PointField::FLOAT32},
+                         {"y", PointField::FLOAT32},
+                         {"z", PointField::FLOAT32},
+                         {"intensity", PointField::FLOAT32},
+                         {"ring", PointField::UINT16},
+                         {twice, PointField::FLOAT32}}};
+    const std::string e = errorOf(makeCloud(layout, {0.5, 0.25}));
+    EXPECT_NE(
+        e.find("duplicate field: PointCloud2 has two fields named '" + std::string(twice) + "'"),
+        std::string::npos)
+        << e;
+  }
+}
+
+// Issue 37 row 15: datatype 9 (PCL's INT64, which sensor_msgs/PointField does not define) was
+// read as an 8-byte integer and reported as "does not fit in point_step"; it is unknown.
+TEST(PointCloud2Conversion, NamesDatatypesPointFieldDoesNotDefine) {
+  const Layout full{{{"x", PointField::FLOAT32},
+                     {"y", PointField::FLOAT32},
+                     {"z", PointField::FLOAT32},
+                     {"intensity", PointField::FLOAT32}}};
+  for (const std::uint8_t type : {0, 9, 10, 255}) {
+    sensor_msgs::PointCloud2 msg = makeCloud(full, {0.5});
+    msg.fields[3].datatype = type;
+    EXPECT_EQ(errorOf(msg), "datatype: PointCloud2 field 'intensity' has unknown datatype " +
+                                std::to_string(type) + " (sensor_msgs/PointField: 1-8)");
+  }
+}
+
+// The fuzz of PointCloud2 layouts (issue 37): random fields (names drawn from a small set, so
+// names repeat), datatypes 0-11, offsets, counts, strides and data sizes.  Every message either
+// converts -- and then each point equals a plain reading of its bytes -- or is refused with a
+// PointCloud2Error; nothing else (no crash, no other exception, no read outside the data).
+TEST(PointCloud2Conversion, FuzzedLayoutsConvertExactlyOrAreRefused) {
+  std::mt19937 rng(37);
+  auto uniform = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  const char* names[] = {"x", "y", "z", "intensity", "ring", "i", "reflectance"};
+  int converted = 0, refused = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    // A valid layout (x, y, z, an intensity spelling and extras, each of a random datatype, in
+    // random order with random gaps), then random damage: a repeated name, a datatype outside
+    // 1-8, a field moved past the point, a zero count.
+    sensor_msgs::PointCloud2 msg;
+    std::vector<std::string> fields = {"x", "y", "z", names[uniform(3, 6)]};
+    for (int extra = uniform(0, 2); extra > 0; --extra)
+      fields.push_back("extra" + std::to_string(extra));
+    std::shuffle(fields.begin(), fields.end(), rng);
+    std::uint32_t offset = 0;
+    for (const std::string& name : fields) {
+      sensor_msgs::PointField pf;
+      pf.name = name;
+      pf.datatype = static_cast<std::uint8_t>(uniform(1, 8));
+      pf.offset = offset;
+      pf.count = 1;
+      offset += static_cast<std::uint32_t>(sizeOf(pf.datatype) + uniform(0, 3));
+      msg.fields.push_back(pf);
+    }
+    msg.point_step = offset + static_cast<std::uint32_t>(uniform(0, 4));
+    const int damage = uniform(0, 5);
+    sensor_msgs::PointField& victim = msg.fields[static_cast<std::size_t>(uniform(0, 3))];
+    if (damage == 1) msg.fields.push_back(msg.fields[static_cast<std::size_t>(uniform(0, 3))]);
+    if (damage == 2)
+      victim.datatype = static_cast<std::uint8_t>(uniform(0, 1) ? 0 : uniform(9, 255));
+    if (damage == 3) victim.offset = msg.point_step - static_cast<std::uint32_t>(uniform(0, 1));
+    if (damage == 4) victim.count = 0;
+    if (damage == 5) msg.point_step = static_cast<std::uint32_t>(uniform(0, 8));
+    msg.is_bigendian = uniform(0, 1) == 1;
+    msg.point_step = static_cast<std::uint32_t>(uniform(0, 48));
+    msg.width = static_cast<std::uint32_t>(uniform(0, 6));
+    msg.height = static_cast<std::uint32_t>(uniform(0, 3));
+    msg.row_step = static_cast<std::uint32_t>(
+        std::max(0, static_cast<int>(msg.width * msg.point_step) +
+                        (uniform(0, 3) ? uniform(0, 8) : -uniform(1, 4))));
+    const int size = static_cast<int>(msg.row_step * msg.height) +
+                     (uniform(0, 3) ? uniform(0, 6) : -uniform(1, 6));
+    msg.data.resize(static_cast<std::size_t>(std::max(0, size)));
+    for (std::uint8_t& b : msg.data) b = static_cast<std::uint8_t>(uniform(0, 255));
+    vote3deep_ros::DetectorCloud out;
+    try {
+      out = toDetectorCloud(msg);
+    } catch (const vote3deep_ros::PointCloud2Error&) {
+      ++refused;
+      continue;
+    }
+    ++converted;
+    ASSERT_EQ(out.cloud->size(), std::size_t(msg.width) * msg.height);
+    // The plain reading: the named fields (each name once, else refused above), 1-8 only.
+    auto value = [&](const std::string& name, std::size_t point) {
+      for (const sensor_msgs::PointField& f : msg.fields)
+        if (f.name == name) {
+          const std::size_t r = point / msg.width, c = point % msg.width;
+          const std::uint8_t* p =
+              msg.data.data() + r * msg.row_step + c * msg.point_step + f.offset;
+          std::uint8_t bytes[8];
+          const std::size_t n = sizeOf(f.datatype);
+          EXPECT_LE(r * msg.row_step + c * msg.point_step + f.offset + n, msg.data.size());
+          std::memcpy(bytes, p, n);
+          if (msg.is_bigendian) std::reverse(bytes, bytes + n);
+          switch (f.datatype) {
+            case PointField::INT8:
+              return double(*reinterpret_cast<std::int8_t*>(bytes));
+            case PointField::UINT8:
+              return double(bytes[0]);
+            case PointField::INT16: {
+              std::int16_t v;
+              std::memcpy(&v, bytes, 2);
+              return double(v);
+            }
+            case PointField::UINT16: {
+              std::uint16_t v;
+              std::memcpy(&v, bytes, 2);
+              return double(v);
+            }
+            case PointField::INT32: {
+              std::int32_t v;
+              std::memcpy(&v, bytes, 4);
+              return double(v);
+            }
+            case PointField::UINT32: {
+              std::uint32_t v;
+              std::memcpy(&v, bytes, 4);
+              return double(v);
+            }
+            case PointField::FLOAT32: {
+              float v;
+              std::memcpy(&v, bytes, 4);
+              return double(v);
+            }
+            default: {
+              double v;
+              std::memcpy(&v, bytes, 8);
+              return v;
+            }
+          }
+        }
+      ADD_FAILURE() << "no field " << name;
+      return 0.0;
+    };
+    auto same = [](float a, double b) {
+      return (std::isnan(a) && std::isnan(static_cast<float>(b))) || a == static_cast<float>(b);
+    };
+    for (std::size_t i = 0; i < out.cloud->size(); ++i) {
+      const pcl::PointXYZI& q = (*out.cloud)[i];
+      EXPECT_TRUE(same(q.x, value("x", i)));
+      EXPECT_TRUE(same(q.y, value("y", i)));
+      EXPECT_TRUE(same(q.z, value("z", i)));
+      EXPECT_TRUE(same(q.intensity, value(out.intensity_field, i)));
+    }
+  }
+  // Both outcomes occur often enough for the test to mean something.
+  EXPECT_GT(converted, 300);
+  EXPECT_GT(refused, 500);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // the node): publishes KITTI frame 000000 as sensor_msgs/PointCloud2 on `points`, in two field
 // layouts, and checks that the node's `detections` equal the library's detections on the same
 // cloud, and that they and `detections/markers` carry the input's frame_id and stamp.
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
 #include <pcl_conversions/pcl_conversions.h>
 #include <ros/ros.h>
@@ -10,12 +11,19 @@
 #include <visualization_msgs/MarkerArray.h>
 #include <vote3deep_ros/DetectionArray.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <map>
+#include <mutex>
 #include <string>
 #include <vector>
 
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/model_file.h"
+#include "pcl_vote3deep/geometry/order_statistics.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 #include "point_field.h"
 
@@ -148,6 +156,239 @@ TEST(RosNode, PublishesTheLibrarysDetectionsInTheInputsFrame) {
   }
 }
 
+/// Waits until `pub` has a subscriber and each of `subs` a publisher.
+void waitForNode(const ros::Publisher& pub, const std::vector<const ros::Subscriber*>& subs) {
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(90);
+  for (;;) {
+    bool up = pub.getNumSubscribers() > 0;
+    for (const ros::Subscriber* s : subs) up = up && s->getNumPublishers() > 0;
+    if (up || !ros::ok()) return;
+    ASSERT_LT(ros::WallTime::now(), deadline) << "the node did not connect";
+    ros::WallDuration(0.05).sleep();
+  }
+}
+
+/// The bundled full 360-degree KITTI scans (data/kitti_sample, data/kitti_extra) as PointCloud2.
+std::vector<sensor_msgs::PointCloud2> bundledScans() {
+  std::vector<std::string> files;
+  for (const char* dir : {"/kitti_sample/velodyne", "/kitti_extra/velodyne"})
+    for (const auto& e : std::filesystem::directory_iterator(kData + dir))
+      if (e.path().extension() == ".bin") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  std::vector<sensor_msgs::PointCloud2> out;
+  for (const std::string& f : files) {
+    pcl::PointCloud<pcl::PointXYZI> cloud;
+    pcl_vote3deep::loadVelodyneBin(f, cloud);
+    out.emplace_back();
+    pcl::toROSMsg(cloud, out.back());
+    out.back().header.frame_id = "velodyne";
+  }
+  return out;
+}
+
+/// The last status of the node's diagnostics task, as key -> value.
+struct Diagnostics {
+  std::mutex mutex;
+  std::map<std::string, std::string> values;
+  int updates = 0;
+  void onArray(const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
+    for (const diagnostic_msgs::DiagnosticStatus& s : m->status)
+      if (s.name.find("vote3deep detector") != std::string::npos) {
+        std::lock_guard<std::mutex> lock(mutex);
+        values.clear();
+        for (const diagnostic_msgs::KeyValue& kv : s.values) values[kv.key] = kv.value;
+        ++updates;
+      }
+  }
+  double number(const std::string& key) {
+    std::lock_guard<std::mutex> lock(mutex);
+    const auto it = values.find(key);
+    EXPECT_NE(it, values.end()) << "no diagnostic value '" << key << "'";
+    return it == values.end() ? -1.0 : std::atof(it->second.c_str());
+  }
+};
+
+// Issue 35 item 4: real 360-degree scans at 10 Hz (VOTE3DEEP_RATE_SECONDS, default 20 s) to the
+// node.  Asserted is the mechanism, not a speed: every cloud that reached the node is processed,
+// dropped as stale or refused (counted, in /diagnostics); the newest cloud is always detected on;
+// and no latency exceeds what one cloud in progress plus the cloud's own detection can take
+// (twice the node's longest detector time, plus a second for transport and conversion), which a
+// backlog would break.  The processed share and the latency are printed (and measured with the
+// machine in docs/ros.md by ros/bench/ros_rate_benchmark.sh).
+TEST(RosRate, KeepsUpAtTenHertzWithoutBacklog) {
+  ros::NodeHandle nh;
+  std::mutex mutex;
+  std::vector<double> latency_ms;
+  std::vector<ros::Time> stamps;
+  ros::Subscriber detections_sub = nh.subscribe<vote3deep_ros::DetectionArray>(
+      "detections", 1000, [&](const vote3deep_ros::DetectionArray::ConstPtr& m) {
+        const ros::Time now = ros::Time::now();
+        std::lock_guard<std::mutex> lock(mutex);
+        latency_ms.push_back((now - m->header.stamp).toSec() * 1e3);
+        stamps.push_back(m->header.stamp);
+      });
+  Diagnostics diagnostics;
+  ros::Subscriber diagnostics_sub =
+      nh.subscribe("/diagnostics", 100, &Diagnostics::onArray, &diagnostics);
+  ros::Publisher points_pub = nh.advertise<sensor_msgs::PointCloud2>("points", 1);
+  ros::AsyncSpinner spinner(2);  // receive times not delayed by the publishing loop
+  spinner.start();
+  waitForNode(points_pub, {&detections_sub, &diagnostics_sub});
+  std::vector<sensor_msgs::PointCloud2> scans = bundledScans();
+  ASSERT_GE(scans.size(), 10u);
+
+  const char* seconds_env = std::getenv("VOTE3DEEP_RATE_SECONDS");
+  const double seconds = seconds_env ? std::atof(seconds_env) : 20.0;
+  const int n = static_cast<int>(std::lround(10.0 * seconds));
+  ros::WallRate rate(10.0);
+  ros::Time last_stamp;
+  for (int k = 0; k < n && ros::ok(); ++k) {
+    sensor_msgs::PointCloud2& msg = scans[static_cast<std::size_t>(k) % scans.size()];
+    msg.header.stamp = last_stamp = ros::Time::now();
+    points_pub.publish(msg);
+    rate.sleep();
+  }
+  // The newest cloud is never dropped: its detections come.
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(60);
+  for (;;) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!stamps.empty() && stamps.back() == last_stamp) break;
+    }
+    ASSERT_LT(ros::WallTime::now(), deadline) << "the last cloud's detections did not come";
+    ros::WallDuration(0.05).sleep();
+  }
+  // A diagnostics update after the last detection (published every second).
+  const int seen = diagnostics.updates;
+  while (diagnostics.updates < seen + 2) {
+    ASSERT_LT(ros::WallTime::now(), deadline + ros::WallDuration(10)) << "no diagnostics";
+    ros::WallDuration(0.05).sleep();
+  }
+  const double received = diagnostics.number("clouds received");
+  const double processed = diagnostics.number("clouds processed");
+  const double dropped = diagnostics.number("clouds dropped (stale)");
+  const double refused = diagnostics.number("clouds refused");
+  const double detector_max = diagnostics.number("detector max (ms)");
+  std::lock_guard<std::mutex> lock(mutex);
+  EXPECT_EQ(refused, 0);
+  // The callback never blocks, so the subscriber's queue of one loses (almost) nothing.
+  EXPECT_GE(received, 0.95 * n);
+  EXPECT_LE(received, n);
+  EXPECT_EQ(processed + dropped + refused, received);
+  EXPECT_EQ(static_cast<double>(stamps.size()), processed);
+  for (std::size_t i = 1; i < stamps.size(); ++i)
+    EXPECT_GT(stamps[i], stamps[i - 1]) << "detections out of order (an old cloud after a newer)";
+  const double bound = 2.0 * detector_max + 1000.0;
+  const double worst = *std::max_element(latency_ms.begin(), latency_ms.end());
+  EXPECT_LE(worst, bound) << "a backlog: latency beyond one cloud in progress plus its own";
+  std::printf(
+      "RosRate: %d clouds published at 10 Hz for %.0f s: %.0f received, %.0f processed (%.1f %%), "
+      "%.0f dropped (stale); latency median %.1f ms, max %.1f ms (bound %.1f ms); detector max "
+      "%.1f ms\n",
+      n, seconds, received, processed, 100.0 * processed / n, dropped,
+      pcl_vote3deep::median(latency_ms), worst, bound, detector_max);
+}
+
+/// A cloud of `points` KITTI points in PCL's layout with the given field changes.
+sensor_msgs::PointCloud2 pclLayout(const pcl::PointCloud<pcl::PointXYZI>& cloud) {
+  sensor_msgs::PointCloud2 msg;
+  pcl::toROSMsg(cloud, msg);
+  msg.header.frame_id = "velodyne";
+  return msg;
+}
+
+// Issue 37 rows 5, 9, 15, 17: several kinds of bad cloud within a few seconds.  The node logs
+// each kind (throttled per kind, not one line for all), the ~intensity_scale hint only on the
+// intensity error; run_ros_test.sh bad_clouds checks its log.
+TEST(RosBadClouds, EachKindIsLogged) {
+  ros::NodeHandle nh;
+  ros::Publisher points_pub = nh.advertise<sensor_msgs::PointCloud2>("points", 10);
+  ros::Subscriber detections_sub = nh.subscribe<vote3deep_ros::DetectionArray>(
+      "detections", 10,
+      boost::function<void(const vote3deep_ros::DetectionArray::ConstPtr&)>(
+          [](const vote3deep_ros::DetectionArray::ConstPtr&) {}));
+  waitForNode(points_pub, {&detections_sub});
+  const pcl::PointCloud<pcl::PointXYZI>::Ptr cloud = frame();
+  pcl::PointCloud<pcl::PointXYZI> small(*cloud);
+  small.resize(2000);
+  small.width = 2000;
+  std::vector<sensor_msgs::PointCloud2> bad;
+  {  // 0-255 intensity as UINT8 (the node's ~intensity_scale is 1 in this test)
+    sensor_msgs::PointCloud2 m;
+    using sensor_msgs::PointField;
+    vote3deep_ros_test::addPointField(m, "x", 0, PointField::FLOAT32);
+    vote3deep_ros_test::addPointField(m, "y", 4, PointField::FLOAT32);
+    vote3deep_ros_test::addPointField(m, "z", 8, PointField::FLOAT32);
+    vote3deep_ros_test::addPointField(m, "intensity", 12, PointField::UINT8);
+    m.point_step = 16;
+    m.width = static_cast<std::uint32_t>(small.size());
+    m.height = 1;
+    m.row_step = m.point_step * m.width;
+    m.data.assign(m.row_step, 0);
+    for (std::size_t i = 0; i < small.size(); ++i) {
+      std::memcpy(m.data.data() + i * 16, &small[i].x, 12);
+      m.data[i * 16 + 12] = static_cast<std::uint8_t>(std::lround(small[i].intensity * 255));
+    }
+    m.header.frame_id = "uint8_intensity";
+    bad.push_back(m);
+  }
+  {
+    sensor_msgs::PointCloud2 m = pclLayout(small);
+    m.row_step -= 4;
+    m.header.frame_id = "short_row_step";
+    bad.push_back(m);
+  }
+  {
+    sensor_msgs::PointCloud2 m = pclLayout(small);
+    m.point_step = 0;
+    m.header.frame_id = "point_step_zero";
+    bad.push_back(m);
+  }
+  {
+    sensor_msgs::PointCloud2 m = pclLayout(small);
+    sensor_msgs::PointField f = m.fields[0];  // x again, at y's offset
+    f.offset = 4;
+    m.fields.push_back(f);
+    m.header.frame_id = "two_x";
+    bad.push_back(m);
+  }
+  {
+    sensor_msgs::PointCloud2 m = pclLayout(small);
+    for (sensor_msgs::PointField& f : m.fields)
+      if (f.name == "intensity") f.datatype = 9;
+    m.header.frame_id = "datatype_9";
+    bad.push_back(m);
+  }
+  {  // int32 millimetres
+    sensor_msgs::PointCloud2 m;
+    using sensor_msgs::PointField;
+    vote3deep_ros_test::addPointField(m, "x", 0, PointField::INT32);
+    vote3deep_ros_test::addPointField(m, "y", 4, PointField::INT32);
+    vote3deep_ros_test::addPointField(m, "z", 8, PointField::INT32);
+    vote3deep_ros_test::addPointField(m, "intensity", 12, PointField::FLOAT32);
+    m.point_step = 16;
+    m.width = static_cast<std::uint32_t>(cloud->size());
+    m.height = 1;
+    m.row_step = m.point_step * m.width;
+    m.data.assign(m.row_step, 0);
+    for (std::size_t i = 0; i < cloud->size(); ++i) {
+      const std::int32_t mm[3] = {static_cast<std::int32_t>(std::lround((*cloud)[i].x * 1000)),
+                                  static_cast<std::int32_t>(std::lround((*cloud)[i].y * 1000)),
+                                  static_cast<std::int32_t>(std::lround((*cloud)[i].z * 1000))};
+      std::memcpy(m.data.data() + i * 16, mm, 12);
+      std::memcpy(m.data.data() + i * 16 + 12, &(*cloud)[i].intensity, 4);
+    }
+    m.header.frame_id = "int32_millimetres";
+    bad.push_back(m);
+  }
+  for (sensor_msgs::PointCloud2& m : bad) {
+    m.header.stamp = ros::Time::now();
+    points_pub.publish(m);
+    ros::spinOnce();
+    ros::WallDuration(1.0).sleep();  // each reaches the node's detection thread
+  }
+  ros::WallDuration(2.0).sleep();
+}
 }  // namespace
 
 int main(int argc, char** argv) {
