@@ -196,6 +196,7 @@ DetectorNode::~DetectorNode() {
     stop_ = true;
   }
   cloud_ready_.notify_all();
+  stopping_.notify_all();
   if (watch_thread_.joinable()) watch_thread_.join();
   if (detection_thread_.joinable()) detection_thread_.join();
 }
@@ -243,13 +244,15 @@ void DetectorNode::onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
 void DetectorNode::detectionLoop() {
   for (;;) {
     sensor_msgs::PointCloud2ConstPtr msg;
+    Clock::time_point arrived;
     {
       std::unique_lock<std::mutex> lock(cloud_mutex_);
       cloud_ready_.wait(lock, [this] { return stop_ || pending_cloud_; });
       if (stop_) return;
       msg.swap(pending_cloud_);
+      arrived = pending_since_;
     }
-    process(msg);
+    process(msg, arrived);
   }
 }
 
@@ -263,7 +266,8 @@ void DetectorNode::logError(const std::string& kind, const std::string& text) {
   ROS_ERROR_STREAM(text);
 }
 
-void DetectorNode::process(const sensor_msgs::PointCloud2ConstPtr& msg) {
+void DetectorNode::process(const sensor_msgs::PointCloud2ConstPtr& msg,
+                           Clock::time_point arrived) {
   const auto start = Clock::now();
   DetectorCloud input;
   std::vector<pcl_vote3deep::Detection> detections;
@@ -334,9 +338,11 @@ void DetectorNode::process(const sensor_msgs::PointCloud2ConstPtr& msg) {
     markers_publisher_.publish(toMarkerArray(header, detections));
   }
   const auto published = Clock::now();
-  const double latency_ms = msg->header.stamp.isZero()
-                                ? milliseconds(published - start)
-                                : (ros::Time::now() - msg->header.stamp).toSec() * 1e3;
+  // From the stamp (the sensor's time) where it is plausible, else from the cloud's arrival.
+  const double stamp_age_ms = (ros::Time::now() - msg->header.stamp).toSec() * 1e3;
+  const double latency_ms = stamp_age_ms >= 0 && stamp_age_ms < 60e3
+                                ? stamp_age_ms
+                                : milliseconds(published - arrived);
   ROS_DEBUG(
       "vote3deep: cloud %u in '%s': %zu points (%zu in the crop volume), %zu detections, "
       "%.1f ms (conversion %.1f, detector %.1f, publishing %.1f), latency %.1f ms",
@@ -413,7 +419,7 @@ void DetectorNode::watchLoop() {
   for (;;) {
     {
       std::unique_lock<std::mutex> lock(cloud_mutex_);
-      if (cloud_ready_.wait_for(lock, std::chrono::milliseconds(100), [this] { return stop_; }))
+      if (stopping_.wait_for(lock, std::chrono::milliseconds(100), [this] { return stop_; }))
         return;
     }
     const double now = wallSeconds();

@@ -90,7 +90,8 @@ int run(int argc, char** argv) {
   ros::AsyncSpinner spinner(1);  // arrival times not delayed by the publishing loop
   spinner.start();
   const ros::WallTime subscribed_by = ros::WallTime::now() + ros::WallDuration(wait);
-  while (pub.getNumSubscribers() == 0 || sub.getNumPublishers() == 0) {
+  // Without --no-wait the detections are waited for, so their publisher must be there too.
+  while (pub.getNumSubscribers() == 0 || (!no_wait && sub.getNumPublishers() == 0)) {
     if (!ros::ok() || ros::WallTime::now() > subscribed_by)
       throw std::runtime_error("no node subscribed to " + pub.getTopic() + " within " + wait_text +
                                " s");

@@ -10,7 +10,8 @@
 // detection thread and returns; the thread always takes the newest cloud, and a cloud replaced
 // before the thread took it is dropped and counted (stale), so there is never a backlog.  Counts,
 // latency (header stamp to publication) and detector time go to /diagnostics
-// (diagnostic_updater) and to the log every ~log_period seconds.  A thread watches the ROS
+// (diagnostic_updater) and to the log every ~log_period seconds; the latency is measured from the
+// header stamp where that lies less than a minute back, else from the cloud's arrival.  A thread watches the ROS
 // master: when it goes away the node logs it, and when a master is back (a new process) the node
 // registers its topics with it again and logs that.
 //
@@ -105,7 +106,9 @@ class DetectorNode {
 
   void connect();  ///< advertises and subscribes (again after a master restart)
   void detectionLoop();
-  void process(const sensor_msgs::PointCloud2ConstPtr& msg);
+  /// Detects on one cloud (arrived: when onCloud took it) and publishes the results.
+  void process(const sensor_msgs::PointCloud2ConstPtr& msg,
+               std::chrono::steady_clock::time_point arrived);
   void watchLoop();  ///< the master watch, diagnostics and the periodic log line
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
   void logSummary();
@@ -128,7 +131,8 @@ class DetectorNode {
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
 
   std::mutex cloud_mutex_;  ///< pending_cloud_, stop_
-  std::condition_variable cloud_ready_;
+  std::condition_variable cloud_ready_;  ///< a cloud for the detection thread (or stop_)
+  std::condition_variable stopping_;     ///< stop_, for the watch thread
   sensor_msgs::PointCloud2ConstPtr pending_cloud_;
   std::chrono::steady_clock::time_point pending_since_;
   bool stop_ = false;
