@@ -146,7 +146,7 @@ case "$mode" in
     source "$build/ros/setup.bash"
     start_master
     display=:$((100 + port % 800))
-    Xvfb "$display" -screen 0 1280x1024x24 -nolisten tcp >"$work/xvfb.log" 2>&1 &
+    Xvfb "$display" -screen 0 1200x900x24 +extension GLX +render -nolisten tcp >"$work/xvfb.log" 2>&1 &
     pids+=($!)
     export DISPLAY=$display
     for _ in $(seq 100); do xdpyinfo >/dev/null 2>&1 && break; sleep 0.1; done
@@ -157,21 +157,37 @@ case "$mode" in
     timeout -s INT 280 roslaunch vote3deep_ros vote3deep_rviz.launch start_detector:=false \
       >"$work/rviz.log" 2>&1 &
     pids+=($!)
-    count() {  # count PNG: "grey green" pixel counts (cloud grey; the Car's green)
+    count() {  # count PNG: "grey green" pixels inside RViz's 3D view (the cloud grey, the Car's
+      # green); the view is the bounding box of its background colour (20, 20, 20), so the
+      # window's widgets (icons, check marks) do not count.
       convert "$1" ppm:- | /usr/bin/python3 -c "
 import sys
 data = sys.stdin.buffer.read()
-# P6 header: magic, width, height, maxval, then RGB bytes.
-parts = data.split(maxsplit=4)
+parts = data.split(maxsplit=4)  # P6, width, height, maxval, RGB bytes
 w, h = int(parts[1]), int(parts[2])
 px = parts[4][-3 * w * h:]
+rows, cols = [0] * h, [0] * w
+for y in range(0, h, 2):
+    row = px[3 * w * y:3 * w * (y + 1)]
+    for x in range(0, w, 2):
+        r, g, b = row[3 * x], row[3 * x + 1], row[3 * x + 2]
+        if abs(r - 20) <= 3 and abs(g - 20) <= 3 and abs(b - 20) <= 3:
+            rows[y] += 1
+            cols[x] += 1
+# The view: the rows and columns that are mostly background (text pixels elsewhere are few).
+ys = [y for y in range(h) if rows[y] > 0.1 * w]
+xs = [x for x in range(w) if cols[x] > 0.1 * h]
+x0, x1 = (xs[0], xs[-1]) if xs else (0, -1)
+y0, y1 = (ys[0], ys[-1]) if ys else (0, -1)
 grey = green = 0
-for i in range(0, len(px), 3):
-    r, g, b = px[i], px[i + 1], px[i + 2]
-    if g > 120 and g > r + 50 and g > b + 50:
-        green += 1
-    elif r > 120 and abs(r - g) < 12 and abs(g - b) < 12:
-        grey += 1
+for y in range(y0, y1 + 1):
+    row = px[3 * w * y:3 * w * (y + 1)]
+    for x in range(x0, x1 + 1):
+        r, g, b = row[3 * x], row[3 * x + 1], row[3 * x + 2]
+        if g > 120 and g > r + 50 and g > b + 50:
+            green += 1
+        elif r > 120 and abs(r - g) < 12 and abs(g - b) < 12:
+            grey += 1
 print(grey, green)"
     }
     # RViz up and drawing the cloud (its grey points), no boxes yet.
@@ -183,6 +199,7 @@ print(grey, green)"
     done
     echo "RViz, cloud only: $grey grey pixels, $green green"
     [ "$grey" -gt 2000 ] || { echo "RViz shows no cloud"; exit 1; }
+    cp "$work/cloud.png" "$build/ros/test/ros_rviz_cloud_only.png"
     [ "$green" -lt 50 ] || { echo "green before any detection"; exit 1; }
     # The node: its boxes appear in RViz.
     timeout -s INT 240 roslaunch vote3deep_ros vote3deep.launch threads:=2 >"$work/node.log" 2>&1 &
