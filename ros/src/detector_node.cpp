@@ -266,8 +266,7 @@ void DetectorNode::logError(const std::string& kind, const std::string& text) {
   ROS_ERROR_STREAM(text);
 }
 
-void DetectorNode::process(const sensor_msgs::PointCloud2ConstPtr& msg,
-                           Clock::time_point arrived) {
+void DetectorNode::process(const sensor_msgs::PointCloud2ConstPtr& msg, Clock::time_point arrived) {
   const auto start = Clock::now();
   DetectorCloud input;
   std::vector<pcl_vote3deep::Detection> detections;
@@ -340,9 +339,8 @@ void DetectorNode::process(const sensor_msgs::PointCloud2ConstPtr& msg,
   const auto published = Clock::now();
   // From the stamp (the sensor's time) where it is plausible, else from the cloud's arrival.
   const double stamp_age_ms = (ros::Time::now() - msg->header.stamp).toSec() * 1e3;
-  const double latency_ms = stamp_age_ms >= 0 && stamp_age_ms < 60e3
-                                ? stamp_age_ms
-                                : milliseconds(published - arrived);
+  const double latency_ms =
+      stamp_age_ms >= 0 && stamp_age_ms < 60e3 ? stamp_age_ms : milliseconds(published - arrived);
   ROS_DEBUG(
       "vote3deep: cloud %u in '%s': %zu points (%zu in the crop volume), %zu detections, "
       "%.1f ms (conversion %.1f, detector %.1f, publishing %.1f), latency %.1f ms",

@@ -1,6 +1,6 @@
 # Tests of the ROS node.  test_ros_messages needs no ROS master; the ros_<mode> tests start a
-# real rosmaster on a free loopback port (run_ros_test.sh: modes node, nodelet, rate, bad_clouds,
-# restart, refusals), the node or a nodelet manager with the nodelet, and test_ros_client, which
+# real rosmaster on a free loopback port (run_ros_test.sh: modes node, nodelet, rate, reconfigure,
+# target_frame, bad_clouds, restart, refusals), the node or a nodelet manager with the nodelet, and test_ros_client, which
 # publishes KITTI frames as PointCloud2 and checks what comes back.
 vote3deep_add_gtest(test_ros_messages SOURCES test_point_cloud2_conversion.cpp
                     test_detection_messages.cpp LIBS vote3deep_ros)
@@ -10,7 +10,7 @@ target_compile_options(test_ros_client PRIVATE ${VOTE3DEEP_WARNINGS})
 target_compile_definitions(test_ros_client PRIVATE VOTE3DEEP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_link_libraries(test_ros_client PRIVATE vote3deep_ros GTest::gtest)
 
-foreach(mode node nodelet rate bad_clouds restart refusals)
+foreach(mode node nodelet rate reconfigure target_frame bad_clouds restart refusals)
   add_test(NAME ros_${mode}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_ros_test.sh ${mode}
                    $<TARGET_FILE:vote3deep_ros_node> $<TARGET_FILE:test_ros_client>

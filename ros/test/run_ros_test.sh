@@ -14,6 +14,8 @@
 #               only on the intensity error (issue 37 rows 5, 9, 15, 17)
 #   restart     the rosmaster restarted under the node: a log line, and the node answers the
 #               new master's clients (issue 37 row 8)
+#   reconfigure threshold, classes and crop changed while the node runs (dynamic_reconfigure)
+#   target_frame  boxes published in ~target_frame through tf2
 #   refusals    bad parameters stop the node at start with exit 2, naming the parameter
 #               (issue 37 rows 4, 16)
 set -euo pipefail
@@ -97,6 +99,15 @@ case "$mode" in
     run_client 'RosRate.*'
     expect_log "clouds received"
     ;;
+  reconfigure)
+    start_node _threads:=2
+    run_client 'RosReconfigure.*'
+    expect_log "reconfiguration refused"
+    ;;
+  target_frame)
+    start_node _threads:=2 _target_frame:=map
+    run_client 'RosTargetFrame.*'
+    ;;
   bad_clouds)
     start_node _threads:=2 _intensity_scale:=1
     run_client 'RosBadClouds.*'
@@ -146,7 +157,7 @@ case "$mode" in
     refuse "~threads is not an integer" _threads:=-1
     ;;
   *)
-    echo "run_ros_test.sh: error: mode '$mode' is not one of node, nodelet, rate, bad_clouds, restart, refusals" >&2
+    echo "run_ros_test.sh: error: mode '$mode' is not one of node, nodelet, rate, reconfigure, target_frame, bad_clouds, restart, refusals" >&2
     exit 2
     ;;
 esac

@@ -3,13 +3,16 @@
 // layouts, and checks that the node's `detections` equal the library's detections on the same
 // cloud, and that they and `detections/markers` carry the input's frame_id and stamp.
 #include <diagnostic_msgs/DiagnosticArray.h>
+#include <dynamic_reconfigure/client.h>
 #include <gtest/gtest.h>
 #include <pcl_conversions/pcl_conversions.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/PointField.h>
+#include <tf2_ros/static_transform_broadcaster.h>
 #include <visualization_msgs/MarkerArray.h>
 #include <vote3deep_ros/DetectionArray.h>
+#include <vote3deep_ros/Vote3DeepConfig.h>
 
 #include <algorithm>
 #include <cmath>
@@ -388,6 +391,131 @@ TEST(RosBadClouds, EachKindIsLogged) {
     ros::WallDuration(1.0).sleep();  // each reaches the node's detection thread
   }
   ros::WallDuration(2.0).sleep();
+}
+
+/// Publishes clouds and waits for the detections with each one's stamp (callbacks on an
+/// AsyncSpinner, so the dynamic_reconfigure client's updates arrive too).
+class Exchange {
+ public:
+  Exchange() : spinner_(2) {
+    sub_ = nh_.subscribe<vote3deep_ros::DetectionArray>(
+        "detections", 100,
+        boost::function<void(const vote3deep_ros::DetectionArray::ConstPtr&)>(
+            [this](const vote3deep_ros::DetectionArray::ConstPtr& m) {
+              std::lock_guard<std::mutex> lock(mutex_);
+              got_.push_back(*m);
+            }));
+    pub_ = nh_.advertise<sensor_msgs::PointCloud2>("points", 1);
+    spinner_.start();
+    waitForNode(pub_, {&sub_});
+  }
+  /// The node's detections for `cloud` (fails the test after 90 s).
+  vote3deep_ros::DetectionArray detect(sensor_msgs::PointCloud2 cloud) {
+    cloud.header.stamp = ros::Time(2000 + ++count_, 0);
+    pub_.publish(cloud);
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(90);
+    while (ros::WallTime::now() < deadline) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        for (const vote3deep_ros::DetectionArray& d : got_)
+          if (d.header.stamp == cloud.header.stamp) return d;
+      }
+      ros::WallDuration(0.02).sleep();
+    }
+    ADD_FAILURE() << "no detections came back";
+    return {};
+  }
+
+ private:
+  ros::NodeHandle nh_;
+  ros::AsyncSpinner spinner_;
+  ros::Subscriber sub_;
+  ros::Publisher pub_;
+  std::mutex mutex_;
+  std::vector<vote3deep_ros::DetectionArray> got_;
+  int count_ = 0;
+};
+
+// Issue 36 item 3: threshold, classes and crop changed while the node runs (dynamic_reconfigure;
+// before it, `rosparam set ~score_threshold 0` changed nothing).  A bad class list is refused and
+// the settings before it stay.
+TEST(RosReconfigure, ThresholdClassesAndCropChangeWhileTheNodeRuns) {
+  Exchange exchange;
+  const pcl::PointCloud<pcl::PointXYZI>::Ptr cloud = frame();
+  sensor_msgs::PointCloud2 msg;
+  pcl::toROSMsg(*cloud, msg);
+  msg.header.frame_id = "velodyne";
+  const std::vector<pcl_vote3deep::Detection> all = libraryDetections(cloud);
+  ASSERT_EQ(exchange.detect(msg).detections.size(), all.size());
+
+  dynamic_reconfigure::Client<vote3deep_ros::Vote3DeepConfig> client("/vote3deep");
+  vote3deep_ros::Vote3DeepConfig config;
+  ASSERT_TRUE(client.getCurrentConfiguration(config, ros::Duration(30)));
+  EXPECT_TRUE(config.model_thresholds);  // the start's settings, not the .cfg defaults
+  EXPECT_EQ(config.classes, "");
+  EXPECT_EQ(config.crop_x_max, 80.0);
+
+  config.model_thresholds = false;
+  config.score_threshold = 1000.0;
+  ASSERT_TRUE(client.setConfiguration(config));
+  EXPECT_EQ(exchange.detect(msg).detections.size(), 0u);
+
+  config.model_thresholds = true;
+  config.classes = "Car";
+  ASSERT_TRUE(client.setConfiguration(config));
+  std::size_t cars = 0;
+  for (const pcl_vote3deep::Detection& d : all) cars += d.class_name == "Car";
+  const vote3deep_ros::DetectionArray only_cars = exchange.detect(msg);
+  EXPECT_EQ(only_cars.detections.size(), cars);
+  for (const vote3deep_ros::Detection& d : only_cars.detections) EXPECT_EQ(d.class_name, "Car");
+
+  config.classes = "car";  // no such class: refused, Car stays
+  client.setConfiguration(config);
+  EXPECT_EQ(config.classes, "Car");
+  EXPECT_EQ(exchange.detect(msg).detections.size(), cars);
+
+  config.classes = "";
+  config.crop_x_max = 0.0;  // only behind the sensor
+  ASSERT_TRUE(client.setConfiguration(config));
+  const vote3deep_ros::DetectionArray behind = exchange.detect(msg);
+  EXPECT_LT(behind.detections.size(), all.size());
+  for (const vote3deep_ros::Detection& d : behind.detections) EXPECT_LT(d.center.x, 3.0);
+}
+
+// Issue 36 item 3: with ~target_frame the boxes come in that frame through tf2 (here a static
+// transform map <- velodyne: a quarter turn and a shift), the centres and headings transformed.
+TEST(RosTargetFrame, BoxesArePublishedInTheTargetFrame) {
+  tf2_ros::StaticTransformBroadcaster broadcaster;
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = ros::Time(0);
+  t.header.frame_id = "map";
+  t.child_frame_id = "velodyne";
+  t.transform.translation.x = 100.0;
+  t.transform.translation.y = -20.0;
+  t.transform.translation.z = 1.5;
+  t.transform.rotation.z = std::sin(M_PI / 4);  // yaw +90 degrees
+  t.transform.rotation.w = std::cos(M_PI / 4);
+  broadcaster.sendTransform(t);
+  Exchange exchange;
+  const pcl::PointCloud<pcl::PointXYZI>::Ptr cloud = frame();
+  sensor_msgs::PointCloud2 msg;
+  pcl::toROSMsg(*cloud, msg);
+  msg.header.frame_id = "velodyne";
+  const std::vector<pcl_vote3deep::Detection> expected = libraryDetections(cloud);
+  // The node's tf listener takes the latched static transform when it connects.
+  ros::WallDuration(3.0).sleep();
+  const vote3deep_ros::DetectionArray got = exchange.detect(msg);
+  ASSERT_EQ(got.header.frame_id, "map");
+  ASSERT_EQ(got.detections.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    const Eigen::Vector3f c = expected[i].box.center();
+    EXPECT_NEAR(got.detections[i].center.x, 100.0 - c.y(), 1e-3) << i;
+    EXPECT_NEAR(got.detections[i].center.y, -20.0 + c.x(), 1e-3) << i;
+    EXPECT_NEAR(got.detections[i].center.z, 1.5 + c.z(), 1e-3) << i;
+    const double turn = std::remainder(got.detections[i].yaw - expected[i].box.yaw, 2 * M_PI);
+    EXPECT_NEAR(turn, M_PI / 2, 1e-4) << i;
+    EXPECT_EQ(got.detections[i].size.x, expected[i].box.length) << i;
+  }
 }
 }  // namespace
 

@@ -11,9 +11,9 @@
 // before the thread took it is dropped and counted (stale), so there is never a backlog.  Counts,
 // latency (header stamp to publication) and detector time go to /diagnostics
 // (diagnostic_updater) and to the log every ~log_period seconds; the latency is measured from the
-// header stamp where that lies less than a minute back, else from the cloud's arrival.  A thread watches the ROS
-// master: when it goes away the node logs it, and when a master is back (a new process) the node
-// registers its topics with it again and logs that.
+// header stamp where that lies less than a minute back, else from the cloud's arrival.  A thread
+// watches the ROS master: when it goes away the node logs it, and when a master is back (a new
+// process) the node registers its topics with it again and logs that.
 //
 // Private parameters (~name; docs/ros.md):
 //   models           folder of *.v3dmodel files (default: bundledModelDirectory())
@@ -130,7 +130,7 @@ class DetectorNode {
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
 
-  std::mutex cloud_mutex_;  ///< pending_cloud_, stop_
+  std::mutex cloud_mutex_;               ///< pending_cloud_, stop_
   std::condition_variable cloud_ready_;  ///< a cloud for the detection thread (or stop_)
   std::condition_variable stopping_;     ///< stop_, for the watch thread
   sensor_msgs::PointCloud2ConstPtr pending_cloud_;
