@@ -456,7 +456,7 @@ void DetectorNode::reconfigure(Vote3DeepConfig& config, std::uint32_t level) {
     // The server's first call (at start, or after a master restart): report the settings in
     // use rather than apply the defaults of the .cfg file.
     config.model_thresholds = !current.threshold;
-    config.score_threshold = current.threshold.value_or(0.0);
+    config.threshold = current.threshold.value_or(0.0);
     config.classes = classesText(current.classes);
     Eigen::Vector3f lo, hi;
     detector_.getCropBox(lo, hi);
@@ -470,7 +470,7 @@ void DetectorNode::reconfigure(Vote3DeepConfig& config, std::uint32_t level) {
   }
   app::DetectorOptions next = current;
   next.threshold.reset();
-  if (!config.model_thresholds) next.threshold = config.score_threshold;
+  if (!config.model_thresholds) next.threshold = config.threshold;
   next.classes.clear();
   try {
     if (!config.classes.empty())
@@ -485,7 +485,7 @@ void DetectorNode::reconfigure(Vote3DeepConfig& config, std::uint32_t level) {
     ROS_ERROR_STREAM(
         "vote3deep: reconfiguration refused, the settings before it stay: " << e.what());
     config.model_thresholds = !current.threshold;
-    config.score_threshold = current.threshold.value_or(0.0);
+    config.threshold = current.threshold.value_or(0.0);
     config.classes = classesText(current.classes);
     return;
   }

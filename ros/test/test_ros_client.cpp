@@ -456,7 +456,7 @@ TEST(RosReconfigure, ThresholdClassesAndCropChangeWhileTheNodeRuns) {
   EXPECT_EQ(config.crop_x_max, 80.0);
 
   config.model_thresholds = false;
-  config.score_threshold = 1000.0;
+  config.threshold = 1000.0;
   ASSERT_TRUE(client.setConfiguration(config));
   EXPECT_EQ(exchange.detect(msg).detections.size(), 0u);
 
