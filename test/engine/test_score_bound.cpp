@@ -7,7 +7,7 @@
 
 #include <random>
 
-#include "engine_test_utils.h"
+#include "common/engine_test_support.h"
 #include "pcl_vote3deep/engine/score_threshold.h"
 
 using namespace pcl_vote3deep;
