@@ -14,9 +14,10 @@ namespace pcl_vote3deep {
 namespace app {
 
 constexpr const char* kIntensityScaleHelp =
-    "full scale S of the clouds' intensities, [0, S]: 1 (KITTI reflectance), 255, 65535, or "
-    "auto (1, 255 or 65535 recognised per cloud); a cloud off its scale is refused "
-    "(docs/reliability.md)";
+    "full scale S of the clouds' intensities, [0, S]: 1 (KITTI reflectance; strict: a cloud "
+    "off it is refused), 255, 65535, 100, or auto (per cloud: an unsigned 8/16-bit field is "
+    "255/65535, else largest value in (100, 255] is 255, above it 65535, at most 1 is 1, in "
+    "(1, 100] refused as ambiguous; said once per run; docs/input_conventions.md)";
 constexpr const char* kIntensityConstantHelp =
     "intensity given to every point of a cloud without an intensity field (on the "
     "--intensity-scale); without it such clouds are refused";

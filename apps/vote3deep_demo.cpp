@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "app_common.h"
+#include "input_notes.h"
 #include "intensity_options.h"
 #include "model_directory.h"
 #include "pcl_vote3deep/detection/kitti_results.h"
@@ -52,7 +53,7 @@ std::string sibling(const fs::path& frame, const std::string& folder, const std:
 int body(int argc, char** argv) {
   std::string frame, calib_file, image_file, labels_file, models_dir, prefix, classes,
       orientations_text = "0", threads_text = "0", threshold_text, top_text = "0",
-      intensity_scale_text = "1", intensity_constant_text;
+      intensity_scale_text = "auto", intensity_constant_text;
   app::RefinementOptions refine;
   po::options_description opts("vote3deep_demo FRAME [options]");
   opts.add_options()("help,h", "this help")(
@@ -92,9 +93,11 @@ int body(int argc, char** argv) {
   if (models_dir.empty()) models_dir = bundledModelDirectory();
 
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
+  CloudLoadStats load;
   {
     app::InputScope scope(frame);
-    app::requireIntensity(frame, loadPointCloud(frame, *cloud), *cloud, intensity_constant);
+    load = loadPointCloud(frame, *cloud);
+    app::requireIntensity(frame, load, *cloud, intensity_constant);
   }
   std::vector<Model> models;
   {
@@ -114,6 +117,7 @@ int body(int argc, char** argv) {
   if (orientations > 0) detector.setNumOrientations(orientations);
   detector.setNumThreads(threads);
   detector.setIntensityScale(intensity_scale);
+  detector.setIntensityFieldScale(load.intensity_type_scale);
   app::applyRefinementOptions(detector, vm, refine, models);
   const int top = app::parseInteger<int>("--top", top_text, 0, 1 << 20);
   if (!threshold_text.empty()) {
@@ -126,20 +130,24 @@ int body(int argc, char** argv) {
   detector.setInputCloud(cloud);
   std::vector<Detection> dets;
   std::vector<KittiObject> results;
+  app::InputNotes notes;
   if (calib) {
     CameraFrustumFilter<pcl::PointXYZI> view;
     view.setCalibration(*calib);
     view.setInputCloud(cloud);
     auto in_view = std::make_shared<pcl::Indices>();
     view.filter(*in_view);
+    notes.check(frame, *cloud, in_view.get(), detector, load.has_intensity);
     detector.setIndices(in_view);
     std::vector<Detection> all;
     detector.detect(all);
     results = toKittiResults(all, *calib, kKittiImageWidth, kKittiImageHeight, top, &dets);
   } else {
+    notes.check(frame, *cloud, nullptr, detector, load.has_intensity);
     detector.setMaxDetectionsPerClass(top);
     detector.detect(dets);
   }
+  notes.intensity(frame, detector);
   const DetectionTiming& t = detector.getLastTiming();
 
   std::printf("%s: %zu points (%zu after cropping), %zu detections in %.1f ms (%d orientations)\n",

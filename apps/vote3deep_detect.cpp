@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "app_common.h"
+#include "input_notes.h"
 #include "intensity_options.h"
 #include "model_directory.h"
 #include "pcl_vote3deep/detection/detection_json.h"
@@ -130,7 +131,7 @@ struct Options {
   std::optional<std::array<double, 6>> crop;
   std::optional<double> nms_overlap, threshold;
   NmsOverlap nms_measure = NmsOverlap::kBev;
-  float intensity_scale = 1.0f;
+  float intensity_scale = kAutoIntensityScale;
   std::optional<float> intensity_constant;
   bool overwrite = false;
 };
@@ -154,7 +155,7 @@ std::optional<Options> parseOptions(int argc, char** argv, const std::string& cr
   Options o;
   std::string classes, shard, orientations_text = "0", threads_text = "0", nms_text,
                               nms_measure = "bev", threshold_text, format = "kitti", crop,
-                              intensity_scale_text = "1", intensity_constant_text;
+                              intensity_scale_text = "auto", intensity_constant_text;
   po::options_description opts("vote3deep_detect INPUT... --output DIR [options]");
   opts.add_options()("help,h", "this help")("output,o", po::value(&o.output),
                                             "folder for the result files (<id>.txt or <id>.json)")(
@@ -270,10 +271,13 @@ class CalibrationSource {
 /// KITTI result lines (outside the image dropped; without a calibration the sensor boxes in
 /// KITTI's axes).  Returns the lines; `detections` are the sensor-frame detections behind them
 /// (with a calibration only those in the image), `view_ms` the camera-view filter's time.
+/// `notes` gets the input checks before and the intensity scale chosen after.
 std::vector<KittiObject> detectFrame(Vote3DeepDetector<pcl::PointXYZI>& detector,
                                      const pcl::PointCloud<pcl::PointXYZI>::ConstPtr& cloud,
+                                     const CloudLoadStats& load,
                                      const std::optional<KittiCalibration>& calib,
-                                     std::vector<Detection>& detections, double& view_ms) {
+                                     std::vector<Detection>& detections, double& view_ms,
+                                     const std::string& path, app::InputNotes& notes) {
   const auto t0 = std::chrono::steady_clock::now();
   auto in_view = std::make_shared<pcl::Indices>();
   if (calib) {
@@ -287,14 +291,18 @@ std::vector<KittiObject> detectFrame(Vote3DeepDetector<pcl::PointXYZI>& detector
   }
   view_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  notes.check(path, *cloud, in_view.get(), detector, load.has_intensity);
   detector.setInputCloud(cloud);
   detector.setIndices(in_view);
+  detector.setIntensityFieldScale(load.intensity_type_scale);
   if (!calib) {
     detector.detect(detections);
+    notes.intensity(path, detector);
     return toUncalibratedKittiResults(detections);
   }
   std::vector<Detection> all;
   detector.detect(all);
+  notes.intensity(path, detector);
   return toKittiResults(all, *calib, kKittiImageWidth, kKittiImageHeight, 0, &detections);
 }
 
@@ -450,6 +458,7 @@ int body(int argc, char** argv) {
   app::BatchFailures failures;
   for (const UnreadableEntry& u : unreadable) failures.fail(u.path, u.message);
   BatchTally tally;
+  app::InputNotes notes;
   tally.rss_start = app::peakRssMiB();
   pcl::PointCloud<pcl::PointXYZI>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZI>);
   for (std::size_t i = 0; i < mine.size(); ++i) {
@@ -469,7 +478,8 @@ int body(int argc, char** argv) {
       const std::optional<KittiCalibration> calib = calibs.forFrame(f.id);
       std::vector<Detection> dets;
       double view_ms = 0;
-      const std::vector<KittiObject> lines = detectFrame(detector, cloud, calib, dets, view_ms);
+      const std::vector<KittiObject> lines =
+          detectFrame(detector, cloud, load, calib, dets, view_ms, f.path, notes);
       const DetectionTiming& t = detector.getLastTiming();
       const std::size_t remain = t.input_points;
       if (remain == 0 || 10 * remain < load.points_read)

@@ -8,6 +8,7 @@ vote3deep_add_module(detection
     default_refinement.cpp
     detection_json.cpp
     heading_refinement.cpp
+    input_check.cpp
     intensity_scale.cpp
     kitti_results.cpp
     non_maximum_suppression.cpp

@@ -332,7 +332,11 @@ CloudLoadStats readPcdFile(const std::string& path, pcl::PointCloud<pcl::PointXY
   } catch (const std::bad_alloc&) {
     throw IoError(path, "out of memory for " + std::to_string(h.points) + " points");
   }
-  return finishCloud(cloud, h.points, xf.intensity_name);
+  CloudLoadStats stats = finishCloud(cloud, h.points, xf.intensity_name);
+  if (xf.index[3] >= 0)
+    stats.intensity_type_scale =
+        typeFullScale(h.fields[static_cast<std::size_t>(xf.index[3])].type);
+  return stats;
 }
 
 }  // namespace io_detail

@@ -264,7 +264,11 @@ CloudLoadStats readPlyFile(const std::string& path, pcl::PointCloud<pcl::PointXY
   } catch (const std::bad_alloc&) {
     throw IoError(path, "out of memory for " + std::to_string(vertex->count) + " points");
   }
-  return finishCloud(cloud, vertex->count, intensity_name);
+  CloudLoadStats stats = finishCloud(cloud, vertex->count, intensity_name);
+  if (index[3] >= 0)
+    stats.intensity_type_scale =
+        typeFullScale(vertex->properties[static_cast<std::size_t>(index[3])].type);
+  return stats;
 }
 
 }  // namespace io_detail

@@ -101,6 +101,39 @@ std::string unknownExtension(const std::string& ext) {
   return "unknown point cloud extension '" + ext + "' (expected .bin, .pcd or .ply)";
 }
 
+/// A .bin whose points are not 4 float32 (x, y, z, reflectance) still reads as such when its
+/// size is a multiple of 16: float64 values (the low halves of doubles read as floats have
+/// random exponents) and 5 float32 per point (the columns shift from point to point: the
+/// reflectance column holds coordinates, half of them negative).  Throws IoError naming the
+/// layout the file probably has, when more than 10 % of the points have a coordinate beyond
+/// 10^6 m or not finite, or a negative reflectance: in a KITTI scan none do.
+void checkVelodyneLayout(const std::string& path, std::uint64_t size,
+                         const pcl::PointCloud<pcl::PointXYZI>& cloud) {
+  constexpr float kMaxCoordinate = 1e6f;  // 1000 km: millimetre clouds still pass (and are warned)
+  std::size_t absurd = 0, negative = 0;
+  for (const pcl::PointXYZI& p : cloud.points) {
+    if (!(std::abs(p.x) <= kMaxCoordinate && std::abs(p.y) <= kMaxCoordinate &&
+          std::abs(p.z) <= kMaxCoordinate))
+      ++absurd;
+    if (p.intensity < 0.0f) ++negative;
+  }
+  const std::size_t n = cloud.size();
+  if (n == 0 || (10 * absurd <= n && 10 * negative <= n)) return;
+  const auto pct = [n](std::size_t k) { return std::to_string((100 * k + n / 2) / n) + " %"; };
+  std::string seen;
+  if (10 * absurd > n) seen = pct(absurd) + " of the points have a coordinate beyond 1000 km or not finite";
+  if (10 * negative > n)
+    seen += (seen.empty() ? "" : ", ") + pct(negative) + " a negative reflectance";
+  std::string guess;
+  if (10 * absurd > n) guess = "float64 values (" + std::to_string(size / 32) + " points of 4 doubles)";
+  if (size % 20 == 0)
+    guess += (guess.empty() ? "" : ", or ") + std::string("5 float32 per point (x, y, z, intensity and a ring or time field: ") +
+             std::to_string(size / 20) + " points)";
+  throw IoError(path, "is not a KITTI velodyne .bin of 4 float32 per point (x, y, z, reflectance): " +
+                          seen + (guess.empty() ? std::string() : "; the file may hold " + guess) +
+                          "; convert it to x, y, z, reflectance float32 (or to a .pcd with named fields)");
+}
+
 }  // namespace
 
 std::uint64_t maxCloudPoints() {
@@ -154,6 +187,7 @@ CloudLoadStats loadVelodyneBin(const std::string& path, pcl::PointCloud<pcl::Poi
     }
     i += m;
   }
+  checkVelodyneLayout(path, size, cloud);
   return io_detail::finishCloud(cloud, n, "reflectance");
 }
 

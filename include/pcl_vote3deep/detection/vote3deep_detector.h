@@ -25,6 +25,12 @@
 //     onto its points across the line of sight (setCentreRefinement,
 //     detection/centre_refinement.h).
 // Results do not depend on the number of threads (tested).
+//
+// Threads: one detector per thread.  A detector holds the state of a run (the input cloud, the
+// indices, the last timing), so two threads calling setInputCloud and detect() on one detector
+// would mix their clouds; detect() throws std::runtime_error when another detect() of the same
+// detector is running.  Detectors are cheap to copy (the models' networks are shared, read-only),
+// so give each thread its own copy; detect() itself runs on setNumThreads threads.
 #pragma once
 
 #include <pcl/pcl_base.h>
@@ -32,6 +38,7 @@
 #include <pcl/point_types.h>
 
 #include <Eigen/Core>
+#include <atomic>
 #include <map>
 #include <memory>
 #include <string>
@@ -40,6 +47,7 @@
 #include "pcl_vote3deep/detection/box_fit.h"
 #include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/detection.h"
+#include "pcl_vote3deep/detection/intensity_scale.h"
 #include "pcl_vote3deep/detection/non_maximum_suppression.h"
 #include "pcl_vote3deep/detection/orientation_bins.h"
 #include "pcl_vote3deep/engine/model_file.h"
@@ -75,7 +83,10 @@ struct DetectionTiming {
  * detector.detect(detections);
  * \endcode
  * Like PCL's own classes, parameter setters reject invalid values with std::invalid_argument;
- * detect() on a missing cloud or with no model throws std::runtime_error naming the class.
+ * detect() on a missing cloud or with no model throws std::runtime_error naming the class, on
+ * indices outside the cloud pcl::BadArgumentException (a pcl::PCLException) naming the index
+ * and the cloud's size.  One detector per thread: detect() throws std::runtime_error while
+ * another detect() of the same detector runs.
  */
 template <typename PointT>
 class Vote3DeepDetector : public pcl::PCLBase<PointT> {
@@ -135,7 +146,9 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// Whether model `mi` (index into getModels()) runs on bin k of orientationBins().
   bool runsOnBin(std::size_t mi, int k) const;
 
-  /// Score threshold for one class (default: its model's score_threshold).
+  /// Score threshold for one class (default: its model's score_threshold).  Throws
+  /// std::invalid_argument for a non-finite threshold or a class without a model (class names
+  /// are case-sensitive: "car" is not "Car"); set it after the models.
   void setScoreThreshold(const std::string& class_name, float threshold);
   float getScoreThreshold(const std::string& class_name) const;
 
@@ -168,14 +181,27 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   void setCropBox(const Eigen::Vector3f& min_pt, const Eigen::Vector3f& max_pt);
   void getCropBox(Eigen::Vector3f& min_pt, Eigen::Vector3f& max_pt) const;
 
-  /// Full scale of the input clouds' intensities: they run over [0, full_scale] (default 1,
-  /// KITTI's reflectance; 255 or 65535 for most other LiDAR drivers), or kAutoIntensityScale to
-  /// recognise 1, 255 or 65535 per cloud (intensity_scale.h).  detect() maps them onto the
-  /// models' scale (ModelMetadata::intensity_scale) and throws std::runtime_error naming the
-  /// range seen if more than 1% of the points are off this scale.  Throws
+  /// Full scale of the input clouds' intensities: they run over [0, full_scale] (1 for KITTI's
+  /// reflectance; 255 or 65535 for most other LiDAR drivers), or kAutoIntensityScale (the
+  /// default) to choose it per cloud by chooseIntensityScale's rule (intensity_scale.h: the
+  /// field's type, else the largest value; an ambiguous 0-100 cloud is refused).  detect() maps
+  /// the intensities onto the models' scale (ModelMetadata::intensity_scale) and throws
+  /// std::runtime_error naming the range seen if more than 1% of the points are off the cloud's
+  /// scale; getLastIntensityScale() says what was chosen (intensityScaleNote gives the note to
+  /// show once).  setIntensityScale(1) keeps clouds off KITTI's scale refused.  Throws
   /// std::invalid_argument for a negative or non-finite value.
   void setIntensityScale(float full_scale);
   float getIntensityScale() const { return intensity_scale_; }
+  /// The full scale the input's intensity field type proves (typeFullScale, io/scalar_field.h:
+  /// 255 for unsigned 8-bit, 65535 for unsigned 16-bit; CloudLoadStats::intensity_type_scale),
+  /// or 0 (the default) for a float field, whose values decide.  Used with kAutoIntensityScale;
+  /// set it with each setInputCloud.  Throws std::invalid_argument for a negative or non-finite
+  /// value.
+  void setIntensityFieldScale(float type_scale);
+  float getIntensityFieldScale() const { return intensity_field_scale_; }
+  /// The intensity scale the last detect() took the cloud on (scale 1, given, when it had no
+  /// point in the crop volume or before any).
+  const IntensityScaleChoice& getLastIntensityScale() const { return last_intensity_; }
 
   /// Heading refinement (not in the paper; default: the classes whose model asks for it or for
   /// the box fit, configureFromModels): after NMS, each detection of the given classes gets the
@@ -184,7 +210,8 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// footprint, from `clearance` m above its bottom up to its top.  The heading is not wrapped: it
   /// stays on its bin's side of a half turn.  Meant for box-shaped classes (cars);
   /// docs/detection.md (heading refinement) has what it changes per class.  An empty list switches
-  /// it off.  Throws std::invalid_argument for a margin or clearance outside [0, 10] m.
+  /// it off.  Throws std::invalid_argument for a margin or clearance outside [0, 10] m or a class
+  /// without a model (set it after the models).
   void setHeadingRefinement(const std::vector<std::string>& classes, float margin = 0.4f,
                             float clearance = 0.3f);
   const std::vector<std::string>& getHeadingRefinement() const { return heading_.classes; }
@@ -199,7 +226,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// cloud's `sensor_origin_` (the origin for KITTI scans).  Meant for small, round classes
   /// (pedestrians, cyclists); docs/detection.md (centre refinement) has what it changes per
   /// class.  An empty list switches it off.  Throws std::invalid_argument for a margin
-  /// or clearance outside [0, 10] m.
+  /// or clearance outside [0, 10] m or a class without a model (set it after the models).
   void setCentreRefinement(const std::vector<std::string>& classes, float margin = 0.2f,
                            float clearance = 0.3f);
   const std::vector<std::string>& getCentreRefinement() const { return centre_.classes; }
@@ -214,7 +241,8 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// `margin` m of the footprint, from `clearance` m above the ground up to the box's top plus
   /// `margin`.  It replaces the heading refinement for its classes (it starts with the same heading
   /// search).  Meant for cars; docs/detection.md (box fit) has what it changes.  An empty list
-  /// switches it off. Throws std::invalid_argument for a margin or clearance outside [0, 10] m.
+  /// switches it off. Throws std::invalid_argument for a margin or clearance outside [0, 10] m or
+  /// a class without a model (set it after the models: "car" is not "Car").
   void setBoxFit(const std::vector<std::string>& classes, float margin = 0.4f,
                  float clearance = 0.3f);
   const std::vector<std::string>& getBoxFit() const { return box_fit_.classes; }
@@ -232,8 +260,10 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   Parallelism getParallelism() const { return parallelism_; }
 
   /// Runs the detector on the input cloud.  Throws std::runtime_error (naming the class) if no
-  /// cloud or no model is set.  Any cloud gives a defined result: empty clouds, non-finite
-  /// points (skipped) and points outside the crop volume give no detections.
+  /// cloud or no model is set or another detect() of this detector is running (one detector per
+  /// thread), pcl::BadArgumentException for indices outside the cloud.  Any cloud gives a defined
+  /// result: empty clouds, non-finite points (skipped) and points outside the crop volume give no
+  /// detections.
   void detect(std::vector<Detection>& detections);
 
   /// Timing and sparsity of the last detect().
@@ -241,8 +271,9 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
 
  private:
   /// The input, or a copy whose kept points' intensities are mapped onto the models' scale
-  /// (setIntensityScale); throws std::runtime_error if they are not on the cloud's scale.
-  PointCloudConstPtr cloudOnModelScale(const pcl::Indices& kept) const;
+  /// (setIntensityScale; the choice goes to last_intensity_); throws std::runtime_error if they
+  /// are not on the cloud's scale.
+  PointCloudConstPtr cloudOnModelScale(const pcl::Indices& kept);
   /// Indices of the finite input points (of indices_) inside the crop volume.
   pcl::Indices croppedIndices() const;
   /// Box fit, heading and centre refinement of the detections (setBoxFit,
@@ -264,9 +295,11 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
     bool applies(const std::string& class_name) const;
   };
   /// `classes` with this footprint window; throws std::invalid_argument (naming `setter`) for a
-  /// margin or clearance outside [0, 10] m.
-  static Refinement makeRefinement(const char* setter, const std::vector<std::string>& classes,
-                                   float margin, float clearance);
+  /// margin or clearance outside [0, 10] m or a class without a model.
+  Refinement makeRefinement(const char* setter, const std::vector<std::string>& classes,
+                                   float margin, float clearance) const;
+  /// Throws std::invalid_argument (naming `setter`) unless a model of `class_name` is set.
+  void requireModelOf(const char* setter, const std::string& class_name) const;
   /// The heights of the points of `kept` in `ring` around `box`'s footprint.
   void ringHeights(const OrientedBox& box, const GroundRing& ring, const pcl::Indices& kept,
                    std::vector<float>& out) const;
@@ -280,12 +313,24 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   double span_ = kPi;
   NmsOverlap nms_measure_ = NmsOverlap::kBev;
   int max_per_class_ = 0;
-  float intensity_scale_ = 1.0f;
+  float intensity_scale_ = kAutoIntensityScale;
+  float intensity_field_scale_ = 0.0f;
+  IntensityScaleChoice last_intensity_;
   AxisAlignedBox crop_{Eigen::Vector3f(-80.0f, -80.0f, -3.0f), Eigen::Vector3f(80.0f, 80.0f, 1.0f)};
   int num_threads_ = 0;
   Refinement heading_{{}, 0.4f, 0.3f}, centre_{{}, 0.2f, 0.3f}, box_fit_{{}, 0.4f, 0.3f};
   Parallelism parallelism_ = Parallelism::kOrientations;
   DetectionTiming timing_;
+  /// The cloud and indices of the running detect(), fixed at its start: a setInputCloud from
+  /// elsewhere during a run does not change what the run reads.
+  PointCloudConstPtr run_cloud_;
+  /// Set while detect() runs (one detector per thread); a copy of the detector starts idle.
+  struct BusyFlag {
+    std::atomic<bool> busy{false};
+    BusyFlag() = default;
+    BusyFlag(const BusyFlag&) {}
+    BusyFlag& operator=(const BusyFlag&) { return *this; }
+  } busy_;
 };
 
 /// Indices of the points of `cloud` inside a detection's box (pcl::CropBox), e.g. to cut the

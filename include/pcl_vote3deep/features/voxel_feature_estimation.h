@@ -40,6 +40,13 @@ enum class VoxelFeatureLocation {
   Centroid     ///< mean of the cell's points
 };
 
+/// Throws pcl::BadArgumentException (a pcl::PCLException) naming `where` (e.g.
+/// "pcl_vote3deep::Vote3DeepDetector::detect"), the first index of `indices` outside
+/// [0, cloud_size) and the cloud's size.  PCL's own filters bound-check their indices; an index
+/// past the cloud would read memory that is not the cloud's.
+void checkIndicesInCloud(const std::string& where, const pcl::Indices& indices,
+                         std::size_t cloud_size);
+
 /// What the last filter()/computeFeatureGrid()/computeFeatureCloud() call did.
 struct VoxelFeatureStats {
   std::size_t input_points = 0;         ///< points considered (indices_ size)

@@ -39,6 +39,10 @@ struct CloudLoadStats {
   std::string intensity_field;  ///< the field read as intensity ("reflectance" for .bin)
   float intensity_min = 0.0f;   ///< range of the kept points' intensities (0, 0 if none)
   float intensity_max = 0.0f;
+  /// The full scale the intensity field's type proves (typeFullScale, io/scalar_field.h: 255 for
+  /// unsigned 8-bit, 65535 for unsigned 16-bit); 0 for float fields, .bin files and clouds
+  /// without intensity.
+  float intensity_type_scale = 0.0f;
 };
 
 /// Whether a PCD/PLY field name is read as intensity, and how strongly: 0 for "intensity", then

@@ -49,6 +49,13 @@ inline bool isIntegerType(ScalarType t) {
   return t != ScalarType::kFloat32 && t != ScalarType::kFloat64;
 }
 
+/// The full scale a field's type proves for intensities: 255 for unsigned 8-bit, 65535 for
+/// unsigned 16-bit; 0 (none) for any other type, whose values decide (chooseIntensityScale,
+/// detection/intensity_scale.h).
+inline float typeFullScale(ScalarType t) {
+  return t == ScalarType::kUInt8 ? 255.0f : t == ScalarType::kUInt16 ? 65535.0f : 0.0f;
+}
+
 /// The scalar type of a pcl::PCLPointField datatype (INT8 = 1 ... FLOAT64 = 8, INT64 = 9,
 /// UINT64 = 10; sensor_msgs/PointField uses the codes 1 to 8 alike); nullopt for another code
 /// (BOOL and unknown ones).

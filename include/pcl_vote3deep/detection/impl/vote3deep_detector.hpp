@@ -156,9 +156,25 @@ bool Vote3DeepDetector<PointT>::runsOnBin(std::size_t mi, int k) const {
 }
 
 template <typename PointT>
+void Vote3DeepDetector<PointT>::requireModelOf(const char* setter,
+                                               const std::string& class_name) const {
+  std::string classes;
+  for (const Model& m : models_) {
+    if (m.metadata.class_name == class_name) return;
+    classes += (classes.empty() ? "" : ", ") + m.metadata.class_name;
+  }
+  throw std::invalid_argument(std::string("Vote3DeepDetector::") + setter + ": no model of class '" +
+                              class_name + "' (" +
+                              (classes.empty() ? "no model set: set the models first"
+                                               : "the models' classes: " + classes) +
+                              "; names are case-sensitive)");
+}
+
+template <typename PointT>
 void Vote3DeepDetector<PointT>::setScoreThreshold(const std::string& class_name, float threshold) {
   if (!std::isfinite(threshold))
     throw std::invalid_argument("Vote3DeepDetector::setScoreThreshold: non-finite threshold");
+  requireModelOf("setScoreThreshold", class_name);
   thresholds_[class_name] = threshold;
 }
 
@@ -211,10 +227,12 @@ bool Vote3DeepDetector<PointT>::Refinement::applies(const std::string& class_nam
 
 template <typename PointT>
 typename Vote3DeepDetector<PointT>::Refinement Vote3DeepDetector<PointT>::makeRefinement(
-    const char* setter, const std::vector<std::string>& classes, float margin, float clearance) {
+    const char* setter, const std::vector<std::string>& classes, float margin,
+    float clearance) const {
   if (!(margin >= 0.0f && margin <= 10.0f) || !(clearance >= 0.0f && clearance <= 10.0f))
     throw std::invalid_argument(std::string("Vote3DeepDetector::") + setter +
                                 ": margin and clearance must be in [0, 10] m");
+  for (const std::string& c : classes) requireModelOf(setter, c);
   return Refinement{classes, margin, clearance};
 }
 
@@ -251,7 +269,7 @@ template <typename PointT>
 void Vote3DeepDetector<PointT>::footprintPoints(const OrientedBox& b, float margin, float clearance,
                                                 float top_margin, const pcl::Indices& kept,
                                                 std::vector<Eigen::Vector3f>& out) const {
-  const PointCloud& cloud = *input_;
+  const PointCloud& cloud = *run_cloud_;
   const float c = std::cos(b.yaw), s = std::sin(b.yaw);
   const float hx = 0.5f * b.length + margin, hy = 0.5f * b.width + margin;
   const float z0 = b.bottom_center.z() + clearance,
@@ -270,7 +288,7 @@ template <typename PointT>
 void Vote3DeepDetector<PointT>::ringHeights(const OrientedBox& b, const GroundRing& ring,
                                             const pcl::Indices& kept,
                                             std::vector<float>& out) const {
-  const PointCloud& cloud = *input_;
+  const PointCloud& cloud = *run_cloud_;
   const float c = std::cos(b.yaw), s = std::sin(b.yaw);
   out.clear();
   for (const auto i : kept) {
@@ -289,7 +307,7 @@ void Vote3DeepDetector<PointT>::refineBoxes(std::vector<Detection>& detections,
                                             const OrientationBins& bins) const {
   HeadingSearch search;
   search.half_width = 0.5 * bins.width();
-  const Eigen::Vector2f sensor = input_->sensor_origin_.template head<2>();
+  const Eigen::Vector2f sensor = run_cloud_->sensor_origin_.template head<2>();
   const GroundRing ring;
   std::vector<Eigen::Vector2f> pts;
   std::vector<Eigen::Vector3f> pts3;
@@ -340,21 +358,30 @@ void Vote3DeepDetector<PointT>::setIntensityScale(float full_scale) {
 }
 
 template <typename PointT>
+void Vote3DeepDetector<PointT>::setIntensityFieldScale(float type_scale) {
+  if (!(type_scale >= 0.0f) || !std::isfinite(type_scale))
+    throw std::invalid_argument("Vote3DeepDetector::setIntensityFieldScale: " +
+                                std::to_string(type_scale) +
+                                " is not a full scale (> 0, or 0 for none)");
+  intensity_field_scale_ = type_scale;
+}
+
+template <typename PointT>
 typename Vote3DeepDetector<PointT>::PointCloudConstPtr Vote3DeepDetector<PointT>::cloudOnModelScale(
-    const pcl::Indices& kept) const {
+    const pcl::Indices& kept) {
   if constexpr (pcl::traits::has_intensity_v<PointT>) {
     std::vector<float> values;
     values.reserve(kept.size());
-    for (const auto i : kept) values.push_back((*input_)[i].intensity);
-    const float factor =
-        intensityFactor(values, intensity_scale_, models_.front().metadata.intensity_scale);
-    if (factor == 1.0f) return input_;
-    auto copy = std::make_shared<PointCloud>(*input_);
+    for (const auto i : kept) values.push_back((*run_cloud_)[i].intensity);
+    last_intensity_ = chooseIntensityScale(values, intensity_scale_, intensity_field_scale_);
+    const float factor = models_.front().metadata.intensity_scale / last_intensity_.scale;
+    if (factor == 1.0f) return run_cloud_;
+    auto copy = std::make_shared<PointCloud>(*run_cloud_);
     for (const auto i : kept) (*copy)[i].intensity *= factor;
     return copy;
   } else {
     (void)kept;
-    return input_;  // no intensity: the features see 0 (VoxelFeatureEstimation)
+    return run_cloud_;  // no intensity: the features see 0 (VoxelFeatureEstimation)
   }
 }
 
@@ -362,7 +389,7 @@ template <typename PointT>
 pcl::Indices Vote3DeepDetector<PointT>::croppedIndices() const {
   pcl::Indices out;
   out.reserve(indices_->size());
-  const PointCloud& cloud = *input_;
+  const PointCloud& cloud = *run_cloud_;
   for (const auto i : *indices_) {
     const PointT& p = cloud[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
@@ -374,13 +401,33 @@ pcl::Indices Vote3DeepDetector<PointT>::croppedIndices() const {
 
 template <typename PointT>
 void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
+  if (busy_.busy.exchange(true))
+    throw std::runtime_error(
+        "Vote3DeepDetector::detect: another detect() of this detector is running (one detector "
+        "per thread: give each thread its own copy)");
+  struct Idle {
+    std::atomic<bool>& busy;
+    ~Idle() { busy.store(false); }
+  } idle{busy_.busy};
   const auto t_start = std::chrono::steady_clock::now();
   detections.clear();
   timing_ = DetectionTiming();
+  last_intensity_ = IntensityScaleChoice();
   if (models_.empty())
     throw std::runtime_error("Vote3DeepDetector::detect: no model set (addModel)");
   if (!input_) throw std::runtime_error("Vote3DeepDetector::detect: no input cloud set");
   if (!initCompute()) throw std::runtime_error("Vote3DeepDetector::detect: invalid indices");
+  run_cloud_ = input_;
+  struct Release {
+    PointCloudConstPtr& cloud;
+    ~Release() { cloud.reset(); }
+  } release{run_cloud_};
+  try {
+    checkIndicesInCloud("pcl_vote3deep::Vote3DeepDetector::detect", *indices_, run_cloud_->size());
+  } catch (...) {
+    deinitCompute();
+    throw;
+  }
 
   auto t0 = std::chrono::steady_clock::now();
   const auto kept = std::make_shared<pcl::Indices>(croppedIndices());

@@ -54,6 +54,7 @@ void VoxelFeatureEstimation<PointT>::groupPoints() {
   stats_ = VoxelFeatureStats();
   const PointCloud& cloud = *input_;
   const auto& indices = *indices_;
+  checkIndicesInCloud("pcl_vote3deep::" + getClassName(), indices, cloud.size());
   const std::size_t n_in = indices.size();
   stats_.input_points = n_in;
   cells_.pts.resize(n_in);
