@@ -14,6 +14,7 @@
 #include "pcl_vote3deep/detection/input_check.h"
 #include "pcl_vote3deep/detection/intensity_scale.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
+#include "pcl_vote3deep/io/point_cloud_io.h"
 
 namespace pcl_vote3deep {
 namespace app {
@@ -35,11 +36,20 @@ class InputNotes {
         printWarning(path + ": " + w.text + " (said once per run)");
     }
   }
+  /// After reading a cloud: a PCD VIEWPOINT other than the identity is not applied (once per
+  /// run).
+  void loaded(const std::string& path, const CloudLoadStats& load) {
+    if (load.viewpoint.empty() || !said_notes_.insert("viewpoint").second) return;
+    printWarning(path + ": its VIEWPOINT " + load.viewpoint +
+                 " is not applied: the points are detected as stored, in the sensor frame (x "
+                 "forward, y left, z up); transform the cloud first if they are not "
+                 "(pcl::transformPointCloud; docs/input_conventions.md) (said once per run)");
+  }
   /// After a detect(): the intensity scale it chose, once per scale and basis.
   void intensity(const std::string& path, const Vote3DeepDetector<pcl::PointXYZI>& detector) {
     if (detector.getModels().empty()) return;
-    const std::string note = intensityScaleNote(detector.getLastIntensityScale(),
-                                                detector.getModels().front().metadata.intensity_scale);
+    const std::string note = intensityScaleNote(
+        detector.getLastIntensityScale(), detector.getModels().front().metadata.intensity_scale);
     if (!note.empty() && said_notes_.insert(note).second) printWarning(path + ": " + note);
   }
 

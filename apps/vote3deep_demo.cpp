@@ -131,6 +131,7 @@ int body(int argc, char** argv) {
   std::vector<Detection> dets;
   std::vector<KittiObject> results;
   app::InputNotes notes;
+  notes.loaded(frame, load);
   if (calib) {
     CameraFrustumFilter<pcl::PointXYZI> view;
     view.setCalibration(*calib);

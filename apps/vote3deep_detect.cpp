@@ -291,6 +291,7 @@ std::vector<KittiObject> detectFrame(Vote3DeepDetector<pcl::PointXYZI>& detector
   }
   view_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  notes.loaded(path, load);
   notes.check(path, *cloud, in_view.get(), detector, load.has_intensity);
   detector.setInputCloud(cloud);
   detector.setIndices(in_view);
@@ -442,6 +443,14 @@ int body(int argc, char** argv) {
   fs::create_directories(opt.output, ec);
   if (!fs::is_directory(opt.output, ec))
     throw IoError(opt.output, "cannot create the output folder");
+  // A folder that cannot be written (read-only, full) is said once, before any frame is read.
+  try {
+    const std::string probe = (fs::path(opt.output) / ".vote3deep_write_probe").string();
+    writeWholeFileAtomic(probe, "");
+    fs::remove(probe, ec);
+  } catch (const IoError& e) {
+    throw IoError(opt.output, std::string("could not be written: ") + e.what());
+  }
 
   std::cerr << "vote3deep_detect: " << mine.size() << " frames";
   if (opt.shard_n > 1)
@@ -456,6 +465,8 @@ int body(int argc, char** argv) {
         "sensor-frame boxes");
 
   app::BatchFailures failures;
+  std::size_t write_failures = 0;
+  std::string first_write_failure;
   for (const UnreadableEntry& u : unreadable) failures.fail(u.path, u.message);
   BatchTally tally;
   app::InputNotes notes;
@@ -488,12 +499,21 @@ int body(int argc, char** argv) {
                           std::to_string(cloud->size() - remain) + " outside the crop volume" +
                           (calib ? " or the camera's view" : "") + ", " + std::to_string(remain) +
                           " remain");
-      if (opt.json) {
-        writeDetectionFrame(out_path, DetectionFrame{f.id, dets});
-      } else {
-        std::string text;
-        for (const KittiObject& o : lines) text += formatKittiLabelLine(o) + '\n';
-        writeWholeFileAtomic(out_path, text);
+      try {
+        if (opt.json) {
+          writeDetectionFrame(out_path, DetectionFrame{f.id, dets});
+        } else {
+          std::string text;
+          for (const KittiObject& o : lines) text += formatKittiLabelLine(o) + '\n';
+          writeWholeFileAtomic(out_path, text);
+        }
+      } catch (const IoError& e) {
+        // Named as a write failure: "could not be read" would send the user to the input.
+        ++write_failures;
+        const std::string what = std::string("could not be written: ") + e.what();
+        if (first_write_failure.empty()) first_write_failure = what;
+        failures.fail(out_path, what);
+        continue;
       }
       tally.total_ms.add(t.total_ms + view_ms);
       for (const auto& [cls, ms] : t.class_ms) tally.class_ms[cls].add(ms);
@@ -507,6 +527,9 @@ int body(int argc, char** argv) {
   app::endProgressLine();
   tally.rss_end = app::peakRssMiB();
   const std::size_t total = mine.size() + unreadable.size();
+  if (total > 0 && failures.count() == total && write_failures > 0)
+    throw std::runtime_error("none of the " + std::to_string(total) +
+                             " results could be written (" + first_write_failure + ")");
   if (total > 0 && failures.count() == total)
     throw std::runtime_error("none of the " + std::to_string(total) +
                              " frames could be read; nothing written");

@@ -255,6 +255,14 @@ int run(int argc, char** argv) {
     } catch (const std::invalid_argument& e) {
       throw app::UsageError(std::string("--data: ") + e.what());
     }
+    // The run folder is not a data folder: its checkpoint and PNGs would go into the data set.
+    {
+      std::vector<std::string> inputs;
+      for (const DataFolder& f : folders) inputs.push_back(f.path);
+      if (!val_data.empty())
+        for (const DataFolder& f : parseDataFolders(val_data)) inputs.push_back(f.path);
+      app::refuseOutputOverInput("-o/--output", out, inputs);
+    }
     std::optional<std::vector<std::string>> tids, vids;
     if (!train_ids.empty()) tids = readIdList(train_ids);
     if (!val_ids.empty()) vids = readIdList(val_ids);
@@ -283,6 +291,17 @@ int run(int argc, char** argv) {
       for (const DataFolder& f : parseDataFolders(val_data))
         validation.push_back(TrainingSet::load({DataFolder{f.path, 1.0}}, cls, {}, "validation"));
     }
+    // Frames dropped for a missing cloud are named (the count alone hid them).
+    const auto nameMissing = [&](const TrainingSet& set, const char* what) {
+      if (root)
+        for (const std::string& label : set.missingClouds())
+          app::printWarning(label +
+                            ": a label file without its point cloud (velodyne/): frame "
+                            "left out of the " +
+                            what + " set");
+    };
+    nameMissing(training, "training");
+    for (const TrainingSet& v : validation) nameMissing(v, "validation");
     if (root) std::cout << "reading " << training.frames().size() << " training frames ...\n";
     trainer = std::make_unique<Trainer>(o, std::move(training), std::move(validation), out, comm);
     if (root) {

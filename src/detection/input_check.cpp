@@ -56,33 +56,38 @@ std::vector<InputWarning> inputWarnings(const InputCheck& c) {
       " (the sensor frame: x forward, y left, z up, metres; docs/input_conventions.md)";
   if (static_cast<double>(c.in_crop) < kMinCropFraction * static_cast<double>(c.points)) {
     const double pct = 100.0 * static_cast<double>(c.in_crop) / static_cast<double>(c.points);
-    out.push_back({Kind::kOutsideCrop, "only " + numberText(std::round(pct)) + " % of the " + std::to_string(c.points) +
-                  " points lie inside the crop volume x in [" + numberText(c.crop_min.x()) + ", " +
-                  numberText(c.crop_max.x()) + "], y in [" + numberText(c.crop_min.y()) + ", " +
-                  numberText(c.crop_max.y()) + "], z in [" + numberText(c.crop_min.z()) + ", " +
-                  numberText(c.crop_max.z()) +
-                  "] m: is the cloud in the sensor frame, in metres? Transform it, or set the "
-                  "volume with --crop=XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX" +
-                  conventions});
+    out.push_back({Kind::kOutsideCrop,
+                   "only " + numberText(std::round(pct)) + " % of the " + std::to_string(c.points) +
+                       " points lie inside the crop volume x in [" + numberText(c.crop_min.x()) +
+                       ", " + numberText(c.crop_max.x()) + "], y in [" +
+                       numberText(c.crop_min.y()) + ", " + numberText(c.crop_max.y()) +
+                       "], z in [" + numberText(c.crop_min.z()) + ", " +
+                       numberText(c.crop_max.z()) +
+                       "] m: is the cloud in the sensor frame, in metres? Transform it, or set the "
+                       "volume with --crop=XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX" +
+                       conventions});
   }
   if (c.ground_z && std::abs(*c.ground_z - c.expected_ground_z) > kGroundTolerance) {
     const float g = *c.ground_z;
     const auto r = [](float v) { return numberText(std::round(v * 100.0f) / 100.0f); };
-    out.push_back({Kind::kGroundHeight, "the ground seems to lie at z = " + r(g) + " m (" +
-                  numberText(kGroundPercentile) + "th percentile of z within " +
-                  numberText(kGroundRadius) + " m), not near z = " + r(c.expected_ground_z) +
-                  " m where the crop volume puts the road (a sensor " + r(-c.expected_ground_z) +
-                  " m above it): for a sensor " + r(-g) + " m above the road use --crop=" +
-                  numberText(c.crop_min.x()) + "," + numberText(c.crop_min.y()) + "," +
-                  r(g - kCropBottomBelowGround) + "," + numberText(c.crop_max.x()) + "," +
-                  numberText(c.crop_max.y()) + "," + r(g + (c.crop_max.z() - c.expected_ground_z)) +
-                  conventions});
+    out.push_back({Kind::kGroundHeight,
+                   "the ground seems to lie at z = " + r(g) + " m (" +
+                       numberText(kGroundPercentile) + "th percentile of z within " +
+                       numberText(kGroundRadius) + " m), not near z = " + r(c.expected_ground_z) +
+                       " m where the crop volume puts the road (a sensor " +
+                       r(-c.expected_ground_z) + " m above it): for a sensor " + r(-g) +
+                       " m above the road use --crop=" + numberText(c.crop_min.x()) + "," +
+                       numberText(c.crop_min.y()) + "," + r(g - kCropBottomBelowGround) + "," +
+                       numberText(c.crop_max.x()) + "," + numberText(c.crop_max.y()) + "," +
+                       r(g + (c.crop_max.z() - c.expected_ground_z)) + conventions});
   }
   if (c.constant_intensity)
-    out.push_back({Kind::kConstantIntensity, "every point has the intensity " + numberText(c.intensity_value) +
-                  ": a constant field gives the models nothing to go on (other detections than "
-                  "real reflectances give); check the cloud's intensity field" +
-                  conventions});
+    out.push_back(
+        {Kind::kConstantIntensity,
+         "every point has the intensity " + numberText(c.intensity_value) +
+             ": a constant field gives the models nothing to go on (other detections than "
+             "real reflectances give); check the cloud's intensity field" +
+             conventions});
   return out;
 }
 

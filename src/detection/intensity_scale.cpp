@@ -140,7 +140,8 @@ std::string intensityScaleNote(const IntensityScaleChoice& c, float model_scale)
   return "intensities taken as [0, " + numberText(c.scale) + "] (" + why +
          "; --intensity-scale auto, the default) and mapped onto the models' [0, " +
          numberText(model_scale) + "]: " + setterText(c.scale) + " fixes the scale, " +
-         setterText(model_scale) + " refuses clouds off the models' scale (docs/input_conventions.md)";
+         setterText(model_scale) +
+         " refuses clouds off the models' scale (docs/input_conventions.md)";
 }
 
 float autoIntensityScale(const std::vector<float>& intensities) {

@@ -3,9 +3,9 @@
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
 
 #include <pcl/exceptions.h>
-#include <pcl/impl/instantiate.hpp>
 
 #include <algorithm>
+#include <pcl/impl/instantiate.hpp>
 
 #include "pcl_vote3deep/features/impl/voxel_feature_estimation.hpp"
 #include "pcl_vote3deep/point_type_lists.h"
@@ -20,8 +20,9 @@ void checkIndicesInCloud(const std::string& where, const pcl::Indices& indices,
   if (bad == indices.end()) return;
   throw pcl::BadArgumentException(
       "[" + where + "] index " + std::to_string(*bad) + " (position " +
-          std::to_string(bad - indices.begin()) + " of setIndices()) is outside the input cloud of " +
-          std::to_string(cloud_size) + " points (valid: 0 to " +
+          std::to_string(bad - indices.begin()) +
+          " of setIndices()) is outside the input cloud of " + std::to_string(cloud_size) +
+          " points (valid: 0 to " +
           (cloud_size ? std::to_string(cloud_size - 1) : std::string("none")) + ")",
       nullptr, "pcl_vote3deep::checkIndicesInCloud");
 }

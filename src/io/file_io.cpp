@@ -96,7 +96,12 @@ void writeWholeFile(const std::string& path, const std::string& bytes) {
 
 void writeWholeFileAtomic(const std::string& path, const std::string& bytes) {
   const std::string tmp = path + ".partial";
-  writeWholeFile(tmp, bytes);
+  try {
+    writeWholeFile(tmp, bytes);
+  } catch (...) {
+    std::remove(tmp.c_str());  // a full disk must not keep the half-written file
+    throw;
+  }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const int err = errno;
     std::remove(tmp.c_str());

@@ -35,6 +35,7 @@ struct PcdHeader {
   std::string data;            ///< ascii | binary | binary_compressed
   std::size_t data_begin = 0;  ///< offset of the first data byte in the file
   int lines = 0;               ///< header lines (for ascii line numbers)
+  std::string viewpoint;       ///< the VIEWPOINT values as given, if not the identity
 };
 
 ScalarType pcdType(char type, std::uint64_t size, bool& ok) {
@@ -93,7 +94,18 @@ PcdHeader parseHeader(const std::string& path, const std::string& bytes) {
     auto count = [&](const std::string& t, std::uint64_t lo, std::uint64_t hi) {
       return parseCount(path, key, t, lo, hi, lineno);
     };
-    if (key == "VERSION" || key == "VIEWPOINT") {
+    if (key == "VERSION") {
+      continue;
+    } else if (key == "VIEWPOINT") {
+      // tx ty tz qw qx qy qz: anything but 0 0 0 1 0 0 0 (or unparsable) is reported.
+      static const double kIdentity[7] = {0, 0, 0, 1, 0, 0, 0};
+      bool identity = tok.size() == 7;
+      for (std::size_t k = 0; identity && k < 7; ++k) {
+        double v = 0;
+        identity = parseAsciiNumber(tok[k], v) && v == kIdentity[k];
+      }
+      if (!identity)
+        for (const std::string& t : tok) h.viewpoint += (h.viewpoint.empty() ? "" : " ") + t;
       continue;
     } else if (key == "FIELDS") {
       names = tok;
@@ -333,6 +345,7 @@ CloudLoadStats readPcdFile(const std::string& path, pcl::PointCloud<pcl::PointXY
     throw IoError(path, "out of memory for " + std::to_string(h.points) + " points");
   }
   CloudLoadStats stats = finishCloud(cloud, h.points, xf.intensity_name);
+  stats.viewpoint = h.viewpoint.substr(0, 200);
   if (xf.index[3] >= 0)
     stats.intensity_type_scale =
         typeFullScale(h.fields[static_cast<std::size_t>(xf.index[3])].type);

@@ -121,17 +121,21 @@ void checkVelodyneLayout(const std::string& path, std::uint64_t size,
   if (n == 0 || (10 * absurd <= n && 10 * negative <= n)) return;
   const auto pct = [n](std::size_t k) { return std::to_string((100 * k + n / 2) / n) + " %"; };
   std::string seen;
-  if (10 * absurd > n) seen = pct(absurd) + " of the points have a coordinate beyond 1000 km or not finite";
+  if (10 * absurd > n)
+    seen = pct(absurd) + " of the points have a coordinate beyond 1000 km or not finite";
   if (10 * negative > n)
     seen += (seen.empty() ? "" : ", ") + pct(negative) + " a negative reflectance";
   std::string guess;
-  if (10 * absurd > n) guess = "float64 values (" + std::to_string(size / 32) + " points of 4 doubles)";
+  if (10 * absurd > n)
+    guess = "float64 values (" + std::to_string(size / 32) + " points of 4 doubles)";
   if (size % 20 == 0)
-    guess += (guess.empty() ? "" : ", or ") + std::string("5 float32 per point (x, y, z, intensity and a ring or time field: ") +
+    guess += (guess.empty() ? "" : ", or ") +
+             std::string("5 float32 per point (x, y, z, intensity and a ring or time field: ") +
              std::to_string(size / 20) + " points)";
-  throw IoError(path, "is not a KITTI velodyne .bin of 4 float32 per point (x, y, z, reflectance): " +
-                          seen + (guess.empty() ? std::string() : "; the file may hold " + guess) +
-                          "; convert it to x, y, z, reflectance float32 (or to a .pcd with named fields)");
+  throw IoError(
+      path, "is not a KITTI velodyne .bin of 4 float32 per point (x, y, z, reflectance): " + seen +
+                (guess.empty() ? std::string() : "; the file may hold " + guess) +
+                "; convert it to x, y, z, reflectance float32 (or to a .pcd with named fields)");
 }
 
 }  // namespace

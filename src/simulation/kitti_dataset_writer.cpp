@@ -223,29 +223,40 @@ void KittiDatasetWriter::writeFileAtomically(const std::string& path, const std:
   renameInto(tmp, path);
 }
 
+namespace {
+/// Writes path through a temporary file: `write` fills the temporary, which then replaces path.
+/// A write that fails (a full disk) removes the temporary, so failed frames leave nothing behind,
+/// and the error names the frame.
+template <typename Write>
+void writeThroughTemporary(const std::string& path, int frame, Write&& write) {
+  const std::string tmp = path + uniqueSuffix();
+  try {
+    write(tmp);
+  } catch (const IoError& e) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw IoError(
+        path, "frame " + KittiDatasetWriter::frameId(frame) + " could not be written: " + e.what());
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
+  }
+  renameInto(tmp, path);
+}
+}  // namespace
+
 void KittiDatasetWriter::writeFrame(int i, const pcl::PointCloud<pcl::PointXYZI>& cloud,
                                     const std::vector<KittiObject>& labels,
                                     const KittiCalibration* calib) const {
   // Order: cloud, labels, calib -- the calib file appearing last marks the frame complete, and
   // each file appears only whole (rename is atomic within a file system).
-  {
-    const std::string path = velodynePath(i);
-    const std::string tmp = path + uniqueSuffix();
-    saveVelodyneBin(tmp, cloud);
-    renameInto(tmp, path);
-  }
-  {
-    const std::string path = labelPath(i);
-    const std::string tmp = path + uniqueSuffix();
-    writeKittiLabels(tmp, labels);
-    renameInto(tmp, path);
-  }
-  {
-    const std::string path = calibPath(i);
-    const std::string tmp = path + uniqueSuffix();
-    (calib ? *calib : calib_).save(tmp);
-    renameInto(tmp, path);
-  }
+  writeThroughTemporary(velodynePath(i), i,
+                        [&](const std::string& tmp) { saveVelodyneBin(tmp, cloud); });
+  writeThroughTemporary(labelPath(i), i,
+                        [&](const std::string& tmp) { writeKittiLabels(tmp, labels); });
+  writeThroughTemporary(calibPath(i), i,
+                        [&](const std::string& tmp) { (calib ? *calib : calib_).save(tmp); });
 }
 
 void KittiDatasetWriter::writeImageSets(int n, double train_fraction, std::uint64_t seed,

@@ -96,6 +96,20 @@ TrainingSet TrainingSet::load(const std::vector<DataFolder>& folders, const std:
       f.dont_care = dontCareRegions(f.labels);
       set.frames_.push_back(std::move(f));
     }
+    // Label files without a cloud: frames the folder lists nowhere else, dropped; the caller
+    // names them (missingClouds).
+    const std::set<std::string> listed(src->ids().begin(), src->ids().end());
+    std::vector<std::string> orphans;
+    std::error_code ec;
+    for (fs::directory_iterator it(fs::path(df.path) / "label_2", ec), end; !ec && it != end;
+         it.increment(ec)) {
+      const fs::path& p = it->path();
+      if (p.extension() != ".txt" || listed.count(p.stem().string())) continue;
+      if (ids && !wanted.count(p.stem().string())) continue;
+      orphans.push_back(p.string());
+    }
+    std::sort(orphans.begin(), orphans.end());
+    set.missing_clouds_.insert(set.missing_clouds_.end(), orphans.begin(), orphans.end());
   }
   if (ids)
     for (const std::string& id : wanted)

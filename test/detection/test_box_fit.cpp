@@ -331,7 +331,9 @@ TEST(Vote3DeepDetector, BoxFitFitsListedClassesOnly) {
   EXPECT_NEAR(fitted.front().box.yaw, truth.yaw, 0.035f);
   EXPECT_GT(bevOverlap(fitted.front().box, truth), 0.85);
   EXPECT_GT(bevOverlap(fitted.front().box, truth), bevOverlap(plain.front().box, truth));
-  det.setBoxFit({"Cyclist"});
+  // A class without a model is refused (issue 37 row 4); an empty list leaves the boxes.
+  EXPECT_THROW(det.setBoxFit({"Cyclist"}), std::invalid_argument);
+  det.setBoxFit({});
   det.detect(other);
   ASSERT_EQ(other.size(), plain.size());
   EXPECT_FLOAT_EQ(other.front().box.length, plain.front().box.length);

@@ -107,7 +107,9 @@ TEST(Vote3DeepDetector, CentreRefinementMovesListedClassesOnly) {
   const Eigen::Vector2f c0 = plain.front().box.bottom_center.head<2>();
   EXPECT_NEAR(c0.normalized().dot(refined.front().box.bottom_center.head<2>() - c0), 0.0f, 1e-4f);
   EXPECT_FLOAT_EQ(refined.front().box.bottom_center.z(), plain.front().box.bottom_center.z());
-  det.setCentreRefinement({"Cyclist"});
+  // A class without a model is refused (issue 37 row 4); an empty list leaves the boxes.
+  EXPECT_THROW(det.setCentreRefinement({"Cyclist"}), std::invalid_argument);
+  det.setCentreRefinement({});
   det.detect(other);
   ASSERT_EQ(other.size(), plain.size());
   EXPECT_EQ(other.front().box.bottom_center, plain.front().box.bottom_center);

@@ -125,7 +125,9 @@ TEST(Vote3DeepDetector, HeadingRefinementFitsListedClassesOnly) {
   EXPECT_NEAR(refined.front().box.yaw, truth_yaw, 0.035f);
   EXPECT_FLOAT_EQ(refined.front().score, plain.front().score);
   EXPECT_GT(bevOverlap(refined.front().box, truth), bevOverlap(plain.front().box, truth));
-  det.setHeadingRefinement({"Cyclist"});
+  // A class without a model is refused (issue 37 row 4); an empty list leaves the boxes.
+  EXPECT_THROW(det.setHeadingRefinement({"Cyclist"}), std::invalid_argument);
+  det.setHeadingRefinement({});
   det.detect(other);
   ASSERT_EQ(other.size(), plain.size());
   EXPECT_FLOAT_EQ(other.front().box.yaw, plain.front().box.yaw);

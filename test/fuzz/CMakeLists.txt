@@ -38,3 +38,20 @@ if(TARGET vote3deep_detect AND TARGET vote3deep_eval AND TARGET vote3deep_train)
     VOTE3DEEP_TRAIN_APP="$<TARGET_FILE:vote3deep_train>")
   add_dependencies(test_careless_apps vote3deep_detect vote3deep_eval vote3deep_train)
 endif()
+# Careless input, round two (issue 37, issue 36 item 1): indices outside the cloud (and their
+# fuzz), the intensity rule, class setters, one detector per thread, input checks, .bin layouts.
+vote3deep_add_gtest(test_careless_round2
+  SOURCES test_careless_round2.cpp
+  LIBS pcl_vote3deep_io pcl_vote3deep_engine pcl_vote3deep_features pcl_vote3deep_detection)
+if(TARGET vote3deep_detect AND TARGET vote3deep_demo AND TARGET vote3deep_train
+   AND TARGET vote3deep_simulate)
+  vote3deep_add_gtest(test_careless_apps_round2 SOURCES test_careless_apps_round2.cpp
+                      LIBS pcl_vote3deep_io)
+  target_compile_definitions(test_careless_apps_round2 PRIVATE
+    VOTE3DEEP_DETECT_APP="$<TARGET_FILE:vote3deep_detect>"
+    VOTE3DEEP_DEMO_APP="$<TARGET_FILE:vote3deep_demo>"
+    VOTE3DEEP_TRAIN_APP="$<TARGET_FILE:vote3deep_train>"
+    VOTE3DEEP_SIMULATE_APP="$<TARGET_FILE:vote3deep_simulate>")
+  add_dependencies(test_careless_apps_round2 vote3deep_detect vote3deep_demo vote3deep_train
+                   vote3deep_simulate)
+endif()

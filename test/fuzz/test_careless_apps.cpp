@@ -72,14 +72,17 @@ TEST(CarelessApps, IntensityOffTheModelsScaleIsRefusedAndMappedOnRequest) {
   for (auto& p : c) p.intensity *= 255.0f;
   savePointCloud((dir / "x255" / "000000.bin").string(), c);
   EXPECT_RUN(run(kDetect + " " + kSample + "/velodyne/000000.bin -o " + (dir / "ref").string()), 0);
-  EXPECT_RUN(run(kDetect + " " + (dir / "x255").string() + " -o " + (dir / "refused").string()), 1,
-             "000000.bin", "intensity range seen [0, 2", "--intensity-scale 255");
+  // --intensity-scale 1 is strict; the default (auto) scales the cloud (issue 36).
+  EXPECT_RUN(run(kDetect + " " + (dir / "x255").string() + " --intensity-scale 1 -o " +
+                 (dir / "refused").string()),
+             1, "000000.bin", "intensity range seen [0, 2", "--intensity-scale 255");
   EXPECT_FALSE(fs::exists(dir / "refused" / "000000.txt"));
   const auto reference = classCounts(dir / "ref" / "000000.txt");
-  for (const char* scale : {"255", "auto"}) {
-    const std::string out = (dir / scale).string();
+  for (const char* scale : {"255", "auto", ""}) {
+    const std::string out = (dir / (std::string("scale") + scale)).string();
     EXPECT_RUN(
-        run(kDetect + " " + (dir / "x255").string() + " --intensity-scale " + scale + " -o " + out),
+        run(kDetect + " " + (dir / "x255").string() +
+            (*scale ? std::string(" --intensity-scale ") + scale : std::string()) + " -o " + out),
         0);
     EXPECT_EQ(classCounts(fs::path(out) / "000000.txt"), reference) << scale;
   }
@@ -93,7 +96,7 @@ TEST(CarelessApps, IntensityOffTheModelsScaleIsRefusedAndMappedOnRequest) {
         << " 7 0.01\n";
   fs::create_directories(dir / "velodyne_pcd");
   writeText(dir / "velodyne_pcd" / "000000.pcd", pcd.str());
-  EXPECT_RUN(run(kDetect + " " + (dir / "velodyne_pcd").string() + " -o " +
+  EXPECT_RUN(run(kDetect + " " + (dir / "velodyne_pcd").string() + " --intensity-scale 1 -o " +
                  (dir / "pcd_refused").string()),
              1, "000000.pcd", "--intensity-scale 255");
   EXPECT_RUN(run(kDetect + " " + (dir / "velodyne_pcd").string() + " --intensity-scale auto -o " +

@@ -236,6 +236,8 @@ TEST(CarelessInput, DetectorRefusesIntensityOffTheModelsScale) {
   det.detect(reference);
   ASSERT_FALSE(reference.empty());
   det.setInputCloud(boxCloud(255.0f));
+  // KITTI's scale given explicitly is strict (the default, auto, scales the cloud: issue 36).
+  det.setIntensityScale(1.0f);
   const std::string e = errorOf<std::runtime_error>([&] { det.detect(d); });
   EXPECT_TRUE(has(e, "[0, 255]") && has(e, "[0, 1]") && has(e, "setIntensityScale") &&
               has(e, "--intensity-scale"))

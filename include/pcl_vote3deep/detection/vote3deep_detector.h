@@ -297,7 +297,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// `classes` with this footprint window; throws std::invalid_argument (naming `setter`) for a
   /// margin or clearance outside [0, 10] m or a class without a model.
   Refinement makeRefinement(const char* setter, const std::vector<std::string>& classes,
-                                   float margin, float clearance) const;
+                            float margin, float clearance) const;
   /// Throws std::invalid_argument (naming `setter`) unless a model of `class_name` is set.
   void requireModelOf(const char* setter, const std::string& class_name) const;
   /// The heights of the points of `kept` in `ring` around `box`'s footprint.

@@ -40,7 +40,8 @@ std::vector<TextLine> readTextLines(const std::string& path, std::uint64_t max_b
 void writeWholeFile(const std::string& path, const std::string& bytes);
 
 /// Writes bytes to path + ".partial", then renames it to path (atomic within a file system): a
-/// reader never sees a half-written file, and an interrupted write leaves at most a ".partial".
+/// reader never sees a half-written file; a failed write (a full disk) removes its ".partial",
+/// an interrupted one leaves at most a ".partial".
 /// Throws IoError like writeWholeFile, or if the rename fails.
 void writeWholeFileAtomic(const std::string& path, const std::string& bytes);
 

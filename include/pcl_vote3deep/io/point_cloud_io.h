@@ -43,6 +43,10 @@ struct CloudLoadStats {
   /// unsigned 8-bit, 65535 for unsigned 16-bit); 0 for float fields, .bin files and clouds
   /// without intensity.
   float intensity_type_scale = 0.0f;
+  /// A PCD's VIEWPOINT (tx ty tz qw qx qy qz, as written) when it is not the identity; empty
+  /// otherwise.  The points are read as stored (the detector takes them as the sensor frame),
+  /// not moved by it: the apps warn that it is not applied.
+  std::string viewpoint;
 };
 
 /// Whether a PCD/PLY field name is read as intensity, and how strongly: 0 for "intensity", then

@@ -66,12 +66,16 @@ class TrainingSet {
   const std::optional<std::vector<std::string>>& ids() const { return ids_; }
   /// Labels of the class over all frames.
   std::size_t objectCount() const;
+  /// The label files of frames without a point cloud (label_2/<id>.txt, no velodyne/<id>.*):
+  /// not in frames(), for the caller to name.
+  const std::vector<std::string>& missingClouds() const { return missing_clouds_; }
 
  private:
   std::vector<DataFolder> folders_;
   std::vector<TrainingFrame> frames_;
   std::string class_name_;
   std::optional<std::vector<std::string>> ids_;
+  std::vector<std::string> missing_clouds_;
 };
 
 /// Parses "DIR[:WEIGHT][,DIR[:WEIGHT]...]".  Throws std::invalid_argument for an empty entry or

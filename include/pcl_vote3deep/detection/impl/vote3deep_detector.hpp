@@ -163,11 +163,10 @@ void Vote3DeepDetector<PointT>::requireModelOf(const char* setter,
     if (m.metadata.class_name == class_name) return;
     classes += (classes.empty() ? "" : ", ") + m.metadata.class_name;
   }
-  throw std::invalid_argument(std::string("Vote3DeepDetector::") + setter + ": no model of class '" +
-                              class_name + "' (" +
-                              (classes.empty() ? "no model set: set the models first"
-                                               : "the models' classes: " + classes) +
-                              "; names are case-sensitive)");
+  throw std::invalid_argument(
+      std::string("Vote3DeepDetector::") + setter + ": no model of class '" + class_name + "' (" +
+      (classes.empty() ? "no model set: set the models first" : "the models' classes: " + classes) +
+      "; names are case-sensitive)");
 }
 
 template <typename PointT>
@@ -360,9 +359,9 @@ void Vote3DeepDetector<PointT>::setIntensityScale(float full_scale) {
 template <typename PointT>
 void Vote3DeepDetector<PointT>::setIntensityFieldScale(float type_scale) {
   if (!(type_scale >= 0.0f) || !std::isfinite(type_scale))
-    throw std::invalid_argument("Vote3DeepDetector::setIntensityFieldScale: " +
-                                std::to_string(type_scale) +
-                                " is not a full scale (> 0, or 0 for none)");
+    throw std::invalid_argument(
+        "Vote3DeepDetector::setIntensityFieldScale: " + std::to_string(type_scale) +
+        " is not a full scale (> 0, or 0 for none)");
   intensity_field_scale_ = type_scale;
 }
 
@@ -374,10 +373,13 @@ typename Vote3DeepDetector<PointT>::PointCloudConstPtr Vote3DeepDetector<PointT>
     values.reserve(kept.size());
     for (const auto i : kept) values.push_back((*run_cloud_)[i].intensity);
     last_intensity_ = chooseIntensityScale(values, intensity_scale_, intensity_field_scale_);
-    const float factor = models_.front().metadata.intensity_scale / last_intensity_.scale;
-    if (factor == 1.0f) return run_cloud_;
+    const float scale = last_intensity_.scale, model = models_.front().metadata.intensity_scale;
+    if (scale == model) return run_cloud_;
     auto copy = std::make_shared<PointCloud>(*run_cloud_);
-    for (const auto i : kept) (*copy)[i].intensity *= factor;
+    // Divided rather than multiplied by model / scale: a KITTI cloud multiplied by 255 comes
+    // back to its own values (as correctly rounded float operations mostly do), so its
+    // detections match the original's.
+    for (const auto i : kept) (*copy)[i].intensity = (*copy)[i].intensity / scale * model;
     return copy;
   } else {
     (void)kept;
