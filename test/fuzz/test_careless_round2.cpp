@@ -450,3 +450,34 @@ TEST(CarelessRound2, FailedAtomicWriteRemovesItsPartialFile) {
   EXPECT_FALSE(fs::exists(fs::symlink_status(partial)));
   EXPECT_FALSE(fs::exists(target));
 }
+
+// Issue 36 item 1, the README's library snippet (examples/detect_library/main.cpp) as written:
+// on a 0-255 PCD it aborted with an uncaught exception; it now gives the .bin's detections.
+TEST(CarelessRound2, ReadmeSnippetOnA255Pcd) {
+  const fs::path dir = scratch();
+  pcl::PointCloud<pcl::PointXYZI> c = *kittiFrame();
+  for (auto& p : c) p.intensity *= 255.0f;
+  savePointCloud((dir / "000000.pcd").string(), c);
+  const auto snippet = [](const std::string& path) {
+    pcl::PointCloud<pcl::PointXYZI>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZI>);
+    pcl_vote3deep::loadPointCloud(path, *cloud);
+    const std::string models = pcl_vote3deep::bundledModelDirectory();
+    pcl_vote3deep::Vote3DeepDetector<pcl::PointXYZI> detector;
+    for (const char* name : {"car", "pedestrian", "cyclist"})
+      detector.addModel(pcl_vote3deep::loadModel(models + "/" + name + ".v3dmodel"));
+    detector.setInputCloud(cloud);
+    std::vector<pcl_vote3deep::Detection> detections;
+    detector.detect(detections);
+    return detections;
+  };
+  const std::vector<Detection> ref = snippet(kFrame);
+  std::vector<Detection> scaled;
+  ASSERT_NO_THROW(scaled = snippet((dir / "000000.pcd").string()));
+  ASSERT_FALSE(ref.empty());
+  ASSERT_EQ(scaled.size(), ref.size());
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    EXPECT_EQ(scaled[i].class_name, ref[i].class_name);
+    EXPECT_EQ(scaled[i].score, ref[i].score);
+    EXPECT_EQ(scaled[i].box.bottom_center, ref[i].box.bottom_center);
+  }
+}

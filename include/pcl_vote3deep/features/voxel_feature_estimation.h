@@ -5,11 +5,13 @@
 // convolution engine consumes; computeFeatureCloud() yields a PCD-writable VoxelFeature cloud.
 #pragma once
 
+#include <pcl/exceptions.h>
 #include <pcl/filters/filter.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -44,8 +46,20 @@ enum class VoxelFeatureLocation {
 /// "pcl_vote3deep::Vote3DeepDetector::detect"), the first index of `indices` outside
 /// [0, cloud_size) and the cloud's size.  PCL's own filters bound-check their indices; an index
 /// past the cloud would read memory that is not the cloud's.
-void checkIndicesInCloud(const std::string& where, const pcl::Indices& indices,
-                         std::size_t cloud_size);
+inline void checkIndicesInCloud(const std::string& where, const pcl::Indices& indices,
+                                std::size_t cloud_size) {
+  const auto bad = std::find_if(indices.begin(), indices.end(), [&](pcl::index_t i) {
+    return i < 0 || static_cast<std::size_t>(i) >= cloud_size;
+  });
+  if (bad == indices.end()) return;
+  throw pcl::BadArgumentException(
+      "[" + where + "] index " + std::to_string(*bad) + " (position " +
+          std::to_string(bad - indices.begin()) +
+          " of setIndices()) is outside the input cloud of " + std::to_string(cloud_size) +
+          " points (valid: 0 to " +
+          (cloud_size ? std::to_string(cloud_size - 1) : std::string("none")) + ")",
+      nullptr, "pcl_vote3deep::checkIndicesInCloud");
+}
 
 /// What the last filter()/computeFeatureGrid()/computeFeatureCloud() call did.
 struct VoxelFeatureStats {
