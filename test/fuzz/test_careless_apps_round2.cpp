@@ -87,8 +87,10 @@ TEST(CarelessAppsRound2, ZeroTo255PcdGivesTheBinsResultsWithNoOption) {
   const AppRun demo = run(kDemo + " " + (dir / "pcd255" / "000000.pcd").string() + " -o " +
                           (dir / "demo").string());
   EXPECT_RUN(demo, 0, "intensities taken as [0, 255]");
-  const AppRun demo_ref = run(kDemo + " " + kSample + "/velodyne/000000.bin -o " +
-                              (dir / "demo_ref").string() + " --calib '' --labels '' --image ''");
+  // The .bin beside it (no calib, labels or image siblings, as for the PCD).
+  fs::copy_file(kSample + "/velodyne/000000.bin", dir / "000000.bin");
+  const AppRun demo_ref =
+      run(kDemo + " " + (dir / "000000.bin").string() + " -o " + (dir / "demo_ref").string());
   const auto table = [](const std::string& out) {
     return out.substr(out.find("class "), out.find("wrote") - out.find("class "));
   };
