@@ -105,8 +105,8 @@ std::string unknownExtension(const std::string& ext) {
 /// size is a multiple of 16: float64 values (the low halves of doubles read as floats have
 /// random exponents) and 5 float32 per point (the columns shift from point to point: the
 /// reflectance column holds coordinates, half of them negative).  Throws IoError naming the
-/// layout the file probably has, when more than 10 % of the points have a coordinate beyond
-/// 10^6 m or not finite, or a negative reflectance: in a KITTI scan none do.
+/// layout the file probably has, when more than 10 % of the points (of at least 100) have a
+/// coordinate beyond 10^6 m or not finite, or a negative reflectance: in a KITTI scan none do.
 void checkVelodyneLayout(const std::string& path, std::uint64_t size,
                          const pcl::PointCloud<pcl::PointXYZI>& cloud) {
   constexpr float kMaxCoordinate = 1e6f;  // 1000 km: millimetre clouds still pass (and are warned)
@@ -115,10 +115,13 @@ void checkVelodyneLayout(const std::string& path, std::uint64_t size,
     if (!(std::abs(p.x) <= kMaxCoordinate && std::abs(p.y) <= kMaxCoordinate &&
           std::abs(p.z) <= kMaxCoordinate))
       ++absurd;
-    if (p.intensity < 0.0f) ++negative;
+    // Reflectances dropped anyway (|value| > kMaxAbsIntensity) are counted there, not here.
+    if (p.intensity < 0.0f && p.intensity >= -kMaxAbsIntensity) ++negative;
   }
+  // A layout shows in many points: a handful (a test file, a crop) proves none.
+  constexpr std::size_t kMinPoints = 100;
   const std::size_t n = cloud.size();
-  if (n == 0 || (10 * absurd <= n && 10 * negative <= n)) return;
+  if (n < kMinPoints || (10 * absurd <= n && 10 * negative <= n)) return;
   const auto pct = [n](std::size_t k) { return std::to_string((100 * k + n / 2) / n) + " %"; };
   std::string seen;
   if (10 * absurd > n)

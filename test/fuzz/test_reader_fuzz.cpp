@@ -89,7 +89,9 @@ std::vector<Reader> makeReaders(const fs::path& dir) {
       throw std::logic_error("a cloud without intensity has intensities");
     // What the detector does with it (as the apps report it, naming the file).
     try {
-      intensityFactor(v, kAutoIntensityScale, kKittiIntensityScale);
+      // With the scale the field's type proves, as the apps pass it (a uint16 field of small
+      // values is 16-bit, not an ambiguous 0-100 cloud).
+      chooseIntensityScale(v, kAutoIntensityScale, s.intensity_type_scale);
     } catch (const std::runtime_error& e) {
       throw IoError(p, e.what());
     }
