@@ -106,12 +106,15 @@ std::string unknownExtension(const std::string& ext) {
 /// random exponents) and 5 float32 per point (the columns shift from point to point: the
 /// reflectance column holds coordinates, half of them negative).  Throws IoError naming the
 /// layout the file probably has, when more than 10 % of the points (of at least 100) have a
-/// coordinate beyond 10^6 m or not finite, or a negative reflectance: in a KITTI scan none do.
+/// finite coordinate beyond 10^6 m, or a negative reflectance: in a KITTI scan none do.
 void checkVelodyneLayout(const std::string& path, std::uint64_t size,
                          const pcl::PointCloud<pcl::PointXYZI>& cloud) {
   constexpr float kMaxCoordinate = 1e6f;  // 1000 km: millimetre clouds still pass (and are warned)
   std::size_t absurd = 0, negative = 0;
   for (const pcl::PointXYZI& p : cloud.points) {
+    // Non-finite points are dropped and counted as before (an all-NaN scan is a scan with no
+    // points, not another layout).
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
     if (!(std::abs(p.x) <= kMaxCoordinate && std::abs(p.y) <= kMaxCoordinate &&
           std::abs(p.z) <= kMaxCoordinate))
       ++absurd;
@@ -124,8 +127,7 @@ void checkVelodyneLayout(const std::string& path, std::uint64_t size,
   if (n < kMinPoints || (10 * absurd <= n && 10 * negative <= n)) return;
   const auto pct = [n](std::size_t k) { return std::to_string((100 * k + n / 2) / n) + " %"; };
   std::string seen;
-  if (10 * absurd > n)
-    seen = pct(absurd) + " of the points have a coordinate beyond 1000 km or not finite";
+  if (10 * absurd > n) seen = pct(absurd) + " of the points have a coordinate beyond 1000 km";
   if (10 * negative > n)
     seen += (seen.empty() ? "" : ", ") + pct(negative) + " a negative reflectance";
   std::string guess;
