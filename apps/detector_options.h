@@ -51,7 +51,7 @@ struct DetectorOptions {
   std::set<std::string> classes;              ///< empty: every class of the models folder
   int orientations = 0;                       ///< 0: the models'
   int threads = 0;                            ///< 0: all cores
-  float intensity_scale = 1.0f;               ///< Vote3DeepDetector::setIntensityScale
+  float intensity_scale = kAutoIntensityScale;  ///< Vote3DeepDetector::setIntensityScale
   std::optional<std::array<double, 6>> crop;  ///< xmin, ymin, zmin, xmax, ymax, zmax
   std::optional<double> nms_overlap, threshold;
   std::optional<NmsOverlap> nms_measure;

@@ -22,6 +22,7 @@
 
 #include "app_common.h"
 #include "detector_options.h"
+#include "input_notes.h"
 #include "intensity_options.h"
 #include "model_directory.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
@@ -53,7 +54,7 @@ std::string sibling(const fs::path& frame, const std::string& folder, const std:
 int body(int argc, char** argv) {
   std::string frame, calib_file, image_file, labels_file, models_dir, prefix, classes,
       orientations_text = "0", threads_text = "0", threshold_text, top_text = "0",
-      intensity_scale_text = "1", intensity_constant_text;
+      intensity_scale_text = "auto", intensity_constant_text;
   app::RefinementOptions refine;
   po::options_description opts("vote3deep_demo FRAME [options]");
   opts.add_options()("help,h", "this help")(
@@ -94,9 +95,11 @@ int body(int argc, char** argv) {
   if (prefix.empty()) prefix = fs::path(frame).stem().string();
 
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
+  CloudLoadStats load;
   {
     app::InputScope scope(frame);
-    app::requireIntensity(frame, loadPointCloud(frame, *cloud), *cloud, intensity_constant);
+    load = loadPointCloud(frame, *cloud);
+    app::requireIntensity(frame, load, *cloud, intensity_constant);
   }
   app::DetectorOptions options;
   options.models_dir = models_dir;
@@ -115,26 +118,32 @@ int body(int argc, char** argv) {
 
   Vote3DeepDetector<pcl::PointXYZI> detector;
   app::configureDetector(detector, models, options);
+  detector.setIntensityFieldScale(load.intensity_type_scale);
   const int top = app::parseInteger<int>("--top", top_text, 0, 1 << 20);
   // With a calibration: the camera's view in, the --top best of the detections that project
   // into the image out; without one, the --top best of all.
   detector.setInputCloud(cloud);
   std::vector<Detection> dets;
   std::vector<KittiObject> results;
+  app::InputNotes notes;
+  notes.loaded(frame, load);
   if (calib) {
     CameraFrustumFilter<pcl::PointXYZI> view;
     view.setCalibration(*calib);
     view.setInputCloud(cloud);
     auto in_view = std::make_shared<pcl::Indices>();
     view.filter(*in_view);
+    notes.check(frame, *cloud, in_view.get(), detector, load.has_intensity);
     detector.setIndices(in_view);
     std::vector<Detection> all;
     detector.detect(all);
     results = toKittiResults(all, *calib, kKittiImageWidth, kKittiImageHeight, top, &dets);
   } else {
+    notes.check(frame, *cloud, nullptr, detector, load.has_intensity);
     detector.setMaxDetectionsPerClass(top);
     detector.detect(dets);
   }
+  notes.intensity(frame, detector);
   const DetectionTiming& t = detector.getLastTiming();
 
   std::printf("%s: %zu points (%zu after cropping), %zu detections in %.1f ms (%d orientations)\n",

@@ -35,6 +35,7 @@
 
 #include "app_common.h"
 #include "detector_options.h"
+#include "input_notes.h"
 #include "intensity_options.h"
 #include "model_directory.h"
 #include "pcl_vote3deep/common/order_statistics.h"
@@ -150,7 +151,7 @@ std::optional<Options> parseOptions(int argc, char** argv, const std::string& cr
   Options o;
   std::string classes, shard, orientations_text = "0", threads_text = "0", nms_text,
                               nms_measure = "bev", threshold_text, format = "kitti", crop,
-                              intensity_scale_text = "1", intensity_constant_text;
+                              intensity_scale_text = "auto", intensity_constant_text;
   po::options_description opts("vote3deep_detect INPUT... --output DIR [options]");
   opts.add_options()("help,h", "this help")("output,o", po::value(&o.output),
                                             "folder for the result files (<id>.txt or <id>.json)")(
@@ -250,10 +251,13 @@ class CalibrationSource {
 /// KITTI result lines (outside the image dropped; without a calibration the sensor boxes in
 /// KITTI's axes).  Returns the lines; `detections` are the sensor-frame detections behind them
 /// (with a calibration only those in the image), `view_ms` the camera-view filter's time.
+/// `notes` gets the input checks before and the intensity scale chosen after.
 std::vector<KittiObject> detectFrame(Vote3DeepDetector<pcl::PointXYZI>& detector,
                                      const pcl::PointCloud<pcl::PointXYZI>::ConstPtr& cloud,
+                                     const CloudLoadStats& load,
                                      const std::optional<KittiCalibration>& calib,
-                                     std::vector<Detection>& detections, double& view_ms) {
+                                     std::vector<Detection>& detections, double& view_ms,
+                                     const std::string& path, app::InputNotes& notes) {
   const auto t0 = std::chrono::steady_clock::now();
   auto in_view = std::make_shared<pcl::Indices>();
   if (calib) {
@@ -267,14 +271,19 @@ std::vector<KittiObject> detectFrame(Vote3DeepDetector<pcl::PointXYZI>& detector
   }
   view_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  notes.loaded(path, load);
+  notes.check(path, *cloud, in_view.get(), detector, load.has_intensity);
   detector.setInputCloud(cloud);
   detector.setIndices(in_view);
+  detector.setIntensityFieldScale(load.intensity_type_scale);
   if (!calib) {
     detector.detect(detections);
+    notes.intensity(path, detector);
     return toUncalibratedKittiResults(detections);
   }
   std::vector<Detection> all;
   detector.detect(all);
+  notes.intensity(path, detector);
   return toKittiResults(all, *calib, kKittiImageWidth, kKittiImageHeight, 0, &detections);
 }
 
@@ -409,6 +418,14 @@ int body(int argc, char** argv) {
   fs::create_directories(opt.output, ec);
   if (!fs::is_directory(opt.output, ec))
     throw IoError(opt.output, "cannot create the output folder");
+  // A folder that cannot be written (read-only, full) is said once, before any frame is read.
+  try {
+    const std::string probe = (fs::path(opt.output) / ".vote3deep_write_probe").string();
+    writeWholeFileAtomic(probe, "");
+    fs::remove(probe, ec);
+  } catch (const IoError& e) {
+    throw IoError(opt.output, std::string("could not be written: ") + e.what());
+  }
 
   std::cerr << "vote3deep_detect: " << mine.size() << " frames";
   if (opt.shard_n > 1)
@@ -423,8 +440,11 @@ int body(int argc, char** argv) {
         "sensor-frame boxes");
 
   app::BatchFailures failures;
+  std::size_t write_failures = 0;
+  std::string first_write_failure;
   for (const UnreadableEntry& u : unreadable) failures.fail(u.path, u.message);
   BatchTally tally;
+  app::InputNotes notes;
   tally.rss_start = app::peakRssMiB();
   pcl::PointCloud<pcl::PointXYZI>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZI>);
   for (std::size_t i = 0; i < mine.size(); ++i) {
@@ -444,19 +464,29 @@ int body(int argc, char** argv) {
       const std::optional<KittiCalibration> calib = calibs.forFrame(f.id);
       std::vector<Detection> dets;
       double view_ms = 0;
-      const std::vector<KittiObject> lines = detectFrame(detector, cloud, calib, dets, view_ms);
+      const std::vector<KittiObject> lines =
+          detectFrame(detector, cloud, load, calib, dets, view_ms, f.path, notes);
       const DetectionTiming& t = detector.getLastTiming();
       const std::size_t remain = t.input_points;
       if (const std::optional<std::string> w =
               app::usablePointsWarning(load.points_read, load.points_dropped,
                                        cloud->size() - remain, remain, calib.has_value()))
         app::printWarning(f.path + ": " + *w);
-      if (opt.json) {
-        writeDetectionFrame(out_path, DetectionFrame{f.id, dets});
-      } else {
-        std::string text;
-        for (const KittiObject& o : lines) text += formatKittiLabelLine(o) + '\n';
-        writeWholeFileAtomic(out_path, text);
+      try {
+        if (opt.json) {
+          writeDetectionFrame(out_path, DetectionFrame{f.id, dets});
+        } else {
+          std::string text;
+          for (const KittiObject& o : lines) text += formatKittiLabelLine(o) + '\n';
+          writeWholeFileAtomic(out_path, text);
+        }
+      } catch (const IoError& e) {
+        // Named as a write failure: "could not be read" would send the user to the input.
+        ++write_failures;
+        const std::string what = std::string("could not be written: ") + e.what();
+        if (first_write_failure.empty()) first_write_failure = what;
+        failures.fail(out_path, what);
+        continue;
       }
       tally.total_ms.add(t.total_ms + view_ms);
       for (const auto& [cls, ms] : t.class_ms) tally.class_ms[cls].add(ms);
@@ -470,6 +500,9 @@ int body(int argc, char** argv) {
   app::endProgressLine();
   tally.rss_end = app::peakRssMiB();
   const std::size_t total = mine.size() + unreadable.size();
+  if (total > 0 && failures.count() == total && write_failures > 0)
+    throw std::runtime_error("none of the " + std::to_string(total) +
+                             " results could be written (" + first_write_failure + ")");
   if (total > 0 && failures.count() == total)
     throw std::runtime_error("none of the " + std::to_string(total) +
                              " frames could be read; nothing written");

@@ -6,6 +6,7 @@ vote3deep_add_module(detection
     centre_refinement.cpp
     detection_json.cpp
     heading_refinement.cpp
+    input_check.cpp
     intensity_scale.cpp
     non_maximum_suppression.cpp
     score_local_maxima.cpp

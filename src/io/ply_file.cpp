@@ -303,7 +303,11 @@ CloudLoadStats readPlyFile(const std::string& path, pcl::PointCloud<pcl::PointXY
   } catch (const std::bad_alloc&) {
     throw IoError(path, "out of memory for " + std::to_string(vertex->count) + " points");
   }
-  return finishCloud(cloud, vertex->count, fields.intensity_name);
+  CloudLoadStats stats = finishCloud(cloud, vertex->count, fields.intensity_name);
+  if (fields.index[3] >= 0)
+    stats.intensity_type_scale =
+        typeFullScale(vertex->properties[static_cast<std::size_t>(fields.index[3])].type);
+  return stats;
 }
 
 }  // namespace io_detail
