@@ -47,7 +47,7 @@ std::string setterText(float scale) {
       "intensity range seen " + intensityRangeText(intensities) + " is on no full scale (" +
       (mostlyNegative(intensities) ? "negative values" : "values beyond 65535") +
       "): no --intensity-scale makes these reflectances; check the cloud's fields and layout "
-      "(a KITTI .bin holds 4 float32 per point: x, y, z, reflectance)");
+      "(a velodyne .bin holds 4 float32 per point: x, y, z, reflectance)");
 }
 
 [[noreturn]] void throwAmbiguous(const std::vector<float>& intensities, float largest) {
@@ -124,7 +124,7 @@ IntensityScaleChoice chooseIntensityScale(const std::vector<float>& intensities,
     throw std::runtime_error(
         "intensity range seen " + intensityRangeText(intensities) + " is not on the scale " +
         (c.basis == IntensityScaleBasis::kFieldType ? "its field's type proves" : "given") +
-        " [0, " + numberText(c.scale) + "]" + (c.scale == 1.0f ? " (KITTI reflectance)" : "") +
+        " [0, " + numberText(c.scale) + "]" + (c.scale == 1.0f ? " (reflectance)" : "") +
         "; give the cloud's full scale: " + setterText(fix.scale) + ", or auto");
   }
   c.largest = largestWithin(intensities, c.scale);
