@@ -47,12 +47,12 @@ struct DetectorOptionNames {
 /// detector's default.
 struct DetectorOptions {
   DetectorOptionNames names = DetectorOptionNames::commandLine();
-  std::string models_dir;                     ///< empty: the bundled models
-  std::set<std::string> classes;              ///< empty: every class of the models folder
-  int orientations = 0;                       ///< 0: the models'
-  int threads = 0;                            ///< 0: all cores
+  std::string models_dir;                       ///< empty: the bundled models
+  std::set<std::string> classes;                ///< empty: every class of the models folder
+  int orientations = 0;                         ///< 0: the models'
+  int threads = 0;                              ///< 0: all cores
   float intensity_scale = kAutoIntensityScale;  ///< Vote3DeepDetector::setIntensityScale
-  std::optional<std::array<double, 6>> crop;  ///< xmin, ymin, zmin, xmax, ymax, zmax
+  std::optional<std::array<double, 6>> crop;    ///< xmin, ymin, zmin, xmax, ymax, zmax
   std::optional<double> nms_overlap, threshold;
   std::optional<NmsOverlap> nms_measure;
   /// The refinement lists as given (class names or "none"); checked against the loaded models.

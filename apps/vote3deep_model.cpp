@@ -5,8 +5,8 @@
 // (scripts/calibrate_thresholds.sh), the number of orientation bins the detector runs the network
 // at (e.g. fewer than it was trained for, for speed, when heading refinement recovers the
 // accuracy), the box its detections report (e.g. KITTI's label convention for the class,
-// kitti/kitti_label_convention.h), the refinement after NMS its detections get and the box fit's size
-// prior (ModelMetadata::refinement; a class of one's own, a Van or a Truck, or a car model for
+// kitti/kitti_label_convention.h), the refinement after NMS its detections get and the box fit's
+// size prior (ModelMetadata::refinement; a class of one's own, a Van or a Truck, or a car model for
 // another LiDAR gets the box fit with its own prior).  Each change is recorded in the copy's
 // provenance.
 #include <algorithm>

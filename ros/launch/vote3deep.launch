@@ -13,7 +13,7 @@
   <arg name="threads" default="0" doc="detector threads (0: all cores)"/>
   <arg name="crop_box" default="" doc="[xmin, ymin, zmin, xmax, ymax, zmax] (empty: the default)"/>
   <arg name="intensity_field" default="" doc="intensity field (empty: intensity, reflectance, ...)"/>
-  <arg name="intensity_scale" default="1" doc="the clouds' full intensity scale (library rule); 255 for 8-bit; auto"/>
+  <arg name="intensity_scale" default="auto" doc="the clouds' full intensity scale: auto (the library's rule: the field type, else the largest value), or 1, 100, 255, 65535"/>
   <arg name="target_frame" default="" doc="publish the boxes in this frame (tf2); empty: the input's"/>
   <arg name="nodelet_manager" default="" doc="empty: a node; else the manager to load into"/>
   <arg name="start_manager" default="false" doc="start nodelet_manager here"/>

@@ -9,7 +9,7 @@
   <arg name="models" default=""/>
   <arg name="classes" default=""/>
   <arg name="threads" default="0"/>
-  <arg name="intensity_scale" default="1"/>
+  <arg name="intensity_scale" default="auto"/>
   <arg name="fixed_frame" default="velodyne" doc="the clouds' frame_id (RViz's fixed frame)"/>
   <arg name="start_detector" default="true"/>
 

@@ -47,13 +47,13 @@ double numberParam(const ros::NodeHandle& nh, const std::string& name, double fa
 /// setter checks the number.
 float intensityScaleParam(const ros::NodeHandle& nh) {
   XmlRpc::XmlRpcValue v;
-  if (!nh.getParam("intensity_scale", v)) return 1.0f;
+  if (!nh.getParam("intensity_scale", v)) return pcl_vote3deep::kAutoIntensityScale;
   if (v.getType() == XmlRpc::XmlRpcValue::TypeString) {
     if (static_cast<std::string>(v) == "auto") return pcl_vote3deep::kAutoIntensityScale;
     throw app::UsageError("~intensity_scale '" + static_cast<std::string>(v) +
                           "' is neither a number nor auto");
   }
-  return static_cast<float>(numberParam(nh, "intensity_scale", 1.0));
+  return static_cast<float>(numberParam(nh, "intensity_scale", 0.0));
 }
 
 /// ~crop_box: six numbers, as a list of ints or doubles ("[-80, -80, -3, 80, 80, 1]" is a list
@@ -297,9 +297,16 @@ void DetectorNode::process(const sensor_msgs::PointCloud2ConstPtr& msg, Clock::t
           "vote3deep: reconfiguration refused, the settings before it stay: " << e.what());
     }
     try {
-      detector_.setIntensityScale(cloudIntensityScale(settings_.detector.intensity_scale, input));
+      detector_.setIntensityScale(settings_.detector.intensity_scale);
+      detector_.setIntensityFieldScale(input.type_full_scale);  // what the datatype proves
       detector_.setInputCloud(input.cloud);
       detector_.detect(detections);  // throws for intensities off the cloud's scale
+      const std::string note =
+          pcl_vote3deep::intensityScaleNote(detector_.getLastIntensityScale(),
+                                            detector_.getModels().front().metadata.intensity_scale);
+      if (!note.empty() && said_intensity_notes_.insert(note).second)
+        ROS_INFO_STREAM("vote3deep: " << where << ": " << note
+                                      << " (node parameter: ~intensity_scale)");
     } catch (const std::exception& e) {
       // The library's intensity errors name the scale option; only they get the node's hint.
       const std::string what = e.what();

@@ -145,16 +145,8 @@ DetectorCloud toDetectorCloud(const sensor_msgs::PointCloud2& msg,
   if (hi < lo) lo = hi = 0.0f;  // no finite point
   out.raw_min = lo;
   out.raw_max = hi;
-  out.type_full_scale = fi.type == pcl_vote3deep::ScalarType::kUInt8    ? 255.0f
-                        : fi.type == pcl_vote3deep::ScalarType::kUInt16 ? 65535.0f
-                                                                        : 0.0f;
+  out.type_full_scale = pcl_vote3deep::typeFullScale(fi.type);
   return out;
-}
-
-float cloudIntensityScale(float scale, const DetectorCloud& cloud) {
-  return scale == pcl_vote3deep::kAutoIntensityScale && cloud.type_full_scale > 0.0f
-             ? cloud.type_full_scale
-             : scale;
 }
 
 }  // namespace vote3deep_ros

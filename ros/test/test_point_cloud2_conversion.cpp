@@ -21,7 +21,6 @@
 namespace {
 
 using sensor_msgs::PointField;
-using vote3deep_ros::cloudIntensityScale;
 using vote3deep_ros::toDetectorCloud;
 
 /// A cloud of `values` points, each field (name, datatype) packed in order with `pad` bytes
@@ -161,7 +160,8 @@ TEST(PointCloud2Conversion, EightBitIntensityIsRefusedByTheLibraryUnlessItsScale
       pcl_vote3deep::loadModel(std::string(VOTE3DEEP_DATA_DIR) + "/models/car.v3dmodel"));
   detector.setInputCloud(out.cloud);
   std::vector<pcl_vote3deep::Detection> dets;
-  detector.setIntensityScale(cloudIntensityScale(1.0f, out));  // the node's default
+  detector.setIntensityScale(1.0f);  // strict: ~intensity_scale 1
+  detector.setIntensityFieldScale(out.type_full_scale);
   try {
     detector.detect(dets);
     ADD_FAILURE() << "a 0-255 cloud was detected on at scale 1";
@@ -170,10 +170,11 @@ TEST(PointCloud2Conversion, EightBitIntensityIsRefusedByTheLibraryUnlessItsScale
     EXPECT_NE(m.find("[0, 255]"), std::string::npos) << m;                // the range seen
     EXPECT_NE(m.find("setIntensityScale(255)"), std::string::npos) << m;  // and the fix
   }
-  detector.setIntensityScale(cloudIntensityScale(255.0f, out));
+  detector.setIntensityScale(255.0f);
   EXPECT_NO_THROW(detector.detect(dets));
-  detector.setIntensityScale(cloudIntensityScale(pcl_vote3deep::kAutoIntensityScale, out));
-  EXPECT_NO_THROW(detector.detect(dets));  // recognised from the range
+  detector.setIntensityScale(pcl_vote3deep::kAutoIntensityScale);  // the node's default
+  EXPECT_NO_THROW(detector.detect(dets));                          // recognised from the range
+  EXPECT_EQ(detector.getLastIntensityScale().scale, 255.0f);
 }
 
 TEST(PointCloud2Conversion, AutomaticScaleFromTheFieldType) {
@@ -184,19 +185,22 @@ TEST(PointCloud2Conversion, AutomaticScaleFromTheFieldType) {
                    {"intensity", PointField::UINT8}}};
   const auto dark = toDetectorCloud(makeCloud(u8, {0, 1, 0}));  // a dark 8-bit cloud
   EXPECT_EQ(dark.type_full_scale, 255.0f);
-  EXPECT_EQ(cloudIntensityScale(automatic, dark), 255.0f);
-  EXPECT_EQ(cloudIntensityScale(1.0f, dark), 1.0f);  // a given scale stands
+
   const Layout u16{{{"x", PointField::FLOAT32},
                     {"y", PointField::FLOAT32},
                     {"z", PointField::FLOAT32},
                     {"intensity", PointField::UINT16}}};
-  EXPECT_EQ(cloudIntensityScale(automatic, toDetectorCloud(makeCloud(u16, {3, 4000}))), 65535.0f);
+  EXPECT_EQ(toDetectorCloud(makeCloud(u16, {3, 4000})).type_full_scale, 65535.0f);
   const Layout f32{{{"x", PointField::FLOAT32},
                     {"y", PointField::FLOAT32},
                     {"z", PointField::FLOAT32},
                     {"intensity", PointField::FLOAT32}}};
   // No type scale: the library recognises 1, 255 or 65535 from the range.
-  EXPECT_EQ(cloudIntensityScale(automatic, toDetectorCloud(makeCloud(f32, {3, 200}))), automatic);
+  EXPECT_EQ(toDetectorCloud(makeCloud(f32, {3, 200})).type_full_scale, 0.0f);
+  // A dark 8-bit cloud (all below 1) is 0-255 by its type, not KITTI's [0, 1].
+  const std::vector<float> values = {0.0f, 1.0f};
+  EXPECT_EQ(pcl_vote3deep::chooseIntensityScale(values, automatic, dark.type_full_scale).scale,
+            255.0f);
 }
 
 TEST(PointCloud2Conversion, FindsIntensityUnderOtherNamesOrTheGivenOne) {

@@ -1,15 +1,16 @@
 // Intensity scales: which range a cloud's intensities run over, and mapping them onto the range
-// the models were trained on (ModelMetadata::intensity_scale; the bundled models': reflectance in [0, 1],
-// the velodyne files of kitti/).
-// Velodyne and Ouster drivers and most PCD writers give 0-255 or 0-65535; fed unchanged to
-// models trained on [0, 1], they turn the mean-reflectance feature into nonsense and the
-// detections into hundreds of false positives, so a cloud is mapped onto the models' scale when
-// its scale is proven (by the field's type or by its values) and refused when it is not.
+// the models were trained on (ModelMetadata::intensity_scale; the bundled models': reflectance in
+// [0, 1], the velodyne files of kitti/). Velodyne and Ouster drivers and most PCD writers give
+// 0-255 or 0-65535; fed unchanged to models trained on [0, 1], they turn the mean-reflectance
+// feature into nonsense and the detections into hundreds of false positives, so a cloud is mapped
+// onto the models' scale when its scale is proven (by the field's type or by its values) and
+// refused when it is not.
 //
 // The rule (chooseIntensityScale; the apps' --intensity-scale auto, the default, the library's
 // default and the ROS node's alike):
 //  - an unsigned 8-bit or 16-bit field proves 255 or 65535 (typeFullScale, io/scalar_field.h);
-//  - values on [0, 1] (within the tolerances below) are on the reflectance scale (kitti/'s velodyne files);
+//  - values on [0, 1] (within the tolerances below) are on the reflectance scale (kitti/'s velodyne
+//  files);
 //  - otherwise the largest value decides: in (100, 255] (within the tolerance) 255, above that
 //    up to 65535 65535; a largest value in (1, 100] is ambiguous (a 0-100 scale, or a dim 0-255
 //    scene) and refused naming the value and both scales; negative values or values beyond 16

@@ -182,14 +182,15 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   void getCropBox(Eigen::Vector3f& min_pt, Eigen::Vector3f& max_pt) const;
 
   /// Full scale of the input clouds' intensities: they run over [0, full_scale] (1 for reflectance,
-  /// the velodyne files of kitti/; 255 or 65535 for most other LiDAR drivers), or kAutoIntensityScale (the
-  /// default) to choose it per cloud by chooseIntensityScale's rule (intensity_scale.h: the
-  /// field's type, else the largest value; an ambiguous 0-100 cloud is refused).  detect() maps
-  /// the intensities onto the models' scale (ModelMetadata::intensity_scale) and throws
-  /// std::runtime_error naming the range seen if more than 1% of the points are off the cloud's
-  /// scale; getLastIntensityScale() says what was chosen (intensityScaleNote gives the note to
-  /// show once).  setIntensityScale(1) keeps clouds off the [0, 1] reflectance scale refused.  Throws
-  /// std::invalid_argument for a negative or non-finite value.
+  /// the velodyne files of kitti/; 255 or 65535 for most other LiDAR drivers), or
+  /// kAutoIntensityScale (the default) to choose it per cloud by chooseIntensityScale's rule
+  /// (intensity_scale.h: the field's type, else the largest value; an ambiguous 0-100 cloud is
+  /// refused).  detect() maps the intensities onto the models' scale
+  /// (ModelMetadata::intensity_scale) and throws std::runtime_error naming the range seen if more
+  /// than 1% of the points are off the cloud's scale; getLastIntensityScale() says what was chosen
+  /// (intensityScaleNote gives the note to show once).  setIntensityScale(1) keeps clouds off the
+  /// [0, 1] reflectance scale refused.  Throws std::invalid_argument for a negative or non-finite
+  /// value.
   void setIntensityScale(float full_scale);
   float getIntensityScale() const { return intensity_scale_; }
   /// The full scale the input's intensity field type proves (typeFullScale, io/scalar_field.h:

@@ -48,6 +48,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -142,6 +143,8 @@ class DetectorNode {
   double total_max_latency_ms_ = 0, total_max_detector_ms_ = 0;
   double window_start_ = 0;  ///< wall seconds
   ErrorThrottle errors_{10.0};
+  /// The intensity-scale notes already logged (intensityScaleNote): each once per node.
+  std::set<std::string> said_intensity_notes_;
 
   std::thread detection_thread_, watch_thread_;
 };

@@ -3,8 +3,9 @@
 // into the pcl::PointCloud<pcl::PointXYZI> the detector takes, intensities as sent.  Whether
 // they are on the models' scale is the library's rule, not the node's: the detector maps them
 // from the cloud's full scale (Vote3DeepDetector::setIntensityScale, detection/intensity_scale.h)
-// and refuses a cloud off that scale; cloudIntensityScale only adds what a PointCloud2 tells
-// that a file does not, the field's datatype.
+// and refuses a cloud off that scale; DetectorCloud::type_full_scale is what the field's
+// datatype proves (typeFullScale, io/scalar_field.h), for
+// Vote3DeepDetector::setIntensityFieldScale.
 #pragma once
 
 #include <pcl/point_cloud.h>
@@ -51,11 +52,5 @@ struct DetectorCloud {
 /// sensor_msgs/PointField does not define (1-8).  Throws PointCloud2Error.
 DetectorCloud toDetectorCloud(const sensor_msgs::PointCloud2& msg,
                               const std::string& intensity_field = "");
-
-/// The full scale to give Vote3DeepDetector::setIntensityScale for this cloud: `scale` (the
-/// node's ~intensity_scale), except that kAutoIntensityScale becomes the field type's full
-/// scale where the type implies one (an 8-bit field is 0-255 even when a dark cloud stays
-/// below 1).
-float cloudIntensityScale(float scale, const DetectorCloud& cloud);
 
 }  // namespace vote3deep_ros

@@ -387,8 +387,8 @@ typename Vote3DeepDetector<PointT>::PointCloudConstPtr Vote3DeepDetector<PointT>
     const float scale = last_intensity_.scale, model = models_.front().metadata.intensity_scale;
     if (scale == model) return run_cloud_;
     auto copy = std::make_shared<PointCloud>(*run_cloud_);
-    // Divided rather than multiplied by model / scale: a [0, 1] cloud (kitti/'s) multiplied by 255 comes
-    // back to its own values (as correctly rounded float operations mostly do), so its
+    // Divided rather than multiplied by model / scale: a [0, 1] cloud (kitti/'s) multiplied by 255
+    // comes back to its own values (as correctly rounded float operations mostly do), so its
     // detections match the original's.
     for (const auto i : kept) (*copy)[i].intensity = (*copy)[i].intensity / scale * model;
     return copy;
