@@ -52,8 +52,10 @@ set(CPACK_STRIP_FILES ON)  # packaged binaries stripped, as Debian ships them
 # dpkg-shlibdeps finds the project's own libraries in the build tree (a component's staging
 # folder holds only its own files); their packages are named below instead.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS_PRIVATE_DIRS "")
-foreach(module geometry engine io features render evaluation simulation detection training)
-  list(APPEND CPACK_DEBIAN_PACKAGE_SHLIBDEPS_PRIVATE_DIRS ${PROJECT_BINARY_DIR}/src/${module})
+# Every module library's build folder, public and private (the module list is the build's own).
+foreach(tgt IN LISTS VOTE3DEEP_MODULE_TARGETS VOTE3DEEP_PRIVATE_MODULE_TARGETS)
+  get_target_property(_module_dir ${tgt} BINARY_DIR)
+  list(APPEND CPACK_DEBIAN_PACKAGE_SHLIBDEPS_PRIVATE_DIRS ${_module_dir})
 endforeach()
 
 set(_runtime libpcl-vote3deep${VOTE3DEEP_SOVERSION})
@@ -68,7 +70,7 @@ set(CPACK_DEBIAN_RUNTIME_PACKAGE_CONTROL_EXTRA ${PROJECT_BINARY_DIR}/debian/trig
 set(CPACK_DEBIAN_ROS_PACKAGE_CONTROL_EXTRA ${PROJECT_BINARY_DIR}/debian/triggers)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
 set(CPACK_DEBIAN_RUNTIME_DESCRIPTION
-    "Vote3Deep LiDAR object detector: shared libraries and models\nSparse voting convolutional networks (Vote3Deep) detecting cars, pedestrians\nand cyclists as oriented 3D boxes in point clouds: the pcl_vote3deep libraries\n(geometry, engine, io, features, render, evaluation, detection) and the\nbundled models.")
+    "Vote3Deep LiDAR object detector: shared libraries and models\nSparse voting convolutional networks (Vote3Deep) detecting cars, pedestrians\nand cyclists as oriented 3D boxes in point clouds: the pcl_vote3deep libraries\n(geometry, engine, io, features, detection, kitti, render, evaluation) and the\nbundled models.")
 set(CPACK_DEBIAN_DEV_PACKAGE_NAME libpcl-vote3deep-dev)
 set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
 set(CPACK_DEBIAN_DEV_PACKAGE_SHLIBDEPS OFF)
