@@ -155,9 +155,7 @@ int run(int argc, char** argv) {
 
     KittiEvaluator::Options opt;
     opt.loose_overlap = loose;
-    opt.image = opt.orientation = metric == "image" || metric == "all";
-    opt.bev = metric == "bev" || metric == "all";
-    opt.box3d = metric == "3d" || metric == "all";
+    opt.selectMetrics(metric);  // checked above, with the option's name
     opt.bootstrap.resamples = bootstrap;
     opt.bootstrap.confidence = confidence;
     opt.bootstrap.seed = seed;

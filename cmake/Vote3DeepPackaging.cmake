@@ -21,7 +21,10 @@ file(RELATIVE_PATH VOTE3DEEP_PC_PREFIX ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig
 string(REGEX REPLACE "/$" "" VOTE3DEEP_PC_PREFIX "${VOTE3DEEP_PC_PREFIX}")
 set(VOTE3DEEP_PC_LIBS_PRIVATE "")
 foreach(tgt IN LISTS VOTE3DEEP_MODULE_TARGETS)  # a module links the ones before it: reversed
-  set(VOTE3DEEP_PC_LIBS_PRIVATE "-l${tgt} ${VOTE3DEEP_PC_LIBS_PRIVATE}")
+  get_target_property(_type ${tgt} TYPE)
+  if(NOT _type STREQUAL "INTERFACE_LIBRARY")  # header-only modules (common) have no library
+    set(VOTE3DEEP_PC_LIBS_PRIVATE "-l${tgt} ${VOTE3DEEP_PC_LIBS_PRIVATE}")
+  endif()
 endforeach()
 string(STRIP "${VOTE3DEEP_PC_LIBS_PRIVATE}" VOTE3DEEP_PC_LIBS_PRIVATE)
 configure_file(${CMAKE_CURRENT_LIST_DIR}/pcl_vote3deep.pc.in

@@ -190,8 +190,6 @@ py::array_t<float> cellFeatures(const PointArray& points, float cell_size, float
 std::string evaluateFolders(const std::string& labels, const std::string& results,
                             const std::string& split, const std::string& metric, bool loose,
                             int bootstrap, std::uint64_t seed) {
-  if (metric != "all" && metric != "image" && metric != "bev" && metric != "3d")
-    throw std::invalid_argument("metric '" + metric + "' is none of all, image, bev, 3d");
   py::gil_scoped_release release;
   std::vector<std::string> ids = split.empty() ? listLabelIds(labels) : readIdList(split);
   if (ids.empty()) throw IoError(split.empty() ? labels : split, "lists no frames to evaluate");
@@ -203,9 +201,7 @@ std::string evaluateFolders(const std::string& labels, const std::string& result
                                " ground-truth frames has a result file <id>.txt here");
   KittiEvaluator::Options opt;
   opt.loose_overlap = loose;
-  opt.image = opt.orientation = metric == "image" || metric == "all";
-  opt.bev = metric == "bev" || metric == "all";
-  opt.box3d = metric == "3d" || metric == "all";
+  opt.selectMetrics(metric);  // throws std::invalid_argument for another name
   opt.bootstrap.resamples = bootstrap;
   opt.bootstrap.seed = seed;
   return kittiResultToJson(KittiEvaluator(opt).evaluate(gt, res), -1);

@@ -560,4 +560,12 @@ KittiApResult KittiEvaluator::evaluate(const std::vector<FrameLabels>& ground_tr
                           options_.loose_overlap);
 }
 
+void KittiEvaluator::Options::selectMetrics(const std::string& name) {
+  if (name != "image" && name != "bev" && name != "3d" && name != "all")
+    throw std::invalid_argument("metric '" + name + "' is none of image, bev, 3d, all");
+  image = orientation = name == "image" || name == "all";
+  bev = name == "bev" || name == "all";
+  box3d = name == "3d" || name == "all";
+}
+
 }  // namespace pcl_vote3deep

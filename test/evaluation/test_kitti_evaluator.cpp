@@ -489,3 +489,19 @@ TEST(KittiEvaluator, RecallSampledApHasNoSmallSetCap) {
   EXPECT_NEAR(r.ap_11_recall, r.ap_11, 1e-9);
   EXPECT_NEAR(r.ap_40_recall, r.ap_40, 1e-9);
 }
+
+TEST(KittiEvaluatorOptions, SelectMetricsByName) {
+  pcl_vote3deep::KittiEvaluator::Options o;
+  o.selectMetrics("bev");
+  EXPECT_TRUE(o.bev);
+  EXPECT_FALSE(o.image || o.orientation || o.box3d);
+  o.selectMetrics("image");
+  EXPECT_TRUE(o.image && o.orientation);
+  EXPECT_FALSE(o.bev || o.box3d);
+  o.selectMetrics("all");
+  EXPECT_TRUE(o.image && o.orientation && o.bev && o.box3d);
+  o.selectMetrics("3d");
+  EXPECT_TRUE(o.box3d);
+  EXPECT_FALSE(o.image || o.bev);
+  EXPECT_THROW(o.selectMetrics("BEV"), std::invalid_argument);
+}

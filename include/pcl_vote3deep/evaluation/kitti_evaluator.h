@@ -144,6 +144,10 @@ class KittiEvaluator {
     bool box3d = true;           ///< 3D AP
     /// Resamples > 0: every KittiApResult of evaluate() also carries its bootstrap interval.
     KittiBootstrapOptions bootstrap{0, 0.9, 1};
+    /// Enables the metrics one name selects: "image" (2D AP and AOS), "bev", "3d" or "all", as
+    /// vote3deep_eval --metric and the Python evaluate() spell them.  Throws
+    /// std::invalid_argument naming the name for anything else.
+    void selectMetrics(const std::string& name);
   };
 
   KittiEvaluator() = default;
