@@ -165,7 +165,7 @@ set_target_properties(vote3deep_ros_nodelet PROPERTIES
 install(TARGETS vote3deep_ros_nodelet LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT ros)
 install(FILES package.xml nodelet_plugins.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/vote3deep_ros
         COMPONENT ros)
-install(DIRECTORY launch msg rviz cfg DESTINATION ${CMAKE_INSTALL_DATADIR}/vote3deep_ros COMPONENT ros)
+install(DIRECTORY launch msg rviz DESTINATION ${CMAKE_INSTALL_DATADIR}/vote3deep_ros COMPONENT ros)
 install(FILES ${_gen_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vote3deep_ros COMPONENT ros)
 file(RELATIVE_PATH _libexec_to_bin ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/vote3deep_ros
      ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR})
