@@ -33,7 +33,7 @@ if [ "${WITHOUT_ROS:-0}" != 1 ]; then
     libdiagnostic-updater-dev libdiagnostic-msgs-dev libdynamic-reconfigure-config-init-mutex-dev
     python3-dynamic-reconfigure libtf2-ros-dev
     python3-rosbag python3-rostopic rviz
-    xvfb imagemagick
+    xvfb imagemagick x11-utils
   )
 fi
 if [ "${WITH_BASELINES:-0}" = 1 ]; then
