@@ -15,6 +15,7 @@
 
 #include "common/detection_test_support.h"
 #include "common/dirs_test_support.h"
+#include "common/error_text_test_support.h"
 #include "common/files_test_support.h"
 #include "common/io_test_support.h"
 #include "pcl_vote3deep/detection/intensity_scale.h"
@@ -44,19 +45,8 @@ fs::path scratch() {
                             ::testing::UnitTest::GetInstance()->current_test_info()->name());
 }
 
-template <typename E, typename F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
-bool has(const std::string& s, const std::string& needle) {
-  return s.find(needle) != std::string::npos;
-}
+using pcl_vote3deep::test::errorOf;
+using pcl_vote3deep::test::has;
 
 /// A small cloud: a car-sized solid box 10 m ahead, intensities i in [0, 1] times `scale`.
 pcl::PointCloud<pcl::PointXYZI>::Ptr boxCloud(float scale) {

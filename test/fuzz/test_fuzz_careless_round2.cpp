@@ -18,15 +18,16 @@
 #include <thread>
 #include <vector>
 
-#include "common/dirs_test_support.h"
 #include "common/detection_test_support.h"
+#include "common/dirs_test_support.h"
+#include "common/error_text_test_support.h"
+#include "pcl_vote3deep/common/number_text.h"
 #include "pcl_vote3deep/detection/input_check.h"
 #include "pcl_vote3deep/detection/intensity_scale.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/engine/bundled_model_directory.h"
 #include "pcl_vote3deep/engine/model_file.h"
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
-#include "pcl_vote3deep/common/number_text.h"
 #include "pcl_vote3deep/io/file_io.h"
 #include "pcl_vote3deep/io/point_cloud_io.h"
 #include "pcl_vote3deep/io/scalar_field.h"
@@ -43,19 +44,8 @@ fs::path scratch() {
                             ::testing::UnitTest::GetInstance()->current_test_info()->name());
 }
 
-template <typename E, typename F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
-bool has(const std::string& s, const std::string& needle) {
-  return s.find(needle) != std::string::npos;
-}
+using pcl_vote3deep::test::errorOf;
+using pcl_vote3deep::test::has;
 
 pcl::PointCloud<pcl::PointXYZI>::Ptr kittiFrame() {
   auto c = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
