@@ -57,6 +57,14 @@ int scoreBoundBlocks(int kx) {
   return std::min(kx, blocks);
 }
 
+/// Bits set in v (no popcnt instruction in the baseline x86-64 build: the builtin is a call).
+inline int popcount64(std::uint64_t v) {
+  v = v - ((v >> 1) & 0x5555555555555555ULL);
+  v = (v & 0x3333333333333333ULL) + ((v >> 2) & 0x3333333333333333ULL);
+  v = (v + (v >> 4)) & 0x0F0F0F0F0F0F0F0FULL;
+  return static_cast<int>((v * 0x0101010101010101ULL) >> 56);
+}
+
 inline int floorDiv(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 inline std::uint64_t packColumn(int x, int y) { return packCellCoord(CellCoord{x, y, 0}); }
 
@@ -204,9 +212,10 @@ struct TileScratch {
   std::vector<std::int32_t> row_start, row_wy, row_col;  // non-empty window cells per row
   std::vector<std::uint64_t> colmask, ymask, omask;
   std::vector<std::int32_t> slot;
+  std::vector<std::size_t> offset;  // of each voted column's pointer in acc
   std::vector<float*> columns;
   std::vector<float> acc;
-  int zlo_in = 0, zt = 0, words = 0, stride = 0, nslots = 0;
+  int zlo_in = 0, zt = 0, words = 0, nslots = 0;
   std::size_t nvoted = 0;
 };
 
@@ -299,23 +308,39 @@ bool buildTile(const SortedInput& in, const Geometry& g, int tile_x, int tile_y,
     }
   const std::size_t ncols = static_cast<std::size_t>(g.T) * g.T;
   s.slot.assign(ncols, -1);
+  s.offset.resize(ncols);
   s.nslots = 0;
   s.nvoted = 0;
+  // Each voted column gets a dense z array over the span of its own voted cells [lo, hi] (a
+  // column near the ground holds a few of the tile's z levels): its pointer is biased so that
+  // the kernels index it by (z - zlo_in) * cout as if it spanned the tile's whole z range.  A
+  // column's first write is its lowest voted cell (the lowest vote of the lowest input cell
+  // that reaches it); past its highest one the kernels touch at most lanes + 16 more floats
+  // (the AVX-512 register windows add zeros there), hence the padding.
+  const std::size_t pad = static_cast<std::size_t>(g.lanes) + 32;
+  std::size_t end = 0;
   for (std::size_t c = 0; c < ncols; ++c) {
     const std::uint64_t* m = &s.omask[c * W];
-    int bits = 0;
-    for (int k = 0; k < W; ++k) bits += __builtin_popcountll(m[k]);
-    if (bits) s.slot[c] = s.nslots++;
+    int bits = 0, lo = -1, hi = -1;
+    for (int k = 0; k < W; ++k) {
+      if (!m[k]) continue;
+      bits += popcount64(m[k]);
+      if (lo < 0) lo = k * 64 + __builtin_ctzll(m[k]);
+      hi = k * 64 + 63 - __builtin_clzll(m[k]);
+    }
+    if (!bits) continue;
+    s.slot[c] = s.nslots++;
     s.nvoted += static_cast<std::size_t>(bits);
+    const std::size_t first = static_cast<std::size_t>(lo) * g.cout;
+    const std::size_t region = std::max(end, first);
+    s.offset[c] = region - first;
+    end = region + static_cast<std::size_t>(hi - lo + 1) * g.cout + pad;
   }
   if (s.nslots == 0) return false;
-  // + 16: the AVX-512 kernel's register window may add (zeros) up to 16 floats past the votes.
-  s.stride = ((s.zt * g.cout + g.lanes + 16) + 15) / 16 * 16;
-  s.acc.assign(static_cast<std::size_t>(s.nslots) * s.stride, 0.0f);
+  s.acc.assign(end, 0.0f);
   s.columns.assign(ncols + g.ky + 1, nullptr);
   for (std::size_t c = 0; c < ncols; ++c)
-    if (s.slot[c] >= 0)
-      s.columns[c] = s.acc.data() + static_cast<std::size_t>(s.slot[c]) * s.stride;
+    if (s.slot[c] >= 0) s.columns[c] = s.acc.data() + s.offset[c];
   return true;
 }
 
