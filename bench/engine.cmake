@@ -16,7 +16,8 @@ target_compile_definitions(vote3deep_bench PRIVATE
   VOTE3DEEP_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/data/kitti_sample")
 target_link_libraries(vote3deep_bench PRIVATE pcl_vote3deep vote3deep_app_common
   nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
-set_target_properties(vote3deep_bench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+set_target_properties(vote3deep_bench PROPERTIES INSTALL_RPATH
+  "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN/../${VOTE3DEEP_INSTALL_PRIVATE_LIBDIR}")
 install(TARGETS vote3deep_bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT tools)
 
 # ---- optional baseline: libtorch (Debian libtorch-dev) --------------------------------------
@@ -72,7 +73,10 @@ if(VOTE3DEEP_BENCH_WITH_OPEN3D)
     target_compile_definitions(vote3deep_bench PRIVATE VOTE3DEEP_BENCH_HAVE_OPEN3D=1
       VOTE3DEEP_BENCH_OPEN3D_HEADER="${VOTE3DEEP_OPEN3D_INCLUDE_DIR}/open3d/ml/impl/sparse_conv/SparseConv.h")
     target_link_libraries(vote3deep_bench PRIVATE vote3deep_bench_open3d)
-    install(TARGETS vote3deep_bench_open3d LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT tools)
+    # A private library of the tools package (beside training's, found by the bench's RUNPATH):
+    # no SONAME package, no ldconfig.
+    install(TARGETS vote3deep_bench_open3d LIBRARY DESTINATION ${VOTE3DEEP_INSTALL_PRIVATE_LIBDIR}
+            COMPONENT tools NAMELINK_SKIP)
     message(STATUS "vote3deep_bench: Open3D SparseConv baseline enabled (${VOTE3DEEP_OPEN3D_INCLUDE_DIR})")
   endif()
 else()

@@ -60,6 +60,11 @@ foreach(tgt IN LISTS VOTE3DEEP_MODULE_TARGETS VOTE3DEEP_PRIVATE_MODULE_TARGETS)
   get_target_property(_module_dir ${tgt} BINARY_DIR)
   list(APPEND CPACK_DEBIAN_PACKAGE_SHLIBDEPS_PRIVATE_DIRS ${_module_dir})
 endforeach()
+# The bench's optional Open3D baseline (built where libopen3d-dev is installed).
+if(TARGET vote3deep_bench_open3d)
+  get_target_property(_module_dir vote3deep_bench_open3d BINARY_DIR)
+  list(APPEND CPACK_DEBIAN_PACKAGE_SHLIBDEPS_PRIVATE_DIRS ${_module_dir})
+endif()
 
 set(_runtime libpcl-vote3deep${VOTE3DEEP_SOVERSION})
 set(_exact "(= ${PROJECT_VERSION})")
