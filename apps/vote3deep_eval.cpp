@@ -11,12 +11,15 @@
 #include <cstdint>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 
 #include "app_common.h"
+#include "pcl_vote3deep/evaluation/box_errors.h"
 #include "pcl_vote3deep/evaluation/detection_projection.h"
 #include "pcl_vote3deep/evaluation/evaluation_report.h"
+#include "pcl_vote3deep/evaluation/kitti_bev_frames.h"
 #include "pcl_vote3deep/evaluation/kitti_evaluator.h"
 #include "pcl_vote3deep/evaluation/label_frames.h"
 #include "pcl_vote3deep/evaluation/range_bins.h"
@@ -29,8 +32,9 @@ using namespace pcl_vote3deep;
 namespace {
 
 int run(int argc, char** argv) {
-  std::string gt_dir, results_dir, calib_dir, split, metric = "all", json_path, plots_dir,
-                                                     image_dir, compare_dir, compare_json;
+  std::string gt_dir, results_dir, calib_dir, split,
+      metric = "all", json_path, plots_dir, image_dir, compare_dir, compare_json, box_errors;
+  bool box_errors_list = false;
   bool loose = false, project = false, recall_sampled = false, range_bins = false,
        score_separation = false;
   int bootstrap = 0;
@@ -80,7 +84,15 @@ int run(int argc, char** argv) {
       "a second result folder: print AP(--results) - AP(--compare) per class and difficulty with "
       "its paired-bootstrap interval (both drawn on the same frames; --bootstrap resamples, "
       "1000 if not given) and how often each led")("compare-json", po::value(&compare_json),
-                                                   "write the --compare figures to this JSON file");
+                                                   "write the --compare figures to this JSON file")(
+      "box-errors", po::value(&box_errors),
+      "CLASS: also match CLASS's detections to its labels in the bird's-eye view (sensor frame, "
+      "through --calib; BEV IoU >= 0.3 or centres within 2 m, falling score, one each) and print "
+      "by range the error distributions of the matched boxes (centre along and across the "
+      "sensor's ray, size, heading) and which single component, taken from the label, would "
+      "have lifted each match below the class's overlap over it (labels within hard "
+      "difficulty; evaluation/box_errors.h)")("box-errors-list", po::bool_switch(&box_errors_list),
+                                              "with --box-errors: also print every matched pair");
   po::positional_options_description pos;
   pos.add("input", 1);
   po::variables_map vm;
@@ -93,6 +105,19 @@ int run(int argc, char** argv) {
   if (metric != "image" && metric != "bev" && metric != "3d" && metric != "all")
     throw app::UsageError("--metric must be image, bev, 3d or all, not '" + metric + "'");
   if (project && calib_dir.empty()) throw app::UsageError("--project-3d needs --calib");
+  if (!box_errors.empty() && calib_dir.empty())
+    throw app::UsageError(
+        "--box-errors needs --calib (the boxes are compared in the sensor frame)");
+  if (box_errors_list && box_errors.empty())
+    throw app::UsageError("--box-errors-list needs --box-errors CLASS");
+  std::optional<KittiClass> box_errors_class;
+  if (!box_errors.empty()) {
+    for (KittiClass cls : kKittiClasses)
+      if (kittiClassName(cls) == box_errors) box_errors_class = cls;
+    if (!box_errors_class)
+      throw app::UsageError("--box-errors must be Car, Pedestrian or Cyclist, not '" + box_errors +
+                            "'");
+  }
   if (bootstrap < 0 || bootstrap > 1000000)
     throw app::UsageError("--bootstrap must be in [0, 1000000], not " + std::to_string(bootstrap));
   if (!(confidence > 0.0 && confidence < 1.0))
@@ -191,6 +216,26 @@ int run(int argc, char** argv) {
                     << 100.0 * ((n + 3) / 4) / 11.0 << ", 40-point " << 100.0 * (n - 1) / 40.0
                     << "); --recall-sampled gives AP at actual recall levels\n";
       }
+    if (box_errors_class) {
+      std::vector<KittiCalibration> calibs;
+      std::vector<std::string> names;
+      for (const FrameLabels& f : gt) {
+        calibs.push_back(KittiCalibration::load((fs::path(calib_dir) / (f.id + ".txt")).string()));
+        names.push_back(f.id);
+      }
+      const std::vector<BevFrame> frames = kittiBevFrames(gt, results, calibs);
+      BoxErrorParameters bp;
+      bp.type = box_errors;
+      const std::vector<BoxError> errors = matchBoxErrors(frames, bp);
+      const double target = kittiMinOverlap(*box_errors_class, loose);
+      std::cout << "box errors of " << box_errors << " (labels within hard difficulty, every "
+                << "result; detection - label):\n\n"
+                << boxErrorTables(summariseBoxErrors(frames, errors, box_errors,
+                                                     kittiDefaultRangeBins(), target),
+                                  target)
+                << "\n";
+      if (box_errors_list) std::cout << boxErrorList(errors, names) << "\n";
+    }
     if (!compare_dir.empty()) {
       std::size_t compare_found = 0;
       const std::vector<FrameLabels> other = loadResultFrames(compare_dir, ids, &compare_found);

@@ -4,7 +4,7 @@
 //
 //   vote3deep_semantic_kitti DIR [--scans ID,ID] [--objects] [--list]
 //   vote3deep_semantic_kitti DIR --scans ID,ID --judge RESULTS [--classes Car,Pedestrian]
-//                            [--threshold T] [--min-points N] [--range-edges 20,40]
+//                            [--threshold T] [--min-points N] [--range-edges 20,40] [--box-errors]
 //
 // DIR holds velodyne/ID.bin and labels/ID.label.  --objects (the default) prints the objects by
 // class and range: count, returns (median), occlusion levels, KITTI difficulty, how many lie in
@@ -16,6 +16,8 @@
 // --min-points returns and lies within KITTI's hard difficulty; the others are ignored, as is a
 // car detection on a van.  Detections scored below --threshold are left out (default: every
 // detection in the files); --min-overlap sets the BEV IoU of a match for every class.
+// --box-errors adds, per class and range, how the matched detections' boxes differ from the
+// fitted ones (evaluation/box_errors.h).
 #include <algorithm>
 #include <boost/program_options.hpp>
 #include <cstdio>
@@ -26,10 +28,11 @@
 #include <vector>
 
 #include "app_common.h"
+#include "pcl_vote3deep/common/order_statistics.h"
 #include "pcl_vote3deep/detection/detection_json.h"
 #include "pcl_vote3deep/evaluation/bev_recall_precision.h"
+#include "pcl_vote3deep/evaluation/box_errors.h"
 #include "pcl_vote3deep/geometry/angle.h"
-#include "pcl_vote3deep/common/order_statistics.h"
 #include "pcl_vote3deep/kitti/semantic_kitti_labels.h"
 #include "pcl_vote3deep/simulation/default_calibration.h"
 #include "pcl_vote3deep/simulation/semantic_kitti_objects.h"
@@ -132,9 +135,10 @@ std::string percent(const ProportionInterval& p, int n) {
   return buf;
 }
 
-void printJudging(const std::vector<Scan>& scans, const std::string& results,
-                  const std::vector<std::string>& classes, float threshold, int min_points,
-                  const std::vector<KittiRangeBin>& bins, double min_overlap) {
+/// The scans' fitted boxes (counted: at least min_points returns and within KITTI's hard
+/// difficulty) and the detections of RESULTS/ID.json.
+std::vector<BevFrame> judgingFrames(const std::vector<Scan>& scans, const std::string& results,
+                                    int min_points) {
   std::vector<BevFrame> frames;
   for (const Scan& s : scans) {
     BevFrame f;
@@ -146,6 +150,11 @@ void printJudging(const std::vector<Scan>& scans, const std::string& results,
       f.detections.push_back({d.class_name, d.score, d.box});
     frames.push_back(std::move(f));
   }
+  return frames;
+}
+
+void printJudging(const std::vector<BevFrame>& frames, const std::vector<std::string>& classes,
+                  float threshold, const std::vector<KittiRangeBin>& bins, double min_overlap) {
   std::printf(
       "| class | range | truths (ignored) | found | recall, 90 %% interval | detections "
       "(ignored) | true | precision, 90 %% interval |\n|---|---|---:|---:|---|---:|---:|---|\n");
@@ -192,7 +201,12 @@ int run(int argc, char** argv) {
       "truths with fewer returns are ignored")(
       "range-edges", po::value(&edges_text)->default_value(edges_text), "range bin edges (m)")(
       "min-overlap", po::value(&overlap_text),
-      "BEV IoU of a match for every class (default: KITTI's, 0.7 Car, 0.5 the others)");
+      "BEV IoU of a match for every class (default: KITTI's, 0.7 Car, 0.5 the others)")(
+      "box-errors",
+      "with --judge: also match each class's detections to the fitted boxes (BEV IoU >= 0.3 or "
+      "centres within 2 m) and print by range the matched boxes' error distributions and which "
+      "single component would have lifted each match over the overlap (with --list: every "
+      "pair; evaluation/box_errors.h)");
   po::positional_options_description pos;
   pos.add("dir", 1);
   po::variables_map vm;
@@ -230,7 +244,23 @@ int run(int argc, char** argv) {
   }
   if (!judge.empty()) {
     std::printf("\n");
-    printJudging(scans, judge, classes, threshold, min_points, bins, min_overlap);
+    const std::vector<BevFrame> frames = judgingFrames(scans, judge, min_points);
+    printJudging(frames, classes, threshold, bins, min_overlap);
+    if (vm.count("box-errors")) {
+      std::vector<std::string> names;
+      for (const Scan& s : scans) names.push_back(s.id);
+      for (const std::string& c : classes) {
+        BoxErrorParameters bp;
+        bp.type = c;
+        bp.threshold = threshold;
+        const std::vector<BoxError> errors = matchBoxErrors(frames, bp);
+        const double target = min_overlap > 0.0 ? min_overlap : c == "Car" ? 0.7 : 0.5;
+        std::printf(
+            "\nbox errors of %s (detection - fitted box):\n\n%s", c.c_str(),
+            boxErrorTables(summariseBoxErrors(frames, errors, c, bins, target), target).c_str());
+        if (vm.count("list")) std::printf("\n%s", boxErrorList(errors, names).c_str());
+      }
+    }
   }
   return app::kExitSuccess;
 }

@@ -10,6 +10,8 @@ vote3deep_add_module(evaluation
     range_bins.cpp
     proportion_interval.cpp
     bev_recall_precision.cpp
+    box_errors.cpp
+    kitti_bev_frames.cpp
     detection_projection.cpp
     evaluation_report.cpp
   PUBLIC_DEPS pcl_vote3deep_kitti pcl_vote3deep_render

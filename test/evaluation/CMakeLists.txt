@@ -8,6 +8,7 @@ vote3deep_add_gtest(test_evaluation
     test_range_bins.cpp
     test_score_separation.cpp
     test_bev_recall_precision.cpp
+    test_box_errors.cpp
   LIBS pcl_vote3deep_evaluation nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 if(TARGET vote3deep_eval)
   vote3deep_add_gtest(test_vote3deep_eval

@@ -213,6 +213,32 @@ TEST(Vote3DeepEvalApp, ProjectedResults) {
   EXPECT_TRUE(j.contains("aos"));
 }
 
+TEST(Vote3DeepEvalApp, BoxErrorsOfTheLabelsThemselves) {
+  const fs::path dir = tempDir("eval_app_box_errors");
+  const std::string scored = scoredLabels(dir);
+  const std::string args =
+      scored + " --labels " + kSample + "/label_2 --calib " + kSample + "/calib --metric bev";
+  const int rc =
+      runToLog(VOTE3DEEP_EVAL_APP, args + " --box-errors Car --box-errors-list", dir / "log.txt");
+  const std::string log = slurp(dir / "log.txt");
+  ASSERT_EQ(rc, 0) << log;
+  // Every labelled car matches itself: IoU 1, no error, none below the overlap.
+  const std::size_t at = log.find("| all |");
+  ASSERT_NE(at, std::string::npos) << log;
+  const std::string row = log.substr(at, log.find('\n', at) - at);
+  EXPECT_NE(row.find("1.00 / 1.00 / 1.00"), std::string::npos) << row;
+  EXPECT_NE(row.find("+0.00 / +0.00 / +0.00"), std::string::npos) << row;
+  EXPECT_NE(log.find("along ray"), std::string::npos);
+  EXPECT_NE(log.find("| frame | truth |"), std::string::npos);
+  // Usage errors: no calibration, an unknown class, the list alone.
+  EXPECT_EQ(
+      runToLog(VOTE3DEEP_EVAL_APP, scored + " --labels " + kSample + "/label_2 --box-errors Car",
+               dir / "log2.txt"),
+      2);
+  EXPECT_EQ(runToLog(VOTE3DEEP_EVAL_APP, args + " --box-errors Truck", dir / "log3.txt"), 2);
+  EXPECT_EQ(runToLog(VOTE3DEEP_EVAL_APP, args + " --box-errors-list", dir / "log4.txt"), 2);
+}
+
 TEST(Vote3DeepEvalApp, BadResultLineFails) {
   const fs::path dir = tempDir("eval_app_bad");
   fs::create_directories(dir / "results");
