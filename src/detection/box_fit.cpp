@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "pcl_vote3deep/geometry/angle.h"
+
 namespace pcl_vote3deep {
 
 namespace {
@@ -24,6 +26,8 @@ void checkInputs(const BoxSizePrior& prior, const BoxFitOptions& o) {
       !std::isfinite(o.prior_weight) || !std::isfinite(o.max_sds))
     throw std::invalid_argument(
         "BoxFit: weights must be finite, outside and prior > 0, visible >= 0, max_sds > 0");
+  if (!(o.heading_band >= 0.0f) || !std::isfinite(o.heading_band))
+    throw std::invalid_argument("BoxFit: heading_band must be finite and >= 0");
   if (const char* dim = prior.invalidDimension())
     throw std::invalid_argument(std::string("BoxFit: the prior's ") + dim +
                                 " mean and spread must be finite and > 0");
@@ -196,46 +200,13 @@ OrientedBox priorBox(const OrientedBox& box, std::optional<float> ground,
 
 constexpr std::size_t kMaxFitPoints = 1024;
 
-}  // namespace
-
-double boxFitCost(const std::vector<Eigen::Vector3f>& points, const OrientedBox& box,
-                  const Eigen::Vector2f& sensor, const BoxSizePrior& prior,
-                  const BoxFitOptions& options) {
-  checkInputs(prior, options);
-  const Eigen::Vector2d origin = box.bottom_center.head<2>().cast<double>();
-  const FramePoints f = toFrame(points, origin, box.yaw, box.bottom_center.z(), sensor,
-                                std::numeric_limits<std::size_t>::max());
-  const Limits l = limitsOf(prior, options);
-  const std::array<double, 4> s{-0.5 * box.length, 0.5 * box.length, -0.5 * box.width,
-                                0.5 * box.width};
-  return planeCost(f, s, l, options) + heightCost(f, box.height, l, options);
-}
-
-OrientedBox fitBox(const std::vector<Eigen::Vector3f>& points, const OrientedBox& box,
-                   const Eigen::Vector2f& sensor, std::optional<float> ground,
-                   const BoxSizePrior& prior, const BoxFitOptions& options) {
-  checkInputs(prior, options);
-  if (!box.bottom_center.allFinite() || !std::isfinite(box.yaw))
-    throw std::invalid_argument("fitBox: the box's centre and heading must be finite");
-  std::size_t finite = 0;
-  for (const Eigen::Vector3f& p : points) finite += p.allFinite() ? 1 : 0;
-  if (finite < static_cast<std::size_t>(std::max(1, options.min_points)) || !sensor.allFinite())
-    return priorBox(box, ground, prior);
-
-  // The heading: the closeness fit around the detection's (relative to the box centre, as the
-  // floats' precision wants).
-  std::vector<Eigen::Vector2f> plane;
-  plane.reserve(finite);
-  for (const Eigen::Vector3f& p : points)
-    if (p.allFinite()) plane.push_back(p.head<2>() - box.bottom_center.head<2>());
-  const double yaw = refineHeading(plane, box.yaw, options.heading);
-
-  const double bottom =
-      ground && std::isfinite(*ground) ? static_cast<double>(*ground) : box.bottom_center.z();
-  const Eigen::Vector2d origin = box.bottom_center.head<2>().cast<double>();
+/// The sides and the top fitted at heading `yaw` (the coordinate descent of fitBox); `cost` the
+/// objective of the result (plane and height parts), +infinity where no size within the prior's
+/// limits is feasible.
+OrientedBox fitSidesAt(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector2d& origin,
+                       double yaw, double bottom, const Eigen::Vector2f& sensor, const Limits& l,
+                       const BoxFitOptions& options, double& cost) {
   const FramePoints f = toFrame(points, origin, yaw, bottom, sensor, kMaxFitPoints);
-  const Limits l = limitsOf(prior, options);
-
   double lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};
   for (const Eigen::Vector3d& p : f.p)
     for (int i = 0; i < 3; ++i) {
@@ -274,6 +245,7 @@ OrientedBox fitBox(const std::vector<Eigen::Vector3f>& points, const OrientedBox
   }
   double best_h = heightCost(f, s.height, l, options);
   search1d(s.height, best_h, [&](double h) { return heightCost(f, h, l, options); });
+  cost = best + best_h;
 
   const double ca = 0.5 * (s.v[0] + s.v[1]), cb = 0.5 * (s.v[2] + s.v[3]);
   const double c = std::cos(yaw), sn = std::sin(yaw);
@@ -285,6 +257,66 @@ OrientedBox fitBox(const std::vector<Eigen::Vector3f>& points, const OrientedBox
   out.width = static_cast<float>(s.v[3] - s.v[2]);
   out.height = static_cast<float>(s.height);
   out.yaw = static_cast<float>(yaw);
+  return out;
+}
+
+}  // namespace
+
+double boxFitCost(const std::vector<Eigen::Vector3f>& points, const OrientedBox& box,
+                  const Eigen::Vector2f& sensor, const BoxSizePrior& prior,
+                  const BoxFitOptions& options) {
+  checkInputs(prior, options);
+  const Eigen::Vector2d origin = box.bottom_center.head<2>().cast<double>();
+  const FramePoints f = toFrame(points, origin, box.yaw, box.bottom_center.z(), sensor,
+                                std::numeric_limits<std::size_t>::max());
+  const Limits l = limitsOf(prior, options);
+  const std::array<double, 4> s{-0.5 * box.length, 0.5 * box.length, -0.5 * box.width,
+                                0.5 * box.width};
+  return planeCost(f, s, l, options) + heightCost(f, box.height, l, options);
+}
+
+OrientedBox fitBox(const std::vector<Eigen::Vector3f>& points, const OrientedBox& box,
+                   const Eigen::Vector2f& sensor, std::optional<float> ground,
+                   const BoxSizePrior& prior, const BoxFitOptions& options) {
+  checkInputs(prior, options);
+  if (!box.bottom_center.allFinite() || !std::isfinite(box.yaw))
+    throw std::invalid_argument("fitBox: the box's centre and heading must be finite");
+  std::size_t finite = 0;
+  for (const Eigen::Vector3f& p : points) finite += p.allFinite() ? 1 : 0;
+  if (finite < static_cast<std::size_t>(std::max(1, options.min_points)) || !sensor.allFinite())
+    return priorBox(box, ground, prior);
+
+  // The heading: the closeness fit around the detection's (relative to the box centre, as the
+  // floats' precision wants), on the points low on the object where asked.
+  const double bottom =
+      ground && std::isfinite(*ground) ? static_cast<double>(*ground) : box.bottom_center.z();
+  std::vector<Eigen::Vector2f> plane;
+  plane.reserve(finite);
+  auto collect = [&](bool low_only) {
+    plane.clear();
+    for (const Eigen::Vector3f& p : points)
+      if (p.allFinite() &&
+          (!low_only || static_cast<double>(p.z()) <= bottom + options.heading_band))
+        plane.push_back(p.head<2>() - box.bottom_center.head<2>());
+  };
+  collect(options.heading_band > 0.0f);
+  if (options.heading_band > 0.0f &&
+      static_cast<int>(plane.size()) < std::max(1, options.heading.min_points))
+    collect(false);
+  const double yaw = refineHeading(plane, box.yaw, options.heading);
+
+  const Eigen::Vector2d origin = box.bottom_center.head<2>().cast<double>();
+  const Limits l = limitsOf(prior, options);
+  double cost = kInf;
+  OrientedBox out = fitSidesAt(points, origin, yaw, bottom, sensor, l, options, cost);
+  if (options.quarter_turn) {
+    // The other axis as the length, turned towards the detection's heading.
+    const double turned = yaw + (yaw <= box.yaw ? 0.5 : -0.5) * kPi;
+    double turned_cost = kInf;
+    const OrientedBox other =
+        fitSidesAt(points, origin, turned, bottom, sensor, l, options, turned_cost);
+    if (turned_cost < cost) out = other;
+  }
   return out;
 }
 

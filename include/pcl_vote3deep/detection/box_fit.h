@@ -36,6 +36,10 @@
 
 namespace pcl_vote3deep {
 
+/// The heading band (BoxFitOptions::heading_band) of the detector's box fit, m: a car's body below
+/// its windows (the SemanticKITTI instance fit uses the same, simulation/semantic_kitti_objects.h).
+constexpr float kBoxFitHeadingBand = 1.0f;
+
 /// Weights and limits of the box fit (the objective in the file comment).
 struct BoxFitOptions {
   float outside_weight = 1.0f;  ///< w_out: per point and metre outside the box, > 0
@@ -47,6 +51,15 @@ struct BoxFitOptions {
   float max_sds = 2.0f;         ///< each size within mean +- max_sds standard deviations, > 0
   int min_points = 8;           ///< fewer finite points: the prior box (fitBox)
   HeadingSearch heading;        ///< the heading search (refineHeading) before the sides are fitted
+  /// The heading is searched on the points at most this far above the bottom (m; 0: all of
+  /// them; all of them too where fewer than heading.min_points are): a car's roof and window
+  /// returns fill its footprint and blur the L of its sides.
+  float heading_band = 0.0f;
+  /// Also fit the sides at the searched heading turned a quarter turn (length and width
+  /// swapped) and keep the fit of lower cost: the closeness criterion finds the L's orientation
+  /// only modulo a quarter turn, so which of its axes is the length is the prior's choice, not
+  /// the orientation bin's.
+  bool quarter_turn = false;
 };
 
 /// The objective of `box` for the finite `points` (sensor frame) seen from `sensor` (ground-plane
@@ -59,9 +72,11 @@ double boxFitCost(const std::vector<Eigen::Vector3f>& points, const OrientedBox&
 
 /// The box fitted to `points` (sensor frame; those of the detection's footprint above its
 /// bottom) from the detection's `box`: heading by refineHeading within options.heading around
-/// box.yaw (not wrapped), then the sides and the top minimising boxFitCost at that heading
-/// (coordinate descent from the points' extents, each side and the top on a coarse-to-fine
-/// 1D search), the bottom at `ground` where given, else the box's.  With fewer than
+/// box.yaw (not wrapped; on the points of options.heading_band), then the sides and the top
+/// minimising boxFitCost at that heading (coordinate descent from the points' extents, each side
+/// and the top on a coarse-to-fine 1D search) -- and with options.quarter_turn at that heading
+/// turned a quarter turn towards box.yaw's side too, the lower cost kept -- the bottom at
+/// `ground` where given, else the box's.  With fewer than
 /// options.min_points finite points (or a non-finite sensor) the prior box: the prior's mean
 /// size, at the box's centre, heading and bottom (on `ground` where given).  Never throws for
 /// degenerate points (collinear, coincident, none); throws std::invalid_argument like

@@ -324,6 +324,10 @@ void Vote3DeepDetector<PointT>::refineBoxes(std::vector<Detection>& detections,
   std::vector<float> heights;
   BoxFitOptions fit;
   fit.heading = search;
+  // The heading on the points low on the car (its roof and windows fill the footprint and blur
+  // the L), and the length on whichever axis of the L fits better (docs/detection.md, "Box fit").
+  fit.heading_band = kBoxFitHeadingBand;
+  fit.quarter_turn = true;
   for (Detection& d : detections) {
     OrientedBox& b = d.box;
     const auto prior = box_fit_priors_.find(d.class_name);
