@@ -117,6 +117,89 @@ TEST(BoxFit, RecoversLShapesSeenFromASensor) {
   EXPECT_GE(l_shapes, trials / 2);  // the poses are mostly L-shapes
 }
 
+TEST(BoxFit, QuarterTurnKeepsTheBetterOfTheTwoAxesAsAPlainReference) {
+  // Reference: the fit at the searched heading and at that heading turned a quarter turn, each
+  // with the heading search off, and the one of lower objective.
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> ang(0.0, kTwoPi), dist(6.0, 30.0), bearing(-0.8, 0.8);
+  const Eigen::Vector2f sensor(0.0f, 0.0f);
+  int recovered = 0, recovered_without = 0;
+  const int trials = 60;
+  for (int t = 0; t < trials; ++t) {
+    const OrientedBox truth = randomCar(rng, dist(rng), bearing(rng), ang(rng));
+    const auto points = visibleFaces(truth, sensor, 0.08f, 0.02f, rng);
+    // The orientation bin's box turned a quarter turn from the car: the length across it.
+    OrientedBox det = detectionOf(truth, rng);
+    det.yaw += static_cast<float>(0.5 * kPi);
+    BoxFitOptions o;
+    o.heading.half_width = 0.25 * kPi;  // +- half a bin at 2 bins
+    o.quarter_turn = true;
+    const OrientedBox fit = fitBox(points, det, sensor, truth.bottom_center.z(), kCar, o);
+
+    BoxFitOptions plain = o;
+    plain.quarter_turn = false;
+    const OrientedBox first = fitBox(points, det, sensor, truth.bottom_center.z(), kCar, plain);
+    OrientedBox start = det;
+    start.yaw = first.yaw + (first.yaw <= det.yaw ? 0.5f : -0.5f) * kPiF;
+    plain.heading.half_width = 0.0;
+    const OrientedBox second = fitBox(points, start, sensor, truth.bottom_center.z(), kCar, plain);
+    const double c1 = boxFitCost(points, first, sensor, kCar, plain);
+    const double c2 = boxFitCost(points, second, sensor, kCar, plain);
+    const OrientedBox& want = c2 < c1 ? second : first;
+    EXPECT_NEAR(fit.yaw, want.yaw, 1e-4) << "trial " << t;
+    EXPECT_NEAR(fit.length, want.length, 1e-3) << "trial " << t;
+    EXPECT_NEAR(fit.width, want.width, 1e-3) << "trial " << t;
+    EXPECT_NEAR((fit.bottom_center - want.bottom_center).norm(), 0.0, 1e-3) << "trial " << t;
+    EXPECT_LE(boxFitCost(points, fit, sensor, kCar, plain), std::min(c1, c2) * (1.0 + 1e-5));
+    recovered += bevOverlap(fit, truth) >= 0.7;
+    recovered_without += bevOverlap(first, truth) >= 0.7;
+  }
+  // Without the turn the length stays across the car wherever the bin put it there.
+  EXPECT_GE(recovered, trials * 9 / 10);
+  EXPECT_LT(recovered_without, recovered);
+}
+
+TEST(BoxFit, HeadingBandSearchesTheHeadingOnTheLowPointsOnly) {
+  // Reference: refineHeading on the points at most heading_band above the bottom (relative to
+  // the box centre, as fitBox passes them), all of them where too few are that low.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ang(0.0, kTwoPi), dist(6.0, 30.0), bearing(-0.8, 0.8);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const Eigen::Vector2f sensor(0.0f, 0.0f);
+  for (int t = 0; t < 40; ++t) {
+    const OrientedBox truth = randomCar(rng, dist(rng), bearing(rng), ang(rng));
+    auto points = visibleFaces(truth, sensor, 0.08f, 0.02f, rng);
+    // A roof of points scattered over the footprint, which blurs the L.
+    for (int k = 0; k < 150; ++k) {
+      const float a = (u(rng) - 0.5f) * truth.length, b = (u(rng) - 0.5f) * truth.width;
+      points.emplace_back(
+          truth.bottom_center.x() + std::cos(truth.yaw) * a - std::sin(truth.yaw) * b,
+          truth.bottom_center.y() + std::sin(truth.yaw) * a + std::cos(truth.yaw) * b,
+          truth.bottom_center.z() + truth.height);
+    }
+    const OrientedBox det = detectionOf(truth, rng);
+    BoxFitOptions o = fourBinOptions();
+    o.heading_band = t % 4 == 0 ? 0.2f : kBoxFitHeadingBand;  // 0.2: too few, all of them
+    const OrientedBox fit = fitBox(points, det, sensor, truth.bottom_center.z(), kCar, o);
+    std::vector<Eigen::Vector2f> low, all;
+    for (const Eigen::Vector3f& p : points) {
+      const Eigen::Vector2f q = p.head<2>() - det.bottom_center.head<2>();
+      all.push_back(q);
+      if (p.z() <= truth.bottom_center.z() + o.heading_band) low.push_back(q);
+    }
+    const bool few = static_cast<int>(low.size()) < o.heading.min_points;
+    const double want = refineHeading(few ? all : low, det.yaw, o.heading);
+    EXPECT_NEAR(fit.yaw, want, 1e-6) << "trial " << t;
+    if (t % 4 == 0) {
+      EXPECT_TRUE(few) << "trial " << t;
+    }
+  }
+  BoxFitOptions bad;
+  bad.heading_band = -1.0f;
+  EXPECT_THROW(fitBox({}, OrientedBox(), Eigen::Vector2f::Zero(), std::nullopt, kCar, bad),
+               std::invalid_argument);
+}
+
 TEST(BoxFit, RecoversSingleFacesWithThePriorLength) {
   // The sensor straight behind (or before) the car: it sees one end only, so the length is the
   // prior's, extended away from the sensor, and the width the end's (or the prior's, if wider).
