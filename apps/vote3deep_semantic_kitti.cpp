@@ -212,6 +212,8 @@ int run(int argc, char** argv) {
   po::variables_map vm;
   if (!app::parseCommandLine(argc, argv, desc, pos, vm)) return app::kExitSuccess;
   if (dir.empty()) throw app::UsageError("DIR is required (see --help)");
+  if (vm.count("box-errors") && judge.empty())
+    throw app::UsageError("--box-errors needs --judge RESULTS");
   const std::vector<KittiRangeBin> bins =
       rangeBins(app::parseRealList("--range-edges", edges_text));
   const int min_points = app::parseInteger<int>("--min-points", min_points_text, 0, 1 << 30);

@@ -56,4 +56,7 @@ if(TARGET vote3deep_semantic_kitti)
   vote3deep_add_app_test(NAME vote3deep_semantic_kitti_bad_edges EXPECT 2
     COMMAND vote3deep_semantic_kitti ${PROJECT_SOURCE_DIR}/data/kitti_sample --range-edges 40,20
     REGEX "usage error: --range-edges must rise")
+  vote3deep_add_app_test(NAME vote3deep_semantic_kitti_box_errors_need_judge EXPECT 2
+    COMMAND vote3deep_semantic_kitti ${PROJECT_SOURCE_DIR}/data/kitti_sample --box-errors
+    REGEX "usage error: --box-errors needs --judge RESULTS")
 endif()
