@@ -3,6 +3,8 @@
 //
 //   vote3deep_train DIR[:WEIGHT] [DIR[:WEIGHT]...] -o RUN_DIR (--val IDS | --val-data DIR) ...
 //   vote3deep_train --resume RUN_DIR [--epochs N]
+//   vote3deep_train DIR... --init MODEL --unlabelled DIR [--unlabelled DIR...] --rounds N
+//                   --val-data DIR -o RUN_DIR ...      (self-training, training/self_trainer.h)
 //
 // (--data DIRS and --out RUN_DIR are the old spellings: accepted for one release, with a
 // deprecation warning.)
@@ -20,6 +22,7 @@
 #include "model_directory.h"
 #include "pcl_vote3deep/evaluation/label_frames.h"
 #include "pcl_vote3deep/training/mpi_communicator.h"
+#include "pcl_vote3deep/training/self_trainer.h"
 #include "pcl_vote3deep/training/trainer.h"
 
 namespace po = boost::program_options;
@@ -86,7 +89,8 @@ class ProgressClock {
   int epochs_timed_ = 0;
 };
 
-void printProgress(const TrainingProgress& p, bool is_root) {
+/// prefix: "round 2/3 " in self-training, else "".
+void printProgress(const TrainingProgress& p, bool is_root, const std::string& prefix = "") {
   if (!is_root) return;
   static ProgressClock clock;
   char buf[512];
@@ -99,15 +103,15 @@ void printProgress(const TrainingProgress& p, bool is_root) {
                   "epoch %d/%d [%s] loss %.4f (hinge %.4f, L1 %.4f)  %.0f examples/s%s", p.epoch,
                   p.epochs, bar.c_str(), p.loss, p.hinge, p.l1, p.examples_per_s,
                   clock.phaseEta(p.phase, p.epoch, p.batch, p.batches).c_str());
-    app::progressLine(buf);
+    app::progressLine(prefix + buf);
   } else if (std::string(p.phase) == "mining") {
     std::snprintf(buf, sizeof(buf), "epoch %d/%d hard negative mining, frame %zu/%zu%s", p.epoch,
                   p.epochs, p.batch, p.batches,
                   clock.phaseEta(p.phase, p.epoch, p.batch, p.batches).c_str());
-    app::progressLine(buf);
+    app::progressLine(prefix + buf);
   } else if (std::string(p.phase) == "validation") {
     std::snprintf(buf, sizeof(buf), "epoch %d/%d validation ...", p.epoch, p.epochs);
-    app::progressLine(buf);
+    app::progressLine(prefix + buf);
   } else if (p.record) {
     const EpochRecord& r = *p.record;
     app::endProgressLine();
@@ -129,8 +133,61 @@ void printProgress(const TrainingProgress& p, bool is_root) {
     }
     if (r.mined_added) o << "  +" << r.mined_added << " hard negatives";
     o << clock.runEta(r.seconds, p.epochs - r.epoch);
+    std::cout << prefix << o.str() << std::endl;
+  }
+}
+
+/// One round's figures: "sim_val 2D 61.2 [40.1, 80.3] BEV ...".
+std::string figuresText(const SelfTrainingRound& r) {
+  std::ostringstream o;
+  for (const SelfTrainingFigures& f : r.validation) {
+    char b[256];
+    std::snprintf(b, sizeof(b), "  %s 2D %.1f [%.1f, %.1f] BEV %.1f [%.1f, %.1f] 3D %.1f",
+                  f.set.c_str(), f.ap_2d, f.ap_2d_low, f.ap_2d_high, f.ap_bev, f.ap_bev_low,
+                  f.ap_bev_high, f.ap_3d);
+    o << b;
+  }
+  return o.str();
+}
+
+void printSelfTrainingProgress(const SelfTrainingProgress& p) {
+  static ProgressClock clock;
+  char prefix[64];
+  std::snprintf(prefix, sizeof(prefix), "round %d/%d ", p.round, p.rounds);
+  const std::string phase = p.phase;
+  if (phase == "training") {
+    printProgress(*p.training, true, prefix);
+  } else if (phase == "pseudo-labels") {
+    char b[256];
+    std::snprintf(b, sizeof(b), "%spseudo-labels, scan %zu/%zu%s", prefix, p.done, p.total,
+                  clock.phaseEta("pseudo", p.round, p.done, p.total).c_str());
+    app::progressLine(b);
+  } else if (phase == "evaluation") {
+    app::progressLine(std::string(prefix) + "measuring on the validation frames ...");
+  } else if (phase == "round" && p.record) {
+    const SelfTrainingRound& r = *p.record;
+    app::endProgressLine();
+    std::ostringstream o;
+    if (r.round == 0) {
+      o << "round 0 (the start model " << r.model << "):" << figuresText(r);
+    } else {
+      o << prefix << (p.resumed ? "(finished before) " : "") << r.counts.positives
+        << " pseudo-labels, " << r.counts.ignored << " ignored, in " << r.counts.scans << " scans ("
+        << r.counts.views << " views):" << figuresText(r) << "  -> "
+        << (r.kept ? "kept" : "not kept");
+    }
     std::cout << o.str() << std::endl;
   }
+}
+
+/// Self-training (--unlabelled, or --resume of a self-training run folder).
+int runSelfTraining(std::unique_ptr<SelfTrainer> trainer) {
+  trainer->run(printSelfTrainingProgress);
+  app::endProgressLine();
+  const std::string dir = trainer->runDir();
+  std::cout << "done: " << trainer->stopReason() << "; best model -> " << trainer->bestModel()
+            << ", report " << dir << "/report.md, " << dir << "/report.json\n";
+  return app::kExitSuccess;
 }
 
 int run(int argc, char** argv) {
@@ -141,6 +198,8 @@ int run(int argc, char** argv) {
               hnm_threshold = "-0.5", val_threshold = "-0.5", stop_after = "0",
               hnm_max_overlap = "0.25", output_percentile = "50", positive_fraction = "0",
               learning_rate = "0.001";
+  std::vector<std::string> unlabelled;
+  std::string rounds = "3", pseudo_threshold = "1", ignore_threshold, unlabelled_weight = "1";
   bool overwrite = false, label_box = false;
   po::options_description desc(
       "vote3deep_train: train a Vote3Deep class model on KITTI-layout data (velodyne/, label_2/,\n"
@@ -149,6 +208,8 @@ int run(int argc, char** argv) {
       "usage: vote3deep_train DIR[:WEIGHT] [DIR[:WEIGHT]...] -o RUN_DIR --val-data DIR "
       "[options]\n"
       "       vote3deep_train --resume RUN_DIR [--epochs N]\n"
+      "       vote3deep_train DIR... --init MODEL --unlabelled DIR [--unlabelled DIR...] "
+      "--rounds N --val-data DIR -o RUN_DIR [options]   (self-training)\n"
       "Options");
   desc.add_options()("help,h", "show this help")(
       "input", po::value(&data_dirs),
@@ -179,6 +240,21 @@ int run(int argc, char** argv) {
       "label-box", po::bool_switch(&label_box),
       "with --init: detections report the training labels' --output-percentile box instead of "
       "the init model's (labels drawn by another convention; the fixed box stays the model's)")(
+      "unlabelled", po::value(&unlabelled)->composing(),
+      "self-training (with --init): folders of scans nobody labelled (repeat, or commas): each "
+      "round the model's confident detections there become labels, uncertain ones are ignored, "
+      "and the model is fine-tuned on the training folders plus those scans; a KITTI-layout "
+      "folder's labelled frames are used only outside their camera's view")(
+      "rounds", po::value(&rounds)->default_value("3"),
+      "self-training: at most this many rounds; they stop at the first that does not raise the "
+      "first --val-data set's moderate 2D AP")(
+      "pseudo-threshold", po::value(&pseudo_threshold)->default_value("1"),
+      "self-training: detections scoring at least this become labels")(
+      "ignore-threshold", po::value(&ignore_threshold),
+      "self-training: detections from this score up to --pseudo-threshold are ignored (DontCare: "
+      "no negatives there); below it is background (default: the --init model's threshold)")(
+      "unlabelled-weight", po::value(&unlabelled_weight)->default_value("1"),
+      "self-training: sampling weight of the pseudo-labelled frames")(
       "learning-rate", po::value(&learning_rate)->default_value("0.001"),
       "SGD learning rate (the paper's 1e-3; lower for fine-tuning)")(
       "threads,t", po::value(&threads)->default_value("0"), "threads (0: all cores)")(
@@ -226,6 +302,17 @@ int run(int argc, char** argv) {
   const auto progress = [root](const TrainingProgress& p) { printProgress(p, root); };
 
   std::unique_ptr<Trainer> trainer;
+  if (!resume.empty() && SelfTrainer::isRunFolder(resume)) {
+    for (const auto& [name, value] : vm)
+      if (!value.defaulted() && name != "resume")
+        throw app::UsageError("--resume of a self-training run takes the run folder only: " +
+                              std::string(name == "input" ? "the training folders" : "--" + name) +
+                              " and the other options come from its selftrain.json");
+    if (comm->size() > 1) throw app::UsageError("self-training runs in one process (no mpirun)");
+    auto st = SelfTrainer::resume(resume);
+    std::cout << "resuming the self-training run in " << resume << std::endl;
+    return runSelfTraining(std::move(st));
+  }
   if (!resume.empty()) {
     // Everything but the length of the run comes from run.json: an option given with --resume
     // would be ignored, so it is refused.
@@ -282,6 +369,12 @@ int run(int argc, char** argv) {
       o.init_model = init;
     }
     if (label_box && init.empty()) throw app::UsageError("--label-box goes with --init");
+    if (unlabelled.empty())
+      for (const char* name :
+           {"rounds", "pseudo-threshold", "ignore-threshold", "unlabelled-weight"})
+        if (vm.count(name) && !vm[name].defaulted())
+          throw app::UsageError(std::string("--") + name +
+                                " goes with --unlabelled (self-training)");
     o.output_box_from_labels = label_box;
     o.command_line = app::commandLine(argc, argv);
     o.class_name = cls;
@@ -307,6 +400,55 @@ int run(int argc, char** argv) {
         static_cast<float>(app::parseReal("--val-threshold", val_threshold, -1e6, 1e6));
     o.orientations = app::parseInteger<int>("--orientations", orientations, 1, 360);
     o.min_points = app::parseInteger<int>("--min-points", min_points, 0);
+    if (!unlabelled.empty()) {
+      if (init.empty())
+        throw app::UsageError(
+            "--unlabelled (self-training) starts from a trained model: give --init");
+      if (val_data.empty())
+        throw app::UsageError("--unlabelled (self-training) measures each round on --val-data");
+      if (!train_ids.empty()) throw app::UsageError("--train does not go with --unlabelled");
+      if (comm->size() > 1) throw app::UsageError("self-training runs in one process (no mpirun)");
+      SelfTrainingOptions so;
+      so.fine_tune = o;
+      for (const DataFolder& f : parseDataFolders(app::joinNames(unlabelled)))
+        so.unlabelled.push_back(f.path);
+      so.rounds = app::parseInteger<int>("--rounds", rounds, 1, 1000);
+      so.unlabelled_weight = app::parseReal("--unlabelled-weight", unlabelled_weight, 1e-6, 1e6);
+      so.pseudo.positive_threshold =
+          static_cast<float>(app::parseReal("--pseudo-threshold", pseudo_threshold, -1e6, 1e6));
+      so.pseudo.ignore_threshold = ignore_threshold.empty()
+                                       ? loadModel(init).metadata.score_threshold
+                                       : static_cast<float>(app::parseReal(
+                                             "--ignore-threshold", ignore_threshold, -1e6, 1e6));
+      if (so.pseudo.ignore_threshold > so.pseudo.positive_threshold)
+        throw app::UsageError("--ignore-threshold " + std::to_string(so.pseudo.ignore_threshold) +
+                              " lies above --pseudo-threshold " + pseudo_threshold);
+      so.pseudo.threads = o.threads;
+      std::vector<DataFolder> labelled;
+      std::vector<std::string> inputs, validation;
+      try {
+        labelled = parseDataFolders(data);
+        for (const DataFolder& f : parseDataFolders(val_data)) validation.push_back(f.path);
+      } catch (const std::invalid_argument& e) {
+        throw app::UsageError(std::string("--data: ") + e.what());
+      }
+      for (const DataFolder& f : labelled) inputs.push_back(f.path);
+      inputs.insert(inputs.end(), validation.begin(), validation.end());
+      inputs.insert(inputs.end(), so.unlabelled.begin(), so.unlabelled.end());
+      app::refuseOutputOverInput("-o/--output", out, inputs);
+      for (const std::string& u : so.unlabelled)
+        for (const std::string& v : validation)
+          if (std::filesystem::exists(u) && std::filesystem::exists(v) &&
+              std::filesystem::equivalent(u, v))
+            throw app::UsageError("--unlabelled " + u +
+                                  " is a --val-data folder: validation "
+                                  "frames are never pseudo-labelled");
+      std::cout << "self-training " << cls << " from " << init << ": up to " << so.rounds
+                << " rounds on " << so.unlabelled.size()
+                << " unlabelled folder(s); labels at score >= " << so.pseudo.positive_threshold
+                << ", ignored from " << so.pseudo.ignore_threshold << std::endl;
+      return runSelfTraining(std::make_unique<SelfTrainer>(so, labelled, validation, out));
+    }
     std::vector<DataFolder> folders;
     try {
       folders = parseDataFolders(data);

@@ -25,6 +25,9 @@ vote3deep_add_module(training PRIVATE  # for the apps only: docs/architecture.md
     trainer_json.cpp
     example_encoding.cpp
     mpi_communicator.cpp
+    scan_views.cpp
+    pseudo_labels.cpp
+    self_trainer.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/source_version.cpp
   PUBLIC_DEPS pcl_vote3deep_engine pcl_vote3deep_detection pcl_vote3deep_evaluation
               pcl_vote3deep_render pcl_vote3deep_kitti pcl_vote3deep_io OpenMP::OpenMP_CXX

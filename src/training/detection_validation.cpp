@@ -23,10 +23,11 @@ KittiClass kittiClassOf(const std::string& name) {
 }
 }  // namespace
 
-ValidationResult validateModel(const Model& model, const TrainingSet& set,
-                               const ValidationOptions& options) {
-  const KittiClass cls = kittiClassOf(model.metadata.class_name);
-  std::vector<FrameLabels> gt, results;
+void detectValidationFrames(const Model& model, const TrainingSet& set,
+                            const ValidationOptions& options, std::vector<FrameLabels>& gt,
+                            std::vector<FrameLabels>& results) {
+  gt.clear();
+  results.clear();
   Vote3DeepDetector<pcl::PointXYZI> detector;
   detector.addModel(model);  // the model's orientation bins and span
   detector.setScoreThreshold(model.metadata.class_name, options.score_threshold);
@@ -49,6 +50,13 @@ ValidationResult validateModel(const Model& model, const TrainingSet& set,
     results.push_back(FrameLabels{key, toKittiResults(dets, f.calibration, kKittiImageWidth,
                                                       kKittiImageHeight, options.max_detections)});
   }
+}
+
+ValidationResult validateModel(const Model& model, const TrainingSet& set,
+                               const ValidationOptions& options) {
+  const KittiClass cls = kittiClassOf(model.metadata.class_name);
+  std::vector<FrameLabels> gt, results;
+  detectValidationFrames(model, set, options, gt, results);
   KittiEvaluator::Options eo;
   eo.orientation = false;
   KittiEvaluator evaluator(eo);

@@ -9,5 +9,7 @@ constexpr const char* kRunFile = "run.json";
 constexpr const char* kCheckpointFile = "checkpoint.bin";
 /// The run folder's copy of TrainerOptions::init_model (resume() reads it).
 constexpr const char* kInitModelFile = "init.v3dmodel";
+/// The model of the best validation (a run folder given as a model names it: `--init RUN`).
+constexpr const char* kBestModelFile = "best.v3dmodel";
 
 }  // namespace pcl_vote3deep

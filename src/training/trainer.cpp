@@ -468,7 +468,7 @@ void Trainer::validate(const ProgressCallback& progress, EpochRecord& rec) {
     best_ap_ = ap;
     best_epoch_ = epoch_;
     const Model m = currentModel();
-    saveModel((fs::path(run_dir_) / "best.v3dmodel").string(), *m.network, m.metadata);
+    saveModel((fs::path(run_dir_) / kBestModelFile).string(), *m.network, m.metadata);
   }
 }
 

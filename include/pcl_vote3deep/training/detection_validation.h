@@ -4,8 +4,10 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "pcl_vote3deep/engine/model_file.h"
+#include "pcl_vote3deep/evaluation/kitti_evaluator.h"
 #include "pcl_vote3deep/training/training_set.h"
 
 namespace pcl_vote3deep {
@@ -30,6 +32,14 @@ struct ValidationOptions {
   int max_detections = 100;       ///< per frame after NMS
   int threads = 0;
 };
+
+/// The detector's result lines on every frame of set (the camera's view of each frame, at most
+/// options.max_detections in the image per frame) beside the frames' labels, frame for frame,
+/// keyed "<folder index>/<id>": what validateModel evaluates, for evaluations of their own
+/// (e.g. with bootstrap intervals).  Throws IoError for an unreadable cloud.
+void detectValidationFrames(const Model& model, const TrainingSet& set,
+                            const ValidationOptions& options, std::vector<FrameLabels>& labels,
+                            std::vector<FrameLabels>& results);
 
 /// Runs model over every frame of set and evaluates.  Only Car, Pedestrian and Cyclist have
 /// KITTI metrics: throws std::invalid_argument for another class.
