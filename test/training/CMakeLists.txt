@@ -17,6 +17,17 @@ target_link_libraries(test_training PRIVATE pcl_vote3deep_training nlohmann_json
 gtest_discover_tests(test_training DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED training_sim_frames)
 
+# Self-training on bundled frames only (no fixture): seconds.
+add_executable(test_self_training test_self_training.cpp)
+target_compile_options(test_self_training PRIVATE ${VOTE3DEEP_WARNINGS})
+target_compile_definitions(test_self_training PRIVATE
+  VOTE3DEEP_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  VOTE3DEEP_BINARY_DIR="${PROJECT_BINARY_DIR}")
+target_include_directories(test_self_training PRIVATE ${PROJECT_SOURCE_DIR}/test)
+target_link_libraries(test_self_training PRIVATE pcl_vote3deep_training nlohmann_json::nlohmann_json
+  GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_self_training DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
 if(TARGET vote3deep_simulate)
   add_test(NAME training_sim_frames
     COMMAND ${CMAKE_COMMAND} -E env OMP_NUM_THREADS=2
@@ -60,6 +71,34 @@ if(TARGET vote3deep_train)
             --data ${PROJECT_SOURCE_DIR}/data/kitti_sample
             --val-data ${PROJECT_SOURCE_DIR}/data/kitti_sample --out ${CMAKE_CURRENT_BINARY_DIR}/bad
     REGEX "pedestrian.v3dmodel detects Pedestrian, not Car")
+  # Self-training: bad input is named, exit status 1 (2 for a usage error).
+  set(empty_scans ${CMAKE_CURRENT_BINARY_DIR}/empty_scans)
+  file(MAKE_DIRECTORY ${empty_scans})
+  vote3deep_add_app_test(NAME vote3deep_train_unlabelled_without_init EXPECT 2
+    COMMAND vote3deep_train ${PROJECT_SOURCE_DIR}/data/kitti_sample --unlabelled ${empty_scans}
+            --val-data ${PROJECT_SOURCE_DIR}/data/kitti_sample -o ${CMAKE_CURRENT_BINARY_DIR}/bad
+    REGEX "usage error: --unlabelled \\(self-training\\) starts from a trained model: give --init")
+  vote3deep_add_app_test(NAME vote3deep_train_unlabelled_empty_folder EXPECT fail
+    COMMAND vote3deep_train ${PROJECT_SOURCE_DIR}/data/kitti_sample
+            --init ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel --unlabelled ${empty_scans}
+            --val-data ${PROJECT_SOURCE_DIR}/data/kitti_sample -o ${CMAKE_CURRENT_BINARY_DIR}/bad
+    REGEX "empty_scans: holds no point clouds")
+  vote3deep_add_app_test(NAME vote3deep_train_unlabelled_model_of_another_class EXPECT fail
+    COMMAND vote3deep_train ${PROJECT_SOURCE_DIR}/data/kitti_sample
+            --init ${PROJECT_SOURCE_DIR}/data/models/pedestrian.v3dmodel
+            --unlabelled ${PROJECT_SOURCE_DIR}/data/kitti_sample/velodyne
+            --val-data ${PROJECT_SOURCE_DIR}/data/kitti_sample -o ${CMAKE_CURRENT_BINARY_DIR}/bad
+    REGEX "pedestrian.v3dmodel detects Pedestrian, not Car")
+  vote3deep_add_app_test(NAME vote3deep_train_unlabelled_validation_frames EXPECT fail
+    COMMAND vote3deep_train ${PROJECT_SOURCE_DIR}/data/kitti_sample
+            --init ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel
+            --unlabelled ${PROJECT_SOURCE_DIR}/data/kitti_sample/velodyne
+            --val-data ${PROJECT_SOURCE_DIR}/data/kitti_sample -o ${CMAKE_CURRENT_BINARY_DIR}/bad
+    REGEX "000000.bin: the same cloud as validation frame .*validation frames are never pseudo-labelled")
+  vote3deep_add_app_test(NAME vote3deep_train_rounds_without_unlabelled EXPECT 2
+    COMMAND vote3deep_train ${PROJECT_SOURCE_DIR}/data/kitti_sample --rounds 2
+            --val-data ${PROJECT_SOURCE_DIR}/data/kitti_sample -o ${CMAKE_CURRENT_BINARY_DIR}/bad
+    REGEX "usage error: --rounds goes with --unlabelled")
   vote3deep_add_app_test(NAME vote3deep_train_label_box_without_init EXPECT fail
     COMMAND vote3deep_train --label-box --data ${PROJECT_SOURCE_DIR}/data/kitti_sample
             --val-data ${PROJECT_SOURCE_DIR}/data/kitti_sample --out ${CMAKE_CURRENT_BINARY_DIR}/bad
