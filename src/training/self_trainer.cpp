@@ -27,8 +27,10 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PseudoLabelCounts, scans, labelled_frames, vi
                                    ignored, in_labelled_view)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SelfTrainingFigures, set, n_gt, n_detections, ap_2d, ap_2d_low,
                                    ap_2d_high, ap_bev, ap_bev_low, ap_bev_high, ap_3d)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SelfTrainingRound, round, model, pseudo_labels, training_run,
-                                   counts, validation, kept, seconds)
+// Records of runs written before `sources` existed read as without it.
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SelfTrainingRound, round, model, pseudo_labels,
+                                                training_run, counts, sources, validation, kept,
+                                                seconds)
 
 namespace {
 
@@ -325,16 +327,19 @@ int SelfTrainer::run(const ProgressCallback& progress) {
         const fs::path pseudo = dir / "pseudo";
         const fs::path pseudo_file = dir / kPseudoFile;
         if (fs::is_regular_file(pseudo_file)) {
-          rec.counts = parseJsonFile(pseudo_file.string()).get<PseudoLabelCounts>();
+          const json j = parseJsonFile(pseudo_file.string());
+          rec.counts = j.at("counts").get<PseudoLabelCounts>();
+          rec.sources = j.at("sources").get<std::vector<PseudoLabelCounts>>();
         } else {
           fs::remove_all(pseudo);
           std::size_t total = 0, n = 0;
           for (const auto& s : scans_) total += s.size();
+          rec.sources.assign(scans_.size(), PseudoLabelCounts());
           for (std::size_t si = 0; si < scans_.size(); ++si)
             for (const UnlabelledScan& scan : scans_[si]) {
-              rec.counts += writePseudoLabelledViews(current_model, scan, reference_,
-                                                     "u" + std::to_string(si) + "_",
-                                                     pseudo.string(), options_.pseudo);
+              rec.sources[si] += writePseudoLabelledViews(current_model, scan, reference_,
+                                                          "u" + std::to_string(si) + "_",
+                                                          pseudo.string(), options_.pseudo);
               if (progress) {
                 SelfTrainingProgress p;
                 p.phase = "pseudo-labels";
@@ -345,7 +350,9 @@ int SelfTrainer::run(const ProgressCallback& progress) {
                 progress(p);
               }
             }
-          writeWholeFileAtomic(pseudo_file.string(), json(rec.counts).dump(2));
+          for (const PseudoLabelCounts& c : rec.sources) rec.counts += c;
+          writeWholeFileAtomic(pseudo_file.string(),
+                               json{{"counts", rec.counts}, {"sources", rec.sources}}.dump(2));
         }
         rec.pseudo_labels = reportPath(pseudo.string());
         // 2. Fine-tuning on the labelled folders and the pseudo-labelled frames.
@@ -440,7 +447,7 @@ void SelfTrainer::writeReports() const {
      << options_.pseudo.positive_threshold << "). Moderate AP_11 at actual recall levels, every "
      << "detection above -1, " << std::lround(100 * options_.confidence)
      << " % bootstrap interval over frames. A round is kept if the first set's 2D AP rose.\n\n"
-     << "| round | model | scans | views | pseudo-labels | ignored |";
+     << "| round | model | scans | views | pseudo-labels (per folder) | ignored |";
   for (const std::string& v : validation_folders_)
     md << " `" << reportPath(v) << "` 2D | BEV | 3D |";
   md << " kept |\n|---|---|---:|---:|---:|---:|";
@@ -448,7 +455,10 @@ void SelfTrainer::writeReports() const {
   md << "---|\n";
   for (const SelfTrainingRound& r : rounds_) {
     md << "| " << r.round << " | `" << r.model << "` | " << r.counts.scans << " | "
-       << r.counts.views << " | " << r.counts.positives << " | " << r.counts.ignored << " |";
+       << r.counts.views << " | " << r.counts.positives;
+    for (std::size_t i = 0; i < r.sources.size() && r.sources.size() > 1; ++i)
+      md << (i ? " + " : " (") << r.sources[i].positives << (i + 1 == r.sources.size() ? ")" : "");
+    md << " | " << r.counts.ignored << " |";
     for (const SelfTrainingFigures& f : r.validation) {
       char b[32];
       std::snprintf(b, sizeof(b), "%.1f", f.ap_3d);

@@ -52,11 +52,12 @@ struct SelfTrainingFigures {
 
 /// One round's record (round.json).
 struct SelfTrainingRound {
-  int round = 0;              ///< 0: the start model
-  std::string model;          ///< its model file
-  std::string pseudo_labels;  ///< the pseudo-labelled frames' folder ("" for round 0)
-  std::string training_run;   ///< the fine-tuning's run folder ("" for round 0)
-  PseudoLabelCounts counts;   ///< of this round's pseudo-labels
+  int round = 0;                           ///< 0: the start model
+  std::string model;                       ///< its model file
+  std::string pseudo_labels;               ///< the pseudo-labelled frames' folder ("" for round 0)
+  std::string training_run;                ///< the fine-tuning's run folder ("" for round 0)
+  PseudoLabelCounts counts;                ///< of this round's pseudo-labels
+  std::vector<PseudoLabelCounts> sources;  ///< ... per unlabelled folder, in options' order
   std::vector<SelfTrainingFigures> validation;  ///< per validation set
   bool kept = false;                            ///< round 0: true
   double seconds = 0;  ///< wall time of the round (of the session that finished it)
