@@ -343,7 +343,9 @@ int run(int argc, char** argv) {
       std::error_code ec;
       if (std::filesystem::exists(out, ec) && !std::filesystem::is_directory(out, ec))
         throw IoError(out, "exists and is not a folder (-o/--output names the run folder)");
-      if (std::filesystem::exists(std::filesystem::path(out) / "run.json", ec) && !overwrite)
+      if ((std::filesystem::exists(std::filesystem::path(out) / "run.json", ec) ||
+           SelfTrainer::isRunFolder(out)) &&
+          !overwrite)
         throw app::UsageError("-o/--output " + out +
                               " holds a training run already: continue it with --resume " + out +
                               ", or replace it with --overwrite");

@@ -95,6 +95,13 @@ if(TARGET vote3deep_train)
             --unlabelled ${PROJECT_SOURCE_DIR}/data/kitti_sample/velodyne
             --val-data ${PROJECT_SOURCE_DIR}/data/kitti_sample -o ${CMAKE_CURRENT_BINARY_DIR}/bad
     REGEX "000000.bin: the same cloud as validation frame .*validation frames are never pseudo-labelled")
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/old_selftrain/selftrain.json "{}")
+  vote3deep_add_app_test(NAME vote3deep_train_unlabelled_over_a_run EXPECT 2
+    COMMAND vote3deep_train ${PROJECT_SOURCE_DIR}/data/kitti_sample
+            --init ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel --unlabelled ${empty_scans}
+            --val-data ${PROJECT_SOURCE_DIR}/data/kitti_sample
+            -o ${CMAKE_CURRENT_BINARY_DIR}/old_selftrain
+    REGEX "old_selftrain holds a training run already: continue it with --resume")
   vote3deep_add_app_test(NAME vote3deep_train_rounds_without_unlabelled EXPECT 2
     COMMAND vote3deep_train ${PROJECT_SOURCE_DIR}/data/kitti_sample --rounds 2
             --val-data ${PROJECT_SOURCE_DIR}/data/kitti_sample -o ${CMAKE_CURRENT_BINARY_DIR}/bad
