@@ -169,7 +169,8 @@ void printSelfTrainingProgress(const SelfTrainingProgress& p) {
     app::endProgressLine();
     std::ostringstream o;
     if (r.round == 0) {
-      o << "round 0 (the start model " << r.model << "):" << figuresText(r);
+      o << "round 0 " << (p.resumed ? "(finished before) " : "") << "(the start model " << r.model
+        << "):" << figuresText(r);
     } else {
       o << prefix << (p.resumed ? "(finished before) " : "") << r.counts.positives
         << " pseudo-labels, " << r.counts.ignored << " ignored, in " << r.counts.scans << " scans ("
