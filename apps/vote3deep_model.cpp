@@ -29,9 +29,11 @@ using namespace pcl_vote3deep;
 
 namespace {
 
-/// "box_fit, size prior 3.88/0.41 x 1.63/0.13 x 1.53/0.13 m (mean/sd, l x w x h)", "centre".
+/// "box_fit, size prior 3.88/0.41 x 1.63/0.13 x 1.53/0.13 m (mean/sd, l x w x h)", "centre",
+/// "centre, heading principal_axis".
 std::string refinementText(const ModelRefinement& r) {
   std::string text = boxRefinementName(r.method);
+  if (r.heading) text += std::string(", heading ") + headingMethodName(*r.heading);
   if (r.method != BoxRefinement::kBoxFit) return text;
   const BoxSizePrior& p = r.size_prior;
   char prior[160];
@@ -183,14 +185,16 @@ void printTree(const nlohmann::json& raw, int indent) {
 }
 
 int run(int argc, char** argv) {
-  std::string file, out, threshold, bins_text, box_text, refinement_text, prior_text, note;
+  std::string file, out, threshold, bins_text, box_text, refinement_text, prior_text, heading_text,
+      note;
   bool show_provenance = false;
   po::options_description desc(
       "vote3deep_model: show a model file, or write a copy with another score threshold,\n"
       "orientation count, reported box or refinement\n"
       "usage: vote3deep_model FILE [--set-threshold T] [--set-bins N] [--set-box L,W,H|kitti] "
       "[--set-refinement none|heading|centre|box_fit [--set-size-prior "
-      "LM,LSD,WM,WSD,HM,HSD|kitti]] -o FILE2 [--note TEXT]]\n"
+      "LM,LSD,WM,WSD,HM,HSD|kitti]] [--set-heading bin|closeness|principal_axis] -o FILE2 "
+      "[--note TEXT]]\n"
       "       vote3deep_model FILE --provenance\n"
       "Options");
   desc.add_options()("help,h", "show this help")(
@@ -210,6 +214,12 @@ int run(int argc, char** argv) {
       "the box fit's size prior: mean and sd of length, width and height in m "
       "(LM,LSD,WM,WSD,HM,HSD), or 'kitti': KITTI's label convention of the model's class "
       "(default with --set-refinement box_fit: the model's prior, else 'kitti')")(
+      "set-heading", po::value(&heading_text),
+      "where the copy's detections get their heading after NMS: bin (their orientation bin's), "
+      "closeness (the L-shape search within half a bin: the heading refinement's, the box "
+      "fit's) or principal_axis (the axis of the points where they are elongated, anywhere in "
+      "the span: for cyclists); default with --set-refinement: the method's own "
+      "(docs/detection.md: principal-axis heading)")(
       "output,o", po::value(&out), "where to write the copy (may be FILE itself)")(
       "note", po::value(&note), "why, recorded in the copy's provenance")(
       "provenance", po::bool_switch(&show_provenance),
@@ -224,11 +234,11 @@ int run(int argc, char** argv) {
     return app::kExitSuccess;
   if (file.empty()) throw app::UsageError("no model FILE given");
   const bool edit_any = !threshold.empty() || !bins_text.empty() || !box_text.empty() ||
-                        !refinement_text.empty() || !prior_text.empty();
+                        !refinement_text.empty() || !prior_text.empty() || !heading_text.empty();
   if (edit_any != !out.empty())
     throw app::UsageError(
-        "-o/--output goes with --set-threshold, --set-bins, --set-box, --set-refinement or "
-        "--set-size-prior, and they with it");
+        "-o/--output goes with --set-threshold, --set-bins, --set-box, --set-refinement, "
+        "--set-size-prior or --set-heading, and they with it");
   file = app::bestModelOfRunFolder(file);  // a vote3deep_train run folder: its best model
   Model m;
   {
@@ -287,7 +297,7 @@ int run(int argc, char** argv) {
     edits.push_back(text + why);
     m.metadata.output_box = b;
   }
-  if (!refinement_text.empty() || !prior_text.empty()) {
+  if (!refinement_text.empty() || !prior_text.empty() || !heading_text.empty()) {
     const std::optional<ModelRefinement>& was = m.metadata.refinement;
     ModelRefinement r = was.value_or(ModelRefinement());
     if (!refinement_text.empty()) {
@@ -296,6 +306,16 @@ int run(int argc, char** argv) {
       } catch (const std::invalid_argument& e) {
         throw app::UsageError(e.what());
       }
+      r.heading.reset();  // a new method brings its own heading unless --set-heading says
+    }
+    if (!heading_text.empty()) {
+      try {
+        r.heading = parseHeadingMethod(heading_text, "--set-heading");
+      } catch (const std::invalid_argument& e) {
+        throw app::UsageError(e.what());
+      }
+      const std::string contradiction = headingContradiction(r);
+      if (!contradiction.empty()) throw app::UsageError("--set-heading: " + contradiction);
     }
     if (r.method != BoxRefinement::kBoxFit) {
       if (!prior_text.empty())

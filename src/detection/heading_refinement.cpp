@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "pcl_vote3deep/geometry/angle.h"
+
 namespace pcl_vote3deep {
 
 double headingCloseness(const std::vector<Eigen::Vector2f>& points, double heading,
@@ -58,6 +60,51 @@ double refineHeading(const std::vector<Eigen::Vector2f>& points, double heading,
       }
     }
   return best;
+}
+
+PrincipalAxis principalAxis(const std::vector<Eigen::Vector2f>& points) {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  std::size_t n = 0;
+  for (const Eigen::Vector2f& p : points)
+    if (p.allFinite()) {
+      mean += p.cast<double>();
+      ++n;
+    }
+  if (n < 2) return PrincipalAxis();
+  mean /= static_cast<double>(n);
+  double sxx = 0.0, syy = 0.0, sxy = 0.0;
+  for (const Eigen::Vector2f& p : points)
+    if (p.allFinite()) {
+      const Eigen::Vector2d d = p.cast<double>() - mean;
+      sxx += d.x() * d.x();
+      syy += d.y() * d.y();
+      sxy += d.x() * d.y();
+    }
+  // The 2 x 2 symmetric eigenproblem in closed form: the major axis at half the angle of
+  // (sxx - syy, 2 sxy), the eigenvalues (sxx + syy) / 2 +- half that vector's length.
+  const double half_trace = 0.5 * (sxx + syy);
+  const double radius = 0.5 * std::hypot(sxx - syy, 2.0 * sxy);
+  PrincipalAxis axis;
+  axis.direction = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
+  const double major = half_trace + radius, minor = std::max(0.0, half_trace - radius);
+  if (!(major > 0.0)) return PrincipalAxis();  // coincident points
+  axis.elongation =
+      minor > 0.0 ? std::sqrt(major / minor) : std::numeric_limits<double>::infinity();
+  return axis;
+}
+
+double principalAxisHeading(const std::vector<Eigen::Vector2f>& points, double heading,
+                            const PrincipalAxisSearch& search) {
+  if (!(search.min_elongation >= 1.0) || !std::isfinite(search.min_elongation))
+    throw std::invalid_argument("principalAxisHeading: min_elongation must be finite and >= 1");
+  std::size_t finite = 0;
+  for (const Eigen::Vector2f& p : points) finite += p.allFinite() ? 1 : 0;
+  if (finite < static_cast<std::size_t>(std::max(2, search.min_points)) || !std::isfinite(heading))
+    return heading;
+  const PrincipalAxis axis = principalAxis(points);
+  if (!(axis.elongation >= search.min_elongation)) return heading;
+  // The axis's direction within a quarter turn of the heading: same axis, same side.
+  return heading + std::remainder(axis.direction - heading, kPi);
 }
 
 }  // namespace pcl_vote3deep

@@ -24,7 +24,13 @@ using json = nlohmann::json;
 constexpr BoxRefinement kRefinements[] = {BoxRefinement::kNone, BoxRefinement::kHeading,
                                           BoxRefinement::kCentre, BoxRefinement::kBoxFit};
 
+constexpr HeadingMethod kHeadingMethods[] = {HeadingMethod::kBin, HeadingMethod::kCloseness,
+                                             HeadingMethod::kPrincipalAxis};
+
 void checkRefinement(const ModelRefinement& r, const std::string& who) {
+  const std::string contradiction = headingContradiction(r);
+  if (!contradiction.empty())
+    throw std::invalid_argument(who + "metadata refinement.heading: " + contradiction);
   const BoxSizePrior& p = r.size_prior;
   const std::string field = who + "metadata refinement.size_prior";
   if (r.method != BoxRefinement::kBoxFit) {
@@ -142,6 +148,7 @@ json refinementJson(const ModelRefinement& r) {
     out["size_prior"] = {{"length", sizeJson(r.size_prior.length)},
                          {"width", sizeJson(r.size_prior.width)},
                          {"height", sizeJson(r.size_prior.height)}};
+  if (r.heading) out["heading"] = headingMethodName(*r.heading);
   return out;
 }
 
@@ -157,6 +164,8 @@ ModelRefinement refinementFromJson(const json& j) {
   } else if (r.method == BoxRefinement::kBoxFit) {
     throw std::invalid_argument("missing " + path + ".size_prior (the method box_fit needs it)");
   }
+  if (j.contains("heading"))
+    r.heading = parseHeadingMethod(getString(j, "heading", path), path + ".heading");
   return r;
 }
 
@@ -183,6 +192,37 @@ BoxRefinement parseBoxRefinement(const std::string& name, const std::string& fie
     names += std::string(names.empty() ? "" : ", ") + boxRefinementName(r);
   }
   throw std::invalid_argument(field + " \"" + name + "\" is not a refinement (" + names + ")");
+}
+
+const char* headingMethodName(HeadingMethod method) {
+  switch (method) {
+    case HeadingMethod::kBin:
+      return "bin";
+    case HeadingMethod::kCloseness:
+      return "closeness";
+    case HeadingMethod::kPrincipalAxis:
+      return "principal_axis";
+  }
+  return "bin";
+}
+
+HeadingMethod parseHeadingMethod(const std::string& name, const std::string& field) {
+  std::string names;
+  for (HeadingMethod h : kHeadingMethods) {
+    if (name == headingMethodName(h)) return h;
+    names += std::string(names.empty() ? "" : ", ") + headingMethodName(h);
+  }
+  throw std::invalid_argument(field + " \"" + name + "\" is not a heading method (" + names + ")");
+}
+
+std::string headingContradiction(const ModelRefinement& r) {
+  if (!r.heading) return "";
+  if (r.method == BoxRefinement::kHeading && *r.heading == HeadingMethod::kBin)
+    return "heading bin contradicts the method heading (its heading is refined)";
+  if (r.method == BoxRefinement::kBoxFit && *r.heading != HeadingMethod::kCloseness)
+    return std::string("heading ") + headingMethodName(*r.heading) +
+           " contradicts the method box_fit (the box fit starts with the closeness search)";
+  return "";
 }
 
 std::uint32_t crc32(const std::uint8_t* data, std::size_t n, std::uint32_t crc) {

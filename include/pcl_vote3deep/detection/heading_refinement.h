@@ -7,8 +7,14 @@
 // off by default, fits the heading to the points of the box's footprint: the rectangle
 // orientation that best explains them as the visible L of a box (the closeness criterion of
 // Zhang et al., "Efficient L-Shape Fitting for Vehicle Detection Using Laser Scanners", IV 2017),
-// searched over theta_k +- half a bin width.  docs/detection.md ("Heading refinement", "Choices
-// and measurements") has what it changes per class.
+// searched over theta_k +- half a bin width.
+//
+// Thin objects (cyclists) show no L: the closeness criterion finds none in one line of points.
+// For them principalAxisHeading takes the heading along the principal axis of the points (the
+// direction of least squared spread across it), anywhere in the half turn, where the points are
+// elongated enough to say so; a compact set (a bicycle seen end-on) keeps the bin heading.
+// docs/detection.md ("Heading refinement", "Principal-axis heading", "Choices and measurements")
+// has what each changes per class.
 #pragma once
 
 #include <Eigen/Core>
@@ -36,5 +42,30 @@ double refineHeading(const std::vector<Eigen::Vector2f>& points, double heading,
 /// The closeness score of one heading (the criterion refineHeading maximises).
 double headingCloseness(const std::vector<Eigen::Vector2f>& points, double heading,
                         double min_distance);
+
+/// The principal-axis heading's settings.
+struct PrincipalAxisSearch {
+  /// Least elongation (sqrt of the larger over the smaller eigenvalue of the points' covariance:
+  /// their spread along the principal axis over that across it) for the axis to replace the
+  /// heading, >= 1.
+  double min_elongation = 2.5;
+  int min_points = 8;  ///< fewer finite points: the heading is returned unchanged
+};
+
+/// The principal axis of the finite `points` (ground-plane x, y): its direction (rad, in
+/// (-pi / 2, pi / 2]) and the elongation sqrt(lambda_max / lambda_min) of their covariance
+/// (+infinity for collinear points, 1 for an isotropic set or fewer than two points).
+struct PrincipalAxis {
+  double direction = 0.0;
+  double elongation = 1.0;
+};
+PrincipalAxis principalAxis(const std::vector<Eigen::Vector2f>& points);
+
+/// The direction of principalAxis(points) turned by a multiple of pi to lie within pi / 2 of
+/// `heading` (the reported direction does not flip) where the points are at least
+/// search.min_elongation elongated and number at least search.min_points; `heading` otherwise.
+/// Throws std::invalid_argument for a min_elongation below 1 or not finite.
+double principalAxisHeading(const std::vector<Eigen::Vector2f>& points, double heading,
+                            const PrincipalAxisSearch& search);
 
 }  // namespace pcl_vote3deep

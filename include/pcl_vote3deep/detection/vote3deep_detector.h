@@ -217,6 +217,26 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
                             float clearance = 0.3f);
   const std::vector<std::string>& getHeadingRefinement() const { return heading_.classes; }
 
+  /// Principal-axis heading (not in the paper; default: the classes whose model asks for it,
+  /// ModelRefinement::heading "principal_axis", configureFromModels): after NMS, each detection
+  /// of the given classes has its bottom put on the local ground (as the centre refinement does)
+  /// and its heading along the principal axis of its points, anywhere within a quarter turn of
+  /// its bin's heading, where they are elongated enough (principalAxisHeading,
+  /// detection/heading_refinement.h; else the bin's heading stays): the points within `margin` m
+  /// of the square of the box's longer side around its centre and within the disc that side
+  /// reaches (whatever its heading: a crossing object's points lie across the bin's box), from
+  /// `clearance` m up to `top` m above its bottom (for a cyclist the bicycle, a line seen from
+  /// the side, not the rider, a blob from anywhere).  It runs before the centre refinement and
+  /// replaces the heading refinement for its classes.  Meant for thin classes (cyclists);
+  /// docs/detection.md (principal-axis heading) has what it changes.  An empty list switches it
+  /// off.  Throws std::invalid_argument like setHeadingRefinement, and for a `top` outside
+  /// [clearance, 10] m.
+  void setPrincipalAxisHeading(const std::vector<std::string>& classes, float margin = 0.2f,
+                               float clearance = 0.3f, float top = 0.9f);
+  const std::vector<std::string>& getPrincipalAxisHeading() const {
+    return principal_axis_.classes;
+  }
+
   /// Centre refinement (not in the paper; default: the classes whose model asks for it,
   /// configureFromModels): after NMS (and after the heading refinement), each detection of the
   /// given classes has its bottom moved to the local ground
@@ -288,7 +308,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// Indices of the finite input points (of indices_) inside the crop volume.
   pcl::Indices croppedIndices() const;
   /// Box fit, heading and centre refinement of the detections (setBoxFit,
-  /// setHeadingRefinement, setCentreRefinement) on the kept points.
+  /// setHeadingRefinement, setPrincipalAxisHeading, setCentreRefinement) on the kept points.
   void refineBoxes(std::vector<Detection>& detections, const pcl::Indices& kept,
                    const OrientationBins& bins) const;
   /// The ground-plane points (x, y) of `kept` within `margin` of `box`'s footprint and from
@@ -329,7 +349,9 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   IntensityScaleChoice last_intensity_;
   AxisAlignedBox crop_{Eigen::Vector3f(-80.0f, -80.0f, -3.0f), Eigen::Vector3f(80.0f, 80.0f, 1.0f)};
   int num_threads_ = 0;
-  Refinement heading_{{}, 0.4f, 0.3f}, centre_{{}, 0.2f, 0.3f}, box_fit_{{}, 0.4f, 0.3f};
+  Refinement heading_{{}, 0.4f, 0.3f}, principal_axis_{{}, 0.2f, 0.3f}, centre_{{}, 0.2f, 0.3f},
+      box_fit_{{}, 0.4f, 0.3f};
+  float principal_axis_top_ = 0.9f;  ///< setPrincipalAxisHeading's top
   Parallelism parallelism_ = Parallelism::kOrientations;
   DetectionTiming timing_;
   /// The cloud and indices of the running detect(), fixed at its start: a setInputCloud from

@@ -20,7 +20,8 @@
 //                     "intensity_scale": 1.0,                            (optional)
 //                     "refinement": { "method": "box_fit",               (optional)
 //                                     "size_prior": { "length": { "mean": 3.88, "sd": 0.41 },
-//                                                     "width": {...}, "height": {...} } },
+//                                                     "width": {...}, "height": {...} },
+//                                     "heading": "principal_axis" },         (optional)
 //                     "provenance": "<free text, e.g. a JSON string of the training run>" },
 //       "parameter_count": P }
 //   then       uint64    P again (must match the header and the architecture)
@@ -78,12 +79,41 @@ const char* boxRefinementName(BoxRefinement method);
 /// `field` and the name otherwise.
 BoxRefinement parseBoxRefinement(const std::string& name, const std::string& field);
 
+/// Where a model's detections get their heading after NMS: their bin's (kBin, the paper's), the
+/// L-shape closeness search within +- half a bin (kCloseness: the heading refinement, and the box
+/// fit's start), or the principal axis of their points anywhere in the span where they are
+/// elongated, for thin objects (kPrincipalAxis: principalAxisHeading in
+/// detection/heading_refinement.h).
+enum class HeadingMethod { kBin, kCloseness, kPrincipalAxis };
+
+/// The method's name in model files and on command lines: "bin", "closeness", "principal_axis".
+const char* headingMethodName(HeadingMethod method);
+/// The method named `name`; throws std::invalid_argument naming `field` and the name otherwise.
+HeadingMethod parseHeadingMethod(const std::string& name, const std::string& field);
+
 /// The refinement a model asks for: the method and, for kBoxFit only, the fit's size prior (every
-/// mean and spread finite and > 0; all zero for the other methods).
+/// mean and spread finite and > 0; all zero for the other methods), and where the heading comes
+/// from.
 struct ModelRefinement {
   BoxRefinement method = BoxRefinement::kNone;
   BoxSizePrior size_prior;
+  /// The heading; nullopt (files without the key): the method's own (headingMethod()).  Refused
+  /// where it contradicts the method: kBin with kHeading, anything but kCloseness with kBoxFit
+  /// (the box fit starts with the closeness search).
+  std::optional<HeadingMethod> heading;
+
+  /// `heading`, else the method's own: kCloseness for kHeading and kBoxFit, kBin otherwise.
+  HeadingMethod headingMethod() const {
+    if (heading) return *heading;
+    return method == BoxRefinement::kHeading || method == BoxRefinement::kBoxFit
+               ? HeadingMethod::kCloseness
+               : HeadingMethod::kBin;
+  }
 };
+
+/// Why r.heading contradicts r.method (kBin with kHeading, anything but kCloseness with kBoxFit),
+/// or "" where it does not (or is unset).
+std::string headingContradiction(const ModelRefinement& r);
 
 /// Everything about a model that is not a weight.  The keys orientation_span, nms_overlap,
 /// features, intensity_scale, output_box and refinement are optional on read (files written
@@ -141,7 +171,8 @@ constexpr std::uint32_t kModelFormatVersion = 1;
 /// Serialises net + metadata in the format above.  Throws std::invalid_argument if the
 /// metadata is invalid (non-positive cell size or box, orientation_bins < 1, non-finite values,
 /// values outside kModelBounds, a box fit without a positive size prior or another refinement
-/// with one) or a parameter is non-finite, too large or a bias positive.
+/// with one, a heading method that contradicts the refinement's) or a parameter is non-finite, too
+/// large or a bias positive.
 std::vector<std::uint8_t> serializeModel(const Network& net, const ModelMetadata& metadata);
 /// Parses and validates bytes; `source` names the file in error messages.
 Model parseModel(const std::vector<std::uint8_t>& bytes, const std::string& source);

@@ -88,6 +88,7 @@ void Vote3DeepDetector<PointT>::configureFromModels() {
   num_orientations_ = 0;
   span_ = kPi;
   heading_.classes.clear();
+  principal_axis_.classes.clear();
   centre_.classes.clear();
   box_fit_.classes.clear();
   box_fit_priors_.clear();
@@ -98,20 +99,18 @@ void Vote3DeepDetector<PointT>::configureFromModels() {
     // Exactly pi or 2 pi: the file stores the span as a float.
     span_ = std::abs(md.orientation_span - kPi) < 1e-3 ? kPi : kTwoPi;
     const ModelRefinement r = md.refinement.value_or(ModelRefinement());
-    switch (r.method) {
-      case BoxRefinement::kNone:
+    // The box fit replaces the heading refinement it starts with; with the box fit switched off
+    // (setBoxFit) the class keeps the heading refinement.
+    if (r.method == BoxRefinement::kBoxFit) box_fit_.classes.push_back(md.class_name);
+    if (r.method == BoxRefinement::kCentre) centre_.classes.push_back(md.class_name);
+    switch (r.headingMethod()) {
+      case HeadingMethod::kBin:
         break;
-      case BoxRefinement::kHeading:
+      case HeadingMethod::kCloseness:
         heading_.classes.push_back(md.class_name);
         break;
-      case BoxRefinement::kCentre:
-        centre_.classes.push_back(md.class_name);
-        break;
-      case BoxRefinement::kBoxFit:
-        // The box fit replaces the heading refinement it starts with; with the box fit switched
-        // off (setBoxFit) the class keeps the heading refinement.
-        box_fit_.classes.push_back(md.class_name);
-        heading_.classes.push_back(md.class_name);
+      case HeadingMethod::kPrincipalAxis:
+        principal_axis_.classes.push_back(md.class_name);
         break;
     }
     // The prior an explicit setBoxFit uses: the model's (others: setBoxFitPrior).
@@ -238,6 +237,16 @@ void Vote3DeepDetector<PointT>::setHeadingRefinement(const std::vector<std::stri
 }
 
 template <typename PointT>
+void Vote3DeepDetector<PointT>::setPrincipalAxisHeading(const std::vector<std::string>& classes,
+                                                        float margin, float clearance, float top) {
+  if (!(top >= clearance && top <= 10.0f))
+    throw std::invalid_argument(
+        "Vote3DeepDetector::setPrincipalAxisHeading: top must be in [clearance, 10] m");
+  principal_axis_ = makeRefinement("setPrincipalAxisHeading", classes, margin, clearance);
+  principal_axis_top_ = top;
+}
+
+template <typename PointT>
 void Vote3DeepDetector<PointT>::setBoxFit(const std::vector<std::string>& classes, float margin,
                                           float clearance) {
   box_fit_ = makeRefinement("setBoxFit", classes, margin, clearance);
@@ -334,6 +343,25 @@ void Vote3DeepDetector<PointT>::refineBoxes(std::vector<Detection>& detections,
       if (ground) b.bottom_center.z() = *ground;
       footprintPoints(b, box_fit_.margin, box_fit_.clearance, box_fit_.margin, kept, pts3);
       b = fitBox(pts3, b, sensor, ground, prior->second, fit);
+    } else if (principal_axis_.applies(d.class_name)) {
+      // The ground first (the window is measured from it).  The window is the square of the
+      // box's longer side and the disc it reaches, whatever the heading: a crossing object's
+      // points lie across the bin's box.
+      ringHeights(b, ring, kept, heights);
+      if (const auto ground = groundHeight(heights, ring.min_points)) b.bottom_center.z() = *ground;
+      OrientedBox window = b;
+      window.length = window.width = std::max(b.length, b.width);
+      window.height = principal_axis_top_;
+      footprintPoints(window, principal_axis_.margin, principal_axis_.clearance, kept, pts);
+      // Relative to the box centre (the floats' precision), as for the closeness search.
+      const float reach = 0.5f * window.length + principal_axis_.margin;
+      std::size_t n_in = 0;
+      for (const Eigen::Vector2f& p : pts) {
+        const Eigen::Vector2f q = p - b.bottom_center.head<2>();
+        if (q.squaredNorm() <= reach * reach) pts[n_in++] = q;
+      }
+      pts.resize(n_in);
+      b.yaw = static_cast<float>(principalAxisHeading(pts, b.yaw, PrincipalAxisSearch()));
     } else if (heading_.applies(d.class_name)) {
       footprintPoints(b, heading_.margin, heading_.clearance, kept, pts);
       // Relative to the box centre (the closeness criterion is translation-invariant, the
@@ -627,7 +655,8 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
   timing_.candidates = candidates.size();
   detections = nonMaximumSuppression(std::move(candidates), nms_overlaps_, kDefaultNmsOverlap,
                                      nms_measure_, max_per_class_);
-  if (!heading_.classes.empty() || !centre_.classes.empty() || !box_fit_.classes.empty())
+  if (!heading_.classes.empty() || !principal_axis_.classes.empty() || !centre_.classes.empty() ||
+      !box_fit_.classes.empty())
     refineBoxes(detections, *kept, bins);
   timing_.nms_ms = detail::msSince(t0);
   deinitCompute();
