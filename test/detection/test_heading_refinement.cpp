@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "common/detection_test_support.h"
@@ -133,4 +134,215 @@ TEST(Vote3DeepDetector, HeadingRefinementFitsListedClassesOnly) {
   EXPECT_FLOAT_EQ(other.front().box.yaw, plain.front().box.yaw);
   EXPECT_THROW(det.setHeadingRefinement({"Car"}, -1.0f), std::invalid_argument);
   EXPECT_THROW(det.setHeadingRefinement({"Car"}, 0.2f, NAN), std::invalid_argument);
+}
+
+namespace {
+/// The plain reference of principalAxis: the direction of least mean squared spread across it,
+/// by exhaustive search over a half turn in 0.002 deg steps, and its elongation sqrt(spread along
+/// / spread across) there.
+PrincipalAxis bruteForcePrincipalAxis(const std::vector<Eigen::Vector2f>& pts) {
+  double mx = 0.0, my = 0.0;
+  for (const Eigen::Vector2f& p : pts) {
+    mx += p.x();
+    my += p.y();
+  }
+  mx /= static_cast<double>(pts.size());
+  my /= static_cast<double>(pts.size());
+  PrincipalAxis best;
+  double best_across = std::numeric_limits<double>::infinity();
+  const int steps = 90000;
+  for (int i = 0; i < steps; ++i) {
+    const double t = -0.5 * kPi + kPi * i / steps;
+    double along = 0.0, across = 0.0;
+    for (const Eigen::Vector2f& p : pts) {
+      const double dx = p.x() - mx, dy = p.y() - my;
+      const double u = std::cos(t) * dx + std::sin(t) * dy,
+                   v = -std::sin(t) * dx + std::cos(t) * dy;
+      along += u * u;
+      across += v * v;
+    }
+    if (across < best_across) {
+      best_across = across;
+      best.direction = t;
+      best.elongation = std::sqrt(along / across);
+    }
+  }
+  return best;
+}
+
+/// A bicycle seen from a sensor at the origin: points along its length (its frame and wheels, a
+/// line `length` m long through `centre` at `heading`) with Gaussian noise, `spacing` m apart.
+std::vector<Eigen::Vector2f> bicycleLine(const Eigen::Vector2f& centre, double heading,
+                                         float length, float spacing, float noise,
+                                         std::mt19937& rng) {
+  std::normal_distribution<float> n(0.0f, noise);
+  const Eigen::Vector2f e(static_cast<float>(std::cos(heading)),
+                          static_cast<float>(std::sin(heading)));
+  std::vector<Eigen::Vector2f> out;
+  for (float s = -0.5f * length; s <= 0.5f * length; s += spacing)
+    out.push_back(centre + s * e + Eigen::Vector2f(n(rng), n(rng)));
+  return out;
+}
+}  // namespace
+
+// The closed-form principal axis against the exhaustive search on random anisotropic sets of 3 to
+// 200 points: the same axis (modulo a half turn) and elongation.
+TEST(PrincipalAxisHeading, MatchesAnExhaustiveSearchOnRandomSets) {
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> count(3, 200);
+  std::uniform_real_distribution<double> ang(-kPi, kPi), spread(0.02, 1.5), pos(-30.0, 30.0);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  int compared = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = count(rng);
+    const double t = ang(rng), a = spread(rng), b = spread(rng);
+    const double cx = pos(rng), cy = pos(rng);
+    std::vector<Eigen::Vector2f> pts;
+    for (int i = 0; i < n; ++i) {
+      const double u = a * unit(rng), v = b * unit(rng);
+      pts.emplace_back(static_cast<float>(cx + std::cos(t) * u - std::sin(t) * v),
+                       static_cast<float>(cy + std::sin(t) * u + std::cos(t) * v));
+    }
+    const PrincipalAxis got = principalAxis(pts), ref = bruteForcePrincipalAxis(pts);
+    EXPECT_GT(got.direction, -0.5 * kPi - 1e-12);
+    EXPECT_LE(got.direction, 0.5 * kPi + 1e-12);
+    EXPECT_NEAR(got.elongation, ref.elongation, 1e-3 * ref.elongation) << "trial " << trial;
+    // The axis is defined only where the set is not nearly isotropic.
+    if (ref.elongation < 1.05) continue;
+    ++compared;
+    EXPECT_LT(std::abs(std::remainder(got.direction - ref.direction, kPi)), 2e-4)
+        << "trial " << trial << " elongation " << ref.elongation;
+  }
+  EXPECT_GE(compared, 50);
+}
+
+// Bicycles seen side-on or obliquely at random headings, ranges and sensor positions: the heading
+// within 3 deg of the bicycle's axis, on the input heading's side of the half turn (no flip).
+TEST(PrincipalAxisHeading, RecoversThinObjectsAtAnyHeading) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ang(-kPi, kPi), start(0.0, kPi), dist(5.0, 30.0);
+  int recovered = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const double truth = ang(rng), r = dist(rng), a = ang(rng), bin = start(rng);
+    const Eigen::Vector2f c(static_cast<float>(r * std::cos(a)),
+                            static_cast<float>(r * std::sin(a)));
+    const auto pts = bicycleLine(c, truth, 1.7f, 0.05f, 0.03f, rng);
+    const double got = principalAxisHeading(pts, bin, PrincipalAxisSearch());
+    EXPECT_LE(std::abs(got - bin), 0.5 * kPi + 1e-9);
+    const double err = std::abs(std::remainder(got - truth, kPi));
+    recovered += err < 0.05 ? 1 : 0;
+    EXPECT_LT(err, 0.1) << "trial " << trial;
+  }
+  EXPECT_GE(recovered, 195);
+}
+
+// The gate against the reference's elongation: a set at least min_elongation elongated gets its
+// axis, one less elongated keeps the heading (sets within 2 % of the gate are skipped).
+TEST(PrincipalAxisHeading, KeepsTheHeadingOfCompactSets) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> ratio(1.0, 5.0), ang(-kPi, kPi);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const PrincipalAxisSearch search;  // min_elongation 2.5
+  int kept = 0, turned = 0;
+  for (int trial = 0; trial < 80; ++trial) {
+    const double t = ang(rng), k = ratio(rng);
+    std::vector<Eigen::Vector2f> pts;
+    for (int i = 0; i < 80; ++i) {
+      const double u = 0.3 * k * unit(rng), v = 0.3 * unit(rng);
+      pts.emplace_back(static_cast<float>(std::cos(t) * u - std::sin(t) * v),
+                       static_cast<float>(std::sin(t) * u + std::cos(t) * v));
+    }
+    const PrincipalAxis ref = bruteForcePrincipalAxis(pts);
+    if (std::abs(ref.elongation / search.min_elongation - 1.0) < 0.02) continue;
+    const double got = principalAxisHeading(pts, 0.3, search);
+    if (ref.elongation < search.min_elongation) {
+      EXPECT_DOUBLE_EQ(got, 0.3) << "trial " << trial;
+      ++kept;
+    } else {
+      EXPECT_LT(std::abs(std::remainder(got - ref.direction, kPi)), 1e-3) << "trial " << trial;
+      ++turned;
+    }
+  }
+  EXPECT_GE(kept, 10);
+  EXPECT_GE(turned, 10);
+}
+
+TEST(PrincipalAxisHeading, DegenerateInputsAndArguments) {
+  std::mt19937 rng(2);
+  auto pts = bicycleLine(Eigen::Vector2f(8.0f, 3.0f), 1.2, 1.7f, 0.1f, 0.02f, rng);
+  const PrincipalAxisSearch search;
+  const double clean = principalAxisHeading(pts, 0.0, search);
+  EXPECT_NEAR(clean, 1.2, 0.05);
+  // From a heading on the other side of the half turn: the same axis, not flipped.
+  EXPECT_NEAR(principalAxisHeading(pts, 3.0, search), 1.2 + kPi, 0.05);
+  // Non-finite points are skipped.
+  pts.emplace_back(std::nanf(""), 1.0f);
+  pts.emplace_back(INFINITY, 0.0f);
+  EXPECT_DOUBLE_EQ(principalAxisHeading(pts, 0.0, search), clean);
+  // Too few points, coincident points, a non-finite heading: unchanged.
+  const std::vector<Eigen::Vector2f> few(pts.begin(), pts.begin() + 5);
+  EXPECT_DOUBLE_EQ(principalAxisHeading(few, 0.1, search), 0.1);
+  const std::vector<Eigen::Vector2f> same(20, Eigen::Vector2f(3.0f, 4.0f));
+  EXPECT_DOUBLE_EQ(principalAxisHeading(same, 0.1, search), 0.1);
+  EXPECT_DOUBLE_EQ(principalAxis(same).elongation, 1.0);
+  EXPECT_TRUE(std::isnan(principalAxisHeading(pts, std::nan(""), search)));
+  EXPECT_DOUBLE_EQ(principalAxis({}).elongation, 1.0);
+  // Collinear points: infinitely elongated, along their line.
+  std::vector<Eigen::Vector2f> line;
+  for (int i = 0; i < 10; ++i) line.emplace_back(0.1f * i, 0.1f * i);
+  EXPECT_TRUE(std::isinf(principalAxis(line).elongation));
+  EXPECT_NEAR(principalAxisHeading(line, 0.0, search), 0.25 * kPi, 1e-6);
+  PrincipalAxisSearch bad = search;
+  bad.min_elongation = 0.5;
+  EXPECT_THROW(principalAxisHeading(pts, 0.0, bad), std::invalid_argument);
+  bad.min_elongation = NAN;
+  EXPECT_THROW(principalAxisHeading(pts, 0.0, bad), std::invalid_argument);
+}
+
+// End to end: a thin object crossing a 1-bin model's only heading is reported at the bin's
+// heading without the principal-axis heading and along itself with it (its model file asking for
+// it); the score and the other refinements' lists are unchanged, the setter overrides.
+TEST(Vote3DeepDetector, PrincipalAxisHeadingTurnsThinObjectsListedInTheModel) {
+  const float truth_yaw = 1.2f;
+  // A bicycle: a thin slab 1.7 m long from 0.3 to 0.9 m above the road, a rider above it.
+  const Eigen::Vector3f centre(11.0f, 2.0f, -1.7f);
+  const OrientedBox bike = OrientedBox::fromCenter(centre + Eigen::Vector3f(0.0f, 0.0f, 0.6f), 1.7f,
+                                                   0.1f, 0.6f, truth_yaw);
+  const OrientedBox rider = OrientedBox::fromCenter(centre + Eigen::Vector3f(0.0f, 0.0f, 1.3f),
+                                                    0.4f, 0.4f, 0.8f, truth_yaw);
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
+  test::addSolidBox(*cloud, bike);
+  test::addSolidBox(*cloud, rider);
+  Model cyclist = test::templateModel("Cyclist", 1.76f, 0.6f, 1.7f, 1, 1.0f);
+  Vote3DeepDetector<pcl::PointXYZI> plain_det;
+  test::useTemplateModel(plain_det, cyclist, cloud);
+  EXPECT_TRUE(plain_det.getPrincipalAxisHeading().empty());
+  std::vector<Detection> plain;
+  plain_det.detect(plain);
+  ASSERT_FALSE(plain.empty());
+  EXPECT_NEAR(plain.front().box.yaw, 0.0f, 1e-6);
+
+  cyclist.metadata.refinement =
+      ModelRefinement{BoxRefinement::kCentre, BoxSizePrior(), HeadingMethod::kPrincipalAxis};
+  Vote3DeepDetector<pcl::PointXYZI> det;
+  test::useTemplateModel(det, cyclist, cloud);
+  EXPECT_EQ(det.getPrincipalAxisHeading(), std::vector<std::string>{"Cyclist"});
+  EXPECT_EQ(det.getCentreRefinement(), std::vector<std::string>{"Cyclist"});
+  EXPECT_TRUE(det.getHeadingRefinement().empty());
+  std::vector<Detection> turned;
+  det.detect(turned);
+  ASSERT_EQ(turned.size(), plain.size());
+  EXPECT_FLOAT_EQ(turned.front().score, plain.front().score);
+  EXPECT_LT(std::abs(std::remainder(turned.front().box.yaw - truth_yaw, kPi)), 0.05);
+  // Turned about its own centre (the template's peak lies off the object's: no centre check).
+  EXPECT_LT((turned.front().box.bottom_center - plain.front().box.bottom_center).head<2>().norm(),
+            0.1f);
+  // The setter wins: off, the bin heading again.
+  det.setPrincipalAxisHeading({});
+  std::vector<Detection> off;
+  det.detect(off);
+  ASSERT_EQ(off.size(), plain.size());
+  EXPECT_NEAR(off.front().box.yaw, 0.0f, 1e-6);
+  EXPECT_THROW(det.setPrincipalAxisHeading({"Car"}), std::invalid_argument);
+  EXPECT_THROW(det.setPrincipalAxisHeading({"Cyclist"}, 0.2f, 0.3f, 0.1f), std::invalid_argument);
 }

@@ -225,6 +225,84 @@ TEST(ModelFile, InvalidRefinementsAreRefusedNamingTheField) {
   }
 }
 
+// The heading method: every method with every heading it allows round-trips (the key written only
+// when set), files without the key get the method's own, contradictions and unknown names are
+// refused naming the field, on writing and on reading.
+TEST(ModelFile, HeadingMethodRoundTripsAndDefaultsToTheMethodsOwn) {
+  ModelMetadata m = meta();
+  m.class_name = "Cyclist";
+  const BoxSizePrior prior{{1.76f, 0.1f}, {0.6f, 0.05f}, {1.74f, 0.1f}};
+  const std::vector<HeadingMethod> all = {HeadingMethod::kBin, HeadingMethod::kCloseness,
+                                          HeadingMethod::kPrincipalAxis};
+  int round_trips = 0;
+  for (BoxRefinement method : {BoxRefinement::kNone, BoxRefinement::kHeading,
+                               BoxRefinement::kCentre, BoxRefinement::kBoxFit}) {
+    const BoxSizePrior p = method == BoxRefinement::kBoxFit ? prior : BoxSizePrior();
+    // Unset: not written, read back unset, the method's own.
+    m.refinement = ModelRefinement{method, p, std::nullopt};
+    const auto unset = serializeModel(smallNet(), m);
+    editHeader(unset, [](nlohmann::json& j) {
+      EXPECT_FALSE(j.at("metadata").at("refinement").contains("heading"));
+    });
+    const Model u = parseModel(unset, "unset.v3dmodel");
+    ASSERT_TRUE(u.metadata.refinement.has_value());
+    EXPECT_FALSE(u.metadata.refinement->heading.has_value());
+    const bool refines = method == BoxRefinement::kHeading || method == BoxRefinement::kBoxFit;
+    EXPECT_EQ(u.metadata.refinement->headingMethod(),
+              refines ? HeadingMethod::kCloseness : HeadingMethod::kBin);
+    for (HeadingMethod h : all) {
+      m.refinement = ModelRefinement{method, p, h};
+      const bool contradicts = !headingContradiction(*m.refinement).empty();
+      EXPECT_EQ(contradicts,
+                (method == BoxRefinement::kHeading && h == HeadingMethod::kBin) ||
+                    (method == BoxRefinement::kBoxFit && h != HeadingMethod::kCloseness))
+          << boxRefinementName(method) << " " << headingMethodName(h);
+      if (contradicts) {
+        try {
+          serializeModel(smallNet(), m);
+          ADD_FAILURE() << "written: " << boxRefinementName(method) << " " << headingMethodName(h);
+        } catch (const std::invalid_argument& e) {
+          EXPECT_NE(std::string(e.what()).find("refinement.heading"), std::string::npos);
+        }
+        // Read from a file edited to say it: refused the same way.
+        m.refinement = ModelRefinement{method, p, std::nullopt};
+        const auto edited = editHeader(serializeModel(smallNet(), m), [&](nlohmann::json& j) {
+          j["metadata"]["refinement"]["heading"] = headingMethodName(h);
+        });
+        EXPECT_NE(errorOf(edited).find("contradicts the method"), std::string::npos);
+        continue;
+      }
+      const auto bytes = serializeModel(smallNet(), m);
+      editHeader(bytes, [&](nlohmann::json& j) {
+        EXPECT_EQ(j.at("metadata").at("refinement").at("heading"), headingMethodName(h));
+      });
+      const Model back = parseModel(bytes, "cyclist.v3dmodel");
+      ASSERT_TRUE(back.metadata.refinement.has_value());
+      EXPECT_EQ(back.metadata.refinement->method, method);
+      ASSERT_TRUE(back.metadata.refinement->heading.has_value());
+      EXPECT_EQ(*back.metadata.refinement->heading, h);
+      EXPECT_EQ(back.metadata.refinement->headingMethod(), h);
+      // Serialised again: the same bytes.
+      EXPECT_EQ(serializeModel(smallNet(), back.metadata), bytes);
+      EXPECT_EQ(parseHeadingMethod(headingMethodName(h), "x"), h);
+      ++round_trips;
+    }
+  }
+  EXPECT_EQ(round_trips, 9);
+  m.refinement = ModelRefinement{BoxRefinement::kCentre, BoxSizePrior(), std::nullopt};
+  const auto b = serializeModel(smallNet(), m);
+  EXPECT_NE(
+      errorOf(
+          editHeader(b, [](nlohmann::json& j) { j["metadata"]["refinement"]["heading"] = "pca"; }))
+          .find("metadata.refinement.heading \"pca\" is not a heading method"),
+      std::string::npos);
+  EXPECT_NE(
+      errorOf(editHeader(b, [](nlohmann::json& j) { j["metadata"]["refinement"]["heading"] = 2; }))
+          .find("metadata.refinement.heading must be a string"),
+      std::string::npos);
+  EXPECT_THROW(parseHeadingMethod("Principal_Axis", "--set-heading"), std::invalid_argument);
+}
+
 TEST(ModelFile, TruncatedAnywhereIsRejected) {
   const auto b = serializeModel(smallNet(), meta());
   for (std::size_t n = 0; n < b.size(); ++n) {

@@ -95,6 +95,11 @@ HeadingMethod parseHeadingMethod(const std::string& name, const std::string& fie
 /// mean and spread finite and > 0; all zero for the other methods), and where the heading comes
 /// from.
 struct ModelRefinement {
+  ModelRefinement() = default;
+  ModelRefinement(BoxRefinement m, const BoxSizePrior& prior = BoxSizePrior(),
+                  std::optional<HeadingMethod> h = std::nullopt)
+      : method(m), size_prior(prior), heading(h) {}
+
   BoxRefinement method = BoxRefinement::kNone;
   BoxSizePrior size_prior;
   /// The heading; nullopt (files without the key): the method's own (headingMethod()).  Refused
