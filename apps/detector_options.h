@@ -97,9 +97,13 @@ void configureDetector(Vote3DeepDetector<PointT>& detector, const std::vector<Mo
   }
   std::set<std::string> loaded;
   for (const Model& m : models) loaded.insert(m.metadata.class_name);
-  if (o.refine_heading)
+  if (o.refine_heading) {
+    // The option replaces the models' heading choices: the listed classes get the closeness
+    // search, every other class its bin's heading (no principal-axis heading either).
     detector.setHeadingRefinement(
         parseRefinedClasses(o.names.refine_heading, *o.refine_heading, &loaded));
+    detector.setPrincipalAxisHeading({});
+  }
   if (o.refine_centre)
     detector.setCentreRefinement(
         parseRefinedClasses(o.names.refine_centre, *o.refine_centre, &loaded));

@@ -73,15 +73,17 @@ struct RefinementOptions {
 
 /// Adds --refine-heading, --refine-centre and --refine-box to `opts`, parsed into `r`.  Without
 /// them each class gets the refinement its model file asks for (the bundled models: the box fit
-/// for cars, the centre refinement for pedestrians and cyclists).
+/// for cars, the centre refinement for pedestrians and cyclists, the principal-axis heading for
+/// cyclists).
 inline void addRefinementOptions(boost::program_options::options_description& opts,
                                  RefinementOptions& r) {
   namespace po = boost::program_options;
   opts.add_options()(
       "refine-heading", po::value(&r.heading),
       "classes whose headings are fitted to their points within their orientation bin, or "
-      "'none' for the paper's bin headings (default: the models'; docs/detection.md: heading "
-      "refinement)")(
+      "'none' for the paper's bin headings; replaces the models' heading choices (the others "
+      "keep their bins' headings, no principal-axis heading; default: the models'; "
+      "docs/detection.md: heading refinement)")(
       "refine-centre", po::value(&r.centre),
       "classes whose centres are moved across the line of sight onto their points, or 'none' "
       "for the paper's score-cell centres (default: the models'; docs/detection.md: centre "

@@ -344,6 +344,7 @@ void writeStats(const std::string& path, const BatchTally& b, std::size_t failed
                             {"detections", b.detections},
                             {"orientations", detector.orientationBins().count()},
                             {"refine_heading", detector.getHeadingRefinement()},
+                            {"principal_axis_heading", detector.getPrincipalAxisHeading()},
                             {"refine_centre", detector.getCentreRefinement()},
                             {"refine_box", detector.getBoxFit()},
                             {"threads", threads},

@@ -88,6 +88,7 @@ PrincipalAxis principalAxis(const std::vector<Eigen::Vector2f>& points) {
   axis.direction = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
   const double major = half_trace + radius, minor = std::max(0.0, half_trace - radius);
   if (!(major > 0.0)) return PrincipalAxis();  // coincident points
+  axis.spread = std::sqrt(major / static_cast<double>(n));
   axis.elongation =
       minor > 0.0 ? std::sqrt(major / minor) : std::numeric_limits<double>::infinity();
   return axis;
@@ -97,12 +98,15 @@ double principalAxisHeading(const std::vector<Eigen::Vector2f>& points, double h
                             const PrincipalAxisSearch& search) {
   if (!(search.min_elongation >= 1.0) || !std::isfinite(search.min_elongation))
     throw std::invalid_argument("principalAxisHeading: min_elongation must be finite and >= 1");
+  if (!(search.min_spread >= 0.0) || !std::isfinite(search.min_spread))
+    throw std::invalid_argument("principalAxisHeading: min_spread must be finite and >= 0");
   std::size_t finite = 0;
   for (const Eigen::Vector2f& p : points) finite += p.allFinite() ? 1 : 0;
   if (finite < static_cast<std::size_t>(std::max(2, search.min_points)) || !std::isfinite(heading))
     return heading;
   const PrincipalAxis axis = principalAxis(points);
-  if (!(axis.elongation >= search.min_elongation)) return heading;
+  if (!(axis.elongation >= search.min_elongation) || !(axis.spread >= search.min_spread))
+    return heading;
   // The axis's direction within a quarter turn of the heading: same axis, same side.
   return heading + std::remainder(axis.direction - heading, kPi);
 }

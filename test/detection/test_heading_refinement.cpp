@@ -165,6 +165,7 @@ PrincipalAxis bruteForcePrincipalAxis(const std::vector<Eigen::Vector2f>& pts) {
       best_across = across;
       best.direction = t;
       best.elongation = std::sqrt(along / across);
+      best.spread = std::sqrt(along / static_cast<double>(pts.size()));
     }
   }
   return best;
@@ -207,6 +208,7 @@ TEST(PrincipalAxisHeading, MatchesAnExhaustiveSearchOnRandomSets) {
     EXPECT_GT(got.direction, -0.5 * kPi - 1e-12);
     EXPECT_LE(got.direction, 0.5 * kPi + 1e-12);
     EXPECT_NEAR(got.elongation, ref.elongation, 1e-3 * ref.elongation) << "trial " << trial;
+    EXPECT_NEAR(got.spread, ref.spread, 1e-4 * ref.spread) << "trial " << trial;
     // The axis is defined only where the set is not nearly isotropic.
     if (ref.elongation < 1.05) continue;
     ++compared;
@@ -292,7 +294,19 @@ TEST(PrincipalAxisHeading, DegenerateInputsAndArguments) {
   for (int i = 0; i < 10; ++i) line.emplace_back(0.1f * i, 0.1f * i);
   EXPECT_TRUE(std::isinf(principalAxis(line).elongation));
   EXPECT_NEAR(principalAxisHeading(line, 0.0, search), 0.25 * kPi, 1e-6);
+  // A line too short to tell (0.5 m: spread 0.14 m, under min_spread 0.2): unchanged; with
+  // min_spread 0 its axis.
+  const auto stub = bicycleLine(Eigen::Vector2f(8.0f, 3.0f), 1.2, 0.5f, 0.02f, 0.005f, rng);
+  EXPECT_LT(principalAxis(stub).spread, search.min_spread);
+  EXPECT_GT(principalAxis(stub).elongation, 10.0);
+  EXPECT_DOUBLE_EQ(principalAxisHeading(stub, 0.1, search), 0.1);
+  PrincipalAxisSearch any_spread = search;
+  any_spread.min_spread = 0.0;
+  EXPECT_NEAR(principalAxisHeading(stub, 0.1, any_spread), 1.2, 0.05);
   PrincipalAxisSearch bad = search;
+  bad.min_spread = -0.1;
+  EXPECT_THROW(principalAxisHeading(pts, 0.0, bad), std::invalid_argument);
+  bad = search;
   bad.min_elongation = 0.5;
   EXPECT_THROW(principalAxisHeading(pts, 0.0, bad), std::invalid_argument);
   bad.min_elongation = NAN;

@@ -47,15 +47,21 @@ TEST(DefaultRefinement, TheFilesRefinementWins) {
   EXPECT_EQ(refinementOrDefault(m).method, BoxRefinement::kNone);
 }
 
-// The bundled models name the refinement their class got before files carried one, so the
-// apps' default output is what it was (DetectApp.GoldenOutputs holds it byte for byte).
+// The bundled models name the refinement their class got before files carried one; the cyclist
+// adds the principal-axis heading (issue 34), the others keep their method's own heading.
 TEST(DefaultRefinement, BundledModelsCarryTheirClassDefault) {
-  for (const char* name : {"car", "pedestrian", "cyclist"}) {
+  for (const std::string name : {"car", "pedestrian", "cyclist"}) {
     const Model m = loadModel(std::string(VOTE3DEEP_DATA_DIR) + "/models/" + name + ".v3dmodel");
     ASSERT_TRUE(m.metadata.refinement.has_value()) << name;
     const ModelRefinement want = defaultRefinement(m.metadata.class_name);
     EXPECT_EQ(m.metadata.refinement->method, want.method) << name;
     expectSamePrior(m.metadata.refinement->size_prior, want.size_prior);
+    if (name == "cyclist") {
+      ASSERT_TRUE(m.metadata.refinement->heading.has_value());
+      EXPECT_EQ(*m.metadata.refinement->heading, HeadingMethod::kPrincipalAxis);
+    } else {
+      EXPECT_FALSE(m.metadata.refinement->heading.has_value()) << name;
+    }
   }
 }
 

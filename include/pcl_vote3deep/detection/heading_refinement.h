@@ -49,22 +49,28 @@ struct PrincipalAxisSearch {
   /// their spread along the principal axis over that across it) for the axis to replace the
   /// heading, >= 1.
   double min_elongation = 2.5;
+  /// Least spread (m, standard deviation) of the points along the axis, >= 0: 0.2 m is a line of
+  /// 0.7 m, 40 % of a bicycle; a shorter one (a partly hidden or end-on bicycle) says nothing.
+  double min_spread = 0.2;
   int min_points = 8;  ///< fewer finite points: the heading is returned unchanged
 };
 
 /// The principal axis of the finite `points` (ground-plane x, y): its direction (rad, in
-/// (-pi / 2, pi / 2]) and the elongation sqrt(lambda_max / lambda_min) of their covariance
-/// (+infinity for collinear points, 1 for an isotropic set or fewer than two points).
+/// [-pi / 2, pi / 2]), their spread along it sqrt(lambda_max) (m) and the elongation
+/// sqrt(lambda_max / lambda_min) of their covariance (population; +infinity for collinear
+/// points; direction 0, spread 0 and elongation 1 for coincident points or fewer than two).
 struct PrincipalAxis {
   double direction = 0.0;
+  double spread = 0.0;
   double elongation = 1.0;
 };
 PrincipalAxis principalAxis(const std::vector<Eigen::Vector2f>& points);
 
 /// The direction of principalAxis(points) turned by a multiple of pi to lie within pi / 2 of
 /// `heading` (the reported direction does not flip) where the points are at least
-/// search.min_elongation elongated and number at least search.min_points; `heading` otherwise.
-/// Throws std::invalid_argument for a min_elongation below 1 or not finite.
+/// search.min_elongation elongated, spread at least search.min_spread along it and number at
+/// least search.min_points; `heading` otherwise.  Throws std::invalid_argument for a
+/// min_elongation below 1 or a negative min_spread (or either not finite).
 double principalAxisHeading(const std::vector<Eigen::Vector2f>& points, double heading,
                             const PrincipalAxisSearch& search);
 
