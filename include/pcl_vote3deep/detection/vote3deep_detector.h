@@ -219,14 +219,15 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
 
   /// Principal-axis heading (not in the paper; default: the classes whose model asks for it,
   /// ModelRefinement::heading "principal_axis", configureFromModels): after NMS, each detection
-  /// of the given classes has its bottom put on the local ground (as the centre refinement does)
-  /// and its heading along the principal axis of its points, anywhere within a quarter turn of
+  /// of the given classes gets its heading along the principal axis of its points (the box's
+  /// centre and bottom stay: they are the centre refinement's), anywhere within a quarter turn of
   /// its bin's heading, where they are elongated enough (principalAxisHeading,
   /// detection/heading_refinement.h; else the bin's heading stays): the points within `margin` m
   /// of the square of the box's longer side around its centre and within the disc that side
   /// reaches (whatever its heading: a crossing object's points lie across the bin's box), from
-  /// `clearance` m up to `top` m above its bottom (for a cyclist the bicycle, a line seen from
-  /// the side, not the rider, a blob from anywhere).  It runs before the centre refinement and
+  /// `clearance` m up to `top` m above the local ground (groundHeight of the points in a
+  /// GroundRing around the box; else its bottom): for a cyclist the bicycle, a line seen from
+  /// the side, not the rider, a blob from anywhere.  It runs before the centre refinement and
   /// replaces the heading refinement for its classes.  Meant for thin classes (cyclists);
   /// docs/detection.md (principal-axis heading) has what it changes.  An empty list switches it
   /// off.  Throws std::invalid_argument like setHeadingRefinement, and for a `top` outside

@@ -344,12 +344,13 @@ void Vote3DeepDetector<PointT>::refineBoxes(std::vector<Detection>& detections,
       footprintPoints(b, box_fit_.margin, box_fit_.clearance, box_fit_.margin, kept, pts3);
       b = fitBox(pts3, b, sensor, ground, prior->second, fit);
     } else if (principal_axis_.applies(d.class_name)) {
-      // The ground first (the window is measured from it).  The window is the square of the
-      // box's longer side and the disc it reaches, whatever the heading: a crossing object's
-      // points lie across the bin's box.
-      ringHeights(b, ring, kept, heights);
-      if (const auto ground = groundHeight(heights, ring.min_points)) b.bottom_center.z() = *ground;
+      // The window stands on the local ground (the box keeps its bottom: that is the centre
+      // refinement's) and is the square of the box's longer side and the disc it reaches,
+      // whatever the heading: a crossing object's points lie across the bin's box.
       OrientedBox window = b;
+      ringHeights(b, ring, kept, heights);
+      if (const auto ground = groundHeight(heights, ring.min_points))
+        window.bottom_center.z() = *ground;
       window.length = window.width = std::max(b.length, b.width);
       window.height = principal_axis_top_;
       footprintPoints(window, principal_axis_.margin, principal_axis_.clearance, kept, pts);
