@@ -51,7 +51,8 @@ if(TARGET vote3deep_model)
                "kittibox|--set-box|kitti|reported box 3.88 x 1.63 x 1.53 m.*-> 3.88 x 1.63 x 1.53: test"
                "box|--set-box|4,1.7,1.5|reported box 4.00 x 1.70 x 1.50 m"
                "refinement|--set-refinement|centre|refinement after NMS: centre.*refinement box_fit, size prior 3.88/0.41 x 1.63/0.13 x 1.53/0.13 m .* -> centre: test"
-               "prior|--set-size-prior|5,0.2,2,0.1,1.8,0.1|refinement after NMS: box_fit, size prior 5.00/0.20 x 2.00/0.10 x 1.80/0.10 m")
+               "prior|--set-size-prior|5,0.2,2,0.1,1.8,0.1|refinement after NMS: box_fit, size prior 5.00/0.20 x 2.00/0.10 x 1.80/0.10 m"
+               "heading|--set-heading|closeness|refinement after NMS: box_fit, heading closeness, size prior 3.88/0.41.*-> box_fit, heading closeness, size prior .*: test")
     string(REPLACE "|" ";" edit "${edit}")
     list(GET edit 0 what)
     list(GET edit 1 option)
@@ -87,6 +88,24 @@ if(TARGET vote3deep_model)
     COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/pedestrian.v3dmodel
             --set-size-prior kitti -o ${CMAKE_CURRENT_BINARY_DIR}/ped_badprior.v3dmodel
     REGEX "--set-size-prior is the box fit's")
+  # The cyclist's heading back to its bin's, and refusals naming the option.
+  vote3deep_add_app_test(NAME vote3deep_model_set_cyclist_heading EXPECT pass
+    COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/cyclist.v3dmodel --set-heading bin
+            -o ${CMAKE_CURRENT_BINARY_DIR}/cyclist_bin.v3dmodel
+    OUTPUT_FILE ${CMAKE_CURRENT_BINARY_DIR}/cyclist_bin.v3dmodel)
+  vote3deep_add_app_test(NAME vote3deep_model_show_cyclist_heading EXPECT pass
+    COMMAND vote3deep_model ${CMAKE_CURRENT_BINARY_DIR}/cyclist_bin.v3dmodel
+    REGEX "refinement after NMS: centre, heading bin.*principal_axis -> centre, heading bin")
+  set_tests_properties(vote3deep_model_show_cyclist_heading PROPERTIES
+    DEPENDS vote3deep_model_set_cyclist_heading)
+  vote3deep_add_app_test(NAME vote3deep_model_heading_contradicts EXPECT fail
+    COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel --set-heading
+            principal_axis -o ${CMAKE_CURRENT_BINARY_DIR}/car_badheading.v3dmodel
+    REGEX "--set-heading: heading principal_axis contradicts the method box_fit")
+  vote3deep_add_app_test(NAME vote3deep_model_bad_heading EXPECT fail
+    COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/cyclist.v3dmodel --set-heading pca
+            -o ${CMAKE_CURRENT_BINARY_DIR}/cyclist_badheading.v3dmodel
+    REGEX "--set-heading \"pca\" is not a heading method")
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/not_a_model.v3dmodel "V3DMODEL but not really")
   vote3deep_add_app_test(NAME vote3deep_model_bad_file EXPECT fail
     COMMAND vote3deep_model ${CMAKE_CURRENT_BINARY_DIR}/not_a_model.v3dmodel
