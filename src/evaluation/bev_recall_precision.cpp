@@ -7,6 +7,17 @@
 
 namespace pcl_vote3deep {
 
+std::vector<std::size_t> rankedDetections(const BevFrame& f, const std::string& type,
+                                          float threshold) {
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < f.detections.size(); ++i)
+    if (f.detections[i].type == type && f.detections[i].score >= threshold) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(), [&f](std::size_t a, std::size_t b) {
+    return f.detections[a].score > f.detections[b].score;
+  });
+  return order;
+}
+
 std::vector<BevRangeCounts> bevRecallPrecisionByRange(const std::vector<BevFrame>& frames,
                                                       const BevMatchParameters& params,
                                                       const std::vector<KittiRangeBin>& bins) {
@@ -23,13 +34,7 @@ std::vector<BevRangeCounts> bevRecallPrecisionByRange(const std::vector<BevFrame
     count(out.back());
   };
   for (const BevFrame& f : frames) {
-    std::vector<std::size_t> order;
-    for (std::size_t i = 0; i < f.detections.size(); ++i)
-      if (f.detections[i].type == params.type && f.detections[i].score >= params.threshold)
-        order.push_back(i);
-    std::stable_sort(order.begin(), order.end(), [&f](std::size_t a, std::size_t b) {
-      return f.detections[a].score > f.detections[b].score;
-    });
+    const std::vector<std::size_t> order = rankedDetections(f, params.type, params.threshold);
     std::vector<char> taken(f.truths.size(), 0);
     for (const std::size_t i : order) {
       const OrientedBox& d = f.detections[i].box;

@@ -118,13 +118,7 @@ std::vector<BoxError> matchBoxErrors(const std::vector<BevFrame>& frames,
   std::vector<BoxError> out;
   for (std::size_t fi = 0; fi < frames.size(); ++fi) {
     const BevFrame& f = frames[fi];
-    std::vector<std::size_t> order;
-    for (std::size_t i = 0; i < f.detections.size(); ++i)
-      if (f.detections[i].type == params.type && f.detections[i].score >= params.threshold)
-        order.push_back(i);
-    std::stable_sort(order.begin(), order.end(), [&f](std::size_t a, std::size_t b) {
-      return f.detections[a].score > f.detections[b].score;
-    });
+    const std::vector<std::size_t> order = rankedDetections(f, params.type, params.threshold);
     std::vector<char> taken(f.truths.size(), 0);
     for (const std::size_t i : order) {
       const OrientedBox& d = f.detections[i].box;

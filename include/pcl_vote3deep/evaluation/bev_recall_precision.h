@@ -41,6 +41,12 @@ struct BevFrame {
   std::vector<BevDetection> detections;
 };
 
+/// The detections of f of class `type` scoring at least `threshold`, as indices into
+/// f.detections, highest score first (ties in their order in f): the order in which detections
+/// claim truths.
+std::vector<std::size_t> rankedDetections(const BevFrame& f, const std::string& type,
+                                          float threshold);
+
 struct BevMatchParameters {
   std::string type;                          ///< the class evaluated
   std::vector<std::string> neighbour_types;  ///< classes whose boxes a detection may sit on
