@@ -27,24 +27,10 @@ else
   scans="bundled data/ (kitti_sample, kitti_extra)"
 fi
 package=$build/ros/package
-work=$(mktemp -d)
-pids=()
-cleanup() {
-  for ((i = ${#pids[@]} - 1; i >= 0; i--)); do
-    kill -INT "${pids[i]}" 2>/dev/null || true
-    for _ in $(seq 50); do kill -0 "${pids[i]}" 2>/dev/null || break; sleep 0.1; done
-    kill -KILL "${pids[i]}" 2>/dev/null || true
-    wait "${pids[i]}" 2>/dev/null || true
-  done
-  rm -rf "$work"
-}
-trap cleanup EXIT
-port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-export ROS_MASTER_URI=http://127.0.0.1:$port ROS_IP=127.0.0.1 ROS_HOSTNAME=127.0.0.1
-export ROS_HOME=$work/ros_home ROS_LOG_DIR=$work/ros_log ROSCONSOLE_STDOUT_LINE_BUFFERED=1
+source "$root/ros/test/ros_harness.sh"
 rosmaster --core -p "$port" >"$work/rosmaster.log" 2>&1 &
 pids+=($!)
-sleep 2
+wait_master 30
 "$package/lib/vote3deep_ros/vote3deep_ros_node" _threads:="$threads" >"$work/node.log" 2>&1 &
 pids+=($!)
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'); load average before: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -22,29 +22,7 @@ set -euo pipefail
 mode=$1
 node=$(realpath "$2") client=$(realpath "$3") package_prefix=$(realpath "$4") models=$(realpath "$5")
 
-work=$(mktemp -d)
-pids=()
-stop() {  # stop PID: SIGINT, then SIGKILL after 5 s
-  kill -INT "$1" 2>/dev/null || true
-  for _ in $(seq 50); do kill -0 "$1" 2>/dev/null || break; sleep 0.1; done
-  kill -KILL "$1" 2>/dev/null || true
-  wait "$1" 2>/dev/null || true
-}
-cleanup() {
-  local rc=$?
-  for ((i = ${#pids[@]} - 1; i >= 0; i--)); do stop "${pids[i]}"; done
-  if [ "$rc" != 0 ]; then
-    for f in "$work"/*.log; do echo "== $f"; tail -n 40 "$f"; done
-  fi
-  rm -rf "$work"
-  exit "$rc"
-}
-trap cleanup EXIT
-
-# Everything on loopback; logs and rospack's cache in the scratch folder.
-port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-export ROS_MASTER_URI=http://127.0.0.1:$port ROS_IP=127.0.0.1 ROS_HOSTNAME=127.0.0.1
-export ROS_HOME=$work/ros_home ROS_LOG_DIR=$work/ros_log ROSCONSOLE_STDOUT_LINE_BUFFERED=1
+source "$(dirname "$0")/ros_harness.sh"
 # roslaunch and pluginlib find the package (package.xml, plugin description, launch file) on
 # ROS_PACKAGE_PATH, and the node and the nodelet library under <CMAKE_PREFIX_PATH>/lib.
 export ROS_PACKAGE_PATH=$package_prefix/vote3deep_ros:/usr/share
@@ -55,13 +33,7 @@ start_master() {
   timeout -s INT 300 rosmaster --core -p "$port" >>"$work/rosmaster.log" 2>&1 &
   master_pid=$!
   pids+=($master_pid)
-  for _ in $(seq 200); do
-    /usr/bin/python3 -c "import xmlrpc.client as x; x.ServerProxy('$ROS_MASTER_URI').getPid('/t')" \
-      2>/dev/null && return 0
-    sleep 0.1
-  done
-  echo "rosmaster did not start"
-  return 1
+  wait_master 20
 }
 start_node() {  # start_node PARAMS...: the node in the background, its log node.log
   timeout -s INT 300 "$node" __name:=vote3deep _models:="$models" "$@" >>"$work/node.log" 2>&1 &

@@ -19,42 +19,12 @@ mode=$1
 src=$(realpath "$2") build=$(realpath "$3") play=$(realpath "$4")
 frame=$src/data/kitti_sample/velodyne/000000.bin
 
-work=$(mktemp -d)
-pids=()
-stop() {
-  kill -INT "$1" 2>/dev/null || true
-  for _ in $(seq 80); do kill -0 "$1" 2>/dev/null || break; sleep 0.1; done
-  kill -KILL "$1" 2>/dev/null || true
-  wait "$1" 2>/dev/null || true
-}
-cleanup() {
-  local rc=$?
-  for ((i = ${#pids[@]} - 1; i >= 0; i--)); do stop "${pids[i]}"; done
-  if [ "$rc" != 0 ]; then
-    for f in "$work"/*.log; do [ -f "$f" ] && { echo "== $f"; tail -n 40 "$f"; }; done
-  fi
-  rm -rf "$work"
-  exit "$rc"
-}
-trap cleanup EXIT
-
-port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-export ROS_MASTER_URI=http://127.0.0.1:$port ROS_IP=127.0.0.1 ROS_HOSTNAME=127.0.0.1
-export ROS_HOME=$work/ros_home ROS_LOG_DIR=$work/ros_log ROSCONSOLE_STDOUT_LINE_BUFFERED=1
+source "$(dirname "$0")/ros_harness.sh"
 
 start_master() {
   timeout -s INT 300 rosmaster --core -p "$port" >"$work/rosmaster.log" 2>&1 &
   pids+=($!)
-  wait_master
-}
-wait_master() {
-  for _ in $(seq 300); do
-    /usr/bin/python3 -c "import xmlrpc.client as x; x.ServerProxy('$ROS_MASTER_URI').getPid('/t')" \
-      2>/dev/null && return 0
-    sleep 0.1
-  done
-  echo "no rosmaster at $ROS_MASTER_URI"
-  exit 1
+  wait_master 30 || exit 1
 }
 wait_for() {  # wait_for FILE TEXT SECONDS
   for _ in $(seq $((10 * $3))); do grep -qF -- "$2" "$1" 2>/dev/null && return 0; sleep 0.1; done
@@ -93,7 +63,7 @@ case "$mode" in
         ROS_HOME="$ROS_HOME" ROS_LOG_DIR="$ROS_LOG_DIR" \
         timeout -s INT 300 bash -c "set -e; $block") >"$work/readme.log" 2>&1 &
     pids+=($!)
-    wait_master  # roslaunch starts one
+    wait_master 30 || exit 1  # roslaunch starts one
     # A 0-255 cloud, as 8-bit drivers publish, on the README's topic.
     timeout 200 "$play" --intensity-scale 255 --wait 150 points:=/velodyne_points "$frame" \
       >"$work/play.log" 2>&1 || { echo "no detections came back"; exit 1; }
