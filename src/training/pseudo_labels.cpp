@@ -6,7 +6,6 @@
 
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
 #include "pcl_vote3deep/io/io_error.h"
-#include "pcl_vote3deep/io/point_cloud_io.h"
 #include "pcl_vote3deep/kitti/camera_frustum_filter.h"
 #include "pcl_vote3deep/kitti/frame_source.h"
 #include "pcl_vote3deep/kitti/kitti_box.h"
@@ -103,12 +102,7 @@ PseudoLabelCounts writePseudoLabelledViews(const Model& model, const UnlabelledS
                                            const std::string& id_prefix, const std::string& out_dir,
                                            const PseudoLabelOptions& options) {
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
-  try {
-    loadPointCloud(scan.cloud_path, *cloud);
-  } catch (const std::exception& e) {
-    throw TrainingDataError(e.what());
-  }
-  if (cloud->empty()) throw TrainingDataError(scan.cloud_path + ": point cloud is empty");
+  loadTrainingCloud(scan.cloud_path, *cloud);
   const std::string& cls = model.metadata.class_name;
   Vote3DeepDetector<pcl::PointXYZI> detector;
   detector.addModel(model);

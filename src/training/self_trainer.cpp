@@ -12,7 +12,6 @@
 
 #include "pcl_vote3deep/evaluation/kitti_evaluator.h"
 #include "pcl_vote3deep/io/file_io.h"
-#include "pcl_vote3deep/io/point_cloud_io.h"
 #include "pcl_vote3deep/kitti/kitti_benchmark.h"
 #include "pcl_vote3deep/training/detection_validation.h"
 #include "run_folder.h"
@@ -218,12 +217,7 @@ void SelfTrainer::load() {
     scans_.push_back(listUnlabelledScans(dir));
     for (const UnlabelledScan& s : scans_.back()) {
       pcl::PointCloud<pcl::PointXYZI> cloud;
-      try {
-        loadPointCloud(s.cloud_path, cloud);
-      } catch (const std::exception& e) {
-        throw TrainingDataError(e.what());
-      }
-      if (cloud.empty()) throw TrainingDataError(s.cloud_path + ": point cloud is empty");
+      loadTrainingCloud(s.cloud_path, cloud);
       for (const TrainingSet& v : validation_)
         for (const TrainingFrame& f : v.frames())
           if (sameFileContents(s.cloud_path, f.cloud_path))

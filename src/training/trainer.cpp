@@ -15,7 +15,6 @@
 
 #include "example_encoding.h"
 #include "pcl_vote3deep/io/file_io.h"
-#include "pcl_vote3deep/io/point_cloud_io.h"
 #include "pcl_vote3deep/training/class_box.h"
 #include "pcl_vote3deep/training/hinge_loss.h"
 #include "pcl_vote3deep/training/source_version.h"
@@ -146,12 +145,7 @@ void Trainer::prepare(const Model* init) {
   for (std::size_t fi = 0; fi < training_.frames().size(); ++fi) {
     const TrainingFrame& f = training_.frames()[fi];
     pcl::PointCloud<pcl::PointXYZI> cloud;
-    try {
-      loadPointCloud(f.cloud_path, cloud);
-    } catch (const std::exception& e) {
-      throw TrainingDataError(e.what());
-    }
-    if (cloud.empty()) throw TrainingDataError(f.cloud_path + ": point cloud is empty");
+    loadTrainingCloud(f.cloud_path, cloud);
     Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = -lo;
     for (const auto& p : cloud.points) {
       lo = lo.cwiseMin(p.getVector3fMap());

@@ -7,12 +7,22 @@
 #include <set>
 
 #include "pcl_vote3deep/io/io_error.h"
+#include "pcl_vote3deep/io/point_cloud_io.h"
 #include "pcl_vote3deep/kitti/frame_source.h"
 #include "pcl_vote3deep/kitti/kitti_benchmark.h"
 #include "pcl_vote3deep/kitti/kitti_box.h"
 #include "pcl_vote3deep/training/dont_care_regions.h"
 
 namespace pcl_vote3deep {
+
+void loadTrainingCloud(const std::string& path, pcl::PointCloud<pcl::PointXYZI>& cloud) {
+  try {
+    loadPointCloud(path, cloud);
+  } catch (const std::exception& e) {
+    throw TrainingDataError(e.what());
+  }
+  if (cloud.empty()) throw TrainingDataError(path + ": point cloud is empty");
+}
 
 namespace {
 std::string lower(std::string s) {

@@ -4,6 +4,9 @@
 // and throws TrainingDataError naming the file and the problem.
 #pragma once
 
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -21,6 +24,10 @@ class TrainingDataError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// Reads the cloud of a training, validation or unlabelled frame (loadPointCloud); throws
+/// TrainingDataError naming the file if it cannot be read or holds no point.
+void loadTrainingCloud(const std::string& path, pcl::PointCloud<pcl::PointXYZI>& cloud);
 
 /// A data folder and its sampling weight (examples of its frames appear `weight` times per
 /// epoch on average: floor(weight) copies plus one more with probability frac(weight)).
