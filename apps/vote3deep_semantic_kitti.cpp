@@ -5,6 +5,7 @@
 //   vote3deep_semantic_kitti DIR [--scans ID,ID] [--objects] [--list]
 //   vote3deep_semantic_kitti DIR --scans ID,ID --judge RESULTS [--classes Car,Pedestrian]
 //                            [--threshold T] [--min-points N] [--range-edges 20,40] [--box-errors]
+//   vote3deep_semantic_kitti DIR [--scans ID,ID] --write-frames OUT
 //
 // DIR holds velodyne/ID.bin and labels/ID.label.  --objects (the default) prints the objects by
 // class and range: count, returns (median), occlusion levels, KITTI difficulty, how many lie in
@@ -17,7 +18,9 @@
 // car detection on a van.  Detections scored below --threshold are left out (default: every
 // detection in the files); --min-overlap sets the BEV IoU of a match for every class.
 // --box-errors adds, per class and range, how the matched detections' boxes differ from the
-// fitted ones (evaluation/box_errors.h).
+// fitted ones (evaluation/box_errors.h).  --write-frames OUT writes every scan as KITTI training
+// frames, one per camera-like view around the scan, labelled with its objects and DontCare over
+// instances without a KITTI type (training/semantic_kitti_frames.h), for vote3deep_train.
 #include <algorithm>
 #include <boost/program_options.hpp>
 #include <cstdio>
@@ -36,6 +39,7 @@
 #include "pcl_vote3deep/kitti/semantic_kitti_labels.h"
 #include "pcl_vote3deep/simulation/default_calibration.h"
 #include "pcl_vote3deep/simulation/semantic_kitti_objects.h"
+#include "pcl_vote3deep/training/semantic_kitti_frames.h"
 
 namespace po = boost::program_options;
 using namespace pcl_vote3deep;
@@ -181,8 +185,9 @@ void printJudging(const std::vector<BevFrame>& frames, const std::vector<std::st
 }
 
 int run(int argc, char** argv) {
-  std::string dir, scans_text, judge, classes_text = "Car,Pedestrian", threshold_text,
-                                      min_points_text = "10", edges_text = "20,40", overlap_text;
+  std::string dir, scans_text, judge, write_frames, classes_text = "Car,Pedestrian", threshold_text,
+                                                    min_points_text = "10", edges_text = "20,40",
+                                                    overlap_text;
   po::options_description desc(
       "vote3deep_semantic_kitti: SemanticKITTI instances as KITTI objects; a 360° judging "
       "set\nOptions");
@@ -206,12 +211,18 @@ int run(int argc, char** argv) {
       "with --judge: also match each class's detections to the fitted boxes (BEV IoU >= 0.3 or "
       "centres within 2 m) and print by range the matched boxes' error distributions and which "
       "single component would have lifted each match over the overlap (with --list: every "
-      "pair; evaluation/box_errors.h)");
+      "pair; evaluation/box_errors.h)")(
+      "write-frames", po::value(&write_frames),
+      "write the scans as KITTI training frames into this folder: one frame per camera-like "
+      "view around each scan (ID_vK), labelled with the scan's objects in that view and "
+      "DontCare over instances without a KITTI type (training/semantic_kitti_frames.h)");
   po::positional_options_description pos;
   pos.add("dir", 1);
   po::variables_map vm;
   if (!app::parseCommandLine(argc, argv, desc, pos, vm)) return app::kExitSuccess;
   if (dir.empty()) throw app::UsageError("DIR is required (see --help)");
+  if (!write_frames.empty() && (!judge.empty() || vm.count("list") || vm.count("objects")))
+    throw app::UsageError("--write-frames takes no --judge, --list or --objects");
   if (vm.count("box-errors") && judge.empty())
     throw app::UsageError("--box-errors needs --judge RESULTS");
   const std::vector<KittiRangeBin> bins =
@@ -225,13 +236,23 @@ int run(int argc, char** argv) {
       overlap_text.empty() ? 0.0 : app::parseReal("--min-overlap", overlap_text, 1e-6, 1.0);
 
   const app::InputScope scope(dir);
-  const std::vector<std::string> all = semanticKittiScanIds(dir);
-  std::vector<std::string> ids =
-      scans_text.empty() ? all : app::parseNameList("--scans", scans_text);
-  for (const std::string& id : ids)
-    if (std::find(all.begin(), all.end(), id) == all.end())
-      throw IoError(dir, "holds no labelled scan '" + id + "'");
+  const std::vector<std::string> ids =
+      selectSemanticKittiScans(dir, scans_text.empty() ? std::vector<std::string>{}
+                                                       : app::parseNameList("--scans", scans_text));
   const KittiCalibration calib = defaultKittiCalibration();
+  if (!write_frames.empty()) {
+    std::error_code ec;
+    if (std::filesystem::equivalent(write_frames, dir, ec))
+      throw app::UsageError("--write-frames " + write_frames + " is the SemanticKITTI folder");
+    const SemanticKittiFrameCounts n = writeSemanticKittiFrames(dir, ids, write_frames, calib);
+    std::string objects;
+    for (const auto& [type, count] : n.objects)
+      objects += (objects.empty() ? "" : ", ") + std::to_string(count) + " " + type;
+    std::printf("wrote %d frames (%d scans, %zu views each) to %s: %s labels, %d DontCare\n",
+                n.frames, n.scans, n.scans ? static_cast<std::size_t>(n.frames / n.scans) : 0,
+                write_frames.c_str(), objects.empty() ? "no object" : objects.c_str(), n.dont_care);
+    return app::kExitSuccess;
+  }
   std::vector<Scan> scans;
   for (const std::string& id : ids) {
     pcl::PointCloud<pcl::PointXYZI> cloud;

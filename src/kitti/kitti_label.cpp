@@ -44,6 +44,19 @@ float parseFloat(const std::string& tok, int field, const std::string& file, int
 
 bool KittiObject::isDontCare() const { return strcasecmp(type.c_str(), "DontCare") == 0; }
 
+KittiObject dontCareLabel(const Eigen::Vector4f& bbox) {
+  KittiObject o;
+  o.type = "DontCare";
+  o.truncation = -1.0f;
+  o.occlusion = -1;
+  o.alpha = -10.0f;
+  o.bbox = bbox;
+  o.height = o.width = o.length = -1.0f;
+  o.location = Eigen::Vector3f::Constant(-1000.0f);
+  o.rotation_y = -10.0f;
+  return o;
+}
+
 KittiObject parseKittiLabelLine(const std::string& text, const std::string& file, int line) {
   std::istringstream in(text);
   std::vector<std::string> tok;

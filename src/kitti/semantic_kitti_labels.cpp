@@ -52,6 +52,16 @@ std::vector<std::string> semanticKittiScanIds(const std::string& dir) {
   return ids;
 }
 
+std::vector<std::string> selectSemanticKittiScans(const std::string& dir,
+                                                  const std::vector<std::string>& ids) {
+  const std::vector<std::string> all = semanticKittiScanIds(dir);
+  for (const std::string& id : ids)
+    if (std::find(all.begin(), all.end(), id) == all.end())
+      throw IoError(dir, "holds no labelled scan '" + id + "' (velodyne/" + id +
+                             ".bin and labels/" + id + ".label)");
+  return ids.empty() ? all : ids;
+}
+
 std::vector<SemanticKittiPointLabel> loadSemanticKittiScan(const std::string& dir,
                                                            const std::string& id,
                                                            pcl::PointCloud<pcl::PointXYZI>& cloud) {

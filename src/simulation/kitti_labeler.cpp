@@ -85,16 +85,7 @@ int KittiLabeler::occlusionLevel(float v) const {
 }
 
 KittiObject KittiLabeler::dontCare(const Eigen::Vector4d& bbox) {
-  KittiObject o;
-  o.type = "DontCare";
-  o.truncation = -1.0f;
-  o.occlusion = -1;
-  o.alpha = -10.0f;
-  o.bbox = bbox.cast<float>();
-  o.height = o.width = o.length = -1.0f;
-  o.location = Eigen::Vector3f(-1000.0f, -1000.0f, -1000.0f);
-  o.rotation_y = -10.0f;
-  return o;
+  return dontCareLabel(bbox.cast<float>());
 }
 
 std::optional<KittiObject> KittiLabeler::labelObject(const SceneObject& object,

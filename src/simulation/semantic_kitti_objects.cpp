@@ -10,9 +10,9 @@
 
 #include "pcl_vote3deep/detection/centre_refinement.h"
 #include "pcl_vote3deep/detection/heading_refinement.h"
-#include "pcl_vote3deep/kitti/kitti_benchmark.h"
 #include "pcl_vote3deep/geometry/angle.h"
 #include "pcl_vote3deep/io/io_error.h"
+#include "pcl_vote3deep/kitti/kitti_benchmark.h"
 #include "pcl_vote3deep/kitti/kitti_box.h"
 #include "pcl_vote3deep/kitti/kitti_label_convention.h"
 
@@ -237,13 +237,8 @@ BankObject bankObjectOf(const SemanticKittiObject& object,
 int addSemanticKittiScans(ObjectBank& bank, const std::string& dir,
                           const std::vector<std::string>& ids, const KittiCalibration& calib,
                           const SemanticKittiObjectParameters& params) {
-  const std::vector<std::string> all = semanticKittiScanIds(dir);
-  for (const std::string& id : ids)
-    if (std::find(all.begin(), all.end(), id) == all.end())
-      throw IoError(dir, "holds no labelled scan '" + id + "' (velodyne/" + id +
-                             ".bin and labels/" + id + ".label)");
   int kept = 0;
-  for (const std::string& id : ids.empty() ? all : ids) {
+  for (const std::string& id : selectSemanticKittiScans(dir, ids)) {
     pcl::PointCloud<pcl::PointXYZI> cloud;
     const auto labels = loadSemanticKittiScan(dir, id, cloud);
     for (const SemanticKittiObject& o : semanticKittiObjects(cloud, labels, calib, params))

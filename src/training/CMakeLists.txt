@@ -28,8 +28,10 @@ vote3deep_add_module(training PRIVATE  # for the apps only: docs/architecture.md
     scan_views.cpp
     pseudo_labels.cpp
     self_trainer.cpp
+    semantic_kitti_frames.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/source_version.cpp
   PUBLIC_DEPS pcl_vote3deep_engine pcl_vote3deep_detection pcl_vote3deep_evaluation
+              pcl_vote3deep_simulation
               pcl_vote3deep_render pcl_vote3deep_kitti pcl_vote3deep_io OpenMP::OpenMP_CXX
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 add_dependencies(pcl_vote3deep_training pcl_vote3deep_source_version)

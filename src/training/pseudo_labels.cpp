@@ -81,20 +81,6 @@ std::vector<bool> centredInView(const std::vector<Detection>& dets, const KittiC
   return out;
 }
 
-/// A DontCare line over an image box (KITTI's -1 / -1000 / -10 for the 3D fields).
-KittiObject dontCare(const Eigen::Vector4f& bbox) {
-  KittiObject o;
-  o.type = "DontCare";
-  o.truncation = -1.0f;
-  o.occlusion = -1;
-  o.alpha = -10.0f;
-  o.bbox = bbox;
-  o.height = o.width = o.length = -1.0f;
-  o.location = Eigen::Vector3f::Constant(-1000.0f);
-  o.rotation_y = -10.0f;
-  return o;
-}
-
 }  // namespace
 
 PseudoLabelCounts writePseudoLabelledViews(const Model& model, const UnlabelledScan& scan,
@@ -158,7 +144,7 @@ PseudoLabelCounts writePseudoLabelledViews(const Model& model, const UnlabelledS
       if (dropped[i]) continue;
       auto r = toKittiResult(dets[i], calib);
       if (!r) continue;  // does not project into this view
-      lines.push_back(dets[i].score >= options.positive_threshold ? *r : dontCare(r->bbox));
+      lines.push_back(dets[i].score >= options.positive_threshold ? *r : dontCareLabel(r->bbox));
     }
     const fs::path link =
         fs::path(out_dir) / "velodyne" / (id + fs::path(scan.cloud_path).extension().string());

@@ -18,7 +18,7 @@ gtest_discover_tests(test_training DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED training_sim_frames)
 
 # Self-training on bundled frames only (no fixture): seconds.
-add_executable(test_self_training test_self_training.cpp)
+add_executable(test_self_training test_self_training.cpp test_semantic_kitti_frames.cpp)
 target_compile_options(test_self_training PRIVATE ${VOTE3DEEP_WARNINGS})
 target_compile_definitions(test_self_training PRIVATE
   VOTE3DEEP_DATA_DIR="${PROJECT_SOURCE_DIR}/data"

@@ -30,6 +30,10 @@ struct KittiObject {
   bool isDontCare() const;
 };
 
+/// A DontCare line over an image box (left, top, right, bottom): KITTI's -1 / -1000 / -10 for
+/// the 3D fields and -1 for truncation and occlusion, as the benchmark's own DontCare lines.
+KittiObject dontCareLabel(const Eigen::Vector4f& bbox);
+
 /// Parses one label line; file/line are used for the error message.  Throws IoError on a wrong
 /// number of fields (must be 15 or 16), a non-numeric / non-finite numeric field, a non-integer
 /// occlusion, a negative box dimension (only DontCare may use KITTI's -1) or an inverted 2D box

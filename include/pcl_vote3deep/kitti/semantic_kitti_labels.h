@@ -34,6 +34,12 @@ std::vector<SemanticKittiPointLabel> readSemanticKittiLabels(const std::string& 
 /// labelled scan.
 std::vector<std::string> semanticKittiScanIds(const std::string& dir);
 
+/// The scans `ids` of a SemanticKITTI folder, checked (every labelled scan, sorted, when `ids` is
+/// empty).  Throws IoError naming the folder for an id it holds no labelled scan of, or as
+/// semanticKittiScanIds().
+std::vector<std::string> selectSemanticKittiScans(const std::string& dir,
+                                                  const std::vector<std::string>& ids);
+
 /// Reads scan `id` of a SemanticKITTI folder: the cloud of DIR/velodyne/ID.bin into `cloud`
 /// (every point, file order) and returns the labels of DIR/labels/ID.label, one per point.
 /// Throws IoError naming the file for an unreadable file, a label count that is not the scan's
