@@ -8,6 +8,8 @@
 #pragma once
 
 #include <array>
+#include <cmath>
+#include <map>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -27,19 +29,19 @@ namespace app {
 /// How a front end spells each option in its messages.
 struct DetectorOptionNames {
   std::string models, classes, orientations, threads, threshold, crop, nms_overlap, intensity_scale,
-      refine_heading, refine_centre, refine_box;
+      refine_heading, refine_centre, refine_box, score_search;
 
   /// The apps' command-line options: "--classes", "--refine-box", ...
   static DetectorOptionNames commandLine() {
     return {"--models",         "--classes",       "--orientations", "--threads",
             "--threshold",      "--crop",          "--nms-overlap",  "--intensity-scale",
-            "--refine-heading", "--refine-centre", "--refine-box"};
+            "--refine-heading", "--refine-centre", "--refine-box",   "--score-search"};
   }
   /// The ROS node's private parameters: "~classes", "~refine_box", ...
   static DetectorOptionNames rosParameters() {
     return {"~models",          "~classes",       "~orientations", "~threads",
             "~score_threshold", "~crop_box",      "~nms_overlap",  "~intensity_scale",
-            "~refine_heading",  "~refine_centre", "~refine_box"};
+            "~refine_heading",  "~refine_centre", "~refine_box",   "~score_search"};
   }
 };
 
@@ -55,6 +57,7 @@ struct DetectorOptions {
   std::optional<std::array<double, 6>> crop;    ///< xmin, ymin, zmin, xmax, ymax, zmax
   std::optional<double> nms_overlap, threshold;
   std::optional<NmsOverlap> nms_measure;
+  std::map<std::string, ScoreSearch> score_search;  ///< Vote3DeepDetector::setScoreSearch
   /// The refinement lists as given (class names or "none"); checked against the loaded models.
   std::optional<std::string> refine_heading, refine_centre, refine_box;
 
@@ -63,6 +66,23 @@ struct DetectorOptions {
     return models_dir.empty() ? bundledModelDirectory() : models_dir;
   }
 };
+
+/// Help text and parser of --score-search CLASS=STRIDE,MARGIN (Vote3DeepDetector::
+/// setScoreSearch), into `searches`.
+inline const char* const kScoreSearchHelp =
+    "CLASS=STRIDE,MARGIN (repeatable): that class's score layer searched coarse to fine, first "
+    "on every STRIDE-th column in x and y, then around the cells scoring above the threshold - "
+    "MARGIN there (default every cell, exact; docs/detection.md: score search)";
+inline void parseScoreSearch(const std::string& name, const std::string& text,
+                             std::map<std::string, ScoreSearch>& searches) {
+  const auto eq = text.find('=');
+  const std::vector<double> v =
+      eq == std::string::npos ? std::vector<double>() : parseRealList(name, text.substr(eq + 1));
+  if (eq == 0 || v.size() != 2 || v[0] != std::floor(v[0]) || v[0] < 1 || v[0] > 64 || !(v[1] >= 0))
+    throw UsageError(name + " '" + text +
+                     "' is not CLASS=STRIDE,MARGIN (a whole stride in [1, 64], a margin >= 0)");
+  searches[text.substr(0, eq)] = ScoreSearch{static_cast<int>(v[0]), static_cast<float>(v[1])};
+}
 
 /// The refinement options addRefinementOptions parsed into `r`, those the user gave.
 inline void setRefinementOptions(DetectorOptions& o,
@@ -123,6 +143,15 @@ void configureDetector(Vote3DeepDetector<PointT>& detector, const std::vector<Mo
   }
   if (o.nms_overlap) detector.setNmsOverlap(*o.nms_overlap);
   if (o.nms_measure) detector.setNmsMeasure(*o.nms_measure);
+  for (const auto& [class_name, search] : o.score_search) {
+    if (!loaded.count(class_name))
+      throw UsageError(o.names.score_search + ": no model of class '" + class_name + "'");
+    try {
+      detector.setScoreSearch(class_name, search);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(o.names.score_search + ": " + e.what());
+    }
+  }
   if (o.threshold)
     for (const Model& m : models)
       detector.setScoreThreshold(m.metadata.class_name, static_cast<float>(*o.threshold));

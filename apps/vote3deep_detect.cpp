@@ -152,6 +152,7 @@ std::optional<Options> parseOptions(int argc, char** argv, const std::string& cr
   std::string classes, shard, orientations_text = "0", threads_text = "0", nms_text,
                               nms_measure = "bev", threshold_text, format = "kitti", crop,
                               intensity_scale_text = "auto", intensity_constant_text;
+  std::vector<std::string> score_search_text;
   po::options_description opts("vote3deep_detect INPUT... --output DIR [options]");
   opts.add_options()("help,h", "this help")("output,o", po::value(&o.output),
                                             "folder for the result files (<id>.txt or <id>.json)")(
@@ -180,6 +181,7 @@ std::optional<Options> parseOptions(int argc, char** argv, const std::string& cr
       "NMS overlap measure: bev (rotated ground-plane IoU) or 3d (rotated 3D IoU)")(
       "threshold", po::value(&threshold_text),
       "score threshold for every class (default: each model's)")(
+      "score-search", po::value(&score_search_text)->composing(), app::kScoreSearchHelp)(
       "intensity-scale", po::value(&intensity_scale_text)->default_value(intensity_scale_text),
       app::kIntensityScaleHelp)("intensity-constant", po::value(&intensity_constant_text),
                                 app::kIntensityConstantHelp)("input", po::value(&o.inputs),
@@ -218,6 +220,8 @@ std::optional<Options> parseOptions(int argc, char** argv, const std::string& cr
   o.det.nms_measure = nms_measure == "bev" ? NmsOverlap::kBev : NmsOverlap::k3d;
   if (!nms_text.empty()) o.det.nms_overlap = app::parseReal("--nms-overlap", nms_text, 0, 1);
   if (!threshold_text.empty()) o.det.threshold = app::parseReal("--threshold", threshold_text);
+  for (const std::string& s : score_search_text)
+    app::parseScoreSearch("--score-search", s, o.det.score_search);
   return o;
 }
 

@@ -11,6 +11,7 @@
 // provenance.
 #include <algorithm>
 #include <boost/program_options.hpp>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -142,6 +143,11 @@ void print(const std::string& path, const Model& m) {
   std::printf("  score threshold %.4g, NMS overlap %.2f, features %s\n", md.score_threshold,
               md.nms_overlap, md.features.c_str());
   std::printf("  refinement after NMS: %s\n", fileRefinementText(md).c_str());
+  if (md.score_search)
+    std::printf("  score search: coarse to fine, a lattice of stride %d in x first, margin %g\n",
+                md.score_search->stride, md.score_search->margin);
+  else
+    std::printf("  score search: every cell (exact)\n");
   std::printf("  %zu layers, receptive field %dx%dx%d cells, %zu parameters\n",
               m.network->numLayers(), rf.x, rf.y, rf.z, m.network->parameterCount());
   for (std::size_t i = 0; i < m.network->numLayers(); ++i) {
@@ -186,7 +192,7 @@ void printTree(const nlohmann::json& raw, int indent) {
 
 int run(int argc, char** argv) {
   std::string file, out, threshold, bins_text, box_text, refinement_text, prior_text, heading_text,
-      note;
+      search_text, note;
   bool show_provenance = false;
   po::options_description desc(
       "vote3deep_model: show a model file, or write a copy with another score threshold,\n"
@@ -220,6 +226,10 @@ int run(int argc, char** argv) {
       "fit's) or principal_axis (the axis of the points where they are elongated, anywhere in "
       "the span: for cyclists); default with --set-refinement: the method's own "
       "(docs/detection.md: principal-axis heading)")(
+      "set-score-search", po::value(&search_text),
+      "STRIDE,MARGIN: how the detector searches the copy's score layer -- coarse to fine, every "
+      "STRIDE-th column in x first, then around the cells above the threshold - MARGIN there; "
+      "1,0: every cell, exact (docs/detection.md: score search)")(
       "output,o", po::value(&out), "where to write the copy (may be FILE itself)")(
       "note", po::value(&note), "why, recorded in the copy's provenance")(
       "provenance", po::bool_switch(&show_provenance),
@@ -234,11 +244,12 @@ int run(int argc, char** argv) {
     return app::kExitSuccess;
   if (file.empty()) throw app::UsageError("no model FILE given");
   const bool edit_any = !threshold.empty() || !bins_text.empty() || !box_text.empty() ||
-                        !refinement_text.empty() || !prior_text.empty() || !heading_text.empty();
+                        !refinement_text.empty() || !prior_text.empty() || !heading_text.empty() ||
+                        !search_text.empty();
   if (edit_any != !out.empty())
     throw app::UsageError(
         "-o/--output goes with --set-threshold, --set-bins, --set-box, --set-refinement, "
-        "--set-size-prior or --set-heading, and they with it");
+        "--set-size-prior, --set-heading or --set-score-search, and they with it");
   file = app::bestModelOfRunFolder(file);  // a vote3deep_train run folder: its best model
   Model m;
   {
@@ -272,6 +283,24 @@ int run(int argc, char** argv) {
     edits.push_back("orientation_bins " + std::to_string(m.metadata.orientation_bins) + " -> " +
                     std::to_string(n) + why);
     m.metadata.orientation_bins = n;
+  }
+  if (!search_text.empty()) {
+    const std::vector<double> v = app::parseRealList("--set-score-search", search_text);
+    if (v.size() != 2 || v[0] != std::floor(v[0]) || v[0] < 1 || v[0] > 64 ||
+        !(v[1] >= 0 && v[1] <= 1e6))
+      throw app::UsageError("--set-score-search '" + search_text +
+                            "' is not STRIDE,MARGIN (a whole stride in [1, 64], a margin in [0, "
+                            "1e6])");
+    const ScoreSearch was = m.metadata.score_search.value_or(ScoreSearch());
+    const ScoreSearch now{static_cast<int>(v[0]), static_cast<float>(v[1])};
+    char text[160];
+    std::snprintf(text, sizeof(text), "score_search %d,%g -> %d,%g", was.stride, was.margin,
+                  now.stride, now.margin);
+    edits.push_back(text + why);
+    if (now.stride == 1)
+      m.metadata.score_search.reset();  // exact: the default
+    else
+      m.metadata.score_search = now;
   }
   if (!box_text.empty()) {
     ObjectBox b;

@@ -33,6 +33,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
@@ -119,6 +120,10 @@ int run(int argc, char** argv) {
       "table3", po::value<std::string>(),
       "write the per-layer figures (the paper's Table III) as markdown to FILE")(
       "score-bound", "skip the score-layer columns an exact bound rules out (off by default)")(
+      "ab-score-search", po::value<std::vector<std::string>>()->composing(),
+      "CLASS=STRIDE,MARGIN (repeatable): then time each frame with that coarse-to-fine score "
+      "search off and on, alternating in this process, and print the ratios and how many "
+      "frames' detections it changed")(
       "ab-score-bound",
       "then time each frame with the score bound off and on, alternating in this process, and "
       "print the ratios (score layer and whole frame; last thread and orientation count)");
@@ -138,6 +143,16 @@ int run(int argc, char** argv) {
       app::parseInteger<int>("--max-scans", vm["max-scans"].as<std::string>(), 0, 100000000);
   const std::string table3_path = vm.count("table3") ? vm["table3"].as<std::string>() : "";
   if (vm.count("score-bound")) SparseVotingConvolution::setScoreBound(true);
+  std::map<std::string, ScoreSearch> ab_search;
+  if (vm.count("ab-score-search"))
+    for (const std::string& t : vm["ab-score-search"].as<std::vector<std::string>>()) {
+      const auto eq = t.find('=');
+      const auto comma = t.find(',', eq == std::string::npos ? 0 : eq);
+      if (eq == std::string::npos || eq == 0 || comma == std::string::npos)
+        throw std::invalid_argument("--ab-score-search '" + t + "' is not CLASS=STRIDE,MARGIN");
+      ab_search[t.substr(0, eq)] =
+          ScoreSearch{std::stoi(t.substr(eq + 1, comma - eq - 1)), std::stof(t.substr(comma + 1))};
+    }
 
   std::vector<Model> models;
   std::string model_note = "bundled models (" + models_dir + ")";
@@ -320,19 +335,23 @@ int run(int argc, char** argv) {
     std::printf("\n");
   }
 
-  if (vm.count("ab-score-bound")) {
+  // Same-process A/B runs: `set(det, on)` switches the setting, alternating per frame; exact
+  // settings must leave every detection unchanged, others count the frames they change.
+  const auto ab = [&](const char* what, bool exact,
+                      const std::function<void(Vote3DeepDetector<pcl::PointXYZI>&, bool)>& set) {
     std::printf(
-        "score bound A/B (same process, alternating, min of %d runs per frame and setting; "
+        "%s A/B (same process, alternating, min of %d runs per frame and setting; "
         "%d thread(s)): median over frames of on / off\n",
-        repeats, threads.back());
+        what, repeats, threads.back());
     for (const bool camera : {true, false}) {
       if (!camera && camera_only) continue;
       Vote3DeepDetector<pcl::PointXYZI> det;
       det.setModels(models);
       det.setNumOrientations(orientations.back());
       det.setNumThreads(threads.back());
-      std::vector<double> total_ratio;
+      std::vector<double> total_ratio, total_on;
       std::map<std::string, std::vector<double>> layer_ratio, layer_on;
+      int changed = 0;
       for (const Frame& f : frames) {
         if (camera ? !f.camera_view : !f.full_scan) continue;
         det.setInputCloud(f.cloud);
@@ -342,7 +361,7 @@ int run(int argc, char** argv) {
         std::map<std::string, double> best_layer[2];
         for (int r = 0; r <= repeats; ++r)
           for (const int on : {0, 1}) {
-            SparseVotingConvolution::setScoreBound(on == 1);
+            set(det, on == 1);
             det.detect(d[on]);
             if (r == 0) continue;  // warm-up
             const DetectionTiming& tm = det.getLastTiming();
@@ -353,27 +372,39 @@ int run(int argc, char** argv) {
               if (it == best_layer[on].end() || ms < it->second) best_layer[on][c] = ms;
             }
           }
-        if (d[0].size() != d[1].size())
-          throw std::runtime_error("score bound changed the detections of frame " + f.name);
-        for (std::size_t i = 0; i < d[0].size(); ++i)
-          if (d[0][i].score != d[1][i].score || d[0][i].class_name != d[1][i].class_name)
-            throw std::runtime_error("score bound changed the detections of frame " + f.name);
+        set(det, false);
+        bool same = d[0].size() == d[1].size();
+        for (std::size_t i = 0; same && i < d[0].size(); ++i)
+          same = d[0][i].score == d[1][i].score && d[0][i].class_name == d[1][i].class_name;
+        if (!same && exact)
+          throw std::runtime_error(std::string(what) + " changed the detections of frame " +
+                                   f.name);
+        changed += same ? 0 : 1;
         total_ratio.push_back(best_total[1] / best_total[0]);
+        total_on.push_back(best_total[1]);
         for (const auto& [c, ms] : best_layer[1]) {
           layer_ratio[c].push_back(ms / std::max(1e-9, best_layer[0][c]));
           layer_on[c].push_back(ms);
         }
       }
-      SparseVotingConvolution::setScoreBound(vm.count("score-bound") > 0);
       if (total_ratio.empty()) continue;
-      std::printf("  %-7s %zu frames, detections identical; whole frame %.3f;",
-                  camera ? "camera" : "360", total_ratio.size(), median(total_ratio));
+      std::printf("  %-7s %zu frames, detections changed in %d; whole frame %.3f (%.1f ms on);",
+                  camera ? "camera" : "360", total_ratio.size(), changed, median(total_ratio),
+                  median(total_on));
       for (const auto& [c, v] : layer_ratio)
         std::printf("  %s score layer %.3f (%.1f ms on)", c.c_str(), median(v),
                     median(layer_on[c]));
       std::printf("\n");
     }
-  }
+  };
+  if (vm.count("ab-score-bound"))
+    ab("score bound", true, [&](Vote3DeepDetector<pcl::PointXYZI>&, bool on) {
+      SparseVotingConvolution::setScoreBound(on || vm.count("score-bound") > 0);
+    });
+  if (!ab_search.empty())
+    ab("score search", false, [&](Vote3DeepDetector<pcl::PointXYZI>& det, bool on) {
+      for (const auto& [c, s] : ab_search) det.setScoreSearch(c, on ? s : ScoreSearch());
+    });
 
   if (!table3_path.empty()) {
     std::ofstream md(table3_path);

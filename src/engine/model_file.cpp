@@ -92,6 +92,10 @@ void checkMetadata(const ModelMetadata& m, const std::string& who) {
     bad("metadata intensity_scale " + numberText(m.intensity_scale) + " is outside [" +
         numberText(k.min_intensity_scale) + ", " + numberText(k.max_intensity_scale) + "]");
   if (m.refinement) checkRefinement(*m.refinement, who);
+  if (m.score_search && (m.score_search->stride < 1 || m.score_search->stride > 64 ||
+                         !(m.score_search->margin >= 0.0f && m.score_search->margin <= 1e6f)))
+    bad("metadata score_search needs a stride in [1, 64] and a margin in [0, 1e6] (got " +
+        std::to_string(m.score_search->stride) + ", " + numberText(m.score_search->margin) + ")");
 }
 
 /// Why parameter value v (index i) is refused, or "" if it is fine.
@@ -265,6 +269,8 @@ std::vector<std::uint8_t> serializeModel(const Network& net, const ModelMetadata
       {"intensity_scale", m.intensity_scale},
       {"provenance", m.provenance}};
   if (m.refinement) meta["refinement"] = refinementJson(*m.refinement);
+  if (m.score_search)
+    meta["score_search"] = {{"stride", m.score_search->stride}, {"margin", m.score_search->margin}};
   if (m.output_box.length > 0.0f)
     meta["output_box"] = {{"length", m.output_box.length},
                           {"width", m.output_box.width},
@@ -384,6 +390,11 @@ Model parseModel(const std::vector<std::uint8_t>& b, const std::string& source) 
     }
     if (meta.contains("refinement"))
       m.refinement = refinementFromJson(member(meta, "refinement", "metadata"));
+    if (meta.contains("score_search")) {
+      const json& ss = member(meta, "score_search", "metadata");
+      m.score_search = ScoreSearch{getInt(ss, "stride", "metadata.score_search"),
+                                   getFloat(ss, "margin", "metadata.score_search")};
+    }
     checkMetadata(m, "");
     const json& pc = member(header, "parameter_count", "header");
     if (!pc.is_number_unsigned())

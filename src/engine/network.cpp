@@ -163,7 +163,8 @@ SparseFeatureGrid Network::forward(const SparseFeatureGrid& in,
 }
 
 std::vector<ScoredCell> Network::forwardScores(const SparseFeatureGrid& in, float threshold,
-                                               std::vector<LayerStats>* stats) const {
+                                               std::vector<LayerStats>* stats,
+                                               const ScoreSearch& search) const {
   if (stats) stats->assign(layers_.size(), LayerStats());
   SparseFeatureGrid a, b;
   const SparseFeatureGrid* cur = &in;
@@ -172,7 +173,7 @@ std::vector<ScoredCell> Network::forwardScores(const SparseFeatureGrid& in, floa
     layers_[i].forward(*cur, dst, stats ? &(*stats)[i] : nullptr);
     cur = &dst;
   }
-  return layers_.back().forwardScores(*cur, threshold, 0, stats ? &stats->back() : nullptr);
+  return layers_.back().forwardScores(*cur, threshold, 0, stats ? &stats->back() : nullptr, search);
 }
 
 const SparseFeatureGrid& Network::forwardTrain(const SparseFeatureGrid& in, NetworkCache& cache,

@@ -26,8 +26,10 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include "score_bound.h"
 #include "voting_kernels.h"
@@ -66,6 +68,7 @@ inline int popcount64(std::uint64_t v) {
 }
 
 inline int floorDiv(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+inline int floorMod(int a, int b) { return a - floorDiv(a, b) * b; }
 inline std::uint64_t packColumn(int x, int y) { return packCellCoord(CellCoord{x, y, 0}); }
 
 /// Active input cells sorted by column then z, with a column index.
@@ -519,18 +522,26 @@ void SparseVotingConvolution::forwardTrain(const SparseFeatureGrid& in, SparseFe
 
 std::vector<ScoredCell> SparseVotingConvolution::forwardScores(const SparseFeatureGrid& in,
                                                                float threshold, int channel,
-                                                               LayerStats* stats) const {
+                                                               LayerStats* stats,
+                                                               const ScoreSearch& search) const {
   if (channel < 0 || channel >= out_channels_)
     throw std::invalid_argument("SparseVotingConvolution::forwardScores: channel " +
                                 std::to_string(channel) + " out of range");
+  if (search.stride < 1 || search.stride > 64 || !std::isfinite(search.margin) ||
+      search.margin < 0.0f)
+    throw std::invalid_argument(
+        "SparseVotingConvolution::forwardScores: the score search needs a stride in [1, 64] and "
+        "a finite margin >= 0 (got " +
+        std::to_string(search.stride) + ", " + std::to_string(search.margin) + ")");
   std::vector<ScoredCell> scores;
-  run(in, nullptr, nullptr, &scores, threshold, channel, stats);
+  run(in, nullptr, nullptr, &scores, threshold, channel, stats, search);
   return scores;
 }
 
 void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid* out,
                                   LayerCache* cache, std::vector<ScoredCell>* scores,
-                                  float threshold, int channel, LayerStats* stats) const {
+                                  float threshold, int channel, LayerStats* stats,
+                                  const ScoreSearch& search) const {
   const double t0 = omp_get_wtime();
   if (in.channels() != in_channels_)
     throw std::invalid_argument("SparseVotingConvolution::forward: input has " +
@@ -591,84 +602,120 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
                                                static_cast<std::size_t>(kernel_.volume()) *
                                                in_channels_ * out_channels_ >=
                                            4000000;
+  // Votes the tiles `tiles` into res[0, tiles.size()) (scores: the cells above thr); `live`, if
+  // set, names the only output columns voted into.
+  using LiveColumn = std::function<bool(int, int)>;
+  const auto voteTiles = [&](const std::vector<std::pair<int, int>>& tiles, const LiveColumn& live,
+                             float thr) {
+    const int nt = static_cast<int>(tiles.size());
+    if (res_pool.size() < tiles.size()) res_pool.resize(tiles.size());
 #pragma omp parallel if (parallel)
-  {
-    // Per-thread buffers live across calls (OpenMP keeps its threads): no page faults per call.
-    // (One TLS look-up per region: every use of a thread_local in a shared library is a call.)
-    static thread_local TileScratch s_tls;
-    TileScratch& s = s_tls;
+    {
+      // Per-thread buffers live across calls (OpenMP keeps its threads): no page faults per call.
+      // (One TLS look-up per region: every use of a thread_local in a shared library is a call.)
+      static thread_local TileScratch s_tls;
+      TileScratch& s = s_tls;
 #pragma omp for schedule(dynamic, 1)
-    for (int t = 0; t < ntiles; ++t) {
-      res[t].clear();
-      if (!buildTile(si, g, tl.tiles[t].first, tl.tiles[t].second, s)) continue;
-      detail::TileJob job = makeJob(si, g, s, wp.data(), wz.empty() ? nullptr : wz.data());
-      TileResult& r = res[t];
-      if (bound) {
-        thread_local detail::ScoreBound::Scratch bs;
-        const std::size_t live = bound->pruneTile(job, s.columns.data(), s.omask.data(), s.words,
-                                                  s.zt, threshold, nz_lists, bs);
-        r.scored = live;
-        if (live == 0) {
-          r.voted = s.nvoted;
-          continue;
-        }
-        job.pruned = live < s.nvoted;
-      } else {
-        r.scored = s.nvoted;
-      }
-      vote(job);
-      const int x0 = tl.tiles[t].first * g.T, y0 = tl.tiles[t].second * g.T;
-      const int zbase = s.zlo_in - g.K;
-      std::int32_t local = 0;
-      if (scores) {
-        r.voted = s.nvoted;  // pruned columns included
-        r.scores.reserve(s.nvoted / 4 + 16);
-      } else {
-        // Grown, never cleared: every value up to coords.size() * cout is written below.
-        if (r.features.size() < s.nvoted * cout) r.features.resize(s.nvoted * cout);
-        r.coords.reserve(s.nvoted);
-      }
-      float* fout = r.features.data();
-      if (want_cache) {
-        r.pre.reserve(s.nvoted * cout);
-        r.kept.reserve(s.nvoted);
-      }
-      forEachVoted(g, s, [&](int tx, int ty, int zi, const float* v) {
-        const CellCoord c{x0 + tx, y0 + ty, zbase + zi};
-        if (want_cache)
-          for (int o = 0; o < cout; ++o) r.pre.push_back(v[o] + bias[o]);
-        if (scores) {
-          float h = v[channel] + bias[channel];
-          if (relu) h = std::max(h, 0.0f);
-          if (h > threshold) r.scores.push_back(ScoredCell{c, h});
-          return;
-        }
-        ++r.voted;
-        int nz = 0;
-        if (relu) {
-          for (int o = 0; o < cout; ++o) {
-            const float h = std::max(v[o] + bias[o], 0.0f);
-            nz += h != 0.0f;
-            fout[o] = h;
+      for (int t = 0; t < nt; ++t) {
+        res[t].clear();
+        if (!buildTile(si, g, tiles[t].first, tiles[t].second, s)) continue;
+        detail::TileJob job = makeJob(si, g, s, wp.data(), wz.empty() ? nullptr : wz.data());
+        TileResult& r = res[t];
+        if (bound) {
+          thread_local detail::ScoreBound::Scratch bs;
+          const std::size_t live = bound->pruneTile(job, s.columns.data(), s.omask.data(), s.words,
+                                                    s.zt, thr, nz_lists, bs);
+          r.scored = live;
+          if (live == 0) {
+            r.voted = s.nvoted;
+            continue;
           }
+          job.pruned = live < s.nvoted;
         } else {
-          for (int o = 0; o < cout; ++o) {
-            const float h = v[o] + bias[o];
-            nz += h != 0.0f;
-            fout[o] = h;
+          r.scored = s.nvoted;
+        }
+        const int x0 = tiles[t].first * g.T, y0 = tiles[t].second * g.T;
+        if (live) {  // the coarse-to-fine score search's columns of this pass (ScoreSearch)
+          std::size_t kept = 0;
+          for (int tx = 0; tx < g.T; ++tx)
+            for (int ty = 0; ty < g.T; ++ty) {
+              const std::size_t c = static_cast<std::size_t>(tx) * g.T + ty;
+              if (s.slot[c] < 0 || !s.columns[c]) continue;
+              if (!live(x0 + tx, y0 + ty)) {
+                s.columns[c] = nullptr;
+                continue;
+              }
+              const std::uint64_t* m = &s.omask[c * s.words];
+              for (int k = 0; k < s.words; ++k) kept += static_cast<std::size_t>(popcount64(m[k]));
+            }
+          r.scored = kept;
+          if (kept == 0) {
+            r.voted = s.nvoted;
+            continue;
           }
+          job.pruned = true;
         }
-        if (!relu || nz > 0) {
-          fout += cout;
-          r.nnz += static_cast<std::uint64_t>(nz);
-          r.coords.push_back(c);
-          if (want_cache) r.kept.push_back(local++);
-        } else if (want_cache) {
-          r.kept.push_back(-1);
+        vote(job);
+        const int zbase = s.zlo_in - g.K;
+        std::int32_t local = 0;
+        if (scores) {
+          r.voted = s.nvoted;  // pruned columns included
+          r.scores.reserve(s.nvoted / 4 + 16);
+        } else {
+          // Grown, never cleared: every value up to coords.size() * cout is written below.
+          if (r.features.size() < s.nvoted * cout) r.features.resize(s.nvoted * cout);
+          r.coords.reserve(s.nvoted);
         }
-      });
+        float* fout = r.features.data();
+        if (want_cache) {
+          r.pre.reserve(s.nvoted * cout);
+          r.kept.reserve(s.nvoted);
+        }
+        forEachVoted(g, s, [&](int tx, int ty, int zi, const float* v) {
+          const CellCoord c{x0 + tx, y0 + ty, zbase + zi};
+          if (want_cache)
+            for (int o = 0; o < cout; ++o) r.pre.push_back(v[o] + bias[o]);
+          if (scores) {
+            float h = v[channel] + bias[channel];
+            if (relu) h = std::max(h, 0.0f);
+            if (h > thr) r.scores.push_back(ScoredCell{c, h});
+            return;
+          }
+          ++r.voted;
+          int nz = 0;
+          if (relu) {
+            for (int o = 0; o < cout; ++o) {
+              const float h = std::max(v[o] + bias[o], 0.0f);
+              nz += h != 0.0f;
+              fout[o] = h;
+            }
+          } else {
+            for (int o = 0; o < cout; ++o) {
+              const float h = v[o] + bias[o];
+              nz += h != 0.0f;
+              fout[o] = h;
+            }
+          }
+          if (!relu || nz > 0) {
+            fout += cout;
+            r.nnz += static_cast<std::uint64_t>(nz);
+            r.coords.push_back(c);
+            if (want_cache) r.kept.push_back(local++);
+          } else if (want_cache) {
+            r.kept.push_back(-1);
+          }
+        });
+      }
     }
-  }
+  };
+  // Coarse-to-fine score search (ScoreSearch): first only the columns on a lattice of the
+  // stride, keeping their cells above threshold - margin as candidates.
+  const int stride = scores ? search.stride : 1;
+  const auto on_lattice = [stride](int x, int) { return floorMod(x, stride) == 0; };
+  if (stride > 1)
+    voteTiles(tl.tiles, on_lattice, threshold - search.margin);
+  else
+    voteTiles(tl.tiles, LiveColumn(), threshold);
 
   // Assemble in tile order.
   std::vector<std::size_t> off_out(ntiles + 1, 0), off_voted(ntiles + 1, 0), off_sc(ntiles + 1, 0);
@@ -718,22 +765,57 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
             res[t].kept[k] < 0 ? -1 : static_cast<std::int32_t>(off_out[t] + res[t].kept[k]);
     }
   }
+  std::size_t cells_scored = n_voted;
+  if (scores) {
+    cells_scored = 0;
+    for (int t = 0; t < ntiles; ++t) cells_scored += res[t].scored;
+  }
+  if (stride > 1) {
+    // Then the columns off the lattice next to a candidate's column (within stride - 1 in x and
+    // y), at the threshold; the candidates themselves count if above it.
+    CellHashMap fine;
+    std::vector<std::pair<int, int>> fine_tiles;
+    fine.reserve(scores->size() * 8);
+    for (const ScoredCell& c : *scores)
+      for (int i = -(stride - 1); i < stride; ++i)
+        for (int j = -(stride - 1); j < stride; ++j) {
+          const int x = c.cell.x + i, y = c.cell.y + j;
+          if (on_lattice(x, y) || fine.insert(packColumn(x, y), 1) != 1) continue;
+          fine_tiles.emplace_back(floorDiv(x, g.T), floorDiv(y, g.T));
+        }
+    std::sort(fine_tiles.begin(), fine_tiles.end());
+    fine_tiles.erase(std::unique(fine_tiles.begin(), fine_tiles.end()), fine_tiles.end());
+    std::vector<ScoredCell> found;
+    for (const ScoredCell& c : *scores)
+      if (c.score > threshold) found.push_back(c);
+    voteTiles(
+        fine_tiles, [&](int x, int y) { return fine.find(packColumn(x, y)) >= 0; }, threshold);
+    for (std::size_t t = 0; t < fine_tiles.size(); ++t) {
+      found.insert(found.end(), res[t].scores.begin(), res[t].scores.end());
+      cells_scored += res[t].scored;
+    }
+    // forward()'s row order: by tile, then column, then z.
+    const int T = g.T;
+    const auto key = [T](const ScoredCell& c) {
+      return std::make_tuple(floorDiv(c.cell.x, T), floorDiv(c.cell.y, T), c.cell.x, c.cell.y,
+                             c.cell.z);
+    };
+    std::sort(found.begin(), found.end(),
+              [&](const ScoredCell& a, const ScoredCell& b) { return key(a) < key(b); });
+    *scores = std::move(found);
+  }
   if (stats) {
     stats->cells_in = si.coords.size();
     stats->cells_voted = n_voted;
-    stats->cells_scored = n_voted;
-    if (scores) {
-      stats->cells_scored = 0;
-      for (int t = 0; t < ntiles; ++t) stats->cells_scored += res[t].scored;
-    }
-    stats->cells_out = out ? n_out : off_sc[ntiles];
+    stats->cells_scored = cells_scored;
+    stats->cells_out = out ? n_out : scores->size();
     stats->multiply_adds = static_cast<std::uint64_t>(si.coords.size()) * kernel_.volume() *
                            in_channels_ * out_channels_;
     stats->multiply_adds_nonzero =
         static_cast<std::uint64_t>(si.nonzero) * kernel_.volume() * out_channels_;
     stats->fraction_nonzero =
         out ? (n_out ? static_cast<double>(nnz) / (static_cast<double>(n_out) * cout) : 0.0)
-            : (n_voted ? static_cast<double>(off_sc[ntiles]) / static_cast<double>(n_voted) : 0.0);
+            : (n_voted ? static_cast<double>(scores->size()) / static_cast<double>(n_voted) : 0.0);
     stats->seconds = omp_get_wtime() - t0;
   }
 }

@@ -19,6 +19,9 @@ inline void traverseTileColumns(const TileJob& j, Inner&& inner) {
     const float* wp_dx = j.wp + static_cast<std::size_t>(dx) * j.ky * tap_stride;
     for (int tx = 0; tx < j.tile_x; ++tx) {
       float* const* out_row = j.columns + static_cast<std::size_t>(tx) * j.tile_y;
+      if (j.pruned &&
+          std::none_of(out_row, out_row + j.tile_y, [](float* c) { return c != nullptr; }))
+        continue;  // a row of pruned columns: nothing to vote into
       for (std::int32_t k = j.row_start[tx + dx], k1 = j.row_start[tx + dx + 1]; k < k1; ++k) {
         const int wy = j.row_wy[k];
         const std::int32_t col = j.row_col[k];

@@ -110,4 +110,46 @@ inline std::map<std::tuple<int, int, int>, std::vector<double>> denseReference(
   return out;
 }
 
+/// Clusters of cells (objects) on a sparse background: scores are high near a few cells only,
+/// like the detector's score layers.  Some channels are zero (ReLU output).
+inline SparseFeatureGrid clusteredGrid(std::mt19937& rng, int channels, bool positive) {
+  SparseFeatureGrid g(channels, 0.2f);
+  std::uniform_real_distribution<float> val(positive ? 0.0f : -1.0f, 1.0f);
+  std::uniform_int_distribution<int> coin(0, 2), pos(-40, 40), zpos(-6, 6), off(-3, 3);
+  auto add = [&](const CellCoord& c) {
+    if (g.contains(c)) return;
+    const std::size_t r = g.addCell(c);
+    bool any = false;
+    for (int k = 0; k < channels; ++k) {
+      const float v = coin(rng) == 0 ? 0.0f : val(rng);
+      g.row(r)[k] = v;
+      any |= v != 0.0f;
+    }
+    if (!any) g.row(r)[0] = 0.5f;
+  };
+  for (int i = 0; i < 400; ++i) add(CellCoord{pos(rng), pos(rng), zpos(rng)});
+  for (int k = 0; k < 6; ++k) {
+    const CellCoord centre{pos(rng), pos(rng), zpos(rng) / 2};
+    for (int i = 0; i < 60; ++i)
+      add(CellCoord{centre.x + off(rng), centre.y + off(rng), centre.z + off(rng)});
+  }
+  return g;
+}
+
+/// Weights mostly negative, positive in the kernel's centre: a detector-like template.
+inline void templateWeights(SparseVotingConvolution& L, std::mt19937& rng, float bias) {
+  const KernelSize k = L.kernel();
+  std::uniform_real_distribution<float> w(-1.0f, 0.2f), inner(0.0f, 1.0f);
+  const int cin = L.inChannels(), cout = L.outChannels();
+  for (int dx = 0; dx < k.x; ++dx)
+    for (int dy = 0; dy < k.y; ++dy)
+      for (int dz = 0; dz < k.z; ++dz) {
+        const bool centre = std::abs(dx - k.x / 2) <= 1 && std::abs(dy - k.y / 2) <= 1;
+        for (int c = 0; c < cin * cout; ++c)
+          L.weights()[((static_cast<std::size_t>(dx) * k.y + dy) * k.z + dz) * cin * cout + c] =
+              centre ? inner(rng) : w(rng);
+      }
+  for (float& b : L.biases()) b = bias;
+}
+
 }  // namespace v3dtest

@@ -409,3 +409,32 @@ TEST(ModelMetadata, VersionOneFilesWithoutTheNewKeysStillLoad) {
     EXPECT_NE(std::string(e.what()).find("box"), std::string::npos);
   }
 }
+
+TEST(Vote3DeepDetector, ScoreSearchComesFromTheModelAndKeepsTheDetections) {
+  // The bundled car on a real frame: the coarse-to-fine search returns the exact search's
+  // detections (with a margin above every score, it can only miss cells no lattice column near
+  // them holds; none of a detection's); the model file's setting is the class's default.
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
+  loadPointCloud(kSample + "/velodyne/000000.bin", *cloud);
+  Model car = loadModel(std::string(VOTE3DEEP_DATA_DIR) + "/models/car.v3dmodel");
+  car.metadata.score_search.reset();
+  Vote3DeepDetector<pcl::PointXYZI> det;
+  det.setModels({car});
+  det.setScoreThreshold("Car", -1.0f);
+  EXPECT_EQ(det.getScoreSearch("Car").stride, 1);
+  const std::vector<Detection> exact = run(det, cloud);
+  ASSERT_FALSE(exact.empty());
+  car.metadata.score_search = ScoreSearch{2, 1e6f};
+  det.setModels({car});
+  det.setScoreThreshold("Car", -1.0f);
+  EXPECT_EQ(det.getScoreSearch("Car").stride, 2);
+  EXPECT_EQ(det.getScoreSearch("Pedestrian").stride, 1);  // no model: exact
+  const std::vector<Detection> coarse = run(det, cloud);
+  ASSERT_EQ(coarse.size(), exact.size());
+  for (std::size_t i = 0; i < exact.size(); ++i) {
+    EXPECT_EQ(coarse[i].score, exact[i].score);
+    EXPECT_EQ(coarse[i].box.bottom_center, exact[i].box.bottom_center);
+  }
+  EXPECT_THROW(det.setScoreSearch("Car", ScoreSearch{0, 1.0f}), std::invalid_argument);
+  EXPECT_THROW(det.setScoreSearch("Car", ScoreSearch{2, -0.5f}), std::invalid_argument);
+}

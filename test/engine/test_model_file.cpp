@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "common/engine_test_support.h"
@@ -106,6 +107,38 @@ TEST(ModelFile, OutputBoxRoundTripsAndDefaultsToTheFixedBox) {
   EXPECT_FLOAT_EQ(back.metadata.detectionBox().width, 0.6f);
   EXPECT_FLOAT_EQ(back.metadata.detectionBox().height, 1.75f);
   EXPECT_FLOAT_EQ(back.metadata.box.height, m.box.height);
+}
+
+TEST(ModelFile, ScoreSearchRoundTripsIsAbsentInOlderFilesAndIsChecked) {
+  EXPECT_FALSE(parseModel(serializeModel(smallNet(), meta()), "unset.v3dmodel")
+                   .metadata.score_search.has_value());
+  ModelMetadata m = meta();
+  m.score_search = ScoreSearch{2, 1.0f};
+  const auto bytes = serializeModel(smallNet(), m);
+  const Model back = parseModel(bytes, "search.v3dmodel");
+  ASSERT_TRUE(back.metadata.score_search.has_value());
+  EXPECT_EQ(back.metadata.score_search->stride, 2);
+  EXPECT_FLOAT_EQ(back.metadata.score_search->margin, 1.0f);
+  editHeader(bytes, [](nlohmann::json& j) {
+    EXPECT_EQ(j.at("metadata").at("score_search").at("stride"), 2);
+  });
+  const auto older =
+      editHeader(bytes, [](nlohmann::json& j) { j["metadata"].erase("score_search"); });
+  EXPECT_FALSE(parseModel(older, "older.v3dmodel").metadata.score_search.has_value());
+  for (const ScoreSearch bad : {ScoreSearch{0, 1.0f}, ScoreSearch{65, 1.0f}, ScoreSearch{2, -1.0f},
+                                ScoreSearch{2, std::numeric_limits<float>::infinity()}}) {
+    m.score_search = bad;
+    EXPECT_THROW(serializeModel(smallNet(), m), std::invalid_argument);
+  }
+  // A crafted file is refused naming the field.
+  const auto crafted =
+      editHeader(bytes, [](nlohmann::json& j) { j["metadata"]["score_search"]["stride"] = 0; });
+  try {
+    parseModel(crafted, "crafted.v3dmodel");
+    FAIL() << "a stride of 0 loaded";
+  } catch (const ModelFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("score_search"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ModelFile, RefinementRoundTripsAndIsAbsentInOlderFiles) {

@@ -51,6 +51,7 @@
 #include "pcl_vote3deep/detection/non_maximum_suppression.h"
 #include "pcl_vote3deep/detection/orientation_bins.h"
 #include "pcl_vote3deep/engine/model_file.h"
+#include "pcl_vote3deep/engine/sparse_voting_convolution.h"
 #include "pcl_vote3deep/geometry/axis_aligned_box.h"
 #include "pcl_vote3deep/geometry/box_size_prior.h"
 
@@ -180,6 +181,14 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   /// silently detect nothing).
   void setCropBox(const Eigen::Vector3f& min_pt, const Eigen::Vector3f& max_pt);
   void getCropBox(Eigen::Vector3f& min_pt, Eigen::Vector3f& max_pt) const;
+
+  /// How the score layer of class_name's model is searched for cells above the threshold
+  /// (ScoreSearch, engine/sparse_voting_convolution.h): {1, 0} (the default) every cell, exact;
+  /// {2, m} coarse to fine, the scores on a lattice of every second column first and then
+  /// around the cells above threshold - m there (docs/detection.md: score search).  Throws
+  /// std::invalid_argument for a stride outside [1, 64] or a negative or non-finite margin.
+  void setScoreSearch(const std::string& class_name, const ScoreSearch& search);
+  ScoreSearch getScoreSearch(const std::string& class_name) const;
 
   /// Full scale of the input clouds' intensities: they run over [0, full_scale] (1 for reflectance,
   /// the velodyne files of kitti/; 255 or 65535 for most other LiDAR drivers), or
@@ -349,6 +358,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   float intensity_field_scale_ = 0.0f;
   IntensityScaleChoice last_intensity_;
   AxisAlignedBox crop_{Eigen::Vector3f(-80.0f, -80.0f, -3.0f), Eigen::Vector3f(80.0f, 80.0f, 1.0f)};
+  std::map<std::string, ScoreSearch> score_searches_;
   int num_threads_ = 0;
   Refinement heading_{{}, 0.4f, 0.3f}, principal_axis_{{}, 0.2f, 0.3f}, centre_{{}, 0.2f, 0.3f},
       box_fit_{{}, 0.4f, 0.3f};

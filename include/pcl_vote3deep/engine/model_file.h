@@ -22,6 +22,7 @@
 //                                     "size_prior": { "length": { "mean": 3.88, "sd": 0.41 },
 //                                                     "width": {...}, "height": {...} },
 //                                     "heading": "principal_axis" },         (optional)
+//                     "score_search": { "stride": 2, "margin": 1.0 },         (optional)
 //                     "provenance": "<free text, e.g. a JSON string of the training run>" },
 //       "parameter_count": P }
 //   then       uint64    P again (must match the header and the architecture)
@@ -147,6 +148,10 @@ struct ModelMetadata {
   /// before the key): the detector chooses by class name as the apps did before model files
   /// carried it (modelRefinement, detection/model_refinement.h).
   std::optional<ModelRefinement> refinement;
+  /// How the detector searches the score layer (ScoreSearch, engine/sparse_voting_convolution.h):
+  /// a deployment setting like orientation_bins.  nullopt (the default, and files written before
+  /// the key): every cell, exact.  Stride in [1, 64], margin finite in [0, 1e6].
+  std::optional<ScoreSearch> score_search;
   std::string provenance;  ///< free text / JSON describing the training run
 
   /// output_box if set, else box.

@@ -123,8 +123,10 @@ class Network {
                             std::vector<LayerStats>* stats = nullptr) const;
   /// Forward pass that returns only the cells scoring > threshold, without building the final
   /// (large) score grid: the detector's path on full frames.
+  /// `search`: the final layer's search (SparseVotingConvolution::forwardScores, ScoreSearch).
   std::vector<ScoredCell> forwardScores(const SparseFeatureGrid& in, float threshold,
-                                        std::vector<LayerStats>* stats = nullptr) const;
+                                        std::vector<LayerStats>* stats = nullptr,
+                                        const ScoreSearch& search = ScoreSearch()) const;
 
   /// Forward pass for training: fills cache (returns cache.output).
   const SparseFeatureGrid& forwardTrain(const SparseFeatureGrid& in, NetworkCache& cache,

@@ -43,6 +43,20 @@ struct LayerStats {
   double seconds = 0.0;           ///< wall time of the forward pass
 };
 
+/// How forwardScores() searches the score layer's output.  stride 1 (the default): every voted
+/// cell, exact.  stride s > 1: coarse to fine -- first only the output columns of every s-th x
+/// (x = 0 mod s, along the kernel's long axis; the votes skip the other rows of a tile whole),
+/// whose cells above threshold - margin become candidates, then the other columns within s - 1
+/// (in x and y) of a candidate's column.  The scores returned are bitwise those of the full
+/// search (each computed cell is summed exactly as there); a cell above the threshold is missed
+/// only where every lattice column next to it stays at or below threshold - margin or holds no
+/// voted cell.  A detection's score is a broad peak over its object (a car's spans its 23-cell
+/// kernel), so the lattice finds the peaks at about 1/s of the votes.
+struct ScoreSearch {
+  int stride = 1;
+  float margin = 0.0f;
+};
+
 /// What forwardTrain() keeps for backward(): the active input cells (sorted by column), the
 /// pre-activations of every voted output cell and the map from output rows to voted cells.
 /// Opaque apart from the counters; valid for the layer object and weights it was made with.
@@ -99,9 +113,12 @@ class SparseVotingConvolution {
   /// `channel` (after bias and the optional ReLU) exceeds threshold, without building the output
   /// grid (the final score layer's output is millions of cells on a full frame).  Sorted like
   /// forward()'s rows.  Output columns that an exact upper bound keeps at or below the threshold
-  /// are not computed (see setScoreBound(); stats->cells_scored counts the cells computed).
+  /// are not computed (see setScoreBound(); stats->cells_scored counts the cells computed);
+  /// `search` a coarse-to-fine search (ScoreSearch).  Throws std::invalid_argument for a
+  /// channel out of range, a stride below 1 or a negative or non-finite margin.
   std::vector<ScoredCell> forwardScores(const SparseFeatureGrid& in, float threshold,
-                                        int channel = 0, LayerStats* stats = nullptr) const;
+                                        int channel = 0, LayerStats* stats = nullptr,
+                                        const ScoreSearch& search = ScoreSearch()) const;
 
   /// Backward pass for the forwardTrain() that produced cache.  grad_out holds dLoss/dh for the
   /// output grid, row-major cells_out x Cout.  Writes (overwrites) grad_in (in_rows_total x Cin,
@@ -150,7 +167,8 @@ class SparseVotingConvolution {
  private:
   struct Impl;
   void run(const SparseFeatureGrid& in, SparseFeatureGrid* out, LayerCache* cache,
-           std::vector<ScoredCell>* scores, float threshold, int channel, LayerStats* stats) const;
+           std::vector<ScoredCell>* scores, float threshold, int channel, LayerStats* stats,
+           const ScoreSearch& search = ScoreSearch()) const;
 
   int in_channels_, out_channels_;
   KernelSize kernel_;

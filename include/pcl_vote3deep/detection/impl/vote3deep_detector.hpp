@@ -92,9 +92,11 @@ void Vote3DeepDetector<PointT>::configureFromModels() {
   centre_.classes.clear();
   box_fit_.classes.clear();
   box_fit_priors_.clear();
+  score_searches_.clear();
   for (const Model& m : models_) {
     const ModelMetadata& md = m.metadata;
     thresholds_[md.class_name] = md.score_threshold;
+    if (md.score_search) score_searches_[md.class_name] = *md.score_search;
     nms_overlaps_[md.class_name] = md.nms_overlap;
     // Exactly pi or 2 pi: the file stores the span as a float.
     span_ = std::abs(md.orientation_span - kPi) < 1e-3 ? kPi : kTwoPi;
@@ -206,6 +208,24 @@ void Vote3DeepDetector<PointT>::setCropBox(const Eigen::Vector3f& min_pt,
     throw std::invalid_argument(
         "Vote3DeepDetector::setCropBox: min >= max (the crop volume must be positive)");
   crop_ = box;
+}
+
+template <typename PointT>
+void Vote3DeepDetector<PointT>::setScoreSearch(const std::string& class_name,
+                                               const ScoreSearch& search) {
+  if (search.stride < 1 || search.stride > 64 || !std::isfinite(search.margin) ||
+      search.margin < 0.0f)
+    throw std::invalid_argument(
+        "Vote3DeepDetector::setScoreSearch: the stride must lie in [1, 64] and the margin be "
+        "finite and >= 0 (got " +
+        std::to_string(search.stride) + ", " + std::to_string(search.margin) + ")");
+  score_searches_[class_name] = search;
+}
+
+template <typename PointT>
+ScoreSearch Vote3DeepDetector<PointT>::getScoreSearch(const std::string& class_name) const {
+  const auto it = score_searches_.find(class_name);
+  return it == score_searches_.end() ? ScoreSearch() : it->second;
 }
 
 template <typename PointT>
@@ -595,7 +615,7 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
           std::vector<ScoredCell> cells;
           if (!grid.empty())
             cells = m.network->forwardScores(grid, getScoreThreshold(m.metadata.class_name),
-                                             &r.stats[mi]);
+                                             &r.stats[mi], getScoreSearch(m.metadata.class_name));
           cells = scoreLocalMaxima(cells);
           if (cells.size() > detail::kMaxCandidatesPerPass) {
             std::nth_element(
