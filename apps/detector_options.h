@@ -67,21 +67,26 @@ struct DetectorOptions {
   }
 };
 
-/// Help text and parser of --score-search CLASS=STRIDE,MARGIN (Vote3DeepDetector::
+/// Help text and parser of --score-search CLASS=STRIDE,MARGIN[,STRIDE_Y] (Vote3DeepDetector::
 /// setScoreSearch), into `searches`.
 inline const char* const kScoreSearchHelp =
-    "CLASS=STRIDE,MARGIN (repeatable): that class's score layer searched coarse to fine, first "
-    "on every STRIDE-th column in x and y, then around the cells scoring above the threshold - "
-    "MARGIN there (default every cell, exact; docs/detection.md: score search)";
+    "CLASS=STRIDE,MARGIN[,STRIDE_Y] (repeatable): that class's score layer searched coarse to "
+    "fine, first on every STRIDE-th column in x (and STRIDE_Y-th in y), then around the cells "
+    "scoring above the threshold - MARGIN there (default: the model's; 1,0 every cell, exact; "
+    "docs/detection.md: score search)";
 inline void parseScoreSearch(const std::string& name, const std::string& text,
                              std::map<std::string, ScoreSearch>& searches) {
   const auto eq = text.find('=');
   const std::vector<double> v =
       eq == std::string::npos ? std::vector<double>() : parseRealList(name, text.substr(eq + 1));
-  if (eq == 0 || v.size() != 2 || v[0] != std::floor(v[0]) || v[0] < 1 || v[0] > 64 || !(v[1] >= 0))
+  const auto stride = [](double x) { return x == std::floor(x) && x >= 1 && x <= 64; };
+  if (eq == 0 || v.size() < 2 || v.size() > 3 || !stride(v[0]) || !(v[1] >= 0) ||
+      (v.size() == 3 && !stride(v[2])))
     throw UsageError(name + " '" + text +
-                     "' is not CLASS=STRIDE,MARGIN (a whole stride in [1, 64], a margin >= 0)");
-  searches[text.substr(0, eq)] = ScoreSearch{static_cast<int>(v[0]), static_cast<float>(v[1])};
+                     "' is not CLASS=STRIDE,MARGIN[,STRIDE_Y] (whole strides in [1, 64], a "
+                     "margin >= 0)");
+  searches[text.substr(0, eq)] = ScoreSearch{static_cast<int>(v[0]), static_cast<float>(v[1]),
+                                             v.size() == 3 ? static_cast<int>(v[2]) : 1};
 }
 
 /// The refinement options addRefinementOptions parsed into `r`, those the user gave.

@@ -144,8 +144,10 @@ void print(const std::string& path, const Model& m) {
               md.nms_overlap, md.features.c_str());
   std::printf("  refinement after NMS: %s\n", fileRefinementText(md).c_str());
   if (md.score_search)
-    std::printf("  score search: coarse to fine, a lattice of stride %d in x first, margin %g\n",
-                md.score_search->stride, md.score_search->margin);
+    std::printf(
+        "  score search: coarse to fine, a lattice of stride %d in x and %d in y first, margin "
+        "%g\n",
+        md.score_search->stride, md.score_search->stride_y, md.score_search->margin);
   else
     std::printf("  score search: every cell (exact)\n");
   std::printf("  %zu layers, receptive field %dx%dx%d cells, %zu parameters\n",
@@ -227,10 +229,10 @@ int run(int argc, char** argv) {
       "the span: for cyclists); default with --set-refinement: the method's own "
       "(docs/detection.md: principal-axis heading)")(
       "set-score-search", po::value(&search_text),
-      "STRIDE,MARGIN: how the detector searches the copy's score layer -- coarse to fine, every "
-      "STRIDE-th column in x first, then around the cells above the threshold - MARGIN there; "
-      "1,0: every cell, exact (docs/detection.md: score search)")(
-      "output,o", po::value(&out), "where to write the copy (may be FILE itself)")(
+      "STRIDE,MARGIN[,STRIDE_Y]: how the detector searches the copy's score layer -- coarse to "
+      "fine, every STRIDE-th column in x (and STRIDE_Y-th in y) first, then around the cells "
+      "above the threshold - MARGIN there; 1,0: every cell, exact (docs/detection.md: score "
+      "search)")("output,o", po::value(&out), "where to write the copy (may be FILE itself)")(
       "note", po::value(&note), "why, recorded in the copy's provenance")(
       "provenance", po::bool_switch(&show_provenance),
       "print the model's whole history (training runs, options, edits, the models it was "
@@ -286,18 +288,20 @@ int run(int argc, char** argv) {
   }
   if (!search_text.empty()) {
     const std::vector<double> v = app::parseRealList("--set-score-search", search_text);
-    if (v.size() != 2 || v[0] != std::floor(v[0]) || v[0] < 1 || v[0] > 64 ||
-        !(v[1] >= 0 && v[1] <= 1e6))
+    const auto stride = [](double x) { return x == std::floor(x) && x >= 1 && x <= 64; };
+    if (v.size() < 2 || v.size() > 3 || !stride(v[0]) || !(v[1] >= 0 && v[1] <= 1e6) ||
+        (v.size() == 3 && !stride(v[2])))
       throw app::UsageError("--set-score-search '" + search_text +
-                            "' is not STRIDE,MARGIN (a whole stride in [1, 64], a margin in [0, "
-                            "1e6])");
+                            "' is not STRIDE,MARGIN[,STRIDE_Y] (whole strides in [1, 64], a "
+                            "margin in [0, 1e6])");
     const ScoreSearch was = m.metadata.score_search.value_or(ScoreSearch());
-    const ScoreSearch now{static_cast<int>(v[0]), static_cast<float>(v[1])};
+    const ScoreSearch now{static_cast<int>(v[0]), static_cast<float>(v[1]),
+                          v.size() == 3 ? static_cast<int>(v[2]) : 1};
     char text[160];
-    std::snprintf(text, sizeof(text), "score_search %d,%g -> %d,%g", was.stride, was.margin,
-                  now.stride, now.margin);
+    std::snprintf(text, sizeof(text), "score_search %d,%g,%d -> %d,%g,%d", was.stride, was.margin,
+                  was.stride_y, now.stride, now.margin, now.stride_y);
     edits.push_back(text + why);
-    if (now.stride == 1)
+    if (now.stride == 1 && now.stride_y == 1)
       m.metadata.score_search.reset();  // exact: the default
     else
       m.metadata.score_search = now;

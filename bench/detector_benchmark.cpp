@@ -121,7 +121,8 @@ int run(int argc, char** argv) {
       "write the per-layer figures (the paper's Table III) as markdown to FILE")(
       "score-bound", "skip the score-layer columns an exact bound rules out (off by default)")(
       "ab-score-search", po::value<std::vector<std::string>>()->composing(),
-      "CLASS=STRIDE,MARGIN (repeatable): then time each frame with that coarse-to-fine score "
+      "CLASS=STRIDE,MARGIN[,STRIDE_Y] (repeatable): then time each frame with that coarse-to-fine "
+      "score "
       "search off and on, alternating in this process, and print the ratios and how many "
       "frames' detections it changed")(
       "ab-score-bound",
@@ -149,9 +150,12 @@ int run(int argc, char** argv) {
       const auto eq = t.find('=');
       const auto comma = t.find(',', eq == std::string::npos ? 0 : eq);
       if (eq == std::string::npos || eq == 0 || comma == std::string::npos)
-        throw std::invalid_argument("--ab-score-search '" + t + "' is not CLASS=STRIDE,MARGIN");
+        throw std::invalid_argument("--ab-score-search '" + t +
+                                    "' is not CLASS=STRIDE,MARGIN[,STRIDE_Y]");
+      const auto comma2 = t.find(',', comma + 1);
       ab_search[t.substr(0, eq)] =
-          ScoreSearch{std::stoi(t.substr(eq + 1, comma - eq - 1)), std::stof(t.substr(comma + 1))};
+          ScoreSearch{std::stoi(t.substr(eq + 1, comma - eq - 1)), std::stof(t.substr(comma + 1)),
+                      comma2 == std::string::npos ? 1 : std::stoi(t.substr(comma2 + 1))};
     }
 
   std::vector<Model> models;

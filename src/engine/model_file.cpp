@@ -93,9 +93,11 @@ void checkMetadata(const ModelMetadata& m, const std::string& who) {
         numberText(k.min_intensity_scale) + ", " + numberText(k.max_intensity_scale) + "]");
   if (m.refinement) checkRefinement(*m.refinement, who);
   if (m.score_search && (m.score_search->stride < 1 || m.score_search->stride > 64 ||
+                         m.score_search->stride_y < 1 || m.score_search->stride_y > 64 ||
                          !(m.score_search->margin >= 0.0f && m.score_search->margin <= 1e6f)))
-    bad("metadata score_search needs a stride in [1, 64] and a margin in [0, 1e6] (got " +
-        std::to_string(m.score_search->stride) + ", " + numberText(m.score_search->margin) + ")");
+    bad("metadata score_search needs strides in [1, 64] and a margin in [0, 1e6] (got " +
+        std::to_string(m.score_search->stride) + ", " + numberText(m.score_search->margin) + ", " +
+        std::to_string(m.score_search->stride_y) + ")");
 }
 
 /// Why parameter value v (index i) is refused, or "" if it is fine.
@@ -270,7 +272,9 @@ std::vector<std::uint8_t> serializeModel(const Network& net, const ModelMetadata
       {"provenance", m.provenance}};
   if (m.refinement) meta["refinement"] = refinementJson(*m.refinement);
   if (m.score_search)
-    meta["score_search"] = {{"stride", m.score_search->stride}, {"margin", m.score_search->margin}};
+    meta["score_search"] = {{"stride", m.score_search->stride},
+                            {"margin", m.score_search->margin},
+                            {"stride_y", m.score_search->stride_y}};
   if (m.output_box.length > 0.0f)
     meta["output_box"] = {{"length", m.output_box.length},
                           {"width", m.output_box.width},
@@ -392,8 +396,10 @@ Model parseModel(const std::vector<std::uint8_t>& b, const std::string& source) 
       m.refinement = refinementFromJson(member(meta, "refinement", "metadata"));
     if (meta.contains("score_search")) {
       const json& ss = member(meta, "score_search", "metadata");
-      m.score_search = ScoreSearch{getInt(ss, "stride", "metadata.score_search"),
-                                   getFloat(ss, "margin", "metadata.score_search")};
+      m.score_search = ScoreSearch{
+          getInt(ss, "stride", "metadata.score_search"),
+          getFloat(ss, "margin", "metadata.score_search"),
+          ss.contains("stride_y") ? getInt(ss, "stride_y", "metadata.score_search") : 1};
     }
     checkMetadata(m, "");
     const json& pc = member(header, "parameter_count", "header");

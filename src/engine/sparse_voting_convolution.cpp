@@ -527,12 +527,13 @@ std::vector<ScoredCell> SparseVotingConvolution::forwardScores(const SparseFeatu
   if (channel < 0 || channel >= out_channels_)
     throw std::invalid_argument("SparseVotingConvolution::forwardScores: channel " +
                                 std::to_string(channel) + " out of range");
-  if (search.stride < 1 || search.stride > 64 || !std::isfinite(search.margin) ||
-      search.margin < 0.0f)
+  if (search.stride < 1 || search.stride > 64 || search.stride_y < 1 || search.stride_y > 64 ||
+      !std::isfinite(search.margin) || search.margin < 0.0f)
     throw std::invalid_argument(
-        "SparseVotingConvolution::forwardScores: the score search needs a stride in [1, 64] and "
+        "SparseVotingConvolution::forwardScores: the score search needs strides in [1, 64] and "
         "a finite margin >= 0 (got " +
-        std::to_string(search.stride) + ", " + std::to_string(search.margin) + ")");
+        std::to_string(search.stride) + ", " + std::to_string(search.margin) + ", " +
+        std::to_string(search.stride_y) + ")");
   std::vector<ScoredCell> scores;
   run(in, nullptr, nullptr, &scores, threshold, channel, stats, search);
   return scores;
@@ -605,8 +606,9 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
   // Votes the tiles `tiles` into res[0, tiles.size()) (scores: the cells above thr); `live`, if
   // set, names the only output columns voted into.
   using LiveColumn = std::function<bool(int, int)>;
+  // ys: the packed weights of a lattice in y (TileJob::wp_ys), or null.
   const auto voteTiles = [&](const std::vector<std::pair<int, int>>& tiles, const LiveColumn& live,
-                             float thr) {
+                             float thr, const detail::AlignedFloats* ys, int y_stride) {
     const int nt = static_cast<int>(tiles.size());
     if (res_pool.size() < tiles.size()) res_pool.resize(tiles.size());
 #pragma omp parallel if (parallel)
@@ -654,6 +656,12 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
             continue;
           }
           job.pruned = true;
+          if (ys) {
+            job.y_stride = y_stride;
+            job.y_origin = y0;
+            job.ys_taps = (g.ky + y_stride - 1) / y_stride;
+            job.wp_ys = ys->data();
+          }
         }
         vote(job);
         const int zbase = s.zlo_in - g.K;
@@ -710,12 +718,30 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
   };
   // Coarse-to-fine score search (ScoreSearch): first only the columns on a lattice of the
   // stride, keeping their cells above threshold - margin as candidates.
-  const int stride = scores ? search.stride : 1;
-  const auto on_lattice = [stride](int x, int) { return floorMod(x, stride) == 0; };
-  if (stride > 1)
-    voteTiles(tl.tiles, on_lattice, threshold - search.margin);
+  const int stride = scores ? search.stride : 1, stride_y = scores ? search.stride_y : 1;
+  const auto on_lattice = [stride, stride_y](int x, int y) {
+    return floorMod(x, stride) == 0 && floorMod(y, stride_y) == 0;
+  };
+  const bool coarse = stride > 1 || stride_y > 1;
+  // The y lattice's packed weights (not for the short-vote kernel's padded copies: there the
+  // lattice runs as plain pruned columns).
+  detail::AlignedFloats wp_ys;
+  if (coarse && stride_y > 1 && wz.empty()) {
+    const int nq = (g.ky + stride_y - 1) / stride_y;
+    const std::size_t tap = static_cast<std::size_t>(g.cin) * g.lanes;
+    wp_ys = detail::AlignedFloats(static_cast<std::size_t>(g.kx) * stride_y * nq * tap, 0.0f);
+    for (int dx = 0; dx < g.kx; ++dx)
+      for (int r = 0; r < stride_y; ++r)
+        for (int q = 0; q < nq && r + q * stride_y < g.ky; ++q)
+          std::copy_n(
+              wp.data() + (static_cast<std::size_t>(dx) * g.ky + r + q * stride_y) * tap, tap,
+              wp_ys.data() + ((static_cast<std::size_t>(dx) * stride_y + r) * nq + q) * tap);
+  }
+  if (coarse)
+    voteTiles(tl.tiles, on_lattice, threshold - search.margin, wp_ys.empty() ? nullptr : &wp_ys,
+              stride_y);
   else
-    voteTiles(tl.tiles, LiveColumn(), threshold);
+    voteTiles(tl.tiles, LiveColumn(), threshold, nullptr, 1);
 
   // Assemble in tile order.
   std::vector<std::size_t> off_out(ntiles + 1, 0), off_voted(ntiles + 1, 0), off_sc(ntiles + 1, 0);
@@ -770,15 +796,16 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
     cells_scored = 0;
     for (int t = 0; t < ntiles; ++t) cells_scored += res[t].scored;
   }
-  if (stride > 1) {
-    // Then the columns off the lattice next to a candidate's column (within stride - 1 in x and
-    // y), at the threshold; the candidates themselves count if above it.
+  if (coarse) {
+    // Then the columns off the lattice next to a candidate's column (within max(stride,
+    // stride_y) - 1 in x and y), at the threshold; the candidates themselves count if above it.
+    const int h = std::max(stride, stride_y) - 1;
     CellHashMap fine;
     std::vector<std::pair<int, int>> fine_tiles;
     fine.reserve(scores->size() * 8);
     for (const ScoredCell& c : *scores)
-      for (int i = -(stride - 1); i < stride; ++i)
-        for (int j = -(stride - 1); j < stride; ++j) {
+      for (int i = -h; i <= h; ++i)
+        for (int j = -h; j <= h; ++j) {
           const int x = c.cell.x + i, y = c.cell.y + j;
           if (on_lattice(x, y) || fine.insert(packColumn(x, y), 1) != 1) continue;
           fine_tiles.emplace_back(floorDiv(x, g.T), floorDiv(y, g.T));
@@ -789,7 +816,8 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
     for (const ScoredCell& c : *scores)
       if (c.score > threshold) found.push_back(c);
     voteTiles(
-        fine_tiles, [&](int x, int y) { return fine.find(packColumn(x, y)) >= 0; }, threshold);
+        fine_tiles, [&](int x, int y) { return fine.find(packColumn(x, y)) >= 0; }, threshold,
+        nullptr, 1);
     for (std::size_t t = 0; t < fine_tiles.size(); ++t) {
       found.insert(found.end(), res[t].scores.begin(), res[t].scores.end());
       cells_scored += res[t].scored;

@@ -78,6 +78,14 @@ struct TileJob {
   float* const* columns = nullptr;  ///< tile_x * tile_y output column pointers
   /// Some voted columns are null (pruned by ScoreBound): their taps are skipped.
   bool pruned = false;
+  /// A lattice in y (the score search's first pass, ScoreSearch::stride_y): only the output
+  /// columns of y = 0 (mod y_stride) are live (y_origin: the tile's first output y).  The taps
+  /// of one input column that reach them share a residue r = (y_origin + wy) mod y_stride, and
+  /// wp_ys holds them packed: wp_ys[((dx * y_stride + r) * ys_taps + q) * cin * lanes + ...] =
+  /// the weights of tap (dx, r + q * y_stride), so that they stay one run of taps for the
+  /// kernels.  Not with wz (the short-vote kernel's padded copies index by wp's layout).
+  int y_stride = 1, y_origin = 0, ys_taps = 0;
+  const float* wp_ys = nullptr;
   float* grad_wp = nullptr;  ///< backward only: same layout as wp
   float* grad_in = nullptr;  ///< backward only: per sorted input cell, cin each
 };

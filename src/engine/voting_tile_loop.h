@@ -29,6 +29,31 @@ inline void traverseTileColumns(const TileJob& j, Inner&& inner) {
         const int dy1 = std::min(j.ky - 1, wy);
         const std::int32_t r0 = j.col_start[col], r1 = r0 + j.col_count[col];
         float* const* col_row = out_row + wy;
+        if (j.y_stride > 1) {
+          // The live taps r, r + t, ... as one run q0..q1 over the packed weights, their
+          // columns through a compacted pointer array (cr[-q] = column of tap r + q t).
+          const int t = j.y_stride;
+          const int r = ((j.y_origin + wy) % t + t) % t;
+          const int q0 = dy0 <= r ? 0 : (dy0 - r + t - 1) / t;
+          if (dy1 < r) continue;
+          const int q1 = (dy1 - r) / t;
+          float* packed[256];
+          float* const* cr = packed + 255;
+          const float* wp_r =
+              j.wp_ys + (static_cast<std::size_t>(dx) * t + r) * j.ys_taps * tap_stride;
+          for (int q = q0; q <= q1; ++q) packed[255 - q] = col_row[-(r + q * t)];
+          for (int a = q0; a <= q1;) {
+            if (!cr[-a]) {
+              ++a;
+              continue;
+            }
+            int b = a;
+            while (b + 1 <= q1 && cr[-(b + 1)]) ++b;
+            inner(r0, r1, wp_r, a, b, cr);
+            a = b + 1;
+          }
+          continue;
+        }
         if (!j.pruned) {
           inner(r0, r1, wp_dx, dy0, dy1, col_row);
           continue;

@@ -424,7 +424,7 @@ TEST(Vote3DeepDetector, ScoreSearchComesFromTheModelAndKeepsTheDetections) {
   EXPECT_EQ(det.getScoreSearch("Car").stride, 1);
   const std::vector<Detection> exact = run(det, cloud);
   ASSERT_FALSE(exact.empty());
-  car.metadata.score_search = ScoreSearch{2, 1e6f};
+  car.metadata.score_search = ScoreSearch{2, 1e6f, 2};
   det.setModels({car});
   det.setScoreThreshold("Car", -1.0f);
   EXPECT_EQ(det.getScoreSearch("Car").stride, 2);
@@ -437,4 +437,5 @@ TEST(Vote3DeepDetector, ScoreSearchComesFromTheModelAndKeepsTheDetections) {
   }
   EXPECT_THROW(det.setScoreSearch("Car", ScoreSearch{0, 1.0f}), std::invalid_argument);
   EXPECT_THROW(det.setScoreSearch("Car", ScoreSearch{2, -0.5f}), std::invalid_argument);
+  EXPECT_THROW(det.setScoreSearch("Car", ScoreSearch{2, 1.0f, 65}), std::invalid_argument);
 }

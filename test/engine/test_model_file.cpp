@@ -113,20 +113,26 @@ TEST(ModelFile, ScoreSearchRoundTripsIsAbsentInOlderFilesAndIsChecked) {
   EXPECT_FALSE(parseModel(serializeModel(smallNet(), meta()), "unset.v3dmodel")
                    .metadata.score_search.has_value());
   ModelMetadata m = meta();
-  m.score_search = ScoreSearch{2, 1.0f};
+  m.score_search = ScoreSearch{2, 1.0f, 3};
   const auto bytes = serializeModel(smallNet(), m);
   const Model back = parseModel(bytes, "search.v3dmodel");
   ASSERT_TRUE(back.metadata.score_search.has_value());
   EXPECT_EQ(back.metadata.score_search->stride, 2);
   EXPECT_FLOAT_EQ(back.metadata.score_search->margin, 1.0f);
+  EXPECT_EQ(back.metadata.score_search->stride_y, 3);
+  // Without stride_y (a file of the key's first form): every y.
+  const auto no_y =
+      editHeader(bytes, [](nlohmann::json& j) { j["metadata"]["score_search"].erase("stride_y"); });
+  EXPECT_EQ(parseModel(no_y, "no_y.v3dmodel").metadata.score_search->stride_y, 1);
   editHeader(bytes, [](nlohmann::json& j) {
     EXPECT_EQ(j.at("metadata").at("score_search").at("stride"), 2);
   });
   const auto older =
       editHeader(bytes, [](nlohmann::json& j) { j["metadata"].erase("score_search"); });
   EXPECT_FALSE(parseModel(older, "older.v3dmodel").metadata.score_search.has_value());
-  for (const ScoreSearch bad : {ScoreSearch{0, 1.0f}, ScoreSearch{65, 1.0f}, ScoreSearch{2, -1.0f},
-                                ScoreSearch{2, std::numeric_limits<float>::infinity()}}) {
+  for (const ScoreSearch bad :
+       {ScoreSearch{0, 1.0f}, ScoreSearch{65, 1.0f}, ScoreSearch{2, -1.0f}, ScoreSearch{2, 1.0f, 0},
+        ScoreSearch{2, std::numeric_limits<float>::infinity()}}) {
     m.score_search = bad;
     EXPECT_THROW(serializeModel(smallNet(), m), std::invalid_argument);
   }

@@ -2,10 +2,10 @@
 // against the full search on clustered, detector-like inputs, for both kernels, strides 2 and 3
 // and several margins -- every returned cell and score is bitwise one of the full search's, in
 // its order; a cell of the full search is missing only where every lattice column (x = 0 mod
-// stride) within
-// stride - 1 of it scores at most threshold - margin or has no voted cell (checked on the full
-// score grid; with a margin above the scores' whole range, only cells with no voted lattice
-// column near them can be missed); fewer cells are computed.
+// stride, y = 0 mod stride_y; the y lattice votes through packed weights) within
+// max(stride, stride_y) - 1 of it scores at most threshold - margin or has no voted cell (checked
+// on the full score grid; with a margin above the scores' whole range, only cells with no voted
+// lattice column near them can be missed); fewer cells are computed.
 #include <gtest/gtest.h>
 
 #include <map>
@@ -54,16 +54,18 @@ TEST_P(ScoreSearchTest, ReturnsTheFullSearchsCellsExceptWhereTheLatticeStaysLow)
       ASSERT_GT(all.size(), 100u);
       const float range = all.back() - all.front();
       for (const float thr : {all[all.size() / 2], all[all.size() * 9 / 10], all[all.size() - 5]})
-        for (const int stride : {2, 3})
+        for (const auto& [stride, stride_y] :
+             {std::pair{2, 1}, std::pair{3, 1}, std::pair{2, 2}, std::pair{3, 2}, std::pair{1, 2}})
           for (const float margin : {0.0f, 0.3f * range / 10.0f, range + 1.0f}) {
+            const int h = std::max(stride, stride_y) - 1;
             const std::string what = std::to_string(k.x) + "x" + std::to_string(k.y) + "x" +
                                      std::to_string(k.z) + " thr " + std::to_string(thr) +
-                                     " stride " + std::to_string(stride) + " margin " +
-                                     std::to_string(margin);
+                                     " stride " + std::to_string(stride) + "," +
+                                     std::to_string(stride_y) + " margin " + std::to_string(margin);
             LayerStats exact_stats, coarse_stats;
             const auto exact = L.forwardScores(in, thr, 0, &exact_stats);
             const auto coarse =
-                L.forwardScores(in, thr, 0, &coarse_stats, ScoreSearch{stride, margin});
+                L.forwardScores(in, thr, 0, &coarse_stats, ScoreSearch{stride, margin, stride_y});
             // A subsequence of the exact list, bitwise.
             std::size_t j = 0;
             for (const ScoredCell& c : coarse) {
@@ -78,10 +80,10 @@ TEST_P(ScoreSearchTest, ReturnsTheFullSearchsCellsExceptWhereTheLatticeStaysLow)
             for (const ScoredCell& c : exact) {
               if (kept.count(key(c.cell))) continue;
               ++missed_total;
-              for (int i = -(stride - 1); i < stride; ++i)
-                for (int jj = -(stride - 1); jj < stride; ++jj) {
+              for (int i = -h; i <= h; ++i)
+                for (int jj = -h; jj <= h; ++jj) {
                   const int x = c.cell.x + i, y = c.cell.y + jj;
-                  if (floorMod(x, stride) != 0) continue;  // the lattice: every stride-th x
+                  if (floorMod(x, stride) != 0 || floorMod(y, stride_y) != 0) continue;
                   const auto it = column_max.find({x, y});
                   if (it != column_max.end()) {
                     EXPECT_LE(it->second, thr - margin) << what << ": missed next to a candidate";
@@ -104,6 +106,8 @@ TEST(ScoreSearch, RefusesABadStrideOrMargin) {
   EXPECT_THROW(L.forwardScores(in, 0.0f, 0, nullptr, ScoreSearch{0, 0.0f}), std::invalid_argument);
   EXPECT_THROW(L.forwardScores(in, 0.0f, 0, nullptr, ScoreSearch{2, -1.0f}), std::invalid_argument);
   EXPECT_THROW(L.forwardScores(in, 0.0f, 0, nullptr, ScoreSearch{2, std::nanf("")}),
+               std::invalid_argument);
+  EXPECT_THROW(L.forwardScores(in, 0.0f, 0, nullptr, ScoreSearch{2, 1.0f, 0}),
                std::invalid_argument);
   EXPECT_TRUE(L.forwardScores(in, 0.0f, 0, nullptr, ScoreSearch{2, 0.5f}).empty());
 }

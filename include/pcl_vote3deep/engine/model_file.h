@@ -22,7 +22,8 @@
 //                                     "size_prior": { "length": { "mean": 3.88, "sd": 0.41 },
 //                                                     "width": {...}, "height": {...} },
 //                                     "heading": "principal_axis" },         (optional)
-//                     "score_search": { "stride": 2, "margin": 1.0 },         (optional)
+//                     "score_search": { "stride": 3, "margin": 1.0,           (optional)
+//                                       "stride_y": 2 },                   (optional: 1)
 //                     "provenance": "<free text, e.g. a JSON string of the training run>" },
 //       "parameter_count": P }
 //   then       uint64    P again (must match the header and the architecture)

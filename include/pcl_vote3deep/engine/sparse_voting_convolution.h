@@ -55,6 +55,11 @@ struct LayerStats {
 struct ScoreSearch {
   int stride = 1;
   float margin = 0.0f;
+  /// The lattice's stride in y as well (1: every y): its columns are those of x = 0 (mod stride)
+  /// and y = 0 (mod stride_y); the second pass covers max(stride, stride_y) - 1 around a
+  /// candidate.  The votes into it stay one run of taps per input column (the taps of one
+  /// residue packed together).
+  int stride_y = 1;
 };
 
 /// What forwardTrain() keeps for backward(): the active input cells (sorted by column), the
@@ -115,7 +120,7 @@ class SparseVotingConvolution {
   /// forward()'s rows.  Output columns that an exact upper bound keeps at or below the threshold
   /// are not computed (see setScoreBound(); stats->cells_scored counts the cells computed);
   /// `search` a coarse-to-fine search (ScoreSearch).  Throws std::invalid_argument for a
-  /// channel out of range, a stride below 1 or a negative or non-finite margin.
+  /// channel out of range, a stride outside [1, 64] or a negative or non-finite margin.
   std::vector<ScoredCell> forwardScores(const SparseFeatureGrid& in, float threshold,
                                         int channel = 0, LayerStats* stats = nullptr,
                                         const ScoreSearch& search = ScoreSearch()) const;
