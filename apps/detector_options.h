@@ -77,16 +77,13 @@ inline const char* const kScoreSearchHelp =
 inline void parseScoreSearch(const std::string& name, const std::string& text,
                              std::map<std::string, ScoreSearch>& searches) {
   const auto eq = text.find('=');
-  const std::vector<double> v =
-      eq == std::string::npos ? std::vector<double>() : parseRealList(name, text.substr(eq + 1));
-  const auto stride = [](double x) { return x == std::floor(x) && x >= 1 && x <= 64; };
-  if (eq == 0 || v.size() < 2 || v.size() > 3 || !stride(v[0]) || !(v[1] >= 0) ||
-      (v.size() == 3 && !stride(v[2])))
-    throw UsageError(name + " '" + text +
-                     "' is not CLASS=STRIDE,MARGIN[,STRIDE_Y] (whole strides in [1, 64], a "
-                     "margin >= 0)");
-  searches[text.substr(0, eq)] = ScoreSearch{static_cast<int>(v[0]), static_cast<float>(v[1]),
-                                             v.size() == 3 ? static_cast<int>(v[2]) : 1};
+  if (eq == 0 || eq == std::string::npos)
+    throw UsageError(name + " '" + text + "' is not CLASS=STRIDE,MARGIN[,STRIDE_Y]");
+  try {
+    searches[text.substr(0, eq)] = pcl_vote3deep::parseScoreSearch(text.substr(eq + 1));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(name + " " + text.substr(0, eq) + ": " + e.what());
+  }
 }
 
 /// The refinement options addRefinementOptions parsed into `r`, those the user gave.

@@ -201,7 +201,8 @@ int run(int argc, char** argv) {
       "orientation count, reported box or refinement\n"
       "usage: vote3deep_model FILE [--set-threshold T] [--set-bins N] [--set-box L,W,H|kitti] "
       "[--set-refinement none|heading|centre|box_fit [--set-size-prior "
-      "LM,LSD,WM,WSD,HM,HSD|kitti]] [--set-heading bin|closeness|principal_axis] -o FILE2 "
+      "LM,LSD,WM,WSD,HM,HSD|kitti]] [--set-heading bin|closeness|principal_axis] "
+      "[--set-score-search STRIDE,MARGIN[,STRIDE_Y]] -o FILE2 "
       "[--note TEXT]]\n"
       "       vote3deep_model FILE --provenance\n"
       "Options");
@@ -287,16 +288,13 @@ int run(int argc, char** argv) {
     m.metadata.orientation_bins = n;
   }
   if (!search_text.empty()) {
-    const std::vector<double> v = app::parseRealList("--set-score-search", search_text);
-    const auto stride = [](double x) { return x == std::floor(x) && x >= 1 && x <= 64; };
-    if (v.size() < 2 || v.size() > 3 || !stride(v[0]) || !(v[1] >= 0 && v[1] <= 1e6) ||
-        (v.size() == 3 && !stride(v[2])))
-      throw app::UsageError("--set-score-search '" + search_text +
-                            "' is not STRIDE,MARGIN[,STRIDE_Y] (whole strides in [1, 64], a "
-                            "margin in [0, 1e6])");
+    ScoreSearch now;
+    try {
+      now = parseScoreSearch(search_text);
+    } catch (const std::invalid_argument& e) {
+      throw app::UsageError(std::string("--set-score-search ") + e.what());
+    }
     const ScoreSearch was = m.metadata.score_search.value_or(ScoreSearch());
-    const ScoreSearch now{static_cast<int>(v[0]), static_cast<float>(v[1]),
-                          v.size() == 3 ? static_cast<int>(v[2]) : 1};
     char text[160];
     std::snprintf(text, sizeof(text), "score_search %d,%g,%d -> %d,%g,%d", was.stride, was.margin,
                   was.stride_y, now.stride, now.margin, now.stride_y);

@@ -148,14 +148,10 @@ int run(int argc, char** argv) {
   if (vm.count("ab-score-search"))
     for (const std::string& t : vm["ab-score-search"].as<std::vector<std::string>>()) {
       const auto eq = t.find('=');
-      const auto comma = t.find(',', eq == std::string::npos ? 0 : eq);
-      if (eq == std::string::npos || eq == 0 || comma == std::string::npos)
+      if (eq == std::string::npos || eq == 0)
         throw std::invalid_argument("--ab-score-search '" + t +
                                     "' is not CLASS=STRIDE,MARGIN[,STRIDE_Y]");
-      const auto comma2 = t.find(',', comma + 1);
-      ab_search[t.substr(0, eq)] =
-          ScoreSearch{std::stoi(t.substr(eq + 1, comma - eq - 1)), std::stof(t.substr(comma + 1)),
-                      comma2 == std::string::npos ? 1 : std::stoi(t.substr(comma2 + 1))};
+      ab_search[t.substr(0, eq)] = parseScoreSearch(t.substr(eq + 1));
     }
 
   std::vector<Model> models;

@@ -92,12 +92,13 @@ void checkMetadata(const ModelMetadata& m, const std::string& who) {
     bad("metadata intensity_scale " + numberText(m.intensity_scale) + " is outside [" +
         numberText(k.min_intensity_scale) + ", " + numberText(k.max_intensity_scale) + "]");
   if (m.refinement) checkRefinement(*m.refinement, who);
-  if (m.score_search && (m.score_search->stride < 1 || m.score_search->stride > 64 ||
-                         m.score_search->stride_y < 1 || m.score_search->stride_y > 64 ||
-                         !(m.score_search->margin >= 0.0f && m.score_search->margin <= 1e6f)))
-    bad("metadata score_search needs strides in [1, 64] and a margin in [0, 1e6] (got " +
-        std::to_string(m.score_search->stride) + ", " + numberText(m.score_search->margin) + ", " +
-        std::to_string(m.score_search->stride_y) + ")");
+  if (m.score_search) {
+    const std::string problem = scoreSearchProblem(*m.score_search);
+    if (!problem.empty()) bad("metadata score_search: " + problem);
+    if (m.score_search->margin > k.max_abs_score_threshold)
+      bad("metadata score_search margin " + numberText(m.score_search->margin) + " is over " +
+          numberText(k.max_abs_score_threshold));
+  }
 }
 
 /// Why parameter value v (index i) is refused, or "" if it is fine.

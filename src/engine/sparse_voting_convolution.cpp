@@ -499,6 +499,50 @@ SparseVotingConvolution::SparseVotingConvolution(int in_channels, int out_channe
   biases_.assign(static_cast<std::size_t>(out_channels), 0.0f);
 }
 
+std::string scoreSearchProblem(const ScoreSearch& search) {
+  if (search.stride >= 1 && search.stride <= 64 && search.stride_y >= 1 && search.stride_y <= 64 &&
+      std::isfinite(search.margin) && search.margin >= 0.0f)
+    return "";
+  return "the score search needs strides in [1, 64] and a finite margin >= 0 (got stride " +
+         std::to_string(search.stride) + ", margin " + std::to_string(search.margin) +
+         ", stride_y " + std::to_string(search.stride_y) + ")";
+}
+
+ScoreSearch parseScoreSearch(const std::string& text) {
+  std::vector<std::string> parts;
+  for (std::size_t a = 0;;) {
+    const std::size_t b = text.find(',', a);
+    parts.push_back(text.substr(a, b == std::string::npos ? std::string::npos : b - a));
+    if (b == std::string::npos) break;
+    a = b + 1;
+  }
+  const auto bad = [&](const std::string& why) {
+    return std::invalid_argument("'" + text + "' is not STRIDE,MARGIN[,STRIDE_Y]: " + why);
+  };
+  if (parts.size() < 2 || parts.size() > 3) throw bad("two or three numbers");
+  const auto number = [&](const std::string& p) {
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(p, &used);
+    } catch (const std::exception&) {
+      throw bad("'" + p + "' is no number");
+    }
+    if (used != p.size()) throw bad("'" + p + "' is no number");
+    return v;
+  };
+  const auto whole = [&](const std::string& p) {
+    const double v = number(p);
+    if (!(v >= 1.0 && v <= 64.0) || v != std::floor(v)) throw bad("strides are whole, 1 to 64");
+    return static_cast<int>(v);
+  };
+  ScoreSearch s{whole(parts[0]), static_cast<float>(number(parts[1])),
+                parts.size() == 3 ? whole(parts[2]) : 1};
+  const std::string problem = scoreSearchProblem(s);
+  if (!problem.empty()) throw bad(problem);
+  return s;
+}
+
 const char* SparseVotingConvolution::kernelName() { return detail::voteKernelName(); }
 void SparseVotingConvolution::forceGenericKernel(bool force) { detail::forceGenericKernel(force); }
 void SparseVotingConvolution::setScoreBound(bool enabled) {
@@ -527,13 +571,9 @@ std::vector<ScoredCell> SparseVotingConvolution::forwardScores(const SparseFeatu
   if (channel < 0 || channel >= out_channels_)
     throw std::invalid_argument("SparseVotingConvolution::forwardScores: channel " +
                                 std::to_string(channel) + " out of range");
-  if (search.stride < 1 || search.stride > 64 || search.stride_y < 1 || search.stride_y > 64 ||
-      !std::isfinite(search.margin) || search.margin < 0.0f)
-    throw std::invalid_argument(
-        "SparseVotingConvolution::forwardScores: the score search needs strides in [1, 64] and "
-        "a finite margin >= 0 (got " +
-        std::to_string(search.stride) + ", " + std::to_string(search.margin) + ", " +
-        std::to_string(search.stride_y) + ")");
+  const std::string problem = scoreSearchProblem(search);
+  if (!problem.empty())
+    throw std::invalid_argument("SparseVotingConvolution::forwardScores: " + problem);
   std::vector<ScoredCell> scores;
   run(in, nullptr, nullptr, &scores, threshold, channel, stats, search);
   return scores;

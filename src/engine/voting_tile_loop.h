@@ -8,6 +8,23 @@
 namespace pcl_vote3deep {
 namespace detail {
 
+/// Calls fn(a, b) for every maximal run [a, b] of taps in [lo, hi] whose output column
+/// cols[-tap] is live (not null): pruned columns take no votes, and every live column's
+/// arithmetic stays as without them.
+template <class Fn>
+inline void forEachLiveRun(int lo, int hi, float* const* cols, Fn&& fn) {
+  for (int a = lo; a <= hi;) {
+    if (!cols[-a]) {
+      ++a;
+      continue;
+    }
+    int b = a;
+    while (b + 1 <= hi && cols[-(b + 1)]) ++b;
+    fn(a, b);
+    a = b + 1;
+  }
+}
+
 /// Calls inner(r0, r1, wp_dx, dy0, dy1, col_row) once per non-empty input column of the window
 /// and kernel tap row dx, with the column's sorted cells [r0, r1): col_row[-dy] is the output
 /// column of tap (dx, dy) for dy in [dy0, dy1], wp_dx the packed weights of tap (dx, 0).  The
@@ -42,34 +59,15 @@ inline void traverseTileColumns(const TileJob& j, Inner&& inner) {
           const float* wp_r =
               j.wp_ys + (static_cast<std::size_t>(dx) * t + r) * j.ys_taps * tap_stride;
           for (int q = q0; q <= q1; ++q) packed[255 - q] = col_row[-(r + q * t)];
-          for (int a = q0; a <= q1;) {
-            if (!cr[-a]) {
-              ++a;
-              continue;
-            }
-            int b = a;
-            while (b + 1 <= q1 && cr[-(b + 1)]) ++b;
-            inner(r0, r1, wp_r, a, b, cr);
-            a = b + 1;
-          }
+          forEachLiveRun(q0, q1, cr, [&](int a, int b) { inner(r0, r1, wp_r, a, b, cr); });
           continue;
         }
         if (!j.pruned) {
           inner(r0, r1, wp_dx, dy0, dy1, col_row);
           continue;
         }
-        // Pruned columns (null) take no votes: the runs of live taps are voted as usual, which
-        // leaves every live column's arithmetic unchanged.
-        for (int a = dy0; a <= dy1;) {
-          if (!col_row[-a]) {
-            ++a;
-            continue;
-          }
-          int b = a;
-          while (b + 1 <= dy1 && col_row[-(b + 1)]) ++b;
-          inner(r0, r1, wp_dx, a, b, col_row);
-          a = b + 1;
-        }
+        forEachLiveRun(dy0, dy1, col_row,
+                       [&](int a, int b) { inner(r0, r1, wp_dx, a, b, col_row); });
       }
     }
   }

@@ -110,6 +110,22 @@ TEST(ScoreSearch, RefusesABadStrideOrMargin) {
   EXPECT_THROW(L.forwardScores(in, 0.0f, 0, nullptr, ScoreSearch{2, 1.0f, 0}),
                std::invalid_argument);
   EXPECT_TRUE(L.forwardScores(in, 0.0f, 0, nullptr, ScoreSearch{2, 0.5f}).empty());
+  EXPECT_EQ(scoreSearchProblem(ScoreSearch{3, 1.0f, 2}), "");
+  EXPECT_NE(scoreSearchProblem(ScoreSearch{3, 1.0f, 0}), "");
+}
+
+TEST(ScoreSearch, ParsesTheCommandLineSpelling) {
+  const ScoreSearch a = parseScoreSearch("3,1,2");
+  EXPECT_EQ(a.stride, 3);
+  EXPECT_FLOAT_EQ(a.margin, 1.0f);
+  EXPECT_EQ(a.stride_y, 2);
+  const ScoreSearch b = parseScoreSearch("2,0.5");
+  EXPECT_EQ(b.stride, 2);
+  EXPECT_FLOAT_EQ(b.margin, 0.5f);
+  EXPECT_EQ(b.stride_y, 1);
+  for (const char* bad : {"3", "3,x", "0,1", "2.5,1", "3,-1", "3,1,2,4", "65,1", "3,1,0", "3,nan",
+                          "3,1e", ""})
+    EXPECT_THROW(parseScoreSearch(bad), std::invalid_argument) << bad;
 }
 
 INSTANTIATE_TEST_SUITE_P(Kernels, ScoreSearchTest, ::testing::Values(false, true),

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "pcl_vote3deep/engine/score_threshold.h"
@@ -61,6 +62,14 @@ struct ScoreSearch {
   /// residue packed together).
   int stride_y = 1;
 };
+
+/// Why `search` is no valid ScoreSearch (a stride outside [1, 64], a margin negative or not
+/// finite), or "" where it is one.
+std::string scoreSearchProblem(const ScoreSearch& search);
+
+/// The ScoreSearch written "STRIDE,MARGIN[,STRIDE_Y]" (whole strides; the command-line and
+/// model-edit spelling).  Throws std::invalid_argument saying what is wrong.
+ScoreSearch parseScoreSearch(const std::string& text);
 
 /// What forwardTrain() keeps for backward(): the active input cells (sorted by column), the
 /// pre-activations of every voted output cell and the map from output rows to voted cells.

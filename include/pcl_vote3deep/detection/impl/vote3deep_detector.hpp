@@ -213,13 +213,9 @@ void Vote3DeepDetector<PointT>::setCropBox(const Eigen::Vector3f& min_pt,
 template <typename PointT>
 void Vote3DeepDetector<PointT>::setScoreSearch(const std::string& class_name,
                                                const ScoreSearch& search) {
-  if (search.stride < 1 || search.stride > 64 || search.stride_y < 1 || search.stride_y > 64 ||
-      !std::isfinite(search.margin) || search.margin < 0.0f)
-    throw std::invalid_argument(
-        "Vote3DeepDetector::setScoreSearch: the strides must lie in [1, 64] and the margin be "
-        "finite and >= 0 (got " +
-        std::to_string(search.stride) + ", " + std::to_string(search.margin) + ", " +
-        std::to_string(search.stride_y) + ")");
+  const std::string problem = scoreSearchProblem(search);
+  if (!problem.empty())
+    throw std::invalid_argument("Vote3DeepDetector::setScoreSearch: " + problem);
   score_searches_[class_name] = search;
 }
 
