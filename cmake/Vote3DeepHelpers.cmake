@@ -42,8 +42,10 @@ function(vote3deep_add_module name)
   target_link_libraries(${tgt} PUBLIC ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS})
   if(M_PRIVATE)
     if(BUILD_SHARED_LIBS)
-      # No development link, no SONAME package: a private library of the tools package.
-      set_target_properties(${tgt} PROPERTIES INSTALL_RPATH "$ORIGIN/..")
+      # No development link, no SONAME package: a private library of the tools package.  It
+      # finds the public modules one folder up and the other private ones (training links
+      # simulation) beside itself.
+      set_target_properties(${tgt} PROPERTIES INSTALL_RPATH "$ORIGIN/..;$ORIGIN")
       install(TARGETS ${tgt} LIBRARY DESTINATION ${VOTE3DEEP_INSTALL_PRIVATE_LIBDIR}
               COMPONENT tools NAMELINK_SKIP)
     endif()
