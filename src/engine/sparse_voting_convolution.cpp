@@ -219,7 +219,8 @@ struct TileScratch {
   std::vector<float*> columns;
   std::vector<float> acc;
   int zlo_in = 0, zt = 0, words = 0, nslots = 0;
-  std::size_t nvoted = 0;
+  std::size_t nvoted = 0;    // voted cells of the live columns
+  std::size_t ndropped = 0;  // voted cells of the columns buildTile's `live` left out
 };
 
 struct TileResult {
@@ -252,9 +253,11 @@ struct Geometry {
   int kx, ky, kz, I, J, K, cin, cout, lanes, T, WX, WY;
 };
 
-/// Builds window, voted masks and zeroed output columns of tile (tx, ty).  Returns false if the
-/// tile has no voted cell.
-bool buildTile(const SortedInput& in, const Geometry& g, int tile_x, int tile_y, TileScratch& s) {
+/// Builds window, voted masks and zeroed output columns of tile (tx, ty); `live`, if set, names
+/// the only output columns that get one (the others stay null, their voted cells counted in
+/// s.ndropped).  Returns false if the tile has no voted cell.
+bool buildTile(const SortedInput& in, const Geometry& g, int tile_x, int tile_y, TileScratch& s,
+               const std::function<bool(int, int)>& live = {}) {
   const int x0 = tile_x * g.T, y0 = tile_y * g.T;
   const std::size_t nwin = static_cast<std::size_t>(g.WX) * g.WY;
   s.window.resize(nwin);
@@ -314,6 +317,7 @@ bool buildTile(const SortedInput& in, const Geometry& g, int tile_x, int tile_y,
   s.offset.resize(ncols);
   s.nslots = 0;
   s.nvoted = 0;
+  s.ndropped = 0;
   // Each voted column gets a dense z array over the span of its own voted cells [lo, hi] (a
   // column near the ground holds a few of the tile's z levels): its pointer is biased so that
   // the kernels index it by (z - zlo_in) * cout as if it spanned the tile's whole z range.  A
@@ -332,6 +336,10 @@ bool buildTile(const SortedInput& in, const Geometry& g, int tile_x, int tile_y,
       hi = k * 64 + 63 - __builtin_clzll(m[k]);
     }
     if (!bits) continue;
+    if (live && !live(x0 + static_cast<int>(c) / g.T, y0 + static_cast<int>(c) % g.T)) {
+      s.ndropped += static_cast<std::size_t>(bits);  // no z array, no votes, not emitted
+      continue;
+    }
     s.slot[c] = s.nslots++;
     s.nvoted += static_cast<std::size_t>(bits);
     const std::size_t first = static_cast<std::size_t>(lo) * g.cout;
@@ -339,7 +347,7 @@ bool buildTile(const SortedInput& in, const Geometry& g, int tile_x, int tile_y,
     s.offset[c] = region - first;
     end = region + static_cast<std::size_t>(hi - lo + 1) * g.cout + pad;
   }
-  if (s.nslots == 0) return false;
+  if (s.nslots == 0 && s.ndropped == 0) return false;
   s.acc.assign(end, 0.0f);
   s.columns.assign(ncols + g.ky + 1, nullptr);
   for (std::size_t c = 0; c < ncols; ++c)
@@ -660,42 +668,30 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
 #pragma omp for schedule(dynamic, 1)
       for (int t = 0; t < nt; ++t) {
         res[t].clear();
-        if (!buildTile(si, g, tiles[t].first, tiles[t].second, s)) continue;
+        if (!buildTile(si, g, tiles[t].first, tiles[t].second, s, live)) continue;
         detail::TileJob job = makeJob(si, g, s, wp.data(), wz.empty() ? nullptr : wz.data());
         TileResult& r = res[t];
+        const std::size_t voted = s.nvoted + s.ndropped;  // the columns left out included
+        if (s.nslots == 0) {                              // every voted column left out by `live`
+          r.voted = voted;
+          continue;
+        }
         if (bound) {
           thread_local detail::ScoreBound::Scratch bs;
-          const std::size_t live = bound->pruneTile(job, s.columns.data(), s.omask.data(), s.words,
+          const std::size_t kept = bound->pruneTile(job, s.columns.data(), s.omask.data(), s.words,
                                                     s.zt, thr, nz_lists, bs);
-          r.scored = live;
-          if (live == 0) {
-            r.voted = s.nvoted;
+          r.scored = kept;
+          if (kept == 0) {
+            r.voted = voted;
             continue;
           }
-          job.pruned = live < s.nvoted;
+          job.pruned = kept < s.nvoted;
         } else {
           r.scored = s.nvoted;
         }
         const int x0 = tiles[t].first * g.T, y0 = tiles[t].second * g.T;
         if (live) {  // the coarse-to-fine score search's columns of this pass (ScoreSearch)
-          std::size_t kept = 0;
-          for (int tx = 0; tx < g.T; ++tx)
-            for (int ty = 0; ty < g.T; ++ty) {
-              const std::size_t c = static_cast<std::size_t>(tx) * g.T + ty;
-              if (s.slot[c] < 0 || !s.columns[c]) continue;
-              if (!live(x0 + tx, y0 + ty)) {
-                s.columns[c] = nullptr;
-                continue;
-              }
-              const std::uint64_t* m = &s.omask[c * s.words];
-              for (int k = 0; k < s.words; ++k) kept += static_cast<std::size_t>(popcount64(m[k]));
-            }
-          r.scored = kept;
-          if (kept == 0) {
-            r.voted = s.nvoted;
-            continue;
-          }
-          job.pruned = true;
+          job.pruned = job.pruned || s.ndropped > 0;
           if (ys) {
             job.y_stride = y_stride;
             job.y_origin = y0;
@@ -707,7 +703,7 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
         const int zbase = s.zlo_in - g.K;
         std::int32_t local = 0;
         if (scores) {
-          r.voted = s.nvoted;  // pruned columns included
+          r.voted = voted;  // pruned columns included
           r.scores.reserve(s.nvoted / 4 + 16);
         } else {
           // Grown, never cleared: every value up to coords.size() * cout is written below.
