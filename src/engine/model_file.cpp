@@ -176,6 +176,19 @@ ModelRefinement refinementFromJson(const json& j) {
   return r;
 }
 
+/// The value of `values` whose name(value) is `name`; throws std::invalid_argument naming
+/// `field`, `what` it should be and the names allowed otherwise.
+template <class E, std::size_t N>
+E parseEnumName(const std::string& name, const std::string& field, const E (&values)[N],
+                const char* (*nameOf)(E), const char* what) {
+  std::string names;
+  for (E v : values) {
+    if (name == nameOf(v)) return v;
+    names += std::string(names.empty() ? "" : ", ") + nameOf(v);
+  }
+  throw std::invalid_argument(field + " \"" + name + "\" is not " + what + " (" + names + ")");
+}
+
 }  // namespace
 
 const char* boxRefinementName(BoxRefinement method) {
@@ -193,12 +206,7 @@ const char* boxRefinementName(BoxRefinement method) {
 }
 
 BoxRefinement parseBoxRefinement(const std::string& name, const std::string& field) {
-  std::string names;
-  for (BoxRefinement r : kRefinements) {
-    if (name == boxRefinementName(r)) return r;
-    names += std::string(names.empty() ? "" : ", ") + boxRefinementName(r);
-  }
-  throw std::invalid_argument(field + " \"" + name + "\" is not a refinement (" + names + ")");
+  return parseEnumName(name, field, kRefinements, boxRefinementName, "a refinement");
 }
 
 const char* headingMethodName(HeadingMethod method) {
@@ -214,12 +222,7 @@ const char* headingMethodName(HeadingMethod method) {
 }
 
 HeadingMethod parseHeadingMethod(const std::string& name, const std::string& field) {
-  std::string names;
-  for (HeadingMethod h : kHeadingMethods) {
-    if (name == headingMethodName(h)) return h;
-    names += std::string(names.empty() ? "" : ", ") + headingMethodName(h);
-  }
-  throw std::invalid_argument(field + " \"" + name + "\" is not a heading method (" + names + ")");
+  return parseEnumName(name, field, kHeadingMethods, headingMethodName, "a heading method");
 }
 
 std::string headingContradiction(const ModelRefinement& r) {

@@ -843,7 +843,8 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
       for (int i = -h; i <= h; ++i)
         for (int j = -h; j <= h; ++j) {
           const int x = c.cell.x + i, y = c.cell.y + j;
-          if (on_lattice(x, y) || fine.insert(packColumn(x, y), 1) != 1) continue;
+          const auto n = static_cast<std::int64_t>(fine.size());
+          if (on_lattice(x, y) || fine.insert(packColumn(x, y), n) != n) continue;  // seen
           fine_tiles.emplace_back(floorDiv(x, g.T), floorDiv(y, g.T));
         }
     std::sort(fine_tiles.begin(), fine_tiles.end());
