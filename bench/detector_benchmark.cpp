@@ -8,6 +8,7 @@
 //   detector_benchmark [--models DIR] [--orientations 1,2,4,8] [--threads 1,2] [--repeats 3]
 //                      [--json FILE] [--memory-frames 1000] [--scans DIR ...] [--max-scans N]
 //                      [--table3 FILE] [--score-bound] [--ab-score-bound]
+//                      [--ab-score-search CLASS=S,M[,SY]] [--ab-shared-first-layer]
 //
 // --scans adds the 360-degree scans of a folder (FrameSource: KITTI layout or plain; frames
 // without a calibration have no camera view and time in the 360 rows only), e.g. the fifty raw
@@ -18,7 +19,8 @@
 // fraction after ReLU; --table3 writes those per-layer figures as the markdown tables of the
 // paper's Table III (docs/results.md).  --score-bound turns the exact score bound on;
 // --ab-score-bound times it against the plain layer in the same process (the detections are
-// checked identical).
+// checked identical); --ab-shared-first-layer likewise times the classes' first layers run
+// separately against shared (Vote3DeepDetector::setShareFirstLayer, on by default).
 //
 // Orientation count 0 is the models' own: N = the largest of their counts, each model on the
 // bins of its own count (Vote3DeepDetector::runsOnBin); its rows say "own".
@@ -125,6 +127,10 @@ int run(int argc, char** argv) {
       "score "
       "search off and on, alternating in this process, and print the ratios and how many "
       "frames' detections it changed")(
+      "ab-shared-first-layer",
+      "then time each frame with the classes' first layers run separately and shared "
+      "(Vote3DeepDetector::setShareFirstLayer), alternating in this process (the detections are "
+      "checked identical), and print the ratios (first layer and whole frame)")(
       "ab-score-bound",
       "then time each frame with the score bound off and on, alternating in this process, and "
       "print the ratios (score layer and whole frame; last thread and orientation count)");
@@ -337,8 +343,10 @@ int run(int argc, char** argv) {
 
   // Same-process A/B runs: `set(det, on)` switches the setting, alternating per frame; exact
   // settings must leave every detection unchanged, others count the frames they change.
+  // `first`: report each class's first layer instead of its score layer.
   const auto ab = [&](const char* what, bool exact,
-                      const std::function<void(Vote3DeepDetector<pcl::PointXYZI>&, bool)>& set) {
+                      const std::function<void(Vote3DeepDetector<pcl::PointXYZI>&, bool)>& set,
+                      bool first = false) {
     std::printf(
         "%s A/B (same process, alternating, min of %d runs per frame and setting; "
         "%d thread(s)): median over frames of on / off\n",
@@ -367,7 +375,7 @@ int run(int argc, char** argv) {
             const DetectionTiming& tm = det.getLastTiming();
             best_total[on] = std::min(best_total[on], tm.total_ms);
             for (const auto& [c, st] : tm.layer_stats) {
-              const double ms = st.empty() ? 0.0 : 1e3 * st.back().seconds;
+              const double ms = st.empty() ? 0.0 : 1e3 * (first ? st.front() : st.back()).seconds;
               auto it = best_layer[on].find(c);
               if (it == best_layer[on].end() || ms < it->second) best_layer[on][c] = ms;
             }
@@ -392,8 +400,8 @@ int run(int argc, char** argv) {
                   camera ? "camera" : "360", total_ratio.size(), changed, median(total_ratio),
                   median(total_on));
       for (const auto& [c, v] : layer_ratio)
-        std::printf("  %s score layer %.3f (%.1f ms on)", c.c_str(), median(v),
-                    median(layer_on[c]));
+        std::printf("  %s %s layer %.3f (%.1f ms on)", c.c_str(), first ? "first" : "score",
+                    median(v), median(layer_on[c]));
       std::printf("\n");
     }
   };
@@ -401,6 +409,10 @@ int run(int argc, char** argv) {
     ab("score bound", true, [&](Vote3DeepDetector<pcl::PointXYZI>&, bool on) {
       SparseVotingConvolution::setScoreBound(on || vm.count("score-bound") > 0);
     });
+  if (vm.count("ab-shared-first-layer"))
+    ab(
+        "shared first layer", true,
+        [&](Vote3DeepDetector<pcl::PointXYZI>& det, bool on) { det.setShareFirstLayer(on); }, true);
   if (!ab_search.empty())
     ab("score search", false, [&](Vote3DeepDetector<pcl::PointXYZI>& det, bool on) {
       for (const auto& [c, s] : ab_search) det.setScoreSearch(c, on ? s : ScoreSearch());

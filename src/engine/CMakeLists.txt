@@ -6,6 +6,7 @@ set(VOTE3DEEP_ENGINE_SOURCES
   score_bound.cpp
   voting_kernels_generic.cpp
   network.cpp
+  shared_first_layer.cpp
   model_description.cpp
   paper_models.cpp
   model_file.cpp

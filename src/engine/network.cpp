@@ -176,6 +176,27 @@ std::vector<ScoredCell> Network::forwardScores(const SparseFeatureGrid& in, floa
   return layers_.back().forwardScores(*cur, threshold, 0, stats ? &stats->back() : nullptr, search);
 }
 
+std::vector<ScoredCell> Network::forwardScoresAfterFirst(const SparseFeatureGrid& hidden,
+                                                         InputMaps maps, float threshold,
+                                                         std::vector<LayerStats>* stats,
+                                                         const ScoreSearch& search) const {
+  if (layers_.size() < 2)
+    throw std::logic_error("Network::forwardScoresAfterFirst: the network has one layer");
+  if (stats) stats->assign(layers_.size(), LayerStats());
+  if (layers_.size() == 2)
+    return layers_[1].forwardScores(hidden, maps, threshold, 0, stats ? &(*stats)[1] : nullptr,
+                                    search);
+  SparseFeatureGrid a, b;
+  layers_[1].forward(hidden, maps, a, stats ? &(*stats)[1] : nullptr);
+  const SparseFeatureGrid* cur = &a;
+  for (std::size_t i = 2; i + 1 < layers_.size(); ++i) {
+    SparseFeatureGrid& dst = (i % 2 == 0) ? b : a;
+    layers_[i].forward(*cur, dst, stats ? &(*stats)[i] : nullptr);
+    cur = &dst;
+  }
+  return layers_.back().forwardScores(*cur, threshold, 0, stats ? &stats->back() : nullptr, search);
+}
+
 const SparseFeatureGrid& Network::forwardTrain(const SparseFeatureGrid& in, NetworkCache& cache,
                                                std::vector<LayerStats>* stats) const {
   if (stats) stats->assign(layers_.size(), LayerStats());

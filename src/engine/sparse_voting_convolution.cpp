@@ -99,19 +99,20 @@ struct SortedInput {
     return static_cast<std::int32_t>(hash.find(packColumn(x, y)));
   }
 
-  /// Builds from n cells (coords[i], features feat + i * cin); cells with all-zero features
+  /// Builds from n cells (coords[i], features feat + i * row_stride, cin of them: a slice of
+  /// wider rows where row_stride > cin); cells with all-zero features
   /// are skipped.  rows[k] is the input row of sorted cell k.  The dense features f are built
   /// when `dense_features`, the flat non-zero lists when `nonzero_lists` (each kernel reads one
   /// of them; the other would be written for nothing).  `nonzero` is counted either way.
   void build(const CellCoord* cc, const float* feat, std::size_t n, int channels,
-             bool dense_features = true, bool nonzero_lists = true) {
+             std::size_t row_stride, bool dense_features = true, bool nonzero_lists = true) {
     cin = channels;
     // Branch-free (a cell's zero pattern is unpredictable): every cell is written, the count
     // advances for active ones.
     active.resize(n);
     std::size_t na = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      const float* h = feat + i * static_cast<std::size_t>(cin);
+      const float* h = feat + i * row_stride;
       bool nz = false;
       for (int c = 0; c < cin; ++c) nz |= h[c] != 0.0f;
       active[na] = static_cast<std::int32_t>(i);
@@ -192,7 +193,7 @@ struct SortedInput {
       coords[k] = cc[i];
       z[k] = cc[i].z;
       rows[k] = i;
-      const float* src = feat + static_cast<std::size_t>(i) * cin;
+      const float* src = feat + static_cast<std::size_t>(i) * row_stride;
       if (dense_features) std::copy(src, src + cin, &f[k * cin]);
       if (nonzero_lists) {
         for (int c = 0; c < cin; ++c) {
@@ -558,6 +559,12 @@ void SparseVotingConvolution::setScoreBound(bool enabled) {
 }
 bool SparseVotingConvolution::scoreBound() { return scoreBoundEnabled(); }
 
+bool SparseVotingConvolution::shortVotes() const {
+  const int lanes = kernel_.z * out_channels_;
+  return detail::shortVoteKernel(detail::paddedLanes(lanes), lanes) !=
+         detail::ShortVoteKernel::kNone;
+}
+
 void SparseVotingConvolution::clampBiases() {
   for (float& b : biases_) b = std::min(b, 0.0f);
 }
@@ -565,6 +572,11 @@ void SparseVotingConvolution::clampBiases() {
 void SparseVotingConvolution::forward(const SparseFeatureGrid& in, SparseFeatureGrid& out,
                                       LayerStats* stats) const {
   run(in, &out, nullptr, nullptr, 0.0f, 0, stats);
+}
+
+void SparseVotingConvolution::forward(const SparseFeatureGrid& in, InputMaps maps,
+                                      SparseFeatureGrid& out, LayerStats* stats) const {
+  run(in, &out, nullptr, nullptr, 0.0f, 0, stats, ScoreSearch(), &maps);
 }
 
 void SparseVotingConvolution::forwardTrain(const SparseFeatureGrid& in, SparseFeatureGrid& out,
@@ -587,15 +599,37 @@ std::vector<ScoredCell> SparseVotingConvolution::forwardScores(const SparseFeatu
   return scores;
 }
 
+std::vector<ScoredCell> SparseVotingConvolution::forwardScores(const SparseFeatureGrid& in,
+                                                               InputMaps maps, float threshold,
+                                                               int channel, LayerStats* stats,
+                                                               const ScoreSearch& search) const {
+  if (channel < 0 || channel >= out_channels_)
+    throw std::invalid_argument("SparseVotingConvolution::forwardScores: channel " +
+                                std::to_string(channel) + " out of range");
+  const std::string problem = scoreSearchProblem(search);
+  if (!problem.empty())
+    throw std::invalid_argument("SparseVotingConvolution::forwardScores: " + problem);
+  std::vector<ScoredCell> scores;
+  run(in, nullptr, nullptr, &scores, threshold, channel, stats, search, &maps);
+  return scores;
+}
+
 void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid* out,
                                   LayerCache* cache, std::vector<ScoredCell>* scores,
                                   float threshold, int channel, LayerStats* stats,
-                                  const ScoreSearch& search) const {
+                                  const ScoreSearch& search, const InputMaps* maps) const {
   const double t0 = omp_get_wtime();
-  if (in.channels() != in_channels_)
+  if (maps) {
+    if (maps->first < 0 || maps->first > in.channels() - in_channels_)
+      throw std::invalid_argument(
+          "SparseVotingConvolution::forward: maps [" + std::to_string(maps->first) + ", " +
+          std::to_string(static_cast<long>(maps->first) + in_channels_) +
+          ") do not lie within the input's " + std::to_string(in.channels()) + " channels");
+  } else if (in.channels() != in_channels_) {
     throw std::invalid_argument("SparseVotingConvolution::forward: input has " +
                                 std::to_string(in.channels()) + " channels, layer expects " +
                                 std::to_string(in_channels_));
+  }
   if (weights_.size() !=
           static_cast<std::size_t>(kernel_.volume()) * in_channels_ * out_channels_ ||
       biases_.size() != static_cast<std::size_t>(out_channels_))
@@ -607,8 +641,9 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
   SortedInput& si = si_pool;
   const detail::VoteTileFn vote = detail::selectVoteTile();
   const bool nz_lists = detail::readsNonzeroLists(vote, kernel_.z * out_channels_);
-  si.build(in.coords().data(), in.row(0), in.size(), in_channels_, !nz_lists || cache != nullptr,
-           nz_lists);
+  const float* feat = in.size() ? in.row(0) + (maps ? maps->first : 0) : nullptr;
+  si.build(in.coords().data(), feat, in.size(), in_channels_,
+           static_cast<std::size_t>(in.channels()), !nz_lists || cache != nullptr, nz_lists);
   if (!si.coords.empty() && (std::max(-si.xmin, si.xmax) + kernel_.x / 2 > kMaxCellCoord ||
                              std::max(-si.ymin, si.ymax) + kernel_.y / 2 > kMaxCellCoord ||
                              std::max(-si.zmin, si.zmax) + kernel_.z / 2 > kMaxCellCoord))
@@ -905,8 +940,8 @@ void SparseVotingConvolution::backward(const LayerCache& cache, const std::vecto
 
   SortedInput si;
   // backTileGeneric() reads the dense features only.
-  si.build(cache.in_coords.data(), cache.in_features.data(), cache.in_coords.size(), cin, true,
-           false);
+  si.build(cache.in_coords.data(), cache.in_features.data(), cache.in_coords.size(), cin,
+           static_cast<std::size_t>(cin), true, false);
   if (si.coords.size() != cache.cells_in)
     throw std::invalid_argument("SparseVotingConvolution::backward: corrupt cache");
   const Geometry g = Impl::geometry(*this, si);

@@ -439,3 +439,47 @@ TEST(Vote3DeepDetector, ScoreSearchComesFromTheModelAndKeepsTheDetections) {
   EXPECT_THROW(det.setScoreSearch("Car", ScoreSearch{2, -0.5f}), std::invalid_argument);
   EXPECT_THROW(det.setScoreSearch("Car", ScoreSearch{2, 1.0f, 65}), std::invalid_argument);
 }
+
+TEST(Vote3DeepDetector, SharedFirstLayerKeepsEveryDetectionAndStatistic) {
+  // The three bundled models on a real 360-degree frame at threshold -1 (many detections):
+  // their first layers run shared (the default) or each alone give the same detections,
+  // bitwise, and the same per-layer statistics; the car and pedestrian share bin 1, all three
+  // bin 0.
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
+  loadPointCloud(kSample + "/velodyne/000000.bin", *cloud);
+  std::vector<Model> models;
+  for (const char* name : {"car", "pedestrian", "cyclist"})
+    models.push_back(loadModel(std::string(VOTE3DEEP_DATA_DIR) + "/models/" + name + ".v3dmodel"));
+  for (const int threads : {1, 2}) {
+    Vote3DeepDetector<pcl::PointXYZI> det;
+    det.setModels(models);
+    det.setNumThreads(threads);
+    for (const char* c : {"Car", "Pedestrian", "Cyclist"}) det.setScoreThreshold(c, -1.0f);
+    EXPECT_TRUE(det.getShareFirstLayer());
+    const std::vector<Detection> shared = run(det, cloud);
+    const DetectionTiming with = det.getLastTiming();
+    det.setShareFirstLayer(false);
+    const std::vector<Detection> alone = run(det, cloud);
+    const DetectionTiming without = det.getLastTiming();
+    EXPECT_GT(with.shared_first_layer_ms, 0.0);
+    EXPECT_EQ(without.shared_first_layer_ms, 0.0);
+    ASSERT_GT(alone.size(), 20u);
+    ASSERT_EQ(shared.size(), alone.size());
+    for (std::size_t i = 0; i < alone.size(); ++i) {
+      EXPECT_EQ(shared[i].class_name, alone[i].class_name);
+      EXPECT_EQ(shared[i].score, alone[i].score);
+      EXPECT_EQ(shared[i].box.bottom_center, alone[i].box.bottom_center);
+      EXPECT_EQ(shared[i].box.yaw, alone[i].box.yaw);
+    }
+    for (const auto& [cls, layers] : without.layer_stats) {
+      const std::vector<LayerStats>& s = with.layer_stats.at(cls);
+      ASSERT_EQ(s.size(), layers.size()) << cls;
+      for (std::size_t l = 0; l < layers.size(); ++l) {
+        EXPECT_EQ(s[l].cells_in, layers[l].cells_in) << cls << " layer " << l;
+        EXPECT_EQ(s[l].cells_voted, layers[l].cells_voted) << cls << " layer " << l;
+        EXPECT_EQ(s[l].cells_out, layers[l].cells_out) << cls << " layer " << l;
+        EXPECT_DOUBLE_EQ(s[l].fraction_nonzero, layers[l].fraction_nonzero) << cls;
+      }
+    }
+  }
+}

@@ -1,6 +1,7 @@
 # Engine tests: the whole suite runs in a few seconds.
 vote3deep_add_gtest(test_engine
   SOURCES test_sparse_voting_convolution.cpp test_score_bound.cpp test_score_search.cpp test_gradients.cpp
+          test_shared_first_layer.cpp
           test_network.cpp
           test_model_file.cpp test_bundled_model_directory.cpp
   LIBS pcl_vote3deep_engine pcl_vote3deep_training nlohmann_json::nlohmann_json)

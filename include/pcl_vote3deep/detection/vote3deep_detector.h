@@ -59,14 +59,17 @@ namespace pcl_vote3deep {
 
 /// Where the time of the last detect() went, and how sparse the networks ran.
 struct DetectionTiming {
-  double crop_ms = 0;                      ///< cropping to the crop volume
-  double features_ms = 0;                  ///< discretisation + features, all orientations
-  std::map<std::string, double> class_ms;  ///< network time per class, all orientations
-  double nms_ms = 0;                       ///< NMS and refinements
-  double total_ms = 0;                     ///< wall time of detect()
-  std::size_t input_points = 0;            ///< points after cropping
-  std::size_t occupied_cells = 0;          ///< cells of the feature grid, summed over orientations
-  std::size_t candidates = 0;              ///< cells above threshold before NMS
+  double crop_ms = 0;      ///< cropping to the crop volume
+  double features_ms = 0;  ///< discretisation + features, all orientations
+  /// Network time per class, all orientations; a first layer run shared by several classes
+  /// (Vote3DeepDetector::setShareFirstLayer) counts for each in proportion to its maps.
+  std::map<std::string, double> class_ms;
+  double shared_first_layer_ms = 0;  ///< the shared first layers' time (within class_ms)
+  double nms_ms = 0;                 ///< NMS and refinements
+  double total_ms = 0;               ///< wall time of detect()
+  std::size_t input_points = 0;      ///< points after cropping
+  std::size_t occupied_cells = 0;    ///< cells of the feature grid, summed over orientations
+  std::size_t candidates = 0;        ///< cells above threshold before NMS
   /// Per class, per layer: output cells and non-zero fraction, summed (cells) / averaged
   /// (sparsity) over the orientations.
   std::map<std::string, std::vector<LayerStats>> layer_stats;
@@ -300,6 +303,13 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   void setParallelism(Parallelism p) { parallelism_ = p; }
   Parallelism getParallelism() const { return parallelism_; }
 
+  /// Whether the models that run on one orientation and share a first layer's shape (kernel,
+  /// input channels, ReLU; the bundled three: 3x3x3, 6 features) run their first layers as one
+  /// (SharedFirstLayer): the same detections, bitwise, in less time.  On by default;
+  /// detector_benchmark --ab-shared-first-layer times both.
+  void setShareFirstLayer(bool share) { share_first_layer_ = share; }
+  bool getShareFirstLayer() const { return share_first_layer_; }
+
   /// Runs the detector on the input cloud.  Throws std::runtime_error (naming the class) if no
   /// cloud or no model is set or another detect() of this detector is running (one detector per
   /// thread), pcl::BadArgumentException for indices outside the cloud.  Any cloud gives a defined
@@ -364,6 +374,7 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
       box_fit_{{}, 0.4f, 0.3f};
   float principal_axis_top_ = 0.9f;  ///< setPrincipalAxisHeading's top
   Parallelism parallelism_ = Parallelism::kOrientations;
+  bool share_first_layer_ = true;
   DetectionTiming timing_;
   /// The cloud and indices of the running detect(), fixed at its start: a setInputCloud from
   /// elsewhere during a run does not change what the run reads.

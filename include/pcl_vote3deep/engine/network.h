@@ -128,6 +128,16 @@ class Network {
                                         std::vector<LayerStats>* stats = nullptr,
                                         const ScoreSearch& search = ScoreSearch()) const;
 
+  /// forwardScores() from layer 1 on, for a network whose first layer ran shared with others
+  /// (SharedFirstLayer): `hidden` holds layer 0's output, this network's maps at `maps`.  The
+  /// scores are bitwise those of forwardScores() on layer 0's input.  stats, if given, gets one
+  /// entry per layer, entry 0 left empty (SharedFirstLayer::layerStats() fills it).  Throws
+  /// std::logic_error for a one-layer network.
+  std::vector<ScoredCell> forwardScoresAfterFirst(const SparseFeatureGrid& hidden, InputMaps maps,
+                                                  float threshold,
+                                                  std::vector<LayerStats>* stats = nullptr,
+                                                  const ScoreSearch& search = ScoreSearch()) const;
+
   /// Forward pass for training: fills cache (returns cache.output).
   const SparseFeatureGrid& forwardTrain(const SparseFeatureGrid& in, NetworkCache& cache,
                                         std::vector<LayerStats>* stats = nullptr) const;

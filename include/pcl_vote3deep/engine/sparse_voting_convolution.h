@@ -63,6 +63,13 @@ struct ScoreSearch {
   int stride_y = 1;
 };
 
+/// Which maps of a wider input grid a layer reads: maps [first, first + inChannels()) of every
+/// row (one network's maps in the output of a SharedFirstLayer).  Rows whose maps there are all
+/// zero cast no votes, as all-zero rows of a grid of the layer's own width.
+struct InputMaps {
+  int first = 0;
+};
+
 /// Why `search` is no valid ScoreSearch (a stride outside [1, 64], a margin negative or not
 /// finite), or "" where it is one.
 std::string scoreSearchProblem(const ScoreSearch& search);
@@ -104,6 +111,10 @@ class SparseVotingConvolution {
   const KernelSize& kernel() const { return kernel_; }
   bool relu() const { return relu_; }
   std::size_t weightCount() const { return weights_.size(); }
+  /// True if the layer's votes are short (kz * Cout <= 13 lanes, e.g. a 1-map score layer): the
+  /// AVX-512 kernel then sums them through the non-zero input features, grouped otherwise than
+  /// the long votes of a wider layer of the same kernel (SharedFirstLayer needs long ones).
+  bool shortVotes() const;
 
   std::vector<float>& weights() { return weights_; }
   const std::vector<float>& weights() const { return weights_; }
@@ -117,6 +128,11 @@ class SparseVotingConvolution {
   /// are bitwise identical for any thread count.  Input cells whose feature vector is all zero
   /// cast no votes.  Throws std::invalid_argument if in.channels() != inChannels().
   void forward(const SparseFeatureGrid& in, SparseFeatureGrid& out,
+               LayerStats* stats = nullptr) const;
+  /// forward() reading only the maps `maps` of a wider grid: the same output, bitwise, as
+  /// forward() on a grid of those maps alone.  Throws std::invalid_argument if they do not lie
+  /// within in.channels().
+  void forward(const SparseFeatureGrid& in, InputMaps maps, SparseFeatureGrid& out,
                LayerStats* stats = nullptr) const;
 
   /// Forward pass that also fills cache for backward().
@@ -132,6 +148,11 @@ class SparseVotingConvolution {
   /// channel out of range, a stride outside [1, 64] or a negative or non-finite margin.
   std::vector<ScoredCell> forwardScores(const SparseFeatureGrid& in, float threshold,
                                         int channel = 0, LayerStats* stats = nullptr,
+                                        const ScoreSearch& search = ScoreSearch()) const;
+  /// forwardScores() reading only the maps `maps` of a wider grid (as forward(in, maps, ...)).
+  std::vector<ScoredCell> forwardScores(const SparseFeatureGrid& in, InputMaps maps,
+                                        float threshold, int channel = 0,
+                                        LayerStats* stats = nullptr,
                                         const ScoreSearch& search = ScoreSearch()) const;
 
   /// Backward pass for the forwardTrain() that produced cache.  grad_out holds dLoss/dh for the
@@ -182,7 +203,7 @@ class SparseVotingConvolution {
   struct Impl;
   void run(const SparseFeatureGrid& in, SparseFeatureGrid* out, LayerCache* cache,
            std::vector<ScoredCell>* scores, float threshold, int channel, LayerStats* stats,
-           const ScoreSearch& search = ScoreSearch()) const;
+           const ScoreSearch& search = ScoreSearch(), const InputMaps* maps = nullptr) const;
 
   int in_channels_, out_channels_;
   KernelSize kernel_;

@@ -15,6 +15,7 @@
 #include "pcl_vote3deep/detection/intensity_scale.h"
 #include "pcl_vote3deep/detection/score_local_maxima.h"
 #include "pcl_vote3deep/detection/vote3deep_detector.h"
+#include "pcl_vote3deep/engine/shared_first_layer.h"
 #include "pcl_vote3deep/exports.h"
 #include "pcl_vote3deep/features/voxel_feature_estimation.h"
 
@@ -530,6 +531,17 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
     std::vector<char> ran;                       // per model: its network ran in this pass
     std::size_t cells = 0;
     SparseFeatureGrid grid;  // the pass's features, freed once its networks ran
+    // The first layers its models share (SharedFirstLayer), one group per compatible set of
+    // two or more; shared_of: per model, its group or -1.
+    struct Shared {
+      std::unique_ptr<SharedFirstLayer> layer;
+      std::vector<std::size_t> models;  // the layer's network order
+      SparseFeatureGrid out;            // freed with the grid
+      LayerStats stats;
+    };
+    std::vector<Shared> shared;
+    std::vector<int> shared_of;
+    double shared_ms = 0;
   };
   std::vector<PassResult> passes(static_cast<std::size_t>(n_bins) * cell_sizes.size());
   const int threads = num_threads_ > 0 ? num_threads_ : omp_get_max_threads();
@@ -552,6 +564,30 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
           runsOnBin(mi, p % n_bins))
         pass_models[static_cast<std::size_t>(p)].push_back(mi);
     n_tasks_total += pass_models[static_cast<std::size_t>(p)].size();
+    r.shared_of.assign(models_.size(), -1);
+    if (!share_first_layer_) continue;
+    std::vector<std::vector<std::size_t>> groups;
+    for (const std::size_t mi : pass_models[static_cast<std::size_t>(p)]) {
+      auto g = std::find_if(groups.begin(), groups.end(), [&](const std::vector<std::size_t>& x) {
+        return SharedFirstLayer::compatible(*models_[x.front()].network, *models_[mi].network);
+      });
+      if (g == groups.end())
+        groups.push_back({mi});
+      else
+        g->push_back(mi);
+    }
+    for (const std::vector<std::size_t>& g : groups) {
+      if (g.size() < 2) continue;
+      typename PassResult::Shared sh;
+      std::vector<const Network*> nets;
+      for (const std::size_t mi : g) {
+        nets.push_back(models_[mi].network.get());
+        r.shared_of[mi] = static_cast<int>(r.shared.size());
+      }
+      sh.layer = std::make_unique<SharedFirstLayer>(nets);
+      sh.models = g;
+      r.shared.push_back(std::move(sh));
+    }
   }
   std::vector<double> work(models_.size(), 0.0);
   for (std::size_t mi = 0; mi < models_.size(); ++mi) {
@@ -578,6 +614,11 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
     std::stable_sort(tasks.begin(), tasks.end(),
                      [&](const auto& a, const auto& b) { return work[a.second] > work[b.second]; });
     const int n_tasks = static_cast<int>(tasks.size());
+    std::vector<std::pair<int, std::size_t>> shared_tasks;  // (pass, group)
+    for (int p = p0; p < p1; ++p)
+      for (std::size_t g = 0; g < passes[static_cast<std::size_t>(p)].shared.size(); ++g)
+        shared_tasks.emplace_back(p, g);
+    const int n_shared = static_cast<int>(shared_tasks.size());
 #pragma omp parallel num_threads(threads) if (outer)
     {
 #pragma omp for schedule(dynamic, 1)
@@ -599,6 +640,19 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
         }
       }
 #pragma omp for schedule(dynamic, 1)
+      for (int t = 0; t < n_shared; ++t) {
+        try {
+          PassResult& r =
+              passes[static_cast<std::size_t>(shared_tasks[static_cast<std::size_t>(t)].first)];
+          typename PassResult::Shared& sh =
+              r.shared[shared_tasks[static_cast<std::size_t>(t)].second];
+          if (!r.grid.empty()) sh.layer->forward(r.grid, sh.out, &sh.stats);
+        } catch (...) {
+#pragma omp critical(vote3deep_detector_failure)
+          if (!failure) failure = std::current_exception();
+        }
+      }
+#pragma omp for schedule(dynamic, 1)
       for (int t = 0; t < n_tasks; ++t) {
         try {
           const int p = tasks[static_cast<std::size_t>(t)].first;
@@ -610,9 +664,21 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
           r.ran[mi] = 1;
           auto tc = std::chrono::steady_clock::now();
           std::vector<ScoredCell> cells;
-          if (!grid.empty())
+          const int sg = r.shared_of[mi];
+          double shared_ms = 0.0;  // this model's part of a shared first layer
+          if (!grid.empty() && sg >= 0) {
+            const typename PassResult::Shared& sh = r.shared[static_cast<std::size_t>(sg)];
+            const std::size_t pos = static_cast<std::size_t>(
+                std::find(sh.models.begin(), sh.models.end(), mi) - sh.models.begin());
+            cells = m.network->forwardScoresAfterFirst(
+                sh.out, sh.layer->maps(pos), getScoreThreshold(m.metadata.class_name), &r.stats[mi],
+                getScoreSearch(m.metadata.class_name));
+            r.stats[mi][0] = sh.layer->layerStats(pos, sh.stats, r.stats[mi][1]);
+            shared_ms = r.stats[mi][0].seconds * 1e3;
+          } else if (!grid.empty()) {
             cells = m.network->forwardScores(grid, getScoreThreshold(m.metadata.class_name),
                                              &r.stats[mi], getScoreSearch(m.metadata.class_name));
+          }
           cells = scoreLocalMaxima(cells);
           if (cells.size() > detail::kMaxCandidatesPerPass) {
             std::nth_element(
@@ -631,14 +697,21 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
                                             heading);
             r.candidates[mi].push_back(std::move(d));
           }
-          r.class_ms[mi] = detail::msSince(tc);
+          r.class_ms[mi] = detail::msSince(tc) + shared_ms;
         } catch (...) {
 #pragma omp critical(vote3deep_detector_failure)
           if (!failure) failure = std::current_exception();
         }
       }
     }
-    for (int p = p0; p < p1; ++p) passes[static_cast<std::size_t>(p)].grid = SparseFeatureGrid();
+    for (int p = p0; p < p1; ++p) {
+      PassResult& r = passes[static_cast<std::size_t>(p)];
+      r.grid = SparseFeatureGrid();
+      for (typename PassResult::Shared& sh : r.shared) {
+        r.shared_ms += sh.stats.seconds * 1e3;
+        sh.out = SparseFeatureGrid();
+      }
+    }
   }
   if (!outer) omp_set_num_threads(saved_threads);
   if (failure) {
@@ -653,6 +726,7 @@ void Vote3DeepDetector<PointT>::detect(std::vector<Detection>& detections) {
     for (std::size_t mi = 0; mi < r.ran.size(); ++mi) model_passes[mi] += r.ran[mi];
   for (const PassResult& r : passes) {
     timing_.features_ms += r.features_ms;
+    timing_.shared_first_layer_ms += r.shared_ms;
     timing_.occupied_cells += r.cells;
     for (std::size_t mi = 0; mi < models_.size(); ++mi) {
       if (mi >= r.class_ms.size()) continue;
