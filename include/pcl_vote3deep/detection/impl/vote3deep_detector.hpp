@@ -346,61 +346,79 @@ void Vote3DeepDetector<PointT>::refineBoxes(std::vector<Detection>& detections,
   search.half_width = 0.5 * bins.width();
   const Eigen::Vector2f sensor = run_cloud_->sensor_origin_.template head<2>();
   const GroundRing ring;
-  std::vector<Eigen::Vector2f> pts;
-  std::vector<Eigen::Vector3f> pts3;
-  std::vector<float> heights;
   BoxFitOptions fit;
   fit.heading = search;
   // The heading on the points low on the car (its roof and windows fill the footprint and blur
   // the L), and the length on whichever axis of the L fits better (docs/detection.md, "Box fit").
   fit.heading_band = kBoxFitHeadingBand;
   fit.quarter_turn = true;
-  for (Detection& d : detections) {
-    OrientedBox& b = d.box;
-    const auto prior = box_fit_priors_.find(d.class_name);
-    if (box_fit_.applies(d.class_name) && sensor.allFinite() && prior != box_fit_priors_.end()) {
-      // The ground first: the window's clearance is above it, so the road stays out.
-      ringHeights(b, ring, kept, heights);
-      const std::optional<float> ground = groundHeight(heights, ring.min_points);
-      if (ground) b.bottom_center.z() = *ground;
-      footprintPoints(b, box_fit_.margin, box_fit_.clearance, box_fit_.margin, kept, pts3);
-      b = fitBox(pts3, b, sensor, ground, prior->second, fit);
-    } else if (principal_axis_.applies(d.class_name)) {
-      // The window stands on the local ground (the box keeps its bottom: that is the centre
-      // refinement's) and is the square of the box's longer side and the disc it reaches,
-      // whatever the heading: a crossing object's points lie across the bin's box.
-      OrientedBox window = b;
-      ringHeights(b, ring, kept, heights);
-      if (const auto ground = groundHeight(heights, ring.min_points))
-        window.bottom_center.z() = *ground;
-      window.length = window.width = std::max(b.length, b.width);
-      window.height = principal_axis_top_;
-      footprintPoints(window, principal_axis_.margin, principal_axis_.clearance, kept, pts);
-      // Relative to the box centre (the floats' precision), as for the closeness search.
-      const float reach = 0.5f * window.length + principal_axis_.margin;
-      std::size_t n_in = 0;
-      for (const Eigen::Vector2f& p : pts) {
-        const Eigen::Vector2f q = p - b.bottom_center.head<2>();
-        if (q.squaredNorm() <= reach * reach) pts[n_in++] = q;
+  // Each detection's refinement reads the cloud and writes its own box only: the detections
+  // go on the threads (the same boxes for any thread count).
+  const int threads = num_threads_ > 0 ? num_threads_ : omp_get_max_threads();
+  const int n = static_cast<int>(detections.size());
+  std::exception_ptr failure;
+#pragma omp parallel num_threads(threads) if (threads > 1 && n > 1)
+  {
+    std::vector<Eigen::Vector2f> pts;
+    std::vector<Eigen::Vector3f> pts3;
+    std::vector<float> heights;
+#pragma omp for schedule(dynamic, 1)
+    for (int i = 0; i < n; ++i) {
+      try {
+        Detection& d = detections[static_cast<std::size_t>(i)];
+        OrientedBox& b = d.box;
+        const auto prior = box_fit_priors_.find(d.class_name);
+        if (box_fit_.applies(d.class_name) && sensor.allFinite() &&
+            prior != box_fit_priors_.end()) {
+          // The ground first: the window's clearance is above it, so the road stays out.
+          ringHeights(b, ring, kept, heights);
+          const std::optional<float> ground = groundHeight(heights, ring.min_points);
+          if (ground) b.bottom_center.z() = *ground;
+          footprintPoints(b, box_fit_.margin, box_fit_.clearance, box_fit_.margin, kept, pts3);
+          b = fitBox(pts3, b, sensor, ground, prior->second, fit);
+        } else if (principal_axis_.applies(d.class_name)) {
+          // The window stands on the local ground (the box keeps its bottom: that is the centre
+          // refinement's) and is the square of the box's longer side and the disc it reaches,
+          // whatever the heading: a crossing object's points lie across the bin's box.
+          OrientedBox window = b;
+          ringHeights(b, ring, kept, heights);
+          if (const auto ground = groundHeight(heights, ring.min_points))
+            window.bottom_center.z() = *ground;
+          window.length = window.width = std::max(b.length, b.width);
+          window.height = principal_axis_top_;
+          footprintPoints(window, principal_axis_.margin, principal_axis_.clearance, kept, pts);
+          // Relative to the box centre (the floats' precision), as for the closeness search.
+          const float reach = 0.5f * window.length + principal_axis_.margin;
+          std::size_t n_in = 0;
+          for (const Eigen::Vector2f& p : pts) {
+            const Eigen::Vector2f q = p - b.bottom_center.head<2>();
+            if (q.squaredNorm() <= reach * reach) pts[n_in++] = q;
+          }
+          pts.resize(n_in);
+          b.yaw = static_cast<float>(principalAxisHeading(pts, b.yaw, PrincipalAxisSearch()));
+        } else if (heading_.applies(d.class_name)) {
+          footprintPoints(b, heading_.margin, heading_.clearance, kept, pts);
+          // Relative to the box centre (the closeness criterion is translation-invariant, the
+          // floats' precision is not).  Not wrapped: the heading stays within half a bin of the
+          // bin's, on the bin's side of a half turn (wrapping a refined 0 - epsilon to
+          // pi - epsilon would flip the reported direction).
+          for (Eigen::Vector2f& p : pts) p -= b.bottom_center.head<2>();
+          b.yaw = static_cast<float>(refineHeading(pts, b.yaw, search));
+        }
+        if (centre_.applies(d.class_name) && sensor.allFinite()) {
+          ringHeights(b, ring, kept, heights);
+          if (const auto ground = groundHeight(heights, ring.min_points))
+            b.bottom_center.z() = *ground;
+          footprintPoints(b, centre_.margin, centre_.clearance, kept, pts);
+          b.bottom_center.head<2>() = refineCentreAcrossRay(pts, b.bottom_center.head<2>(), sensor);
+        }
+      } catch (...) {
+#pragma omp critical(vote3deep_detector_refine_failure)
+        if (!failure) failure = std::current_exception();
       }
-      pts.resize(n_in);
-      b.yaw = static_cast<float>(principalAxisHeading(pts, b.yaw, PrincipalAxisSearch()));
-    } else if (heading_.applies(d.class_name)) {
-      footprintPoints(b, heading_.margin, heading_.clearance, kept, pts);
-      // Relative to the box centre (the closeness criterion is translation-invariant, the
-      // floats' precision is not).  Not wrapped: the heading stays within half a bin of the
-      // bin's, on the bin's side of a half turn (wrapping a refined 0 - epsilon to
-      // pi - epsilon would flip the reported direction).
-      for (Eigen::Vector2f& p : pts) p -= b.bottom_center.head<2>();
-      b.yaw = static_cast<float>(refineHeading(pts, b.yaw, search));
-    }
-    if (centre_.applies(d.class_name) && sensor.allFinite()) {
-      ringHeights(b, ring, kept, heights);
-      if (const auto ground = groundHeight(heights, ring.min_points)) b.bottom_center.z() = *ground;
-      footprintPoints(b, centre_.margin, centre_.clearance, kept, pts);
-      b.bottom_center.head<2>() = refineCentreAcrossRay(pts, b.bottom_center.head<2>(), sensor);
     }
   }
+  if (failure) std::rethrow_exception(failure);
 }
 
 template <typename PointT>
