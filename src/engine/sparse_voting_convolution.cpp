@@ -224,6 +224,14 @@ struct TileScratch {
   std::size_t ndropped = 0;  // voted cells of the columns buildTile's `live` left out
 };
 
+/// The calling thread's tile buffers: they live across calls (OpenMP keeps its threads), so no
+/// page faults per call.  (Every use of a thread_local in a shared library is a call: look it
+/// up once per region or task.)
+TileScratch& tileScratch() {
+  static thread_local TileScratch s;
+  return s;
+}
+
 struct TileResult {
   std::vector<CellCoord> coords;
   std::vector<float> features;
@@ -694,97 +702,105 @@ void SparseVotingConvolution::run(const SparseFeatureGrid& in, SparseFeatureGrid
                              float thr, const detail::AlignedFloats* ys, int y_stride) {
     const int nt = static_cast<int>(tiles.size());
     if (res_pool.size() < tiles.size()) res_pool.resize(tiles.size());
+    // One tile into res[t] (scores: the cells above thr), with the executing thread's buffers.
+    const auto voteTile = [&](int t, TileScratch& s) {
+      res[t].clear();
+      if (!buildTile(si, g, tiles[t].first, tiles[t].second, s, live)) return;
+      detail::TileJob job = makeJob(si, g, s, wp.data(), wz.empty() ? nullptr : wz.data());
+      TileResult& r = res[t];
+      const std::size_t voted = s.nvoted + s.ndropped;  // the columns left out included
+      if (s.nslots == 0) {                              // every voted column left out by `live`
+        r.voted = voted;
+        return;
+      }
+      if (bound) {
+        thread_local detail::ScoreBound::Scratch bs;
+        const std::size_t kept = bound->pruneTile(job, s.columns.data(), s.omask.data(), s.words,
+                                                  s.zt, thr, nz_lists, bs);
+        r.scored = kept;
+        if (kept == 0) {
+          r.voted = voted;
+          return;
+        }
+        job.pruned = kept < s.nvoted;
+      } else {
+        r.scored = s.nvoted;
+      }
+      const int x0 = tiles[t].first * g.T, y0 = tiles[t].second * g.T;
+      if (live) {  // the coarse-to-fine score search's columns of this pass (ScoreSearch)
+        job.pruned = job.pruned || s.ndropped > 0;
+        if (ys) {
+          job.y_stride = y_stride;
+          job.y_origin = y0;
+          job.ys_taps = (g.ky + y_stride - 1) / y_stride;
+          job.wp_ys = ys->data();
+        }
+      }
+      vote(job);
+      const int zbase = s.zlo_in - g.K;
+      std::int32_t local = 0;
+      if (scores) {
+        r.voted = voted;  // pruned columns included
+        r.scores.reserve(s.nvoted / 4 + 16);
+      } else {
+        // Grown, never cleared: every value up to coords.size() * cout is written below.
+        if (r.features.size() < s.nvoted * cout) r.features.resize(s.nvoted * cout);
+        r.coords.reserve(s.nvoted);
+      }
+      float* fout = r.features.data();
+      if (want_cache) {
+        r.pre.reserve(s.nvoted * cout);
+        r.kept.reserve(s.nvoted);
+      }
+      forEachVoted(g, s, [&](int tx, int ty, int zi, const float* v) {
+        const CellCoord c{x0 + tx, y0 + ty, zbase + zi};
+        if (want_cache)
+          for (int o = 0; o < cout; ++o) r.pre.push_back(v[o] + bias[o]);
+        if (scores) {
+          float h = v[channel] + bias[channel];
+          if (relu) h = std::max(h, 0.0f);
+          if (h > thr) r.scores.push_back(ScoredCell{c, h});
+          return;
+        }
+        ++r.voted;
+        int nz = 0;
+        if (relu) {
+          for (int o = 0; o < cout; ++o) {
+            const float h = std::max(v[o] + bias[o], 0.0f);
+            nz += h != 0.0f;
+            fout[o] = h;
+          }
+        } else {
+          for (int o = 0; o < cout; ++o) {
+            const float h = v[o] + bias[o];
+            nz += h != 0.0f;
+            fout[o] = h;
+          }
+        }
+        if (!relu || nz > 0) {
+          fout += cout;
+          r.nnz += static_cast<std::uint64_t>(nz);
+          r.coords.push_back(c);
+          if (want_cache) r.kept.push_back(local++);
+        } else if (want_cache) {
+          r.kept.push_back(-1);
+        }
+      });
+    };
+    // Inside a parallel region of the caller (the detector runs its networks on the threads),
+    // the tiles become tasks: a thread that has run out of networks of its own picks up the
+    // tiles of the layers still running instead of waiting (same results: every tile writes
+    // its own res[t]).  Otherwise the layer's own parallel region.
+    if (parallel && omp_in_parallel() && omp_get_num_threads() > 1) {
+#pragma omp taskloop grainsize(4) default(shared)
+      for (int t = 0; t < nt; ++t) voteTile(t, tileScratch());
+      return;
+    }
 #pragma omp parallel if (parallel)
     {
-      // Per-thread buffers live across calls (OpenMP keeps its threads): no page faults per call.
-      // (One TLS look-up per region: every use of a thread_local in a shared library is a call.)
-      static thread_local TileScratch s_tls;
-      TileScratch& s = s_tls;
+      TileScratch& s = tileScratch();
 #pragma omp for schedule(dynamic, 1)
-      for (int t = 0; t < nt; ++t) {
-        res[t].clear();
-        if (!buildTile(si, g, tiles[t].first, tiles[t].second, s, live)) continue;
-        detail::TileJob job = makeJob(si, g, s, wp.data(), wz.empty() ? nullptr : wz.data());
-        TileResult& r = res[t];
-        const std::size_t voted = s.nvoted + s.ndropped;  // the columns left out included
-        if (s.nslots == 0) {                              // every voted column left out by `live`
-          r.voted = voted;
-          continue;
-        }
-        if (bound) {
-          thread_local detail::ScoreBound::Scratch bs;
-          const std::size_t kept = bound->pruneTile(job, s.columns.data(), s.omask.data(), s.words,
-                                                    s.zt, thr, nz_lists, bs);
-          r.scored = kept;
-          if (kept == 0) {
-            r.voted = voted;
-            continue;
-          }
-          job.pruned = kept < s.nvoted;
-        } else {
-          r.scored = s.nvoted;
-        }
-        const int x0 = tiles[t].first * g.T, y0 = tiles[t].second * g.T;
-        if (live) {  // the coarse-to-fine score search's columns of this pass (ScoreSearch)
-          job.pruned = job.pruned || s.ndropped > 0;
-          if (ys) {
-            job.y_stride = y_stride;
-            job.y_origin = y0;
-            job.ys_taps = (g.ky + y_stride - 1) / y_stride;
-            job.wp_ys = ys->data();
-          }
-        }
-        vote(job);
-        const int zbase = s.zlo_in - g.K;
-        std::int32_t local = 0;
-        if (scores) {
-          r.voted = voted;  // pruned columns included
-          r.scores.reserve(s.nvoted / 4 + 16);
-        } else {
-          // Grown, never cleared: every value up to coords.size() * cout is written below.
-          if (r.features.size() < s.nvoted * cout) r.features.resize(s.nvoted * cout);
-          r.coords.reserve(s.nvoted);
-        }
-        float* fout = r.features.data();
-        if (want_cache) {
-          r.pre.reserve(s.nvoted * cout);
-          r.kept.reserve(s.nvoted);
-        }
-        forEachVoted(g, s, [&](int tx, int ty, int zi, const float* v) {
-          const CellCoord c{x0 + tx, y0 + ty, zbase + zi};
-          if (want_cache)
-            for (int o = 0; o < cout; ++o) r.pre.push_back(v[o] + bias[o]);
-          if (scores) {
-            float h = v[channel] + bias[channel];
-            if (relu) h = std::max(h, 0.0f);
-            if (h > thr) r.scores.push_back(ScoredCell{c, h});
-            return;
-          }
-          ++r.voted;
-          int nz = 0;
-          if (relu) {
-            for (int o = 0; o < cout; ++o) {
-              const float h = std::max(v[o] + bias[o], 0.0f);
-              nz += h != 0.0f;
-              fout[o] = h;
-            }
-          } else {
-            for (int o = 0; o < cout; ++o) {
-              const float h = v[o] + bias[o];
-              nz += h != 0.0f;
-              fout[o] = h;
-            }
-          }
-          if (!relu || nz > 0) {
-            fout += cout;
-            r.nnz += static_cast<std::uint64_t>(nz);
-            r.coords.push_back(c);
-            if (want_cache) r.kept.push_back(local++);
-          } else if (want_cache) {
-            r.kept.push_back(-1);
-          }
-        });
-      }
+      for (int t = 0; t < nt; ++t) voteTile(t, s);
     }
   };
   // Coarse-to-fine score search (ScoreSearch): first only the columns on a lattice of the
