@@ -162,18 +162,32 @@ SparseFeatureGrid Network::forward(const SparseFeatureGrid& in,
   return std::move(layers_.size() % 2 == 1 ? a : b);
 }
 
+std::vector<ScoredCell> Network::scoresFrom(std::size_t first, const SparseFeatureGrid& in,
+                                            const InputMaps* maps, float threshold,
+                                            std::vector<LayerStats>* stats,
+                                            const ScoreSearch& search) const {
+  if (stats) stats->assign(layers_.size(), LayerStats());
+  const auto st = [&](std::size_t i) { return stats ? &(*stats)[i] : nullptr; };
+  SparseFeatureGrid a, b;
+  const SparseFeatureGrid* cur = &in;
+  for (std::size_t i = first; i + 1 < layers_.size(); ++i) {
+    SparseFeatureGrid& dst = cur == &a ? b : a;
+    if (i == first && maps)
+      layers_[i].forward(*cur, *maps, dst, st(i));
+    else
+      layers_[i].forward(*cur, dst, st(i));
+    cur = &dst;
+  }
+  const std::size_t last = layers_.size() - 1;
+  if (last == first && maps)
+    return layers_[last].forwardScores(*cur, *maps, threshold, 0, st(last), search);
+  return layers_[last].forwardScores(*cur, threshold, 0, st(last), search);
+}
+
 std::vector<ScoredCell> Network::forwardScores(const SparseFeatureGrid& in, float threshold,
                                                std::vector<LayerStats>* stats,
                                                const ScoreSearch& search) const {
-  if (stats) stats->assign(layers_.size(), LayerStats());
-  SparseFeatureGrid a, b;
-  const SparseFeatureGrid* cur = &in;
-  for (std::size_t i = 0; i + 1 < layers_.size(); ++i) {
-    SparseFeatureGrid& dst = (i % 2 == 0) ? a : b;
-    layers_[i].forward(*cur, dst, stats ? &(*stats)[i] : nullptr);
-    cur = &dst;
-  }
-  return layers_.back().forwardScores(*cur, threshold, 0, stats ? &stats->back() : nullptr, search);
+  return scoresFrom(0, in, nullptr, threshold, stats, search);
 }
 
 std::vector<ScoredCell> Network::forwardScoresAfterFirst(const SparseFeatureGrid& hidden,
@@ -182,19 +196,7 @@ std::vector<ScoredCell> Network::forwardScoresAfterFirst(const SparseFeatureGrid
                                                          const ScoreSearch& search) const {
   if (layers_.size() < 2)
     throw std::logic_error("Network::forwardScoresAfterFirst: the network has one layer");
-  if (stats) stats->assign(layers_.size(), LayerStats());
-  if (layers_.size() == 2)
-    return layers_[1].forwardScores(hidden, maps, threshold, 0, stats ? &(*stats)[1] : nullptr,
-                                    search);
-  SparseFeatureGrid a, b;
-  layers_[1].forward(hidden, maps, a, stats ? &(*stats)[1] : nullptr);
-  const SparseFeatureGrid* cur = &a;
-  for (std::size_t i = 2; i + 1 < layers_.size(); ++i) {
-    SparseFeatureGrid& dst = (i % 2 == 0) ? b : a;
-    layers_[i].forward(*cur, dst, stats ? &(*stats)[i] : nullptr);
-    cur = &dst;
-  }
-  return layers_.back().forwardScores(*cur, threshold, 0, stats ? &stats->back() : nullptr, search);
+  return scoresFrom(1, hidden, &maps, threshold, stats, search);
 }
 
 const SparseFeatureGrid& Network::forwardTrain(const SparseFeatureGrid& in, NetworkCache& cache,

@@ -560,6 +560,18 @@ ScoreSearch parseScoreSearch(const std::string& text) {
   return s;
 }
 
+namespace {
+/// forwardScores()'s argument checks (both overloads).
+void checkScoresCall(int channel, int channels, const ScoreSearch& search) {
+  if (channel < 0 || channel >= channels)
+    throw std::invalid_argument("SparseVotingConvolution::forwardScores: channel " +
+                                std::to_string(channel) + " out of range");
+  const std::string problem = scoreSearchProblem(search);
+  if (!problem.empty())
+    throw std::invalid_argument("SparseVotingConvolution::forwardScores: " + problem);
+}
+}  // namespace
+
 const char* SparseVotingConvolution::kernelName() { return detail::voteKernelName(); }
 void SparseVotingConvolution::forceGenericKernel(bool force) { detail::forceGenericKernel(force); }
 void SparseVotingConvolution::setScoreBound(bool enabled) {
@@ -596,12 +608,7 @@ std::vector<ScoredCell> SparseVotingConvolution::forwardScores(const SparseFeatu
                                                                float threshold, int channel,
                                                                LayerStats* stats,
                                                                const ScoreSearch& search) const {
-  if (channel < 0 || channel >= out_channels_)
-    throw std::invalid_argument("SparseVotingConvolution::forwardScores: channel " +
-                                std::to_string(channel) + " out of range");
-  const std::string problem = scoreSearchProblem(search);
-  if (!problem.empty())
-    throw std::invalid_argument("SparseVotingConvolution::forwardScores: " + problem);
+  checkScoresCall(channel, out_channels_, search);
   std::vector<ScoredCell> scores;
   run(in, nullptr, nullptr, &scores, threshold, channel, stats, search);
   return scores;
@@ -611,12 +618,7 @@ std::vector<ScoredCell> SparseVotingConvolution::forwardScores(const SparseFeatu
                                                                InputMaps maps, float threshold,
                                                                int channel, LayerStats* stats,
                                                                const ScoreSearch& search) const {
-  if (channel < 0 || channel >= out_channels_)
-    throw std::invalid_argument("SparseVotingConvolution::forwardScores: channel " +
-                                std::to_string(channel) + " out of range");
-  const std::string problem = scoreSearchProblem(search);
-  if (!problem.empty())
-    throw std::invalid_argument("SparseVotingConvolution::forwardScores: " + problem);
+  checkScoresCall(channel, out_channels_, search);
   std::vector<ScoredCell> scores;
   run(in, nullptr, nullptr, &scores, threshold, channel, stats, search, &maps);
   return scores;

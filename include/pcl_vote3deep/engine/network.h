@@ -162,6 +162,11 @@ class Network {
                    NetworkGradients& grads, float l1_lambda = 0.0f) const;
 
  private:
+  /// forwardScores() from layer `first` on, that layer reading `maps` of `in` where given.
+  std::vector<ScoredCell> scoresFrom(std::size_t first, const SparseFeatureGrid& in,
+                                     const InputMaps* maps, float threshold,
+                                     std::vector<LayerStats>* stats,
+                                     const ScoreSearch& search) const;
   /// Backpropagates g (dLoss/d output of layer end - 1) through layers end - 1 .. 0 with the L1
   /// penalty on the ReLU layers; g is consumed.  Returns the penalty.
   float backpropagate(const NetworkCache& cache, std::size_t end, std::vector<float>& g,
