@@ -86,7 +86,8 @@ struct SortedInput {
   int zmin = 0, zmax = 0, xmin = 0, xmax = 0, ymin = 0, ymax = 0;
   bool dense = false;
   int gx0 = 0, gy0 = 0, gnx = 0, gny = 0;
-  std::vector<std::int32_t> grid;
+  std::vector<std::int32_t> grid;  // dense: column of (x, y), -1 elsewhere
+  bool grid_clean = true;          // grid holds -1 but at the columns col_x / col_y
   CellHashMap hash;
   std::vector<std::int32_t> active, col_of, fill, order;  // build() scratch (kept for reuse)
 
@@ -106,6 +107,16 @@ struct SortedInput {
   /// of them; the other would be written for nothing).  `nonzero` is counted either way.
   void build(const CellCoord* cc, const float* feat, std::size_t n, int channels,
              std::size_t row_stride, bool dense_features = true, bool nonzero_lists = true) {
+    // The dense column table stays allocated and all -1 between builds: only the entries the
+    // last build set are reset (a 360-degree frame's table is ~2 MB; the cells touch a few %).
+    if (!grid_clean) {
+      std::fill(grid.begin(), grid.end(), -1);
+    } else if (dense) {
+      for (std::size_t c = 0; c < col_x.size(); ++c)
+        grid[static_cast<std::size_t>(col_x[c] - gx0) * gny + (col_y[c] - gy0)] = -1;
+    }
+    grid_clean = true;
+    dense = false;
     cin = channels;
     // Branch-free (a cell's zero pattern is unpredictable): every cell is written, the count
     // advances for active ones.
@@ -150,7 +161,8 @@ struct SortedInput {
     col_of.resize(na);
     if (dense) {
       gx0 = xmin, gy0 = ymin, gnx = xmax - xmin + 1, gny = ymax - ymin + 1;
-      grid.assign(area, -1);
+      if (grid.size() < area) grid.resize(area, -1);  // the rest is -1 already
+      grid_clean = false;  // until every entry set below is one of col_x / col_y
     } else {
       hash.clear();
       hash.reserve(na);
@@ -174,6 +186,7 @@ struct SortedInput {
       col_of[k] = id;
       ++col_count[id];
     }
+    grid_clean = true;
     col_start.resize(col_count.size());
     std::int32_t s = 0;
     for (std::size_t i = 0; i < col_count.size(); ++i) col_start[i] = s, s += col_count[i];
