@@ -305,6 +305,7 @@ nlohmann::json frameStats(const std::string& id, const CloudLoadStats& load, std
                        {"camera_view_ms", view_ms},
                        {"crop_ms", t.crop_ms},
                        {"features_ms", t.features_ms},
+                       {"shared_first_layer_ms", t.shared_first_layer_ms},
                        {"nms_ms", t.nms_ms},
                        {"peak_rss_mib", app::peakRssMiB()}};
   for (const auto& [cls, ms] : t.class_ms) {

@@ -87,6 +87,11 @@ TEST_F(DetectApp, WritesResultsTheEvaluatorScoresAndResumes) {
   EXPECT_EQ(stats.at("summary").at("refine_box"), nlohmann::json::array({"Car"}));
   EXPECT_EQ(stats.at("summary").at("refine_heading"), nlohmann::json::array({"Car"}));
   EXPECT_EQ(stats.at("summary").at("refine_centre"), nlohmann::json::array({"Pedestrian"}));
+  // Every frame says how long its shared first layers took: none here (the template models are
+  // one-layer Model A networks, which share nothing; SharedFirstLayer).
+  ASSERT_EQ(stats.at("frames").size(), 8u);
+  for (const auto& f : stats.at("frames"))
+    EXPECT_EQ(f.at("shared_first_layer_ms").get<double>(), 0.0) << f.at("id");
   // The evaluator scores the results.
   ASSERT_EQ(runToLog(VOTE3DEEP_EVAL_APP,
                      "\"" + out.string() + "\" --labels \"" + (kSample / "label_2").string() +
