@@ -3,7 +3,8 @@
 // clustered inputs, for both kernels, networks of two and three layers and first layers of 8, 6
 // and 16 maps: the same scored cells and scores (bitwise, in order), the shared output's maps
 // equal to each first layer's own output (cells outside it all zero there), the first layer's
-// statistics as the network alone reports them; the refusals.
+// statistics as the network alone reports them; the shared layer and a layer reading maps in
+// place against the plain dense convolution; the refusals.
 #include <gtest/gtest.h>
 
 #include <map>
@@ -14,6 +15,7 @@
 
 using namespace pcl_vote3deep;
 using v3dtest::clusteredGrid;
+using v3dtest::denseReference;
 using v3dtest::key;
 using v3dtest::randomizeLayer;
 
@@ -108,6 +110,44 @@ TEST_P(SharedFirstLayerTest, EveryNetworkScoresAsAlone) {
       }
     }
     EXPECT_GT(scored_total, 0u);  // the comparison saw scores
+  }
+}
+
+TEST_P(SharedFirstLayerTest, MatchesTheDenseReference) {
+  // The shared layer against the plain dense convolution (eq. 1 over the bounding volume), and a
+  // second layer reading one network's maps in place against the dense convolution of a grid of
+  // those maps alone.
+  std::mt19937 rng(99);
+  const Network a = makeNetwork(rng, 8, {{7, 1, 7}});
+  const Network b = makeNetwork(rng, 8, {{3, 3, 3}, {3, 1, 7}});
+  const SharedFirstLayer shared({&a, &b});
+  const SparseFeatureGrid in = clusteredGrid(rng, 6, false);
+  SparseFeatureGrid hidden;
+  shared.forward(in, hidden);
+  const auto near = [](double ref, float v) {
+    return std::abs(ref - v) <= 1e-5 * (1.0 + std::abs(ref));
+  };
+  const auto ref = denseReference(shared.layer(), in);
+  ASSERT_EQ(ref.size(), hidden.size());
+  for (std::size_t r = 0; r < hidden.size(); ++r) {
+    auto it = ref.find(key(hidden.coords()[r]));
+    ASSERT_NE(it, ref.end());
+    for (int o = 0; o < 16; ++o) ASSERT_TRUE(near(it->second[o], hidden.row(r)[o])) << o;
+  }
+  SparseFeatureGrid maps_alone(8, in.cellSize());
+  for (std::size_t r = 0; r < hidden.size(); ++r) {
+    const std::size_t k = maps_alone.addCell(hidden.coords()[r]);
+    for (int o = 0; o < 8; ++o) maps_alone.row(k)[o] = hidden.row(r)[8 + o];
+  }
+  SparseFeatureGrid second;
+  b.layer(1).forward(hidden, shared.maps(1), second);
+  const auto ref2 = denseReference(b.layer(1), maps_alone);
+  ASSERT_GT(second.size(), 0u);
+  ASSERT_EQ(ref2.size(), second.size());
+  for (std::size_t r = 0; r < second.size(); ++r) {
+    auto it = ref2.find(key(second.coords()[r]));
+    ASSERT_NE(it, ref2.end());
+    for (int o = 0; o < 8; ++o) ASSERT_TRUE(near(it->second[o], second.row(r)[o])) << o;
   }
 }
 
