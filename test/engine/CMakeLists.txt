@@ -14,13 +14,13 @@ vote3deep_add_gtest(test_engine
 if(TARGET vote3deep_model)
   vote3deep_add_app_test(NAME vote3deep_model_show EXPECT pass
     COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel
-    REGEX "class Car.*reported box.*refinement after NMS: box_fit, size prior 3.88/0.41 x 1.63/0.13 x 1.53/0.13 m.*provenance: vote3deep_train \\(source [^)]+\\), 340 training frames, 2046 positives, best epoch 15 of 15, fine-tuned from a model of 2 training runs\n  edits: [0-9]+, the last: "
+    REGEX "class Car.*reported box.*refinement after NMS: box_fit, size prior 3.88/0.41 x 1.63/0.13 x 1.53/0.13 m.*provenance: vote3deep_train \\(source [^)]+\\), 340 training frames, 2046 positives, best epoch 5 of 20, fine-tuned from a model of 3 training runs\n  edits: [0-9]+, the last: "
     NOT_REGEX "[{}]")
   # --provenance: the history as an indented tree, nested provenance texts unnested (no JSON
   # escapes), the models fine-tuned from indented below the run that used them.
   vote3deep_add_app_test(NAME vote3deep_model_provenance EXPECT pass
     COMMAND vote3deep_model ${PROJECT_SOURCE_DIR}/data/models/car.v3dmodel --provenance
-    REGEX "provenance\n  best_epoch: 15\n.*\n  init_model_provenance:\n    best_epoch: 5\n.*\n    init_model_provenance:\n      best_epoch: 55\n.*\n  options:\n    batch_size: 16\n    cell_size: 0.2\n"
+    REGEX "provenance\n  best_epoch: 5\n.*\n  init_model_provenance:\n    best_epoch: 15\n.*\n    init_model_provenance:\n      best_epoch: 5\n.*\n      init_model_provenance:\n        best_epoch: 55\n.*\n  options:\n    batch_size: 16\n    cell_size: 0.2\n"
     NOT_REGEX "\\\\\"|[{]")
   # -m / FILE take a model file or a vote3deep_train run folder (its best model, beside last and
   # another model of the same class).
