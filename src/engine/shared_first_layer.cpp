@@ -7,9 +7,12 @@ namespace pcl_vote3deep {
 
 namespace {
 
-const SparseVotingConvolution& firstOf(const std::vector<const Network*>& networks) {
+/// The shared layer's shape, its weights still zero: the networks' common first-layer shape with
+/// all their maps.  Validates the list once.
+SparseVotingConvolution sharedShape(const std::vector<const Network*>& networks) {
   if (networks.empty())
     throw std::invalid_argument("SharedFirstLayer: no network to share a first layer");
+  int maps = 0;
   for (std::size_t i = 0; i < networks.size(); ++i) {
     if (!networks[i])
       throw std::invalid_argument("SharedFirstLayer: network " + std::to_string(i) + " is null");
@@ -18,14 +21,10 @@ const SparseVotingConvolution& firstOf(const std::vector<const Network*>& networ
           "SharedFirstLayer: network " + std::to_string(i) +
           " cannot share the first layer of network 0 (both need two layers or more and first "
           "layers of the same kernel, input channels and ReLU, with votes of more than 13 lanes)");
+    maps += networks[i]->layer(0).outChannels();
   }
-  return networks[0]->layer(0);
-}
-
-int totalMaps(const std::vector<const Network*>& networks) {
-  int n = 0;
-  for (const Network* net : networks) n += net->layer(0).outChannels();
-  return n;
+  const SparseVotingConvolution& first = networks[0]->layer(0);
+  return SparseVotingConvolution(first.inChannels(), maps, first.kernel(), first.relu());
 }
 
 }  // namespace
@@ -39,9 +38,7 @@ bool SharedFirstLayer::compatible(const Network& a, const Network& b) {
 }
 
 SharedFirstLayer::SharedFirstLayer(const std::vector<const Network*>& networks)
-    : networks_(networks),
-      layer_(firstOf(networks).inChannels(), totalMaps(networks), firstOf(networks).kernel(),
-             firstOf(networks).relu()) {
+    : networks_(networks), layer_(sharedShape(networks)) {
   // Weight layout (SparseVotingConvolution): w[(tap * Cin + c) * Cout + o]; network k's maps
   // are the output maps [first_k, first_k + Cout_k).
   const int cin = layer_.inChannels(), cout = layer_.outChannels();

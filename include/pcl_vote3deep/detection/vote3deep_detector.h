@@ -303,9 +303,10 @@ class Vote3DeepDetector : public pcl::PCLBase<PointT> {
   void setParallelism(Parallelism p) { parallelism_ = p; }
   Parallelism getParallelism() const { return parallelism_; }
 
-  /// Whether the models that run on one orientation and share a first layer's shape (kernel,
-  /// input channels, ReLU; the bundled three: 3x3x3, 6 features) run their first layers as one
-  /// (SharedFirstLayer): the same detections, bitwise, in less time.  On by default;
+  /// Whether the models that run on one orientation and whose first layers can be shared
+  /// (SharedFirstLayer::compatible: same kernel, input channels and ReLU, long votes; the bundled
+  /// three: 3x3x3, 6 features to 8 maps) run their first layers as one: the same detections,
+  /// bitwise, in less time.  On by default;
   /// detector_benchmark --ab-shared-first-layer times both.
   void setShareFirstLayer(bool share) { share_first_layer_ = share; }
   bool getShareFirstLayer() const { return share_first_layer_; }
